@@ -1,0 +1,77 @@
+"""Exceptions raised by the numeric core.
+
+Every error a user can cause is one of these; the HTTP layer maps each class
+to a status code and a problem-details body.  Nothing here knows about HTTP.
+"""
+
+from __future__ import annotations
+
+
+class UnsteadyFramesError(Exception):
+    """Base class of every error the core raises on purpose."""
+
+
+class ExpressionError(UnsteadyFramesError, ValueError):
+    """A trajectory expression was rejected.
+
+    Attributes
+    ----------
+    message : str
+        What is wrong, for a person ("unknown function 'sinn'").
+    component : int or None
+        Index 0, 1 or 2 of the offending component, when known.
+    offset : int or None
+        0-based character offset into the component's text.
+    column : int or None
+        1-based column (``offset + 1``), as printed in messages.
+    """
+
+    def __init__(
+        self, message: str, *, component: int | None = None, offset: int | None = None
+    ) -> None:
+        self.message = message
+        self.component = component
+        self.offset = offset
+        self.column = None if offset is None else offset + 1
+        where = f" at column {self.column}" if self.column is not None else ""
+        super().__init__(f"{message}{where}")
+
+    def with_component(self, component: int) -> ExpressionError:
+        """The same error, tagged with the component index it belongs to."""
+        return ExpressionError(self.message, component=component, offset=self.offset)
+
+
+class DataError(UnsteadyFramesError, ValueError):
+    """Columnar data could not be read or fitted.
+
+    ``line`` and ``column`` are 1-based positions in the uploaded text when
+    the problem is in one cell or row; ``None`` when it concerns the whole set.
+    """
+
+    def __init__(
+        self, message: str, *, line: int | None = None, column: int | None = None
+    ) -> None:
+        self.message = message
+        self.line = line
+        self.column = column
+        where = []
+        if line is not None:
+            where.append(f"line {line}")
+        if column is not None:
+            where.append(f"column {column}")
+        super().__init__(f"{message} ({', '.join(where)})" if where else message)
+
+
+class GridError(UnsteadyFramesError, ValueError):
+    """The time grid is unusable (empty, not finite, not strictly increasing)."""
+
+
+class NoUsableSampleError(UnsteadyFramesError):
+    """Every sample of the grid is degenerate, so no frame can be built.
+
+    ``reasons`` lists the degeneracy reasons that covered the grid.
+    """
+
+    def __init__(self, message: str, reasons: list[str]) -> None:
+        self.reasons = reasons
+        super().__init__(message)
