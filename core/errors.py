@@ -48,9 +48,7 @@ class DataError(UnsteadyFramesError, ValueError):
     the problem is in one cell or row; ``None`` when it concerns the whole set.
     """
 
-    def __init__(
-        self, message: str, *, line: int | None = None, column: int | None = None
-    ) -> None:
+    def __init__(self, message: str, *, line: int | None = None, column: int | None = None) -> None:
         self.message = message
         self.line = line
         self.column = column

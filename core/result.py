@@ -32,8 +32,9 @@ class CurveKinematics:
 
     Attributes
     ----------
-    position, velocity, acceleration : ndarray, shape (N, 3)
-        X, X', X'' in the curve's own components.
+    position, velocity, acceleration : MaskedArray, shape (N, 3)
+        X, X', X'' in the curve's own components; masked only where the
+        trajectory is not finite (e.g. log(t) at t = 0).
     speed : MaskedArray, shape (N,)
         |X'|.
     tangential_acceleration : MaskedArray, shape (N,)
@@ -46,9 +47,9 @@ class CurveKinematics:
         T, N, B unit vectors in the curve's own components.
     """
 
-    position: FloatArray
-    velocity: FloatArray
-    acceleration: FloatArray
+    position: Masked
+    velocity: Masked
+    acceleration: Masked
     speed: Masked
     tangential_acceleration: Masked
     normal_acceleration: Masked

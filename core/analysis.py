@@ -1,0 +1,280 @@
+"""The core's entry point: two trajectories and a time grid in, one result out.
+
+``analyze`` runs every computation of math.md on a grid, chunk by chunk, and
+returns an :class:`~core.result.AnalysisResult`.  ``check_consistency``
+streams a long grid (N = 10^7 and more) and keeps only the report, so memory
+stays bounded by the chunk size.  ``iter_analysis`` yields the per-chunk
+results for callers that write them out as they come.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from collections.abc import Iterator
+from dataclasses import dataclass
+
+import numpy as np
+
+from core import degeneracy
+from core.chunk import ChunkOutput, Scales, analyze_chunk
+from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
+from core.direct import MIN_FINITE_DIFFERENCE_SAMPLES
+from core.errors import GridError, NoUsableSampleError
+from core.result import (
+    AnalysisResult,
+    Comparison,
+    ConsistencyReport,
+    DegenerateInterval,
+    Orthonormality,
+)
+from core.trajectory import FloatArray, Trajectory
+
+DEFAULT_TOLERANCE = 1e-9
+"""Relative tolerance of the exact comparisons (transport vs direct, Euler vs Darboux)."""
+
+DEFAULT_CHUNK_SIZE = 32_768
+SCALE_SAMPLES = 4_096
+FINITE_DIFFERENCE_FLOOR = 1e-12
+
+
+def validate_grid(times: FloatArray) -> FloatArray:
+    """The grid as a float64 array, checked: 1-D, nonempty, finite, strictly increasing.
+
+    Raises
+    ------
+    GridError
+        Naming the first offending sample.
+    """
+    t = np.asarray(times, dtype=np.float64)
+    if t.ndim != 1 or t.size == 0:
+        raise GridError(f"Expected a nonempty 1-D array of times; got shape {t.shape}.")
+    bad = np.flatnonzero(~np.isfinite(t))
+    if bad.size:
+        raise GridError(f"Expected finite times; sample {bad[0]} is {t[bad[0]]}.")
+    step = np.diff(t)
+    bad = np.flatnonzero(step <= 0)
+    if bad.size:
+        i = int(bad[0]) + 1
+        raise GridError(
+            f"Expected strictly increasing times; sample {i} (t={t[i]:.17g}) "
+            f"is not after sample {i - 1} (t={t[i - 1]:.17g})."
+        )
+    return t
+
+
+def grid_scales(mothership: Trajectory, mav: Trajectory, t: FloatArray) -> Scales:
+    """Typical speeds of R, rbar and r over (a sub-sample of) the grid."""
+    index = np.unique(np.linspace(0, t.size - 1, min(t.size, SCALE_SAMPLES)).round().astype(int))
+    return Scales.from_samples(mothership, mav, t[index])
+
+
+def iter_chunks(
+    mothership: Trajectory,
+    mav: Trajectory,
+    times: FloatArray,
+    *,
+    chunk_size: int = DEFAULT_CHUNK_SIZE,
+) -> Iterator[ChunkOutput]:
+    """Per-chunk outputs (series plus combinable statistics) over the grid."""
+    t = validate_grid(times)
+    scales = grid_scales(mothership, mav, t)
+    for start in range(0, t.size, chunk_size):
+        yield analyze_chunk(mothership, mav, t[start : start + chunk_size], scales, offset=start)
+
+
+@dataclass
+class _ReportBuilder:
+    """Folds chunk statistics into one :class:`ConsistencyReport`."""
+
+    time: FloatArray
+    mothership: Trajectory
+    mav: Trajectory
+    tolerance: float
+    velocity: ComparisonAccumulator = dataclasses.field(default_factory=ComparisonAccumulator)
+    acceleration: ComparisonAccumulator = dataclasses.field(default_factory=ComparisonAccumulator)
+    angular: ComparisonAccumulator = dataclasses.field(default_factory=ComparisonAccumulator)
+    finite: ComparisonAccumulator = dataclasses.field(default_factory=ComparisonAccumulator)
+    frames: OrthonormalityAccumulator = dataclasses.field(default_factory=OrthonormalityAccumulator)
+    runs: list[degeneracy.Run] = dataclasses.field(default_factory=list)
+    usable: int = 0
+
+    def add(self, chunk: ChunkOutput) -> None:
+        self.velocity.merge(chunk.velocity)
+        self.acceleration.merge(chunk.acceleration)
+        self.angular.merge(chunk.angular_velocity)
+        self.finite.merge(chunk.finite_difference)
+        self.frames.merge(chunk.orthonormality)
+        self.runs.extend(chunk.runs)
+        self.usable += chunk.usable_samples
+
+    def finish(self) -> ConsistencyReport:
+        runs = degeneracy.merge_runs(self.runs)
+        if self.usable == 0:
+            reasons = sorted({f"{r.body}: {r.reason}" for r in runs})
+            raise NoUsableSampleError(
+                "No sample of the grid is usable: the mothership's frame or the MAV's "
+                f"position is undefined everywhere ({'; '.join(reasons)}).",
+                reasons,
+            )
+        intervals = [
+            DegenerateInterval(
+                start=float(self.time[r.first]),
+                stop=float(self.time[r.last]),
+                reason=r.reason,
+                body=r.body,
+                samples=r.last - r.first + 1,
+            )
+            for r in runs
+        ]
+        warnings = self._warnings(intervals)
+        finite_difference = (
+            self.finite.finish_with_bound(FINITE_DIFFERENCE_FLOOR) if self.finite.count else None
+        )
+        velocity = self.velocity.finish(self.tolerance)
+        acceleration = self.acceleration.finish(self.tolerance)
+        angular = self.angular.finish(self.tolerance)
+        orthonormality = self.frames.finish()
+        checks: list[Comparison | Orthonormality] = [
+            velocity,
+            acceleration,
+            angular,
+            orthonormality,
+        ]
+        if finite_difference is not None:
+            checks.append(finite_difference)
+        return ConsistencyReport(
+            velocity=velocity,
+            acceleration=acceleration,
+            angular_velocity=angular,
+            finite_difference=finite_difference,
+            orthonormality=orthonormality,
+            tolerance=self.tolerance,
+            consistent=all(c.passed for c in checks),
+            degenerate=intervals,
+            warnings=warnings,
+        )
+
+    def _warnings(self, intervals: list[DegenerateInterval]) -> list[str]:
+        warnings = []
+        if self.finite.count == 0:
+            warnings.append(
+                "Finite-difference check skipped: it needs runs of at least "
+                f"{MIN_FINITE_DIFFERENCE_SAMPLES} consecutive usable samples."
+            )
+        if self.angular.count == 0:
+            warnings.append(
+                "Euler-rate angular velocity not compared: the 3-1-3 angles are singular "
+                "(B parallel to k) at every usable sample."
+            )
+        bodies = (("mothership", self.mothership), ("mav_relative", self.mav))
+        for name, trajectory in bodies:
+            count = sum(
+                i.samples for i in intervals if (i.body, i.reason) == (name, "extrapolated")
+            )
+            if count and trajectory.time_range is not None:
+                lo, hi = trajectory.time_range
+                warnings.append(
+                    f"{count} samples lie outside the {name} data's time range "
+                    f"[{lo:.6g}, {hi:.6g}]: its fit is extrapolated there."
+                )
+        return warnings
+
+
+def iter_analysis(
+    mothership: Trajectory,
+    mav: Trajectory,
+    times: FloatArray,
+    *,
+    chunk_size: int = DEFAULT_CHUNK_SIZE,
+) -> Iterator[AnalysisResult]:
+    """Per-chunk results; each chunk's ``consistency`` covers that chunk only."""
+    for chunk in iter_chunks(mothership, mav, times, chunk_size=chunk_size):
+        builder = _ReportBuilder(chunk.time, mothership, mav, DEFAULT_TOLERANCE)
+        builder.add(dataclasses.replace(chunk, runs=[_local(r, chunk.offset) for r in chunk.runs]))
+        yield chunk.result(builder.finish())
+
+
+def _local(run: degeneracy.Run, offset: int) -> degeneracy.Run:
+    return dataclasses.replace(run, first=run.first - offset, last=run.last - offset)
+
+
+def analyze(
+    mothership: Trajectory,
+    mav: Trajectory,
+    times: FloatArray,
+    *,
+    tolerance: float = DEFAULT_TOLERANCE,
+    chunk_size: int = DEFAULT_CHUNK_SIZE,
+) -> AnalysisResult:
+    """Every series of math.md and the consistency report, on one grid.
+
+    Parameters
+    ----------
+    mothership : Trajectory
+        R(t), GS components.
+    mav : Trajectory
+        rbar(t), components along the mothership's T, N, B.
+    times : array_like, shape (N,)
+        Strictly increasing sample times.
+    tolerance : float
+        Relative tolerance of the exact comparisons.
+
+    Raises
+    ------
+    GridError
+        The grid is not a strictly increasing finite 1-D array.
+    NoUsableSampleError
+        The mothership's frame or the MAV's position is undefined everywhere.
+    """
+    t = validate_grid(times)
+    builder = _ReportBuilder(t, mothership, mav, tolerance)
+    chunks = []
+    for chunk in iter_chunks(mothership, mav, t, chunk_size=chunk_size):
+        builder.add(chunk)
+        chunks.append(chunk)
+    report = builder.finish()
+    if len(chunks) == 1:
+        return chunks[0].result(report)
+    return _concatenate([c.result(report) for c in chunks], t, report)
+
+
+def check_consistency(
+    mothership: Trajectory,
+    mav: Trajectory,
+    times: FloatArray,
+    *,
+    tolerance: float = DEFAULT_TOLERANCE,
+    chunk_size: int = DEFAULT_CHUNK_SIZE,
+) -> ConsistencyReport:
+    """The consistency report alone, streamed: memory O(chunk_size) whatever N is."""
+    t = validate_grid(times)
+    builder = _ReportBuilder(t, mothership, mav, tolerance)
+    for chunk in iter_chunks(mothership, mav, t, chunk_size=chunk_size):
+        builder.add(chunk)
+    return builder.finish()
+
+
+def _concatenate(parts: list, t: FloatArray, report: ConsistencyReport):  # type: ignore[no-untyped-def,type-arg]
+    """Join per-chunk dataclass trees field by field along the sample axis."""
+
+    def join(values: list):  # type: ignore[no-untyped-def,type-arg]
+        first = values[0]
+        if dataclasses.is_dataclass(first):
+            return type(first)(  # type: ignore[misc]
+                **{
+                    f.name: join([getattr(v, f.name) for v in values])
+                    for f in dataclasses.fields(first)
+                }
+            )
+        if isinstance(first, np.ma.MaskedArray):
+            return np.ma.concatenate(values)
+        return np.concatenate(values)
+
+    return AnalysisResult(
+        time=t,
+        mothership=join([p.mothership for p in parts]),
+        mav_relative=join([p.mav_relative for p in parts]),
+        mav=join([p.mav for p in parts]),
+        frame_motion=join([p.frame_motion for p in parts]),
+        consistency=report,
+    )

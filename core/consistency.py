@@ -1,0 +1,146 @@
+"""Comparisons of the consistency report, accumulated chunk by chunk.
+
+Each accumulator keeps only combinable statistics (maxima, sums, counts), so
+a grid processed in chunks gives the same report as one processed whole.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from core.degeneracy import BoolArray
+from core.result import Comparison, Orthonormality
+from core.trajectory import FloatArray
+
+ORTHONORMALITY_TOLERANCE = 1e-12
+"""Bound on max |Q^T Q - I| and |det Q - 1|: a few hundred ulps."""
+
+FINITE_DIFFERENCE_SAFETY = 10.0
+"""The finite-difference check passes within this multiple of its own error estimate."""
+
+
+@dataclass
+class ComparisonAccumulator:
+    """Running statistics of ``|value - reference|`` (Euclidean norm per sample).
+
+    ``bound_max`` optionally tracks the largest expected error (used by the
+    finite-difference check, whose tolerance comes from its truncation error).
+    """
+
+    max_abs: float = 0.0
+    at_time: float | None = None
+    reference_max: float = 0.0
+    sum_squares: float = 0.0
+    count: int = 0
+    bound_max: float = 0.0
+
+    def add(
+        self,
+        time: FloatArray,
+        value: FloatArray,
+        reference: FloatArray,
+        valid: BoolArray,
+        bound: FloatArray | None = None,
+    ) -> None:
+        """Add the samples where ``valid``.
+
+        Parameters
+        ----------
+        time : ndarray, shape (N,)
+        value, reference : ndarray, shape (N, 3)
+        valid : ndarray of bool, shape (N,)
+        bound : ndarray, shape (N,), optional
+            Expected error per sample.
+        """
+        if not valid.any():
+            return
+        delta = np.linalg.norm(value[valid] - reference[valid], axis=-1)
+        worst = int(np.argmax(delta))
+        if self.at_time is None or delta[worst] > self.max_abs:
+            self.max_abs = float(delta[worst])
+            self.at_time = float(time[valid][worst])
+        self.reference_max = max(
+            self.reference_max, float(np.linalg.norm(reference[valid], axis=-1).max())
+        )
+        self.sum_squares += float(np.dot(delta, delta))
+        self.count += int(delta.size)
+        if bound is not None:
+            self.bound_max = max(self.bound_max, float(bound[valid].max()))
+
+    def merge(self, other: ComparisonAccumulator) -> None:
+        """Fold another chunk's statistics into this one."""
+        if other.count == 0:
+            return
+        if self.at_time is None or other.max_abs > self.max_abs:
+            self.max_abs, self.at_time = other.max_abs, other.at_time
+        self.reference_max = max(self.reference_max, other.reference_max)
+        self.sum_squares += other.sum_squares
+        self.count += other.count
+        self.bound_max = max(self.bound_max, other.bound_max)
+
+    def max_rel(self) -> float:
+        """max |delta| / max |reference| (0 when both are 0)."""
+        if self.max_abs == 0.0:
+            return 0.0
+        return self.max_abs / self.reference_max if self.reference_max > 0 else float("inf")
+
+    def finish(self, tolerance: float) -> Comparison:
+        """The :class:`Comparison`, with the verdict ``max_rel <= tolerance``."""
+        max_rel = self.max_rel()
+        rms = float(np.sqrt(self.sum_squares / self.count)) if self.count else 0.0
+        return Comparison(
+            max_abs=self.max_abs,
+            max_rel=max_rel,
+            rms=rms,
+            at_time=self.at_time,
+            tolerance=tolerance,
+            passed=bool(max_rel <= tolerance),
+            samples=self.count,
+        )
+
+    def finish_with_bound(self, floor: float) -> Comparison:
+        """As :meth:`finish`, the tolerance being the error estimate times a safety factor."""
+        tolerance = floor
+        if self.reference_max > 0:
+            tolerance += FINITE_DIFFERENCE_SAFETY * self.bound_max / self.reference_max
+        return self.finish(tolerance)
+
+
+@dataclass
+class OrthonormalityAccumulator:
+    """Running max |Q^T Q - I| and range of det Q."""
+
+    max_deviation: float = 0.0
+    det_min: float = float("inf")
+    det_max: float = float("-inf")
+
+    def add(self, frame_q: FloatArray, valid: BoolArray) -> None:
+        """Add the frames ``frame_q`` (shape (N, 3, 3)) where ``valid``."""
+        if not valid.any():
+            return
+        q = frame_q[valid]
+        gram = np.einsum("nki,nkj->nij", q, q) - np.eye(3)
+        self.max_deviation = max(self.max_deviation, float(np.abs(gram).max()))
+        det = np.linalg.det(q)
+        self.det_min = min(self.det_min, float(det.min()))
+        self.det_max = max(self.det_max, float(det.max()))
+
+    def merge(self, other: OrthonormalityAccumulator) -> None:
+        """Fold another chunk's statistics into this one."""
+        self.max_deviation = max(self.max_deviation, other.max_deviation)
+        self.det_min = min(self.det_min, other.det_min)
+        self.det_max = max(self.det_max, other.det_max)
+
+    def finish(self) -> Orthonormality:
+        """The :class:`Orthonormality` with its verdict."""
+        det_error = max(abs(self.det_min - 1.0), abs(self.det_max - 1.0))
+        passed = max(self.max_deviation, det_error) <= ORTHONORMALITY_TOLERANCE
+        return Orthonormality(
+            max_deviation=self.max_deviation,
+            det_min=self.det_min,
+            det_max=self.det_max,
+            tolerance=ORTHONORMALITY_TOLERANCE,
+            passed=bool(passed),
+        )

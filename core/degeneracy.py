@@ -1,0 +1,98 @@
+"""Where a Frenet frame or an Euler angle is undefined (math.md section 7).
+
+Thresholds are scale-aware: invariant to the units of length and time.
+
+- Zero speed: ``|X'| <= SPEED_RTOL * s_typ``, with ``s_typ`` the RMS speed of
+  the curve over the grid (a sub-sample of it for long grids).
+- Zero curvature: the sine of the angle between X' and X'',
+  ``|X' x X''| / (|X'| |X''|)``, is at most ``SINE_TOL`` (1 mrad, as SPICE
+  uses for two-vector frames).  ``X'' = 0`` counts as zero curvature.
+- Euler singularity: ``sin(theta) <= EULER_SINE_TOL`` (B within 1 mrad of +-k),
+  where phi and psi, and their rates, are undefined on their own.
+
+Near these points Frenet quantities lose precision as 1 / sine; at the
+thresholds the loss is about three digits, which keeps the two derivative
+approaches in agreement to better than 1e-10 relative.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import NDArray
+
+from core.trajectory import FloatArray
+
+SPEED_RTOL = 1e-6
+SINE_TOL = 1e-3
+EULER_SINE_TOL = 1e-3
+
+BoolArray = NDArray[np.bool_]
+
+
+def typical_speed(velocity: FloatArray, usable: BoolArray) -> float:
+    """RMS of ``|velocity|`` over the usable samples; 0.0 when there are none.
+
+    Parameters
+    ----------
+    velocity : ndarray, shape (N, 3)
+    usable : ndarray of bool, shape (N,)
+    """
+    if not usable.any():
+        return 0.0
+    return float(np.sqrt(np.mean(np.einsum("ni,ni->n", velocity[usable], velocity[usable]))))
+
+
+def zero_speed(speed: FloatArray, speed_scale: float) -> BoolArray:
+    """Samples whose speed is at most ``SPEED_RTOL * speed_scale``; shape (N,)."""
+    return np.asarray(speed <= SPEED_RTOL * speed_scale)
+
+
+def collinear(d1: FloatArray, d2: FloatArray) -> BoolArray:
+    """Samples where X' and X'' are within ``SINE_TOL`` rad of parallel (or X'' = 0).
+
+    Parameters
+    ----------
+    d1, d2 : ndarray, shape (N, 3)
+        X' and X''.
+    """
+    cross_norm = np.linalg.norm(np.cross(d1, d2), axis=-1)
+    scale = np.linalg.norm(d1, axis=-1) * np.linalg.norm(d2, axis=-1)
+    return np.asarray(cross_norm <= SINE_TOL * scale)
+
+
+@dataclass(frozen=True)
+class Run:
+    """A run of flagged samples, by index into the full grid (inclusive)."""
+
+    first: int
+    last: int
+    reason: str
+    body: str
+
+
+def runs(mask: BoolArray, reason: str, body: str, offset: int = 0) -> list[Run]:
+    """Maximal runs of True in ``mask`` (shape (N,)), indices shifted by ``offset``."""
+    padded = np.concatenate(([False], mask, [False])).astype(np.int8)
+    edges = np.flatnonzero(np.diff(padded))
+    return [
+        Run(int(a) + offset, int(b) - 1 + offset, reason, body)
+        for a, b in zip(edges[::2], edges[1::2], strict=True)
+    ]
+
+
+def merge_runs(runs_in: list[Run]) -> list[Run]:
+    """Join runs of the same reason and body that touch (as across chunk edges)."""
+    merged: list[Run] = []
+    for run in sorted(runs_in, key=lambda r: (r.body, r.reason, r.first)):
+        last = merged[-1] if merged else None
+        if (
+            last
+            and (last.body, last.reason) == (run.body, run.reason)
+            and run.first <= last.last + 1
+        ):
+            merged[-1] = Run(last.first, max(last.last, run.last), run.reason, run.body)
+        else:
+            merged.append(run)
+    return sorted(merged, key=lambda r: (r.first, r.body, r.reason))

@@ -1,0 +1,112 @@
+"""Direct approach (math.md section 5, the report's section VI).
+
+r(t) = R(t) + Q(t) rbar(t) is differentiated as one function of t with jet
+arithmetic (:mod:`core.jets`) through the norms, cross products and
+quotients that build T, N and B from the derivatives of R.  Nothing here uses
+the angular velocity, the angular acceleration or the Frenet-Serret
+formulas: this is the independent check of :mod:`core.rotating`.
+
+A finite-difference velocity of the sampled r is a third, approximate check.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from core import jets
+from core.trajectory import FloatArray
+
+
+@dataclass(frozen=True)
+class FrameJet:
+    """Jets of the Frenet unit vectors, each shape (K + 1, N, 3), GS components."""
+
+    tangent: FloatArray
+    normal: FloatArray
+    binormal: FloatArray
+
+    def derivatives_q(self) -> FloatArray:
+        """Q = [T N B] and its time derivatives, shape (K + 1, N, 3, 3), columns T, N, B."""
+        stacked = np.stack([self.tangent, self.normal, self.binormal], axis=-1)
+        return jets.to_derivatives(stacked)
+
+
+def frame_jet(mothership: FloatArray, order: int) -> FrameJet:
+    """Jet of order ``order`` of T, N, B.
+
+    Parameters
+    ----------
+    mothership : ndarray, shape (order + 3, N, 3)
+        R, R', ..., R^(order + 2) in GS components, at samples where the
+        frame is defined.
+    """
+    velocity = jets.from_derivatives(mothership[1 : order + 2])
+    acceleration = jets.from_derivatives(mothership[2 : order + 3])
+    tangent = jets.normalize(velocity)
+    binormal = jets.normalize(jets.cross(velocity, acceleration))
+    normal = jets.cross(binormal, tangent)
+    return FrameJet(tangent=tangent, normal=normal, binormal=binormal)
+
+
+@dataclass(frozen=True)
+class DirectKinematics:
+    """r, v = r' and a = r'' of the MAV, shape (N, 3) each, GS components."""
+
+    position_gs: FloatArray
+    velocity_gs: FloatArray
+    acceleration_gs: FloatArray
+
+
+def direct_kinematics(mothership: FloatArray, rbar: FloatArray) -> DirectKinematics:
+    """Differentiate r = R + T rbar_T + N rbar_N + B rbar_B twice, exactly.
+
+    Parameters
+    ----------
+    mothership : ndarray, shape (5, N, 3)
+        R to R'''' in GS components (the frame must be defined at every sample).
+    rbar : ndarray, shape (3, N, 3)
+        rbar, rbar', rbar'' in Frenet components.
+    """
+    frame = frame_jet(mothership, order=2)
+    rbar_jet = jets.from_derivatives(rbar[:3])
+    position = jets.from_derivatives(mothership[:3])
+    for axis, unit in enumerate((frame.tangent, frame.normal, frame.binormal)):
+        position = position + jets.scale_vector(rbar_jet[:, :, axis], unit)
+    r = jets.to_derivatives(position)
+    return DirectKinematics(position_gs=r[0], velocity_gs=r[1], acceleration_gs=r[2])
+
+
+MIN_FINITE_DIFFERENCE_SAMPLES = 5
+
+
+def finite_difference_velocity(time: FloatArray, position: FloatArray) -> FloatArray:
+    """Second-order finite-difference derivative of sampled positions.
+
+    Parameters
+    ----------
+    time : ndarray, shape (N,), strictly increasing, N >= 5
+    position : ndarray, shape (N, 3)
+
+    Returns
+    -------
+    ndarray, shape (N, 3)
+        Central differences inside, one-sided second-order at the ends
+        (``numpy.gradient`` with ``edge_order=2``); error O(h^2).
+    """
+    return np.gradient(position, time, axis=0, edge_order=2)
+
+
+def finite_difference_error_bound(time: FloatArray, acceleration: FloatArray) -> FloatArray:
+    """Leading truncation-error estimate of :func:`finite_difference_velocity`.
+
+    ``h^2 |r'''| / 6`` for central differences and ``h^2 |r'''| / 3`` at the
+    ends, with h the local step and r''' estimated from the exact acceleration
+    by central differences.  Shape (N,), in velocity units.
+    """
+    jerk = np.linalg.norm(np.gradient(acceleration, time, axis=0, edge_order=2), axis=-1)
+    step = np.gradient(time)
+    bound = step**2 * jerk / 6.0
+    bound[[0, -1]] *= 2.0
+    return bound

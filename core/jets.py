@@ -1,0 +1,98 @@
+"""Truncated Taylor (jet) arithmetic on stacks of samples.
+
+A jet of order K of a function f at N sample times is an array of shape
+``(K + 1, N, ...)`` holding the normalised Taylor coefficients
+``f_k = f^(k)(t) / k!``.  Sums, products, quotients, square roots and cross
+products of jets are exact to rounding, so composing them differentiates
+the composed function exactly (no symbolic algebra, no finite steps).  The
+direct approach of math.md section 5 builds r(t) = R + Q rbar this way.
+
+Scalar jets have shape ``(K + 1, N)``, vector jets ``(K + 1, N, 3)``.
+"""
+
+from __future__ import annotations
+
+from math import factorial
+
+import numpy as np
+
+from core.trajectory import FloatArray
+
+
+def from_derivatives(derivatives: FloatArray) -> FloatArray:
+    """Jet from stacked derivatives.
+
+    Parameters
+    ----------
+    derivatives : ndarray, shape (K + 1, N, ...)
+        ``derivatives[k]`` is the k-th time derivative.
+
+    Returns
+    -------
+    ndarray, same shape
+        Normalised Taylor coefficients ``derivatives[k] / k!``.
+    """
+    scale = np.array([1.0 / factorial(k) for k in range(derivatives.shape[0])])
+    return derivatives * scale.reshape((-1,) + (1,) * (derivatives.ndim - 1))
+
+
+def to_derivatives(jet: FloatArray) -> FloatArray:
+    """Stacked derivatives ``k! * jet[k]`` (inverse of :func:`from_derivatives`)."""
+    scale = np.array([float(factorial(k)) for k in range(jet.shape[0])])
+    return jet * scale.reshape((-1,) + (1,) * (jet.ndim - 1))
+
+
+def _convolve(a: FloatArray, b: FloatArray, product) -> FloatArray:  # type: ignore[no-untyped-def]
+    """Cauchy product ``c_k = sum_i product(a_i, b_(k-i))`` of two jets."""
+    order = a.shape[0]
+    return np.stack([sum(product(a[i], b[k - i]) for i in range(k + 1)) for k in range(order)])
+
+
+def mul(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Product of jets; scalar jets ``(K+1, N)`` broadcast against vectors via ``[..., None]``."""
+    return _convolve(a, b, np.multiply)
+
+
+def scale_vector(s: FloatArray, v: FloatArray) -> FloatArray:
+    """Scalar jet ``(K+1, N)`` times vector jet ``(K+1, N, 3)``."""
+    return mul(s[..., None], v)
+
+
+def dot(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Dot product of vector jets ``(K+1, N, 3)``, a scalar jet ``(K+1, N)``."""
+    return _convolve(a, b, lambda x, y: np.einsum("ni,ni->n", x, y))
+
+
+def cross(a: FloatArray, b: FloatArray) -> FloatArray:
+    """Cross product of vector jets ``(K+1, N, 3)``."""
+    return _convolve(a, b, np.cross)
+
+
+def reciprocal(a: FloatArray) -> FloatArray:
+    """Jet of ``1 / a`` for a scalar jet whose value ``a[0]`` is nonzero."""
+    q = np.empty_like(a)
+    q[0] = 1.0 / a[0]
+    for k in range(1, a.shape[0]):
+        q[k] = -sum(a[i] * q[k - i] for i in range(1, k + 1)) * q[0]
+    return q
+
+
+def sqrt(a: FloatArray) -> FloatArray:
+    """Jet of ``sqrt(a)`` for a scalar jet whose value ``a[0]`` is positive."""
+    s = np.empty_like(a)
+    s[0] = np.sqrt(a[0])
+    half_inverse = 0.5 / s[0]
+    for k in range(1, a.shape[0]):
+        inner = sum((s[i] * s[k - i] for i in range(1, k)), np.zeros_like(s[0]))
+        s[k] = (a[k] - inner) * half_inverse
+    return s
+
+
+def norm(v: FloatArray) -> FloatArray:
+    """Jet of the Euclidean norm of a vector jet; its value must be nonzero."""
+    return sqrt(dot(v, v))
+
+
+def normalize(v: FloatArray) -> FloatArray:
+    """Jet of the unit vector ``v / |v|``; ``|v|`` must be nonzero."""
+    return scale_vector(reciprocal(norm(v)), v)

@@ -1,0 +1,141 @@
+"""Rotating-frame approach (math.md section 4, the report's section V, corrected).
+
+The mothership's Frenet frame rotates with the Darboux vector; the MAV's
+velocity and acceleration follow from the transport theorem applied to the
+relative position ``rho = Q rbar`` (never the full r).
+
+Every function here expects samples where the mothership's frame is defined
+(speed and X' x X'' nonzero); the analysis substitutes a regular sample
+elsewhere and masks the result.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from core.frenet import FrenetState
+from core.trajectory import FloatArray
+
+
+@dataclass(frozen=True)
+class FrameRotation:
+    """Angular velocity and acceleration of the Frenet frame.
+
+    Attributes
+    ----------
+    omega_gs : ndarray, shape (N, 3)
+        Darboux vector s tau T + s kappa B, rad/time, GS components.
+    omega_frenet : ndarray, shape (N, 3)
+        (s tau, 0, s kappa), Frenet components.
+    alpha_gs : ndarray, shape (N, 3)
+        (s tau)' T + (s kappa)' B, rad/time^2, GS components.
+    """
+
+    omega_gs: FloatArray
+    omega_frenet: FloatArray
+    alpha_gs: FloatArray
+
+
+def _dot(a: FloatArray, b: FloatArray) -> FloatArray:
+    return np.einsum("ni,ni->n", a, b)
+
+
+def darboux_rotation(
+    frame: FrenetState, d1: FloatArray, d2: FloatArray, d3: FloatArray, d4: FloatArray
+) -> FrameRotation:
+    """Closed-form omega and alpha of the Frenet frame of X(t).
+
+    Parameters
+    ----------
+    frame : FrenetState
+        Frenet state of X built from ``d1, d2, d3``.
+    d1, d2, d3, d4 : ndarray, shape (N, 3)
+        X', X'', X''', X'''' in GS components.
+    """
+    s = frame.speed
+    c = frame.binormal_vector
+    c_norm = frame.binormal_vector_norm
+    s_rate = frame.tangential_acceleration
+    c_rate = np.cross(d1, d3)  # c' = X' x X''' (X'' x X'' = 0)
+    c_dot_c_rate = _dot(c, c_rate)
+    c_dot_d3 = _dot(c, d3)
+
+    s_kappa = c_norm / s**2
+    s_tau = s * frame.torsion
+    s_kappa_rate = c_dot_c_rate / (c_norm * s**2) - 2.0 * c_norm * s_rate / s**3
+    tau_rate = (
+        (_dot(c_rate, d3) + _dot(c, d4)) * c_norm**2 - 2.0 * c_dot_d3 * c_dot_c_rate
+    ) / c_norm**4
+    s_tau_rate = s_rate * frame.torsion + s * tau_rate
+
+    tangent, binormal = frame.tangent, frame.binormal
+    omega_gs = s_tau[:, None] * tangent + s_kappa[:, None] * binormal
+    alpha_gs = s_tau_rate[:, None] * tangent + s_kappa_rate[:, None] * binormal
+    omega_frenet = np.stack([s_tau, np.zeros_like(s_tau), s_kappa], axis=-1)
+    return FrameRotation(omega_gs=omega_gs, omega_frenet=omega_frenet, alpha_gs=alpha_gs)
+
+
+def frenet_to_gs(frame_q: FloatArray, vectors_frenet: FloatArray) -> FloatArray:
+    """Map Frenet components to GS components: ``Q x``.
+
+    Parameters
+    ----------
+    frame_q : ndarray, shape (N, 3, 3)
+        Q = [T N B] as columns.
+    vectors_frenet : ndarray, shape (N, 3)
+    """
+    return np.einsum("nij,nj->ni", frame_q, vectors_frenet)
+
+
+@dataclass(frozen=True)
+class TransportKinematics:
+    """The MAV's motion from the transport theorem, GS components.
+
+    ``relative_position_gs`` is rho = Q rbar; ``position_gs`` r = R + rho;
+    ``velocity_gs`` and ``acceleration_gs`` v and a.
+    """
+
+    relative_position_gs: FloatArray
+    position_gs: FloatArray
+    velocity_gs: FloatArray
+    acceleration_gs: FloatArray
+
+
+def transport_kinematics(
+    mothership: FloatArray,
+    frame_q: FloatArray,
+    rbar: FloatArray,
+    rotation: FrameRotation,
+) -> TransportKinematics:
+    """r, v and a of the MAV from the transport theorem.
+
+    Parameters
+    ----------
+    mothership : ndarray, shape (3, N, 3)
+        R, R', R'' in GS components.
+    frame_q : ndarray, shape (N, 3, 3)
+        Q = [T N B] of the mothership.
+    rbar : ndarray, shape (3, N, 3)
+        rbar, rbar', rbar'' in Frenet components.
+    rotation : FrameRotation
+    """
+    rho = frenet_to_gs(frame_q, rbar[0])
+    rel_velocity_gs = frenet_to_gs(frame_q, rbar[1])  # Q rbar', seen in the rotating frame
+    rel_acceleration_gs = frenet_to_gs(frame_q, rbar[2])
+    omega, alpha = rotation.omega_gs, rotation.alpha_gs
+    velocity = mothership[1] + rel_velocity_gs + np.cross(omega, rho)
+    acceleration = (
+        mothership[2]
+        + rel_acceleration_gs
+        + np.cross(alpha, rho)
+        + 2.0 * np.cross(omega, rel_velocity_gs)
+        + np.cross(omega, np.cross(omega, rho))
+    )
+    return TransportKinematics(
+        relative_position_gs=rho,
+        position_gs=mothership[0] + rho,
+        velocity_gs=velocity,
+        acceleration_gs=acceleration,
+    )
