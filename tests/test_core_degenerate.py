@@ -1,0 +1,158 @@
+"""Degenerate samples are reported as intervals and masked, never NaN or garbage."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+import sympy as sp
+from sympy_reference import T, SympyTrajectory
+
+from core.analysis import analyze
+from core.errors import GridError, NoUsableSampleError
+
+HELIX = [3 * sp.cos(T), 3 * sp.sin(T), 4 * T]
+RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]
+
+
+def _all_series(result):
+    """Every array of the result with its dotted name."""
+    for group in ("mothership", "mav_relative", "mav", "frame_motion"):
+        stack = [(group, getattr(result, group))]
+        while stack:
+            name, value = stack.pop()
+            if dataclasses.is_dataclass(value):
+                stack.extend(
+                    (f"{name}.{f.name}", getattr(value, f.name)) for f in dataclasses.fields(value)
+                )
+            else:
+                yield name, value
+
+
+def _assert_no_nan(result):
+    for name, value in _all_series(result):
+        assert np.isfinite(np.ma.getdata(value)).all(), name
+
+
+def _intervals(result, body=None):
+    return [
+        (i.reason, i.start, i.stop, i.samples)
+        for i in result.consistency.degenerate
+        if body is None or i.body == body
+    ]
+
+
+def test_straight_mothership_has_no_usable_sample():
+    line = SympyTrajectory([T, 2 * T, 3 * T])
+    with pytest.raises(NoUsableSampleError, match="zero_curvature"):
+        analyze(line, SympyTrajectory(RBAR), np.linspace(0, 1, 11))
+
+
+def test_stationary_mothership_has_no_usable_sample():
+    still = SympyTrajectory([sp.Integer(1), sp.Integer(2), sp.Integer(3)])
+    with pytest.raises(NoUsableSampleError, match="zero_speed"):
+        analyze(still, SympyTrajectory(RBAR), np.linspace(0, 1, 11))
+
+
+def test_inflection_point_is_reported_and_masked():
+    # R'' = 0 at t = 0: the curvature vanishes there and B flips sign across it.
+    curve = SympyTrajectory([T, T**3, T**4 + T])
+    t = np.linspace(-1.0, 1.0, 21)
+    result = analyze(curve, SympyTrajectory(RBAR), t)
+    assert _intervals(result, "mothership") == [("zero_curvature", 0.0, 0.0, 1)]
+    assert np.ma.getmaskarray(result.mothership.binormal)[10].all()
+    assert not np.ma.getmaskarray(result.mothership.binormal)[9].any()
+    assert np.ma.getmaskarray(result.mav.velocity_direct_gs)[10].all()
+    assert result.mothership.curvature[10] == 0.0  # kappa itself is defined: zero
+    assert np.ma.is_masked(result.mothership.torsion[10])
+    assert result.mothership.binormal[9, 2] * result.mothership.binormal[11, 2] < 0
+    assert result.consistency.consistent
+    assert result.consistency.velocity.samples == 20
+    _assert_no_nan(result)
+
+
+def test_stop_of_the_mothership_is_reported_as_zero_speed():
+    curve = SympyTrajectory([T**2, T**3, T**4])
+    t = np.linspace(-1.0, 1.0, 21)
+    result = analyze(curve, SympyTrajectory(RBAR), t)
+    assert _intervals(result, "mothership") == [("zero_speed", 0.0, 0.0, 1)]
+    assert np.ma.is_masked(result.mothership.tangential_acceleration[10])
+    assert result.mothership.speed[10] == 0.0
+    _assert_no_nan(result)
+
+
+def test_straight_relative_motion_masks_only_the_relative_frame():
+    result = analyze(
+        SympyTrajectory(HELIX), SympyTrajectory([T, 0 * T, 0 * T]), np.linspace(0, 3, 31)
+    )
+    assert _intervals(result, "mav_relative") == [("zero_curvature", 0.0, 3.0, 31)]
+    assert np.ma.count_masked(result.mav_relative.binormal) == 31 * 3
+    assert np.ma.count_masked(result.mav.velocity_transport_gs) == 0
+    assert np.ma.count_masked(result.mav_relative.normal_acceleration) == 0
+    assert result.consistency.consistent
+    _assert_no_nan(result)
+
+
+def test_planar_mothership_makes_the_euler_angles_singular():
+    # B = k everywhere: sin(theta) = 0, phi and psi undefined; theta = 0 is defined.
+    circle = SympyTrajectory([sp.cos(T), sp.sin(T), sp.Integer(0)])
+    result = analyze(circle, SympyTrajectory(RBAR), np.linspace(0, 3, 31))
+    assert _intervals(result, "mothership") == [("euler_singularity", 0.0, 3.0, 31)]
+    fm = result.frame_motion
+    assert np.ma.count_masked(fm.euler_phi) == 31 and np.ma.count_masked(fm.euler_psi) == 31
+    assert np.allclose(fm.euler_theta, 0.0) and np.ma.count_masked(fm.euler_theta) == 0
+    assert np.ma.count_masked(fm.angular_velocity_euler_gs) == 31 * 3
+    assert result.consistency.angular_velocity.samples == 0
+    assert any("Euler" in w for w in result.consistency.warnings)
+    assert result.consistency.velocity.max_rel < 1e-12
+    _assert_no_nan(result)
+
+
+def test_non_finite_expression_values_are_reported_and_masked():
+    rbar = SympyTrajectory([sp.log(T), sp.Integer(0), sp.Integer(1)])
+    result = analyze(SympyTrajectory(HELIX), rbar, np.linspace(0, 2, 21))
+    assert ("not_finite", 0.0, 0.0, 1) in _intervals(result, "mav_relative")
+    assert np.ma.getmaskarray(result.mav.position_gs)[0].all()
+    assert not np.ma.getmaskarray(result.mav.position_gs)[1:].any()
+    assert result.consistency.consistent
+    _assert_no_nan(result)
+
+
+def test_zero_speed_threshold_is_invariant_to_units():
+    # Same curve in km and hours instead of m and s: same flags, scaled values.
+    t = np.linspace(-1.0, 1.0, 21)
+    base = analyze(SympyTrajectory([T**2, T**3, T**4]), SympyTrajectory(RBAR), t)
+    scaled_t = t * 3600.0
+    u = T / 3600
+    scaled = analyze(
+        SympyTrajectory([1e-3 * u**2, 1e-3 * u**3, 1e-3 * u**4]),
+        SympyTrajectory([1e-3 * sp.cos(u), 1e-3 * sp.sin(2 * u), 1e-3 * sp.cos(2 * u)]),
+        scaled_t,
+    )
+    assert [(i.reason, i.samples) for i in scaled.consistency.degenerate] == [
+        (i.reason, i.samples) for i in base.consistency.degenerate
+    ]
+    assert np.allclose(scaled.mothership.curvature * 1e-3, base.mothership.curvature, rtol=1e-9)
+
+
+@pytest.mark.parametrize(
+    ("grid", "message"),
+    [
+        (np.array([]), "nonempty"),
+        (np.array([0.0, 1.0, 1.0]), "sample 2"),
+        (np.array([0.0, 2.0, 1.0]), "strictly increasing"),
+        (np.array([0.0, np.nan]), "finite"),
+        (np.zeros((2, 2)), "1-D"),
+    ],
+)
+def test_bad_grids_are_rejected_with_the_offending_sample(grid, message):
+    with pytest.raises(GridError, match=message):
+        analyze(SympyTrajectory(HELIX), SympyTrajectory(RBAR), grid)
+
+
+def test_short_grid_skips_the_finite_difference_check_with_a_warning():
+    result = analyze(SympyTrajectory(HELIX), SympyTrajectory(RBAR), np.array([0.0, 1.0, 2.0]))
+    assert result.consistency.finite_difference is None
+    assert any("Finite-difference" in w for w in result.consistency.warnings)
+    assert result.consistency.consistent

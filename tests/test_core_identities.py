@@ -1,0 +1,133 @@
+"""Identities of math.md that every result must satisfy."""
+
+from __future__ import annotations
+
+import dataclasses
+
+import numpy as np
+import pytest
+import sympy as sp
+from sympy_reference import T, SympyTrajectory
+
+from core.analysis import analyze, check_consistency, iter_analysis
+from core.direct import frame_jet
+
+R_EXPR = [T * sp.cos(T), T * sp.sin(2 * T), T]
+RBAR_EXPR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]
+GRID = np.linspace(0.0, 2.0 * np.pi, 100)
+
+
+@pytest.fixture(scope="module")
+def trajectories():
+    return SympyTrajectory(R_EXPR), SympyTrajectory(RBAR_EXPR)
+
+
+@pytest.fixture(scope="module")
+def result(trajectories):
+    return analyze(*trajectories, GRID)
+
+
+def test_frenet_serret_formulas_hold_against_exact_frame_derivatives(trajectories, result):
+    # T', N', B' from jets of the frame (exact), against s kappa N, -s kappa T + s tau B, -s tau N.
+    ms = result.mothership
+    dq = frame_jet(trajectories[0].derivatives(GRID, 4), order=1).derivatives_q()[1]
+    s_kappa = (ms.speed * ms.curvature).data[:, None]
+    s_tau = (ms.speed * ms.torsion).data[:, None]
+    tangent, normal, binormal = ms.tangent.data, ms.normal.data, ms.binormal.data
+    scale = np.abs(dq).max()
+    assert np.abs(dq[..., 0] - s_kappa * normal).max() < 1e-13 * scale
+    assert np.abs(dq[..., 1] - (-s_kappa * tangent + s_tau * binormal)).max() < 1e-13 * scale
+    assert np.abs(dq[..., 2] - (-s_tau * normal)).max() < 1e-13 * scale
+
+
+def test_rotation_is_orthonormal_and_proper(result):
+    g = result.frame_motion.rotation_g.data
+    assert np.abs(np.einsum("nik,njk->nij", g, g) - np.eye(3)).max() < 1e-15 * 8
+    assert np.abs(np.linalg.det(g) - 1.0).max() < 1e-14
+
+
+def test_rotation_rows_are_the_frame(result):
+    g = result.frame_motion.rotation_g.data
+    ms = result.mothership
+    assert np.array_equal(g[:, 0], ms.tangent.data)
+    assert np.array_equal(g[:, 1], ms.normal.data)
+    assert np.array_equal(g[:, 2], ms.binormal.data)
+
+
+def test_darboux_vector_has_no_normal_component(result):
+    omega_frenet = result.frame_motion.angular_velocity_frenet
+    assert np.all(omega_frenet[:, 1] == 0.0)
+    # And G omega_gs reproduces the Frenet components.
+    g = result.frame_motion.rotation_g.data
+    mapped = np.einsum("nij,nj->ni", g, result.frame_motion.angular_velocity_darboux_gs.data)
+    assert np.abs(mapped - omega_frenet.data).max() < 1e-13 * np.abs(omega_frenet).max()
+
+
+def test_euler_rate_angular_velocity_equals_darboux(result):
+    fm = result.frame_motion
+    delta = np.linalg.norm(fm.angular_velocity_euler_gs - fm.angular_velocity_darboux_gs, axis=-1)
+    # sin(theta) >= 0.089 on this grid: at most ~11x rounding amplification.
+    assert delta.max() < 1e-12 * np.linalg.norm(fm.angular_velocity_darboux_gs, axis=-1).max()
+
+
+def test_euler_angles_rebuild_g(result):
+    fm = result.frame_motion
+    phi, theta, psi = fm.euler_phi.data, fm.euler_theta.data, fm.euler_psi.data
+
+    def r3(a):
+        c, s, z, o = np.cos(a), np.sin(a), np.zeros_like(a), np.ones_like(a)
+        return np.stack(
+            [np.stack([c, s, z], -1), np.stack([-s, c, z], -1), np.stack([z, z, o], -1)], -2
+        )
+
+    def r1(a):
+        c, s, z, o = np.cos(a), np.sin(a), np.zeros_like(a), np.ones_like(a)
+        return np.stack(
+            [np.stack([o, z, z], -1), np.stack([z, c, s], -1), np.stack([z, -s, c], -1)], -2
+        )
+
+    rebuilt = r3(psi) @ r1(theta) @ r3(phi)
+    assert np.abs(rebuilt - fm.rotation_g.data).max() < 1e-14
+    assert (theta >= 0).all() and (theta <= np.pi).all()
+    # math.md section 7: the smallest sin(theta) on the report grid is 0.089, at t = 2 pi.
+    assert np.sin(theta).min() == pytest.approx(0.089, abs=5e-4)
+    assert np.argmin(np.sin(theta)) == 99
+
+
+def test_minimum_sine_between_velocity_and_acceleration_matches_math_md(trajectories):
+    # math.md section 7: the smallest sine is 0.094 near t = 4.71 (on the continuous
+    # curve; the 100-sample grid's nearest sample, t = 4.697, has 0.103).
+    fine = np.linspace(0.0, 2.0 * np.pi, 100_001)
+    d = trajectories[0].derivatives(fine, 2)
+    sine = np.linalg.norm(np.cross(d[1], d[2]), axis=-1) / (
+        np.linalg.norm(d[1], axis=-1) * np.linalg.norm(d[2], axis=-1)
+    )
+    assert sine.min() == pytest.approx(0.0945, abs=5e-4)
+    assert fine[np.argmin(sine)] == pytest.approx(4.71, abs=0.01)
+
+
+def test_chunked_analysis_equals_whole_grid_analysis(trajectories, result):
+    chunked = analyze(*trajectories, GRID, chunk_size=7)
+    for group in ("mothership", "mav_relative", "mav", "frame_motion"):
+        whole, parts = getattr(result, group), getattr(chunked, group)
+        for f in dataclasses.fields(whole):
+            a, b = getattr(whole, f.name), getattr(parts, f.name)
+            if dataclasses.is_dataclass(a):
+                a, b = a.speed, b.speed
+            assert np.array_equal(np.ma.getdata(a), np.ma.getdata(b)), f.name
+    assert chunked.consistency.velocity == result.consistency.velocity
+    assert chunked.consistency.acceleration == result.consistency.acceleration
+
+
+def test_streamed_report_equals_the_analysis_report(trajectories, result):
+    report = check_consistency(*trajectories, GRID, chunk_size=16)
+    assert report.velocity == result.consistency.velocity
+    assert report.angular_velocity == result.consistency.angular_velocity
+    assert report.orthonormality == result.consistency.orthonormality
+    assert report.consistent
+
+
+def test_iter_analysis_yields_chunks_covering_the_grid(trajectories):
+    chunks = list(iter_analysis(*trajectories, GRID, chunk_size=30))
+    assert [c.time.size for c in chunks] == [30, 30, 30, 10]
+    assert all(c.consistency.consistent for c in chunks)

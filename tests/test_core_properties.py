@@ -1,0 +1,46 @@
+"""Property tests: on random smooth trajectories the two approaches agree."""
+
+from __future__ import annotations
+
+import numpy as np
+import sympy as sp
+from hypothesis import HealthCheck, given, settings
+from hypothesis import strategies as st
+from sympy_reference import T, SympyTrajectory
+
+from core.analysis import analyze
+
+coefficient = st.floats(-3.0, 3.0, allow_nan=False, allow_infinity=False)
+frequency = st.floats(0.2, 3.0, allow_nan=False, allow_infinity=False)
+
+
+@st.composite
+def smooth_component(draw):
+    """A random sum of sines and a cubic polynomial in t."""
+    expr = sum(draw(coefficient) * T**k for k in range(4))
+    for _ in range(draw(st.integers(0, 2))):
+        expr += draw(coefficient) * sp.sin(draw(frequency) * T + draw(coefficient))
+    return expr
+
+
+smooth_curve = st.lists(smooth_component(), min_size=3, max_size=3)
+
+
+@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+@given(mothership=smooth_curve, rbar=smooth_curve)
+def test_transport_and_direct_agree_wherever_the_frame_is_defined(mothership, rbar):
+    t = np.linspace(-2.0, 2.0, 41)
+    try:
+        result = analyze(SympyTrajectory(mothership), SympyTrajectory(rbar), t)
+    except Exception as error:  # only "no usable sample" is an acceptable refusal
+        assert type(error).__name__ == "NoUsableSampleError"
+        return
+    report = result.consistency
+    usable = ~np.ma.getmaskarray(result.mav.velocity_direct_gs)[:, 0]
+    assert report.velocity.samples == usable.sum()
+    # Exact approaches; at the 1 mrad degeneracy threshold rounding grows ~1e3-1e6x.
+    assert report.velocity.max_rel < 1e-9
+    assert report.acceleration.max_rel < 1e-9
+    assert report.orthonormality.passed
+    for value in (result.mav.velocity_transport_gs, result.mav.acceleration_direct_gs):
+        assert np.isfinite(np.ma.getdata(value)).all()
