@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-from sympy_reference import T, SympyMav, SympyTrajectory, relative_error
+from sympy_reference import SympyMav, SympyTrajectory, T, relative_error
 
 from core.analysis import analyze
 

@@ -7,7 +7,7 @@ import dataclasses
 import numpy as np
 import pytest
 import sympy as sp
-from sympy_reference import T, SympyTrajectory
+from sympy_reference import SympyTrajectory, T
 
 from core.analysis import analyze, check_consistency, iter_analysis
 from core.direct import frame_jet

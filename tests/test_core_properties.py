@@ -6,7 +6,7 @@ import numpy as np
 import sympy as sp
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from sympy_reference import T, SympyTrajectory
+from sympy_reference import SympyTrajectory, T
 
 from core.analysis import analyze
 
