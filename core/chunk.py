@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from core import degeneracy
+from core import degeneracy, vec
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.degeneracy import BoolArray
 from core.direct import (
@@ -40,6 +40,8 @@ MAV_ORDER = 3  # rbar'' for the transport theorem, rbar''' for the torsion of rb
 
 def masked(values: FloatArray, valid: BoolArray) -> np.ma.MaskedArray:
     """``values`` (shape (N, ...)) masked where not ``valid`` (shape (N,)), data 0 there."""
+    if valid.all():
+        return np.ma.MaskedArray(values, mask=np.zeros(values.shape, dtype=bool), copy=False)
     shape = valid.shape + (1,) * (values.ndim - 1)
     mask = np.broadcast_to(~valid.reshape(shape), values.shape)
     return np.ma.MaskedArray(np.where(mask, 0.0, values), mask=mask.copy())
@@ -88,7 +90,7 @@ class Scales:
 
 
 def _moving(d: FloatArray, finite: BoolArray, scale: float) -> BoolArray:
-    return finite & ~degeneracy.zero_speed(np.linalg.norm(d[1], axis=-1), scale)
+    return finite & ~degeneracy.zero_speed(vec.norm(d[1]), scale)
 
 
 def _frame_defined(d: FloatArray, finite: BoolArray, scale: float) -> BoolArray:
@@ -119,11 +121,11 @@ def _motion(
     velocity: FloatArray, acceleration: FloatArray, valid: BoolArray, scale: float
 ) -> tuple[MotionKinematics, BoolArray]:
     """Speed, a_T, a_N of (v, a), each shape (N,), and where the speed is nonzero."""
-    speed = np.linalg.norm(velocity, axis=-1)
+    speed = vec.norm(velocity)
     moving = valid & ~degeneracy.zero_speed(speed, scale)
     safe_speed = np.where(moving, speed, 1.0)
-    a_t = np.einsum("ni,ni->n", velocity, acceleration) / safe_speed
-    a_n = np.linalg.norm(np.cross(velocity, acceleration), axis=-1) / safe_speed
+    a_t = vec.dot(velocity, acceleration) / safe_speed
+    a_n = vec.norm(vec.cross(velocity, acceleration)) / safe_speed
     return (
         MotionKinematics(
             speed=masked(speed, valid),

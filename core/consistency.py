@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from core import vec
 from core.degeneracy import BoolArray
 from core.result import Comparison, Orthonormality
 from core.trajectory import FloatArray
@@ -56,14 +57,12 @@ class ComparisonAccumulator:
         """
         if not valid.any():
             return
-        delta = np.linalg.norm(value[valid] - reference[valid], axis=-1)
+        delta = vec.norm(value[valid] - reference[valid])
         worst = int(np.argmax(delta))
         if self.at_time is None or delta[worst] > self.max_abs:
             self.max_abs = float(delta[worst])
             self.at_time = float(time[valid][worst])
-        self.reference_max = max(
-            self.reference_max, float(np.linalg.norm(reference[valid], axis=-1).max())
-        )
+        self.reference_max = max(self.reference_max, float(vec.norm(reference[valid]).max()))
         self.sum_squares += float(np.dot(delta, delta))
         self.count += int(delta.size)
         if bound is not None:

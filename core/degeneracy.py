@@ -22,6 +22,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
+from core import vec
 from core.trajectory import FloatArray
 
 SPEED_RTOL = 1e-6
@@ -41,7 +42,7 @@ def typical_speed(velocity: FloatArray, usable: BoolArray) -> float:
     """
     if not usable.any():
         return 0.0
-    return float(np.sqrt(np.mean(np.einsum("ni,ni->n", velocity[usable], velocity[usable]))))
+    return float(np.sqrt(np.mean(vec.dot(velocity[usable], velocity[usable]))))
 
 
 def zero_speed(speed: FloatArray, speed_scale: float) -> BoolArray:
@@ -57,8 +58,8 @@ def collinear(d1: FloatArray, d2: FloatArray) -> BoolArray:
     d1, d2 : ndarray, shape (N, 3)
         X' and X''.
     """
-    cross_norm = np.linalg.norm(np.cross(d1, d2), axis=-1)
-    scale = np.linalg.norm(d1, axis=-1) * np.linalg.norm(d2, axis=-1)
+    cross_norm = vec.norm(vec.cross(d1, d2))
+    scale = vec.norm(d1) * vec.norm(d2)
     return np.asarray(cross_norm <= SINE_TOL * scale)
 
 

@@ -15,7 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from core import jets
+from core import jets, vec
 from core.trajectory import FloatArray
 
 
@@ -105,7 +105,7 @@ def finite_difference_error_bound(time: FloatArray, acceleration: FloatArray) ->
     ends, with h the local step and r''' estimated from the exact acceleration
     by central differences.  Shape (N,), in velocity units.
     """
-    jerk = np.linalg.norm(np.gradient(acceleration, time, axis=0, edge_order=2), axis=-1)
+    jerk = vec.norm(np.gradient(acceleration, time, axis=0, edge_order=2))
     step = np.gradient(time)
     bound = step**2 * jerk / 6.0
     bound[[0, -1]] *= 2.0

@@ -10,6 +10,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from core import vec
 from core.degeneracy import BoolArray
 from core.trajectory import FloatArray
 
@@ -95,20 +96,20 @@ def frenet_state(
     Divisions use a denominator of 1 where the quantity is undefined, so every
     entry is finite; the caller masks with ``moving`` and ``curved``.
     """
-    speed = np.linalg.norm(d1, axis=-1)
-    c = np.cross(d1, d2)
-    c_norm = np.linalg.norm(c, axis=-1)
+    speed = vec.norm(d1)
+    c = vec.cross(d1, d2)
+    c_norm = vec.norm(c)
     safe_speed = np.where(moving, speed, 1.0)
     safe_c_norm = np.where(curved, c_norm, 1.0)
     tangent = d1 / safe_speed[:, None]
     binormal = c / safe_c_norm[:, None]
-    normal = np.cross(binormal, tangent)
+    normal = vec.cross(binormal, tangent)
     return FrenetState(
         speed=speed,
-        tangential_acceleration=np.einsum("ni,ni->n", d1, d2) / safe_speed,
+        tangential_acceleration=vec.dot(d1, d2) / safe_speed,
         normal_acceleration=c_norm / safe_speed,
         curvature=c_norm / safe_speed**3,
-        torsion=np.einsum("ni,ni->n", c, d3) / safe_c_norm**2,
+        torsion=vec.dot(c, d3) / safe_c_norm**2,
         binormal_vector=c,
         binormal_vector_norm=c_norm,
         tangent=tangent,

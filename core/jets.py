@@ -16,6 +16,7 @@ from math import factorial
 
 import numpy as np
 
+from core import vec
 from core.trajectory import FloatArray
 
 
@@ -60,12 +61,12 @@ def scale_vector(s: FloatArray, v: FloatArray) -> FloatArray:
 
 def dot(a: FloatArray, b: FloatArray) -> FloatArray:
     """Dot product of vector jets ``(K+1, N, 3)``, a scalar jet ``(K+1, N)``."""
-    return _convolve(a, b, lambda x, y: np.einsum("ni,ni->n", x, y))
+    return _convolve(a, b, vec.dot)
 
 
 def cross(a: FloatArray, b: FloatArray) -> FloatArray:
     """Cross product of vector jets ``(K+1, N, 3)``."""
-    return _convolve(a, b, np.cross)
+    return _convolve(a, b, vec.cross)
 
 
 def reciprocal(a: FloatArray) -> FloatArray:

@@ -15,6 +15,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from core import vec
 from core.frenet import FrenetState
 from core.trajectory import FloatArray
 
@@ -38,10 +39,6 @@ class FrameRotation:
     alpha_gs: FloatArray
 
 
-def _dot(a: FloatArray, b: FloatArray) -> FloatArray:
-    return np.einsum("ni,ni->n", a, b)
-
-
 def darboux_rotation(
     frame: FrenetState, d1: FloatArray, d2: FloatArray, d3: FloatArray, d4: FloatArray
 ) -> FrameRotation:
@@ -58,15 +55,15 @@ def darboux_rotation(
     c = frame.binormal_vector
     c_norm = frame.binormal_vector_norm
     s_rate = frame.tangential_acceleration
-    c_rate = np.cross(d1, d3)  # c' = X' x X''' (X'' x X'' = 0)
-    c_dot_c_rate = _dot(c, c_rate)
-    c_dot_d3 = _dot(c, d3)
+    c_rate = vec.cross(d1, d3)  # c' = X' x X''' (X'' x X'' = 0)
+    c_dot_c_rate = vec.dot(c, c_rate)
+    c_dot_d3 = vec.dot(c, d3)
 
     s_kappa = c_norm / s**2
     s_tau = s * frame.torsion
     s_kappa_rate = c_dot_c_rate / (c_norm * s**2) - 2.0 * c_norm * s_rate / s**3
     tau_rate = (
-        (_dot(c_rate, d3) + _dot(c, d4)) * c_norm**2 - 2.0 * c_dot_d3 * c_dot_c_rate
+        (vec.dot(c_rate, d3) + vec.dot(c, d4)) * c_norm**2 - 2.0 * c_dot_d3 * c_dot_c_rate
     ) / c_norm**4
     s_tau_rate = s_rate * frame.torsion + s * tau_rate
 
@@ -125,13 +122,13 @@ def transport_kinematics(
     rel_velocity_gs = frenet_to_gs(frame_q, rbar[1])  # Q rbar', seen in the rotating frame
     rel_acceleration_gs = frenet_to_gs(frame_q, rbar[2])
     omega, alpha = rotation.omega_gs, rotation.alpha_gs
-    velocity = mothership[1] + rel_velocity_gs + np.cross(omega, rho)
+    velocity = mothership[1] + rel_velocity_gs + vec.cross(omega, rho)
     acceleration = (
         mothership[2]
         + rel_acceleration_gs
-        + np.cross(alpha, rho)
-        + 2.0 * np.cross(omega, rel_velocity_gs)
-        + np.cross(omega, np.cross(omega, rho))
+        + vec.cross(alpha, rho)
+        + 2.0 * vec.cross(omega, rel_velocity_gs)
+        + vec.cross(omega, vec.cross(omega, rho))
     )
     return TransportKinematics(
         relative_position_gs=rho,
