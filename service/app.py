@@ -1,0 +1,64 @@
+"""The FastAPI application: ``create_app()`` wires settings, middleware, handlers, routers."""
+
+from __future__ import annotations
+
+from collections.abc import AsyncIterator
+from contextlib import asynccontextmanager
+from typing import Any
+
+from fastapi import APIRouter, FastAPI
+from fastapi.routing import APIRoute
+
+from service.middleware import BodySizeLimitMiddleware, RequestContextMiddleware
+from service.openapi_doc import build_openapi
+from service.problems import install_problem_handlers
+from service.routes import analyses, examples, health
+from service.settings import Settings, get_settings
+from service.warmup import WarmUp
+
+ROUTERS: list[APIRouter] = [analyses.router, examples.router, health.router]
+"""Every router the app serves; a new resource module appends its router here."""
+
+DESCRIPTION = """\
+Transforms a micro air vehicle's trajectory, given relative to a mothership's
+moving Frenet-Serret frame, into ground-station (GS) components, and computes
+its kinematics two independent ways (transport theorem; direct differentiation)
+with a consistency report. Start with `GET /v1/examples/report` and POST it to
+`/v1/analyses`. Every error is `application/problem+json` (RFC 9457).
+"""
+
+
+def operation_id(route: APIRoute) -> str:
+    """Stable operation ids: ``<tag>-<function name>``."""
+    return f"{route.tags[0]}-{route.name}"
+
+
+class UnsteadyFramesApp(FastAPI):
+    def openapi(self) -> dict[str, Any]:
+        return build_openapi(self)
+
+
+@asynccontextmanager
+async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    app.state.warm_up.start(app.state.settings)
+    yield
+
+
+def create_app(settings: Settings | None = None) -> FastAPI:
+    """The service, configured by ``settings`` (default: from the environment)."""
+    settings = settings or get_settings()
+    app = UnsteadyFramesApp(
+        title="Unsteady Frames",
+        version="0.1.0",
+        description=DESCRIPTION,
+        generate_unique_id_function=operation_id,
+        lifespan=_lifespan,
+    )
+    app.state.settings = settings
+    app.state.warm_up = WarmUp()
+    install_problem_handlers(app)
+    for router in ROUTERS:
+        app.include_router(router)
+    app.add_middleware(BodySizeLimitMiddleware, max_body_bytes=settings.max_body_bytes)
+    app.add_middleware(RequestContextMiddleware)
+    return app

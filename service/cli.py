@@ -1,0 +1,83 @@
+"""``unsteady-frames``: start the service with uvicorn.
+
+Host, port and workers come from the flags, else from the environment
+(``UNSTEADY_FRAMES_HOST``, ``_PORT``, ``_WORKERS``, ``_LOG_LEVEL``), else the
+defaults of :class:`~service.settings.Settings`.  The limits are environment
+only.
+"""
+
+from __future__ import annotations
+
+import argparse
+import copy
+from collections.abc import Sequence
+from typing import Any
+
+import uvicorn
+from uvicorn.config import LOG_LEVELS, LOGGING_CONFIG
+
+from service.settings import Settings, get_settings
+
+APP_FACTORY = "service.app:create_app"
+
+
+def log_config(level: str) -> dict[str, Any]:
+    """Uvicorn's logging configuration plus the service's own logger."""
+    config = copy.deepcopy(LOGGING_CONFIG)
+    config["loggers"]["unsteady_frames"] = {
+        "handlers": ["default"],
+        "level": LOG_LEVELS[level],
+        "propagate": False,
+    }
+    return config
+
+
+def server_options(settings: Settings, host: str, port: int, workers: int) -> dict[str, Any]:
+    """Keyword arguments of :func:`uvicorn.run` (shared with ``bench/bench_http.py``)."""
+    return {
+        "host": host,
+        "port": port,
+        "workers": workers,
+        "log_level": settings.log_level,
+        "log_config": log_config(settings.log_level),
+        "access_log": settings.access_log,
+        "server_header": False,
+    }
+
+
+def parse_args(argv: Sequence[str] | None, settings: Settings) -> argparse.Namespace:
+    parser = argparse.ArgumentParser(
+        prog="unsteady-frames",
+        description="Serve the Unsteady Frames API (open /docs once it runs).",
+    )
+    parser.add_argument(
+        "--host", default=settings.host, help="interface to bind (UNSTEADY_FRAMES_HOST)"
+    )
+    parser.add_argument(
+        "--port", type=int, default=settings.port, help="TCP port (UNSTEADY_FRAMES_PORT)"
+    )
+    parser.add_argument(
+        "--workers",
+        type=int,
+        default=settings.workers,
+        help="worker processes (UNSTEADY_FRAMES_WORKERS)",
+    )
+    args = parser.parse_args(argv)
+    if not 0 <= args.port <= 65535:
+        parser.error(f"--port must be 0 to 65535; got {args.port}")
+    if args.workers < 1:
+        parser.error(f"--workers must be at least 1; got {args.workers}")
+    return args
+
+
+def main(argv: Sequence[str] | None = None) -> None:
+    """Console-script entry point."""
+    settings = get_settings()
+    args = parse_args(argv, settings)
+    uvicorn.run(
+        APP_FACTORY, factory=True, **server_options(settings, args.host, args.port, args.workers)
+    )
+
+
+if __name__ == "__main__":
+    main()

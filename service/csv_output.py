@@ -1,0 +1,53 @@
+"""The ``text/csv`` encoding: one row per sample, one column per scalar.
+
+Columns are ``time`` and then every series of :data:`service.serialize.SERIES`
+in the wanted groups, one per component, named by the JSON path and the
+component: ``mav.velocity.direct.x`` (GS components x, y, z),
+``mav_relative.position.T`` (components along the mothership's T, N, B),
+``frame_motion.rotation.T.x`` (G's row T, column x).  An undefined value is an
+empty cell.  The consistency report is not a series and is JSON-only.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Collection
+
+import numpy as np
+import orjson
+
+from core.result import AnalysisResult
+from core.trajectory import FloatArray
+from service.serialize import SERIES, Series, selected, series_data
+
+CSV_CONTENT_TYPE = "text/csv; charset=utf-8; header=present"
+
+
+def column_names(series: Series) -> list[str]:
+    """The CSV columns of one series."""
+    if not series.components:
+        return [series.name]
+    return [f"{series.name}.{component}" for component in series.components]
+
+
+def analysis_csv(result: AnalysisResult, include: Collection[str] | None = None) -> bytes:
+    """The wanted series as CSV (RFC 4180, CRLF line ends, a header row)."""
+    wanted = selected(include)
+    count = result.time.shape[0]
+    names = ["time"]
+    blocks: list[FloatArray] = [np.asarray(result.time, dtype=np.float64).reshape(count, 1)]
+    for series in SERIES:
+        if not wanted(series.path[0]):
+            continue
+        data, rows = series_data(series, result)
+        block = data.reshape(count, -1)
+        if rows is not None:
+            block = block.copy()
+            block[rows] = np.nan  # written as an empty cell below
+        names.extend(column_names(series))
+        blocks.append(block)
+    table = np.hstack(blocks)
+    # orjson writes the matrix as "[[a,b,null],[c,d,e]]" in shortest round-trip
+    # form, with NaN as null: strip the brackets, rows become lines.
+    encoded = orjson.dumps(table, option=orjson.OPT_SERIALIZE_NUMPY)
+    rows_text = encoded[2:-2].replace(b"],[", b"\r\n").replace(b"null", b"")
+    return ",".join(names).encode() + b"\r\n" + rows_text + b"\r\n"

@@ -1,0 +1,38 @@
+"""FastAPI dependencies shared by the routes (all ``async``: no thread-pool hop)."""
+
+from __future__ import annotations
+
+from fastapi import Request
+
+from service.negotiation import OFFERED, choose_media_type
+from service.problems import NOT_ACCEPTABLE, UNSUPPORTED_MEDIA_TYPE, ApiProblem, FieldError
+from service.settings import Settings
+
+
+async def app_settings(request: Request) -> Settings:
+    """The settings the app was built with."""
+    settings = request.app.state.settings
+    assert isinstance(settings, Settings)
+    return settings
+
+
+async def require_json_body(request: Request) -> None:
+    """415 unless the body is declared ``application/json`` (or ``+json``)."""
+    declared = request.headers.get("content-type", "")
+    media = declared.split(";")[0].strip().lower()
+    kind, _, subtype = media.partition("/")
+    if kind == "application" and (subtype == "json" or subtype.endswith("+json")):
+        return
+    what = f"'{declared}'" if declared else "no Content-Type"
+    message = f"Expected Content-Type application/json; got {what}."
+    raise ApiProblem(UNSUPPORTED_MEDIA_TYPE, message, [FieldError("header.content-type", message)])
+
+
+async def response_media_type(request: Request) -> str:
+    """JSON or CSV, from the ``Accept`` header; 406 when it allows neither."""
+    accept = request.headers.get("accept")
+    media = choose_media_type(accept)
+    if media is None:
+        message = f"Accept '{accept}' allows none of {', '.join(OFFERED)}."
+        raise ApiProblem(NOT_ACCEPTABLE, message, [FieldError("header.accept", message)])
+    return media

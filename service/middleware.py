@@ -1,0 +1,133 @@
+"""Pure ASGI middleware: request ids, the body-size limit, the last-resort 500.
+
+Order (outermost first): :class:`RequestContextMiddleware`, then
+:class:`BodySizeLimitMiddleware`, then the FastAPI app.  So a 413 or 500 also
+carries the ``X-Request-ID`` header, and the body limit holds before FastAPI
+parses anything.
+"""
+
+from __future__ import annotations
+
+import re
+import uuid
+
+from starlette.datastructures import MutableHeaders
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+from service.problems import (
+    BODY_TOO_LARGE,
+    INTERNAL,
+    REQUEST_ID_KEY,
+    FieldError,
+    logger,
+    problem_response,
+)
+
+REQUEST_ID_HEADER = "X-Request-ID"
+_CLIENT_ID = re.compile(r"[A-Za-z0-9._:-]{1,128}")
+
+
+def _header(scope: Scope, name: bytes) -> str | None:
+    for key, value in scope.get("headers", ()):
+        if key.lower() == name:
+            return str(value.decode("latin-1"))
+    return None
+
+
+class RequestContextMiddleware:
+    """Give each request an id, echo it in ``X-Request-ID``, answer crashes.
+
+    A client-sent ``X-Request-ID`` (up to 128 characters of ``[A-Za-z0-9._:-]``)
+    is kept, so ids can be traced across services; otherwise a random one is
+    made.  An exception no handler caught is logged with the id and answered
+    with a 500 problem body that names only the id.
+    """
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        sent = _header(scope, b"x-request-id")
+        request_id = sent if sent and _CLIENT_ID.fullmatch(sent) else uuid.uuid4().hex
+        scope[REQUEST_ID_KEY] = request_id
+        started = False
+
+        async def send_with_id(message: Message) -> None:
+            nonlocal started
+            if message["type"] == "http.response.start":
+                started = True
+                MutableHeaders(scope=message)[REQUEST_ID_HEADER] = request_id
+            await send(message)
+
+        try:
+            await self.app(scope, receive, send_with_id)
+        except Exception:
+            logger.exception(
+                "unexpected error, request_id=%s %s %s",
+                request_id,
+                scope.get("method"),
+                scope.get("path"),
+            )
+            if started:  # too late for a problem body; the server drops the connection
+                raise
+            response = problem_response(
+                scope,
+                INTERNAL,
+                f"An unexpected error occurred. Quote request id {request_id} to report it.",
+            )
+            await response(scope, receive, send_with_id)
+
+
+class BodySizeLimitMiddleware:
+    """Reject bodies over ``max_body_bytes`` with 413, before anything parses them.
+
+    A declared ``Content-Length`` over the limit is answered at once, without
+    reading; otherwise the body is read chunk by chunk, counting, and the
+    request is refused as soon as the count passes the limit (chunked uploads
+    and lying clients included).  An accepted body is handed on unchanged.
+    """
+
+    def __init__(self, app: ASGIApp, max_body_bytes: int) -> None:
+        self.app = app
+        self.max_body_bytes = max_body_bytes
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        limit = self.max_body_bytes
+        declared = _header(scope, b"content-length")
+        if declared is not None and declared.isdigit() and int(declared) > limit:
+            await self._reject(scope, receive, send, f"The body is {int(declared)} bytes")
+            return
+        body = bytearray()
+        while True:
+            message = await receive()
+            if message["type"] != "http.request":  # the client went away
+                return
+            body += message.get("body", b"")
+            if len(body) > limit:
+                await self._reject(scope, receive, send, f"The body is over {limit} bytes")
+                return
+            if not message.get("more_body", False):
+                break
+        replayed = False
+
+        async def replay() -> Message:
+            nonlocal replayed
+            if replayed:
+                return await receive()
+            replayed = True
+            return {"type": "http.request", "body": bytes(body), "more_body": False}
+
+        await self.app(scope, replay, send)
+
+    async def _reject(self, scope: Scope, receive: Receive, send: Send, what: str) -> None:
+        message = f"{what}; the limit is {self.max_body_bytes} (UNSTEADY_FRAMES_MAX_BODY_BYTES)."
+        response = problem_response(
+            scope, BODY_TOO_LARGE, message, [FieldError("body", message)], headers={"Connection": "close"}
+        )
+        await response(scope, receive, send)

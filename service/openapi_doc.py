@@ -1,0 +1,52 @@
+"""The OpenAPI document: FastAPI's, with problem bodies under their media type.
+
+FastAPI files every documented response model under ``application/json``;
+error responses here are ``application/problem+json``, so their content is
+moved there, and the problem types are listed in the ``Problem`` schema.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Any
+
+from fastapi import FastAPI
+from fastapi.openapi.utils import get_openapi
+
+from service.problems import PROBLEM_KINDS, PROBLEM_MEDIA_TYPE
+
+
+def build_openapi(app: FastAPI) -> dict[str, Any]:
+    """The app's OpenAPI document (computed once, then cached on the app)."""
+    if app.openapi_schema is not None:
+        return app.openapi_schema
+    document = get_openapi(
+        title=app.title,
+        version=app.version,
+        summary=app.summary,
+        description=app.description,
+        routes=app.routes,
+        tags=app.openapi_tags,
+    )
+    for path in document.get("paths", {}).values():
+        for operation in path.values():
+            for status, response in operation.get("responses", {}).items():
+                content = response.get("content", {})
+                if status[0] in "45" and "application/json" in content:
+                    content[PROBLEM_MEDIA_TYPE] = content.pop("application/json")
+    problem = document.get("components", {}).get("schemas", {}).get("Problem")
+    if problem is not None:
+        kinds = "\n".join(
+            f"- `{kind.type}` ({kind.status}): {kind.meaning}" for kind in PROBLEM_KINDS
+        )
+        problem["description"] = (
+            f"{problem.get('description', '')}\n\nProblem types:\n\n{kinds}\n"
+            "- `about:blank`: plain HTTP errors (404, 405, 500); the title is the status phrase."
+        )
+    app.openapi_schema = document
+    return document
+
+
+def openapi_text(app: FastAPI) -> str:
+    """The document as committed in ``openapi/openapi.json``: sorted keys, indent 2."""
+    return json.dumps(build_openapi(app), indent=2, sort_keys=True, ensure_ascii=False) + "\n"

@@ -1,0 +1,329 @@
+"""Problem details (RFC 9457) for every error the service answers.
+
+One shape everywhere, ``Content-Type: application/problem+json``::
+
+    {
+      "type": "https://unsteady-frames.dev/problems/invalid-expression",
+      "title": "Invalid trajectory expression",
+      "status": 422,
+      "detail": "mav.position[1]: unknown function 'sinn' (column 1)",
+      "instance": "/v1/analyses",
+      "request_id": "3f0c...",
+      "errors": [{"field": "mav.position[1]", "message": "unknown function 'sinn'",
+                  "column": 1}]
+    }
+
+``errors`` is always present (empty when the problem concerns no field);
+``column`` appears in an item only when the problem has a position inside the
+field's text (1-based; expressions).  ``type`` is ``about:blank`` for plain
+HTTP errors (404, 405, 500) and one of :data:`PROBLEM_KINDS` otherwise.
+"""
+
+from __future__ import annotations
+
+import http
+import logging
+from collections.abc import Iterable, Mapping, Sequence
+from dataclasses import dataclass
+from typing import Any
+
+import orjson
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.responses import Response
+from starlette.types import Scope
+
+from service.schemas import UNION_TAGS
+from core.errors import (
+    DataError,
+    ExpressionError,
+    GridError,
+    NoUsableSampleError,
+    UnsteadyFramesError,
+)
+
+PROBLEM_MEDIA_TYPE = "application/problem+json"
+PROBLEM_TYPE_BASE = "https://unsteady-frames.dev/problems/"
+REQUEST_ID_KEY = "unsteady_frames.request_id"
+"""Key of the request id in the ASGI scope (set by the request-context middleware)."""
+
+logger = logging.getLogger("unsteady_frames")
+
+
+@dataclass(frozen=True)
+class ProblemKind:
+    """One documented problem type: its URI slug, HTTP status and title."""
+
+    slug: str | None
+    status: int
+    title: str
+    meaning: str
+
+    @property
+    def type(self) -> str:
+        return "about:blank" if self.slug is None else PROBLEM_TYPE_BASE + self.slug
+
+
+MALFORMED_JSON = ProblemKind(
+    "malformed-json", 400, "Malformed JSON body", "The body is not valid JSON."
+)
+VALIDATION = ProblemKind(
+    "validation-error",
+    422,
+    "Request validation failed",
+    "The body does not match the schema or exceeds a limit (samples, expression length).",
+)
+INVALID_EXPRESSION = ProblemKind(
+    "invalid-expression",
+    422,
+    "Invalid trajectory expression",
+    "An expression could not be parsed or uses something not allowed; `column` points at it.",
+)
+INVALID_TIME_GRID = ProblemKind(
+    "invalid-time-grid",
+    422,
+    "Invalid time grid",
+    "The times are not finite or not strictly increasing.",
+)
+NO_USABLE_SAMPLE = ProblemKind(
+    "no-usable-sample",
+    422,
+    "No usable sample",
+    "The mothership's frame is undefined at every sample (it stops or moves straight).",
+)
+INVALID_DATA = ProblemKind(
+    "invalid-data", 422, "Invalid trajectory data", "Sampled trajectory data could not be used."
+)
+NON_FINITE_RESULT = ProblemKind(
+    "non-finite-result",
+    422,
+    "Non-finite result",
+    "The trajectories overflow (or divide by zero) somewhere on the grid.",
+)
+UNPROCESSABLE = ProblemKind(
+    "analysis-failed", 422, "Analysis failed", "The core rejected the input for another reason."
+)
+BODY_TOO_LARGE = ProblemKind(
+    "body-too-large",
+    413,
+    "Request body too large",
+    "The body exceeds UNSTEADY_FRAMES_MAX_BODY_BYTES; nothing was parsed.",
+)
+UNSUPPORTED_MEDIA_TYPE = ProblemKind(
+    "unsupported-media-type",
+    415,
+    "Unsupported media type",
+    "The body is not sent as application/json.",
+)
+NOT_ACCEPTABLE = ProblemKind(
+    "not-acceptable",
+    406,
+    "Not acceptable",
+    "The Accept header allows neither application/json nor text/csv.",
+)
+NOT_READY = ProblemKind(
+    "not-ready", 503, "Service not ready", "The warm-up analysis has not finished (or failed)."
+)
+INTERNAL = ProblemKind(
+    None, 500, "Internal Server Error", "A bug; the body hides it, the log has the request id."
+)
+HTTP_ERROR = ProblemKind(
+    None, 400, "HTTP error", "Plain HTTP errors (404, 405); the title is the status phrase."
+)
+
+PROBLEM_KINDS: tuple[ProblemKind, ...] = (
+    MALFORMED_JSON,
+    VALIDATION,
+    INVALID_EXPRESSION,
+    INVALID_TIME_GRID,
+    NO_USABLE_SAMPLE,
+    INVALID_DATA,
+    NON_FINITE_RESULT,
+    UNPROCESSABLE,
+    BODY_TOO_LARGE,
+    UNSUPPORTED_MEDIA_TYPE,
+    NOT_ACCEPTABLE,
+    NOT_READY,
+)
+"""Every problem type with its own URI (``about:blank`` ones are plain HTTP)."""
+
+
+@dataclass(frozen=True)
+class FieldError:
+    """One problem with one field of the request.
+
+    ``field`` is a path into the body (``mav.position[1]``, ``time.samples``);
+    ``column`` the 1-based position inside the field's text, when known.
+    """
+
+    field: str
+    message: str
+    column: int | None = None
+
+    def as_json(self) -> dict[str, Any]:
+        item: dict[str, Any] = {"field": self.field, "message": self.message}
+        if self.column is not None:
+            item["column"] = self.column
+        return item
+
+
+class ApiProblem(Exception):
+    """Raise anywhere in ``service/`` to answer with a problem body."""
+
+    def __init__(
+        self,
+        kind: ProblemKind,
+        detail: str,
+        errors: Sequence[FieldError] = (),
+        headers: Mapping[str, str] | None = None,
+    ) -> None:
+        super().__init__(detail)
+        self.kind = kind
+        self.detail = detail
+        self.errors = tuple(errors)
+        self.headers = dict(headers or {})
+
+
+def request_id_of(scope: Scope) -> str | None:
+    """The id the request-context middleware gave this request."""
+    value = scope.get(REQUEST_ID_KEY)
+    return value if isinstance(value, str) else None
+
+
+def problem_response(
+    scope: Scope,
+    kind: ProblemKind,
+    detail: str,
+    errors: Iterable[FieldError] = (),
+    *,
+    status: int | None = None,
+    title: str | None = None,
+    headers: Mapping[str, str] | None = None,
+) -> Response:
+    """The ``application/problem+json`` response for one problem."""
+    body = {
+        "type": kind.type,
+        "title": title or kind.title,
+        "status": status or kind.status,
+        "detail": detail,
+        "instance": scope.get("path"),
+        "request_id": request_id_of(scope),
+        "errors": [error.as_json() for error in errors],
+    }
+    return Response(
+        orjson.dumps(body),
+        status_code=status or kind.status,
+        media_type=PROBLEM_MEDIA_TYPE,
+        headers=dict(headers or {}),
+    )
+
+
+def summarize(errors: Sequence[FieldError]) -> str:
+    """A one-line ``detail`` naming the first of the field errors."""
+    if not errors:
+        return "The request is invalid."
+    first = errors[0]
+    where = f" (column {first.column})" if first.column is not None else ""
+    text = f"{first.field}: {first.message}{where}"
+    return text if len(errors) == 1 else f"{len(errors)} problems; the first: {text}"
+
+
+def field_path(loc: Sequence[int | str], skip: frozenset[str] = frozenset()) -> str:
+    """``("body", "mav", "position", 1)`` -> ``"mav.position[1]"``.
+
+    Leading ``"body"`` is dropped; parts in ``skip`` (union tags) are left out.
+    """
+    parts = list(loc[1:]) if loc and loc[0] == "body" else list(loc)
+    text = ""
+    for part in parts:
+        if isinstance(part, int):
+            text += f"[{part}]"
+        elif part in skip:
+            continue
+        elif part == "[key]":
+            text += " (key)"
+        else:
+            text += f".{part}" if text else str(part)
+    return text or "body"
+
+
+def validation_errors(errors: Iterable[Mapping[str, Any]]) -> list[FieldError]:
+    """Pydantic / FastAPI error dicts as :class:`FieldError` items."""
+    return [
+        FieldError(field_path(tuple(error.get("loc", ())), UNION_TAGS), str(error.get("msg")))
+        for error in errors
+    ]
+
+
+def expression_problem(error: ExpressionError, position_field: str) -> ApiProblem:
+    """422 for an expression of ``<position_field>[component]``."""
+    field = (
+        position_field if error.component is None else f"{position_field}[{error.component}]"
+    )
+    issue = FieldError(field, error.message, error.column)
+    return ApiProblem(INVALID_EXPRESSION, summarize([issue]), [issue])
+
+
+def _core_problem(error: UnsteadyFramesError) -> ApiProblem:
+    """Fallback mapping of a core error that reached a route without field context."""
+    if isinstance(error, ExpressionError):
+        return expression_problem(error, "position")
+    if isinstance(error, GridError):
+        issue = FieldError("time", str(error))
+        return ApiProblem(INVALID_TIME_GRID, summarize([issue]), [issue])
+    if isinstance(error, NoUsableSampleError):
+        issue = FieldError("mothership.position", str(error))
+        return ApiProblem(NO_USABLE_SAMPLE, str(error), [issue])
+    if isinstance(error, DataError):
+        issue = FieldError("data", error.message, error.column)
+        return ApiProblem(INVALID_DATA, str(error), [issue])
+    return ApiProblem(UNPROCESSABLE, str(error))
+
+
+async def _api_problem_handler(request: Request, exc: Exception) -> Response:
+    assert isinstance(exc, ApiProblem)
+    return problem_response(request.scope, exc.kind, exc.detail, exc.errors, headers=exc.headers)
+
+
+async def _core_error_handler(request: Request, exc: Exception) -> Response:
+    assert isinstance(exc, UnsteadyFramesError)
+    return await _api_problem_handler(request, _core_problem(exc))
+
+
+async def _validation_handler(request: Request, exc: Exception) -> Response:
+    assert isinstance(exc, RequestValidationError)
+    raw = list(exc.errors())
+    for error in raw:
+        if error.get("type") == "json_invalid":
+            loc = tuple(error.get("loc", ()))
+            at = f" at character {loc[-1]}" if len(loc) > 1 else ""
+            reason = (error.get("ctx") or {}).get("error", error.get("msg"))
+            issue = FieldError("body", f"{reason}{at}")
+            return problem_response(request.scope, MALFORMED_JSON, summarize([issue]), [issue])
+    issues = validation_errors(raw)
+    return problem_response(request.scope, VALIDATION, summarize(issues), issues)
+
+
+async def _http_handler(request: Request, exc: Exception) -> Response:
+    assert isinstance(exc, StarletteHTTPException)
+    try:
+        phrase = http.HTTPStatus(exc.status_code).phrase
+    except ValueError:
+        phrase = "Error"
+    return problem_response(
+        request.scope,
+        HTTP_ERROR,
+        str(exc.detail),
+        status=exc.status_code,
+        title=phrase,
+        headers=exc.headers,
+    )
+
+
+def install_problem_handlers(app: FastAPI) -> None:
+    """Answer every handled error with a problem body (unexpected ones: middleware)."""
+    app.add_exception_handler(ApiProblem, _api_problem_handler)
+    app.add_exception_handler(UnsteadyFramesError, _core_error_handler)
+    app.add_exception_handler(RequestValidationError, _validation_handler)
+    app.add_exception_handler(StarletteHTTPException, _http_handler)

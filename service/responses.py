@@ -1,0 +1,277 @@
+"""Response models, for the OpenAPI document only.
+
+The routes never build these: :mod:`service.serialize` writes the JSON
+straight from numpy.  The tests validate real responses against these models
+(``extra="forbid"``), so the documentation cannot drift from the output.
+
+Units are the user's: lengths and times as the expressions use them,
+velocities length/time, accelerations length/time^2, angles rad, angular rates
+rad/time.  ``null`` marks a value undefined at that sample (a vector or matrix
+is ``null`` as a whole).
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Literal
+
+from pydantic import BaseModel, ConfigDict, Field
+from pydantic.json_schema import SkipJsonSchema
+
+Vector = Annotated[list[float], Field(min_length=3, max_length=3)]
+Vectors = list[Vector | None]
+Scalars = list[float | None]
+Matrix = Annotated[list[Vector], Field(min_length=3, max_length=3)]
+
+
+class _Doc(BaseModel):
+    model_config = ConfigDict(extra="forbid")
+
+
+class MothershipFrame(_Doc):
+    """The mothership's Frenet frame per sample, unit vectors in GS components."""
+
+    tangent: Vectors = Field(description="T = R'/|R'|, GS components; null where undefined.")
+    normal: Vectors = Field(description="N = B x T, GS components; null where undefined.")
+    binormal: Vectors = Field(
+        description="B = (R' x R'')/|R' x R''|, GS components; null where undefined."
+    )
+
+
+class RelativeFrame(_Doc):
+    """Frenet frame of rbar as a curve, in components along the mothership's T, N, B."""
+
+    tangent: Vectors = Field(description="Unit tangent of rbar, Frenet (T, N, B) components.")
+    normal: Vectors = Field(description="Unit normal of rbar, Frenet (T, N, B) components.")
+    binormal: Vectors = Field(description="Unit binormal of rbar, Frenet (T, N, B) components.")
+
+
+class _Intrinsic(_Doc):
+    speed: Scalars = Field(description="|X'| (length/time).")
+    tangential_acceleration: Scalars = Field(
+        description="a_T = (X' . X'')/|X'| (length/time^2); null where the speed is zero."
+    )
+    normal_acceleration: Scalars = Field(
+        description="a_N = |X' x X''|/|X'| = kappa s^2 (length/time^2); null at zero speed."
+    )
+    curvature: Scalars = Field(
+        description="kappa = |X' x X''|/|X'|^3 (1/length); null where the frame is undefined."
+    )
+    torsion: Scalars = Field(
+        description=(
+            "tau = (X' x X'') . X'''/|X' x X''|^2 (1/length); null where the frame is undefined."
+        )
+    )
+
+
+class MothershipKinematics(_Intrinsic):
+    """R(t), the mothership seen from the ground station (X = R below): GS components."""
+
+    position: Vectors = Field(description="R, GS components x, y, z (length).")
+    velocity: Vectors = Field(description="R', GS components (length/time).")
+    acceleration: Vectors = Field(description="R'', GS components (length/time^2).")
+    frame: MothershipFrame
+
+
+class RelativeKinematics(_Intrinsic):
+    """rbar(t), the MAV as a curve in the mothership's frame (X = rbar below).
+
+    Components along the mothership's T, N, B; the derivatives are those of
+    the components, i.e. as seen by an observer rotating with the frame.
+    """
+
+    position: Vectors = Field(description="rbar, Frenet (T, N, B) components (length).")
+    velocity: Vectors = Field(
+        description="rbar', Frenet components (length/time): velocity seen in the rotating frame."
+    )
+    acceleration: Vectors = Field(
+        description="rbar'', Frenet components (length/time^2), seen in the rotating frame."
+    )
+    frame: RelativeFrame
+
+
+class TwoWayVectors(_Doc):
+    """One vector computed both ways, GS components; the two must agree to rounding."""
+
+    transport: Vectors = Field(
+        description="From the transport theorem with the Darboux omega and alpha (GS)."
+    )
+    direct: Vectors = Field(description="From differentiating r(t) = R + Q rbar directly (GS).")
+
+
+class TwoWayScalars(_Doc):
+    """One scalar from each approach's v and a."""
+
+    transport: Scalars = Field(description="From the transport-theorem v and a.")
+    direct: Scalars = Field(description="From the directly differentiated v and a.")
+
+
+class MavKinematics(_Doc):
+    """The MAV seen from the ground station: every vector in GS components."""
+
+    position: Vectors = Field(description="r = R + Q rbar, GS components (length).")
+    relative_position: Vectors = Field(
+        description="rho = Q rbar, the MAV relative to the mothership, GS components (length)."
+    )
+    velocity: TwoWayVectors = Field(
+        description=(
+            "v (length/time). transport: R' + Q rbar' + omega x rho; direct: dr/dt."
+        )
+    )
+    acceleration: TwoWayVectors = Field(
+        description=(
+            "a (length/time^2). transport: R'' + Q rbar'' + alpha x rho + 2 omega x (Q rbar')"
+            " + omega x (omega x rho); direct: d^2r/dt^2."
+        )
+    )
+    speed: TwoWayScalars = Field(description="|v| (length/time).")
+    tangential_acceleration: TwoWayScalars = Field(
+        description="(v . a)/|v| (length/time^2); null where the MAV is at rest."
+    )
+    normal_acceleration: TwoWayScalars = Field(
+        description="|v x a|/|v| (length/time^2); null where the MAV is at rest."
+    )
+
+
+class AngularVelocity(_Doc):
+    """The frame's angular velocity two ways, GS components (rad/time)."""
+
+    darboux: Vectors = Field(description="omega = s tau T + s kappa B, GS components.")
+    euler: Vectors = Field(
+        description=(
+            "Q omega_F with omega_F from the 3-1-3 Euler angle rates, GS components; "
+            "null where the Euler angles are singular (B parallel to k)."
+        )
+    )
+
+
+class EulerAngles(_Doc):
+    """3-1-3 (z-x-z) angles of G = R3(psi) R1(theta) R3(phi), rad."""
+
+    phi: Scalars = Field(description="atan2(G31, -G32), rad; null where sin(theta) = 0.")
+    theta: Scalars = Field(description="arccos(G33), rad, in [0, pi].")
+    psi: Scalars = Field(description="atan2(G13, G23), rad; null where sin(theta) = 0.")
+
+
+class FrameMotion(_Doc):
+    """How the mothership's Frenet frame turns."""
+
+    rotation: list[Matrix | None] = Field(
+        description=(
+            "G = Q^T per sample, 3x3, rows T, N, B: row i is the frame's i-th unit "
+            "vector in GS components x, y, z. G maps GS components to Frenet ones."
+        )
+    )
+    angular_velocity: AngularVelocity
+    angular_velocity_frenet: Vectors = Field(
+        description="omega_F = (s tau, 0, s kappa), Frenet (T, N, B) components (rad/time)."
+    )
+    angular_acceleration: Vectors = Field(
+        description="alpha = (s tau)' T + (s kappa)' B, GS components (rad/time^2)."
+    )
+    euler_angles: EulerAngles
+
+
+class Comparison(_Doc):
+    """Agreement of a series with its reference over the samples where both are defined."""
+
+    max_abs: float | None = Field(description="max |x - y| (Euclidean norm per sample).")
+    max_rel: float | None = Field(
+        description="max |x - y| / max |y|; null when the reference is zero and x is not."
+    )
+    rms: float | None = Field(description="Root mean square of |x - y|.")
+    at_time: float | None = Field(description="Time of the largest |x - y|; null if none.")
+    tolerance: float | None = Field(description="Bound on max_rel for the verdict.")
+    passed: bool = Field(description="max_rel <= tolerance.")
+    samples: int = Field(description="Number of samples compared.")
+
+
+class Orthonormality(_Doc):
+    """How far Q = [T N B] is from a rotation over the defined samples."""
+
+    max_deviation: float | None = Field(description="max |Q^T Q - I|, entrywise.")
+    det_min: float | None = Field(description="Smallest det Q (must be 1).")
+    det_max: float | None = Field(description="Largest det Q (must be 1).")
+    tolerance: float | None = Field(description="Bound on the deviation and on |det Q - 1|.")
+    passed: bool
+
+
+class DegenerateInterval(_Doc):
+    """A run of consecutive samples where something is undefined."""
+
+    start: float | None = Field(description="Time of the first affected sample.")
+    stop: float | None = Field(description="Time of the last affected sample (inclusive).")
+    reason: str = Field(
+        description="zero_speed, zero_curvature, euler_singularity (or extrapolated, for data)."
+    )
+    body: str = Field(description="mothership, mav_relative or mav.")
+    samples: int = Field(description="Number of affected samples.")
+
+
+class Consistency(_Doc):
+    """The evidence that the numbers are right."""
+
+    velocity: Comparison = Field(description="Transport-theorem v against direct v.")
+    acceleration: Comparison = Field(description="Transport-theorem a against direct a.")
+    angular_velocity: Comparison = Field(description="Euler-rate omega against Darboux omega.")
+    finite_difference: Comparison | None = Field(
+        description=(
+            "Direct v against central differences of the sampled r (error O(h^2)); "
+            "null when the grid is too short for it."
+        )
+    )
+    orthonormality: Orthonormality
+    tolerance: float | None = Field(description="Relative tolerance of the exact comparisons.")
+    consistent: bool = Field(description="Every comparison passed.")
+    degenerate: list[DegenerateInterval]
+    warnings: list[str]
+
+
+class AnalysisResponse(_Doc):
+    """Every series on the time grid, and the consistency report.
+
+    All lists of series have one entry per sample of ``time``.  A group left
+    out by ``include`` is absent.
+    """
+
+    time: list[float] = Field(description="Sample times (time units).")
+    mothership: MothershipKinematics | SkipJsonSchema[None] = None
+    mav_relative: RelativeKinematics | SkipJsonSchema[None] = None
+    mav: MavKinematics | SkipJsonSchema[None] = None
+    frame_motion: FrameMotion | SkipJsonSchema[None] = None
+    consistency: Consistency | SkipJsonSchema[None] = None
+
+
+class ProblemField(_Doc):
+    """One problem with one field of the request."""
+
+    field: str = Field(description="Path into the body, e.g. mav.position[1], time.samples.")
+    message: str
+    column: int | SkipJsonSchema[None] = Field(
+        None, description="1-based position in the field's text (expressions)."
+    )
+
+
+class Problem(_Doc):
+    """RFC 9457 problem details, ``application/problem+json``: every 4xx and 5xx."""
+
+    type: str = Field(
+        description="https://unsteady-frames.dev/problems/<slug>, or about:blank for plain HTTP."
+    )
+    title: str = Field(description="Short summary of the problem type.")
+    status: int = Field(description="The HTTP status code.")
+    detail: str = Field(description="What went wrong in this request, for a person.")
+    instance: str | None = Field(description="The request path.")
+    request_id: str | None = Field(description="Also in the X-Request-ID header; quote it.")
+    errors: list[ProblemField] = Field(description="Field-level problems; may be empty.")
+
+
+class Health(_Doc):
+    """Liveness: the process answers."""
+
+    status: Literal["ok"]
+
+
+class Readiness(_Doc):
+    """Readiness: the warm-up analysis ran, the service can analyse."""
+
+    status: Literal["ready"]

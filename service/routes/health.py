@@ -1,0 +1,41 @@
+"""``GET /healthz`` (liveness) and ``GET /readyz`` (readiness)."""
+
+from __future__ import annotations
+
+from typing import Annotated
+
+from fastapi import APIRouter, Depends, Request
+
+from service.problems import NOT_READY, ApiProblem
+from service.responses import Health, Problem, Readiness
+from service.warmup import WarmUp
+
+router = APIRouter(tags=["health"])
+
+
+async def _warm_up(request: Request) -> WarmUp:
+    state = request.app.state.warm_up
+    assert isinstance(state, WarmUp)
+    return state
+
+
+@router.get("/healthz", summary="Liveness: the process answers", response_model=Health)
+async def healthz() -> Health:
+    """200 whenever the server runs; it does no work."""
+    return Health(status="ok")
+
+
+@router.get(
+    "/readyz",
+    summary="Readiness: the warm-up analysis has run",
+    response_model=Readiness,
+    responses={503: {"model": Problem, "description": "Warm-up still running, or failed."}},
+)
+async def readyz(warm_up: Annotated[WarmUp, Depends(_warm_up)]) -> Readiness:
+    """200 once the report's example has been analysed at start-up (expressions
+    compiled, numerics working); 503 before that or if it failed."""
+    if not warm_up.done.is_set():
+        raise ApiProblem(NOT_READY, "The warm-up analysis is still running.")
+    if warm_up.error is not None:
+        raise ApiProblem(NOT_READY, f"The warm-up analysis failed: {warm_up.error}")
+    return Readiness(status="ready")

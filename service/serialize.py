@@ -1,0 +1,254 @@
+"""The JSON encoding of an :class:`~core.result.AnalysisResult`, straight from numpy.
+
+No pydantic model is built for a response: the series go to orjson as numpy
+arrays (``OPT_SERIALIZE_NUMPY``), and only a series with masked samples is
+turned into a list, with ``None`` (JSON ``null``) at the masked samples.  A
+masked vector or matrix is ``null`` as a whole.  The layout is the catalogue
+:data:`SERIES`, shared with the CSV encoder; :mod:`service.responses`
+documents it for the OpenAPI document.
+
+Non-finite numbers never reach the encoder: a non-finite value in a defined
+sample answers 422 ``non-finite-result`` (the expressions overflow), and a
+non-finite consistency statistic (``max_rel`` against a zero reference) is
+written as ``null``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Collection
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+import orjson
+from starlette.responses import Response
+
+from core.result import AnalysisResult, Comparison, ConsistencyReport
+from core.trajectory import FloatArray
+from service.problems import NON_FINITE_RESULT, ApiProblem, FieldError
+
+GS = ("x", "y", "z")
+"""Component labels of a vector in ground-station components."""
+FRENET = ("T", "N", "B")
+"""Component labels of a vector in components along the mothership's T, N, B."""
+ROTATION = tuple(f"{row}.{col}" for row in FRENET for col in GS)
+"""Labels of G's entries, row by row: row T holds T's GS components."""
+SCALAR: tuple[str, ...] = ()
+
+
+@dataclass(frozen=True)
+class Series:
+    """One per-sample series of the response: where it goes and how to get it."""
+
+    path: tuple[str, ...]
+    get: Callable[[AnalysisResult], Any]
+    components: tuple[str, ...]
+
+    @property
+    def name(self) -> str:
+        return ".".join(self.path)
+
+
+class JSONBytesResponse(Response):
+    """A response whose body is already JSON bytes (orjson)."""
+
+    media_type = "application/json"
+
+
+def _curve(group: str, attribute: str, labels: tuple[str, ...]) -> list[Series]:
+    def part(name: str) -> Callable[[AnalysisResult], Any]:
+        return lambda result: getattr(getattr(result, attribute), name)
+
+    vectors = [Series((group, n), part(n), labels) for n in ("position", "velocity", "acceleration")]
+    scalars = [
+        Series((group, n), part(n), SCALAR)
+        for n in ("speed", "tangential_acceleration", "normal_acceleration", "curvature", "torsion")
+    ]
+    frame = [Series((group, "frame", n), part(n), labels) for n in ("tangent", "normal", "binormal")]
+    return vectors + scalars + frame
+
+
+SERIES: tuple[Series, ...] = (
+    *_curve("mothership", "mothership", GS),
+    *_curve("mav_relative", "mav_relative", FRENET),
+    Series(("mav", "position"), lambda r: r.mav.position_gs, GS),
+    Series(("mav", "relative_position"), lambda r: r.mav.relative_position_gs, GS),
+    Series(("mav", "velocity", "transport"), lambda r: r.mav.velocity_transport_gs, GS),
+    Series(("mav", "velocity", "direct"), lambda r: r.mav.velocity_direct_gs, GS),
+    Series(("mav", "acceleration", "transport"), lambda r: r.mav.acceleration_transport_gs, GS),
+    Series(("mav", "acceleration", "direct"), lambda r: r.mav.acceleration_direct_gs, GS),
+    Series(("mav", "speed", "transport"), lambda r: r.mav.intrinsic_transport.speed, SCALAR),
+    Series(("mav", "speed", "direct"), lambda r: r.mav.intrinsic_direct.speed, SCALAR),
+    Series(
+        ("mav", "tangential_acceleration", "transport"),
+        lambda r: r.mav.intrinsic_transport.tangential_acceleration,
+        SCALAR,
+    ),
+    Series(
+        ("mav", "tangential_acceleration", "direct"),
+        lambda r: r.mav.intrinsic_direct.tangential_acceleration,
+        SCALAR,
+    ),
+    Series(
+        ("mav", "normal_acceleration", "transport"),
+        lambda r: r.mav.intrinsic_transport.normal_acceleration,
+        SCALAR,
+    ),
+    Series(
+        ("mav", "normal_acceleration", "direct"),
+        lambda r: r.mav.intrinsic_direct.normal_acceleration,
+        SCALAR,
+    ),
+    Series(("frame_motion", "rotation"), lambda r: r.frame_motion.rotation_g, ROTATION),
+    Series(
+        ("frame_motion", "angular_velocity", "darboux"),
+        lambda r: r.frame_motion.angular_velocity_darboux_gs,
+        GS,
+    ),
+    Series(
+        ("frame_motion", "angular_velocity", "euler"),
+        lambda r: r.frame_motion.angular_velocity_euler_gs,
+        GS,
+    ),
+    Series(
+        ("frame_motion", "angular_velocity_frenet"),
+        lambda r: r.frame_motion.angular_velocity_frenet,
+        FRENET,
+    ),
+    Series(
+        ("frame_motion", "angular_acceleration"),
+        lambda r: r.frame_motion.angular_acceleration_gs,
+        GS,
+    ),
+    Series(("frame_motion", "euler_angles", "phi"), lambda r: r.frame_motion.euler_phi, SCALAR),
+    Series(
+        ("frame_motion", "euler_angles", "theta"), lambda r: r.frame_motion.euler_theta, SCALAR
+    ),
+    Series(("frame_motion", "euler_angles", "psi"), lambda r: r.frame_motion.euler_psi, SCALAR),
+)
+"""Every per-sample series, in response order; ``path[0]`` is its group."""
+
+
+def selected(include: Collection[str] | None) -> Callable[[str], bool]:
+    """Whether a group is wanted (``time`` always is)."""
+    if include is None:
+        return lambda group: True
+    wanted = set(include) | {"time"}
+    return lambda group: group in wanted
+
+
+def series_data(series: Series, result: AnalysisResult) -> tuple[FloatArray, Any]:
+    """The series' float64 data and its per-sample mask (``None`` when nothing is masked).
+
+    Raises
+    ------
+    ApiProblem
+        422 ``non-finite-result`` when a defined sample is not finite.
+    """
+    value = series.get(result)
+    data = np.ascontiguousarray(np.ma.getdata(value), dtype=np.float64)
+    mask = np.ma.getmask(value)
+    rows = None
+    if mask is not np.ma.nomask and mask.any():
+        rows = mask.reshape(mask.shape[0], -1).any(axis=1)
+    defined = data if rows is None else data[~rows]
+    if not np.isfinite(defined).all():
+        _non_finite(series, data, rows, result.time)
+    return data, rows
+
+
+def _non_finite(series: Series, data: FloatArray, rows: Any, time: FloatArray) -> None:
+    bad = ~np.isfinite(data.reshape(data.shape[0], -1)).all(axis=1)
+    if rows is not None:
+        bad &= ~rows
+    first = int(np.flatnonzero(bad)[0])
+    message = (
+        f"Not finite at t={time[first]:.17g} (sample {first}, {int(bad.sum())} samples in all): "
+        "the trajectories overflow or divide by zero there."
+    )
+    raise ApiProblem(
+        NON_FINITE_RESULT, f"{series.name}: {message}", [FieldError(series.name, message)]
+    )
+
+
+def _json_series(series: Series, result: AnalysisResult) -> Any:
+    data, rows = series_data(series, result)
+    if rows is None:
+        return data
+    out: list[Any] = data.tolist()
+    for index in np.flatnonzero(rows).tolist():
+        out[index] = None
+    return out
+
+
+def _number(value: float | None) -> float | None:
+    return value if value is not None and math.isfinite(value) else None
+
+
+def _comparison(comparison: Comparison | None) -> dict[str, Any] | None:
+    if comparison is None:
+        return None
+    return {
+        "max_abs": _number(comparison.max_abs),
+        "max_rel": _number(comparison.max_rel),
+        "rms": _number(comparison.rms),
+        "at_time": _number(comparison.at_time),
+        "tolerance": _number(comparison.tolerance),
+        "passed": comparison.passed,
+        "samples": comparison.samples,
+    }
+
+
+def consistency_json(report: ConsistencyReport) -> dict[str, Any]:
+    """The consistency report as plain JSON values."""
+    ortho = report.orthonormality
+    return {
+        "velocity": _comparison(report.velocity),
+        "acceleration": _comparison(report.acceleration),
+        "angular_velocity": _comparison(report.angular_velocity),
+        "finite_difference": _comparison(report.finite_difference),
+        "orthonormality": {
+            "max_deviation": _number(ortho.max_deviation),
+            "det_min": _number(ortho.det_min),
+            "det_max": _number(ortho.det_max),
+            "tolerance": _number(ortho.tolerance),
+            "passed": ortho.passed,
+        },
+        "tolerance": _number(report.tolerance),
+        "consistent": report.consistent,
+        "degenerate": [
+            {
+                "start": _number(interval.start),
+                "stop": _number(interval.stop),
+                "reason": interval.reason,
+                "body": interval.body,
+                "samples": interval.samples,
+            }
+            for interval in report.degenerate
+        ],
+        "warnings": list(report.warnings),
+    }
+
+
+def analysis_document(
+    result: AnalysisResult, include: Collection[str] | None = None
+) -> dict[str, Any]:
+    """The response as nested dicts of numpy arrays, lists and plain values."""
+    wanted = selected(include)
+    document: dict[str, Any] = {"time": np.ascontiguousarray(result.time, dtype=np.float64)}
+    for series in SERIES:
+        if not wanted(series.path[0]):
+            continue
+        node = document
+        for key in series.path[:-1]:
+            node = node.setdefault(key, {})
+        node[series.path[-1]] = _json_series(series, result)
+    if wanted("consistency"):
+        document["consistency"] = consistency_json(result.consistency)
+    return document
+
+
+def analysis_json(result: AnalysisResult, include: Collection[str] | None = None) -> bytes:
+    """The response body, ``application/json``."""
+    return orjson.dumps(analysis_document(result, include), option=orjson.OPT_SERIALIZE_NUMPY)

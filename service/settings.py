@@ -1,0 +1,48 @@
+"""Service configuration, read from environment variables.
+
+Every setting is an environment variable with the prefix ``UNSTEADY_FRAMES_``
+(``UNSTEADY_FRAMES_MAX_SAMPLES=5000``).  The README's configuration table
+lists them; keep the two in step.
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+from typing import Literal
+
+from pydantic import Field
+from pydantic_settings import BaseSettings, SettingsConfigDict
+
+LogLevel = Literal["critical", "error", "warning", "info", "debug", "trace"]
+
+
+class Settings(BaseSettings):
+    """Limits of one request and how the server runs.
+
+    The three limits are checked before any array is allocated: the body
+    size by a middleware (413), samples and expression length by the request
+    schema and again by :func:`service.runner.run_analysis` (422).
+    """
+
+    model_config = SettingsConfigDict(env_prefix="UNSTEADY_FRAMES_", frozen=True)
+
+    max_samples: int = Field(
+        100_000, ge=1, description="Most time samples one request may ask for."
+    )
+    max_expression_length: int = Field(
+        1000, ge=1, description="Most characters in one trajectory expression."
+    )
+    max_body_bytes: int = Field(
+        2_000_000, ge=1, description="Largest request body accepted, in bytes."
+    )
+    host: str = Field("127.0.0.1", description="Interface the console script binds.")
+    port: int = Field(8000, ge=0, le=65535, description="TCP port the console script binds.")
+    workers: int = Field(1, ge=1, description="Uvicorn worker processes.")
+    log_level: LogLevel = Field("info", description="Uvicorn and application log level.")
+    access_log: bool = Field(True, description="Write one uvicorn access-log line per request.")
+
+
+@lru_cache(maxsize=1)
+def get_settings() -> Settings:
+    """The settings of this process, read from the environment once."""
+    return Settings()

@@ -1,0 +1,41 @@
+"""The start-up analysis that /readyz waits for.
+
+It analyses the report's example once in a background thread, so expression
+compilation (cached by the core) and the numerics are exercised before the
+service says it is ready, without delaying liveness.
+"""
+
+from __future__ import annotations
+
+import threading
+from dataclasses import dataclass, field
+
+from service.problems import logger
+from service.runner import run_analysis
+from service.schemas import REPORT_EXAMPLE, AnalysisRequest
+from service.settings import Settings
+
+
+@dataclass
+class WarmUp:
+    """``done`` is set when the warm-up finished; ``error`` says why it failed."""
+
+    done: threading.Event = field(default_factory=threading.Event)
+    error: str | None = None
+
+    def start(self, settings: Settings) -> threading.Thread:
+        """Run the warm-up analysis in a daemon thread."""
+        thread = threading.Thread(
+            target=self._run, args=(settings,), name="unsteady-frames-warm-up", daemon=True
+        )
+        thread.start()
+        return thread
+
+    def _run(self, settings: Settings) -> None:
+        try:
+            run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), settings)
+        except Exception as exc:  # readiness reports it; the log has the traceback
+            logger.exception("warm-up analysis failed")
+            self.error = type(exc).__name__
+        finally:
+            self.done.set()
