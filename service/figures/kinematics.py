@@ -1,0 +1,91 @@
+"""``kinematics``: speed, a_T and a_N of the mothership and of the MAV relative to it.
+
+The report's Fig. 3: top row the mothership's curve R(t) (seen from the
+ground station), bottom row the MAV's curve rbar(t) in the mothership's
+Frenet components.  Undefined samples (masked) are gaps; degenerate
+intervals the analysis reported are shaded.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from matplotlib.figure import Figure
+
+from core.result import AnalysisResult, CurveKinematics
+from service.figures import style
+
+
+@dataclass(frozen=True)
+class CurveRow:
+    """One row of panels.
+
+    ``symbol`` names the curve in the labels (``"R"`` gives ``speed |R'|``),
+    ``body`` in the analysis's degenerate intervals (``"mothership"``).
+    """
+
+    curve: CurveKinematics
+    symbol: str
+    title: str
+    colour: str
+    body: str
+
+
+def draw_rows(fig: Figure, result: AnalysisResult, rows: list[CurveRow]) -> None:
+    """One row of (speed, a_T, a_N) panels against time per curve."""
+    axes = fig.subplots(len(rows), 3, sharex=True, squeeze=False)
+    time = result.time
+    for row, spec in enumerate(rows):
+        curve, symbol, title, colour, body = (
+            spec.curve,
+            spec.symbol,
+            spec.title,
+            spec.colour,
+            spec.body,
+        )
+        series = (
+            (curve.speed, style.axis_label(f"speed |{symbol}'|", style.VELOCITY), "speed"),
+            (
+                curve.tangential_acceleration,
+                style.axis_label("a_T", style.ACCELERATION),
+                "tangential acceleration",
+            ),
+            (
+                curve.normal_acceleration,
+                style.axis_label("a_N", style.ACCELERATION),
+                "normal acceleration",
+            ),
+        )
+        for column, (values, ylabel, name) in enumerate(series):
+            ax = axes[row][column]
+            style.time_axes(
+                ax, time, ylabel=ylabel, title=f"{title}: {name}", xlabel=row == len(rows) - 1
+            )
+            ax.plot(time, values, color=colour, linewidth=1.8, label=f"{symbol}(t)")
+            handles, _ = ax.get_legend_handles_labels()
+            if style.shade_degenerate(ax, result, [body]):
+                handles.append(
+                    style.line_handle("undefined (degenerate)", **style.UNDEFINED_HANDLE_STYLE)
+                )
+            if column == 0:
+                style.legend(ax, handles, loc="best")
+
+
+def draw(fig: Figure, result: AnalysisResult) -> None:
+    """Fill ``fig`` with the 2 x 3 panels of ``result``."""
+    draw_rows(
+        fig,
+        result,
+        [
+            CurveRow(result.mothership, "R", "Mothership", style.MOTHERSHIP_COLOUR, "mothership"),
+            CurveRow(
+                result.mav_relative, "rbar", "MAV rel. to MS", style.MAV_COLOUR, "mav_relative"
+            ),
+        ],
+    )
+    fig.suptitle(
+        "Speed and acceleration components\n"
+        f"top: mothership R(t), {style.GS_FRAME};  bottom: MAV relative to the mothership, "
+        f"rbar(t), in the mothership's {style.FRENET_FRAME}",
+        fontsize=style.font_size("axes.titlesize") + 1,
+    )

@@ -1,0 +1,60 @@
+"""``trajectory``: the mothership's R and the MAV's r in the GS frame, in 3D (Fig. 4).
+
+R red and r blue as in the report; thin grey segments join R to r at about
+twelve evenly spaced samples (the relative position rho = Q rbar), so the
+spiral of the MAV around the mothership reads at a glance.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from matplotlib.figure import Figure
+from mpl_toolkits.mplot3d import Axes3D
+
+from core.result import AnalysisResult
+from service.figures import style
+
+LINKS = 12
+"""How many samples get an R-to-r segment."""
+
+
+def draw(fig: Figure, result: AnalysisResult) -> None:
+    """Fill ``fig`` with one 3D axes showing R(t) and r(t) in GS components."""
+    ax: Axes3D = fig.add_subplot(1, 1, 1, projection="3d")
+    ms = np.asarray(result.mothership.position, dtype=float)
+    mav = result.mav.position_gs
+    mav_data = np.ma.getdata(mav).astype(float)
+    defined = style.valid_rows(mav)
+    mav_plot = np.where(np.ma.getmaskarray(mav), np.nan, mav_data)
+
+    ax.plot(ms[:, 0], ms[:, 1], ms[:, 2], color=style.MOTHERSHIP_COLOUR, linewidth=2.2)
+    ax.plot(mav_plot[:, 0], mav_plot[:, 1], mav_plot[:, 2], color=style.MAV_COLOUR, linewidth=1.6)
+    for index in style.arrow_samples(len(ms), defined, LINKS):
+        segment = np.stack([ms[index], mav_data[index]])
+        ax.plot(segment[:, 0], segment[:, 1], segment[:, 2], color="0.5", linewidth=0.9)
+    ax.scatter(*ms[0], color=style.MOTHERSHIP_COLOUR, s=30, depthshade=False)
+    if defined.size:
+        ax.scatter(*mav_data[defined[0]], color=style.MAV_COLOUR, s=30, depthshade=False)
+
+    style.style_axes(ax, title=f"Mothership and MAV seen from the ground station, {style.GS_FRAME}")
+    style.axes_3d_labels(
+        ax,
+        (
+            style.axis_label("x", style.LENGTH),
+            style.axis_label("y", style.LENGTH),
+            style.axis_label("z", style.LENGTH),
+        ),
+    )
+    style.equal_aspect_3d(ax, np.concatenate([ms, mav_data[defined]]))
+    style.legend(
+        ax,
+        [
+            style.line_handle("mothership R(t)", color=style.MOTHERSHIP_COLOUR, linewidth=2.2),
+            style.line_handle("MAV r(t) = R + Q rbar", color=style.MAV_COLOUR, linewidth=1.6),
+            style.line_handle("rho = r − R at sample times", color="0.5", linewidth=0.9),
+            style.line_handle(
+                "start (t = t₀)", color="0.3", marker="o", linestyle="none", markersize=5
+            ),
+        ],
+        loc="upper left",
+    )
