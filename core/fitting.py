@@ -1,0 +1,726 @@
+"""Fitting sampled trajectories with smooth functions (math.md section 9).
+
+A fit turns :class:`~core.columnar.Samples` into a :class:`FittedTrajectory`,
+which implements the :class:`~core.trajectory.Trajectory` protocol, so the
+rest of the core differentiates it like an expression.  Each of the three
+components is fitted on its own, either
+
+- by a least-squares polynomial in a scaled variable
+  (:func:`fit_polynomial`, ``numpy.polynomial.Polynomial.fit`` maps the data's
+  time range onto [-1, 1]; raw-t fits of degree 7 are badly conditioned), or
+- by a smoothing B-spline (:func:`fit_spline`, FITPACK through
+  ``scipy.interpolate.make_splrep``).
+
+Derivatives are those of the fitted functions, exact to rounding; above the
+fit's degree they are exactly zero.  :func:`derivative_warnings` says when
+that starves a quantity of a derivative it needs (the mothership's R feeds
+derivatives up to the 4th, the MAV's rbar up to the 2nd, math.md section 5).
+
+Components are numbered 1 to 3 in messages (like the columns x1, x2, x3 of a
+file) and 0 to 2 in :attr:`ComponentFit.component` (like array indices).
+"""
+
+from __future__ import annotations
+
+import math
+import operator
+import warnings
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Any, Literal, Protocol
+
+import numpy as np
+from numpy.polynomial import Polynomial
+from scipy.interpolate import BSpline, make_splrep
+
+from core.columnar import Samples
+from core.errors import DataError
+from core.trajectory import FloatArray
+
+__all__ = [
+    "NEEDED_ORDER",
+    "ComponentFit",
+    "DegreeSelection",
+    "FitReport",
+    "FittedTrajectory",
+    "derivative_warnings",
+    "estimate_noise",
+    "fit_polynomial",
+    "fit_spline",
+]
+
+Method = Literal["polynomial", "spline"]
+DegreeSpec = int | Literal["auto"]
+
+NEEDED_ORDER: dict[str, int] = {"mothership": 4, "mav": 2}
+"""Highest derivative each body's trajectory must supply (math.md section 5)."""
+
+COMPONENT_NAMES: dict[str, tuple[str, str, str]] = {
+    "mothership": ("x", "y", "z"),
+    "mav": ("T", "N", "B"),
+}
+"""How the components of each body are named in warnings."""
+
+_CONSEQUENCES: dict[str, dict[int, tuple[str, ...]]] = {
+    "mothership": {
+        1: ("the speed", "the tangent"),
+        2: ("the curvature", "the normal and binormal"),
+        3: ("the torsion", "the angular velocity"),
+        4: ("the angular acceleration",),
+    },
+    "mav": {1: ("the relative velocity",), 2: ("the relative acceleration",)},
+}
+"""What each derivative of a body's trajectory feeds, for the warnings."""
+
+EXTRAPOLATION_RTOL = 1e-9
+"""A time counts as inside the data's range if within this fraction of the range's length."""
+
+EXACT_RESIDUAL_RTOL = 1e-13
+"""Residuals below this fraction of max |y| count as exact in the AICc (see fit_polynomial)."""
+
+_NOISE_DIFFERENCE_ORDER = 4
+_MAX_SPLINE_DEGREE = 5
+
+
+# ----------------------------------------------------------------------------
+# the report
+
+
+@dataclass(frozen=True)
+class DegreeSelection:
+    """How an automatic polynomial degree was chosen.
+
+    Attributes
+    ----------
+    criterion : str
+        ``"AICc"``.
+    scores : dict of int to float
+        The criterion's value for every candidate degree; lower is better.
+    chosen : int
+        The degree with the lowest score.
+    """
+
+    criterion: str
+    scores: dict[int, float]
+    chosen: int
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form; the score keys become strings, as JSON requires."""
+        return {
+            "criterion": self.criterion,
+            "scores": {str(d): s for d, s in self.scores.items()},
+            "chosen": self.chosen,
+        }
+
+
+@dataclass(frozen=True)
+class ComponentFit:
+    """What was fitted to one component and how well it fits.
+
+    To rebuild the fitted function: for a polynomial,
+    ``numpy.polynomial.Polynomial(coefficients, domain=domain, window=window)``
+    (coefficients in the scaled variable, lowest order first; ``.convert()``
+    gives them in raw t); for a spline,
+    ``scipy.interpolate.BSpline(knots, coefficients, degree)``.
+
+    Attributes
+    ----------
+    component : int
+        0, 1 or 2.
+    method : {"polynomial", "spline"}
+    degree : int
+        Polynomial degree, or the spline's degree k.
+    smoothing : float or None
+        The spline's smoothing factor s (sum of squared residuals allowed, in
+        length^2); None for a polynomial.
+    noise_sigma : float or None
+        Noise level estimated from the data (length), when ``smoothing`` was
+        chosen from it; None otherwise.
+    coefficients : tuple of float
+        Polynomial coefficients in the window variable, or B-spline coefficients.
+    domain, window : tuple of float, or None
+        The polynomial's map from t (domain, time) to its variable (window);
+        None for a spline.
+    knots : tuple of float, or None
+        The spline's full knot vector (time); None for a polynomial.
+    n_knots : int or None
+        ``len(knots)``; None for a polynomial.
+    rms_residual, max_residual : float
+        Root mean square and largest absolute residual y - fit(t), length.
+    r_squared : float or None
+        1 - RSS / TSS; None when the data is constant (TSS = 0).
+    n_points : int
+        Number of samples fitted.
+    time_range : tuple of float
+        (t_min, t_max) of the samples.
+    selection : DegreeSelection or None
+        For an automatic degree, the scores of all candidates.
+    notes : tuple of str
+        What the fitting routine warned about (FITPACK not meeting s, say).
+    """
+
+    component: int
+    method: Method
+    degree: int
+    smoothing: float | None
+    noise_sigma: float | None
+    coefficients: tuple[float, ...]
+    domain: tuple[float, float] | None
+    window: tuple[float, float] | None
+    knots: tuple[float, ...] | None
+    n_knots: int | None
+    rms_residual: float
+    max_residual: float
+    r_squared: float | None
+    n_points: int
+    time_range: tuple[float, float]
+    selection: DegreeSelection | None = None
+    notes: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form (lists for tuples, plain floats and ints, None as null)."""
+        return {
+            "component": self.component,
+            "method": self.method,
+            "degree": self.degree,
+            "smoothing": self.smoothing,
+            "noise_sigma": self.noise_sigma,
+            "coefficients": list(self.coefficients),
+            "domain": None if self.domain is None else list(self.domain),
+            "window": None if self.window is None else list(self.window),
+            "knots": None if self.knots is None else list(self.knots),
+            "n_knots": self.n_knots,
+            "rms_residual": self.rms_residual,
+            "max_residual": self.max_residual,
+            "r_squared": self.r_squared,
+            "n_points": self.n_points,
+            "time_range": list(self.time_range),
+            "selection": None if self.selection is None else self.selection.to_dict(),
+            "notes": list(self.notes),
+        }
+
+
+@dataclass(frozen=True)
+class FitReport:
+    """The fits of the three components.
+
+    Attributes
+    ----------
+    components : tuple of ComponentFit
+        One per component, in order 0, 1, 2.
+    """
+
+    components: tuple[ComponentFit, ...]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-ready form: ``{"components": [ComponentFit.to_dict(), ...]}``."""
+        return {"components": [c.to_dict() for c in self.components]}
+
+
+# ----------------------------------------------------------------------------
+# the fitted trajectory
+
+
+class _Model(Protocol):
+    """A fitted scalar function of time."""
+
+    def __call__(self, t: FloatArray) -> FloatArray: ...
+
+    def derivative(self, k: int) -> _Model: ...
+
+
+class _PolynomialModel:
+    """A numpy Polynomial behind the :class:`_Model` interface."""
+
+    def __init__(self, polynomial: Polynomial) -> None:
+        self.polynomial = polynomial
+
+    def __call__(self, t: FloatArray) -> FloatArray:
+        return np.asarray(self.polynomial(t), dtype=np.float64)
+
+    def derivative(self, k: int) -> _PolynomialModel:
+        return _PolynomialModel(self.polynomial.deriv(k))
+
+
+class _SplineModel:
+    """A scipy BSpline behind the :class:`_Model` interface."""
+
+    def __init__(self, spline: BSpline) -> None:
+        self.spline = spline
+
+    def __call__(self, t: FloatArray) -> FloatArray:
+        return np.asarray(self.spline(t), dtype=np.float64)
+
+    def derivative(self, k: int) -> _SplineModel:
+        return _SplineModel(self.spline.derivative(k))
+
+
+class FittedTrajectory:
+    """A trajectory fitted to samples; implements :class:`~core.trajectory.Trajectory`.
+
+    Built by :func:`fit_polynomial` and :func:`fit_spline`, not by hand.
+
+    Attributes
+    ----------
+    time_range : tuple of float
+        (t_min, t_max) of the samples, time.  Evaluating outside it
+        extrapolates; :meth:`extrapolated` says where.
+    report : FitReport
+        What was fitted and how well.
+    samples : Samples
+        The data that was fitted.
+    residuals : ndarray, shape (N, 3)
+        ``samples.position - fit(samples.t)``, length, per component.
+    """
+
+    time_range: tuple[float, float] | None
+
+    def __init__(self, samples: Samples, models: Sequence[_Model], report: FitReport) -> None:
+        self.samples = samples
+        self.report = report
+        self.time_range = (float(samples.t[0]), float(samples.t[-1]))
+        # _derivatives[j][k] is the k-th derivative of component j, k = 0 .. degree; built
+        # once here so that evaluating never mutates the object (safe to share across threads).
+        self._derivatives = tuple(
+            tuple([model] + [model.derivative(k) for k in range(1, fit.degree + 1)])
+            for model, fit in zip(models, report.components, strict=True)
+        )
+        fitted = np.column_stack([derivatives[0](samples.t) for derivatives in self._derivatives])
+        self.residuals: FloatArray = samples.position - fitted
+        self.residuals.flags.writeable = False
+
+    def __repr__(self) -> str:
+        methods = ", ".join(f"{c.method} {c.degree}" for c in self.report.components)
+        return f"FittedTrajectory({methods}; time_range={self.time_range})"
+
+    def derivatives(self, t: FloatArray, order: int) -> FloatArray:
+        """Position and its time derivatives, exact for the fitted functions.
+
+        Parameters
+        ----------
+        t : ndarray, shape (N,)
+            Times, in the data's time unit.  Times outside ``time_range``
+            extrapolate the fit (see :meth:`extrapolated`).
+        order : int
+            Highest derivative wanted, >= 0 (the core asks for up to 4).
+
+        Returns
+        -------
+        ndarray, shape (order + 1, N, 3)
+            ``out[k]`` is d^k X / dt^k in length/time^k.  Derivatives above a
+            component's degree are exactly zero.
+        """
+        order = operator.index(order)
+        if order < 0:
+            raise ValueError(f"expected a derivative order >= 0, got {order}")
+        t = np.asarray(t, dtype=np.float64)
+        if t.ndim != 1:
+            raise ValueError(f"expected t of shape (N,), got shape {t.shape}")
+        out = np.zeros((order + 1, t.shape[0], 3))
+        for j, derivatives in enumerate(self._derivatives):
+            for k, model in enumerate(derivatives[: order + 1]):
+                out[k, :, j] = model(t)
+        return out
+
+    def extrapolated(self, t: FloatArray) -> np.ndarray:
+        """Which times lie outside the data's time range.
+
+        Parameters
+        ----------
+        t : ndarray, shape (N,)
+            Times, in the data's time unit.
+
+        Returns
+        -------
+        ndarray of bool, shape (N,)
+            True where t is below t_min or above t_max by more than
+            ``EXTRAPOLATION_RTOL * (t_max - t_min)``.
+        """
+        assert self.time_range is not None
+        lo, hi = self.time_range
+        tol = EXTRAPOLATION_RTOL * (hi - lo)
+        t = np.asarray(t, dtype=np.float64)
+        return np.asarray((t < lo - tol) | (t > hi + tol))
+
+
+def _quality(y: FloatArray, residual: FloatArray) -> dict[str, Any]:
+    """rms and max residual and R^2 of one component."""
+    tss = float(np.sum((y - y.mean()) ** 2))
+    rss = float(np.sum(residual**2))
+    return {
+        "rms_residual": math.sqrt(rss / y.shape[0]),
+        "max_residual": float(np.max(np.abs(residual))),
+        "r_squared": None if tss == 0.0 else 1.0 - rss / tss,
+        "n_points": int(y.shape[0]),
+    }
+
+
+# ----------------------------------------------------------------------------
+# polynomials
+
+
+def fit_polynomial(
+    samples: Samples,
+    degree: Sequence[DegreeSpec] | DegreeSpec = "auto",
+    *,
+    max_degree: int = 12,
+) -> FittedTrajectory:
+    """Least-squares polynomial per component, in the scaled variable.
+
+    Each component is ``numpy.polynomial.Polynomial.fit(t, y, d)``: the
+    domain [t_min, t_max] maps onto the window [-1, 1].
+
+    Automatic degree ("auto"): the degree d in 0 .. min(max_degree, n - 4)
+    with the lowest corrected Akaike information criterion
+
+        AICc(d) = n ln(RSS_d / n) + 2 K + 2 K (K + 1) / (n - K - 1),   K = d + 2,
+
+    where RSS_d is the sum of squared residuals of the degree-d fit and K
+    counts its d + 1 coefficients and the noise variance (Burnham and
+    Anderson's convention for least squares).  The candidates stop at
+    n - 4 so that n - K - 1 > 0.  RSS_d is floored at
+    ``n (EXACT_RESIDUAL_RTOL max|y|)^2`` so that fits exact to rounding tie
+    and the penalty picks the lowest of them.  The scores of all candidates
+    are in ``report.components[j].selection``.
+
+    Parameters
+    ----------
+    samples : Samples
+        N samples; times in the data's time unit, positions in its length unit.
+    degree : int, "auto", or a sequence of 3 of them
+        One degree (or "auto") for all components, or one per component.
+    max_degree : int
+        Highest degree "auto" considers.
+
+    Returns
+    -------
+    FittedTrajectory
+
+    Raises
+    ------
+    DataError
+        A degree that is not an integer >= 0, fewer than degree + 1 samples
+        ("component 2 needs at least 8 points for degree 7, got 5"), or fewer
+        than 4 samples for "auto".
+    """
+    specs = _degree_specs(degree)
+    max_degree = _non_negative_int(max_degree, "max_degree")
+    models: list[_Model] = []
+    fits: list[ComponentFit] = []
+    for j, spec in enumerate(specs):
+        y = samples.position[:, j]
+        selection = None
+        if spec == "auto":
+            selection = _select_degree(samples.t, y, max_degree, j)
+            d = selection.chosen
+        else:
+            d = spec
+            _require_points(samples.n, d + 1, f"degree {d}", j)
+        polynomial = Polynomial.fit(samples.t, y, d)
+        models.append(_PolynomialModel(polynomial))
+        fits.append(_polynomial_report(j, polynomial, samples, selection))
+    return FittedTrajectory(samples, models, FitReport(tuple(fits)))
+
+
+def _degree_specs(degree: Sequence[DegreeSpec] | DegreeSpec) -> list[DegreeSpec]:
+    """Three validated per-component degree specifications."""
+    if isinstance(degree, str) or not isinstance(degree, Sequence):
+        specs: list[Any] = [degree] * 3
+    else:
+        specs = list(degree)
+        if len(specs) != 3:
+            raise DataError(f"expected 3 degrees (one per component), got {len(specs)}")
+    return [s if s == "auto" else _non_negative_int(s, "degree (or 'auto')") for s in specs]
+
+
+def _non_negative_int(value: Any, name: str) -> int:
+    """``value`` as an int >= 0, or a DataError."""
+    expected = f"expected {name} to be an integer >= 0"
+    if isinstance(value, bool | float | str):
+        raise DataError(f"{expected}, got {value!r}")
+    try:
+        number = operator.index(value)
+    except TypeError:
+        raise DataError(f"{expected}, got {value!r}") from None
+    if number < 0:
+        raise DataError(f"{expected}, got {number}")
+    return number
+
+
+def _require_points(n: int, needed: int, what: str, component: int) -> None:
+    if n < needed:
+        raise DataError(
+            f"component {component + 1} needs at least {needed} points for {what}, got {n}"
+        )
+
+
+def _aicc(rss: float, n: int, degree: int) -> float:
+    """The corrected AIC of a least-squares polynomial fit (formula in fit_polynomial)."""
+    k = degree + 2
+    return n * math.log(rss / n) + 2 * k + 2 * k * (k + 1) / (n - k - 1)
+
+
+def _select_degree(
+    t: FloatArray, y: FloatArray, max_degree: int, component: int
+) -> DegreeSelection:
+    """Score degrees 0 .. min(max_degree, n - 4) by AICc and keep the lowest."""
+    n = t.shape[0]
+    _require_points(n, 4, "an automatic degree (AICc)", component)
+    floor = n * (EXACT_RESIDUAL_RTOL * float(np.max(np.abs(y)))) ** 2
+    floor = max(floor, np.finfo(np.float64).tiny)
+    scores: dict[int, float] = {}
+    for d in range(min(max_degree, n - 4) + 1):
+        residual = y - Polynomial.fit(t, y, d)(t)
+        scores[d] = _aicc(max(float(np.sum(residual**2)), floor), n, d)
+    chosen = min(scores, key=scores.__getitem__)
+    return DegreeSelection(criterion="AICc", scores=scores, chosen=chosen)
+
+
+def _polynomial_report(
+    j: int, polynomial: Polynomial, samples: Samples, selection: DegreeSelection | None
+) -> ComponentFit:
+    y = samples.position[:, j]
+    return ComponentFit(
+        component=j,
+        method="polynomial",
+        degree=int(polynomial.degree()),
+        smoothing=None,
+        noise_sigma=None,
+        coefficients=tuple(float(c) for c in polynomial.coef),
+        domain=(float(polynomial.domain[0]), float(polynomial.domain[1])),
+        window=(float(polynomial.window[0]), float(polynomial.window[1])),
+        knots=None,
+        n_knots=None,
+        time_range=(float(samples.t[0]), float(samples.t[-1])),
+        selection=selection,
+        **_quality(y, y - polynomial(samples.t)),
+    )
+
+
+# ----------------------------------------------------------------------------
+# splines
+
+
+def estimate_noise(y: FloatArray, order: int = _NOISE_DIFFERENCE_ORDER) -> float:
+    """Standard deviation of white noise on smooth data, from differences.
+
+    The m-th differences of independent noise of variance sigma^2 have
+    variance C(2m, m) sigma^2, while those of a smooth signal sampled at
+    step h shrink like h^m; so
+
+        sigma^2 ~ mean((Delta^m y)^2) / C(2m, m),   m = 4 (70 = C(8, 4)).
+
+    The signal's part makes this an overestimate when the sampling is coarse
+    for the signal's wiggles.  m drops to N - 1 for fewer than 5 samples.
+
+    Parameters
+    ----------
+    y : ndarray, shape (N,)
+        Samples of one component, in time order, N >= 2.
+    order : int
+        The difference order m.
+
+    Returns
+    -------
+    float
+        sigma, in the unit of y.
+    """
+    m = max(1, min(order, y.shape[0] - 1))
+    differences = np.diff(y, m)
+    return math.sqrt(float(np.mean(differences**2)) / math.comb(2 * m, m))
+
+
+def fit_spline(
+    samples: Samples,
+    *,
+    degree: int = 5,
+    smoothing: float | Literal["auto"] = "auto",
+) -> FittedTrajectory:
+    """Smoothing B-spline per component (``scipy.interpolate.make_splrep``).
+
+    FITPACK picks the knots and the coefficients of the smoothest spline
+    (least jumps of its degree-th derivative at the knots) whose sum of
+    squared residuals is at most s.  The default quintic has continuous
+    derivatives up to the 4th, as the mothership needs.
+
+    Automatic smoothing ("auto"): per component, s = n sigma^2 with sigma
+    from :func:`estimate_noise` (4th differences of the data), FITPACK's own
+    recommendation for s when the noise is known: the residuals are then
+    about the noise, neither chasing it (s too small) nor flattening the
+    signal (s too large).  When sigma is below ``EXACT_RESIDUAL_RTOL max|y|``
+    (exact data) s = 0: the spline interpolates.  Warnings of FITPACK (an s
+    it cannot meet) go to ``ComponentFit.notes``, not to the caller.
+
+    Parameters
+    ----------
+    samples : Samples
+        N samples; times in the data's time unit, positions in its length unit.
+    degree : int
+        Spline degree k, 1 to 5.
+    smoothing : float >= 0 or "auto"
+        s in length^2, the same for all components; 0 interpolates.
+
+    Returns
+    -------
+    FittedTrajectory
+
+    Raises
+    ------
+    DataError
+        A degree outside 1 .. 5, a negative or non-finite smoothing, or
+        fewer than degree + 1 samples.
+    """
+    degree = _non_negative_int(degree, "degree")
+    if not 1 <= degree <= _MAX_SPLINE_DEGREE:
+        raise DataError(f"expected a spline degree from 1 to {_MAX_SPLINE_DEGREE}, got {degree}")
+    if smoothing != "auto":
+        if isinstance(smoothing, bool | str) or not math.isfinite(smoothing) or smoothing < 0:
+            raise DataError(f"expected smoothing to be a number >= 0 or 'auto', got {smoothing!r}")
+    models: list[_Model] = []
+    fits: list[ComponentFit] = []
+    for j in range(3):
+        _require_points(samples.n, degree + 1, f"a spline of degree {degree}", j)
+        y = samples.position[:, j]
+        sigma = estimate_noise(y) if smoothing == "auto" else None
+        s = _auto_smoothing(y, sigma) if sigma is not None else float(smoothing)
+        spline, notes = _smoothing_spline(samples.t, y, degree, s)
+        models.append(_SplineModel(spline))
+        fits.append(_spline_report(j, spline, samples, s, sigma, notes))
+    return FittedTrajectory(samples, models, FitReport(tuple(fits)))
+
+
+def _auto_smoothing(y: FloatArray, sigma: float) -> float:
+    """s = n sigma^2, or 0 when sigma is at rounding level (exact data: interpolate).
+
+    FITPACK cannot meet an s that is positive but below rounding (it warns
+    "s too small"), which is what the 4th differences of a cubic give.
+    """
+    if sigma <= EXACT_RESIDUAL_RTOL * float(np.max(np.abs(y))):
+        return 0.0
+    return y.shape[0] * sigma**2
+
+
+def _smoothing_spline(
+    t: FloatArray, y: FloatArray, degree: int, s: float
+) -> tuple[BSpline, tuple[str, ...]]:
+    """``make_splrep`` with its warnings turned into notes for the report."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        spline = make_splrep(t, y, k=degree, s=s)
+    notes = tuple(" ".join(str(w.message).split()) for w in caught)
+    return spline, notes
+
+
+def _spline_report(
+    j: int,
+    spline: BSpline,
+    samples: Samples,
+    s: float,
+    sigma: float | None,
+    notes: tuple[str, ...],
+) -> ComponentFit:
+    y = samples.position[:, j]
+    knots = tuple(float(x) for x in spline.t)
+    return ComponentFit(
+        component=j,
+        method="spline",
+        degree=int(spline.k),
+        smoothing=float(s),
+        noise_sigma=sigma,
+        coefficients=tuple(float(c) for c in spline.c),
+        domain=None,
+        window=None,
+        knots=knots,
+        n_knots=len(knots),
+        time_range=(float(samples.t[0]), float(samples.t[-1])),
+        notes=notes,
+        **_quality(y, y - spline(samples.t)),
+    )
+
+
+# ----------------------------------------------------------------------------
+# warnings
+
+
+def derivative_warnings(
+    report: FitReport,
+    needed_order: int,
+    body: str,
+    *,
+    component_names: Sequence[str] | None = None,
+) -> list[str]:
+    """Flag fits whose degree is too low for the derivatives they must supply.
+
+    A polynomial of degree d < needed_order has identically zero derivatives
+    above d; a spline of degree k <= needed_order has a piecewise-constant
+    k-th derivative (it jumps at the knots) and zero ones above.
+
+    Parameters
+    ----------
+    report : FitReport
+    needed_order : int
+        Highest derivative the body's trajectory feeds: ``NEEDED_ORDER[body]``
+        (4 for the mothership R, 2 for the MAV rbar).
+    body : str
+        Named in the messages; ``"mothership"`` and ``"mav"`` also choose the
+        component names (x, y, z and T, N, B) and the consequences named.
+    component_names : sequence of 3 str, optional
+        Overrides the component names.
+
+    Returns
+    -------
+    list of str
+        One message per deficient component, e.g. "mothership component x:
+        polynomial degree 3 makes the 4th derivative identically zero; the
+        angular acceleration will miss it".
+    """
+    names = component_names or COMPONENT_NAMES.get(body, ("1", "2", "3"))
+    feeds = _CONSEQUENCES.get(body, {})
+    messages = []
+    for fit in report.components:
+        zero = list(range(fit.degree + 1, needed_order + 1))
+        parts = []
+        if fit.method == "spline" and fit.degree <= needed_order:
+            parts.append(
+                (
+                    f"the {_orders([fit.degree])} piecewise constant (it jumps at the knots)",
+                    f"{_named([fit.degree], feeds)} will jump at the knots",
+                )
+            )
+        if zero:
+            pronoun = "it" if len(zero) == 1 else "them"
+            parts.append(
+                (
+                    f"the {_orders(zero)} identically zero",
+                    f"{_named(zero, feeds)} will miss {pronoun}",
+                )
+            )
+        if parts:
+            effects = " and ".join(effect for effect, _ in parts)
+            consequences = "; ".join(consequence for _, consequence in parts)
+            messages.append(
+                f"{body} component {names[fit.component]}: {fit.method} degree {fit.degree} "
+                f"makes {effects}; {consequences}"
+            )
+    return messages
+
+
+def _ordinal(k: int) -> str:
+    return f"{k}{ {1: 'st', 2: 'nd', 3: 'rd'}.get(k if k < 20 else k % 10, 'th') }"
+
+
+def _orders(ks: list[int]) -> str:
+    """'4th derivative', '3rd and 4th derivatives', '2nd to 4th derivatives'."""
+    if len(ks) == 1:
+        return f"{_ordinal(ks[0])} derivative"
+    if len(ks) == 2:
+        return f"{_ordinal(ks[0])} and {_ordinal(ks[1])} derivatives"
+    return f"{_ordinal(ks[0])} to {_ordinal(ks[-1])} derivatives"
+
+
+def _named(ks: list[int], feeds: dict[int, tuple[str, ...]]) -> str:
+    """What the derivatives ks feed: 'the torsion, the angular velocity and ...'."""
+    named = [name for k in ks for name in feeds.get(k, ())]
+    if not named:
+        return f"everything built from the {_orders(ks)}"
+    return named[0] if len(named) == 1 else ", ".join(named[:-1]) + " and " + named[-1]
