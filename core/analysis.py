@@ -77,6 +77,9 @@ def iter_chunks(
 ) -> Iterator[ChunkOutput]:
     """Per-chunk outputs (series plus combinable statistics) over the grid."""
     t = validate_grid(times)
+    if t.size <= chunk_size:
+        yield analyze_chunk(mothership, mav, t, None)
+        return
     scales = grid_scales(mothership, mav, t)
     for start in range(0, t.size, chunk_size):
         yield analyze_chunk(mothership, mav, t[start : start + chunk_size], scales, offset=start)

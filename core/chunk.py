@@ -186,18 +186,30 @@ class ChunkOutput:
 
 
 def analyze_chunk(
-    mothership: Trajectory, mav: Trajectory, t: FloatArray, scales: Scales, *, offset: int = 0
+    mothership: Trajectory,
+    mav: Trajectory,
+    t: FloatArray,
+    scales: Scales | None,
+    *,
+    offset: int = 0,
 ) -> ChunkOutput:
     """Every series of math.md on the times ``t`` (shape (N,)).
 
-    ``offset`` is the index of ``t[0]`` in the whole grid (for the reported runs).
+    ``scales`` are the grid's typical speeds (None: ``t`` is the whole grid,
+    take them from it); ``offset`` is the index of ``t[0]`` in the whole grid
+    (for the reported runs).
     """
     ms, ms_finite = _evaluate(mothership, t, MOTHERSHIP_ORDER)
     rb, rb_finite = _evaluate(mav, t, MAV_ORDER)
+    if scales is None:  # the chunk is the whole grid: its own typical speeds
+        ms_scale = degeneracy.typical_speed(ms[1], ms_finite)
+        rb_scale = degeneracy.typical_speed(rb[1], rb_finite)
+    else:
+        ms_scale, rb_scale = scales.mothership, scales.mav_relative
 
-    ms_moving = _moving(ms, ms_finite, scales.mothership)
+    ms_moving = _moving(ms, ms_finite, ms_scale)
     ms_frame = ms_moving & ~degeneracy.collinear(ms[1], ms[2])
-    rb_moving = _moving(rb, rb_finite, scales.mav_relative)
+    rb_moving = _moving(rb, rb_finite, rb_scale)
     rb_curved = rb_moving & ~degeneracy.collinear(rb[1], rb[2])
     usable = ms_frame & rb_finite  # where the MAV's GS kinematics are defined
 
@@ -219,11 +231,14 @@ def analyze_chunk(
     regular_angles = ms_frame & (angles.sin_theta > degeneracy.EULER_SINE_TOL)
     omega_euler_gs = frenet_to_gs(q_jet[0], body_rates_313(angles))
 
+    mav_scale = (
+        degeneracy.typical_speed(direct.velocity_gs, usable) if scales is None else scales.mav
+    )
     transport_motion, _ = _motion(
-        transport.velocity_gs, transport.acceleration_gs, usable, scales.mav
+        transport.velocity_gs, transport.acceleration_gs, usable, mav_scale
     )
     direct_motion, mav_moving = _motion(
-        direct.velocity_gs, direct.acceleration_gs, usable, scales.mav
+        direct.velocity_gs, direct.acceleration_gs, usable, mav_scale
     )
 
     velocity = ComparisonAccumulator()

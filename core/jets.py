@@ -12,6 +12,7 @@ Scalar jets have shape ``(K + 1, N)``, vector jets ``(K + 1, N, 3)``.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from math import factorial
 
 import numpy as np
@@ -43,10 +44,18 @@ def to_derivatives(jet: FloatArray) -> FloatArray:
     return jet * scale.reshape((-1,) + (1,) * (jet.ndim - 1))
 
 
-def _convolve(a: FloatArray, b: FloatArray, product) -> FloatArray:  # type: ignore[no-untyped-def]
-    """Cauchy product ``c_k = sum_i product(a_i, b_(k-i))`` of two jets."""
-    order = a.shape[0]
-    return np.stack([sum(product(a[i], b[k - i]) for i in range(k + 1)) for k in range(order)])
+def _convolve(
+    a: FloatArray, b: FloatArray, product: Callable[[FloatArray, FloatArray], FloatArray]
+) -> FloatArray:
+    """Cauchy product ``c_k = sum_(i+j=k) product(a_i, b_j)`` of two jets."""
+    first = product(a[0], b[0])
+    out = np.empty((a.shape[0],) + first.shape)
+    out[0] = first
+    for k in range(1, a.shape[0]):
+        out[k] = product(a[0], b[k])
+        for i in range(1, k + 1):
+            out[k] += product(a[i], b[k - i])
+    return out
 
 
 def mul(a: FloatArray, b: FloatArray) -> FloatArray:
