@@ -28,12 +28,12 @@ from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPO
 from core.expression_trajectory import compile_trajectory
 
 
-def best_of(repeats: int, function) -> float:  # type: ignore[no-untyped-def]
-    """Best wall time of ``repeats`` calls, in seconds."""
+def best_of(repeats: int, function, n: int) -> float:  # type: ignore[no-untyped-def]
+    """Best wall time of ``repeats`` calls ``function(n)``, in seconds."""
     best = float("inf")
     for _ in range(repeats):
         start = time.perf_counter()
-        function()
+        function(n)
         best = min(best, time.perf_counter() - start)
     return best
 
@@ -96,9 +96,9 @@ def main() -> None:
     for exponent in range(2, min(args.max_exponent, 6) + 1):
         n = 10**exponent
         repeats = 5 if n <= 10**4 else 2
-        warm = best_of(repeats, lambda: core_warm(n))
-        cold = best_of(2, lambda: core_cold(n))
-        reference = best_of(1, lambda: sympy_way(n))
+        warm = best_of(repeats, core_warm, n)
+        cold = best_of(2, core_cold, n)
+        reference = best_of(1, sympy_way, n)
         print(
             f"{n:>9} {warm * 1e3:>11.2f} {cold * 1e3:>11.2f} {reference * 1e3:>11.1f} "
             f"{reference / warm:>11.0f} {reference / cold:>11.1f}"
@@ -107,7 +107,9 @@ def main() -> None:
         n = 10**7
         t = grid(n)
         ms, mav = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)
-        elapsed = best_of(1, lambda: check_consistency(ms, mav, t))
+        start = time.perf_counter()
+        check_consistency(ms, mav, t)
+        elapsed = time.perf_counter() - start
         print(
             f"N = 10^7 streamed (check_consistency): {elapsed:.1f} s, "
             f"peak RSS of a fresh process {peak_rss_mib_of_streamed_run(n):.0f} MiB"
