@@ -128,6 +128,10 @@ class BodySizeLimitMiddleware:
     async def _reject(self, scope: Scope, receive: Receive, send: Send, what: str) -> None:
         message = f"{what}; the limit is {self.max_body_bytes} (UNSTEADY_FRAMES_MAX_BODY_BYTES)."
         response = problem_response(
-            scope, BODY_TOO_LARGE, message, [FieldError("body", message)], headers={"Connection": "close"}
+            scope,
+            BODY_TOO_LARGE,
+            message,
+            [FieldError("body", message)],
+            headers={"Connection": "close"},
         )
         await response(scope, receive, send)

@@ -34,7 +34,6 @@ from starlette.exceptions import HTTPException as StarletteHTTPException
 from starlette.responses import Response
 from starlette.types import Scope
 
-from service.schemas import UNION_TAGS
 from core.errors import (
     DataError,
     ExpressionError,
@@ -42,6 +41,7 @@ from core.errors import (
     NoUsableSampleError,
     UnsteadyFramesError,
 )
+from service.schemas import UNION_TAGS
 
 PROBLEM_MEDIA_TYPE = "application/problem+json"
 PROBLEM_TYPE_BASE = "https://unsteady-frames.dev/problems/"
@@ -258,9 +258,7 @@ def validation_errors(errors: Iterable[Mapping[str, Any]]) -> list[FieldError]:
 
 def expression_problem(error: ExpressionError, position_field: str) -> ApiProblem:
     """422 for an expression of ``<position_field>[component]``."""
-    field = (
-        position_field if error.component is None else f"{position_field}[{error.component}]"
-    )
+    field = position_field if error.component is None else f"{position_field}[{error.component}]"
     issue = FieldError(field, error.message, error.column)
     return ApiProblem(INVALID_EXPRESSION, summarize([issue]), [issue])
 

@@ -113,9 +113,7 @@ class MavKinematics(_Doc):
         description="rho = Q rbar, the MAV relative to the mothership, GS components (length)."
     )
     velocity: TwoWayVectors = Field(
-        description=(
-            "v (length/time). transport: R' + Q rbar' + omega x rho; direct: dr/dt."
-        )
+        description=("v (length/time). transport: R' + Q rbar' + omega x rho; direct: dr/dt.")
     )
     acceleration: TwoWayVectors = Field(
         description=(
@@ -192,7 +190,7 @@ class Orthonormality(_Doc):
     det_min: float | None = Field(description="Smallest det Q (must be 1).")
     det_max: float | None = Field(description="Largest det Q (must be 1).")
     tolerance: float | None = Field(description="Bound on the deviation and on |det Q - 1|.")
-    passed: bool
+    passed: bool = Field(description="Both within the tolerance.")
 
 
 class DegenerateInterval(_Doc):
@@ -222,8 +220,10 @@ class Consistency(_Doc):
     orthonormality: Orthonormality
     tolerance: float | None = Field(description="Relative tolerance of the exact comparisons.")
     consistent: bool = Field(description="Every comparison passed.")
-    degenerate: list[DegenerateInterval]
-    warnings: list[str]
+    degenerate: list[DegenerateInterval] = Field(
+        description="Where something is undefined; those samples are null and not compared."
+    )
+    warnings: list[str] = Field(description="Checks skipped or caveats, for a person.")
 
 
 class AnalysisResponse(_Doc):
@@ -244,8 +244,13 @@ class AnalysisResponse(_Doc):
 class ProblemField(_Doc):
     """One problem with one field of the request."""
 
-    field: str = Field(description="Path into the body, e.g. mav.position[1], time.samples.")
-    message: str
+    field: str = Field(
+        description=(
+            "Path into the body, e.g. mav.position[1], time.samples; body for the whole "
+            "body; header.<name> for a header."
+        )
+    )
+    message: str = Field(description="What is wrong with it.")
     column: int | SkipJsonSchema[None] = Field(
         None, description="1-based position in the field's text (expressions)."
     )

@@ -77,9 +77,19 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
     """422 before any allocation when the request asks for more than ``settings`` allow."""
     issues: list[FieldError] = []
     grid = request.time
+    if grid is None and REPORT_SAMPLES > settings.max_samples:
+        issues.append(
+            FieldError(
+                "time",
+                f"Left out, the grid has {REPORT_SAMPLES} samples; at most "
+                f"{settings.max_samples} are allowed",
+            )
+        )
     if isinstance(grid, TimeRange) and grid.samples > settings.max_samples:
         issues.append(
-            FieldError("time.samples", f"At most {settings.max_samples} samples; got {grid.samples}")
+            FieldError(
+                "time.samples", f"At most {settings.max_samples} samples; got {grid.samples}"
+            )
         )
     if isinstance(grid, TimeValues) and len(grid.values) > settings.max_samples:
         issues.append(
@@ -122,4 +132,4 @@ def _trajectory(
 def _reason_issue(reason: str) -> FieldError:
     body, _, what = reason.partition(": ")
     field = _BODY_FIELDS.get(body, "mothership")
-    return FieldError(f"{field}.position", what or reason)
+    return FieldError(f"{field}.position", f"undefined: {what or reason}")

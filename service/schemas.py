@@ -150,7 +150,7 @@ class AnalysisRequest(BaseModel):
     parameters: dict[ParameterName, FiniteFloat] = Field(
         default_factory=dict,
         max_length=MAX_PARAMETERS,
-        description="Named constants the expressions may use, e.g. {\"a\": 3}.",
+        description='Named constants the expressions may use, e.g. {"a": 3}.',
     )
     time: TimeGrid | None = Field(
         None,

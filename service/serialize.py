@@ -60,12 +60,16 @@ def _curve(group: str, attribute: str, labels: tuple[str, ...]) -> list[Series]:
     def part(name: str) -> Callable[[AnalysisResult], Any]:
         return lambda result: getattr(getattr(result, attribute), name)
 
-    vectors = [Series((group, n), part(n), labels) for n in ("position", "velocity", "acceleration")]
+    vectors = [
+        Series((group, n), part(n), labels) for n in ("position", "velocity", "acceleration")
+    ]
     scalars = [
         Series((group, n), part(n), SCALAR)
         for n in ("speed", "tangential_acceleration", "normal_acceleration", "curvature", "torsion")
     ]
-    frame = [Series((group, "frame", n), part(n), labels) for n in ("tangent", "normal", "binormal")]
+    frame = [
+        Series((group, "frame", n), part(n), labels) for n in ("tangent", "normal", "binormal")
+    ]
     return vectors + scalars + frame
 
 
@@ -122,9 +126,7 @@ SERIES: tuple[Series, ...] = (
         GS,
     ),
     Series(("frame_motion", "euler_angles", "phi"), lambda r: r.frame_motion.euler_phi, SCALAR),
-    Series(
-        ("frame_motion", "euler_angles", "theta"), lambda r: r.frame_motion.euler_theta, SCALAR
-    ),
+    Series(("frame_motion", "euler_angles", "theta"), lambda r: r.frame_motion.euler_theta, SCALAR),
     Series(("frame_motion", "euler_angles", "psi"), lambda r: r.frame_motion.euler_psi, SCALAR),
 )
 """Every per-sample series, in response order; ``path[0]`` is its group."""

@@ -27,19 +27,23 @@ class Settings(BaseSettings):
     model_config = SettingsConfigDict(env_prefix="UNSTEADY_FRAMES_", frozen=True)
 
     max_samples: int = Field(
-        100_000, ge=1, description="Most time samples one request may ask for."
+        default=100_000, ge=1, description="Most time samples one request may ask for."
     )
     max_expression_length: int = Field(
-        1000, ge=1, description="Most characters in one trajectory expression."
+        default=1000, ge=1, description="Most characters in one trajectory expression."
     )
     max_body_bytes: int = Field(
-        2_000_000, ge=1, description="Largest request body accepted, in bytes."
+        default=2_000_000, ge=1, description="Largest request body accepted, in bytes."
     )
-    host: str = Field("127.0.0.1", description="Interface the console script binds.")
-    port: int = Field(8000, ge=0, le=65535, description="TCP port the console script binds.")
-    workers: int = Field(1, ge=1, description="Uvicorn worker processes.")
-    log_level: LogLevel = Field("info", description="Uvicorn and application log level.")
-    access_log: bool = Field(True, description="Write one uvicorn access-log line per request.")
+    host: str = Field(default="127.0.0.1", description="Interface the console script binds.")
+    port: int = Field(
+        default=8000, ge=0, le=65535, description="TCP port the console script binds."
+    )
+    workers: int = Field(default=1, ge=1, description="Uvicorn worker processes.")
+    log_level: LogLevel = Field(default="info", description="Uvicorn and application log level.")
+    access_log: bool = Field(
+        default=True, description="Write one uvicorn access-log line per request."
+    )
 
 
 @lru_cache(maxsize=1)

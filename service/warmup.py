@@ -10,6 +10,7 @@ from __future__ import annotations
 import threading
 from dataclasses import dataclass, field
 
+from core.examples import REPORT_SAMPLES
 from service.problems import logger
 from service.runner import run_analysis
 from service.schemas import REPORT_EXAMPLE, AnalysisRequest
@@ -32,8 +33,11 @@ class WarmUp:
         return thread
 
     def _run(self, settings: Settings) -> None:
+        # The report's grid even when the app's limits are smaller: this is not
+        # a user's request.  The same expression limits, so the core's cache is warm.
+        own = settings.model_copy(update={"max_samples": max(settings.max_samples, REPORT_SAMPLES)})
         try:
-            run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), settings)
+            run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), own)
         except Exception as exc:  # readiness reports it; the log has the traceback
             logger.exception("warm-up analysis failed")
             self.error = type(exc).__name__

@@ -72,5 +72,7 @@ def create_analysis(
     result = run_analysis(request, settings)
     headers = {"Vary": "Accept"}
     if media_type == CSV_MEDIA_TYPE:
-        return Response(analysis_csv(result, request.include), media_type=CSV_CONTENT_TYPE, headers=headers)
+        return Response(
+            analysis_csv(result, request.include), media_type=CSV_CONTENT_TYPE, headers=headers
+        )
     return JSONBytesResponse(analysis_json(result, request.include), headers=headers)

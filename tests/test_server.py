@@ -1,0 +1,93 @@
+"""The real thing: the console script as a subprocess, a real socket, the core's numbers."""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import httpx
+import numpy as np
+
+from core.analysis import analyze
+from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES, REPORT_TIME_STOP
+from core.expression_trajectory import compile_trajectory
+
+SCRIPT = Path(sys.executable).parent / "unsteady-frames"
+STARTUP_TIMEOUT = 30.0
+
+
+def free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+        probe.bind(("127.0.0.1", 0))
+        return int(probe.getsockname()[1])
+
+
+def wait_healthy(base: str, process: subprocess.Popen[bytes], log: Path) -> None:
+    deadline = time.monotonic() + STARTUP_TIMEOUT
+    while time.monotonic() < deadline:
+        if process.poll() is not None:
+            raise AssertionError(f"server exited with {process.returncode}:\n{log.read_text()}")
+        try:
+            if httpx.get(f"{base}/healthz", timeout=1.0).status_code == 200:
+                return
+        except httpx.TransportError:
+            pass
+        time.sleep(0.1)
+    raise AssertionError(f"/healthz not up within {STARTUP_TIMEOUT} s:\n{log.read_text()}")
+
+
+def test_console_script_serves_the_report_example_over_a_socket() -> None:
+    assert SCRIPT.exists(), f"{SCRIPT} missing: pip install -e . creates it"
+    port = free_port()
+    base = f"http://127.0.0.1:{port}"
+    env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
+    with tempfile.TemporaryDirectory() as scratch:
+        log = Path(scratch) / "server.log"
+        with log.open("wb") as sink:
+            process = subprocess.Popen(
+                [str(SCRIPT), "--host", "127.0.0.1", "--port", str(port)],
+                stdout=sink,
+                stderr=subprocess.STDOUT,
+                env=env,
+            )
+        try:
+            wait_healthy(base, process, log)
+            with httpx.Client(base_url=base, timeout=30.0) as client:
+                example = client.get("/v1/examples/report").json()
+                response = client.post("/v1/analyses", json=example)
+                csv = client.post("/v1/analyses", json=example, headers={"accept": "text/csv"})
+        finally:
+            process.terminate()
+            try:
+                process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
+        assert response.status_code == 200, response.text
+        assert response.headers["x-request-id"]
+        assert "server" not in response.headers
+        data = response.json()
+        assert csv.status_code == 200 and len(csv.text.splitlines()) == 1 + REPORT_SAMPLES
+
+        times = np.linspace(0.0, REPORT_TIME_STOP, REPORT_SAMPLES)
+        core = analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)
+        np.testing.assert_array_equal(data["time"], times)
+        np.testing.assert_array_equal(data["mav"]["position"], core.mav.position_gs)
+        np.testing.assert_array_equal(
+            data["mav"]["velocity"]["direct"], core.mav.velocity_direct_gs
+        )
+        np.testing.assert_array_equal(
+            data["mav"]["acceleration"]["transport"], core.mav.acceleration_transport_gs
+        )
+        np.testing.assert_array_equal(data["mothership"]["curvature"], core.mothership.curvature)
+        np.testing.assert_array_equal(
+            data["frame_motion"]["rotation"], core.frame_motion.rotation_g
+        )
+        assert data["consistency"]["consistent"] is True
+        assert data["consistency"]["velocity"]["max_rel"] == core.consistency.velocity.max_rel
+        assert process.returncode is not None
