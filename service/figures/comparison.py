@@ -130,7 +130,7 @@ def _difference_panel(ax: Axes, result: AnalysisResult) -> None:
     style.time_axes(
         ax,
         result.time,
-        ylabel="|transport − direct| [units in legend]",
+        ylabel="|transport − direct|",
         title="Difference of the two approaches",
     )
     style.log_axis(ax)

@@ -35,7 +35,14 @@ _COMPONENTS: dict[str, tuple[tuple[str, str, str], str, str]] = {
 }
 """Component symbols, title and frame of each body."""
 
-DATA_STYLE: dict[str, Any] = {"marker": "o", "markersize": 3.5, "color": "0.2"}
+DATA_STYLE: dict[str, Any] = {
+    "marker": "o",
+    "markersize": 4,
+    "color": "0.15",
+    "markerfacecolor": "none",
+    "markeredgewidth": 0.9,
+}
+"""Hollow circles, so the fitted line shows through them."""
 
 
 @dataclass(frozen=True)

@@ -8,7 +8,7 @@ many threads at once.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any
+from typing import Any, Literal, get_args
 
 from matplotlib.figure import Figure
 
@@ -17,7 +17,10 @@ from core.result import AnalysisResult
 from service.figures import comparison, frames, kinematics, style, trajectory
 from service.figures import fit as fit_figure
 
-FIGURE_NAMES: tuple[str, ...] = ("frames", "kinematics", "trajectory", "comparison", "fit")
+FigureName = Literal["frames", "kinematics", "trajectory", "comparison", "fit"]
+FigureFormat = Literal["png", "svg"]
+
+FIGURE_NAMES: tuple[str, ...] = get_args(FigureName)
 """Every figure :func:`render_figure` draws, in the order of the report's Figs. 2-6."""
 
 FIGURE_DESCRIPTIONS: dict[str, str] = {
@@ -29,7 +32,7 @@ FIGURE_DESCRIPTIONS: dict[str, str] = {
     "fit": "data points, fitted curves and residuals per component (Fig. 6; data inputs only)",
 }
 
-FORMATS: dict[str, str] = {"png": "image/png", "svg": "image/svg+xml"}
+FORMATS: dict[FigureFormat, str] = {"png": "image/png", "svg": "image/svg+xml"}
 """Output formats and their media types."""
 
 WIDTH_RANGE: tuple[int, int] = (200, 4000)
@@ -156,6 +159,8 @@ def render_figure(
 
 def media_type(fmt: str) -> str:
     """The media type of ``fmt`` (``"image/png"`` or ``"image/svg+xml"``)."""
+    if fmt not in FORMATS:
+        raise FigureOptionError(f"Expected format 'png' or 'svg'; got {fmt!r}.", parameter="format")
     return FORMATS[fmt]
 
 
@@ -165,6 +170,8 @@ __all__: list[Any] = [
     "FIGURE_DESCRIPTIONS",
     "FIGURE_NAMES",
     "FORMATS",
+    "FigureFormat",
+    "FigureName",
     "HEIGHT_RANGE",
     "WIDTH_RANGE",
     "FigureError",

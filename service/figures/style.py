@@ -30,7 +30,10 @@ from PIL import Image
 from core.result import AnalysisResult
 
 DPI = 100
-"""Pixels per inch of the PNG output: a figure of w x h pixels is w/100 x h/100 inches."""
+"""Pixels per inch at the reference size: 1200 x 800 pixels is a 12 x 8 inch figure."""
+
+REFERENCE_SIZE: tuple[int, int] = (1200, 800)
+"""The size the figures are laid out for (pixels)."""
 
 FRENET_COLOURS: dict[str, str] = {"T": "tab:green", "N": "tab:blue", "B": "tab:red"}
 """Tangent green, normal blue, binormal red, as in the report's Fig. 2."""
@@ -65,14 +68,27 @@ _FONT_SIZES = {
 }
 
 
+def figure_dpi(width: int, height: int) -> float:
+    """Pixels per inch of a ``width`` x ``height`` figure.
+
+    ``DPI`` at :data:`REFERENCE_SIZE`, and the square root of the linear scale
+    elsewhere: a 400 x 300 figure is drawn at 58 dpi (fonts shrink by 0.58,
+    not by 3, and the panels keep room for their labels), a 2400 x 1600 one
+    at 141 dpi (sharper, with more room for the data).
+    """
+    scale = min(width / REFERENCE_SIZE[0], height / REFERENCE_SIZE[1])
+    return DPI * float(np.sqrt(scale))
+
+
 def new_figure(width: int, height: int) -> Figure:
     """A blank figure of ``width`` x ``height`` pixels with constrained layout.
 
     The half pixel added to the size keeps Agg's truncation to whole pixels
     from losing one (``201 / 100 * 100`` is ``200.99999999999997``).
     """
+    dpi = figure_dpi(width, height)
     layout = ConstrainedLayoutEngine(w_pad=0.06, h_pad=0.06, wspace=0.04, hspace=0.04)
-    fig = Figure(figsize=((width + 0.5) / DPI, (height + 0.5) / DPI), dpi=DPI, layout=layout)
+    fig = Figure(figsize=((width + 0.5) / dpi, (height + 0.5) / dpi), dpi=dpi, layout=layout)
     FigureCanvasAgg(fig)
     return fig
 
@@ -111,13 +127,16 @@ def time_axes(
 
 
 def legend(ax: Axes, handles: Sequence[Any] | None = None, **kwargs: Any) -> None:
-    """A legend in the shared style (framed, slightly transparent)."""
+    """A legend inside ``ax`` in the shared style (framed, slightly transparent)."""
     kwargs.setdefault("fontsize", _FONT_SIZES["legend.fontsize"])
     kwargs.setdefault("framealpha", 0.85)
     if handles is None:
-        ax.legend(**kwargs)
+        drawn = ax.legend(**kwargs)
     else:
-        ax.legend(handles=list(handles), **kwargs)
+        drawn = ax.legend(handles=list(handles), **kwargs)
+    # A legend inside the axes must not steer constrained layout: at small
+    # sizes one wider than its panel would collapse the whole layout.
+    drawn.set_in_layout(False)
 
 
 def line_handle(label: str, **style: Any) -> Line2D:
@@ -256,7 +275,7 @@ def save(fig: Figure, fmt: str, width: int, height: int) -> bytes:
         Image.fromarray(np.ascontiguousarray(rgba[..., :3])).save(buffer, format="png")
         return buffer.getvalue()
     if fmt == "svg":
-        fig.savefig(buffer, format="svg", metadata={"Date": None})
+        fig.savefig(buffer, format="svg", metadata={"Date": None})  # always 72 dpi
         return _svg_pixel_size(buffer.getvalue(), width, height)
     raise ValueError(f"Expected format 'png' or 'svg'; got {fmt!r}.")
 

@@ -2,13 +2,16 @@
 
 R red and r blue as in the report; thin grey segments join R to r at about
 twelve evenly spaced samples (the relative position rho = Q rbar), so the
-spiral of the MAV around the mothership reads at a glance.
+spiral of the MAV around the mothership reads at a glance.  Beside the 3D
+view, the top (x-y) and side (x-z) projections at equal scale, where a 3D
+perspective hides depth.
 """
 
 from __future__ import annotations
 
 import numpy as np
 from matplotlib.figure import Figure
+from matplotlib.gridspec import GridSpec
 from mpl_toolkits.mplot3d import Axes3D
 
 from core.result import AnalysisResult
@@ -19,8 +22,9 @@ LINKS = 12
 
 
 def draw(fig: Figure, result: AnalysisResult) -> None:
-    """Fill ``fig`` with one 3D axes showing R(t) and r(t) in GS components."""
-    ax: Axes3D = fig.add_subplot(1, 1, 1, projection="3d")
+    """Fill ``fig`` with R(t) and r(t) in GS components: 3D view and two projections."""
+    grid = fig.add_gridspec(2, 2, width_ratios=(1.75, 1.0))
+    ax: Axes3D = fig.add_subplot(grid[:, 0], projection="3d")
     ms = np.asarray(result.mothership.position, dtype=float)
     mav = result.mav.position_gs
     mav_data = np.ma.getdata(mav).astype(float)
@@ -29,7 +33,8 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
 
     ax.plot(ms[:, 0], ms[:, 1], ms[:, 2], color=style.MOTHERSHIP_COLOUR, linewidth=2.2)
     ax.plot(mav_plot[:, 0], mav_plot[:, 1], mav_plot[:, 2], color=style.MAV_COLOUR, linewidth=1.6)
-    for index in style.arrow_samples(len(ms), defined, LINKS):
+    links = style.arrow_samples(len(ms), defined, LINKS)
+    for index in links:
         segment = np.stack([ms[index], mav_data[index]])
         ax.plot(segment[:, 0], segment[:, 1], segment[:, 2], color="0.5", linewidth=0.9)
     ax.scatter(*ms[0], color=style.MOTHERSHIP_COLOUR, s=30, depthshade=False)
@@ -45,7 +50,8 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
             style.axis_label("z", style.LENGTH),
         ),
     )
-    style.equal_aspect_3d(ax, np.concatenate([ms, mav_data[defined]]))
+    points = np.concatenate([ms, mav_data[defined]])
+    style.equal_aspect_3d(ax, points)
     style.legend(
         ax,
         [
@@ -58,3 +64,30 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
         ],
         loc="upper left",
     )
+    _projections(fig, grid, ms, mav_plot, links)
+
+
+def _projections(
+    fig: Figure, grid: GridSpec, ms: np.ndarray, mav: np.ndarray, links: np.ndarray
+) -> None:
+    """Top (x-y) and side (x-z) views at equal scale."""
+    for row, (k, name) in enumerate(((1, "y"), (2, "z"))):
+        ax = fig.add_subplot(grid[row, 1])
+        ax.plot(ms[:, 0], ms[:, k], color=style.MOTHERSHIP_COLOUR, linewidth=1.8)
+        ax.plot(mav[:, 0], mav[:, k], color=style.MAV_COLOUR, linewidth=1.2)
+        for index in links:
+            ax.plot(
+                [ms[index, 0], mav[index, 0]],
+                [ms[index, k], mav[index, k]],
+                color="0.5",
+                linewidth=0.8,
+            )
+        ax.set_aspect("equal", adjustable="datalim")
+        view = "top view (x-y)" if name == "y" else "side view (x-z)"
+        style.style_axes(ax, title=f"{view}, {style.GS_FRAME}")
+        ax.set_xlabel(
+            style.axis_label("x", style.LENGTH), fontsize=style.font_size("axes.labelsize")
+        )
+        ax.set_ylabel(
+            style.axis_label(name, style.LENGTH), fontsize=style.font_size("axes.labelsize")
+        )

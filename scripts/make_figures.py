@@ -1,0 +1,80 @@
+"""Render the report's example figures into ``docs/figures/`` (PNG, 1200 x 800).
+
+Usage::
+
+    .venv/bin/python scripts/make_figures.py [--out docs/figures] [--width 1200 --height 800]
+
+The report's example (R = (t cos t, t sin 2t, t), rbar = (cos t, sin 2t, cos 2t),
+100 samples on [0, 2 pi]) gives ``frames``, ``kinematics``, ``trajectory`` and
+``comparison``.  ``examples/mav_data.txt`` (noisy samples of the same rbar)
+gives ``fit``, with the degrees chosen by AICc, and ``fit_report_degrees``
+with the report's degrees (4, 7, 2), whose quadratic cannot follow cos 2t.
+Each file is printed with its size.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+import numpy as np
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from core.analysis import analyze  # noqa: E402
+from core.columnar import read_columnar  # noqa: E402
+from core.examples import (  # noqa: E402
+    REPORT_MAV,
+    REPORT_MOTHERSHIP,
+    REPORT_SAMPLES,
+    REPORT_TIME_START,
+    REPORT_TIME_STOP,
+)
+from core.expression_trajectory import compile_trajectory  # noqa: E402
+from core.fitting import fit_polynomial  # noqa: E402
+from service.figures import render_figure  # noqa: E402
+from service.figures.fit import FitInput  # noqa: E402
+
+MAV_DATA = ROOT / "examples" / "mav_data.txt"
+REPORT_FIT_DEGREES = (4, 7, 2)
+"""The polynomial degrees the report fits to T, N and B (its section VII)."""
+
+
+def main(argv: list[str] | None = None) -> int:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=ROOT / "docs" / "figures")
+    parser.add_argument("--width", type=int, default=1200)
+    parser.add_argument("--height", type=int, default=800)
+    args = parser.parse_args(argv)
+    args.out.mkdir(parents=True, exist_ok=True)
+
+    times = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, REPORT_SAMPLES)
+    result = analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)
+    images: dict[str, bytes] = {}
+    for name in ("frames", "kinematics", "trajectory", "comparison"):
+        images[name] = render_figure(name, result, width=args.width, height=args.height)
+
+    if MAV_DATA.exists():
+        samples = read_columnar(MAV_DATA.read_bytes())
+        for file_name, degree in (("fit", "auto"), ("fit_report_degrees", REPORT_FIT_DEGREES)):
+            fitted = fit_polynomial(samples, degree)
+            images[file_name] = render_figure(
+                "fit", None, fit=FitInput(fitted, "mav"), width=args.width, height=args.height
+            )
+    else:
+        print(f"skipping fit: {MAV_DATA} not found", file=sys.stderr)
+
+    for file_name, image in images.items():
+        path = args.out / f"{file_name}.png"
+        path.write_bytes(image)
+        print(
+            f"{path.relative_to(ROOT) if path.is_relative_to(ROOT) else path}: "
+            f"{len(image) / 1000:.0f} kB"
+        )
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
