@@ -95,7 +95,11 @@ def _intrinsic_panels(axes: list[Axes], result: AnalysisResult) -> None:
         )
         ax.plot(result.time, first, label="transport theorem", **style.TRANSPORT_STYLE)
         ax.plot(result.time, second, label="direct differentiation", **style.DIRECT_STYLE)
-    style.legend(axes[0], loc="best")
+        shaded = style.shade_degenerate(ax, result, ["mothership", "mav_relative", "mav"])
+    handles, _ = axes[0].get_legend_handles_labels()
+    if shaded:
+        handles.append(style.line_handle("frame undefined", **style.UNDEFINED_HANDLE_STYLE))
+    style.legend(axes[0], handles, loc="best")
 
 
 def _component_panel(

@@ -64,9 +64,7 @@ def draw_rows(fig: Figure, result: AnalysisResult, rows: list[CurveRow]) -> None
             ax.plot(time, values, color=colour, linewidth=1.8, label=f"{symbol}(t)")
             handles, _ = ax.get_legend_handles_labels()
             if style.shade_degenerate(ax, result, [body]):
-                handles.append(
-                    style.line_handle("undefined (degenerate)", **style.UNDEFINED_HANDLE_STYLE)
-                )
+                handles.append(style.line_handle("frame undefined", **style.UNDEFINED_HANDLE_STYLE))
             if column == 0:
                 style.legend(ax, handles, loc="best")
 

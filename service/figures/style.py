@@ -144,15 +144,28 @@ def line_handle(label: str, **style: Any) -> Line2D:
     return Line2D([], [], label=label, **style)
 
 
-def shade_degenerate(ax: Axes, result: AnalysisResult, bodies: Sequence[str]) -> bool:
-    """Shade the time intervals where a quantity of ``bodies`` is undefined.
+FRAME_REASONS: tuple[str, ...] = ("zero_speed", "zero_curvature")
+"""Degeneracies that leave a Frenet frame undefined (an Euler-angle singularity does not)."""
 
-    Returns whether anything was shaded, so the caller can add it to a legend.
+
+def shade_degenerate(
+    ax: Axes,
+    result: AnalysisResult,
+    bodies: Sequence[str],
+    reasons: Sequence[str] = FRAME_REASONS,
+) -> bool:
+    """Shade the time intervals where the Frenet frame of ``bodies`` is undefined.
+
+    Each reported :class:`~core.result.DegenerateInterval` of one of
+    ``bodies`` for one of ``reasons`` becomes a grey band, half a time step
+    wider on each side so that a single sample shows.  Returns whether
+    anything was shaded, so the caller can add :data:`UNDEFINED_HANDLE_STYLE`
+    to its legend.
     """
     shaded = False
     step = float(np.median(np.diff(result.time))) if result.time.size > 1 else 0.0
     for interval in result.consistency.degenerate:
-        if interval.body in bodies:
+        if interval.body in bodies and interval.reason in reasons:
             ax.axvspan(
                 interval.start - step / 2,
                 interval.stop + step / 2,
@@ -264,7 +277,9 @@ def save(fig: Figure, fmt: str, width: int, height: int) -> bytes:
     The SVG's ``width`` and ``height`` attributes say ``"<width>px"`` and
     ``"<height>px"`` (matplotlib writes points, 72 per inch; its ``viewBox``
     is kept, so the drawing scales to the asked pixel size).  Timestamps and
-    the producing software are left out, so equal inputs give equal bytes.
+    the producing software are left out: equal inputs give equal PNG bytes.
+    SVG element ids stay random (matplotlib salts them from the global
+    ``svg.hashsalt`` rcParam, which this package leaves alone).
     """
     buffer = io.BytesIO()
     if fmt == "png":
