@@ -12,11 +12,11 @@ from fastapi.routing import APIRoute
 from service.middleware import BodySizeLimitMiddleware, RequestContextMiddleware
 from service.openapi_doc import build_openapi
 from service.problems import install_problem_handlers
-from service.routes import analyses, examples, health
+from service.routes import analyses, examples, figures, health
 from service.settings import Settings, get_settings
 from service.warmup import WarmUp
 
-ROUTERS: list[APIRouter] = [analyses.router, examples.router, health.router]
+ROUTERS: list[APIRouter] = [analyses.router, examples.router, figures.router, health.router]
 """Every router the app serves; a new resource module appends its router here."""
 
 DESCRIPTION = """\
@@ -29,8 +29,9 @@ with a consistency report. Start with `GET /v1/examples/report` and POST it to
 
 
 def operation_id(route: APIRoute) -> str:
-    """Stable operation ids: ``<tag>-<function name>``."""
-    return f"{route.tags[0]}-{route.name}"
+    """Stable operation ids: ``<first tag>-<function name>`` (``default`` if untagged)."""
+    tag = route.tags[0] if route.tags else "default"
+    return f"{tag}-{route.name}"
 
 
 class UnsteadyFramesApp(FastAPI):

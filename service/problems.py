@@ -41,7 +41,7 @@ from core.errors import (
     NoUsableSampleError,
     UnsteadyFramesError,
 )
-from service.schemas import UNION_TAGS
+from service.schemas import LIMIT_SETTINGS, UNION_TAGS
 
 PROBLEM_MEDIA_TYPE = "application/problem+json"
 PROBLEM_TYPE_BASE = "https://unsteady-frames.dev/problems/"
@@ -250,10 +250,16 @@ def field_path(loc: Sequence[int | str], skip: frozenset[str] = frozenset()) -> 
 
 def validation_errors(errors: Iterable[Mapping[str, Any]]) -> list[FieldError]:
     """Pydantic / FastAPI error dicts as :class:`FieldError` items."""
-    return [
-        FieldError(field_path(tuple(error.get("loc", ())), UNION_TAGS), str(error.get("msg")))
-        for error in errors
-    ]
+    issues = []
+    for error in errors:
+        loc = tuple(error.get("loc", ()))
+        message = str(error.get("msg"))
+        names = [part for part in loc if isinstance(part, str)]
+        setting = LIMIT_SETTINGS.get((names[-1], str(error.get("type")))) if names else None
+        if setting is not None:
+            message += f" (the limit {setting})"
+        issues.append(FieldError(field_path(loc, UNION_TAGS), message))
+    return issues
 
 
 def expression_problem(error: ExpressionError, position_field: str) -> ApiProblem:

@@ -146,7 +146,9 @@ class EulerAngles(_Doc):
     """3-1-3 (z-x-z) angles of G = R3(psi) R1(theta) R3(phi), rad."""
 
     phi: Scalars = Field(description="atan2(G31, -G32), rad; null where sin(theta) = 0.")
-    theta: Scalars = Field(description="arccos(G33), rad, in [0, pi].")
+    theta: Scalars = Field(
+        description="atan2(hypot(G31, G32), G33) = arccos(G33), rad, in [0, pi]."
+    )
     psi: Scalars = Field(description="atan2(G13, G23), rad; null where sin(theta) = 0.")
 
 

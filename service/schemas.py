@@ -127,6 +127,13 @@ def _time_kind(value: Any) -> str:
 UNION_TAGS = frozenset({"TimeRange", "TimeValues"})
 """Tags of the discriminated unions; left out of error field paths."""
 
+LIMIT_SETTINGS: dict[tuple[str, str], str] = {
+    ("samples", "less_than_equal"): "UNSTEADY_FRAMES_MAX_SAMPLES",
+    ("values", "too_long"): "UNSTEADY_FRAMES_MAX_SAMPLES",
+    ("position", "string_too_long"): "UNSTEADY_FRAMES_MAX_EXPRESSION_LENGTH",
+}
+"""(field name, pydantic error type) of a configurable limit -> its variable."""
+
 TimeGrid = Annotated[
     Annotated[TimeRange, Tag("TimeRange")] | Annotated[TimeValues, Tag("TimeValues")],
     Discriminator(_time_kind),

@@ -43,7 +43,11 @@ def fields(response: Any, status: int = 422) -> list[str]:
 
 def test_samples_over_the_default_limit(client: TestClient, no_work: None) -> None:
     body = {**REPORT_EXAMPLE, "time": {"start": 0, "stop": 1, "samples": 100_001}}
-    assert fields(client.post("/v1/analyses", json=body)) == ["time.samples"]
+    response = client.post("/v1/analyses", json=body)
+    assert fields(response) == ["time.samples"]
+    assert response.json()["errors"][0]["message"] == (
+        "Input should be less than or equal to 100000 (the limit UNSTEADY_FRAMES_MAX_SAMPLES)"
+    )
 
 
 def test_absurd_sample_count_is_rejected_without_allocation(
@@ -58,6 +62,13 @@ def test_samples_over_a_limit_set_in_code(small: TestClient, no_work: None) -> N
     response = small.post("/v1/analyses", json=body)
     assert fields(response) == ["time.samples"]
     assert response.json()["errors"][0]["message"] == "At most 50 samples; got 51"
+
+
+def test_time_values_over_the_default_limit(client: TestClient, no_work: None) -> None:
+    body = {**REPORT_EXAMPLE, "time": {"values": [0.0] * 100_001}}
+    response = client.post("/v1/analyses", json=body)
+    assert fields(response) == ["time.values"]
+    assert "UNSTEADY_FRAMES_MAX_SAMPLES" in response.json()["errors"][0]["message"]
 
 
 def test_time_values_over_a_limit_set_in_code(small: TestClient, no_work: None) -> None:
@@ -80,7 +91,9 @@ def test_left_out_time_over_a_limit_set_in_code(small: TestClient, no_work: None
 def test_expression_over_the_default_length(client: TestClient, no_work: None) -> None:
     long = "+".join(["t"] * 501)  # 1001 characters
     body = {**REPORT_EXAMPLE, "mav": {"position": [long, "0", "0"]}}
-    assert fields(client.post("/v1/analyses", json=body)) == ["mav.position[0]"]
+    response = client.post("/v1/analyses", json=body)
+    assert fields(response) == ["mav.position[0]"]
+    assert "UNSTEADY_FRAMES_MAX_EXPRESSION_LENGTH" in response.json()["errors"][0]["message"]
 
 
 def test_expression_over_a_length_set_in_code(small: TestClient, no_work: None) -> None:
