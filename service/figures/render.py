@@ -8,7 +8,7 @@ many threads at once.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Any, Literal, get_args
+from typing import Literal, get_args
 
 from matplotlib.figure import Figure
 
@@ -142,17 +142,18 @@ def render_figure(
         ``fit`` without ``fit`` data, or another figure without ``result``.
     """
     check_figure_request(name, fmt, width, height)
-    fig = style.new_figure(width, height)
     if name == "fit":
         if fit is None or (isinstance(fit, Sequence) and not fit):
             raise FigureInputError(
                 "The 'fit' figure needs data input (samples fitted to a trajectory); "
                 "this request has expressions only."
             )
+        fig = style.new_figure(width, height)
         fit_figure.draw(fig, fit)
     else:
         if result is None:
             raise FigureInputError(f"The {name!r} figure needs an analysis result.")
+        fig = style.new_figure(width, height)
         _DRAW[name](fig, result)
     return style.save(fig, fmt, width, height)
 
@@ -164,7 +165,7 @@ def media_type(fmt: str) -> str:
     return FORMATS[fmt]
 
 
-__all__: list[Any] = [
+__all__ = [
     "DEFAULT_HEIGHT",
     "DEFAULT_WIDTH",
     "FIGURE_DESCRIPTIONS",
