@@ -49,5 +49,7 @@ def analysis_csv(result: AnalysisResult, include: Collection[str] | None = None)
     # orjson writes the matrix as "[[a,b,null],[c,d,e]]" in shortest round-trip
     # form, with NaN as null: strip the brackets, rows become lines.
     encoded = orjson.dumps(table, option=orjson.OPT_SERIALIZE_NUMPY)
-    rows_text = encoded[2:-2].replace(b"],[", b"\r\n").replace(b"null", b"")
+    rows_text = encoded[2:-2].replace(b"],[", b"\r\n")
+    if np.isnan(table).any():
+        rows_text = rows_text.replace(b"null", b"")
     return ",".join(names).encode() + b"\r\n" + rows_text + b"\r\n"

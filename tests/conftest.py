@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 
 import pytest
 from fastapi.testclient import TestClient
@@ -11,7 +11,7 @@ from fastapi.testclient import TestClient
 from service.app import create_app
 
 
-def wait_ready(client: TestClient, timeout: float = 30.0) -> None:
+def _wait_ready(client: TestClient, timeout: float = 30.0) -> None:
     """Poll /readyz until the warm-up analysis is done (bounded)."""
     deadline = time.monotonic() + timeout
     while time.monotonic() < deadline:
@@ -26,3 +26,9 @@ def client() -> Iterator[TestClient]:
     """The app with default settings, lifespan run (one per test module)."""
     with TestClient(create_app(), raise_server_exceptions=False) as test_client:
         yield test_client
+
+
+@pytest.fixture(scope="session")
+def wait_ready() -> Callable[[TestClient], None]:
+    """``wait_ready(client)``: poll /readyz until 200 (30 s at most)."""
+    return _wait_ready

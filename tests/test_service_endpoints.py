@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Any
 
 import pytest
@@ -9,7 +10,6 @@ from fastapi.testclient import TestClient
 
 from service.app import create_app
 from service.schemas import REPORT_EXAMPLE
-from tests.conftest import wait_ready
 
 
 def test_healthz(client: TestClient) -> None:
@@ -19,7 +19,9 @@ def test_healthz(client: TestClient) -> None:
     assert response.headers["x-request-id"]
 
 
-def test_readyz_after_the_warm_up(client: TestClient) -> None:
+def test_readyz_after_the_warm_up(
+    client: TestClient, wait_ready: Callable[[TestClient], None]
+) -> None:
     wait_ready(client)
     assert client.get("/readyz").json() == {"status": "ready"}
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any
 
 import orjson
@@ -12,7 +12,6 @@ from fastapi.testclient import TestClient
 from service.app import create_app
 from service.schemas import MAX_PARAMETERS, REPORT_EXAMPLE
 from service.settings import Settings
-from tests.conftest import wait_ready
 
 
 @pytest.fixture
@@ -27,7 +26,7 @@ def no_work(monkeypatch: pytest.MonkeyPatch) -> None:
 
 
 @pytest.fixture(scope="module")
-def small() -> Iterator[TestClient]:
+def small(wait_ready: Callable[[TestClient], None]) -> Iterator[TestClient]:
     """An app with small limits set in code (checked by the runner, not the schema)."""
     settings = Settings(max_samples=50, max_expression_length=20, max_body_bytes=4000)
     with TestClient(create_app(settings)) as test_client:
