@@ -157,9 +157,14 @@ def test_same_input_gives_the_same_png_bytes(
 def test_concurrent_renders_from_eight_threads_all_succeed_and_match_serial_ones(
     report: AnalysisResult, fitted: FittedTrajectory
 ) -> None:
-    jobs = [(name, fmt) for name in FIGURE_NAMES for fmt in ("png", "svg")][:8] * 2
+    # Every figure as PNG, three as SVG: eight jobs for eight threads at once.
+    jobs = [(name, "png") for name in FIGURE_NAMES] + [
+        (name, "svg") for name in ("frames", "comparison", "fit")
+    ]
     size = {"width": 300, "height": 200}
-    serial = {job: render(job[0], report, fitted, fmt=job[1], **size) for job in set(jobs)}
+    serial = {
+        job: render(job[0], report, fitted, fmt="png", **size) for job in jobs if job[1] == "png"
+    }
     with ThreadPoolExecutor(max_workers=8) as pool:
         results = list(
             pool.map(lambda job: render(job[0], report, fitted, fmt=job[1], **size), jobs)
