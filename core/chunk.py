@@ -41,7 +41,7 @@ MAV_ORDER = 3  # rbar'' for the transport theorem, rbar''' for the torsion of rb
 def masked(values: FloatArray, valid: BoolArray) -> np.ma.MaskedArray:
     """``values`` (shape (N, ...)) masked where not ``valid`` (shape (N,)), data 0 there."""
     if valid.all():
-        return np.ma.MaskedArray(values, mask=np.zeros(values.shape, dtype=bool), copy=False)
+        return values.view(np.ma.MaskedArray)  # mask np.ma.nomask; the cheapest construction
     shape = valid.shape + (1,) * (values.ndim - 1)
     mask = np.broadcast_to(~valid.reshape(shape), values.shape)
     return np.ma.MaskedArray(np.where(mask, 0.0, values), mask=mask.copy())
@@ -222,11 +222,12 @@ def analyze_chunk(
     rotation = darboux_rotation(frame, *ms_regular[1:5])
     transport = transport_kinematics(ms_regular[:3], frame_q, rb[:3], rotation)
 
-    # Direct approach (math.md section 5): jets of r = R + Q rbar.
-    direct = direct_kinematics(ms_regular, rb[:3])
+    # Direct approach (math.md section 5): jets of T, N, B and of r = R + Q rbar.
+    frame_jets = frame_jet(ms_regular, order=2)
+    direct = direct_kinematics(ms_regular, rb[:3], frame_jets)
 
-    # Euler angles (math.md section 6) from the exact G and G' of a jet of the frame.
-    q_jet = frame_jet(ms_regular, order=1).derivatives_q()
+    # Euler angles (math.md section 6) from the exact G and G' of the frame's jet.
+    q_jet = frame_jets.derivatives_q()
     angles = euler_angles_313(np.swapaxes(q_jet[0], -1, -2), np.swapaxes(q_jet[1], -1, -2))
     regular_angles = ms_frame & (angles.sin_theta > degeneracy.EULER_SINE_TOL)
     omega_euler_gs = frenet_to_gs(q_jet[0], body_rates_313(angles))

@@ -75,6 +75,8 @@ class Run:
 
 def runs(mask: BoolArray, reason: str, body: str, offset: int = 0) -> list[Run]:
     """Maximal runs of True in ``mask`` (shape (N,)), indices shifted by ``offset``."""
+    if not mask.any():
+        return []
     padded = np.concatenate(([False], mask, [False])).astype(np.int8)
     edges = np.flatnonzero(np.diff(padded))
     return [

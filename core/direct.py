@@ -59,7 +59,9 @@ class DirectKinematics:
     acceleration_gs: FloatArray
 
 
-def direct_kinematics(mothership: FloatArray, rbar: FloatArray) -> DirectKinematics:
+def direct_kinematics(
+    mothership: FloatArray, rbar: FloatArray, frame: FrameJet | None = None
+) -> DirectKinematics:
     """Differentiate r = R + T rbar_T + N rbar_N + B rbar_B twice, exactly.
 
     Parameters
@@ -68,8 +70,11 @@ def direct_kinematics(mothership: FloatArray, rbar: FloatArray) -> DirectKinemat
         R to R'''' in GS components (the frame must be defined at every sample).
     rbar : ndarray, shape (3, N, 3)
         rbar, rbar', rbar'' in Frenet components.
+    frame : FrameJet, optional
+        ``frame_jet(mothership, order=2)``, when the caller has it already.
     """
-    frame = frame_jet(mothership, order=2)
+    if frame is None:
+        frame = frame_jet(mothership, order=2)
     rbar_jet = jets.from_derivatives(rbar[:3])
     position = jets.from_derivatives(mothership[:3])
     for axis, unit in enumerate((frame.tangent, frame.normal, frame.binormal)):
