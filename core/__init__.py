@@ -1,0 +1,50 @@
+"""Unsteady Frames numeric core: kinematics through a moving Frenet-Serret frame.
+
+Pure numpy, scipy and sympy; usable from a script::
+
+    import numpy as np
+    from core import analyze, compile_trajectory
+
+    mothership = compile_trajectory(["t*cos(t)", "t*sin(2*t)", "t"])  # GS components
+    mav = compile_trajectory(["cos(t)", "sin(2*t)", "cos(2*t)"])      # along T, N, B
+    result = analyze(mothership, mav, np.linspace(0, 2 * np.pi, 100))
+    result.mav.velocity_direct_gs        # (100, 3), GS components
+    result.consistency.velocity.max_rel  # transport theorem vs direct differentiation
+
+The mathematics is specified in the project's design notes (math.md).
+"""
+
+from core.analysis import analyze, check_consistency, iter_analysis
+from core.columnar import Samples, read_columnar, validate_samples
+from core.errors import (
+    DataError,
+    ExpressionError,
+    GridError,
+    NoUsableSampleError,
+    UnsteadyFramesError,
+)
+from core.expression_trajectory import ExpressionTrajectory, compile_trajectory
+from core.fitting import FittedTrajectory, fit_polynomial, fit_spline
+from core.result import AnalysisResult
+from core.trajectory import Trajectory
+
+__all__ = [
+    "AnalysisResult",
+    "DataError",
+    "ExpressionError",
+    "ExpressionTrajectory",
+    "FittedTrajectory",
+    "GridError",
+    "NoUsableSampleError",
+    "Samples",
+    "Trajectory",
+    "UnsteadyFramesError",
+    "analyze",
+    "check_consistency",
+    "compile_trajectory",
+    "fit_polynomial",
+    "fit_spline",
+    "iter_analysis",
+    "read_columnar",
+    "validate_samples",
+]
