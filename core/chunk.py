@@ -66,11 +66,30 @@ def _outside(trajectory: Trajectory, t: FloatArray) -> BoolArray:
 
 
 @dataclass(frozen=True)
-class Scales:
-    """Typical (RMS) speeds of R, rbar and r over the grid, for the zero-speed test."""
+class CurveScale:
+    """Typical (RMS) speed and acceleration of a curve over the grid."""
 
-    mothership: float
-    mav_relative: float
+    speed: float
+    acceleration: float
+
+    @classmethod
+    def of(cls, d: FloatArray, finite: BoolArray) -> CurveScale:
+        """Scale of a curve from its derivatives (>= 3, N, 3) at the finite samples."""
+        return cls(
+            degeneracy.typical_magnitude(d[1], finite),
+            degeneracy.typical_magnitude(d[2], finite),
+        )
+
+
+@dataclass(frozen=True)
+class Scales:
+    """Typical magnitudes over the grid, for the scale-aware degeneracy tests.
+
+    ``mav`` is the typical speed of the MAV's GS motion r(t).
+    """
+
+    mothership: CurveScale
+    mav_relative: CurveScale
     mav: float
 
     @classmethod
@@ -78,23 +97,21 @@ class Scales:
         """Scales from a sub-sample ``t`` (shape (M,)) of the grid."""
         ms, ms_finite = _evaluate(mothership, t, MOTHERSHIP_ORDER)
         rb, rb_finite = _evaluate(mav, t, 2)
-        ms_scale = degeneracy.typical_speed(ms[1], ms_finite)
-        frame_ok = _frame_defined(ms, ms_finite, ms_scale)
+        ms_scale = CurveScale.of(ms, ms_finite)
+        _, frame_ok = _classify(ms, ms_finite, ms_scale)
         usable = frame_ok & rb_finite
+        mav_scale = 0.0
         if usable.any():
             direct = direct_kinematics(substitute_benign(ms, ~frame_ok), rb)
-            mav_scale = degeneracy.typical_speed(direct.velocity_gs, usable)
-        else:
-            mav_scale = 0.0
-        return cls(ms_scale, degeneracy.typical_speed(rb[1], rb_finite), mav_scale)
+            mav_scale = degeneracy.typical_magnitude(direct.velocity_gs, usable)
+        return cls(ms_scale, CurveScale.of(rb, rb_finite), mav_scale)
 
 
-def _moving(d: FloatArray, finite: BoolArray, scale: float) -> BoolArray:
-    return finite & ~degeneracy.zero_speed(vec.norm(d[1]), scale)
-
-
-def _frame_defined(d: FloatArray, finite: BoolArray, scale: float) -> BoolArray:
-    return _moving(d, finite, scale) & ~degeneracy.collinear(d[1], d[2])
+def _classify(d: FloatArray, finite: BoolArray, scale: CurveScale) -> tuple[BoolArray, BoolArray]:
+    """(moving, curved): where T is defined, and where N and B are too."""
+    moving = finite & ~degeneracy.zero_speed(vec.norm(d[1]), scale.speed)
+    curved = moving & ~degeneracy.collinear(d[1], d[2], scale.acceleration)
+    return moving, curved
 
 
 def _curve(
@@ -201,16 +218,13 @@ def analyze_chunk(
     """
     ms, ms_finite = _evaluate(mothership, t, MOTHERSHIP_ORDER)
     rb, rb_finite = _evaluate(mav, t, MAV_ORDER)
-    if scales is None:  # the chunk is the whole grid: its own typical speeds
-        ms_scale = degeneracy.typical_speed(ms[1], ms_finite)
-        rb_scale = degeneracy.typical_speed(rb[1], rb_finite)
+    if scales is None:  # the chunk is the whole grid: its own typical magnitudes
+        ms_scale, rb_scale = CurveScale.of(ms, ms_finite), CurveScale.of(rb, rb_finite)
     else:
         ms_scale, rb_scale = scales.mothership, scales.mav_relative
 
-    ms_moving = _moving(ms, ms_finite, ms_scale)
-    ms_frame = ms_moving & ~degeneracy.collinear(ms[1], ms[2])
-    rb_moving = _moving(rb, rb_finite, rb_scale)
-    rb_curved = rb_moving & ~degeneracy.collinear(rb[1], rb[2])
+    ms_moving, ms_frame = _classify(ms, ms_finite, ms_scale)
+    rb_moving, rb_curved = _classify(rb, rb_finite, rb_scale)
     usable = ms_frame & rb_finite  # where the MAV's GS kinematics are defined
 
     # Rotating-frame approach (math.md section 4) on a copy of R's derivatives in
@@ -233,7 +247,7 @@ def analyze_chunk(
     omega_euler_gs = frenet_to_gs(q_jet[0], body_rates_313(angles))
 
     mav_scale = (
-        degeneracy.typical_speed(direct.velocity_gs, usable) if scales is None else scales.mav
+        degeneracy.typical_magnitude(direct.velocity_gs, usable) if scales is None else scales.mav
     )
     transport_motion, _ = _motion(
         transport.velocity_gs, transport.acceleration_gs, usable, mav_scale

@@ -6,9 +6,15 @@ Thresholds are scale-aware: invariant to the units of length and time.
   the curve over the grid (a sub-sample of it for long grids).
 - Zero curvature: the sine of the angle between X' and X'',
   ``|X' x X''| / (|X'| |X''|)``, is at most ``SINE_TOL`` (1 mrad, as SPICE
-  uses for two-vector frames).  ``X'' = 0`` counts as zero curvature.
+  uses for two-vector frames).  ``|X''|`` in that sine is floored at
+  ``ACCELERATION_RTOL * a_typ`` (RMS of ``|X''|`` over the grid), so an
+  acceleration that is negligible against the curve's own counts as zero
+  (a cubic's inflection, where X'' vanishes, included).
 - Euler singularity: ``sin(theta) <= EULER_SINE_TOL`` (B within 1 mrad of +-k),
   where phi and psi, and their rates, are undefined on their own.
+- Float range: a speed below ``TINY_SPEED`` or ``|X' x X''|`` below
+  ``TINY_CROSS`` also counts as zero, since the frame's derivatives divide by
+  their cubes and squares, which float64 cannot hold there.
 
 Near these points Frenet quantities lose precision as 1 / sine; at the
 thresholds the loss is about three digits, which keeps the two derivative
@@ -28,39 +34,45 @@ from core.trajectory import FloatArray
 SPEED_RTOL = 1e-6
 SINE_TOL = 1e-3
 EULER_SINE_TOL = 1e-3
+ACCELERATION_RTOL = 1e-6
+TINY_SPEED = 1e-100
+TINY_CROSS = 1e-150
 
 BoolArray = NDArray[np.bool_]
 
 
-def typical_speed(velocity: FloatArray, usable: BoolArray) -> float:
-    """RMS of ``|velocity|`` over the usable samples; 0.0 when there are none.
+def typical_magnitude(vectors: FloatArray, usable: BoolArray) -> float:
+    """RMS of ``|vectors|`` over the usable samples; 0.0 when there are none.
 
     Parameters
     ----------
-    velocity : ndarray, shape (N, 3)
+    vectors : ndarray, shape (N, 3)
     usable : ndarray of bool, shape (N,)
     """
     if not usable.any():
         return 0.0
-    return float(np.sqrt(np.mean(vec.dot(velocity[usable], velocity[usable]))))
+    return float(np.sqrt(np.mean(vec.dot(vectors[usable], vectors[usable]))))
 
 
 def zero_speed(speed: FloatArray, speed_scale: float) -> BoolArray:
-    """Samples whose speed is at most ``SPEED_RTOL * speed_scale``; shape (N,)."""
-    return np.asarray(speed <= SPEED_RTOL * speed_scale)
+    """Samples whose speed is at most ``SPEED_RTOL * speed_scale`` (or ``TINY_SPEED``)."""
+    return np.asarray(speed <= max(SPEED_RTOL * speed_scale, TINY_SPEED))
 
 
-def collinear(d1: FloatArray, d2: FloatArray) -> BoolArray:
-    """Samples where X' and X'' are within ``SINE_TOL`` rad of parallel (or X'' = 0).
+def collinear(d1: FloatArray, d2: FloatArray, acceleration_scale: float) -> BoolArray:
+    """Samples where X' and X'' are within ``SINE_TOL`` rad of parallel, or X'' negligible.
 
     Parameters
     ----------
     d1, d2 : ndarray, shape (N, 3)
         X' and X''.
+    acceleration_scale : float
+        Typical |X''| over the grid.
     """
     cross_norm = vec.norm(vec.cross(d1, d2))
-    scale = vec.norm(d1) * vec.norm(d2)
-    return np.asarray(cross_norm <= SINE_TOL * scale)
+    floor = ACCELERATION_RTOL * acceleration_scale
+    reference = vec.norm(d1) * np.maximum(vec.norm(d2), floor)
+    return np.asarray((cross_norm <= SINE_TOL * reference) | (cross_norm <= TINY_CROSS))
 
 
 @dataclass(frozen=True)

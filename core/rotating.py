@@ -57,14 +57,15 @@ def darboux_rotation(
     s_rate = frame.tangential_acceleration
     c_rate = vec.cross(d1, d3)  # c' = X' x X''' (X'' x X'' = 0)
     c_dot_c_rate = vec.dot(c, c_rate)
-    c_dot_d3 = vec.dot(c, d3)
 
     s_kappa = c_norm / s**2
     s_tau = s * frame.torsion
     s_kappa_rate = c_dot_c_rate / (c_norm * s**2) - 2.0 * c_norm * s_rate / s**3
-    tau_rate = (
-        (vec.dot(c_rate, d3) + vec.dot(c, d4)) * c_norm**2 - 2.0 * c_dot_d3 * c_dot_c_rate
-    ) / c_norm**4
+    # math.md's tau' = ((c'.X''' + c.X'''') |c|^2 - 2 (c.X''') (c.c')) / |c|^4, written
+    # with tau = (c.X''') / |c|^2 so that no |c|^4 (which underflows early) is formed.
+    tau_rate = (vec.dot(c_rate, d3) + vec.dot(c, d4) - 2.0 * frame.torsion * c_dot_c_rate) / (
+        c_norm**2
+    )
     s_tau_rate = s_rate * frame.torsion + s * tau_rate
 
     tangent, binormal = frame.tangent, frame.binormal

@@ -2,9 +2,11 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import sympy as sp
-from hypothesis import HealthCheck, given, settings
+from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 from sympy_reference import SympyTrajectory, T
 
@@ -26,8 +28,17 @@ def smooth_component(draw):
 smooth_curve = st.lists(smooth_component(), min_size=3, max_size=3)
 
 
-@settings(max_examples=25, deadline=None, suppress_health_check=[HealthCheck.too_slow])
+TINY = 6.37701540013412e-134  # found by hypothesis: curvature far below float64's comfort
+
+
+@settings(
+    max_examples=int(os.environ.get("PROPERTY_EXAMPLES", "25")),
+    deadline=None,
+    suppress_health_check=[HealthCheck.too_slow],
+)
 @given(mothership=smooth_curve, rbar=smooth_curve)
+@example(mothership=[T**3, T, TINY * T**2 + 0.75 * T], rbar=[sp.Integer(1), 0 * T, 0 * T])
+@example(mothership=[0 * T, TINY * T**3, T], rbar=[0 * T, 0 * T, 0 * T])
 def test_transport_and_direct_agree_wherever_the_frame_is_defined(mothership, rbar):
     t = np.linspace(-2.0, 2.0, 41)
     try:
