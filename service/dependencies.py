@@ -28,6 +28,16 @@ async def require_json_body(request: Request) -> None:
     raise ApiProblem(UNSUPPORTED_MEDIA_TYPE, message, [FieldError("header.content-type", message)])
 
 
+async def require_multipart_body(request: Request) -> None:
+    """415 unless the body is declared ``multipart/form-data`` (an upload)."""
+    declared = request.headers.get("content-type", "")
+    if declared.split(";")[0].strip().lower() == "multipart/form-data":
+        return
+    what = f"'{declared}'" if declared else "no Content-Type"
+    message = f"Expected Content-Type multipart/form-data (an upload); got {what}."
+    raise ApiProblem(UNSUPPORTED_MEDIA_TYPE, message, [FieldError("header.content-type", message)])
+
+
 async def response_media_type(request: Request) -> str:
     """JSON or CSV, from the ``Accept`` header; 406 when it allows neither."""
     accept = request.headers.get("accept")

@@ -81,27 +81,41 @@ class RequestContextMiddleware:
             await response(scope, receive, send_with_id)
 
 
-class BodySizeLimitMiddleware:
-    """Reject bodies over ``max_body_bytes`` with 413, before anything parses them.
+def is_multipart(scope: Scope) -> bool:
+    """Whether the request declares a ``multipart/form-data`` body (an upload)."""
+    declared = _header(scope, b"content-type") or ""
+    return declared.split(";")[0].strip().lower() == "multipart/form-data"
 
-    A declared ``Content-Length`` over the limit is answered at once, without
+
+class BodySizeLimitMiddleware:
+    """Reject bodies over the limit with 413, before anything parses them.
+
+    The limit is ``max_body_bytes``, or ``max_multipart_bytes`` for a
+    ``multipart/form-data`` upload (large enough for its files to reach the
+    route, which checks each against its own limit and names the file).  A
+    declared ``Content-Length`` over the limit is answered at once, without
     reading; otherwise the body is read chunk by chunk, counting, and the
     request is refused as soon as the count passes the limit (chunked uploads
     and lying clients included).  An accepted body is handed on unchanged.
     """
 
-    def __init__(self, app: ASGIApp, max_body_bytes: int) -> None:
+    def __init__(
+        self, app: ASGIApp, max_body_bytes: int, max_multipart_bytes: int | None = None
+    ) -> None:
         self.app = app
         self.max_body_bytes = max_body_bytes
+        self.max_multipart_bytes = max_multipart_bytes or max_body_bytes
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
-        limit = self.max_body_bytes
+        multipart = is_multipart(scope)
+        limit = self.max_multipart_bytes if multipart else self.max_body_bytes
         declared = _header(scope, b"content-length")
         if declared is not None and declared.isdigit() and int(declared) > limit:
-            await self._reject(scope, receive, send, f"The body is {int(declared)} bytes")
+            what = f"The body is {int(declared)} bytes"
+            await self._reject(scope, receive, send, what, multipart)
             return
         body = bytearray()
         while True:
@@ -110,7 +124,8 @@ class BodySizeLimitMiddleware:
                 return
             body += message.get("body", b"")
             if len(body) > limit:
-                await self._reject(scope, receive, send, f"The body is over {limit} bytes")
+                what = f"The body is over {limit} bytes"
+                await self._reject(scope, receive, send, what, multipart)
                 return
             if not message.get("more_body", False):
                 break
@@ -125,8 +140,19 @@ class BodySizeLimitMiddleware:
 
         await self.app(scope, replay, send)
 
-    async def _reject(self, scope: Scope, receive: Receive, send: Send, what: str) -> None:
-        message = f"{what}; the limit is {self.max_body_bytes} (UNSTEADY_FRAMES_MAX_BODY_BYTES)."
+    async def _reject(
+        self, scope: Scope, receive: Receive, send: Send, what: str, multipart: bool
+    ) -> None:
+        if multipart:
+            message = (
+                f"{what}; the limit of a multipart upload is {self.max_multipart_bytes} "
+                "(twice UNSTEADY_FRAMES_MAX_UPLOAD_BYTES plus UNSTEADY_FRAMES_MAX_BODY_BYTES "
+                "and 64 KiB for the framing)."
+            )
+        else:
+            message = (
+                f"{what}; the limit is {self.max_body_bytes} (UNSTEADY_FRAMES_MAX_BODY_BYTES)."
+            )
         response = problem_response(
             scope,
             BODY_TOO_LARGE,

@@ -15,7 +15,12 @@ One shape everywhere, ``Content-Type: application/problem+json``::
 
 ``errors`` is always present (empty when the problem concerns no field);
 ``column`` appears in an item only when the problem has a position inside the
-field's text (1-based; expressions).  ``type`` is ``about:blank`` for plain
+field's text (1-based: the character of an expression, the cell of a data
+file's row), and ``line`` (1-based) only for text with lines (an uploaded
+file, the ``request`` form field)::
+
+    {"field": "mav_file", "line": 7, "column": 3,
+     "message": "expected a number, got 'abc'"}  ``type`` is ``about:blank`` for plain
 HTTP errors (404, 405, 500) and one of :data:`PROBLEM_KINDS` otherwise.
 """
 
@@ -93,7 +98,10 @@ NO_USABLE_SAMPLE = ProblemKind(
     "The mothership's frame is undefined at every sample (it stops or moves straight).",
 )
 INVALID_DATA = ProblemKind(
-    "invalid-data", 422, "Invalid trajectory data", "Sampled trajectory data could not be used."
+    "invalid-data",
+    422,
+    "Invalid trajectory data",
+    "Sampled trajectory data could not be read or fitted; `line` and `column` point at it.",
 )
 NON_FINITE_RESULT = ProblemKind(
     "non-finite-result",
@@ -108,13 +116,20 @@ BODY_TOO_LARGE = ProblemKind(
     "body-too-large",
     413,
     "Request body too large",
-    "The body exceeds UNSTEADY_FRAMES_MAX_BODY_BYTES; nothing was parsed.",
+    "The body exceeds UNSTEADY_FRAMES_MAX_BODY_BYTES (a multipart upload: twice "
+    "UNSTEADY_FRAMES_MAX_UPLOAD_BYTES plus UNSTEADY_FRAMES_MAX_BODY_BYTES); nothing was parsed.",
+)
+FILE_TOO_LARGE = ProblemKind(
+    "file-too-large",
+    413,
+    "Uploaded file too large",
+    "An uploaded file exceeds UNSTEADY_FRAMES_MAX_UPLOAD_BYTES; `field` names it.",
 )
 UNSUPPORTED_MEDIA_TYPE = ProblemKind(
     "unsupported-media-type",
     415,
     "Unsupported media type",
-    "The body is not sent as application/json.",
+    "The body is not sent as application/json (uploads: multipart/form-data).",
 )
 NOT_ACCEPTABLE = ProblemKind(
     "not-acceptable",
@@ -142,6 +157,7 @@ PROBLEM_KINDS: tuple[ProblemKind, ...] = (
     NON_FINITE_RESULT,
     UNPROCESSABLE,
     BODY_TOO_LARGE,
+    FILE_TOO_LARGE,
     UNSUPPORTED_MEDIA_TYPE,
     NOT_ACCEPTABLE,
     NOT_READY,
@@ -153,19 +169,33 @@ PROBLEM_KINDS: tuple[ProblemKind, ...] = (
 class FieldError:
     """One problem with one field of the request.
 
-    ``field`` is a path into the body (``mav.position[1]``, ``time.samples``);
+    ``field`` is a path into the body (``mav.position[1]``, ``time.samples``)
+    or a form field (``mav_file``, ``request.mav.fit``); ``line`` and
     ``column`` the 1-based position inside the field's text, when known.
     """
 
     field: str
     message: str
     column: int | None = None
+    line: int | None = None
 
     def as_json(self) -> dict[str, Any]:
-        item: dict[str, Any] = {"field": self.field, "message": self.message}
+        item: dict[str, Any] = {"field": self.field}
+        if self.line is not None:
+            item["line"] = self.line
         if self.column is not None:
             item["column"] = self.column
+        item["message"] = self.message
         return item
+
+    def where(self) -> str:
+        """``" (line 7, column 3)"``, or the part of it that is known, or ``""``."""
+        parts = [
+            f"{name} {value}"
+            for name, value in (("line", self.line), ("column", self.column))
+            if value is not None
+        ]
+        return f" ({', '.join(parts)})" if parts else ""
 
 
 class ApiProblem(Exception):
@@ -224,8 +254,7 @@ def summarize(errors: Sequence[FieldError]) -> str:
     if not errors:
         return "The request is invalid."
     first = errors[0]
-    where = f" (column {first.column})" if first.column is not None else ""
-    text = f"{first.field}: {first.message}{where}"
+    text = f"{first.field}: {first.message}{first.where()}"
     return text if len(errors) == 1 else f"{len(errors)} problems; the first: {text}"
 
 
@@ -248,18 +277,35 @@ def field_path(loc: Sequence[int | str], skip: frozenset[str] = frozenset()) -> 
     return text or "body"
 
 
-def validation_errors(errors: Iterable[Mapping[str, Any]]) -> list[FieldError]:
-    """Pydantic / FastAPI error dicts as :class:`FieldError` items."""
+def validation_errors(
+    errors: Iterable[Mapping[str, Any]], prefix: tuple[str, ...] = ()
+) -> list[FieldError]:
+    """Pydantic / FastAPI error dicts as :class:`FieldError` items.
+
+    ``prefix`` goes before each location: ``("request",)`` for a body that
+    came in the ``request`` form field of an upload.
+    """
     issues = []
     for error in errors:
-        loc = tuple(error.get("loc", ()))
+        loc = prefix + tuple(error.get("loc", ()))
         message = str(error.get("msg"))
-        names = [part for part in loc if isinstance(part, str)]
-        setting = LIMIT_SETTINGS.get((names[-1], str(error.get("type")))) if names else None
+        setting = _limit_setting(loc, str(error.get("type")))
         if setting is not None:
             message += f" (the limit {setting})"
         issues.append(FieldError(field_path(loc, UNION_TAGS), message))
     return issues
+
+
+def _limit_setting(loc: Sequence[int | str], kind: str) -> str | None:
+    """The variable of a configurable limit the error is about (see LIMIT_SETTINGS)."""
+    names = [part for part in loc if isinstance(part, str) and part not in UNION_TAGS]
+    if not names:
+        return None
+    if len(names) >= 2 and isinstance(loc[-1], str):  # the field itself, not one of its items
+        setting = LIMIT_SETTINGS.get((".".join(names[-2:]), kind))
+        if setting is not None:
+            return setting
+    return LIMIT_SETTINGS.get((names[-1], kind))
 
 
 def expression_problem(error: ExpressionError, position_field: str) -> ApiProblem:
@@ -280,8 +326,8 @@ def _core_problem(error: UnsteadyFramesError) -> ApiProblem:
         issue = FieldError("mothership.position", str(error))
         return ApiProblem(NO_USABLE_SAMPLE, str(error), [issue])
     if isinstance(error, DataError):
-        issue = FieldError("data", error.message, error.column)
-        return ApiProblem(INVALID_DATA, str(error), [issue])
+        issue = FieldError("data", error.message, error.column, error.line)
+        return ApiProblem(INVALID_DATA, summarize([issue]), [issue])
     return ApiProblem(UNPROCESSABLE, str(error))
 
 

@@ -196,12 +196,16 @@ class Orthonormality(_Doc):
 
 
 class DegenerateInterval(_Doc):
-    """A run of consecutive samples where something is undefined."""
+    """A run of consecutive samples where something is undefined, or extrapolated."""
 
     start: float | None = Field(description="Time of the first affected sample.")
     stop: float | None = Field(description="Time of the last affected sample (inclusive).")
     reason: str = Field(
-        description="zero_speed, zero_curvature, euler_singularity (or extrapolated, for data)."
+        description=(
+            "zero_speed, zero_curvature, euler_singularity; or extrapolated: the samples lie "
+            "outside a fitted body's data time range, so its fit is extrapolated there (the "
+            "values are computed, not null)."
+        )
     )
     body: str = Field(description="mothership, mav_relative or mav.")
     samples: int = Field(description="Number of affected samples.")
@@ -223,16 +227,90 @@ class Consistency(_Doc):
     tolerance: float | None = Field(description="Relative tolerance of the exact comparisons.")
     consistent: bool = Field(description="Every comparison passed.")
     degenerate: list[DegenerateInterval] = Field(
-        description="Where something is undefined; those samples are null and not compared."
+        description=(
+            "Where something is undefined (those samples are null and not compared) or a "
+            "fit is extrapolated (reason extrapolated; those samples keep their values)."
+        )
     )
-    warnings: list[str] = Field(description="Checks skipped or caveats, for a person.")
+    warnings: list[str] = Field(
+        description=(
+            "Checks skipped or caveats, for a person: extrapolated fits, fits whose degree "
+            "is too low for the derivatives they feed."
+        )
+    )
+
+
+class DegreeSelection(_Doc):
+    """How an automatic polynomial degree was chosen."""
+
+    criterion: Literal["AICc"] = Field(description="The corrected Akaike information criterion.")
+    scores: dict[str, float] = Field(
+        description="The criterion for each candidate degree (keys are the degrees); lower wins."
+    )
+    chosen: int = Field(description="The degree with the lowest score.")
+
+
+class ComponentFit(_Doc):
+    """What was fitted to one component and how well it fits.
+
+    Rebuild a polynomial with `numpy.polynomial.Polynomial(coefficients,
+    domain=domain, window=window)`, a spline with
+    `scipy.interpolate.BSpline(knots, coefficients, degree)`.
+    """
+
+    component: int = Field(description="0, 1 or 2: x, y, z (mothership) or T, N, B (MAV).")
+    method: Literal["polynomial", "spline"] = Field(description="How it was fitted.")
+    degree: int = Field(description="The polynomial's degree, or the spline's degree k.")
+    smoothing: float | None = Field(
+        description="Spline: the smoothing factor s (allowed sum of squared residuals, length^2)."
+    )
+    noise_sigma: float | None = Field(
+        description="Spline with automatic smoothing: the noise level estimated (length)."
+    )
+    coefficients: list[float] = Field(
+        description="Polynomial coefficients in the window variable (lowest order first), "
+        "or B-spline coefficients."
+    )
+    domain: list[float] | None = Field(
+        description="Polynomial: the time interval mapped onto the window (time)."
+    )
+    window: list[float] | None = Field(description="Polynomial: the scaled variable's interval.")
+    knots: list[float] | None = Field(description="Spline: the full knot vector (time).")
+    n_knots: int | None = Field(description="Spline: number of knots.")
+    rms_residual: float = Field(description="Root mean square of y - fit(t) (length).")
+    max_residual: float = Field(description="Largest |y - fit(t)| (length).")
+    r_squared: float | None = Field(description="1 - RSS/TSS; null when the component is constant.")
+    n_points: int = Field(description="Number of samples fitted.")
+    time_range: list[float] = Field(description="[t_min, t_max] of the samples (time).")
+    selection: DegreeSelection | None = Field(
+        description="For an automatic degree, the scores of all candidates; else null."
+    )
+    notes: list[str] = Field(description="What the fitting routine warned about.")
+
+
+class FitReport(_Doc):
+    """The fits of one body's three components."""
+
+    components: list[ComponentFit] = Field(description="One per component, in order 0, 1, 2.")
+
+
+class Fits(_Doc):
+    """The fit of each body given as samples (a body given as expressions is absent)."""
+
+    mothership: FitReport | SkipJsonSchema[None] = Field(
+        None, description="The mothership's fit, GS x, y, z components."
+    )
+    mav: FitReport | SkipJsonSchema[None] = Field(
+        None, description="The MAV's fit, components along the mothership's T, N, B."
+    )
 
 
 class AnalysisResponse(_Doc):
     """Every series on the time grid, and the consistency report.
 
     All lists of series have one entry per sample of ``time``.  A group left
-    out by ``include`` is absent.
+    out by ``include`` is absent; ``fit`` is present only when a body is given
+    as samples.
     """
 
     time: list[float] = Field(description="Sample times (time units).")
@@ -241,6 +319,7 @@ class AnalysisResponse(_Doc):
     mav: MavKinematics | SkipJsonSchema[None] = None
     frame_motion: FrameMotion | SkipJsonSchema[None] = None
     consistency: Consistency | SkipJsonSchema[None] = None
+    fit: Fits | SkipJsonSchema[None] = None
 
 
 class ProblemField(_Doc):
@@ -248,13 +327,21 @@ class ProblemField(_Doc):
 
     field: str = Field(
         description=(
-            "Path into the body, e.g. mav.position[1], time.samples; body for the whole "
-            "body; header.<name> for a header."
+            "Path into the body, e.g. mav.position[1], time.samples, mav.samples.t[9]; body "
+            "for the whole body; header.<name> for a header; for an upload, the form field "
+            "(mav_file, mothership_file, request, or request.<path> inside it)."
         )
     )
     message: str = Field(description="What is wrong with it.")
+    line: int | SkipJsonSchema[None] = Field(
+        None, description="1-based line in the field's text (an uploaded file, the request field)."
+    )
     column: int | SkipJsonSchema[None] = Field(
-        None, description="1-based position in the field's text (expressions)."
+        None,
+        description=(
+            "1-based position in the field's text: the character of an expression, the "
+            "cell of a file's row (1 the time, 2 to 4 the components)."
+        ),
     )
 
 

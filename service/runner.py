@@ -1,23 +1,47 @@
 """The one call every route makes: a validated request in, a core result out.
 
 ``run_analysis`` turns the request's lists into numpy arrays and trajectories
-and calls :func:`core.analysis.analyze`; it does no maths of its own.
-Figures and uploads reuse it, so it owns the mapping of core errors to
-field-level problems (``mav.position[1]``, ``time``).
+(compiled expressions, or fits of sampled data) and calls
+:func:`core.analysis.analyze`; it does no maths of its own.  Figures and
+uploads reuse it, so it owns the mapping of core errors to field-level
+problems (``mav.position[1]``, ``mav.samples.t[9]``, ``mav_file``, ``time``).
+
+Rules for data input (documented in the schema and the README):
+
+- **Time grid left out**: the data's own times, the MAV's when the MAV is
+  given as samples, else the mothership's; the report's grid when neither is.
+- **Outside the data's time range**: not rejected.  The fit is extrapolated,
+  and the core flags each run of such samples in ``consistency.degenerate``
+  (reason ``extrapolated``) with a warning.
+- **Degree too low** for the derivatives a body feeds (the mothership's 4th,
+  the MAV's 2nd): a warning per component in ``consistency.warnings``.
 """
 
 from __future__ import annotations
 
+import dataclasses
+import re
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+
 import numpy as np
 
 from core.analysis import analyze
-from core.errors import ExpressionError, GridError, NoUsableSampleError
+from core.errors import DataError, ExpressionError, GridError, NoUsableSampleError
 from core.examples import REPORT_SAMPLES, REPORT_TIME_START, REPORT_TIME_STOP
 from core.expression_trajectory import compile_trajectory
 from core.expressions import ExpressionLimits, check_parameters
+from core.fitting import (
+    NEEDED_ORDER,
+    FittedTrajectory,
+    derivative_warnings,
+    fit_polynomial,
+    fit_spline,
+)
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
 from service.problems import (
+    INVALID_DATA,
     INVALID_EXPRESSION,
     INVALID_TIME_GRID,
     NO_USABLE_SAMPLE,
@@ -27,14 +51,42 @@ from service.problems import (
     expression_problem,
     summarize,
 )
-from service.schemas import AnalysisRequest, BodyInput, TimeRange, TimeValues
+from service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange, TimeValues
 from service.settings import Settings
 
 _BODY_FIELDS = {"mothership": "mothership", "mav_relative": "mav", "mav": "mav"}
 """Core body names (``DegenerateInterval.body``) -> request fields."""
 
+BODIES = ("mothership", "mav")
+"""The request's bodies, in request (and response) order."""
 
-def run_analysis(request: AnalysisRequest, settings: Settings) -> AnalysisResult:
+_ENTRY = re.compile(r"^(?:t|position)(?:\[\d+\])+")
+"""The JSON entry a :func:`core.columnar.validate_samples` message starts with."""
+_COMPONENT = re.compile(r"^component ([123]) ")
+"""The 1-based component a fitting message starts with."""
+
+
+@dataclass(frozen=True)
+class RunResult(AnalysisResult):
+    """An :class:`~core.result.AnalysisResult` and the fits it was made from.
+
+    It is an AnalysisResult (every figure and encoder takes it as one), with
+    the fit's derivative warnings already in ``consistency.warnings``.
+
+    Attributes
+    ----------
+    fits : mapping of str to FittedTrajectory
+        The trajectory fitted to each body given as samples, keyed
+        ``"mothership"`` and ``"mav"`` (only those, in that order); empty
+        when both are expressions.  Each carries its ``samples``,
+        ``residuals`` (N, 3) and ``report``.  Components: GS x, y, z for the
+        mothership, along the mothership's T, N, B for the MAV.
+    """
+
+    fits: Mapping[str, FittedTrajectory] = field(default_factory=dict)
+
+
+def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
     """Analyse one request.
 
     Parameters
@@ -45,11 +97,16 @@ def run_analysis(request: AnalysisRequest, settings: Settings) -> AnalysisResult
         The app's limits; checked again here (the schema's come from the
         environment at import time and may differ for an app built in code).
 
+    Returns
+    -------
+    RunResult
+        The core's result with ``fits`` for the bodies given as samples.
+
     Raises
     ------
     ApiProblem
-        422, naming the field: a limit exceeded, an invalid expression, an
-        unusable time grid, or no usable sample.
+        422, naming the field: a limit exceeded, an invalid expression,
+        invalid or unfittable data, an unusable time grid, or no usable sample.
     """
     check_limits(request, settings)
     try:
@@ -57,32 +114,107 @@ def run_analysis(request: AnalysisRequest, settings: Settings) -> AnalysisResult
     except ExpressionError as exc:
         issue = FieldError("parameters", exc.message)
         raise ApiProblem(INVALID_EXPRESSION, summarize([issue]), [issue]) from exc
+    fits = fit_bodies(request, settings)
     limits = ExpressionLimits(max_length=settings.max_expression_length)
-    mothership = _trajectory(request.mothership, "mothership", request, limits)
-    mav = _trajectory(request.mav, "mav", request, limits)
-    times = time_grid(request)
+    mothership: Trajectory = (
+        fits["mothership"]
+        if "mothership" in fits
+        else _trajectory(request.mothership, "mothership", request, limits)
+    )
+    mav: Trajectory = (
+        fits["mav"] if "mav" in fits else _trajectory(request.mav, "mav", request, limits)
+    )
+    times = time_grid(request, fits)
     try:
-        return analyze(mothership, mav, times)
+        result = analyze(mothership, mav, times)
     except GridError as exc:
         issue = FieldError("time", str(exc))
         raise ApiProblem(INVALID_TIME_GRID, summarize([issue]), [issue]) from exc
     except NoUsableSampleError as exc:
-        issues = [_reason_issue(reason) for reason in exc.reasons] or [
-            FieldError("mothership.position", str(exc))
+        issues = [_reason_issue(reason, request) for reason in exc.reasons] or [
+            FieldError(_source_field(request, "mothership"), str(exc))
         ]
         raise ApiProblem(NO_USABLE_SAMPLE, str(exc), issues) from exc
+    return _with_fits(result, fits)
+
+
+def fit_bodies(request: AnalysisRequest, settings: Settings) -> dict[str, FittedTrajectory]:
+    """Fit every body given as samples, without analysing.
+
+    For callers that need the fits alone (a figure of the data and its
+    fit); :func:`run_analysis` calls it too.
+
+    Returns
+    -------
+    dict of str to FittedTrajectory
+        Keyed ``"mothership"``, ``"mav"`` (only the bodies given as samples).
+
+    Raises
+    ------
+    ApiProblem
+        422 ``invalid-data`` naming the entry (``mav.samples.t[9]``) or the
+        uploaded file (``mav_file``, with the column of the component that
+        has too few points for its degree).
+    """
+    fits = {}
+    for name in BODIES:
+        body: BodyInput = getattr(request, name)
+        if body.samples is not None:
+            fits[name] = _fit(body, name, settings)
+    return fits
+
+
+def _fit(body: BodyInput, name: str, settings: Settings) -> FittedTrajectory:
+    assert body.samples is not None
+    source = body.samples.source
+    where = source or f"{name}.samples"
+    try:
+        samples = body.samples.to_samples(settings.max_data_rows)
+    except DataError as exc:
+        entry = _ENTRY.match(exc.message)
+        field_name = f"{where}.{entry.group(0)}" if entry and source is None else where
+        raise _data_problem(FieldError(field_name, exc.message, exc.column, exc.line)) from exc
+    options = body.fit or FitOptions()
+    try:
+        if options.method == "spline":
+            return fit_spline(samples, degree=options.spline_degree, smoothing=options.smoothing)
+        return fit_polynomial(samples, options.degree, max_degree=options.max_degree)
+    except DataError as exc:
+        component = _COMPONENT.match(exc.message)
+        # In a file, component j (1-based) is the column after the time: j + 1.
+        column = int(component.group(1)) + 1 if component and source is not None else None
+        raise _data_problem(FieldError(where, exc.message, column)) from exc
+
+
+def _data_problem(issue: FieldError) -> ApiProblem:
+    return ApiProblem(INVALID_DATA, summarize([issue]), [issue])
+
+
+def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> RunResult:
+    """The result with ``fits`` and the fits' derivative warnings."""
+    consistency = result.consistency
+    extra = [
+        message
+        for name, fitted in fits.items()
+        for message in derivative_warnings(fitted.report, NEEDED_ORDER[name], name)
+    ]
+    if extra:
+        consistency = dataclasses.replace(consistency, warnings=[*consistency.warnings, *extra])
+    parts = {f.name: getattr(result, f.name) for f in dataclasses.fields(AnalysisResult)}
+    return RunResult(**{**parts, "consistency": consistency}, fits=dict(fits))
 
 
 def check_limits(request: AnalysisRequest, settings: Settings) -> None:
     """422 before any allocation when the request asks for more than ``settings`` allow."""
     issues: list[FieldError] = []
     grid = request.time
-    if grid is None and REPORT_SAMPLES > settings.max_samples:
+    default_samples, default_source = _default_grid_size(request)
+    if grid is None and default_samples > settings.max_samples:
         issues.append(
             FieldError(
                 "time",
-                f"Left out, the grid has {REPORT_SAMPLES} samples; at most "
-                f"{settings.max_samples} are allowed",
+                f"Left out, the grid is {default_source} with {default_samples} samples; "
+                f"at most {settings.max_samples} are allowed",
             )
         )
     if isinstance(grid, TimeRange) and grid.samples > settings.max_samples:
@@ -98,7 +230,7 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
             )
         )
     for name, body in (("mothership", request.mothership), ("mav", request.mav)):
-        for index, text in enumerate(body.position):
+        for index, text in enumerate(body.position or ()):
             if len(text) > settings.max_expression_length:
                 issues.append(
                     FieldError(
@@ -106,14 +238,45 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
                         f"At most {settings.max_expression_length} characters; got {len(text)}",
                     )
                 )
+        if body.samples is not None and body.samples.source is None:
+            for part in ("t", "position"):
+                rows = len(getattr(body.samples, part))
+                if rows > settings.max_data_rows:
+                    issues.append(
+                        FieldError(
+                            f"{name}.samples.{part}",
+                            f"At most {settings.max_data_rows} samples "
+                            f"(the limit UNSTEADY_FRAMES_MAX_DATA_ROWS); got {rows}",
+                        )
+                    )
     if issues:
         raise ApiProblem(VALIDATION, summarize(issues), issues)
 
 
-def time_grid(request: AnalysisRequest) -> FloatArray:
-    """The request's times as a float64 array (the report's grid when left out)."""
+def _default_grid_size(request: AnalysisRequest) -> tuple[int, str]:
+    """Samples of the grid used when ``time`` is left out, and what it is."""
+    for name in ("mav", "mothership"):
+        samples = getattr(request, name).samples
+        if samples is not None:
+            return len(samples.t), f"the {name} data's times"
+    return REPORT_SAMPLES, "the report's grid"
+
+
+def time_grid(
+    request: AnalysisRequest, fits: Mapping[str, FittedTrajectory] | None = None
+) -> FloatArray:
+    """The request's times as a float64 array.
+
+    Left out: the data's own times, the MAV's if it is fitted, else the
+    mothership's (``fits`` as from :func:`fit_bodies`); the report's grid
+    when neither body is fitted.
+    """
     grid = request.time
     if grid is None:
+        for name in ("mav", "mothership"):
+            fitted = (fits or {}).get(name)
+            if fitted is not None:
+                return np.array(fitted.samples.t, dtype=np.float64)
         return np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, REPORT_SAMPLES)
     if isinstance(grid, TimeRange):
         return np.linspace(grid.start, grid.stop, grid.samples)
@@ -123,13 +286,22 @@ def time_grid(request: AnalysisRequest) -> FloatArray:
 def _trajectory(
     body: BodyInput, name: str, request: AnalysisRequest, limits: ExpressionLimits
 ) -> Trajectory:
+    assert body.position is not None  # the schema gives exactly one of position and samples
     try:
         return compile_trajectory(body.position, request.parameters, limits=limits)
     except ExpressionError as exc:
         raise expression_problem(exc, f"{name}.position") from exc
 
 
-def _reason_issue(reason: str) -> FieldError:
+def _source_field(request: AnalysisRequest, name: str) -> str:
+    """Where a body's trajectory came from: ``mav.position``, ``mav.samples`` or ``mav_file``."""
+    samples = getattr(request, name).samples
+    if samples is None:
+        return f"{name}.position"
+    return samples.source or f"{name}.samples"
+
+
+def _reason_issue(reason: str, request: AnalysisRequest) -> FieldError:
     body, _, what = reason.partition(": ")
-    field = _BODY_FIELDS.get(body, "mothership")
-    return FieldError(f"{field}.position", f"undefined: {what or reason}")
+    name = _BODY_FIELDS.get(body, "mothership")
+    return FieldError(_source_field(request, name), f"undefined: {what or reason}")

@@ -1,7 +1,7 @@
 """Request bodies: pydantic models with the limits in their types.
 
-The configurable limits (samples, expression length) come from the process's
-environment when this module is imported, so the OpenAPI document shows the
+The configurable limits (samples, expression length, data rows) come from the
+process's environment when this module is imported, so the OpenAPI document shows the
 limits in force; :func:`service.runner.run_analysis` checks them again against
 the app's own :class:`~service.settings.Settings`.  Response models, declared
 for the docs only, are in :mod:`service.responses`.
@@ -16,13 +16,17 @@ from pydantic import (
     ConfigDict,
     Discriminator,
     Field,
+    PrivateAttr,
+    Strict,
     StringConstraints,
     Tag,
     ValidationInfo,
     field_validator,
+    model_validator,
 )
 from pydantic_core import PydanticCustomError
 
+from core.columnar import Samples, validate_samples
 from core.examples import (
     REPORT_MAV,
     REPORT_MOTHERSHIP,
@@ -50,7 +54,7 @@ Expression = Annotated[
 ParameterName = Annotated[
     str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", max_length=32)
 ]
-Group = Literal["time", "mothership", "mav_relative", "mav", "frame_motion", "consistency"]
+Group = Literal["time", "mothership", "mav_relative", "mav", "frame_motion", "consistency", "fit"]
 GROUPS: tuple[Group, ...] = (
     "time",
     "mothership",
@@ -59,22 +63,224 @@ GROUPS: tuple[Group, ...] = (
     "frame_motion",
     "consistency",
 )
+"""The groups of every response, in response order."""
+DATA_GROUPS: tuple[Group, ...] = ("fit",)
+"""Groups present only when a body is given as samples; they come after GROUPS."""
+
+MAX_POLYNOMIAL_DEGREE = 20
+"""Highest polynomial degree a fit may ask for (``degree`` and ``max_degree``)."""
+
+PolynomialDegree = Annotated[int, Strict(), Field(ge=0, le=MAX_POLYNOMIAL_DEGREE)]
 
 
-class BodyInput(BaseModel):
-    """One vehicle's trajectory: three expressions in t.
+def _degree_kind(value: Any) -> str:
+    if isinstance(value, list):
+        return "DegreeList"
+    return "DegreeAuto" if isinstance(value, str) else "DegreeNumber"
 
-    Which components they are depends on the vehicle: GS x, y, z for the
-    mothership, along the mothership's T, N, B for the MAV.
+
+def _degree_item_kind(value: Any) -> str:
+    return "DegreeAuto" if isinstance(value, str) else "DegreeNumber"
+
+
+def _smoothing_kind(value: Any) -> str:
+    return "SmoothingAuto" if isinstance(value, str) else "SmoothingValue"
+
+
+DegreeItem = Annotated[
+    Annotated[PolynomialDegree, Tag("DegreeNumber")]
+    | Annotated[Literal["auto"], Tag("DegreeAuto")],
+    Discriminator(_degree_item_kind),
+]
+Degree = Annotated[
+    Annotated[Annotated[list[DegreeItem], Field(min_length=3, max_length=3)], Tag("DegreeList")]
+    | Annotated[PolynomialDegree, Tag("DegreeNumber")]
+    | Annotated[Literal["auto"], Tag("DegreeAuto")],
+    Discriminator(_degree_kind),
+]
+Smoothing = Annotated[
+    Annotated[FiniteFloat, Field(ge=0), Tag("SmoothingValue")]
+    | Annotated[Literal["auto"], Tag("SmoothingAuto")],
+    Discriminator(_smoothing_kind),
+]
+
+
+class FitOptions(BaseModel):
+    """How one body's samples are fitted to a smooth trajectory (math.md section 9).
+
+    Each component is fitted on its own.  `polynomial`: least squares in the
+    scaled time (the data's range mapped to [-1, 1]), one degree per
+    component or `auto` (lowest AICc among 0 .. `max_degree`).  `spline`:
+    smoothing B-spline of degree `spline_degree`, `smoothing` the allowed sum
+    of squared residuals (`auto`: from the noise level the data shows).  A
+    fit whose degree is too low for the derivatives the body feeds (the
+    mothership's 4th, the MAV's 2nd) is flagged in `consistency.warnings`.
     """
 
     model_config = ConfigDict(extra="forbid")
 
-    position: list[Expression] = Field(
+    method: Literal["polynomial", "spline"] = Field(
+        default="polynomial", description="`polynomial` (default) or `spline`."
+    )
+    degree: Degree = Field(
+        default="auto",
+        description=(
+            "Polynomial only. One degree for all components, `auto`, or three (one per "
+            f"component, each a degree or `auto`), e.g. [4, 7, 2]; at most {MAX_POLYNOMIAL_DEGREE}."
+        ),
+    )
+    max_degree: PolynomialDegree = Field(
+        default=12, description="Polynomial only: the highest degree `auto` considers."
+    )
+    smoothing: Smoothing = Field(
+        default="auto",
+        description=(
+            "Spline only: the allowed sum of squared residuals per component (length^2), "
+            "0 to interpolate, or `auto` (n sigma^2 with sigma estimated from the data)."
+        ),
+    )
+    spline_degree: int = Field(
+        default=5,
+        strict=True,
+        ge=3,
+        le=5,
+        description="Spline only: the degree k, 3 to 5 (a quintic has 4 continuous derivatives).",
+    )
+
+    @field_validator("degree", "max_degree")
+    @classmethod
+    def _polynomial_only(cls, value: Any, info: ValidationInfo) -> Any:
+        if info.data.get("method") == "spline":
+            raise PydanticCustomError(
+                "polynomial_only",
+                "Applies to method 'polynomial' only; a spline takes spline_degree and smoothing",
+            )
+        return value
+
+    @field_validator("smoothing", "spline_degree")
+    @classmethod
+    def _spline_only(cls, value: Any, info: ValidationInfo) -> Any:
+        if info.data.get("method") == "polynomial":
+            raise PydanticCustomError(
+                "spline_only",
+                "Applies to method 'spline' only; a polynomial takes degree and max_degree",
+            )
+        return value
+
+
+def _without_null(schema: dict[str, Any]) -> None:
+    """Document an optional field by its type alone: leaving it out, not null, is the way."""
+    branches = schema.pop("anyOf")
+    schema.update(next(branch for branch in branches if branch.get("type") != "null"))
+    schema.pop("default", None)
+
+
+class SamplesInput(BaseModel):
+    """Sampled positions of one body: times and three components per time.
+
+    The same rules as an uploaded file: at least 2 samples, finite numbers,
+    times strictly increasing (never sorted: a time not after the one before
+    it is rejected, naming its index).
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    t: list[FiniteFloat] = Field(
+        min_length=2,
+        max_length=_LIMITS.max_data_rows,
+        description=(
+            "Sample times (time units), strictly increasing; at most "
+            f"UNSTEADY_FRAMES_MAX_DATA_ROWS ({_LIMITS.max_data_rows})."
+        ),
+    )
+    position: list[Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]] = Field(
+        min_length=2,
+        max_length=_LIMITS.max_data_rows,
+        description=(
+            "One [x1, x2, x3] per time (length units): GS x, y, z for the mothership, "
+            "components along the mothership's T, N, B for the MAV."
+        ),
+    )
+    _validated: Samples | None = PrivateAttr(None)
+    _source: str | None = PrivateAttr(None)
+
+    @classmethod
+    def from_file(cls, samples: Samples, source: str) -> SamplesInput:
+        """Samples already read and checked (an uploaded file), named by ``source``.
+
+        ``source`` is the form field the data came from (``mav_file``); the
+        runner names it in data and fit errors.
+        """
+        model = cls.model_construct(t=samples.t.tolist(), position=samples.position.tolist())
+        model._validated = samples
+        model._source = source
+        return model
+
+    @property
+    def source(self) -> str | None:
+        """The form field of an uploaded file; None for samples given inline."""
+        return self._source
+
+    def to_samples(self, max_rows: int) -> Samples:
+        """The checked core :class:`~core.columnar.Samples` (DataError if invalid)."""
+        if self._validated is not None:
+            return self._validated
+        return validate_samples(self.t, self.position, max_rows=max_rows)
+
+
+class BodyInput(BaseModel):
+    """One vehicle's trajectory: three expressions in t, or samples and a fit.
+
+    Give exactly one of `position` and `samples`.  Which components they are
+    depends on the vehicle: GS x, y, z for the mothership, along the
+    mothership's T, N, B for the MAV.
+    """
+
+    model_config = ConfigDict(extra="forbid")
+
+    position: list[Expression] | None = Field(
+        None,
         min_length=3,
         max_length=3,
         description="The three position components as expressions in t (length units).",
+        json_schema_extra=_without_null,
     )
+    samples: SamplesInput | None = Field(
+        None,
+        description=(
+            "Sampled positions instead of expressions; fitted as `fit` says. Outside the "
+            "data's time range the fit is extrapolated and those samples are flagged."
+        ),
+        json_schema_extra=_without_null,
+    )
+    fit: FitOptions | None = Field(
+        None,
+        description="How `samples` are fitted; left out, a polynomial of degree `auto`.",
+        json_schema_extra=_without_null,
+    )
+
+    @field_validator("fit")
+    @classmethod
+    def _fit_needs_samples(cls, fit: FitOptions | None, info: ValidationInfo) -> Any:
+        given = info.data
+        if fit is not None and given.get("position") is not None and given.get("samples") is None:
+            raise PydanticCustomError(
+                "fit_without_samples",
+                "A fit applies to samples; this body gives position expressions",
+            )
+        return fit
+
+    @model_validator(mode="after")
+    def _one_source(self) -> BodyInput:
+        given = [name for name in ("position", "samples") if getattr(self, name) is not None]
+        if len(given) != 1:
+            got = "both" if given else "neither"
+            raise PydanticCustomError(
+                "position_or_samples",
+                "Expected exactly one of position (three expressions) or samples (data); got {got}",
+                {"got": got},
+            )
+        return self
 
 
 class TimeRange(BaseModel):
@@ -124,15 +330,31 @@ def _time_kind(value: Any) -> str:
     return "TimeRange"
 
 
-UNION_TAGS = frozenset({"TimeRange", "TimeValues"})
+UNION_TAGS = frozenset(
+    {
+        "TimeRange",
+        "TimeValues",
+        "DegreeList",
+        "DegreeNumber",
+        "DegreeAuto",
+        "SmoothingValue",
+        "SmoothingAuto",
+    }
+)
 """Tags of the discriminated unions; left out of error field paths."""
 
 LIMIT_SETTINGS: dict[tuple[str, str], str] = {
     ("samples", "less_than_equal"): "UNSTEADY_FRAMES_MAX_SAMPLES",
     ("values", "too_long"): "UNSTEADY_FRAMES_MAX_SAMPLES",
     ("position", "string_too_long"): "UNSTEADY_FRAMES_MAX_EXPRESSION_LENGTH",
+    ("samples.t", "too_long"): "UNSTEADY_FRAMES_MAX_DATA_ROWS",
+    ("samples.position", "too_long"): "UNSTEADY_FRAMES_MAX_DATA_ROWS",
 }
-"""(field name, pydantic error type) of a configurable limit -> its variable."""
+"""(field name, pydantic error type) of a configurable limit -> its variable.
+
+The name is the field's own, or, for an error on the field itself (not on
+one of its items), its parent's and its own joined by a dot where the own
+name alone is ambiguous (``samples.position``)."""
 
 TimeGrid = Annotated[
     Annotated[TimeRange, Tag("TimeRange")] | Annotated[TimeValues, Tag("TimeValues")],
@@ -146,12 +368,14 @@ class AnalysisRequest(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     mothership: BodyInput = Field(
-        description="The mothership R(t): position components are GS x, y, z."
+        description=(
+            "The mothership R(t): position components (expressions or samples) are GS x, y, z."
+        )
     )
     mav: BodyInput = Field(
         description=(
-            "The MAV relative to the mothership, rbar(t): position components are "
-            "along the mothership's Frenet frame T, N, B."
+            "The MAV relative to the mothership, rbar(t): position components (expressions "
+            "or samples) are along the mothership's Frenet frame T, N, B."
         )
     )
     parameters: dict[ParameterName, FiniteFloat] = Field(
@@ -162,16 +386,20 @@ class AnalysisRequest(BaseModel):
     time: TimeGrid | None = Field(
         None,
         description=(
-            "Either {start, stop, samples} or {values}; left out, the report's grid "
-            f"(0 to 2 pi, {REPORT_SAMPLES} samples)."
+            "Either {start, stop, samples} or {values}. Left out: the data's own times "
+            "when a body is given as samples (the MAV's if it is, else the mothership's), "
+            f"otherwise the report's grid (0 to 2 pi, {REPORT_SAMPLES} samples). Times "
+            "outside a fitted body's data range are not rejected: the fit is extrapolated "
+            "there and each such run of samples is flagged in `consistency.degenerate` "
+            "(reason `extrapolated`) and `consistency.warnings`."
         ),
     )
     include: list[Group] | None = Field(
         None,
-        max_length=len(GROUPS),
+        max_length=len(GROUPS) + len(DATA_GROUPS),
         description=(
             "Response groups to return (top-level keys); left out, all of them. "
-            "`time` is always returned."
+            "`time` is always returned; `fit` only when a body is given as samples."
         ),
     )
 

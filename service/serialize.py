@@ -16,7 +16,7 @@ written as ``null``.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Collection
+from collections.abc import Callable, Collection, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -24,6 +24,7 @@ import numpy as np
 import orjson
 from starlette.responses import Response
 
+from core.fitting import FittedTrajectory
 from core.result import AnalysisResult, Comparison, ConsistencyReport
 from core.trajectory import FloatArray
 from service.problems import NON_FINITE_RESULT, ApiProblem, FieldError
@@ -233,10 +234,21 @@ def consistency_json(report: ConsistencyReport) -> dict[str, Any]:
     }
 
 
+def fit_json(fits: Mapping[str, FittedTrajectory]) -> dict[str, Any]:
+    """The fit report of each fitted body: ``{"mav": FitReport.to_dict(), ...}``."""
+    return {name: fitted.report.to_dict() for name, fitted in fits.items()}
+
+
 def analysis_document(
-    result: AnalysisResult, include: Collection[str] | None = None
+    result: AnalysisResult,
+    include: Collection[str] | None = None,
+    fits: Mapping[str, FittedTrajectory] | None = None,
 ) -> dict[str, Any]:
-    """The response as nested dicts of numpy arrays, lists and plain values."""
+    """The response as nested dicts of numpy arrays, lists and plain values.
+
+    ``fits`` (the bodies given as samples) adds the ``fit`` group; it is
+    left out when there are none.
+    """
     wanted = selected(include)
     document: dict[str, Any] = {"time": np.ascontiguousarray(result.time, dtype=np.float64)}
     for series in SERIES:
@@ -248,9 +260,15 @@ def analysis_document(
         node[series.path[-1]] = _json_series(series, result)
     if wanted("consistency"):
         document["consistency"] = consistency_json(result.consistency)
+    if fits and wanted("fit"):
+        document["fit"] = fit_json(fits)
     return document
 
 
-def analysis_json(result: AnalysisResult, include: Collection[str] | None = None) -> bytes:
+def analysis_json(
+    result: AnalysisResult,
+    include: Collection[str] | None = None,
+    fits: Mapping[str, FittedTrajectory] | None = None,
+) -> bytes:
     """The response body, ``application/json``."""
-    return orjson.dumps(analysis_document(result, include), option=orjson.OPT_SERIALIZE_NUMPY)
+    return orjson.dumps(analysis_document(result, include, fits), option=orjson.OPT_SERIALIZE_NUMPY)

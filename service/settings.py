@@ -19,9 +19,11 @@ LogLevel = Literal["critical", "error", "warning", "info", "debug", "trace"]
 class Settings(BaseSettings):
     """Limits of one request and how the server runs.
 
-    The three limits are checked before any array is allocated: the body
-    size by a middleware (413), samples and expression length by the request
-    schema and again by :func:`service.runner.run_analysis` (422).
+    The limits are checked before any array is allocated: the body size by a
+    middleware (413), samples, expression length and data rows by the request
+    schema and again by :func:`service.runner.run_analysis` (422), the size of
+    an uploaded file by :func:`service.uploads.parse_upload` (413) before it
+    is decoded.  A multipart upload may be up to :attr:`max_multipart_bytes`.
     """
 
     model_config = SettingsConfigDict(env_prefix="UNSTEADY_FRAMES_", frozen=True)
@@ -35,6 +37,14 @@ class Settings(BaseSettings):
     max_body_bytes: int = Field(
         default=2_000_000, ge=1, description="Largest request body accepted, in bytes."
     )
+    max_upload_bytes: int = Field(
+        default=2_000_000, ge=1, description="Largest uploaded data file accepted, in bytes."
+    )
+    max_data_rows: int = Field(
+        default=100_000,
+        ge=2,
+        description="Most samples of one body's data (file rows or inline samples).",
+    )
     host: str = Field(default="127.0.0.1", description="Interface the console script binds.")
     port: int = Field(
         default=8000, ge=0, le=65535, description="TCP port the console script binds."
@@ -44,6 +54,19 @@ class Settings(BaseSettings):
     access_log: bool = Field(
         default=True, description="Write one uvicorn access-log line per request."
     )
+
+    @property
+    def max_multipart_bytes(self) -> int:
+        """Largest multipart body: two files, the ``request`` field and the framing.
+
+        ``2 * max_upload_bytes + max_body_bytes + MULTIPART_OVERHEAD_BYTES``, so
+        that a file over its own limit reaches the route, which names it.
+        """
+        return 2 * self.max_upload_bytes + self.max_body_bytes + MULTIPART_OVERHEAD_BYTES
+
+
+MULTIPART_OVERHEAD_BYTES = 65_536
+"""Allowance for the boundaries and part headers of a multipart upload."""
 
 
 @lru_cache(maxsize=1)

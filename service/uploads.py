@@ -1,0 +1,275 @@
+"""Data files uploaded as ``multipart/form-data``, turned into an :class:`AnalysisRequest`.
+
+An upload has up to three parts:
+
+- ``mav_file``, ``mothership_file``: columnar text, one sample a row, the time
+  then three components (the MAV's along the mothership's T, N, B; the
+  mothership's GS x, y, z).  The format is :mod:`core.columnar`'s: whitespace,
+  comma, semicolon or tab separated, an optional header row, ``#`` comments,
+  UTF-8, times strictly increasing (never sorted).  At least one file.
+- ``request``: a text field holding the rest of the JSON body of
+  ``POST /v1/analyses``: expressions for a body not uploaded, ``time``,
+  ``parameters``, ``include``, and ``"mav": {"fit": {...}}`` for an uploaded
+  body (no fit given: polynomial, degree ``auto``).  May be left out when
+  both bodies are uploaded.
+
+:func:`parse_upload` does the work on bytes (a plain function, run in the
+thread pool); :func:`upload_request` is the FastAPI dependency that declares
+the parts, reads them and calls it.  A route taking uploads::
+
+    @router.post("/things/upload")
+    def create_thing(request: Annotated[AnalysisRequest, Depends(upload_request)], ...):
+        result = run_analysis(request, settings)   # result.fits has the fitted bodies
+
+Errors name the part: ``mav_file`` with the 1-based ``line`` and ``column``
+(the cell: 1 the time, 2 to 4 the components) of the bad cell or row;
+``request`` with the line and column of a JSON syntax error, or
+``request.<path>`` for a schema error inside it.
+"""
+
+from __future__ import annotations
+
+import json
+from typing import Annotated, Any
+
+from fastapi import Depends, File, Form, Request, UploadFile
+from pydantic import ValidationError
+from starlette.concurrency import run_in_threadpool
+
+from core.columnar import read_columnar
+from core.errors import DataError
+from service.dependencies import app_settings, require_multipart_body
+from service.problems import (
+    FILE_TOO_LARGE,
+    INVALID_DATA,
+    MALFORMED_JSON,
+    VALIDATION,
+    ApiProblem,
+    FieldError,
+    summarize,
+    validation_errors,
+)
+from service.schemas import AnalysisRequest, SamplesInput
+from service.settings import Settings
+
+REQUEST_FIELD = "request"
+"""The form field holding the JSON body without the uploaded data."""
+
+UPLOAD_FIELDS: dict[str, str] = {"mothership": "mothership_file", "mav": "mav_file"}
+"""Body of the request -> the form field of its data file."""
+
+FORM_FIELDS = (REQUEST_FIELD, *UPLOAD_FIELDS.values())
+"""Every form field an upload may have; others are rejected."""
+
+_KINDS = {"mothership": "mothership's", "mav": "MAV's"}
+
+
+def parse_upload(
+    request_field: str | None,
+    mav_file: bytes | None,
+    mothership_file: bytes | None,
+    settings: Settings,
+) -> AnalysisRequest:
+    """Read the uploaded files and the ``request`` field into one request.
+
+    Parameters
+    ----------
+    request_field : str or None
+        JSON object: the analysis body without the uploaded bodies' data.
+        None or blank counts as ``{}``.
+    mav_file, mothership_file : bytes or None
+        The files' content; None when not uploaded.  Only the first
+        ``settings.max_upload_bytes + 1`` bytes are needed to tell a file is
+        too large.
+    settings : Settings
+        ``max_upload_bytes``, ``max_data_rows`` and ``max_body_bytes`` (the
+        ``request`` field's size).
+
+    Returns
+    -------
+    AnalysisRequest
+        Each uploaded body has ``samples`` (with ``source`` the form field)
+        and its ``fit`` from ``request`` (or none: the default fit).
+
+    Raises
+    ------
+    ApiProblem
+        413 ``file-too-large`` naming the file; 400 ``malformed-json`` naming
+        ``request`` with the line and column; 422 ``invalid-data`` naming each
+        bad file with the line and column; 422 ``validation-error`` for no
+        file, a body given both ways, or a schema error (``request.<path>``).
+    """
+    files = {
+        body: data
+        for body, data in (("mothership", mothership_file), ("mav", mav_file))
+        if data is not None
+    }
+    _check_sizes(request_field, files, settings)
+    payload = _request_object(request_field)
+    issues = _conflicts(payload, files)
+    if issues:
+        raise ApiProblem(VALIDATION, summarize(issues), issues)
+    merged = dict(payload)
+    bad: list[FieldError] = []
+    for body, data in files.items():
+        name = UPLOAD_FIELDS[body]
+        try:
+            samples = read_columnar(
+                data, max_bytes=settings.max_upload_bytes, max_rows=settings.max_data_rows
+            )
+        except DataError as exc:
+            bad.append(FieldError(name, exc.message, exc.column, exc.line))
+            continue
+        given = payload.get(body) or {}
+        merged[body] = {**given, "samples": SamplesInput.from_file(samples, name)}
+    if bad:
+        raise ApiProblem(INVALID_DATA, summarize(bad), bad)
+    try:
+        return AnalysisRequest.model_validate(merged)
+    except ValidationError as exc:
+        issues = validation_errors(exc.errors(), prefix=(REQUEST_FIELD,))
+        raise ApiProblem(VALIDATION, summarize(issues), issues) from None
+
+
+def _check_sizes(request_field: str | None, files: dict[str, bytes], settings: Settings) -> None:
+    """413 for a file over ``max_upload_bytes``; 422 for a ``request`` over the body limit."""
+    for body, data in files.items():
+        if len(data) > settings.max_upload_bytes:
+            message = (
+                f"The file is over {settings.max_upload_bytes} bytes "
+                "(the limit UNSTEADY_FRAMES_MAX_UPLOAD_BYTES)"
+            )
+            issue = FieldError(UPLOAD_FIELDS[body], message)
+            raise ApiProblem(FILE_TOO_LARGE, summarize([issue]), [issue])
+    if request_field is not None and len(request_field) > settings.max_body_bytes:
+        issue = FieldError(
+            REQUEST_FIELD,
+            f"At most {settings.max_body_bytes} characters "
+            f"(the limit UNSTEADY_FRAMES_MAX_BODY_BYTES); got {len(request_field)}",
+        )
+        raise ApiProblem(VALIDATION, summarize([issue]), [issue])
+
+
+def _request_object(text: str | None) -> dict[str, Any]:
+    """The ``request`` field as a dict; 400 with line and column when it is not JSON."""
+    if text is None or not text.strip():
+        return {}
+    try:
+        value = json.loads(text)
+    except json.JSONDecodeError as exc:
+        issue = FieldError(REQUEST_FIELD, exc.msg, column=exc.colno, line=exc.lineno)
+        raise ApiProblem(MALFORMED_JSON, summarize([issue]), [issue]) from None
+    if not isinstance(value, dict):
+        issue = FieldError(
+            REQUEST_FIELD, f"Expected a JSON object; got {_json_kind(value)}", column=1, line=1
+        )
+        raise ApiProblem(VALIDATION, summarize([issue]), [issue])
+    return value
+
+
+def _json_kind(value: Any) -> str:
+    kinds = {list: "an array", str: "a string", bool: "a boolean", type(None): "null"}
+    return kinds.get(type(value), "a number")
+
+
+def _conflicts(payload: dict[str, Any], files: dict[str, bytes]) -> list[FieldError]:
+    """What the ``request`` field and the files disagree on, as field errors."""
+    if not files:
+        fields = " or ".join(UPLOAD_FIELDS.values())
+        return [
+            FieldError(
+                "body",
+                f"Expected a data file ({fields}); for expressions only, POST the JSON "
+                "body to /v1/analyses",
+            )
+        ]
+    issues = []
+    for body, name in UPLOAD_FIELDS.items():
+        given = payload.get(body)
+        if body in files:
+            if given is not None and not isinstance(given, dict):
+                issues.append(
+                    FieldError(
+                        f"{REQUEST_FIELD}.{body}",
+                        f"Expected an object (the fit for {name}); got {_json_kind(given)}",
+                    )
+                )
+                continue
+            for key in ("position", "samples"):
+                if isinstance(given, dict) and key in given:
+                    issues.append(
+                        FieldError(
+                            f"{REQUEST_FIELD}.{body}.{key}",
+                            f"{name} gives the {_KINDS[body]} data; leave {key} out of "
+                            f"{REQUEST_FIELD} (or the file out of the upload)",
+                        )
+                    )
+        elif given is None:
+            issues.append(
+                FieldError(
+                    f"{REQUEST_FIELD}.{body}",
+                    f"Field required: give the {_KINDS[body]} position expressions in "
+                    f"{REQUEST_FIELD}, or upload {name}",
+                )
+            )
+    return issues
+
+
+def check_form_fields(keys: list[str]) -> None:
+    """422 for a form field an upload does not have, or one given more than once."""
+    issues = []
+    for key in dict.fromkeys(keys):
+        count = keys.count(key)
+        if key not in FORM_FIELDS:
+            issues.append(FieldError(key, f"Unknown form field; expected {', '.join(FORM_FIELDS)}"))
+        elif count > 1:
+            issues.append(FieldError(key, f"Given {count} times; expected once"))
+    if issues:
+        raise ApiProblem(VALIDATION, summarize(issues), issues)
+
+
+async def _read(upload: UploadFile | None, limit: int) -> bytes | None:
+    """At most ``limit + 1`` bytes of an uploaded file (enough to tell it is too large)."""
+    if upload is None:
+        return None
+    return await upload.read(limit + 1)
+
+
+async def upload_request(
+    http_request: Request,
+    settings: Annotated[Settings, Depends(app_settings)],
+    _multipart: Annotated[None, Depends(require_multipart_body)],
+    mav_file: Annotated[
+        UploadFile | None,
+        File(
+            description=(
+                "The MAV's samples: a time column then its T, N, B components (along the "
+                "mothership's Frenet frame). Whitespace, comma, semicolon or tab separated; "
+                "optional header row; `#` comments; UTF-8; times strictly increasing."
+            )
+        ),
+    ] = None,
+    mothership_file: Annotated[
+        UploadFile | None,
+        File(description="The mothership's samples: a time column then GS x, y, z; same format."),
+    ] = None,
+    request: Annotated[
+        str | None,
+        Form(
+            description=(
+                "JSON object: the rest of the `POST /v1/analyses` body (expressions for a "
+                'body not uploaded, time, parameters, include, and `"mav": {"fit": ...}` for '
+                "an uploaded body; no fit: polynomial, degree auto). May be left out when "
+                "both files are uploaded."
+            ),
+            examples=['{"mothership": {"position": ["t*cos(t)", "t*sin(2*t)", "t"]}}'],
+        ),
+    ] = None,
+) -> AnalysisRequest:
+    """The dependency of an upload route: read the parts, then parse them in the thread pool."""
+    form = await http_request.form()
+    check_form_fields([key for key, _ in form.multi_items()])
+    limit = settings.max_upload_bytes
+    mav = await _read(mav_file, limit)
+    mothership = await _read(mothership_file, limit)
+    return await run_in_threadpool(parse_upload, request, mav, mothership, settings)
