@@ -22,6 +22,7 @@ from service.problems import (
     logger,
     problem_response,
 )
+from service.settings import MULTIPART_OVERHEAD_BYTES
 
 REQUEST_ID_HEADER = "X-Request-ID"
 _CLIENT_ID = re.compile(r"[A-Za-z0-9._:-]{1,128}")
@@ -147,7 +148,7 @@ class BodySizeLimitMiddleware:
             message = (
                 f"{what}; the limit of a multipart upload is {self.max_multipart_bytes} "
                 "(twice UNSTEADY_FRAMES_MAX_UPLOAD_BYTES plus UNSTEADY_FRAMES_MAX_BODY_BYTES "
-                "and 64 KiB for the framing)."
+                f"and {MULTIPART_OVERHEAD_BYTES} bytes for the framing)."
             )
         else:
             message = (

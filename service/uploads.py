@@ -55,7 +55,7 @@ from service.settings import Settings
 REQUEST_FIELD = "request"
 """The form field holding the JSON body without the uploaded data."""
 
-UPLOAD_FIELDS: dict[str, str] = {"mothership": "mothership_file", "mav": "mav_file"}
+UPLOAD_FIELDS: dict[str, str] = {"mav": "mav_file", "mothership": "mothership_file"}
 """Body of the request -> the form field of its data file."""
 
 FORM_FIELDS = (REQUEST_FIELD, *UPLOAD_FIELDS.values())
