@@ -7,7 +7,7 @@ An upload has up to three parts:
   mothership's GS x, y, z).  The format is :mod:`core.columnar`'s: whitespace,
   comma, semicolon or tab separated, an optional header row, ``#`` comments,
   UTF-8, times strictly increasing (never sorted).  At least one file.
-- ``request``: a text field holding the rest of the JSON body of
+- ``request``: a text field (or a file part) holding the rest of the JSON body of
   ``POST /v1/analyses``: expressions for a body not uploaded, ``time``,
   ``parameters``, ``include``, and ``"mav": {"fit": {...}}`` for an uploaded
   body (no fit given: polynomial, degree ``auto``).  May be left out when
@@ -65,7 +65,7 @@ _KINDS = {"mothership": "mothership's", "mav": "MAV's"}
 
 
 def parse_upload(
-    request_field: str | None,
+    request_field: str | bytes | None,
     mav_file: bytes | None,
     mothership_file: bytes | None,
     settings: Settings,
@@ -74,9 +74,9 @@ def parse_upload(
 
     Parameters
     ----------
-    request_field : str or None
-        JSON object: the analysis body without the uploaded bodies' data.
-        None or blank counts as ``{}``.
+    request_field : str, bytes or None
+        JSON object: the analysis body without the uploaded bodies' data;
+        bytes (a file part) must be UTF-8.  None or blank counts as ``{}``.
     mav_file, mothership_file : bytes or None
         The files' content; None when not uploaded.  Only the first
         ``settings.max_upload_bytes + 1`` bytes are needed to tell a file is
@@ -131,7 +131,9 @@ def parse_upload(
         raise ApiProblem(VALIDATION, summarize(issues), issues) from None
 
 
-def _check_sizes(request_field: str | None, files: dict[str, bytes], settings: Settings) -> None:
+def _check_sizes(
+    request_field: str | bytes | None, files: dict[str, bytes], settings: Settings
+) -> None:
     """413 for a file over ``max_upload_bytes``; 422 for a ``request`` over the body limit."""
     for body, data in files.items():
         if len(data) > settings.max_upload_bytes:
@@ -150,8 +152,9 @@ def _check_sizes(request_field: str | None, files: dict[str, bytes], settings: S
         raise ApiProblem(VALIDATION, summarize([issue]), [issue])
 
 
-def _request_object(text: str | None) -> dict[str, Any]:
+def _request_object(field: str | bytes | None) -> dict[str, Any]:
     """The ``request`` field as a dict; 400 with line and column when it is not JSON."""
+    text = _decode_request(field) if isinstance(field, bytes) else field
     if text is None or not text.strip():
         return {}
     try:
@@ -165,6 +168,20 @@ def _request_object(text: str | None) -> dict[str, Any]:
         )
         raise ApiProblem(VALIDATION, summarize([issue]), [issue])
     return value
+
+
+def _decode_request(raw: bytes) -> str:
+    """A ``request`` sent as a file part, decoded (UTF-8, a BOM allowed)."""
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        issue = FieldError(
+            REQUEST_FIELD,
+            f"expected UTF-8 JSON, got byte 0x{raw[exc.start]:02x} at byte offset {exc.start}",
+            line=line,
+        )
+        raise ApiProblem(MALFORMED_JSON, summarize([issue]), [issue]) from None
 
 
 def _json_kind(value: Any) -> str:
@@ -235,6 +252,13 @@ async def _read(upload: UploadFile | None, limit: int) -> bytes | None:
     return await upload.read(limit + 1)
 
 
+async def _read_field(value: str | UploadFile | None, limit: int) -> str | bytes | None:
+    """A text field as it is; a file part's first ``limit + 1`` bytes."""
+    if value is None or isinstance(value, str):
+        return value
+    return await _read(value, limit)
+
+
 async def upload_request(
     http_request: Request,
     settings: Annotated[Settings, Depends(app_settings)],
@@ -254,13 +278,13 @@ async def upload_request(
         File(description="The mothership's samples: a time column then GS x, y, z; same format."),
     ] = None,
     request: Annotated[
-        str | None,
+        str | UploadFile | None,
         Form(
             description=(
                 "JSON object: the rest of the `POST /v1/analyses` body (expressions for a "
                 'body not uploaded, time, parameters, include, and `"mav": {"fit": ...}` for '
-                "an uploaded body; no fit: polynomial, degree auto). May be left out when "
-                "both files are uploaded."
+                "an uploaded body; no fit: polynomial, degree auto). A text field (at most "
+                "1 MiB) or a file part (UTF-8). May be left out when both files are uploaded."
             ),
             examples=['{"mothership": {"position": ["t*cos(t)", "t*sin(2*t)", "t"]}}'],
         ),
@@ -272,4 +296,5 @@ async def upload_request(
     limit = settings.max_upload_bytes
     mav = await _read(mav_file, limit)
     mothership = await _read(mothership_file, limit)
-    return await run_in_threadpool(parse_upload, request, mav, mothership, settings)
+    text = await _read_field(request, settings.max_body_bytes)
+    return await run_in_threadpool(parse_upload, text, mav, mothership, settings)

@@ -296,6 +296,27 @@ def test_malformed_request_json_names_its_line_and_column(
     assert response.json()["detail"].startswith("request: ")
 
 
+def test_request_may_be_a_file_part(client: TestClient, mav_data: bytes) -> None:
+    request = json.dumps({"mothership": MOTHERSHIP, "include": ["fit"]}).encode()
+    parts = {
+        "request": ("request.json", b"\xef\xbb\xbf" + request, "application/json"),
+        "mav_file": ("mav_data.txt", mav_data, "text/plain"),
+    }
+    as_file = ok(client.post(URL, files=parts))
+    assert as_file == ok(upload(client, {"mothership": MOTHERSHIP, "include": ["fit"]},
+                                mav_file=mav_data))  # fmt: skip
+
+
+def test_request_file_part_that_is_not_utf8_names_its_line(
+    client: TestClient, mav_data: bytes
+) -> None:
+    request = '{"mothership":\n {"position": ["t", "t", "é"]}}'.encode("latin-1")
+    parts = {"request": ("r.json", request), "mav_file": ("m.txt", mav_data)}
+    [error] = problem(client.post(URL, files=parts), 400, "malformed-json")
+    assert (error["field"], error["line"]) == ("request", 2)
+    assert "got byte 0xe9" in error["message"]
+
+
 @pytest.mark.parametrize(
     ("request_body", "field", "fragment"),
     [
