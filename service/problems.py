@@ -137,6 +137,12 @@ NOT_ACCEPTABLE = ProblemKind(
     "Not acceptable",
     "The Accept header allows neither application/json nor text/csv.",
 )
+FIGURE_NEEDS_DATA = ProblemKind(
+    "figure-needs-data",
+    422,
+    "Figure needs data input",
+    "The `fit` figure draws data and its fit; an analysis of expressions has neither.",
+)
 NOT_READY = ProblemKind(
     "not-ready", 503, "Service not ready", "The warm-up analysis has not finished (or failed)."
 )
@@ -160,6 +166,7 @@ PROBLEM_KINDS: tuple[ProblemKind, ...] = (
     FILE_TOO_LARGE,
     UNSUPPORTED_MEDIA_TYPE,
     NOT_ACCEPTABLE,
+    FIGURE_NEEDS_DATA,
     NOT_READY,
 )
 """Every problem type with its own URI (``about:blank`` ones are plain HTTP)."""

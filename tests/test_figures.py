@@ -7,6 +7,7 @@ the full 1200 x 800 the docs use.
 from __future__ import annotations
 
 import io
+import json
 import struct
 import subprocess
 import sys
@@ -331,3 +332,48 @@ def test_route_fit_without_data_is_a_clear_422(client: TestClient) -> None:
 def test_route_reports_a_bad_expression_as_the_analysis_does(client: TestClient) -> None:
     body = {**REPORT_EXAMPLE, "mav": {"position": ["cos(t)", "sinn(t)", "0"]}}
     assert_problem(post(client, "/v1/figures/kinematics", body), 422, "mav.position[1]", "sinn")
+
+
+# ----------------------------------------------------------------------------
+# data input: inline samples and the upload variant
+
+MAV_DATA = Path(__file__).resolve().parents[1] / "examples" / "mav_data.txt"
+
+
+def upload_figure(client: TestClient, name: str, request: dict, query: str = ""):  # type: ignore[no-untyped-def,type-arg]
+    files = {"mav_file": ("mav_data.txt", MAV_DATA.read_bytes(), "text/plain")}
+    data = {"request": json.dumps(request)}
+    return client.post(f"/v1/figures/{name}/upload?{query}", data=data, files=files)
+
+
+@pytest.mark.parametrize("name", FIGURE_NAMES)
+def test_upload_variant_draws_every_figure_of_the_example_data(
+    client: TestClient, name: str
+) -> None:
+    request = {"mothership": REPORT_EXAMPLE["mothership"], "mav": {"fit": {"degree": [4, 7, 2]}}}
+    response = upload_figure(client, name, request, "width=400&height=300")
+    assert response.status_code == 200, response.text
+    assert response.headers["content-type"] == "image/png"
+    assert_png(response.content, 400, 300)
+
+
+def test_upload_variant_reports_bad_data_with_its_line(client: TestClient) -> None:
+    files = {"mav_file": ("bad.txt", b"0 1 2 3\n1 1 x 3\n2 1 2 3\n", "text/plain")}
+    data = {"request": json.dumps({"mothership": REPORT_EXAMPLE["mothership"]})}
+    response = client.post("/v1/figures/fit/upload", data=data, files=files)
+    assert response.status_code == 422, response.text
+    assert response.headers["content-type"] == PROBLEM
+    errors = response.json()["errors"]
+    assert errors[0]["field"] == "mav_file" and errors[0]["line"] == 2, errors
+
+
+def test_fit_figure_of_inline_samples_is_drawn(client: TestClient) -> None:
+    t = np.linspace(0.0, 2.0 * np.pi, 40)
+    position = np.column_stack([np.cos(t), np.sin(2 * t), np.cos(2 * t)])
+    body = {
+        "mothership": REPORT_EXAMPLE["mothership"],
+        "mav": {"samples": {"t": t.tolist(), "position": position.tolist()}},
+    }
+    response = post(client, "/v1/figures/fit?format=svg&width=600&height=400", body)
+    assert response.status_code == 200, response.text
+    assert_svg(response.content, 600, 400)

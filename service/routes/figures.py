@@ -24,21 +24,16 @@ from service.figures import (
     FigureName,
     render_figure,
 )
+from service.figures.fit import FitInput
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH, FIGURE_DESCRIPTIONS
-from service.problems import ApiProblem, FieldError, ProblemKind
+from service.problems import FIGURE_NEEDS_DATA, ApiProblem, FieldError
 from service.responses import Problem
 from service.runner import run_analysis
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.settings import Settings
+from service.uploads import upload_request
 
 router = APIRouter(prefix="/v1/figures", tags=["figures"])
-
-FIGURE_NEEDS_DATA = ProblemKind(
-    "figure-needs-data",
-    422,
-    "Figure needs data input",
-    "The `fit` figure draws data and its fit; an analysis of expressions has neither.",
-)
 
 _NAMES_DOC = "\n".join(f"- `{name}`: {FIGURE_DESCRIPTIONS[name]}" for name in FIGURE_NAMES)
 
@@ -88,6 +83,19 @@ RESPONSES: dict[int | str, dict[str, Any]] = {
 }
 """Documented responses; problem bodies are ``application/problem+json``."""
 
+UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
+    **RESPONSES,
+    400: _problem("The `request` field is not valid JSON, or the multipart body is malformed."),
+    413: _problem("A file is larger than UNSTEADY_FRAMES_MAX_UPLOAD_BYTES (naming the file)."),
+    415: _problem("The body is not multipart/form-data."),
+    422: _problem(
+        "A bad figure name, format or size; a file that cannot be read or fitted "
+        "(`invalid-data`, naming the file, line and column); a `request` field that does "
+        "not match the schema; or the core rejected the analysis."
+    ),
+}
+"""Documented responses of the upload variant."""
+
 
 def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
     """The image with its media type, shown inline under a telling file name."""
@@ -99,13 +107,33 @@ def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
 
 
 def needs_data_problem(name: str) -> ApiProblem:
-    """422 for ``fit`` asked of expressions: says where data input goes."""
+    """422 for ``fit`` asked of expressions only: says where data input goes."""
     message = (
         f"The {name!r} figure needs data input (sampled positions fitted to a trajectory); "
-        "this request gives expressions only. Send the data to the upload variant, "
-        f"POST /v1/figures/{name}/upload."
+        "this request gives expressions only. Give a body `samples` (with `fit`), or send "
+        f"the data files to POST /v1/figures/{name}/upload."
     )
     return ApiProblem(FIGURE_NEEDS_DATA, message, [FieldError("path.name", message)])
+
+
+def draw(
+    name: FigureName,
+    request: AnalysisRequest,
+    settings: Settings,
+    fmt: FigureFormat,
+    width: int,
+    height: int,
+) -> Response:
+    """Run the analysis of ``request`` and answer the figure ``name`` of it."""
+    result = run_analysis(request, settings)
+    fits = [
+        FitInput(fitted, "mothership" if body == "mothership" else "mav")
+        for body, fitted in result.fits.items()
+    ]
+    if name == "fit" and not fits:
+        raise needs_data_problem(name)
+    image = render_figure(name, result, fit=fits or None, fmt=fmt, width=width, height=height)
+    return figure_response(image, name, fmt)
 
 
 @router.post(
@@ -124,12 +152,31 @@ def create_figure(
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
     """Analyse the body as `POST /v1/analyses` does and draw one figure of it:
-    the report's Figs. 2-5 (corrected) from `frames`, `kinematics`,
-    `trajectory` and `comparison`.  Axes carry quantity, units and frame;
-    undefined samples are gaps.  `fit` needs data input (422 here).
+    the report's Figs. 2-6 (corrected) from `frames`, `kinematics`,
+    `trajectory`, `comparison` and `fit`.  Axes carry quantity, units and
+    frame; undefined samples are gaps.  `fit` needs a body given as `samples`
+    (422 otherwise).
     """
-    if name == "fit":
-        raise needs_data_problem(name)
-    result = run_analysis(request, settings)
-    image = render_figure(name, result, fmt=fmt, width=width, height=height)
-    return figure_response(image, name, fmt)
+    return draw(name, request, settings, fmt, width, height)
+
+
+@router.post(
+    "/{name}/upload",
+    summary="Draw one figure of an analysis of uploaded data files (multipart/form-data)",
+    response_class=Response,
+    responses=UPLOAD_RESPONSES,
+)
+def create_figure_upload(
+    name: NamePath,
+    request: Annotated[AnalysisRequest, Depends(upload_request)],
+    settings: Annotated[Settings, Depends(app_settings)],
+    fmt: FormatQuery = "png",
+    width: WidthQuery = DEFAULT_WIDTH,
+    height: HeightQuery = DEFAULT_HEIGHT,
+) -> Response:
+    """The figures of `POST /v1/figures/{name}` for the form of
+    `POST /v1/analyses/upload`: files `mav_file` and/or `mothership_file` and
+    the field `request`.  `fit` shows the data points, the fitted curves and
+    the residuals per component (the report's Fig. 6).
+    """
+    return draw(name, request, settings, fmt, width, height)
