@@ -71,7 +71,7 @@ def sympy_way(n: int) -> None:
 def peak_rss_mib_of_streamed_run(n: int) -> float:
     """Peak resident memory of a fresh process streaming N samples, MiB."""
     code = (
-        "import resource, numpy as np\n"
+        "import numpy as np\n"
         "from core.analysis import check_consistency\n"
         "from core.expression_trajectory import compile_trajectory\n"
         "from core.examples import *\n"
@@ -79,7 +79,9 @@ def peak_rss_mib_of_streamed_run(n: int) -> float:
         "r = check_consistency(compile_trajectory(REPORT_MOTHERSHIP), "
         "compile_trajectory(REPORT_MAV), t)\n"
         "assert r.consistent, r\n"
-        "print(resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024)\n"
+        # VmHWM, not ru_maxrss: Linux carries the parent's peak into ru_maxrss across exec.
+        "hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM')][0]\n"
+        "print(int(hwm.split()[1]) / 1024)\n"
     )
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     return float(out.stdout.strip())
