@@ -257,6 +257,14 @@ def check_consistency(
     return builder.finish()
 
 
+def _concatenate_masked(values: list[np.ma.MaskedArray]) -> np.ma.MaskedArray:
+    """Join masked arrays along axis 0 (``np.ma.concatenate`` is many times slower)."""
+    data = np.concatenate([np.ma.getdata(v) for v in values])
+    if all(np.ma.getmask(v) is np.ma.nomask for v in values):
+        return data.view(np.ma.MaskedArray)
+    return np.ma.MaskedArray(data, mask=np.concatenate([np.ma.getmaskarray(v) for v in values]))
+
+
 def _concatenate(parts: list, t: FloatArray, report: ConsistencyReport):  # type: ignore[no-untyped-def,type-arg]
     """Join per-chunk dataclass trees field by field along the sample axis."""
 
@@ -270,7 +278,7 @@ def _concatenate(parts: list, t: FloatArray, report: ConsistencyReport):  # type
                 }
             )
         if isinstance(first, np.ma.MaskedArray):
-            return np.ma.concatenate(values)
+            return _concatenate_masked(values)
         return np.concatenate(values)
 
     return AnalysisResult(
