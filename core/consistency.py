@@ -57,12 +57,13 @@ class ComparisonAccumulator:
         """
         if not valid.any():
             return
-        delta = vec.norm(value[valid] - reference[valid])
+        reference = vec.select(reference, valid)
+        delta = vec.norm(vec.select(value, valid) - reference)
         worst = int(np.argmax(delta))
         if self.at_time is None or delta[worst] > self.max_abs:
             self.max_abs = float(delta[worst])
-            self.at_time = float(time[valid][worst])
-        self.reference_max = max(self.reference_max, float(vec.norm(reference[valid]).max()))
+            self.at_time = float(vec.select(time, valid)[worst])
+        self.reference_max = max(self.reference_max, float(vec.norm(reference).max()))
         self.sum_squares += float(np.dot(delta, delta))
         self.count += int(delta.size)
         if bound is not None:
@@ -119,10 +120,15 @@ class OrthonormalityAccumulator:
         """Add the frames ``frame_q`` (shape (N, 3, 3)) where ``valid``."""
         if not valid.any():
             return
-        q = frame_q[valid]
-        gram = np.einsum("nki,nkj->nij", q, q) - np.eye(3)
-        self.max_deviation = max(self.max_deviation, float(np.abs(gram).max()))
-        det = np.linalg.det(q)
+        q = vec.select(frame_q, valid)
+        columns = [q[:, :, k] for k in range(3)]
+        deviation = max(
+            float(np.abs(vec.dot(columns[i], columns[j]) - (i == j)).max())
+            for i in range(3)
+            for j in range(i, 3)
+        )
+        self.max_deviation = max(self.max_deviation, deviation)
+        det = vec.dot(columns[0], vec.cross(columns[1], columns[2]))  # T . (N x B)
         self.det_min = min(self.det_min, float(det.min()))
         self.det_max = max(self.det_max, float(det.max()))
 

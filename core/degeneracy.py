@@ -51,7 +51,8 @@ def typical_magnitude(vectors: FloatArray, usable: BoolArray) -> float:
     """
     if not usable.any():
         return 0.0
-    return float(np.sqrt(np.mean(vec.dot(vectors[usable], vectors[usable]))))
+    chosen = vec.select(vectors, usable)
+    return float(np.sqrt(np.mean(vec.dot(chosen, chosen))))
 
 
 def zero_speed(speed: FloatArray, speed_scale: float) -> BoolArray:

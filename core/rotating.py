@@ -84,7 +84,7 @@ def frenet_to_gs(frame_q: FloatArray, vectors_frenet: FloatArray) -> FloatArray:
         Q = [T N B] as columns.
     vectors_frenet : ndarray, shape (N, 3)
     """
-    return np.einsum("nij,nj->ni", frame_q, vectors_frenet)
+    return vec.columns_times(frame_q, vectors_frenet)
 
 
 @dataclass(frozen=True)

@@ -9,6 +9,7 @@ arithmetic.
 from __future__ import annotations
 
 import numpy as np
+from numpy.typing import NDArray
 
 from core.trajectory import FloatArray
 
@@ -32,3 +33,13 @@ def dot(a: FloatArray, b: FloatArray) -> FloatArray:
 def norm(a: FloatArray) -> FloatArray:
     """Row-wise Euclidean norm, shape (...,)."""
     return np.sqrt(dot(a, a))
+
+
+def select(a: FloatArray, rows: NDArray[np.bool_]) -> FloatArray:
+    """``a[rows]``, without the copy when every row is selected."""
+    return a if rows.all() else a[rows]
+
+
+def columns_times(q: FloatArray, x: FloatArray) -> FloatArray:
+    """Row-wise matrix-vector product ``q @ x`` for q (N, 3, 3) and x (N, 3)."""
+    return q[:, :, 0] * x[:, 0:1] + q[:, :, 1] * x[:, 1:2] + q[:, :, 2] * x[:, 2:3]
