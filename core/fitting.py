@@ -652,8 +652,10 @@ def derivative_warnings(
     """Flag fits whose degree is too low for the derivatives they must supply.
 
     A polynomial of degree d < needed_order has identically zero derivatives
-    above d; a spline of degree k <= needed_order has a piecewise-constant
-    k-th derivative (it jumps at the knots) and zero ones above.
+    above d (not flagged when ``"auto"`` chose d and the fit reproduces the
+    data to rounding: such data has no higher derivatives); a spline of
+    degree k <= needed_order has a piecewise-constant k-th derivative (it
+    jumps at the knots) and zero ones above.
 
     Parameters
     ----------
@@ -678,6 +680,8 @@ def derivative_warnings(
     feeds = _CONSEQUENCES.get(body, {})
     messages = []
     for fit in report.components:
+        if _exact_automatic_polynomial(fit):
+            continue
         zero = list(range(fit.degree + 1, needed_order + 1))
         parts = []
         if fit.method == "spline" and fit.degree <= needed_order:
@@ -703,6 +707,20 @@ def derivative_warnings(
                 f"makes {effects}; {consequences}"
             )
     return messages
+
+
+EXACT_R_SQUARED = 1.0 - 1e-12
+"""An automatic polynomial fit this good (or of constant data) is the data's own law."""
+
+
+def _exact_automatic_polynomial(fit: ComponentFit) -> bool:
+    """True for a degree chosen by AICc that reproduces the data to rounding.
+
+    Such a component (``z = t`` sampled without noise, a constant) really has
+    zero higher derivatives, so a low degree is no reason for a warning.
+    """
+    exact = fit.r_squared is None or fit.r_squared >= EXACT_R_SQUARED
+    return fit.method == "polynomial" and fit.selection is not None and exact
 
 
 def _ordinal(k: int) -> str:

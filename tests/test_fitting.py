@@ -385,6 +385,20 @@ def test_quartic_spline_warns_that_the_fourth_derivative_jumps() -> None:
     )
 
 
+def test_exact_low_degree_data_chosen_automatically_needs_no_warning() -> None:
+    # The report's z = t, sampled without noise: AICc picks degree 1, which is the
+    # data's own law, so the zero higher derivatives are true, not a fitting artefact.
+    t = np.linspace(0.0, 2.0 * np.pi, 50)
+    position = np.column_stack([t * np.cos(t), t * np.sin(2 * t), t])
+    report = fit_polynomial(Samples(t, position), ["auto", "auto", "auto"], max_degree=20).report
+    assert report.components[2].degree == 1
+    assert derivative_warnings(report, NEEDED_ORDER["mothership"], "mothership") == []
+    # The same degree given by hand is still flagged: nothing showed it is enough.
+    fixed = fit_polynomial(Samples(t, position), [20, 20, 1]).report
+    warnings = derivative_warnings(fixed, NEEDED_ORDER["mothership"], "mothership")
+    assert [w.split(":")[0] for w in warnings] == ["mothership component z"]
+
+
 def test_default_fits_of_rbar_need_no_warning() -> None:
     for fit in (fit_polynomial(noisy_rbar(0)), fit_spline(noisy_rbar(0))):
         assert derivative_warnings(fit.report, NEEDED_ORDER["mothership"], "mothership") == []
