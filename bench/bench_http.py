@@ -167,6 +167,14 @@ def main() -> None:
     endpoints = [
         Endpoint("hello-world", "GET", "/hello"),
         Endpoint("report example", "POST", "/v1/analyses", orjson.dumps(REPORT_EXAMPLE)),
+        # The same analysis answering only its report: the computation without the
+        # 185 kB of series, which the client has to receive and parse.
+        Endpoint(
+            "report, report only",
+            "POST",
+            "/v1/analyses",
+            orjson.dumps({**REPORT_EXAMPLE, "include": ["consistency"]}),
+        ),
     ]
     try:
         wait_ready(base, process)
@@ -187,21 +195,22 @@ def main() -> None:
         f"Python {platform.python_version()}, 1 uvicorn worker, "
         f"access log {os.environ.get('UNSTEADY_FRAMES_ACCESS_LOG', 'true')}"
     )
-    print(f"{'endpoint':<16}{'clients':>8}{'requests':>10}{'req/s':>10}{'p50 ms':>9}{'p99 ms':>9}")
+    print(f"{'endpoint':<22}{'clients':>8}{'requests':>10}{'req/s':>10}{'p50 ms':>9}{'p99 ms':>9}")
     for (label, clients), m in results.items():
         print(
-            f"{label:<16}{clients:>8}{m.requests:>10}{m.rate:>10.0f}"
+            f"{label:<22}{clients:>8}{m.requests:>10}{m.rate:>10.0f}"
             f"{1e3 * m.percentile(0.5):>9.2f}{1e3 * m.percentile(0.99):>9.2f}"
         )
     print()
     for clients in args.clients:
         hello = results[("hello-world", clients)]
-        report = results[("report example", clients)]
-        mean = statistics.fmean(report.latencies) * 1e3
-        print(
-            f"clients={clients:<3} report/hello-world = {report.rate / hello.rate:.2f} "
-            f"({report.rate:.0f} vs {hello.rate:.0f} req/s; report mean {mean:.2f} ms)"
-        )
+        for label in ("report example", "report, report only"):
+            report = results[(label, clients)]
+            mean = statistics.fmean(report.latencies) * 1e3
+            print(
+                f"clients={clients:<3} {label} / hello-world = {report.rate / hello.rate:.2f} "
+                f"({report.rate:.0f} vs {hello.rate:.0f} req/s; mean {mean:.2f} ms)"
+            )
 
 
 if __name__ == "__main__":
