@@ -244,7 +244,8 @@ def analyze_chunk(
     q_jet = frame_jets.derivatives_q()
     angles = euler_angles_313(np.swapaxes(q_jet[0], -1, -2), np.swapaxes(q_jet[1], -1, -2))
     regular_angles = ms_frame & (angles.sin_theta > degeneracy.EULER_SINE_TOL)
-    omega_euler_gs = frenet_to_gs(q_jet[0], body_rates_313(angles))
+    omega_euler_frenet = body_rates_313(angles)
+    omega_euler_gs = frenet_to_gs(q_jet[0], omega_euler_frenet)
 
     mav_scale = (
         degeneracy.typical_magnitude(direct.velocity_gs, usable) if scales is None else scales.mav
@@ -308,6 +309,10 @@ def analyze_chunk(
             euler_phi=masked(angles.phi, regular_angles),
             euler_theta=masked(angles.theta, ms_frame),
             euler_psi=masked(angles.psi, regular_angles),
+            euler_phi_rate=masked(angles.phi_rate, regular_angles),
+            euler_theta_rate=masked(angles.theta_rate, regular_angles),
+            euler_psi_rate=masked(angles.psi_rate, regular_angles),
+            angular_velocity_euler_frenet=masked(omega_euler_frenet, regular_angles),
         ),
         velocity=velocity,
         acceleration=acceleration,

@@ -123,6 +123,12 @@ class FrameMotion:
     euler_phi, euler_theta, euler_psi : MaskedArray, shape (N,)
         3-1-3 angles of G = R3(psi) R1(theta) R3(phi), rad; phi and psi are
         masked where sin(theta) is zero, theta only where the frame is.
+    euler_phi_rate, euler_theta_rate, euler_psi_rate : MaskedArray, shape (N,)
+        Their time derivatives, rad/time, exact (from G'); masked where the
+        angles are singular.
+    angular_velocity_euler_frenet : MaskedArray, shape (N, 3)
+        omega_F from the Euler rates (the body rates), Frenet components; it
+        must equal ``angular_velocity_frenet``.
     """
 
     rotation_g: Masked
@@ -133,6 +139,10 @@ class FrameMotion:
     euler_phi: Masked
     euler_theta: Masked
     euler_psi: Masked
+    euler_phi_rate: Masked
+    euler_theta_rate: Masked
+    euler_psi_rate: Masked
+    angular_velocity_euler_frenet: Masked
 
 
 @dataclass(frozen=True)

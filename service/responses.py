@@ -152,6 +152,14 @@ class EulerAngles(_Doc):
     psi: Scalars = Field(description="atan2(G13, G23), rad; null where sin(theta) = 0.")
 
 
+class EulerRates(_Doc):
+    """Time derivatives of the 3-1-3 angles, exact (from G'), rad/time."""
+
+    phi: Scalars = Field(description="phi', rad/time; null where sin(theta) = 0.")
+    theta: Scalars = Field(description="theta', rad/time; null where sin(theta) = 0.")
+    psi: Scalars = Field(description="psi', rad/time; null where sin(theta) = 0.")
+
+
 class FrameMotion(_Doc):
     """How the mothership's Frenet frame turns."""
 
@@ -169,6 +177,15 @@ class FrameMotion(_Doc):
         description="alpha = (s tau)' T + (s kappa)' B, GS components (rad/time^2)."
     )
     euler_angles: EulerAngles
+    euler_rates: EulerRates
+    euler_body_rates: Vectors = Field(
+        description=(
+            "omega_F from the Euler rates: (phi' sin(theta) sin(psi) + theta' cos(psi), "
+            "phi' sin(theta) cos(psi) - theta' sin(psi), phi' cos(theta) + psi'), Frenet "
+            "(T, N, B) components (rad/time); equals angular_velocity_frenet. Null where "
+            "the Euler angles are singular."
+        )
+    )
 
 
 class Comparison(_Doc):

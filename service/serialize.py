@@ -129,6 +129,18 @@ SERIES: tuple[Series, ...] = (
     Series(("frame_motion", "euler_angles", "phi"), lambda r: r.frame_motion.euler_phi, SCALAR),
     Series(("frame_motion", "euler_angles", "theta"), lambda r: r.frame_motion.euler_theta, SCALAR),
     Series(("frame_motion", "euler_angles", "psi"), lambda r: r.frame_motion.euler_psi, SCALAR),
+    Series(("frame_motion", "euler_rates", "phi"), lambda r: r.frame_motion.euler_phi_rate, SCALAR),
+    Series(
+        ("frame_motion", "euler_rates", "theta"),
+        lambda r: r.frame_motion.euler_theta_rate,
+        SCALAR,
+    ),
+    Series(("frame_motion", "euler_rates", "psi"), lambda r: r.frame_motion.euler_psi_rate, SCALAR),
+    Series(
+        ("frame_motion", "euler_body_rates"),
+        lambda r: r.frame_motion.angular_velocity_euler_frenet,
+        FRENET,
+    ),
 )
 """Every per-sample series, in response order; ``path[0]`` is its group."""
 

@@ -131,3 +131,28 @@ def test_iter_analysis_yields_chunks_covering_the_grid(trajectories):
     chunks = list(iter_analysis(*trajectories, GRID, chunk_size=30))
     assert [c.time.size for c in chunks] == [30, 30, 30, 10]
     assert all(c.consistency.consistent for c in chunks)
+
+
+def test_euler_body_rates_equal_the_darboux_frenet_components(result):
+    fm = result.frame_motion
+    scale = np.abs(fm.angular_velocity_frenet).max()
+    assert (
+        np.abs(fm.angular_velocity_euler_frenet - fm.angular_velocity_frenet).max() < 1e-12 * scale
+    )
+    mapped = np.einsum("nji,nj->ni", fm.rotation_g.data, fm.angular_velocity_euler_frenet.data)
+    assert np.abs(mapped - fm.angular_velocity_euler_gs.data).max() < 1e-13 * scale
+
+
+def test_euler_rates_match_finite_differences_of_the_unwrapped_angles(trajectories):
+    # Independent of the analytic rates: central differences of the angles on a fine grid.
+    t = np.linspace(0.5, 5.5, 20_001)
+    fm = analyze(*trajectories, t).frame_motion
+    h = t[1] - t[0]
+    for angle, rate in (
+        (fm.euler_phi, fm.euler_phi_rate),
+        (fm.euler_theta, fm.euler_theta_rate),
+        (fm.euler_psi, fm.euler_psi_rate),
+    ):
+        numeric = np.gradient(np.unwrap(angle.data), h)
+        # O(h^2) with h = 2.5e-4: the error is below 1e-4 of the largest rate.
+        assert np.abs(numeric[1:-1] - rate.data[1:-1]).max() < 1e-4 * np.abs(rate).max()

@@ -141,7 +141,7 @@ def test_include_limits_the_response_to_the_named_groups(client: TestClient) -> 
     assert list(data) == ["time", "frame_motion", "consistency"]
     assert set(data["frame_motion"]) == {
         "rotation", "angular_velocity", "angular_velocity_frenet",
-        "angular_acceleration", "euler_angles",
+        "angular_acceleration", "euler_angles", "euler_rates", "euler_body_rates",
     }  # fmt: skip
     assert np.array(data["frame_motion"]["rotation"]).shape == (REPORT_SAMPLES, 3, 3)
 
