@@ -44,6 +44,7 @@ __all__ = [
     "FitReport",
     "FittedTrajectory",
     "derivative_warnings",
+    "quality_warnings",
     "estimate_noise",
     "fit_polynomial",
     "fit_spline",
@@ -711,6 +712,39 @@ def derivative_warnings(
 
 EXACT_R_SQUARED = 1.0 - 1e-12
 """An automatic polynomial fit this good (or of constant data) is the data's own law."""
+
+
+POOR_FIT_R_SQUARED = 0.9
+"""Below this R^2 a fit explains too little of its data to be trusted silently."""
+
+
+def quality_warnings(
+    report: FitReport, body: str, *, component_names: Sequence[str] | None = None
+) -> list[str]:
+    """Flag fits that do not follow their data: R^2 below ``POOR_FIT_R_SQUARED``.
+
+    The report's own choice, a quadratic for rbar_B = cos 2t, has R^2 = 0.08:
+    its kinematics would describe the fit, not the vehicle.
+
+    Returns
+    -------
+    list of str
+        One message per poor component, e.g. "mav component B: the polynomial
+        of degree 2 explains 8% of the data's variance (R^2 = 0.076, residual
+        rms 0.687); raise the degree or use "auto"".
+    """
+    names = component_names or COMPONENT_NAMES.get(body, ("1", "2", "3"))
+    messages = []
+    for fit in report.components:
+        if fit.r_squared is None or fit.r_squared >= POOR_FIT_R_SQUARED:
+            continue
+        what = f"polynomial of degree {fit.degree}" if fit.method == "polynomial" else "spline"
+        messages.append(
+            f"{body} component {names[fit.component]}: the {what} explains "
+            f"{max(fit.r_squared, 0.0):.0%} of the data's variance (R^2 = {fit.r_squared:.3g}, "
+            f'residual rms {fit.rms_residual:.3g}); raise the degree or use "auto"'
+        )
+    return messages
 
 
 def _exact_automatic_polynomial(fit: ComponentFit) -> bool:

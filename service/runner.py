@@ -37,6 +37,7 @@ from core.fitting import (
     derivative_warnings,
     fit_polynomial,
     fit_spline,
+    quality_warnings,
 )
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
@@ -196,7 +197,10 @@ def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> 
     extra = [
         message
         for name, fitted in fits.items()
-        for message in derivative_warnings(fitted.report, NEEDED_ORDER[name], name)
+        for message in (
+            *quality_warnings(fitted.report, name),
+            *derivative_warnings(fitted.report, NEEDED_ORDER[name], name),
+        )
     ]
     if extra:
         consistency = dataclasses.replace(consistency, warnings=[*consistency.warnings, *extra])

@@ -23,6 +23,7 @@ from core.fitting import (
     estimate_noise,
     fit_polynomial,
     fit_spline,
+    quality_warnings,
 )
 from core.trajectory import Trajectory
 
@@ -463,3 +464,20 @@ def test_unreachable_smoothing_becomes_a_note_not_a_warning() -> None:
         warnings.simplefilter("error")
         fit = fit_spline(Samples(t, noise), smoothing=1e-30)
     assert all("s too small" in c.notes[0] for c in fit.report.components)
+
+
+def test_the_reports_quadratic_for_rbar_b_is_flagged_as_a_poor_fit() -> None:
+    # math.md section 8.5 aside: degree 2 cannot follow cos 2t over a full period.
+    report = fit_polynomial(
+        read_columnar((ROOT / "examples" / "mav_data.txt").read_bytes()), [4, 7, 2]
+    ).report
+    warnings = quality_warnings(report, "mav")
+    assert len(warnings) == 1 and warnings[0].startswith("mav component B: the polynomial of")
+    assert "R^2 = 0.0757" in warnings[0]
+    assert (
+        quality_warnings(
+            fit_polynomial(read_columnar((ROOT / "examples" / "mav_data.txt").read_bytes())).report,
+            "mav",
+        )
+        == []
+    )

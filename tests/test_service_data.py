@@ -239,7 +239,13 @@ def test_cubic_mothership_fit_is_warned_about_the_missing_4th_derivative(
 def test_quadratic_mav_fit_has_no_derivative_warning(client: TestClient) -> None:
     # rbar feeds derivatives up to the 2nd only.
     data = post(client, {"mothership": MOTHERSHIP, "mav": mav_samples(40, degree=[2, 2, 2])})
-    assert not [w for w in data["consistency"]["warnings"] if "degree" in w]
+    warnings = data["consistency"]["warnings"]
+    assert not [w for w in warnings if "derivative" in w], warnings
+    # Quadratics cannot follow sin 2t and cos 2t, though: those fits are flagged as poor.
+    assert [w.split(":")[0] for w in warnings if "variance" in w] == [
+        "mav component N",
+        "mav component B",
+    ]
 
 
 def test_cubic_spline_mothership_is_warned_about_jumps(client: TestClient) -> None:
