@@ -110,9 +110,9 @@ class _ReportBuilder:
         self.runs.extend(chunk.runs)
         self.usable += chunk.usable_samples
 
-    def finish(self) -> ConsistencyReport:
+    def finish(self, *, require_usable: bool = True) -> ConsistencyReport:
         runs = degeneracy.merge_runs(self.runs)
-        if self.usable == 0:
+        if self.usable == 0 and require_usable:
             reasons = sorted({f"{r.body}: {r.reason}" for r in runs})
             raise NoUsableSampleError(
                 "No sample of the grid is usable: the mothership's frame or the MAV's "
@@ -194,7 +194,9 @@ def iter_analysis(
     for chunk in iter_chunks(mothership, mav, times, chunk_size=chunk_size):
         builder = _ReportBuilder(chunk.time, mothership, mav, DEFAULT_TOLERANCE)
         builder.add(dataclasses.replace(chunk, runs=[_local(r, chunk.offset) for r in chunk.runs]))
-        yield chunk.result(builder.finish())
+        # One chunk may lie wholly in a degenerate stretch; only a grid with no
+        # usable sample at all is an error, and iter_analysis cannot know that early.
+        yield chunk.result(builder.finish(require_usable=False))
 
 
 def _local(run: degeneracy.Run, offset: int) -> degeneracy.Run:

@@ -9,7 +9,7 @@ import pytest
 import sympy as sp
 from sympy_reference import SympyTrajectory, T
 
-from core.analysis import analyze
+from core.analysis import analyze, iter_analysis
 from core.errors import GridError, NoUsableSampleError
 
 HELIX = [3 * sp.cos(T), 3 * sp.sin(T), 4 * T]
@@ -156,3 +156,13 @@ def test_short_grid_skips_the_finite_difference_check_with_a_warning():
     assert result.consistency.finite_difference is None
     assert any("Finite-difference" in w for w in result.consistency.warnings)
     assert result.consistency.consistent
+
+
+def test_a_chunk_wholly_inside_a_degenerate_stretch_is_not_an_error():
+    # rbar = log(t) is not finite for t <= 0: the first chunk has no usable sample.
+    rbar = SympyTrajectory([sp.log(T), sp.Integer(0), sp.Integer(1)])
+    t = np.linspace(-2.0, 2.0, 40)
+    chunks = list(iter_analysis(SympyTrajectory(HELIX), rbar, t, chunk_size=10))
+    assert chunks[0].consistency.velocity.samples == 0
+    assert chunks[-1].consistency.velocity.samples == 10
+    assert np.ma.count_masked(chunks[0].mav.position_gs) == 30
