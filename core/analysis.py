@@ -76,7 +76,13 @@ def iter_chunks(
     chunk_size: int = DEFAULT_CHUNK_SIZE,
 ) -> Iterator[ChunkOutput]:
     """Per-chunk outputs (series plus combinable statistics) over the grid."""
-    t = validate_grid(times)
+    return _chunks(mothership, mav, validate_grid(times), chunk_size)
+
+
+def _chunks(
+    mothership: Trajectory, mav: Trajectory, t: FloatArray, chunk_size: int
+) -> Iterator[ChunkOutput]:
+    """:func:`iter_chunks` on a grid already validated."""
     if t.size <= chunk_size:
         yield analyze_chunk(mothership, mav, t, None)
         return
@@ -234,7 +240,7 @@ def analyze(
     t = validate_grid(times)
     builder = _ReportBuilder(t, mothership, mav, tolerance)
     chunks = []
-    for chunk in iter_chunks(mothership, mav, t, chunk_size=chunk_size):
+    for chunk in _chunks(mothership, mav, t, chunk_size):
         builder.add(chunk)
         chunks.append(chunk)
     report = builder.finish()
@@ -254,7 +260,7 @@ def check_consistency(
     """The consistency report alone, streamed: memory O(chunk_size) whatever N is."""
     t = validate_grid(times)
     builder = _ReportBuilder(t, mothership, mav, tolerance)
-    for chunk in iter_chunks(mothership, mav, t, chunk_size=chunk_size):
+    for chunk in _chunks(mothership, mav, t, chunk_size):
         builder.add(chunk)
     return builder.finish()
 

@@ -115,10 +115,19 @@ def _classify(d: FloatArray, finite: BoolArray, scale: CurveScale) -> tuple[Bool
 
 
 def _curve(
-    d: FloatArray, finite: BoolArray, moving: BoolArray, curved: BoolArray
+    d: FloatArray,
+    finite: BoolArray,
+    moving: BoolArray,
+    curved: BoolArray,
+    state: FrenetState | None = None,
 ) -> CurveKinematics:
-    """Masked intrinsic kinematics of a curve from its derivatives (4, N, 3)."""
-    state: FrenetState = frenet_state(d[1], d[2], d[3], moving, curved)
+    """Masked intrinsic kinematics of a curve from its derivatives (4, N, 3).
+
+    ``state`` is ``frenet_state(d[1], d[2], d[3], moving, curved)`` when the
+    caller has it already.
+    """
+    if state is None:
+        state = frenet_state(d[1], d[2], d[3], moving, curved)
     return CurveKinematics(
         position=masked(d[0], finite),
         velocity=masked(d[1], finite),
@@ -229,9 +238,13 @@ def analyze_chunk(
 
     # Rotating-frame approach (math.md section 4) on a copy of R's derivatives in
     # which samples without a frame are replaced by a regular one (masked below).
-    ms_regular = substitute_benign(ms, ~ms_frame)
-    everywhere = np.ones(t.shape, dtype=bool)
-    frame = frenet_state(ms_regular[1], ms_regular[2], ms_regular[3], everywhere, everywhere)
+    ms_state = frenet_state(ms[1], ms[2], ms[3], ms_moving, ms_frame)
+    if ms_frame.all():  # the usual case: nothing to replace, the state is the frame's
+        ms_regular, frame = ms, ms_state
+    else:
+        ms_regular = substitute_benign(ms, ~ms_frame)
+        everywhere = np.ones(t.shape, dtype=bool)
+        frame = frenet_state(ms_regular[1], ms_regular[2], ms_regular[3], everywhere, everywhere)
     frame_q = frame.frame_q
     rotation = darboux_rotation(frame, *ms_regular[1:5])
     transport = transport_kinematics(ms_regular[:3], frame_q, rb[:3], rotation)
@@ -288,7 +301,7 @@ def analyze_chunk(
     return ChunkOutput(
         offset=offset,
         time=t,
-        mothership=_curve(ms, ms_finite, ms_moving, ms_frame),
+        mothership=_curve(ms, ms_finite, ms_moving, ms_frame, ms_state),
         mav_relative=_curve(rb, rb_finite, rb_moving, rb_curved),
         mav=MavKinematics(
             position_gs=masked(transport.position_gs, usable),
