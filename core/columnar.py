@@ -103,7 +103,9 @@ class Samples:
     def __post_init__(self) -> None:
         t, position = _as_arrays(self.t, self.position)
         _check_finite(t, position)
-        _check_increasing(t, lambda i: f"t[{i}] = {_show(t[i])}", lambda i: None)
+        _check_increasing(
+            t, lambda i: f"t[{i}] = {_show(t[i])}", lambda i: None, entry_of=lambda i: f"t[{i}]"
+        )
         object.__setattr__(self, "t", t)
         object.__setattr__(self, "position", position)
 
@@ -378,11 +380,14 @@ def _check_finite(t: FloatArray, position: FloatArray) -> None:
     bad_t = np.flatnonzero(~np.isfinite(t))
     if bad_t.size:
         i = int(bad_t[0])
-        raise DataError(f"t[{i}] is {_show(t[i])}; expected a finite number")
+        raise DataError(f"t[{i}] is {_show(t[i])}; expected a finite number", entry=f"t[{i}]")
     bad = np.argwhere(~np.isfinite(position))
     if bad.size:
         i, j = (int(k) for k in bad[0])
-        raise DataError(f"position[{i}][{j}] is {_show(position[i, j])}; expected a finite number")
+        raise DataError(
+            f"position[{i}][{j}] is {_show(position[i, j])}; expected a finite number",
+            entry=f"position[{i}][{j}]",
+        )
 
 
 def _check_increasing(
@@ -390,6 +395,7 @@ def _check_increasing(
     describe: Callable[[int], str],
     line_of: Callable[[int], int | None],
     previous: Callable[[int], str] | None = None,
+    entry_of: Callable[[int], str | None] = lambda i: None,
 ) -> None:
     """Raise at the first sample whose time is not after the one before it.
 
@@ -408,6 +414,7 @@ def _check_increasing(
         f"{describe(i)} is not after {before} ({kind}); times must be strictly increasing",
         line=line,
         column=None if line is None else 1,
+        entry=entry_of(i),
     )
 
 

@@ -46,12 +46,25 @@ class DataError(UnsteadyFramesError, ValueError):
 
     ``line`` and ``column`` are 1-based positions in the uploaded text when
     the problem is in one cell or row; ``None`` when it concerns the whole set.
+    ``entry`` names the array entry of samples given as arrays (``"t[9]"``,
+    ``"position[4][1]"``); ``component`` is the 0-based component (0 to 2) a
+    fitting problem concerns.
     """
 
-    def __init__(self, message: str, *, line: int | None = None, column: int | None = None) -> None:
+    def __init__(
+        self,
+        message: str,
+        *,
+        line: int | None = None,
+        column: int | None = None,
+        entry: str | None = None,
+        component: int | None = None,
+    ) -> None:
         self.message = message
         self.line = line
         self.column = column
+        self.entry = entry
+        self.component = component
         where = []
         if line is not None:
             where.append(f"line {line}")

@@ -451,7 +451,8 @@ def _non_negative_int(value: Any, name: str) -> int:
 def _require_points(n: int, needed: int, what: str, component: int) -> None:
     if n < needed:
         raise DataError(
-            f"component {component + 1} needs at least {needed} points for {what}, got {n}"
+            f"component {component + 1} needs at least {needed} points for {what}, got {n}",
+            component=component,
         )
 
 

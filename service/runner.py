@@ -20,7 +20,6 @@ Rules for data input (documented in the schema and the README):
 from __future__ import annotations
 
 import dataclasses
-import re
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
@@ -60,11 +59,6 @@ _BODY_FIELDS = {"mothership": "mothership", "mav_relative": "mav", "mav": "mav"}
 
 BODIES = ("mothership", "mav")
 """The request's bodies, in request (and response) order."""
-
-_ENTRY = re.compile(r"^(?:t|position)(?:\[\d+\])+")
-"""The JSON entry a :func:`core.columnar.validate_samples` message starts with."""
-_COMPONENT = re.compile(r"^component ([123]) ")
-"""The 1-based component a fitting message starts with."""
 
 
 @dataclass(frozen=True)
@@ -172,8 +166,7 @@ def _fit(body: BodyInput, name: str, settings: Settings) -> FittedTrajectory:
     try:
         samples = body.samples.to_samples(settings.max_data_rows)
     except DataError as exc:
-        entry = _ENTRY.match(exc.message)
-        field_name = f"{where}.{entry.group(0)}" if entry and source is None else where
+        field_name = f"{where}.{exc.entry}" if exc.entry and source is None else where
         raise _data_problem(FieldError(field_name, exc.message, exc.column, exc.line)) from exc
     options = body.fit or FitOptions()
     try:
@@ -181,9 +174,10 @@ def _fit(body: BodyInput, name: str, settings: Settings) -> FittedTrajectory:
             return fit_spline(samples, degree=options.spline_degree, smoothing=options.smoothing)
         return fit_polynomial(samples, options.degree, max_degree=options.max_degree)
     except DataError as exc:
-        component = _COMPONENT.match(exc.message)
-        # In a file, component j (1-based) is the column after the time: j + 1.
-        column = int(component.group(1)) + 1 if component and source is not None else None
+        # In a file, component j (0-based) is column j + 2: the time is column 1.
+        column = None
+        if exc.component is not None and source is not None:
+            column = exc.component + 2
         raise _data_problem(FieldError(where, exc.message, column)) from exc
 
 
