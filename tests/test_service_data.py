@@ -6,16 +6,14 @@ import json
 from collections.abc import Callable, Iterator
 from typing import Any
 
-import httpx
 import numpy as np
 import pytest
 from fastapi.testclient import TestClient
+from service_checks import ok, problem
 
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
 from core.fitting import ComponentFit
 from service.app import create_app
-from service.problems import PROBLEM_TYPE_BASE
-from service.responses import AnalysisResponse, Problem
 from service.schemas import GROUPS
 from service.settings import Settings
 
@@ -46,21 +44,7 @@ def mav_samples(n: int = 40, **fit: Any) -> dict[str, Any]:
 
 
 def post(client: TestClient, body: dict[str, Any]) -> dict[str, Any]:
-    response = client.post("/v1/analyses", json=body)
-    assert response.status_code == 200, response.text
-    data = response.json()
-    AnalysisResponse.model_validate(data)  # the documented schema describes the output
-    return dict(data)
-
-
-def problem(response: httpx.Response, status: int, slug: str) -> list[dict[str, Any]]:
-    """Check the problem shape; return its errors."""
-    assert response.status_code == status, response.text
-    assert response.headers["content-type"] == "application/problem+json"
-    body = response.json()
-    Problem.model_validate(body)
-    assert body["type"] == PROBLEM_TYPE_BASE + slug
-    return list(body["errors"])
+    return ok(client.post("/v1/analyses", json=body))
 
 
 def series(data: dict[str, Any], *path: str) -> np.ndarray:

@@ -10,14 +10,14 @@ from typing import Any
 import httpx
 import numpy as np
 import pytest
+import service_checks
 from fastapi.testclient import TestClient
 from numpy.polynomial import Polynomial
+from service_checks import ok
 
 from core.columnar import read_columnar
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
 from service.app import create_app
-from service.problems import PROBLEM_TYPE_BASE
-from service.responses import AnalysisResponse, Problem
 from service.settings import Settings
 
 URL = "/v1/analyses/upload"
@@ -51,22 +51,8 @@ def upload(
     return client.post(URL, data=data, files=parts, headers=headers)
 
 
-def ok(response: httpx.Response) -> dict[str, Any]:
-    assert response.status_code == 200, response.text
-    data = response.json()
-    AnalysisResponse.model_validate(data)
-    return dict(data)
-
-
 def problem(response: httpx.Response, status: int, slug: str) -> list[dict[str, Any]]:
-    """Check the problem shape; return its errors."""
-    assert response.status_code == status, response.text
-    assert response.headers["content-type"] == "application/problem+json"
-    body = response.json()
-    Problem.model_validate(body)
-    assert body["type"] == PROBLEM_TYPE_BASE + slug
-    assert body["instance"] == URL
-    return list(body["errors"])
+    return service_checks.problem(response, status, slug, instance=URL)
 
 
 @pytest.fixture(scope="module")
