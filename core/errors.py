@@ -38,7 +38,11 @@ class ExpressionError(UnsteadyFramesError, ValueError):
 
     def with_component(self, component: int) -> ExpressionError:
         """The same error, tagged with the component index it belongs to."""
-        return ExpressionError(self.message, component=component, offset=self.offset)
+        return type(self)(self.message, component=component, offset=self.offset)
+
+
+class ExpressionTooComplexError(ExpressionError):
+    """An expression's derivatives would grow past the size limit: refused before they are built."""
 
 
 class DataError(UnsteadyFramesError, ValueError):

@@ -17,7 +17,7 @@ from typing import Any
 import numpy as np
 import sympy
 
-from core.errors import ExpressionError
+from core.errors import ExpressionError, ExpressionTooComplexError
 from core.expressions import (
     DEFAULT_LIMITS,
     T_SYMBOL,
@@ -212,7 +212,7 @@ def _derivative_chain(
         ops = sympy.count_ops(derivative)
         predicted = ops * ops / previous_ops if order < max_order else 0
         if ops > max_ops or predicted > max_ops:
-            raise ExpressionError(
+            raise ExpressionTooComplexError(
                 "expression too complex to differentiate", offset=0, component=index
             )
         chain.append(derivative)

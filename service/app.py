@@ -9,6 +9,7 @@ from typing import Any
 from fastapi import APIRouter, FastAPI
 from fastapi.routing import APIRoute
 
+from service.execution import install_executor
 from service.middleware import BodySizeLimitMiddleware, RequestContextMiddleware
 from service.openapi_doc import build_openapi
 from service.problems import install_problem_handlers
@@ -41,8 +42,12 @@ class UnsteadyFramesApp(FastAPI):
 
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    app.state.executor.start()
     app.state.warm_up.start(app.state.settings)
-    yield
+    try:
+        yield
+    finally:
+        app.state.executor.close()  # after uvicorn's graceful drain: stops what is left
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
@@ -56,7 +61,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         lifespan=_lifespan,
     )
     app.state.settings = settings
-    app.state.warm_up = WarmUp()
+    executor = install_executor(app, settings)
+    app.state.warm_up = WarmUp(workers=executor.check)
     install_problem_handlers(app)
     for router in ROUTERS:
         app.include_router(router)

@@ -10,7 +10,7 @@ empty cell.  The consistency report is not a series and is JSON-only.
 
 from __future__ import annotations
 
-from collections.abc import Collection
+from collections.abc import Collection, Iterator
 
 import numpy as np
 import orjson
@@ -31,6 +31,19 @@ def column_names(series: Series) -> list[str]:
 
 def analysis_csv(result: AnalysisResult, include: Collection[str] | None = None) -> bytes:
     """The wanted series as CSV (RFC 4180, CRLF line ends, a header row)."""
+    return b"".join(iter_analysis_csv(result, include, block_rows=None))
+
+
+def iter_analysis_csv(
+    result: AnalysisResult,
+    include: Collection[str] | None = None,
+    block_rows: int | None = 8192,
+) -> Iterator[bytes]:
+    """The bytes of :func:`analysis_csv` in pieces: the header, then blocks of rows.
+
+    ``block_rows`` rows are encoded at a time (None: all at once), so a long
+    grid is written out without holding the whole table as text.
+    """
     wanted = selected(include)
     count = result.time.shape[0]
     names = ["time"]
@@ -45,11 +58,14 @@ def analysis_csv(result: AnalysisResult, include: Collection[str] | None = None)
             block[rows] = np.nan  # written as an empty cell below
         names.extend(column_names(series))
         blocks.append(block)
-    table = np.hstack(blocks)
-    # orjson writes the matrix as "[[a,b,null],[c,d,e]]" in shortest round-trip
-    # form, with NaN as null: strip the brackets, rows become lines.
-    encoded = orjson.dumps(table, option=orjson.OPT_SERIALIZE_NUMPY)
-    rows_text = encoded[2:-2].replace(b"],[", b"\r\n")
-    if np.isnan(table).any():
-        rows_text = rows_text.replace(b"null", b"")
-    return ",".join(names).encode() + b"\r\n" + rows_text + b"\r\n"
+    yield ",".join(names).encode() + b"\r\n"
+    step = block_rows or max(count, 1)
+    for start in range(0, count, step):
+        table = np.hstack([block[start : start + step] for block in blocks])
+        # orjson writes the matrix as "[[a,b,null],[c,d,e]]" in shortest round-trip
+        # form, with NaN as null: strip the brackets, rows become lines.
+        encoded = orjson.dumps(table, option=orjson.OPT_SERIALIZE_NUMPY)
+        rows_text = encoded[2:-2].replace(b"],[", b"\r\n")
+        if np.isnan(table).any():
+            rows_text = rows_text.replace(b"null", b"")
+        yield rows_text + b"\r\n"

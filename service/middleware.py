@@ -9,6 +9,7 @@ parses anything.
 from __future__ import annotations
 
 import re
+import time
 import uuid
 
 from starlette.datastructures import MutableHeaders
@@ -25,6 +26,8 @@ from service.problems import (
 from service.settings import MULTIPART_OVERHEAD_BYTES
 
 REQUEST_ID_HEADER = "X-Request-ID"
+STARTED_KEY = "unsteady_frames.started"
+"""The request's arrival (``time.monotonic()``) in the scope: its budget starts there."""
 _CLIENT_ID = re.compile(r"[A-Za-z0-9._:-]{1,128}")
 
 
@@ -36,7 +39,8 @@ def _header(scope: Scope, name: bytes) -> str | None:
 
 
 class RequestContextMiddleware:
-    """Give each request an id, echo it in ``X-Request-ID``, answer crashes.
+    """Give each request an id and its start time, echo the id in ``X-Request-ID``, set
+    ``X-Content-Type-Options: nosniff`` on every answer, answer crashes.
 
     A client-sent ``X-Request-ID`` (up to 128 characters of ``[A-Za-z0-9._:-]``)
     is kept, so ids can be traced across services; otherwise a random one is
@@ -54,13 +58,16 @@ class RequestContextMiddleware:
         sent = _header(scope, b"x-request-id")
         request_id = sent if sent and _CLIENT_ID.fullmatch(sent) else uuid.uuid4().hex
         scope[REQUEST_ID_KEY] = request_id
+        scope[STARTED_KEY] = time.monotonic()
         started = False
 
         async def send_with_id(message: Message) -> None:
             nonlocal started
             if message["type"] == "http.response.start":
                 started = True
-                MutableHeaders(scope=message)[REQUEST_ID_HEADER] = request_id
+                headers = MutableHeaders(scope=message)
+                headers[REQUEST_ID_HEADER] = request_id
+                headers["X-Content-Type-Options"] = "nosniff"
             await send(message)
 
         try:

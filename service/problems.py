@@ -143,6 +143,28 @@ FIGURE_NEEDS_DATA = ProblemKind(
     "Figure needs data input",
     "The `fit` figure draws data and its fit; an analysis of expressions has neither.",
 )
+COMPUTATION_TOO_LARGE = ProblemKind(
+    "computation-too-large",
+    422,
+    "Computation too large",
+    "The request's cost, known before the work, is over a limit (estimated memory "
+    "against UNSTEADY_FRAMES_MAX_REQUEST_MEMORY_MB, the size of an expression's "
+    "derivatives, the work of a fit); `field` names what to reduce.",
+)
+COMPUTATION_TIMEOUT = ProblemKind(
+    "computation-timeout",
+    503,
+    "Computation timed out",
+    "The request's work ran past UNSTEADY_FRAMES_REQUEST_TIMEOUT_S and was stopped; "
+    "`Retry-After` says when to try again (or ask for less).",
+)
+SERVER_BUSY = ProblemKind(
+    "server-busy",
+    503,
+    "Server busy",
+    "Every computation slot and queue place is taken (UNSTEADY_FRAMES_MAX_CONCURRENT, "
+    "UNSTEADY_FRAMES_QUEUE_SIZE), or the server is shutting down; retry after `Retry-After`.",
+)
 NOT_READY = ProblemKind(
     "not-ready", 503, "Service not ready", "The warm-up analysis has not finished (or failed)."
 )
@@ -167,6 +189,9 @@ PROBLEM_KINDS: tuple[ProblemKind, ...] = (
     UNSUPPORTED_MEDIA_TYPE,
     NOT_ACCEPTABLE,
     FIGURE_NEEDS_DATA,
+    COMPUTATION_TOO_LARGE,
+    COMPUTATION_TIMEOUT,
+    SERVER_BUSY,
     NOT_READY,
 )
 """Every problem type with its own URI (``about:blank`` ones are plain HTTP)."""
@@ -220,6 +245,10 @@ class ApiProblem(Exception):
         self.detail = detail
         self.errors = tuple(errors)
         self.headers = dict(headers or {})
+
+    def __reduce__(self) -> tuple[Any, ...]:
+        # Pickled across the worker-process boundary (service.workers).
+        return (ApiProblem, (self.kind, self.detail, self.errors, self.headers))
 
 
 def request_id_of(scope: Scope) -> str | None:
@@ -322,7 +351,7 @@ def expression_problem(error: ExpressionError, position_field: str) -> ApiProble
     return ApiProblem(INVALID_EXPRESSION, summarize([issue]), [issue])
 
 
-def _core_problem(error: UnsteadyFramesError) -> ApiProblem:
+def core_problem(error: UnsteadyFramesError) -> ApiProblem:
     """Fallback mapping of a core error that reached a route without field context."""
     if isinstance(error, ExpressionError):
         return expression_problem(error, "position")
@@ -345,7 +374,7 @@ async def _api_problem_handler(request: Request, exc: Exception) -> Response:
 
 async def _core_error_handler(request: Request, exc: Exception) -> Response:
     assert isinstance(exc, UnsteadyFramesError)
-    return await _api_problem_handler(request, _core_problem(exc))
+    return await _api_problem_handler(request, core_problem(exc))
 
 
 async def _validation_handler(request: Request, exc: Exception) -> Response:

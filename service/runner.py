@@ -26,7 +26,13 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from core.analysis import analyze
-from core.errors import DataError, ExpressionError, GridError, NoUsableSampleError
+from core.errors import (
+    DataError,
+    ExpressionError,
+    ExpressionTooComplexError,
+    GridError,
+    NoUsableSampleError,
+)
 from core.examples import REPORT_SAMPLES, REPORT_TIME_START, REPORT_TIME_STOP
 from core.expression_trajectory import compile_trajectory
 from core.expressions import ExpressionLimits, check_parameters
@@ -41,6 +47,7 @@ from core.fitting import (
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
 from service.problems import (
+    COMPUTATION_TOO_LARGE,
     INVALID_DATA,
     INVALID_EXPRESSION,
     INVALID_TIME_GRID,
@@ -287,6 +294,9 @@ def _trajectory(
     assert body.position is not None  # the schema gives exactly one of position and samples
     try:
         return compile_trajectory(body.position, request.parameters, limits=limits)
+    except ExpressionTooComplexError as exc:
+        problem = expression_problem(exc, f"{name}.position")
+        raise ApiProblem(COMPUTATION_TOO_LARGE, problem.detail, problem.errors) from exc
     except ExpressionError as exc:
         raise expression_problem(exc, f"{name}.position") from exc
 

@@ -16,7 +16,7 @@ written as ``null``.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Collection, Mapping
+from collections.abc import Callable, Collection, Iterator, Mapping
 from dataclasses import dataclass
 from typing import Any
 
@@ -251,6 +251,29 @@ def fit_json(fits: Mapping[str, FittedTrajectory]) -> dict[str, Any]:
     return {name: fitted.report.to_dict() for name, fitted in fits.items()}
 
 
+def _skeleton(
+    result: AnalysisResult,
+    include: Collection[str] | None,
+    fits: Mapping[str, FittedTrajectory] | None,
+    leaf: Callable[[Series], Any],
+) -> dict[str, Any]:
+    """The response's nested dicts, each series given by ``leaf(series)``."""
+    wanted = selected(include)
+    document: dict[str, Any] = {"time": np.ascontiguousarray(result.time, dtype=np.float64)}
+    for series in SERIES:
+        if not wanted(series.path[0]):
+            continue
+        node = document
+        for key in series.path[:-1]:
+            node = node.setdefault(key, {})
+        node[series.path[-1]] = leaf(series)
+    if wanted("consistency"):
+        document["consistency"] = consistency_json(result.consistency)
+    if fits and wanted("fit"):
+        document["fit"] = fit_json(fits)
+    return document
+
+
 def analysis_document(
     result: AnalysisResult,
     include: Collection[str] | None = None,
@@ -261,20 +284,35 @@ def analysis_document(
     ``fits`` (the bodies given as samples) adds the ``fit`` group; it is
     left out when there are none.
     """
-    wanted = selected(include)
-    document: dict[str, Any] = {"time": np.ascontiguousarray(result.time, dtype=np.float64)}
-    for series in SERIES:
-        if not wanted(series.path[0]):
-            continue
-        node = document
-        for key in series.path[:-1]:
-            node = node.setdefault(key, {})
-        node[series.path[-1]] = _json_series(series, result)
-    if wanted("consistency"):
-        document["consistency"] = consistency_json(result.consistency)
-    if fits and wanted("fit"):
-        document["fit"] = fit_json(fits)
-    return document
+    return _skeleton(result, include, fits, lambda series: _json_series(series, result))
+
+
+def iter_analysis_json(
+    result: AnalysisResult,
+    include: Collection[str] | None = None,
+    fits: Mapping[str, FittedTrajectory] | None = None,
+) -> Iterator[bytes]:
+    """The bytes of :func:`analysis_json` in pieces, one series at a time.
+
+    Joined, the pieces equal ``analysis_json(result, include, fits)``; only
+    one series is encoded at a time, so a long grid is written to a file
+    without holding its whole answer (about 2 kB a sample) in memory.
+    """
+    document = _skeleton(result, include, fits, lambda series: series)
+
+    def pieces(node: Any) -> Iterator[bytes]:
+        if isinstance(node, Series):
+            yield orjson.dumps(_json_series(node, result), option=orjson.OPT_SERIALIZE_NUMPY)
+        elif isinstance(node, dict):
+            yield b"{"
+            for index, (key, value) in enumerate(node.items()):
+                yield (b"," if index else b"") + orjson.dumps(key) + b":"
+                yield from pieces(value)
+            yield b"}"
+        else:
+            yield orjson.dumps(node, option=orjson.OPT_SERIALIZE_NUMPY)
+
+    return pieces(document)
 
 
 def analysis_json(

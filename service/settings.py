@@ -7,6 +7,7 @@ lists them; keep the two in step.
 
 from __future__ import annotations
 
+import os
 from functools import lru_cache
 from typing import Literal
 
@@ -54,6 +55,45 @@ class Settings(BaseSettings):
     access_log: bool = Field(
         default=True, description="Write one uvicorn access-log line per request."
     )
+    request_timeout_s: float = Field(
+        default=10.0,
+        gt=0,
+        description=(
+            "Wall-clock budget of one request, from its arrival to its answer's body "
+            "(queue, parse, differentiation, fits, analysis, figure); past it the work is "
+            "stopped and the answer is 503 computation-timeout."
+        ),
+    )
+    max_request_memory_mb: float = Field(
+        default=512.0,
+        gt=0,
+        description="Largest estimated memory of one request (MB); above it 422.",
+    )
+    max_concurrent: int | None = Field(
+        default=None,
+        ge=1,
+        description=(
+            "Heavy requests computed at once per uvicorn worker (default: the cores divided "
+            "by the uvicorn workers, at least 1)."
+        ),
+    )
+    queue_size: int = Field(
+        default=8,
+        ge=0,
+        description="Requests waiting for a computation slot; beyond it 503 server-busy.",
+    )
+    shutdown_timeout_s: float = Field(
+        default=10.0,
+        ge=0,
+        description="On SIGTERM, how long in-flight requests may finish before they are stopped.",
+    )
+
+    @property
+    def concurrency(self) -> int:
+        """Heavy requests at once: ``max_concurrent``, or the cores per uvicorn worker."""
+        if self.max_concurrent is not None:
+            return self.max_concurrent
+        return max(1, (os.cpu_count() or 1) // self.workers)
 
     @property
     def max_multipart_bytes(self) -> int:

@@ -13,8 +13,8 @@ An upload has up to three parts:
   body (no fit given: polynomial, degree ``auto``).  May be left out when
   both bodies are uploaded.
 
-:func:`parse_upload` does the work on bytes (a plain function, run in the
-thread pool); :func:`upload_request` is the FastAPI dependency that declares
+:func:`parse_upload` does the work on bytes (a plain function, run in a
+worker process); :func:`upload_request` is the FastAPI dependency that declares
 the parts, reads them and calls it.  A route taking uploads::
 
     @router.post("/things/upload")
@@ -34,11 +34,12 @@ from typing import Annotated, Any
 
 from fastapi import Depends, File, Form, Request, UploadFile
 from pydantic import ValidationError
-from starlette.concurrency import run_in_threadpool
 
 from core.columnar import read_columnar
 from core.errors import DataError
+from service.cost import upload_cost
 from service.dependencies import app_settings, require_multipart_body
+from service.execution import run_governed
 from service.problems import (
     FILE_TOO_LARGE,
     INVALID_DATA,
@@ -290,11 +291,15 @@ async def upload_request(
         ),
     ] = None,
 ) -> AnalysisRequest:
-    """The dependency of an upload route: read the parts, then parse them in the thread pool."""
+    """The dependency of an upload route: read the parts, then parse them in a worker process
+    under the request's budget."""
     form = await http_request.form()
     check_form_fields([key for key, _ in form.multi_items()])
     limit = settings.max_upload_bytes
     mav = await _read(mav_file, limit)
     mothership = await _read(mothership_file, limit)
     text = await _read_field(request, settings.max_body_bytes)
-    return await run_in_threadpool(parse_upload, text, mav, mothership, settings)
+    sizes = [len(data) for data in (mav, mothership, text) if data is not None]
+    return await run_governed(  # type: ignore[no-any-return]
+        http_request, upload_cost(sizes), parse_upload, text, mav, mothership, settings
+    )

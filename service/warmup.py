@@ -8,6 +8,7 @@ service says it is ready, without delaying liveness.
 from __future__ import annotations
 
 import threading
+from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from core.examples import REPORT_SAMPLES
@@ -19,10 +20,15 @@ from service.settings import Settings
 
 @dataclass
 class WarmUp:
-    """``done`` is set when the warm-up finished; ``error`` says why it failed."""
+    """``done`` is set when the warm-up finished; ``error`` says why it failed.
+
+    ``workers``, when given, is called after the analysis: it checks that the
+    worker processes answer (:meth:`service.execution.Executor.check`).
+    """
 
     done: threading.Event = field(default_factory=threading.Event)
     error: str | None = None
+    workers: Callable[[], None] | None = None
 
     def start(self, settings: Settings) -> threading.Thread:
         """Run the warm-up analysis in a daemon thread."""
@@ -38,6 +44,8 @@ class WarmUp:
         own = settings.model_copy(update={"max_samples": max(settings.max_samples, REPORT_SAMPLES)})
         try:
             run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), own)
+            if self.workers is not None:
+                self.workers()
         except Exception as exc:  # readiness reports it; the log has the traceback
             logger.exception("warm-up analysis failed")
             self.error = type(exc).__name__

@@ -8,16 +8,19 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Depends
+from fastapi import APIRouter, Body, Depends, Request
 from starlette.responses import Response
 
-from service.csv_output import CSV_CONTENT_TYPE, analysis_csv
+from service.compute import JSON_MEDIA_TYPE, analysis_bytes, analysis_to_file
+from service.cost import analysis_cost
+from service.csv_output import CSV_CONTENT_TYPE
 from service.dependencies import app_settings, require_json_body, response_media_type
+from service.execution import discard, executor_of, run_governed, spooled_response
 from service.negotiation import CSV_MEDIA_TYPE
 from service.responses import AnalysisResponse, Problem
-from service.runner import RunResult, run_analysis
+from service.runner import check_limits
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
-from service.serialize import JSONBytesResponse, analysis_json
+from service.serialize import JSONBytesResponse
 from service.settings import Settings
 from service.uploads import upload_request
 
@@ -52,6 +55,11 @@ RESPONSES: dict[int | str, dict[str, Any]] = {
         "non-finite result)."
     ),
     500: _problem("A bug: the body hides it; the log has the request id."),
+    503: _problem(
+        "The request ran past UNSTEADY_FRAMES_REQUEST_TIMEOUT_S and was stopped "
+        "(`computation-timeout`), or every computation slot and queue place is taken "
+        "(`server-busy`); `Retry-After` says when to retry."
+    ),
 }
 """Documented responses; problem bodies are ``application/problem+json``."""
 
@@ -77,13 +85,34 @@ UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
 """Documented responses of the upload route."""
 
 
-def _answer(result: RunResult, request: AnalysisRequest, media_type: str) -> Response:
+async def answer_analysis(
+    http_request: Request, request: AnalysisRequest, settings: Settings, media_type: str
+) -> Response:
+    """The analysis answer of ``request``, computed in a worker under the request's budget.
+
+    Limits and the cost estimate are checked first (422 before any work); a
+    long grid's answer is written to a spool file a series at a time and
+    streamed from there.
+    """
+    check_limits(request, settings)
+    cost = analysis_cost(request, settings)
     headers = {"Vary": "Accept"}
-    if media_type == CSV_MEDIA_TYPE:
-        return Response(
-            analysis_csv(result, request.include), media_type=CSV_CONTENT_TYPE, headers=headers
-        )
-    return JSONBytesResponse(analysis_json(result, request.include, result.fits), headers=headers)
+    csv = media_type == CSV_MEDIA_TYPE
+    content_type = CSV_CONTENT_TYPE if csv else JSON_MEDIA_TYPE
+    if cost.spool:
+        path = executor_of(http_request).spool_path(".csv" if csv else ".json")
+        try:
+            await run_governed(
+                http_request, cost, analysis_to_file, request, settings, media_type, path
+            )
+            return spooled_response(path, content_type, headers)
+        except BaseException:
+            discard(path)
+            raise
+    body = await run_governed(http_request, cost, analysis_bytes, request, settings, media_type)
+    if csv:
+        return Response(body, media_type=content_type, headers=headers)
+    return JSONBytesResponse(body, headers=headers)
 
 
 @router.post(
@@ -93,7 +122,8 @@ def _answer(result: RunResult, request: AnalysisRequest, media_type: str) -> Res
     responses=RESPONSES,
     dependencies=[Depends(require_json_body)],
 )
-def create_analysis(
+async def create_analysis(
+    http_request: Request,
     request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
     media_type: Annotated[str, Depends(response_media_type)],
     settings: Annotated[Settings, Depends(app_settings)],
@@ -107,7 +137,7 @@ def create_analysis(
     data (`samples`, fitted as `fit` says; the response then has `fit`, the fit
     report).  `include` limits the response to named groups.
     """
-    return _answer(run_analysis(request, settings), request, media_type)
+    return await answer_analysis(http_request, request, settings, media_type)
 
 
 @router.post(
@@ -116,7 +146,8 @@ def create_analysis(
     response_class=JSONBytesResponse,
     responses=UPLOAD_RESPONSES,
 )
-def create_analysis_upload(
+async def create_analysis_upload(
+    http_request: Request,
     request: Annotated[AnalysisRequest, Depends(upload_request)],
     media_type: Annotated[str, Depends(response_media_type)],
     settings: Annotated[Settings, Depends(app_settings)],
@@ -133,4 +164,4 @@ def create_analysis_upload(
     outside the data's range are flagged `extrapolated`.  Bad data answers a
     problem naming the file with the line and column.
     """
-    return _answer(run_analysis(request, settings), request, media_type)
+    return await answer_analysis(http_request, request, settings, media_type)

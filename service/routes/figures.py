@@ -3,18 +3,22 @@
 The body is the one ``POST /v1/analyses`` takes; the figure is drawn from
 the same :func:`~service.runner.run_analysis` result.  Name, format and size
 are checked by the route's types before any work (422 problems naming the
-allowed values); rendering runs in FastAPI's thread pool (plain ``def``), and
-each figure is private to its thread (:mod:`service.figures`).
+allowed values); the analysis and the rendering run in a worker process under
+the request's budget (:mod:`service.execution`), and each figure is private to
+its thread (:mod:`service.figures`).
 """
 
 from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Depends, Path, Query
+from fastapi import APIRouter, Body, Depends, Path, Query, Request
 from starlette.responses import Response
 
+from service.compute import figure_image, needs_data_problem  # noqa: F401 - re-exported
+from service.cost import analysis_cost
 from service.dependencies import app_settings, require_json_body
+from service.execution import run_governed
 from service.figures import (
     FIGURE_NAMES,
     FORMATS,
@@ -22,13 +26,11 @@ from service.figures import (
     WIDTH_RANGE,
     FigureFormat,
     FigureName,
-    render_figure,
 )
-from service.figures.fit import FitInput
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH, FIGURE_DESCRIPTIONS
-from service.problems import FIGURE_NEEDS_DATA, ApiProblem, FieldError
+from service.problems import FIGURE_NEEDS_DATA
 from service.responses import Problem
-from service.runner import run_analysis
+from service.runner import check_limits
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.settings import Settings
 from service.uploads import upload_request
@@ -80,6 +82,10 @@ RESPONSES: dict[int | str, dict[str, Any]] = {
         f"(`{FIGURE_NEEDS_DATA.type}`)."
     ),
     500: _problem("A bug: the body hides it; the log has the request id."),
+    503: _problem(
+        "The figure ran past UNSTEADY_FRAMES_REQUEST_TIMEOUT_S and was stopped "
+        "(`computation-timeout`), or the server is busy (`server-busy`); see `Retry-After`."
+    ),
 }
 """Documented responses; problem bodies are ``application/problem+json``."""
 
@@ -106,17 +112,8 @@ def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
     )
 
 
-def needs_data_problem(name: str) -> ApiProblem:
-    """422 for ``fit`` asked of expressions only: says where data input goes."""
-    message = (
-        f"The {name!r} figure needs data input (sampled positions fitted to a trajectory); "
-        "this request gives expressions only. Give a body `samples` (with `fit`), or send "
-        f"the data files to POST /v1/figures/{name}/upload."
-    )
-    return ApiProblem(FIGURE_NEEDS_DATA, message, [FieldError("path.name", message)])
-
-
-def draw(
+async def draw(
+    http_request: Request,
     name: FigureName,
     request: AnalysisRequest,
     settings: Settings,
@@ -124,15 +121,12 @@ def draw(
     width: int,
     height: int,
 ) -> Response:
-    """Run the analysis of ``request`` and answer the figure ``name`` of it."""
-    result = run_analysis(request, settings)
-    fits = [
-        FitInput(fitted, "mothership" if body == "mothership" else "mav")
-        for body, fitted in result.fits.items()
-    ]
-    if name == "fit" and not fits:
-        raise needs_data_problem(name)
-    image = render_figure(name, result, fit=fits or None, fmt=fmt, width=width, height=height)
+    """Run the analysis of ``request`` and answer the figure ``name`` of it (in a worker)."""
+    check_limits(request, settings)
+    cost = analysis_cost(request, settings, figure_pixels=width * height)
+    image = await run_governed(
+        http_request, cost, figure_image, name, request, settings, fmt, width, height
+    )
     return figure_response(image, name, fmt)
 
 
@@ -143,7 +137,8 @@ def draw(
     responses=RESPONSES,
     dependencies=[Depends(require_json_body)],
 )
-def create_figure(
+async def create_figure(
+    http_request: Request,
     name: NamePath,
     request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
     settings: Annotated[Settings, Depends(app_settings)],
@@ -157,7 +152,7 @@ def create_figure(
     frame; undefined samples are gaps.  `fit` needs a body given as `samples`
     (422 otherwise).
     """
-    return draw(name, request, settings, fmt, width, height)
+    return await draw(http_request, name, request, settings, fmt, width, height)
 
 
 @router.post(
@@ -166,7 +161,8 @@ def create_figure(
     response_class=Response,
     responses=UPLOAD_RESPONSES,
 )
-def create_figure_upload(
+async def create_figure_upload(
+    http_request: Request,
     name: NamePath,
     request: Annotated[AnalysisRequest, Depends(upload_request)],
     settings: Annotated[Settings, Depends(app_settings)],
@@ -179,4 +175,4 @@ def create_figure_upload(
     the field `request`.  `fit` shows the data points, the fitted curves and
     the residuals per component (the report's Fig. 6).
     """
-    return draw(name, request, settings, fmt, width, height)
+    return await draw(http_request, name, request, settings, fmt, width, height)

@@ -1,0 +1,83 @@
+"""A validated request in, the answer's bytes out: the work of one request, without HTTP.
+
+These are plain functions of picklable arguments.  The routes run them in a
+worker process (:mod:`service.workers`) under the request's budget; a
+command-line client or a script calls them directly::
+
+    from service.compute import analysis_bytes
+    body = analysis_bytes(AnalysisRequest.model_validate(data), Settings(), "application/json")
+
+Each raises :class:`~service.problems.ApiProblem` (422, naming the field) for
+input the core rejects, exactly as the HTTP answer would say.
+"""
+
+from __future__ import annotations
+
+from typing import BinaryIO
+
+from service.csv_output import iter_analysis_csv
+from service.negotiation import CSV_MEDIA_TYPE
+from service.problems import FIGURE_NEEDS_DATA, ApiProblem, FieldError
+from service.runner import run_analysis
+from service.schemas import AnalysisRequest
+from service.serialize import analysis_json, iter_analysis_json
+from service.settings import Settings
+
+JSON_MEDIA_TYPE = "application/json"
+
+
+def analysis_bytes(request: AnalysisRequest, settings: Settings, media_type: str) -> bytes:
+    """The body of ``POST /v1/analyses``: JSON, or CSV for ``media_type`` ``text/csv``."""
+    result = run_analysis(request, settings)
+    if media_type == CSV_MEDIA_TYPE:
+        return b"".join(iter_analysis_csv(result, request.include, block_rows=None))
+    return analysis_json(result, request.include, result.fits)
+
+
+def write_analysis(
+    request: AnalysisRequest, settings: Settings, media_type: str, out: BinaryIO
+) -> None:
+    """The same body as :func:`analysis_bytes`, written to ``out`` one series (or row block)
+    at a time: memory for the result, not for the whole text of a long grid."""
+    result = run_analysis(request, settings)
+    if media_type == CSV_MEDIA_TYPE:
+        pieces = iter_analysis_csv(result, request.include)
+    else:
+        pieces = iter_analysis_json(result, request.include, result.fits)
+    for piece in pieces:
+        out.write(piece)
+
+
+def analysis_to_file(
+    request: AnalysisRequest, settings: Settings, media_type: str, path: str
+) -> None:
+    """:func:`write_analysis` into the file ``path`` (created or truncated)."""
+    with open(path, "wb") as out:
+        write_analysis(request, settings, media_type, out)
+
+
+def needs_data_problem(name: str) -> ApiProblem:
+    """422 for ``fit`` asked of expressions only: says where data input goes."""
+    message = (
+        f"The {name!r} figure needs data input (sampled positions fitted to a trajectory); "
+        "this request gives expressions only. Give a body `samples` (with `fit`), or send "
+        f"the data files to POST /v1/figures/{name}/upload."
+    )
+    return ApiProblem(FIGURE_NEEDS_DATA, message, [FieldError("path.name", message)])
+
+
+def figure_image(
+    name: str, request: AnalysisRequest, settings: Settings, fmt: str, width: int, height: int
+) -> bytes:
+    """The figure ``name`` of the analysis of ``request``, encoded as ``fmt`` (png or svg)."""
+    from service.figures import render_figure  # matplotlib: loaded where figures are drawn
+    from service.figures.fit import FitInput
+
+    result = run_analysis(request, settings)
+    fits = [
+        FitInput(fitted, "mothership" if body == "mothership" else "mav")
+        for body, fitted in result.fits.items()
+    ]
+    if name == "fit" and not fits:
+        raise needs_data_problem(name)
+    return render_figure(name, result, fit=fits or None, fmt=fmt, width=width, height=height)

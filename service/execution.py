@@ -1,0 +1,214 @@
+"""A request's work under its budget: admission, a worker process, deadline, disconnect.
+
+:class:`Executor` (one per app, ``app.state.executor``) runs a plain function
+of :mod:`service.compute` for a route::
+
+    body = await run_governed(http_request, cost, analysis_bytes, request, settings, media)
+
+- The budget is ``UNSTEADY_FRAMES_REQUEST_TIMEOUT_S`` from the request's
+  arrival (queueing included).  Past it the worker running the job is
+  terminated and the answer is 503 ``computation-timeout`` with
+  ``Retry-After``.
+- The job waits for a slot of its lane (:mod:`service.admission`); a full
+  queue is 503 ``server-busy``.
+- When the client disconnects, the worker is terminated and nothing is
+  answered (the access log shows 499).
+- Long answers are spooled: the worker writes the body to a file a series at
+  a time, and the route streams the file (:func:`spooled_response`).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import os
+import shutil
+import tempfile
+import time
+import uuid
+from collections.abc import Callable, Iterator, Mapping
+from concurrent.futures import Future
+from typing import Any
+
+from fastapi import FastAPI, Request
+from pebble import ProcessExpired
+from starlette.responses import Response, StreamingResponse
+from starlette.types import Receive, Scope
+
+from service.admission import Lane
+from service.cost import Cost
+from service.middleware import STARTED_KEY
+from service.problems import (
+    COMPUTATION_TIMEOUT,
+    COMPUTATION_TOO_LARGE,
+    SERVER_BUSY,
+    ApiProblem,
+    logger,
+)
+from service.refusals import refuse
+from service.settings import Settings
+from service.workers import WorkerPool
+
+LIGHT_WORKERS = 1
+"""Workers beyond the heavy lane's slots: light requests always find one free."""
+GRACE_S = 0.5
+"""How long past the budget the route waits for the pool's own timeout to fire."""
+SPOOL_CHUNK_BYTES = 1 << 20
+CLIENT_CLOSED_REQUEST = 499
+"""Status logged for a request whose client left before the answer (nginx's code)."""
+
+
+class ClientDisconnected(Exception):
+    """The client went away while its request was computing; the work was stopped."""
+
+
+def started_at(scope: Scope) -> float:
+    """When the request arrived (monotonic seconds); now if no middleware recorded it."""
+    value = scope.get(STARTED_KEY)
+    return value if isinstance(value, float) else time.monotonic()
+
+
+async def _disconnected(receive: Receive) -> None:
+    """Return when the client has gone (the body was read before: nothing else comes)."""
+    while True:
+        message = await receive()
+        if message["type"] == "http.disconnect":
+            return
+
+
+class Executor:
+    """The worker pool, the two admission lanes and the spool directory of one app."""
+
+    def __init__(self, settings: Settings) -> None:
+        self.settings = settings
+        slots = settings.concurrency
+        self.pool = WorkerPool(slots + LIGHT_WORKERS, settings)
+        retry = max(1.0, settings.request_timeout_s / 2)
+        self.heavy = Lane("heavy", slots, settings.queue_size, retry)
+        self.light = Lane("light", slots + LIGHT_WORKERS, settings.queue_size, retry)
+        self._spool_dir: str | None = None
+
+    def start(self) -> None:
+        self.pool.start()
+
+    def check(self) -> None:
+        """Run one trivial job: the workers are up (the warm-up calls it)."""
+        self.pool.submit(os.getpid, (), timeout=60.0).result(timeout=60.0)
+
+    def close(self) -> None:
+        self.pool.close()
+        if self._spool_dir is not None:
+            shutil.rmtree(self._spool_dir, ignore_errors=True)
+            self._spool_dir = None
+
+    def spool_path(self, suffix: str) -> str:
+        """A fresh file name in this app's spool directory."""
+        if self._spool_dir is None:
+            self._spool_dir = tempfile.mkdtemp(prefix="unsteady-frames-spool-")
+        return os.path.join(self._spool_dir, f"{uuid.uuid4().hex}{suffix}")
+
+    async def run(
+        self, http_request: Request, cost: Cost, function: Callable[..., Any], *args: Any
+    ) -> Any:
+        """``function(*args)`` in a worker, under the request's budget and lane."""
+        deadline = started_at(http_request.scope) + self.settings.request_timeout_s
+        lane = self.heavy if cost.heavy else self.light
+        async with lane.slot(deadline - time.monotonic()):
+            remaining = deadline - time.monotonic()
+            if remaining <= 0:
+                self._timeout("waiting for a computation slot")
+            future = self.pool.submit(function, args, remaining)
+            return await self._wait(http_request, future, deadline)
+
+    async def _wait(self, http_request: Request, future: Future[Any], deadline: float) -> Any:
+        result = asyncio.wrap_future(future)
+        gone = asyncio.ensure_future(_disconnected(http_request.receive))
+        try:
+            timeout = max(deadline - time.monotonic(), 0.0) + GRACE_S
+            done, _ = await asyncio.wait(
+                {result, gone}, timeout=timeout, return_when=asyncio.FIRST_COMPLETED
+            )
+            if result in done:
+                return self._outcome(result)
+            if gone in done:
+                raise ClientDisconnected()
+            self._timeout("computing")
+        finally:
+            gone.cancel()
+            result.cancel()  # a running job: pebble terminates its worker
+
+    def _outcome(self, result: asyncio.Future[Any]) -> Any:
+        try:
+            return result.result()
+        except TimeoutError:
+            self._timeout("computing")
+        except ApiProblem as problem:
+            if problem.kind == COMPUTATION_TOO_LARGE:  # a copy, unpickled
+                refuse(COMPUTATION_TOO_LARGE, problem.detail, problem.errors)
+            raise
+        except ProcessExpired as exc:
+            logger.error("worker process died (%s) while computing a request", exc)
+            refuse(
+                SERVER_BUSY,
+                "The worker computing this request stopped unexpectedly (out of memory?); "
+                "retry later.",
+                retry_after_s=self.settings.request_timeout_s,
+            )
+
+    def _timeout(self, doing: str) -> None:
+        budget = self.settings.request_timeout_s
+        refuse(
+            COMPUTATION_TIMEOUT,
+            f"The request ran past its budget of {budget:g} s while {doing} "
+            "(UNSTEADY_FRAMES_REQUEST_TIMEOUT_S); the work was stopped. Ask for less "
+            "(fewer samples, simpler expressions, fewer data rows) or retry later.",
+            retry_after_s=budget,
+        )
+
+
+def executor_of(http_request: Request) -> Executor:
+    executor = http_request.app.state.executor
+    assert isinstance(executor, Executor)
+    return executor
+
+
+async def run_governed(
+    http_request: Request, cost: Cost, function: Callable[..., Any], *args: Any
+) -> Any:
+    """``function(*args)`` under the budget, lane and cancellation of ``http_request``."""
+    return await executor_of(http_request).run(http_request, cost, function, *args)
+
+
+def spooled_response(path: str, media_type: str, headers: Mapping[str, str]) -> Response:
+    """Stream the file ``path`` (then gone: it is unlinked once opened) as the body."""
+    handle = open(path, "rb")  # noqa: SIM115 - closed by the generator or the GC
+    os.unlink(path)
+    size = os.fstat(handle.fileno()).st_size
+
+    def chunks() -> Iterator[bytes]:
+        with handle:
+            while chunk := handle.read(SPOOL_CHUNK_BYTES):
+                yield chunk
+
+    return StreamingResponse(
+        chunks(), media_type=media_type, headers={**headers, "Content-Length": str(size)}
+    )
+
+
+def discard(path: str) -> None:
+    """Remove a spool file a failed or cancelled job may have left."""
+    try:
+        os.unlink(path)
+    except FileNotFoundError:
+        pass
+
+
+async def _client_gone(request: Request, exc: Exception) -> Response:
+    return Response(status_code=CLIENT_CLOSED_REQUEST)
+
+
+def install_executor(app: FastAPI, settings: Settings) -> Executor:
+    """Give ``app`` its executor and the handler of :class:`ClientDisconnected`."""
+    executor = Executor(settings)
+    app.state.executor = executor
+    app.add_exception_handler(ClientDisconnected, _client_gone)
+    return executor

@@ -1,0 +1,93 @@
+"""Long-lived worker processes where a request's work can be stopped.
+
+Symbolic differentiation, lambdify and fits cannot be interrupted from
+another thread; a process can.  :class:`WorkerPool` keeps warm workers
+(pebble's ``ProcessPool``, started from a forkserver that has imported the
+numeric stack, each worker having compiled the report's example), runs one
+job per worker, and on a timeout or a cancel terminates the worker that runs
+it: its CPU is released at once and a fresh worker takes its place.
+"""
+
+from __future__ import annotations
+
+import multiprocessing
+import threading
+from collections.abc import Callable
+from concurrent.futures import Future
+from typing import Any
+
+from pebble import ProcessPool
+
+from core.errors import UnsteadyFramesError
+from service.problems import core_problem
+from service.settings import Settings
+
+PRELOAD = ["service.compute"]
+"""Imported once by the forkserver, so a new worker starts in milliseconds."""
+
+
+def _init_worker(settings: Settings) -> None:
+    """In each new worker: compile the report's example, so its first request is warm."""
+    from core.examples import REPORT_SAMPLES
+    from service.runner import run_analysis
+    from service.schemas import REPORT_EXAMPLE, AnalysisRequest
+
+    own = settings.model_copy(update={"max_samples": max(settings.max_samples, REPORT_SAMPLES)})
+    try:
+        run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), own)
+    except Exception:  # the request that needs it will say what is wrong
+        pass
+
+
+def call(function: Callable[..., Any], args: tuple[Any, ...]) -> Any:
+    """Run ``function(*args)`` in a worker; core errors come back as problems (picklable)."""
+    try:
+        return function(*args)
+    except UnsteadyFramesError as exc:
+        raise core_problem(exc) from None
+
+
+class WorkerPool:
+    """``size`` warm worker processes, started on first use.
+
+    ``submit`` returns a future; ``future.cancel()`` on a running job
+    terminates its worker, and a job running past ``timeout`` seconds is
+    terminated by the pool (the future raises :class:`TimeoutError`).
+    """
+
+    def __init__(self, size: int, settings: Settings) -> None:
+        self.size = size
+        self._settings = settings
+        self._pool: ProcessPool | None = None
+        self._lock = threading.Lock()
+
+    def _started(self) -> ProcessPool:
+        with self._lock:
+            if self._pool is None:
+                context = multiprocessing.get_context("forkserver")
+                context.set_forkserver_preload(PRELOAD)
+                self._pool = ProcessPool(
+                    max_workers=self.size,
+                    context=context,
+                    initializer=_init_worker,
+                    initargs=(self._settings,),
+                )
+            return self._pool
+
+    def start(self) -> None:
+        """Start the workers now (otherwise at the first job)."""
+        self._started()
+
+    def submit(
+        self, function: Callable[..., Any], args: tuple[Any, ...], timeout: float
+    ) -> Future[Any]:
+        """Run ``function(*args)`` in a worker, stopped after ``timeout`` seconds."""
+        return self._started().schedule(call, args=(function, args), timeout=max(timeout, 0.01))
+
+    def close(self, timeout: float = 5.0) -> None:
+        """Stop every worker (running jobs are terminated) and wait for them."""
+        with self._lock:
+            pool, self._pool = self._pool, None
+        if pool is not None:
+            pool.stop()
+            pool.join(timeout=timeout)
