@@ -12,6 +12,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Iterator
 from dataclasses import dataclass
+from typing import Any
 
 import numpy as np
 
@@ -32,7 +33,9 @@ from core.trajectory import FloatArray, Trajectory
 DEFAULT_TOLERANCE = 1e-9
 """Relative tolerance of the exact comparisons (transport vs direct, Euler vs Darboux)."""
 
-DEFAULT_CHUNK_SIZE = 32_768
+DEFAULT_CHUNK_SIZE = 8_192
+"""Samples per chunk: (N, 3) work arrays of 200 kB stay in cache (at N = 10^5 twice as fast
+as 32 768, and the peak memory of ``analyze`` is the result plus one small chunk)."""
 SCALE_SAMPLES = 4_096
 FINITE_DIFFERENCE_FLOOR = 1e-12
 
@@ -239,14 +242,25 @@ def analyze(
     """
     t = validate_grid(times)
     builder = _ReportBuilder(t, mothership, mav, tolerance)
-    chunks = []
+    if t.size <= chunk_size:
+        [chunk] = _chunks(mothership, mav, t, chunk_size)
+        builder.add(chunk)
+        return chunk.result(builder.finish())
+    # Each chunk is copied into arrays for the whole grid as it comes and then
+    # dropped: the peak is the result plus one chunk (whose series may be views
+    # of larger work arrays), not every chunk at once and then their join.
+    buffers: dict[str, Any] = {}
     for chunk in _chunks(mothership, mav, t, chunk_size):
         builder.add(chunk)
-        chunks.append(chunk)
+        for group in GROUPS:
+            if group not in buffers:
+                buffers[group] = _template(getattr(chunk, group), t.size)
+            _fill(buffers[group], getattr(chunk, group), chunk.offset)
+        del chunk
     report = builder.finish()
-    if len(chunks) == 1:
-        return chunks[0].result(report)
-    return _concatenate([c.result(report) for c in chunks], t, report)
+    return AnalysisResult(
+        time=t, **{group: _build(buffers[group]) for group in GROUPS}, consistency=report
+    )
 
 
 def check_consistency(
@@ -265,35 +279,56 @@ def check_consistency(
     return builder.finish()
 
 
-def _concatenate_masked(values: list[np.ma.MaskedArray]) -> np.ma.MaskedArray:
-    """Join masked arrays along axis 0 (``np.ma.concatenate`` is many times slower)."""
-    data = np.concatenate([np.ma.getdata(v) for v in values])
-    if all(np.ma.getmask(v) is np.ma.nomask for v in values):
-        return data.view(np.ma.MaskedArray)
-    return np.ma.MaskedArray(data, mask=np.concatenate([np.ma.getmaskarray(v) for v in values]))
+class _Leaf:
+    """One joined series: its data, and its mask once a chunk has masked samples."""
+
+    def __init__(self, part: np.ndarray, size: int) -> None:
+        self.masked = isinstance(part, np.ma.MaskedArray)
+        self.data = np.empty((size, *part.shape[1:]), dtype=np.ma.getdata(part).dtype)
+        self.mask: np.ndarray | None = None
+
+    def fill(self, part: np.ndarray, start: int) -> None:
+        stop = start + part.shape[0]
+        self.data[start:stop] = np.ma.getdata(part)
+        mask = np.ma.getmask(part) if self.masked else np.ma.nomask
+        if mask is not np.ma.nomask:
+            if self.mask is None:
+                self.mask = np.zeros(self.data.shape, dtype=bool)
+            self.mask[start:stop] = mask
+        elif self.mask is not None:
+            self.mask[start:stop] = False
+
+    def value(self) -> np.ndarray:
+        if not self.masked:
+            return self.data
+        if self.mask is None:
+            return self.data.view(np.ma.MaskedArray)
+        return np.ma.MaskedArray(self.data, mask=self.mask)
 
 
-def _concatenate(parts: list, t: FloatArray, report: ConsistencyReport):  # type: ignore[no-untyped-def,type-arg]
-    """Join per-chunk dataclass trees field by field along the sample axis."""
+def _template(part: Any, size: int) -> Any:
+    """Buffers shaped like ``part`` (a dataclass tree of per-sample arrays) for ``size`` samples."""
+    if dataclasses.is_dataclass(part):
+        return (
+            type(part),
+            {f.name: _template(getattr(part, f.name), size) for f in dataclasses.fields(part)},
+        )
+    return _Leaf(part, size)
 
-    def join(values: list):  # type: ignore[no-untyped-def,type-arg]
-        first = values[0]
-        if dataclasses.is_dataclass(first):
-            return type(first)(  # type: ignore[misc]
-                **{
-                    f.name: join([getattr(v, f.name) for v in values])
-                    for f in dataclasses.fields(first)
-                }
-            )
-        if isinstance(first, np.ma.MaskedArray):
-            return _concatenate_masked(values)
-        return np.concatenate(values)
 
-    return AnalysisResult(
-        time=t,
-        mothership=join([p.mothership for p in parts]),
-        mav_relative=join([p.mav_relative for p in parts]),
-        mav=join([p.mav for p in parts]),
-        frame_motion=join([p.frame_motion for p in parts]),
-        consistency=report,
-    )
+def _fill(buffers: Any, part: Any, start: int) -> None:
+    if isinstance(buffers, _Leaf):
+        buffers.fill(part, start)
+        return
+    for name, child in buffers[1].items():
+        _fill(child, getattr(part, name), start)
+
+
+def _build(buffers: Any) -> Any:
+    if isinstance(buffers, _Leaf):
+        return buffers.value()
+    kind, children = buffers
+    return kind(**{name: _build(child) for name, child in children.items()})
+
+
+GROUPS = ("mothership", "mav_relative", "mav", "frame_motion")

@@ -16,6 +16,7 @@ from typing import Any
 import uvicorn
 from uvicorn.config import LOG_LEVELS, LOGGING_CONFIG
 
+from service.http_protocol import BoundedHttpToolsProtocol
 from service.settings import Settings, get_settings
 
 APP_FACTORY = "service.app:create_app"
@@ -42,6 +43,8 @@ def server_options(settings: Settings, host: str, port: int, workers: int) -> di
         "log_config": log_config(settings.log_level),
         "access_log": settings.access_log,
         "server_header": False,
+        "http": BoundedHttpToolsProtocol,  # header size and header-read time bounded
+        "timeout_graceful_shutdown": settings.shutdown_timeout_s,  # SIGTERM drains this long
     }
 
 

@@ -21,9 +21,10 @@ from service.refusals import refuse
 from service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange, TimeValues
 from service.settings import Settings
 
-RESULT_BYTES_PER_SAMPLE = 1_800
-"""Memory of the analysis per grid sample: about 110 float64 series and their
-masks, plus the chunks joined at the end (measured: 170 MB at 10^5 samples)."""
+MB = 1_000_000
+RESULT_BYTES_PER_SAMPLE = 1_000
+"""Peak memory of the analysis per grid sample: about 100 float64 series and their
+masks, plus one chunk's work arrays (measured: 93 MB at 10^5 samples)."""
 JSON_BYTES_PER_SAMPLE = 2_000
 """Text of the full JSON answer per sample (196 MB at 10^5 samples)."""
 DATA_BYTES_PER_ROW = 400
@@ -33,13 +34,12 @@ FIGURE_BYTES_PER_PIXEL = 16
 SPOOL_SAMPLES = 4_000
 """Above this many samples the answer is written to a file a series at a time
 (:func:`service.compute.write_analysis`), not built whole in memory."""
-SPOOL_LEAF_FLOATS = 9
-"""Floats per sample of the largest series (the rotation), the most a spooled answer holds."""
+SPOOL_BLOCK_BYTES = 10 * MB
+"""Most a spooled answer holds at once (a block of rows of one series and its text)."""
 HEAVY_SAMPLES = 10_000
 """More grid samples or data rows than this make a request heavy."""
 MAX_FIT_WORK = 2_000_000_000
 """Largest fit work (rows x candidates x basis size x 3 components, ~1 ns each)."""
-MB = 1_000_000
 
 
 @dataclass(frozen=True)
@@ -122,7 +122,7 @@ def analysis_cost(request: AnalysisRequest, settings: Settings, *, figure_pixels
     bodies = (("mothership", request.mothership), ("mav", request.mav))
     rows = sum(_rows(body) for _, body in bodies)
     spool = samples > SPOOL_SAMPLES and not figure_pixels
-    answer = samples * (SPOOL_LEAF_FLOATS * 25 if spool else JSON_BYTES_PER_SAMPLE)
+    answer = SPOOL_BLOCK_BYTES if spool else samples * JSON_BYTES_PER_SAMPLE
     memory = (
         samples * RESULT_BYTES_PER_SAMPLE
         + answer

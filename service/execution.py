@@ -26,7 +26,6 @@ import tempfile
 import time
 import uuid
 from collections.abc import Callable, Iterator, Mapping
-from concurrent.futures import Future
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -50,6 +49,8 @@ from service.workers import WorkerPool
 
 LIGHT_WORKERS = 1
 """Workers beyond the heavy lane's slots: light requests always find one free."""
+LIGHT_QUEUE_FACTOR = 4
+"""The light lane queues this many times UNSTEADY_FRAMES_QUEUE_SIZE (its jobs are short)."""
 GRACE_S = 0.5
 """How long past the budget the route waits for the pool's own timeout to fire."""
 SPOOL_CHUNK_BYTES = 1 << 20
@@ -84,7 +85,9 @@ class Executor:
         self.pool = WorkerPool(slots + LIGHT_WORKERS, settings)
         retry = max(1.0, settings.request_timeout_s / 2)
         self.heavy = Lane("heavy", slots, settings.queue_size, retry)
-        self.light = Lane("light", slots + LIGHT_WORKERS, settings.queue_size, retry)
+        self.light = Lane(
+            "light", slots + LIGHT_WORKERS, LIGHT_QUEUE_FACTOR * settings.queue_size, retry
+        )
         self._spool_dir: str | None = None
 
     def start(self) -> None:
@@ -109,7 +112,26 @@ class Executor:
     async def run(
         self, http_request: Request, cost: Cost, function: Callable[..., Any], *args: Any
     ) -> Any:
-        """``function(*args)`` in a worker, under the request's budget and lane."""
+        """``function(*args)`` in a worker, under the request's budget and lane.
+
+        The client's disconnect is watched from the start, queueing included:
+        a request whose client left never takes a slot, and a running job is
+        terminated.
+        """
+        gone = asyncio.ensure_future(_disconnected(http_request.receive))
+        work = asyncio.ensure_future(self._admitted(http_request, cost, function, args))
+        try:
+            await asyncio.wait({work, gone}, return_when=asyncio.FIRST_COMPLETED)
+            if work.done():
+                return work.result()
+            raise ClientDisconnected()
+        finally:
+            gone.cancel()
+            work.cancel()  # cancels the job's future: pebble terminates a running worker
+
+    async def _admitted(
+        self, http_request: Request, cost: Cost, function: Callable[..., Any], args: tuple[Any, ...]
+    ) -> Any:
         deadline = started_at(http_request.scope) + self.settings.request_timeout_s
         lane = self.heavy if cost.heavy else self.light
         async with lane.slot(deadline - time.monotonic()):
@@ -117,24 +139,18 @@ class Executor:
             if remaining <= 0:
                 self._timeout("waiting for a computation slot")
             future = self.pool.submit(function, args, remaining)
-            return await self._wait(http_request, future, deadline)
-
-    async def _wait(self, http_request: Request, future: Future[Any], deadline: float) -> Any:
-        result = asyncio.wrap_future(future)
-        gone = asyncio.ensure_future(_disconnected(http_request.receive))
-        try:
-            timeout = max(deadline - time.monotonic(), 0.0) + GRACE_S
-            done, _ = await asyncio.wait(
-                {result, gone}, timeout=timeout, return_when=asyncio.FIRST_COMPLETED
-            )
-            if result in done:
-                return self._outcome(result)
-            if gone in done:
-                raise ClientDisconnected()
-            self._timeout("computing")
-        finally:
-            gone.cancel()
-            result.cancel()  # a running job: pebble terminates its worker
+            result = asyncio.wrap_future(future)
+            try:
+                await asyncio.wait_for(asyncio.shield(result), timeout=remaining + GRACE_S)
+            except TimeoutError:
+                if not result.done():  # the pool's own timeout did not fire: stop it here
+                    self._timeout("computing")
+            except Exception:  # noqa: S110 - the job's own error, read from the future below
+                pass
+            finally:
+                if not result.done():
+                    result.cancel()
+            return self._outcome(result)
 
     def _outcome(self, result: asyncio.Future[Any]) -> Any:
         try:

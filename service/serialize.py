@@ -197,6 +197,29 @@ def _json_series(series: Series, result: AnalysisResult) -> Any:
     return out
 
 
+STREAM_BLOCK_ROWS = 8_192
+"""Rows of a series encoded at a time when streaming (orjson's buffer for a whole
+(10^5, 3, 3) series peaks at 80 MB; a series with undefined samples also goes
+through Python lists, about 40 bytes a number)."""
+
+
+def _series_pieces(series: Series, result: AnalysisResult) -> Iterator[bytes]:
+    """One series' JSON, a block of rows at a time (the same bytes as at once)."""
+    data, rows = series_data(series, result)
+    yield b"["
+    for start in range(0, data.shape[0], STREAM_BLOCK_ROWS):
+        stop = start + STREAM_BLOCK_ROWS
+        block: Any = data[start:stop]
+        if rows is not None:
+            block = block.tolist()
+            for index in np.flatnonzero(rows[start:stop]).tolist():
+                block[index] = None
+        yield (b"," if start else b"") + orjson.dumps(block, option=orjson.OPT_SERIALIZE_NUMPY)[
+            1:-1
+        ]
+    yield b"]"
+
+
 def _number(value: float | None) -> float | None:
     return value if value is not None and math.isfinite(value) else None
 
@@ -302,7 +325,7 @@ def iter_analysis_json(
 
     def pieces(node: Any) -> Iterator[bytes]:
         if isinstance(node, Series):
-            yield orjson.dumps(_json_series(node, result), option=orjson.OPT_SERIALIZE_NUMPY)
+            yield from _series_pieces(node, result)
         elif isinstance(node, dict):
             yield b"{"
             for index, (key, value) in enumerate(node.items()):

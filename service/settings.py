@@ -78,9 +78,22 @@ class Settings(BaseSettings):
         ),
     )
     queue_size: int = Field(
-        default=8,
+        default=16,
         ge=0,
-        description="Requests waiting for a computation slot; beyond it 503 server-busy.",
+        description=(
+            "Heavy requests waiting for a computation slot (light ones: four times as many); "
+            "beyond it 503 server-busy."
+        ),
+    )
+    max_header_bytes: int = Field(
+        default=16_384,
+        ge=1024,
+        description="Largest request line plus headers, in bytes; above it 431.",
+    )
+    header_timeout_s: float = Field(
+        default=10.0,
+        gt=0,
+        description="Time a client has to send a request's line and headers; then 408.",
     )
     shutdown_timeout_s: float = Field(
         default=10.0,

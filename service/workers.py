@@ -10,10 +10,16 @@ it: its CPU is released at once and a fresh worker takes its place.
 
 from __future__ import annotations
 
+import ctypes
+import ctypes.util
+import gc
 import multiprocessing
+import os
 import threading
-from collections.abc import Callable
+from collections.abc import Callable, Iterator
 from concurrent.futures import Future
+from contextlib import contextmanager
+from multiprocessing import forkserver
 from typing import Any
 
 from pebble import ProcessPool
@@ -24,6 +30,25 @@ from service.settings import Settings
 
 PRELOAD = ["service.compute"]
 """Imported once by the forkserver, so a new worker starts in milliseconds."""
+
+
+@contextmanager
+def _safe_path() -> Iterator[None]:
+    """Start the forkserver without the working directory on its ``sys.path``.
+
+    It runs as ``python -c``, whose ``sys.path[0]`` is the working directory
+    (Python 3.11 ignores the parent's path while preloading): another checkout
+    there would be imported in place of the installed service.
+    """
+    before = os.environ.get("PYTHONSAFEPATH")
+    os.environ["PYTHONSAFEPATH"] = "1"
+    try:
+        yield
+    finally:
+        if before is None:
+            os.environ.pop("PYTHONSAFEPATH", None)
+        else:
+            os.environ["PYTHONSAFEPATH"] = before
 
 
 def _init_worker(settings: Settings) -> None:
@@ -39,12 +64,32 @@ def _init_worker(settings: Settings) -> None:
         pass
 
 
+def _malloc_trim() -> Callable[[int], int] | None:
+    name = ctypes.util.find_library("c")
+    try:
+        return ctypes.CDLL(name).malloc_trim if name else None  # type: ignore[no-any-return]
+    except (OSError, AttributeError):  # not glibc
+        return None
+
+
+_TRIM = _malloc_trim()
+
+
 def call(function: Callable[..., Any], args: tuple[Any, ...]) -> Any:
-    """Run ``function(*args)`` in a worker; core errors come back as problems (picklable)."""
+    """Run ``function(*args)`` in a worker; core errors come back as problems (picklable).
+
+    Afterwards the worker hands the memory the job freed back to the system
+    (``malloc_trim``): otherwise each worker would keep the peak of the largest
+    job it ever ran.
+    """
     try:
         return function(*args)
     except UnsteadyFramesError as exc:
         raise core_problem(exc) from None
+    finally:
+        gc.collect()
+        if _TRIM is not None:
+            _TRIM(0)
 
 
 class WorkerPool:
@@ -66,6 +111,8 @@ class WorkerPool:
             if self._pool is None:
                 context = multiprocessing.get_context("forkserver")
                 context.set_forkserver_preload(PRELOAD)
+                with _safe_path():
+                    forkserver.ensure_running()
                 self._pool = ProcessPool(
                     max_workers=self.size,
                     context=context,

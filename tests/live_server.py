@@ -1,0 +1,163 @@
+"""A real server process for tests: the console script on a free loopback port.
+
+``LiveServer`` starts ``unsteady-frames`` with extra environment (a small
+budget, few slots), waits for ``/readyz``, and measures the CPU time and
+resident memory of its whole process tree (uvicorn, the forkserver, the
+workers) with psutil.
+"""
+
+from __future__ import annotations
+
+import os
+import signal
+import socket
+import subprocess
+import sys
+import tempfile
+import threading
+import time
+from pathlib import Path
+from types import TracebackType
+
+import httpx
+import psutil
+
+SCRIPT = Path(sys.executable).parent / "unsteady-frames"
+STARTUP_TIMEOUT = 60.0
+
+
+def free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
+        probe.bind(("127.0.0.1", 0))
+        return int(probe.getsockname()[1])
+
+
+def _tree(pid: int) -> list[psutil.Process]:
+    try:
+        root = psutil.Process(pid)
+        return [root, *root.children(recursive=True)]
+    except psutil.NoSuchProcess:
+        return []
+
+
+class LiveServer:
+    """``with LiveServer({"UNSTEADY_FRAMES_REQUEST_TIMEOUT_S": "2"}) as server: ...``"""
+
+    def __init__(self, env: dict[str, str] | None = None, workers: int = 1) -> None:
+        self.port = free_port()
+        self.base = f"http://127.0.0.1:{self.port}"
+        base_env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
+        self.env = {**base_env, "UNSTEADY_FRAMES_ACCESS_LOG": "false", **(env or {})}
+        self.workers = workers
+        self._scratch = tempfile.TemporaryDirectory()
+        self.log = Path(self._scratch.name) / "server.log"
+        self.process: subprocess.Popen[bytes] | None = None
+
+    def __enter__(self) -> LiveServer:
+        with self.log.open("wb") as sink:
+            self.process = subprocess.Popen(
+                [
+                    str(SCRIPT),
+                    *("--host", "127.0.0.1", "--port", str(self.port)),
+                    *("--workers", str(self.workers)),
+                ],
+                stdout=sink,
+                stderr=subprocess.STDOUT,
+                env=self.env,
+                cwd=self._scratch.name,  # the installed service, whatever the directory
+            )
+        deadline = time.monotonic() + STARTUP_TIMEOUT
+        while time.monotonic() < deadline:
+            if self.process.poll() is not None:
+                raise AssertionError(f"server exited {self.process.returncode}:\n{self.text()}")
+            try:
+                if httpx.get(f"{self.base}/readyz", timeout=2.0).status_code == 200:
+                    return self
+            except httpx.TransportError:
+                pass
+            time.sleep(0.1)
+        self.stop()
+        raise AssertionError(f"/readyz not 200 within {STARTUP_TIMEOUT} s:\n{self.text()}")
+
+    def __exit__(
+        self,
+        kind: type[BaseException] | None,
+        value: BaseException | None,
+        traceback: TracebackType | None,
+    ) -> None:
+        self.stop()
+        self._scratch.cleanup()
+
+    def text(self) -> str:
+        return self.log.read_text(errors="replace")
+
+    @property
+    def pid(self) -> int:
+        assert self.process is not None
+        return self.process.pid
+
+    def stop(self) -> None:
+        process = self.process
+        if process is None or process.poll() is not None:
+            return
+        process.send_signal(signal.SIGTERM)
+        try:
+            process.wait(timeout=30)
+        except subprocess.TimeoutExpired:
+            for child in _tree(process.pid):
+                child.kill()
+            process.wait()
+
+    def cpu_seconds(self) -> float:
+        """User plus system CPU time of every live process of the server's tree."""
+        total = 0.0
+        for proc in _tree(self.pid):
+            try:
+                times = proc.cpu_times()
+            except psutil.NoSuchProcess:
+                continue
+            total += times.user + times.system
+        return total
+
+    def rss_bytes(self) -> int:
+        """Resident memory summed over the server's process tree (shared pages counted
+        in each process, so an upper bound)."""
+        total = 0
+        for proc in _tree(self.pid):
+            try:
+                total += proc.memory_info().rss
+            except psutil.NoSuchProcess:
+                continue
+        return total
+
+    def cpu_growth(self, settle_s: float = 1.0, window_s: float = 2.0) -> float:
+        """CPU seconds the tree used in ``window_s`` after ``settle_s`` (a replaced worker
+        starts in the settle time); near 0 when the work has stopped."""
+        time.sleep(settle_s)
+        before = self.cpu_seconds()
+        time.sleep(window_s)
+        return self.cpu_seconds() - before
+
+
+class PeakMemory:
+    """Samples a server's tree RSS every ``interval_s`` in a thread; ``peak`` in bytes."""
+
+    def __init__(self, server: LiveServer, interval_s: float = 0.05) -> None:
+        self.server = server
+        self.interval_s = interval_s
+        self.peak = 0
+        self._stop = threading.Event()
+        self._thread = threading.Thread(target=self._run, daemon=True)
+
+    def _run(self) -> None:
+        while not self._stop.is_set():
+            self.peak = max(self.peak, self.server.rss_bytes())
+            self._stop.wait(self.interval_s)
+
+    def __enter__(self) -> PeakMemory:
+        self._thread.start()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self._stop.set()
+        self._thread.join()
