@@ -10,6 +10,8 @@ from __future__ import annotations
 
 import argparse
 import copy
+import signal
+import sys
 from collections.abc import Sequence
 from typing import Any
 
@@ -73,10 +75,21 @@ def parse_args(argv: Sequence[str] | None, settings: Settings) -> argparse.Names
     return args
 
 
+def _exit_cleanly(signum: int, frame: object) -> None:
+    sys.exit(0)
+
+
 def main(argv: Sequence[str] | None = None) -> None:
-    """Console-script entry point."""
+    """Console-script entry point.
+
+    On SIGTERM uvicorn stops accepting, drains in-flight requests for at most
+    ``UNSTEADY_FRAMES_SHUTDOWN_TIMEOUT_S``, runs the app's shutdown (which stops
+    the worker processes), then raises the signal again: this handler makes
+    that an exit with status 0, a clean stop.
+    """
     settings = get_settings()
     args = parse_args(argv, settings)
+    signal.signal(signal.SIGTERM, _exit_cleanly)
     uvicorn.run(
         APP_FACTORY, factory=True, **server_options(settings, args.host, args.port, args.workers)
     )

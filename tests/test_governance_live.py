@@ -246,8 +246,23 @@ def test_sigterm_stops_work_past_the_shutdown_timeout_and_exits_0() -> None:
         assert server.process.wait(timeout=20) == 0
         assert time.monotonic() - started < 8
         client.join()
-        time.sleep(0.5)
-        assert [pid for pid in tree if psutil.pid_exists(pid)] == []
+        deadline = time.monotonic() + 5  # the forkserver and resource tracker follow
+        while time.monotonic() < deadline and _alive(tree):
+            time.sleep(0.1)
+        assert _alive(tree) == []
+
+
+def _alive(pids: list[int]) -> list[str]:
+    """The processes of ``pids`` still running (zombies, already stopped, do not count)."""
+    alive = []
+    for pid in pids:
+        try:
+            process = psutil.Process(pid)
+            if process.status() != psutil.STATUS_ZOMBIE:
+                alive.append(f"{pid} {' '.join(process.cmdline())[:80]}")
+        except psutil.NoSuchProcess:
+            pass
+    return alive
 
 
 def test_headers_are_bounded_in_size_and_time(small_budget: LiveServer) -> None:
