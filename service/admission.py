@@ -1,12 +1,12 @@
 """Admission control: a bounded number of requests computing, a bounded queue, then 503.
 
-Two lanes, so that small requests never wait behind large ones: the heavy
-lane runs at most ``UNSTEADY_FRAMES_MAX_CONCURRENT`` jobs, the light lane as
-many as the worker pool has workers (one more than the heavy lane's slots, so
-one worker is always free of heavy work).  Each lane queues at most
-``UNSTEADY_FRAMES_QUEUE_SIZE`` requests; a request beyond that, or one whose
-budget runs out while it waits, is refused with 503 ``server-busy`` and
-``Retry-After``.
+Two lanes, so that small requests never wait behind large ones
+(:class:`service.execution.Executor`): the heavy lane runs at most
+``UNSTEADY_FRAMES_MAX_CONCURRENT`` jobs on workers of lower CPU priority, the
+light lane on a worker of its own.  The heavy lane queues at most
+``UNSTEADY_FRAMES_QUEUE_SIZE`` requests, the light lane four times as many; a
+request beyond that, or one whose budget runs out while it waits, is refused
+with 503 ``server-busy`` and ``Retry-After``.
 """
 
 from __future__ import annotations

@@ -48,7 +48,11 @@ from service.settings import Settings
 from service.workers import WorkerPool
 
 LIGHT_WORKERS = 1
-"""Workers beyond the heavy lane's slots: light requests always find one free."""
+"""Workers of the light lane: small requests never wait for a heavy one to finish."""
+HEAVY_NICE = 10
+"""Scheduling niceness of the heavy lane's workers: on a busy machine the light
+lane's short jobs get the CPU first, so a burst of large requests does not
+starve small ones."""
 LIGHT_QUEUE_FACTOR = 4
 """The light lane queues this many times UNSTEADY_FRAMES_QUEUE_SIZE (its jobs are short)."""
 GRACE_S = 0.5
@@ -77,28 +81,34 @@ async def _disconnected(receive: Receive) -> None:
 
 
 class Executor:
-    """The worker pool, the two admission lanes and the spool directory of one app."""
+    """The two admission lanes, each with its own worker pool, and the spool directory.
+
+    Heavy lane: ``UNSTEADY_FRAMES_MAX_CONCURRENT`` slots and as many workers,
+    at a lower CPU priority.  Light lane: :data:`LIGHT_WORKERS` workers.
+    """
 
     def __init__(self, settings: Settings) -> None:
         self.settings = settings
         slots = settings.concurrency
-        self.pool = WorkerPool(slots + LIGHT_WORKERS, settings)
+        self.heavy_pool = WorkerPool(slots, settings, nice=HEAVY_NICE)
+        self.light_pool = WorkerPool(LIGHT_WORKERS, settings)
         retry = max(1.0, settings.request_timeout_s / 2)
         self.heavy = Lane("heavy", slots, settings.queue_size, retry)
-        self.light = Lane(
-            "light", slots + LIGHT_WORKERS, LIGHT_QUEUE_FACTOR * settings.queue_size, retry
-        )
+        self.light = Lane("light", LIGHT_WORKERS, LIGHT_QUEUE_FACTOR * settings.queue_size, retry)
         self._spool_dir: str | None = None
 
     def start(self) -> None:
-        self.pool.start()
+        self.light_pool.start()
+        self.heavy_pool.start()
 
     def check(self) -> None:
         """Run one trivial job: the workers are up (the warm-up calls it)."""
-        self.pool.submit(os.getpid, (), timeout=60.0).result(timeout=60.0)
+        for pool in (self.light_pool, self.heavy_pool):
+            pool.submit(os.getpid, (), timeout=60.0).result(timeout=60.0)
 
     def close(self) -> None:
-        self.pool.close()
+        self.light_pool.close()
+        self.heavy_pool.close()
         if self._spool_dir is not None:
             shutil.rmtree(self._spool_dir, ignore_errors=True)
             self._spool_dir = None
@@ -133,12 +143,12 @@ class Executor:
         self, http_request: Request, cost: Cost, function: Callable[..., Any], args: tuple[Any, ...]
     ) -> Any:
         deadline = started_at(http_request.scope) + self.settings.request_timeout_s
-        lane = self.heavy if cost.heavy else self.light
+        lane, pool = (self.heavy, self.heavy_pool) if cost.heavy else (self.light, self.light_pool)
         async with lane.slot(deadline - time.monotonic()):
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 self._timeout("waiting for a computation slot")
-            future = self.pool.submit(function, args, remaining)
+            future = pool.submit(function, args, remaining)
             result = asyncio.wrap_future(future)
             try:
                 await asyncio.wait_for(asyncio.shield(result), timeout=remaining + GRACE_S)

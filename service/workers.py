@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import ctypes
 import ctypes.util
-import gc
 import multiprocessing
 import os
 import threading
@@ -51,8 +50,13 @@ def _safe_path() -> Iterator[None]:
             os.environ["PYTHONSAFEPATH"] = before
 
 
-def _init_worker(settings: Settings) -> None:
-    """In each new worker: compile the report's example, so its first request is warm."""
+def _init_worker(settings: Settings, nice: int) -> None:
+    """In each new worker: lower its priority by ``nice``; a worker of normal priority
+    (the light lane's, where the report's example runs) compiles that example, so its
+    first request is warm."""
+    if nice:
+        os.nice(nice)
+        return
     from core.examples import REPORT_SAMPLES
     from service.runner import run_analysis
     from service.schemas import REPORT_EXAMPLE, AnalysisRequest
@@ -87,21 +91,23 @@ def call(function: Callable[..., Any], args: tuple[Any, ...]) -> Any:
     except UnsteadyFramesError as exc:
         raise core_problem(exc) from None
     finally:
-        gc.collect()
+        # No gc.collect(): with SymPy loaded a full collection takes 0.1 s; refcounting
+        # has already freed the job's arrays, and malloc_trim takes 0.1 ms.
         if _TRIM is not None:
             _TRIM(0)
 
 
 class WorkerPool:
-    """``size`` warm worker processes, started on first use.
+    """``size`` warm worker processes (niceness ``nice``), started on first use.
 
     ``submit`` returns a future; ``future.cancel()`` on a running job
     terminates its worker, and a job running past ``timeout`` seconds is
     terminated by the pool (the future raises :class:`TimeoutError`).
     """
 
-    def __init__(self, size: int, settings: Settings) -> None:
+    def __init__(self, size: int, settings: Settings, nice: int = 0) -> None:
         self.size = size
+        self.nice = nice
         self._settings = settings
         self._pool: ProcessPool | None = None
         self._lock = threading.Lock()
@@ -117,7 +123,7 @@ class WorkerPool:
                     max_workers=self.size,
                     context=context,
                     initializer=_init_worker,
-                    initargs=(self._settings,),
+                    initargs=(self._settings, self.nice),
                 )
             return self._pool
 

@@ -130,6 +130,16 @@ class LiveServer:
                 continue
         return total
 
+    def pss_bytes(self) -> int:
+        """Proportional set size summed over the tree: shared pages counted once."""
+        total = 0
+        for proc in _tree(self.pid):
+            try:
+                total += proc.memory_full_info().pss
+            except (psutil.NoSuchProcess, psutil.AccessDenied, AttributeError):
+                continue
+        return total
+
     def cpu_growth(self, settle_s: float = 1.0, window_s: float = 2.0) -> float:
         """CPU seconds the tree used in ``window_s`` after ``settle_s`` (a replaced worker
         starts in the settle time); near 0 when the work has stopped."""
@@ -140,18 +150,21 @@ class LiveServer:
 
 
 class PeakMemory:
-    """Samples a server's tree RSS every ``interval_s`` in a thread; ``peak`` in bytes."""
+    """Samples a server's tree memory every ``interval_s`` in a thread: ``peak`` (summed
+    RSS, an upper bound) and ``peak_pss`` (shared pages counted once), in bytes."""
 
     def __init__(self, server: LiveServer, interval_s: float = 0.05) -> None:
         self.server = server
         self.interval_s = interval_s
         self.peak = 0
+        self.peak_pss = 0
         self._stop = threading.Event()
         self._thread = threading.Thread(target=self._run, daemon=True)
 
     def _run(self) -> None:
         while not self._stop.is_set():
             self.peak = max(self.peak, self.server.rss_bytes())
+            self.peak_pss = max(self.peak_pss, self.server.pss_bytes())
             self._stop.wait(self.interval_s)
 
     def __enter__(self) -> PeakMemory:

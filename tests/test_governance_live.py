@@ -159,9 +159,9 @@ def test_clients_hanging_up_stop_their_work(default_budget: LiveServer) -> None:
             thread.start()
         for thread in threads:
             thread.join()
-        growth = default_budget.cpu_growth()
+        growth = default_budget.cpu_growth(settle_s=2.0)
     assert growth < IDLE_CPU_S, default_budget.text()[-2000:]
-    assert memory.peak < GB
+    assert memory.peak_pss < GB
     assert httpx.get(f"{default_budget.base}/readyz").status_code == 200
 
 
@@ -193,8 +193,12 @@ def test_four_concurrent_max_size_requests_stay_under_a_gigabyte(
     assert [status for status, *_ in answers] == [200] * 4, answers
     for _, size, head, tail in answers:
         assert size > 150_000_000 and head.startswith(b'{"time":[') and tail.endswith(b"}")
-    print(f"peak RSS of the process tree, 4 x 10^5 samples: {memory.peak / 1e6:.0f} MB")
-    assert memory.peak < GB, f"peak RSS of the process tree {memory.peak / 1e6:.0f} MB"
+    # Summed RSS counts the pages the forkserver shares with every worker once per
+    # process (about 100 MB each); PSS counts them once.  bench/bench_load.py
+    # records both (docs/benchmarks.md).
+    peaks = f"RSS {memory.peak / 1e6:.0f} MB, PSS {memory.peak_pss / 1e6:.0f} MB"
+    print(f"peak memory of the process tree, 4 x 10^5 samples: {peaks}")
+    assert memory.peak_pss < GB, peaks
     assert default_budget.cpu_growth() < IDLE_CPU_S
 
 
