@@ -322,20 +322,22 @@ def iter_analysis_json(
     without holding its whole answer (about 2 kB a sample) in memory.
     """
     document = _skeleton(result, include, fits, lambda series: series)
+    return _pieces(document, result)
 
-    def pieces(node: Any) -> Iterator[bytes]:
-        if isinstance(node, Series):
-            yield from _series_pieces(node, result)
-        elif isinstance(node, dict):
-            yield b"{"
-            for index, (key, value) in enumerate(node.items()):
-                yield (b"," if index else b"") + orjson.dumps(key) + b":"
-                yield from pieces(value)
-            yield b"}"
-        else:
-            yield orjson.dumps(node, option=orjson.OPT_SERIALIZE_NUMPY)
 
-    return pieces(document)
+def _pieces(node: Any, result: AnalysisResult) -> Iterator[bytes]:
+    # A module-level generator, not a closure: a recursive closure is a reference
+    # cycle that would keep ``result`` (100 MB at 10^5 samples) until the cyclic GC runs.
+    if isinstance(node, Series):
+        yield from _series_pieces(node, result)
+    elif isinstance(node, dict):
+        yield b"{"
+        for index, (key, value) in enumerate(node.items()):
+            yield (b"," if index else b"") + orjson.dumps(key) + b":"
+            yield from _pieces(value, result)
+        yield b"}"
+    else:
+        yield orjson.dumps(node, option=orjson.OPT_SERIALIZE_NUMPY)
 
 
 def analysis_json(

@@ -54,6 +54,7 @@ def _init_worker(settings: Settings, nice: int) -> None:
     """In each new worker: lower its priority by ``nice``; a worker of normal priority
     (the light lane's, where the report's example runs) compiles that example, so its
     first request is warm."""
+    _fixed_mmap_threshold()
     if nice:
         os.nice(nice)
         return
@@ -68,15 +69,27 @@ def _init_worker(settings: Settings, nice: int) -> None:
         pass
 
 
-def _malloc_trim() -> Callable[[int], int] | None:
-    name = ctypes.util.find_library("c")
+def _libc_function(name: str) -> Callable[..., int] | None:
+    library = ctypes.util.find_library("c")
     try:
-        return ctypes.CDLL(name).malloc_trim if name else None  # type: ignore[no-any-return]
+        return getattr(ctypes.CDLL(library), name) if library else None  # type: ignore[no-any-return]
     except (OSError, AttributeError):  # not glibc
         return None
 
 
-_TRIM = _malloc_trim()
+_TRIM = _libc_function("malloc_trim")
+_MALLOPT = _libc_function("mallopt")
+M_MMAP_THRESHOLD = -3
+MMAP_THRESHOLD_BYTES = 256 * 1024
+"""Allocations from this size up (numpy arrays of a long grid) get their own mapping,
+returned to the system when freed.  glibc would otherwise raise the threshold after
+the first large free, serve later arrays from the heap and keep it fragmented: a
+worker's memory grew by 100 MB per large request."""
+
+
+def _fixed_mmap_threshold() -> None:
+    if _MALLOPT is not None:
+        _MALLOPT(M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES)
 
 
 def call(function: Callable[..., Any], args: tuple[Any, ...]) -> Any:
