@@ -8,8 +8,13 @@ components is fitted on its own, either
 - by a least-squares polynomial in a scaled variable
   (:func:`fit_polynomial`, ``numpy.polynomial.Polynomial.fit`` maps the data's
   time range onto [-1, 1]; raw-t fits of degree 7 are badly conditioned), or
-- by a smoothing B-spline (:func:`fit_spline`, FITPACK through
-  ``scipy.interpolate.make_splrep``).
+- by a smoothing B-spline (:func:`fit_spline`: a penalised spline whose
+  smoothing generalised cross-validation chooses, or FITPACK's
+  ``scipy.interpolate.make_splrep`` for a given s).
+
+Every fit is linear in the data, so it carries the covariance its noise
+gives the derivatives (:meth:`FittedTrajectory.derivative_covariance`,
+math.md section 12).
 
 Derivatives are those of the fitted functions, exact to rounding; above the
 fit's degree they are exactly zero.  :func:`derivative_warnings` says when
@@ -31,7 +36,11 @@ from typing import Any, Literal, Protocol
 
 import numpy as np
 from numpy.polynomial import Polynomial
+from numpy.polynomial.polynomial import polyvander
 from scipy.interpolate import BSpline, make_splrep
+from scipy.linalg import cho_factor, eigh, solve_triangular
+from scipy.optimize import minimize_scalar
+from threadpoolctl import threadpool_limits
 
 from core.columnar import Samples
 from core.errors import DataError
@@ -133,10 +142,11 @@ class ComponentFit:
         Polynomial degree, or the spline's degree k.
     smoothing : float or None
         The spline's smoothing factor s (sum of squared residuals allowed, in
-        length^2); None for a polynomial.
+        length^2; for an automatic spline the sum it leaves); None for a
+        polynomial.
     noise_sigma : float or None
-        Noise level estimated from the data (length), when ``smoothing`` was
-        chosen from it; None otherwise.
+        Automatic spline: the noise level its GCV fit implies,
+        sqrt(RSS / (n - effective_parameters)) (length); None otherwise.
     coefficients : tuple of float
         Polynomial coefficients in the window variable, or B-spline coefficients.
     domain, window : tuple of float, or None
@@ -158,6 +168,12 @@ class ComponentFit:
         For an automatic degree, the scores of all candidates.
     notes : tuple of str
         What the fitting routine warned about (FITPACK not meeting s, say).
+    penalty : float or None
+        Automatic spline: lambda, the weight of the roughness penalty chosen
+        by GCV (time^(2m), m = 3 for a quintic); None otherwise.
+    effective_parameters : float or None
+        Automatic spline: the trace of its hat matrix, the number of
+        parameters the data effectively pays for; None otherwise.
     """
 
     component: int
@@ -177,6 +193,8 @@ class ComponentFit:
     time_range: tuple[float, float]
     selection: DegreeSelection | None = None
     notes: tuple[str, ...] = ()
+    penalty: float | None = None
+    effective_parameters: float | None = None
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-ready form (lists for tuples, plain floats and ints, None as null)."""
@@ -198,6 +216,8 @@ class ComponentFit:
             "time_range": list(self.time_range),
             "selection": None if self.selection is None else self.selection.to_dict(),
             "notes": list(self.notes),
+            "penalty": self.penalty,
+            "effective_parameters": self.effective_parameters,
         }
 
 
@@ -223,18 +243,25 @@ class FitReport:
 
 
 class _Model(Protocol):
-    """A fitted scalar function of time."""
+    """A fitted scalar function of time, with the covariance of its derivatives."""
 
     def __call__(self, t: FloatArray) -> FloatArray: ...
 
     def derivative(self, k: int) -> _Model: ...
 
+    def derivative_covariance(self, t: FloatArray, order: int) -> FloatArray: ...
+
 
 class _PolynomialModel:
-    """A numpy Polynomial behind the :class:`_Model` interface."""
+    """A numpy Polynomial behind the :class:`_Model` interface.
 
-    def __init__(self, polynomial: Polynomial) -> None:
+    ``covariance`` (d + 1, d + 1) is that of ``polynomial.coef`` (window variable).
+    """
+
+    def __init__(self, polynomial: Polynomial, covariance: FloatArray | None = None) -> None:
         self.polynomial = polynomial
+        d = polynomial.coef.shape[0]
+        self.covariance = np.zeros((d, d)) if covariance is None else covariance
 
     def __call__(self, t: FloatArray) -> FloatArray:
         return np.asarray(self.polynomial(t), dtype=np.float64)
@@ -242,18 +269,91 @@ class _PolynomialModel:
     def derivative(self, k: int) -> _PolynomialModel:
         return _PolynomialModel(self.polynomial.deriv(k))
 
+    def derivative_covariance(self, t: FloatArray, order: int) -> FloatArray:
+        """Covariance of (f, f', ..., f^(order)) at each t, shape (N, order + 1, order + 1)."""
+        rows = polynomial_derivative_rows(self.polynomial, t, order)
+        return np.einsum("ikp,pq,ilq->ikl", rows, self.covariance, rows)
+
+
+def polynomial_derivative_rows(polynomial: Polynomial, t: FloatArray, order: int) -> FloatArray:
+    """d^k/dt^k of the window-variable monomials x^p at t, shape (N, order + 1, d + 1).
+
+    With x = off + scl t, d^k x^p / dt^k = scl^k p!/(p - k)! x^(p - k).
+    """
+    off, scl = polynomial.mapparms()
+    x = off + scl * np.asarray(t, dtype=np.float64)
+    d = polynomial.coef.shape[0] - 1
+    p = np.arange(d + 1)
+    out = np.zeros((x.shape[0], order + 1, d + 1))
+    for k in range(order + 1):
+        falling = np.array([math.perm(int(q), k) for q in p], dtype=np.float64)
+        powers = np.where(p >= k, x[:, None] ** np.clip(p - k, 0, None), 0.0)
+        out[:, k, :] = scl**k * falling * powers
+    return out
+
 
 class _SplineModel:
-    """A scipy BSpline behind the :class:`_Model` interface."""
+    """A scipy BSpline behind the :class:`_Model` interface.
 
-    def __init__(self, spline: BSpline) -> None:
+    ``covariance`` (n_c, n_c) is that of ``spline.c``; None for exact data.
+    """
+
+    def __init__(self, spline: BSpline, covariance: FloatArray | None = None) -> None:
         self.spline = spline
+        self.covariance = covariance  # None: exact data, no uncertainty
 
     def __call__(self, t: FloatArray) -> FloatArray:
         return np.asarray(self.spline(t), dtype=np.float64)
 
     def derivative(self, k: int) -> _SplineModel:
         return _SplineModel(self.spline.derivative(k))
+
+    def derivative_covariance(self, t: FloatArray, order: int) -> FloatArray:
+        """Covariance of (f, f', ..., f^(order)) at each t, shape (N, order + 1, order + 1).
+
+        At t in knot interval l only the k + 1 basis functions l - k .. l are
+        nonzero; the covariance is L C_l L^T with C_l the matching block of
+        the coefficients' covariance and L their derivatives (:func:`spline_local_basis`).
+        """
+        t = np.asarray(t, dtype=np.float64)
+        if self.covariance is None:
+            return np.zeros((t.shape[0], order + 1, order + 1))
+        k = self.spline.k
+        first, local = spline_local_basis(self.spline.t, k, t, order)
+        window = first[:, None] + np.arange(k + 1)
+        blocks = self.covariance[window[:, :, None], window[:, None, :]]
+        return np.einsum("ikw,iwv,ilv->ikl", local, blocks, local)
+
+
+def spline_local_basis(
+    knots: FloatArray, k: int, t: FloatArray, order: int
+) -> tuple[np.ndarray, FloatArray]:
+    """The nonzero B-spline basis functions at t and their derivatives.
+
+    Returns
+    -------
+    first : ndarray of int, shape (N,)
+        Index of the first of the k + 1 basis functions nonzero at t[i]
+        (l - k for t in knot interval l; the end intervals extrapolate).
+    local : ndarray, shape (N, order + 1, k + 1)
+        ``local[i, m, w]`` = d^m B_(first[i] + w) / dt^m at t[i].
+
+    The k + 1 indices l - k .. l are distinct modulo k + 1, so one spline
+    whose coefficients are the "comb" c[j, a] = [j mod (k + 1) = a] gives
+    every one of them at once, by public BSpline evaluation.
+    """
+    n_c = knots.shape[0] - k - 1
+    interval = np.clip(np.searchsorted(knots, t, side="right") - 1, k, n_c - 1)
+    first = interval - k
+    comb = (np.arange(n_c)[:, None] % (k + 1) == np.arange(k + 1)[None, :]).astype(np.float64)
+    spline = BSpline(knots, comb, k, extrapolate=True)
+    residue = (first[:, None] + np.arange(k + 1)[None, :]) % (k + 1)  # (N, k + 1)
+    local = np.zeros((t.shape[0], order + 1, k + 1))
+    rows = np.arange(t.shape[0])[:, None]
+    for m in range(min(order, k) + 1):
+        values = spline(t) if m == 0 else spline.derivative(m)(t)  # (N, k + 1) by residue
+        local[:, m, :] = values[rows, residue]
+    return first, local
 
 
 class FittedTrajectory:
@@ -286,6 +386,7 @@ class FittedTrajectory:
             tuple([model] + [model.derivative(k) for k in range(1, fit.degree + 1)])
             for model, fit in zip(models, report.components, strict=True)
         )
+        self._models = tuple(models)
         fitted = np.column_stack([derivatives[0](samples.t) for derivatives in self._derivatives])
         self.residuals: FloatArray = samples.position - fitted
         self.residuals.flags.writeable = False
@@ -322,6 +423,31 @@ class FittedTrajectory:
             for k, model in enumerate(derivatives[: order + 1]):
                 out[k, :, j] = model(t)
         return out
+
+    def derivative_covariance(self, t: FloatArray, order: int) -> FloatArray:
+        """Covariance of the fitted derivatives caused by the data's noise.
+
+        The fit is linear in the data, so the coefficients have a covariance
+        (least squares for a polynomial, the penalised spline's posterior for
+        a spline; :class:`ComponentFit` ``noise_sigma`` scales it) and each
+        derivative is a linear function of them.  Components are fitted
+        independently, so they are uncorrelated.
+
+        Parameters
+        ----------
+        t : ndarray, shape (N,)
+        order : int
+            Highest derivative, >= 0.
+
+        Returns
+        -------
+        ndarray, shape (N, 3, order + 1, order + 1)
+            ``out[i, j, k, m]`` = Cov(d^k X_j/dt^k, d^m X_j/dt^m) at t[i],
+            length^2/time^(k + m).
+        """
+        order = operator.index(order)
+        t = np.asarray(t, dtype=np.float64)
+        return np.stack([m.derivative_covariance(t, order) for m in self._models], axis=1)
 
     def extrapolated(self, t: FloatArray) -> np.ndarray:
         """Which times lie outside the data's time range.
@@ -418,9 +544,29 @@ def fit_polynomial(
             d = spec
             _require_points(samples.n, d + 1, f"degree {d}", j)
         polynomial = Polynomial.fit(samples.t, y, d)
-        models.append(_PolynomialModel(polynomial))
+        covariance = _polynomial_covariance(polynomial, samples.t, y)
+        models.append(_PolynomialModel(polynomial, covariance))
         fits.append(_polynomial_report(j, polynomial, samples, selection))
     return FittedTrajectory(samples, models, FitReport(tuple(fits)))
+
+
+def _polynomial_covariance(polynomial: Polynomial, t: FloatArray, y: FloatArray) -> FloatArray:
+    """sigma^2 (V^T V)^-1 of the coefficients, V the window-variable Vandermonde matrix.
+
+    sigma^2 = RSS / (n - d - 1); with no residual degree of freedom (n = d + 1,
+    interpolation) sigma comes from :func:`estimate_noise`.
+    """
+    off, scl = polynomial.mapparms()
+    d = polynomial.coef.shape[0] - 1
+    n = t.shape[0]
+    residual = y - polynomial(t)
+    if n > d + 1:
+        variance = float(np.sum(residual**2)) / (n - d - 1)
+    else:
+        variance = estimate_noise(y) ** 2
+    _, r = np.linalg.qr(polyvander(off + scl * t, d))
+    r_inverse = solve_triangular(r, np.eye(d + 1))
+    return np.asarray(variance * (r_inverse @ r_inverse.T))
 
 
 def _degree_specs(degree: Sequence[DegreeSpec] | DegreeSpec) -> list[DegreeSpec]:
@@ -538,20 +684,23 @@ def fit_spline(
     degree: int = 5,
     smoothing: float | Literal["auto"] = "auto",
 ) -> FittedTrajectory:
-    """Smoothing B-spline per component (``scipy.interpolate.make_splrep``).
+    """Smoothing B-spline per component.
 
-    FITPACK picks the knots and the coefficients of the smoothest spline
-    (least jumps of its degree-th derivative at the knots) whose sum of
-    squared residuals is at most s.  The default quintic has continuous
-    derivatives up to the 4th, as the mothership needs.
+    Automatic smoothing ("auto", the default): a penalised regression spline
+    (O'Sullivan's, the smoothing spline on a bounded knot set) whose
+    penalty is chosen by generalised cross-validation, see
+    :func:`penalized_spline`.  Its cost is linear in the number of samples
+    (at most ``MAX_SPLINE_INTERVALS`` knot intervals, a bounded search over
+    the penalty).  Exact data (4th differences at rounding level) is
+    interpolated instead (FITPACK, s = 0).  The default quintic has
+    continuous derivatives up to the 4th, as the mothership needs.
 
-    Automatic smoothing ("auto"): per component, s = n sigma^2 with sigma
-    from :func:`estimate_noise` (4th differences of the data), FITPACK's own
-    recommendation for s when the noise is known: the residuals are then
-    about the noise, neither chasing it (s too small) nor flattening the
-    signal (s too large).  When sigma is below ``EXACT_RESIDUAL_RTOL max|y|``
-    (exact data) s = 0: the spline interpolates.  Warnings of FITPACK (an s
-    it cannot meet) go to ``ComponentFit.notes``, not to the caller.
+    An explicit ``smoothing`` s is FITPACK's (``scipy.interpolate.make_splrep``):
+    the smoothest spline whose sum of squared residuals is at most s.  Its
+    covariance is approximated by the least-squares one at FITPACK's knots
+    with sigma from :func:`estimate_noise` (an overestimate: FITPACK's
+    smoothing only narrows it).  Warnings of FITPACK (an s it cannot meet)
+    go to ``ComponentFit.notes``, not to the caller.
 
     Parameters
     ----------
@@ -583,23 +732,208 @@ def fit_spline(
     for j in range(3):
         _require_points(samples.n, degree + 1, f"a spline of degree {degree}", j)
         y = samples.position[:, j]
-        sigma = estimate_noise(y) if smoothing == "auto" else None
-        s = _auto_smoothing(y, sigma) if sigma is not None else float(smoothing)
+        exact = estimate_noise(y) <= EXACT_RESIDUAL_RTOL * float(np.max(np.abs(y)))
+        if smoothing == "auto" and not exact:
+            fit = penalized_spline(samples.t, y, degree)
+            models.append(_SplineModel(fit.spline, fit.covariance))
+            fits.append(
+                _spline_report(
+                    j,
+                    fit.spline,
+                    samples,
+                    fit.rss,
+                    fit.sigma,
+                    (),
+                    penalty=fit.penalty,
+                    effective_parameters=fit.effective_parameters,
+                )
+            )
+            continue
+        s = 0.0 if smoothing == "auto" else float(smoothing)
         spline, notes = _smoothing_spline(samples.t, y, degree, s)
-        models.append(_SplineModel(spline))
-        fits.append(_spline_report(j, spline, samples, s, sigma, notes))
+        covariance = None if exact else _least_squares_covariance(spline, samples.t, y)
+        models.append(_SplineModel(spline, covariance))
+        fits.append(_spline_report(j, spline, samples, s, None, notes))
     return FittedTrajectory(samples, models, FitReport(tuple(fits)))
 
 
-def _auto_smoothing(y: FloatArray, sigma: float) -> float:
-    """s = n sigma^2, or 0 when sigma is at rounding level (exact data: interpolate).
+MAX_SPLINE_INTERVALS = 250
+"""Most knot intervals of an automatic spline: bounds its cost (O(n) + O(intervals^3))."""
 
-    FITPACK cannot meet an s that is positive but below rounding (it warns
-    "s too small"), which is what the 4th differences of a cubic give.
+POINTS_PER_INTERVAL = 3
+"""Samples per knot interval of an automatic spline, below MAX_SPLINE_INTERVALS."""
+
+GCV_GRID = 61
+"""Penalties on the coarse log grid of the GCV search (before the bounded refinement)."""
+
+
+@dataclass(frozen=True)
+class PenalizedSpline:
+    """A penalised regression spline and what its GCV chose.
+
+    Attributes
+    ----------
+    spline : BSpline
+    covariance : ndarray, shape (n_c, n_c)
+        sigma^2 (B^T B + lambda P)^-1: the Bayesian posterior covariance of
+        the coefficients (Wahba 1983), which includes the smoothing's
+        average bias as well as the noise, and so covers the truth where the
+        frequentist sigma^2 H H^T alone would not.
+    penalty : float
+        lambda, in length^0 time^(2m) (P integrates the squared m-th derivative).
+    effective_parameters : float
+        trace of the hat matrix (between m and n_c).
+    rss : float
+        Sum of squared residuals, length^2.
+    sigma : float
+        sqrt(rss / (n - effective_parameters)), the noise estimate, length.
     """
-    if sigma <= EXACT_RESIDUAL_RTOL * float(np.max(np.abs(y))):
-        return 0.0
-    return y.shape[0] * sigma**2
+
+    spline: BSpline
+    covariance: FloatArray
+    penalty: float
+    effective_parameters: float
+    rss: float
+    sigma: float
+
+
+def spline_knots(t: FloatArray, k: int) -> FloatArray:
+    """Knots of an automatic spline: interior knots at every POINTS_PER_INTERVAL-th sample.
+
+    At most ``MAX_SPLINE_INTERVALS`` intervals (then at quantiles of the
+    times), at most n - k of them, so there are no more coefficients than
+    samples; the end knots are repeated k + 1 times.
+    """
+    n = t.shape[0]
+    intervals = max(1, min(n // POINTS_PER_INTERVAL, MAX_SPLINE_INTERVALS, n - k))
+    index = np.round(np.linspace(0, n - 1, intervals + 1)).astype(int)
+    return np.concatenate([np.full(k + 1, t[0]), t[index[1:-1]], np.full(k + 1, t[-1])])
+
+
+def penalty_matrix(knots: FloatArray, k: int, m: int) -> FloatArray:
+    """P with c^T P c = integral of (d^m s / dt^m)^2 over the knots' span, shape (n_c, n_c).
+
+    Gauss-Legendre with k - m + 1 nodes per knot interval is exact for the
+    squared derivative (a polynomial of degree 2 (k - m) there).
+    """
+    n_c = knots.shape[0] - k - 1
+    breaks = np.unique(knots)
+    nodes, weights = np.polynomial.legendre.leggauss(k - m + 1)
+    half = 0.5 * np.diff(breaks)[:, None]
+    x = (half * nodes + 0.5 * (breaks[:-1] + breaks[1:])[:, None]).ravel()
+    w = (half * weights).ravel()
+    d = BSpline(knots, np.eye(n_c), k).derivative(m)(x)
+    return np.asarray((d * w[:, None]).T @ d)
+
+
+def penalty_order(k: int) -> int:
+    """The derivative a degree-k spline's roughness penalty integrates: the k-th.
+
+    The k-th derivative is piecewise constant, so the penalty weighs its
+    steps, as FITPACK's criterion does, and its null space is the
+    polynomials of degree k - 1 (quartics for the default quintic).  On the
+    smooth curves of tracking data this measured better for the 2nd
+    derivative than the natural-spline order (k + 1) / 2: on issue 15's case
+    (200 samples, sigma 1e-3, 30 seeds) the interior rbar'' error was 0.060
+    of its largest value on average, against 0.076 for m = 4 and 0.11 for
+    m = 3 (the polynomial of AICc degree: 0.068).
+    """
+    return k
+
+
+GCV_GAMMA = 1.4
+"""Weight of the effective parameters in the GCV denominator (modified GCV, Kim and Gu 2004).
+
+Plain GCV (1.0) now and then picks a far too small penalty; 1.4 curbs that
+(on issue 15's case the worst interior rbar'' error of 30 seeds fell from
+0.58 to 0.12 of its largest value).
+"""
+
+
+def penalized_spline(t: FloatArray, y: FloatArray, k: int) -> PenalizedSpline:
+    """The spline minimising RSS + lambda integral (s^(m))^2, lambda by (modified) GCV.
+
+    Knots from :func:`spline_knots`, m from :func:`penalty_order`.  With
+    M = B^T B = L L^T and L^-1 P L^-T = U diag(d) U^T (Demmler-Reinsch),
+    the hat matrix has eigenvalues 1 / (1 + lambda d_i), so for z = U^T
+    L^-1 B^T y
+
+        RSS(lambda) = RSS_ls + sum ((lambda d_i / (1 + lambda d_i)) z_i)^2,
+        GCV(lambda) = n RSS / (n - gamma sum 1 / (1 + lambda d_i))^2,
+
+    (gamma = ``GCV_GAMMA``), each O(n_c): a grid of ``GCV_GRID`` penalties spanning the eigenvalues,
+    then a bounded Brent refinement around the best.  Everything that
+    touches the n samples is one sparse pass (B is banded), so the cost is
+    O(n k^2 + n_c^3).  The dense algebra on n_c <= 255 runs on one BLAS
+    thread: threads buy nothing at that size and, on a loaded machine, made
+    it 20 times slower.
+    """
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _penalized_spline(t, y, k)
+
+
+def _penalized_spline(t: FloatArray, y: FloatArray, k: int) -> PenalizedSpline:
+    n = t.shape[0]
+    knots = spline_knots(t, k)
+    basis = BSpline.design_matrix(t, knots, k)
+    gram = np.asarray((basis.T @ basis).toarray())
+    factor = _cholesky(gram)
+    penalty = penalty_matrix(knots, k, penalty_order(k))
+    half = solve_triangular(factor, penalty, lower=True)
+    d, u = eigh(solve_triangular(factor, half.T, lower=True))
+    d = np.clip(d, 0.0, None)
+    # Coefficients c = L^-T U diag(shrink) z; at shrink = 1 the least-squares fit.
+    to_coefficients = solve_triangular(factor.T, u, lower=False)
+    z = u.T @ solve_triangular(factor, basis.T @ y, lower=True)
+    rss_ls = float(np.sum((y - basis @ (to_coefficients @ z)) ** 2))
+
+    def parts(log_lambda: float) -> tuple[float, float, FloatArray]:
+        shrink = 1.0 / (1.0 + 10.0**log_lambda * d)
+        rss = rss_ls + float(np.sum(((1.0 - shrink) * z) ** 2))
+        return rss, float(np.sum(shrink)), shrink
+
+    def gcv(log_lambda: float) -> float:
+        rss, edf, _ = parts(log_lambda)
+        return n * rss / max(n - GCV_GAMMA * edf, 1e-12) ** 2
+
+    positive = d[d > d.max() * 1e-14] if d.max() > 0 else np.ones(1)
+    lo, hi = math.log10(1e-6 / positive.max()), math.log10(1e6 / positive.min())
+    grid = np.linspace(lo, hi, GCV_GRID)
+    best = int(np.argmin([gcv(x) for x in grid]))
+    bounds = (grid[max(best - 1, 0)], grid[min(best + 1, GCV_GRID - 1)])
+    refined = minimize_scalar(gcv, bounds=bounds, method="bounded", options={"xatol": 1e-3})
+    log_lambda = float(refined.x) if refined.fun <= gcv(grid[best]) else float(grid[best])
+    rss, edf, shrink = parts(log_lambda)
+    sigma = math.sqrt(rss / max(n - edf, 1.0))
+    coefficients = to_coefficients @ (shrink * z)
+    covariance = sigma**2 * (to_coefficients * shrink) @ to_coefficients.T
+    return PenalizedSpline(
+        spline=BSpline(knots, coefficients, k),
+        covariance=np.asarray(0.5 * (covariance + covariance.T)),
+        penalty=10.0**log_lambda,
+        effective_parameters=edf,
+        rss=rss,
+        sigma=sigma,
+    )
+
+
+def _cholesky(gram: FloatArray) -> FloatArray:
+    """Lower Cholesky factor of B^T B, with a rounding-level ridge if it is singular."""
+    ridge = 0.0
+    for _ in range(4):
+        try:
+            factor, _ = cho_factor(gram + ridge * np.eye(gram.shape[0]), lower=True)
+            return np.tril(factor)
+        except np.linalg.LinAlgError:
+            ridge = max(ridge * 1e3, 1e-12 * float(np.max(np.diag(gram))))
+    raise DataError("the samples are too few or too clustered for a spline of this degree")
+
+
+def _least_squares_covariance(spline: BSpline, t: FloatArray, y: FloatArray) -> FloatArray:
+    """sigma^2 (B^T B)^+ at the spline's knots, sigma from :func:`estimate_noise`."""
+    basis = BSpline.design_matrix(t, spline.t, spline.k)
+    gram = np.asarray((basis.T @ basis).toarray())
+    return np.asarray(estimate_noise(y) ** 2 * np.linalg.pinv(gram, hermitian=True))
 
 
 def _smoothing_spline(
@@ -620,6 +954,9 @@ def _spline_report(
     s: float,
     sigma: float | None,
     notes: tuple[str, ...],
+    *,
+    penalty: float | None = None,
+    effective_parameters: float | None = None,
 ) -> ComponentFit:
     y = samples.position[:, j]
     knots = tuple(float(x) for x in spline.t)
@@ -636,6 +973,8 @@ def _spline_report(
         n_knots=len(knots),
         time_range=(float(samples.t[0]), float(samples.t[-1])),
         notes=notes,
+        penalty=penalty,
+        effective_parameters=effective_parameters,
         **_quality(y, y - spline(samples.t)),
     )
 
