@@ -271,18 +271,19 @@ class _PolynomialModel:
 
     def derivative_covariance(self, t: FloatArray, order: int) -> FloatArray:
         """Covariance of (f, f', ..., f^(order)) at each t, shape (N, order + 1, order + 1)."""
-        rows = polynomial_derivative_rows(self.polynomial, t, order)
+        rows = polynomial_derivative_rows(self.polynomial, t, order, self.covariance.shape[0] - 1)
         return np.einsum("ikp,pq,ilq->ikl", rows, self.covariance, rows)
 
 
-def polynomial_derivative_rows(polynomial: Polynomial, t: FloatArray, order: int) -> FloatArray:
-    """d^k/dt^k of the window-variable monomials x^p at t, shape (N, order + 1, d + 1).
+def polynomial_derivative_rows(
+    polynomial: Polynomial, t: FloatArray, order: int, d: int
+) -> FloatArray:
+    """d^k/dt^k of the window-variable monomials x^p, p <= d, at t: shape (N, order + 1, d + 1).
 
-    With x = off + scl t, d^k x^p / dt^k = scl^k p!/(p - k)! x^(p - k).
+    With x = off + scl t (the polynomial's map), d^k x^p / dt^k = scl^k p!/(p - k)! x^(p - k).
     """
     off, scl = polynomial.mapparms()
     x = off + scl * np.asarray(t, dtype=np.float64)
-    d = polynomial.coef.shape[0] - 1
     p = np.arange(d + 1)
     out = np.zeros((x.shape[0], order + 1, d + 1))
     for k in range(order + 1):
@@ -532,6 +533,12 @@ def fit_polynomial(
     """
     specs = _degree_specs(degree)
     max_degree = _non_negative_int(max_degree, "max_degree")
+    # Small least-squares problems: one BLAS thread (threads only contend, see penalized_spline).
+    with threadpool_limits(limits=1, user_api="blas"):
+        return _fit_polynomial(samples, specs, max_degree)
+
+
+def _fit_polynomial(samples: Samples, specs: list[DegreeSpec], max_degree: int) -> FittedTrajectory:
     models: list[_Model] = []
     fits: list[ComponentFit] = []
     for j, spec in enumerate(specs):
@@ -544,17 +551,37 @@ def fit_polynomial(
             d = spec
             _require_points(samples.n, d + 1, f"degree {d}", j)
         polynomial = Polynomial.fit(samples.t, y, d)
-        covariance = _polynomial_covariance(polynomial, samples.t, y)
+        band_degree = d
+        if spec == "auto":
+            band_degree = min(d + BAND_EXTRA_DEGREES, max_degree, samples.n - 2)
+        covariance = _polynomial_covariance(polynomial, samples.t, y, max(d, band_degree))
         models.append(_PolynomialModel(polynomial, covariance))
         fits.append(_polynomial_report(j, polynomial, samples, selection))
     return FittedTrajectory(samples, models, FitReport(tuple(fits)))
 
 
-def _polynomial_covariance(polynomial: Polynomial, t: FloatArray, y: FloatArray) -> FloatArray:
-    """sigma^2 (V^T V)^-1 of the coefficients, V the window-variable Vandermonde matrix.
+BAND_EXTRA_DEGREES = 2
+"""An automatic degree's bands are those of a fit this many degrees higher.
 
-    sigma^2 = RSS / (n - d - 1); with no residual degree of freedom (n = d + 1,
-    interpolation) sigma comes from :func:`estimate_noise`.
+AICc stops where the bias it leaves is about as large as the variance one
+more degree would add, so the bands of the chosen degree alone miss the
+truth too often (Monte Carlo: the 2-sigma band held the truth's 2nd
+derivative at 75 % to 90 % of the samples); the variance of degree d + 2
+includes that bias's scale (90 % to 99 %).  A degree given by hand is the
+user's model: its bands are its own.
+"""
+
+
+def _polynomial_covariance(
+    polynomial: Polynomial, t: FloatArray, y: FloatArray, band_degree: int
+) -> FloatArray:
+    """sigma^2 (V^T V)^-1 of the coefficients of degree ``band_degree``, shape (D + 1, D + 1).
+
+    V is the window-variable Vandermonde matrix of degree D = band_degree
+    (>= the fit's degree d; the fit's own coefficients are those of degree
+    d, the higher ones zero).  sigma^2 = RSS_d / (n - d - 1); with no
+    residual degree of freedom (n = d + 1, interpolation) sigma comes from
+    :func:`estimate_noise`.
     """
     off, scl = polynomial.mapparms()
     d = polynomial.coef.shape[0] - 1
@@ -564,6 +591,7 @@ def _polynomial_covariance(polynomial: Polynomial, t: FloatArray, y: FloatArray)
         variance = float(np.sum(residual**2)) / (n - d - 1)
     else:
         variance = estimate_noise(y) ** 2
+    d = band_degree
     _, r = np.linalg.qr(polyvander(off + scl * t, d))
     r_inverse = solve_triangular(r, np.eye(d + 1))
     return np.asarray(variance * (r_inverse @ r_inverse.T))

@@ -279,10 +279,16 @@ class ComponentFit(_Doc):
     method: Literal["polynomial", "spline"] = Field(description="How it was fitted.")
     degree: int = Field(description="The polynomial's degree, or the spline's degree k.")
     smoothing: float | None = Field(
-        description="Spline: the smoothing factor s (allowed sum of squared residuals, length^2)."
+        description=(
+            "Spline: the smoothing factor s (allowed sum of squared residuals, length^2; for "
+            "automatic smoothing the sum the fit leaves)."
+        )
     )
     noise_sigma: float | None = Field(
-        description="Spline with automatic smoothing: the noise level estimated (length)."
+        description=(
+            "Spline with automatic smoothing: the noise level its fit implies, "
+            "sqrt(RSS / (n - effective_parameters)) (length)."
+        )
     )
     coefficients: list[float] = Field(
         description="Polynomial coefficients in the window variable (lowest order first), "
@@ -303,6 +309,15 @@ class ComponentFit(_Doc):
         description="For an automatic degree, the scores of all candidates; else null."
     )
     notes: list[str] = Field(description="What the fitting routine warned about.")
+    penalty: float | None = Field(
+        description=(
+            "Automatic spline: lambda, the weight of the roughness penalty (integral of the "
+            "squared k-th derivative) chosen by generalised cross-validation; else null."
+        )
+    )
+    effective_parameters: float | None = Field(
+        description="Automatic spline: the trace of the hat matrix; else null."
+    )
 
 
 class FitReport(_Doc):
@@ -322,6 +337,22 @@ class Fits(_Doc):
     )
 
 
+class Uncertainty(_Doc):
+    """The 1-sigma of each series, at the same paths and in the same units.
+
+    `uncertainty.mav.acceleration.direct` is the standard deviation of
+    `mav.acceleration.direct`, component by component, from the fitted
+    bodies' noise propagated linearly through the analysis; `null` where the
+    series is. Model error (a degree too low, a smoothing too strong) is not
+    included. Zero for a body given as expressions.
+    """
+
+    mothership: MothershipKinematics | SkipJsonSchema[None] = None
+    mav_relative: RelativeKinematics | SkipJsonSchema[None] = None
+    mav: MavKinematics | SkipJsonSchema[None] = None
+    frame_motion: FrameMotion | SkipJsonSchema[None] = None
+
+
 class AnalysisResponse(_Doc):
     """Every series on the time grid, and the consistency report.
 
@@ -337,6 +368,7 @@ class AnalysisResponse(_Doc):
     frame_motion: FrameMotion | SkipJsonSchema[None] = None
     consistency: Consistency | SkipJsonSchema[None] = None
     fit: Fits | SkipJsonSchema[None] = None
+    uncertainty: Uncertainty | SkipJsonSchema[None] = None
 
 
 class ProblemField(_Doc):

@@ -15,6 +15,9 @@ Rules for data input (documented in the schema and the README):
   (reason ``extrapolated``) with a warning.
 - **Degree too low** for the derivatives a body feeds (the mothership's 4th,
   the MAV's 2nd): a warning per component in ``consistency.warnings``.
+- **Uncertain derivatives**: a warning when a fitted derivative's 1-sigma
+  band is wider than 10 % of its magnitude over more than a tenth of the grid
+  (:func:`core.uncertainty.band_warnings`).
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ from core.fitting import (
 )
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
+from core.uncertainty import band_warnings, propagate
 from service.problems import (
     INVALID_DATA,
     INVALID_EXPRESSION,
@@ -76,9 +80,13 @@ class RunResult(AnalysisResult):
         when both are expressions.  Each carries its ``samples``,
         ``residuals`` (N, 3) and ``report``.  Components: GS x, y, z for the
         mothership, along the mothership's T, N, B for the MAV.
+    uncertainty : AnalysisResult or None
+        The 1-sigma of every series (:func:`core.uncertainty.propagate`),
+        when the request's ``include`` names ``uncertainty``; else None.
     """
 
     fits: Mapping[str, FittedTrajectory] = field(default_factory=dict)
+    uncertainty: AnalysisResult | None = None
 
 
 def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
@@ -130,7 +138,10 @@ def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
             FieldError(_source_field(request, "mothership"), str(exc))
         ]
         raise ApiProblem(NO_USABLE_SAMPLE, str(exc), issues) from exc
-    return _with_fits(result, fits)
+    run = _with_fits(result, fits, times)
+    if "uncertainty" in (request.include or ()):
+        run = dataclasses.replace(run, uncertainty=propagate(mothership, mav, run))
+    return run
 
 
 def fit_bodies(request: AnalysisRequest, settings: Settings) -> dict[str, FittedTrajectory]:
@@ -185,8 +196,10 @@ def _data_problem(issue: FieldError) -> ApiProblem:
     return ApiProblem(INVALID_DATA, summarize([issue]), [issue])
 
 
-def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> RunResult:
-    """The result with ``fits`` and the fits' derivative warnings."""
+def _with_fits(
+    result: AnalysisResult, fits: Mapping[str, FittedTrajectory], times: FloatArray
+) -> RunResult:
+    """The result with ``fits``, the fits' derivative warnings and their band warnings."""
     consistency = result.consistency
     extra = [
         message
@@ -194,6 +207,7 @@ def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> 
         for message in (
             *quality_warnings(fitted.report, name),
             *derivative_warnings(fitted.report, NEEDED_ORDER[name], name),
+            *band_warnings(fitted, times, name, NEEDED_ORDER[name]),
         )
     ]
     if extra:

@@ -54,7 +54,9 @@ Expression = Annotated[
 ParameterName = Annotated[
     str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", max_length=32)
 ]
-Group = Literal["time", "mothership", "mav_relative", "mav", "frame_motion", "consistency", "fit"]
+Group = Literal[
+    "time", "mothership", "mav_relative", "mav", "frame_motion", "consistency", "fit", "uncertainty"
+]
 GROUPS: tuple[Group, ...] = (
     "time",
     "mothership",
@@ -66,6 +68,8 @@ GROUPS: tuple[Group, ...] = (
 """The groups of every response, in response order."""
 DATA_GROUPS: tuple[Group, ...] = ("fit",)
 """Groups present only when a body is given as samples; they come after GROUPS."""
+ON_REQUEST_GROUPS: tuple[Group, ...] = ("uncertainty",)
+"""Groups returned only when ``include`` names them (they cost more than the analysis)."""
 
 MAX_POLYNOMIAL_DEGREE = 20
 """Highest polynomial degree a fit may ask for (``degree`` and ``max_degree``)."""
@@ -396,10 +400,13 @@ class AnalysisRequest(BaseModel):
     )
     include: list[Group] | None = Field(
         None,
-        max_length=len(GROUPS) + len(DATA_GROUPS),
+        max_length=len(GROUPS) + len(DATA_GROUPS) + len(ON_REQUEST_GROUPS),
         description=(
-            "Response groups to return (top-level keys); left out, all of them. "
-            "`time` is always returned; `fit` only when a body is given as samples."
+            "Response groups to return (top-level keys); left out, all of them but "
+            "`uncertainty`. `time` is always returned; `fit` only when a body is given as "
+            "samples. `uncertainty` (only when named: it costs about 15 to 30 analyses) is the "
+            "1-sigma of each series of the other groups returned (all series groups when "
+            "none is named), propagated linearly from the fits' noise."
         ),
     )
 

@@ -145,12 +145,23 @@ SERIES: tuple[Series, ...] = (
 """Every per-sample series, in response order; ``path[0]`` is its group."""
 
 
+ON_REQUEST = frozenset({"uncertainty"})
+"""Groups only ``include`` asks for: left out, the answer has every group but these."""
+
+
 def selected(include: Collection[str] | None) -> Callable[[str], bool]:
-    """Whether a group is wanted (``time`` always is)."""
+    """Whether a group is wanted (``time`` always is; ``uncertainty`` only when named)."""
     if include is None:
-        return lambda group: True
+        return lambda group: group not in ON_REQUEST
     wanted = set(include) | {"time"}
     return lambda group: group in wanted
+
+
+def uncertainty_groups(include: Collection[str] | None) -> set[str]:
+    """The series groups the ``uncertainty`` group mirrors: those returned, or all of them."""
+    groups = {series.path[0] for series in SERIES}
+    named = groups & set(include or ())
+    return named or groups
 
 
 def series_data(series: Series, result: AnalysisResult) -> tuple[FloatArray, Any]:
@@ -251,18 +262,9 @@ def fit_json(fits: Mapping[str, FittedTrajectory]) -> dict[str, Any]:
     return {name: fitted.report.to_dict() for name, fitted in fits.items()}
 
 
-def analysis_document(
-    result: AnalysisResult,
-    include: Collection[str] | None = None,
-    fits: Mapping[str, FittedTrajectory] | None = None,
-) -> dict[str, Any]:
-    """The response as nested dicts of numpy arrays, lists and plain values.
-
-    ``fits`` (the bodies given as samples) adds the ``fit`` group; it is
-    left out when there are none.
-    """
-    wanted = selected(include)
-    document: dict[str, Any] = {"time": np.ascontiguousarray(result.time, dtype=np.float64)}
+def _series_groups(
+    document: dict[str, Any], result: AnalysisResult, wanted: Callable[[str], bool]
+) -> None:
     for series in SERIES:
         if not wanted(series.path[0]):
             continue
@@ -270,10 +272,34 @@ def analysis_document(
         for key in series.path[:-1]:
             node = node.setdefault(key, {})
         node[series.path[-1]] = _json_series(series, result)
+
+
+def analysis_document(
+    result: AnalysisResult,
+    include: Collection[str] | None = None,
+    fits: Mapping[str, FittedTrajectory] | None = None,
+    uncertainty: AnalysisResult | None = None,
+) -> dict[str, Any]:
+    """The response as nested dicts of numpy arrays, lists and plain values.
+
+    ``fits`` (the bodies given as samples) adds the ``fit`` group; it is
+    left out when there are none.  ``uncertainty`` (the 1-sigma of every
+    series, :func:`core.uncertainty.propagate`) adds the ``uncertainty``
+    group when ``include`` names it, with the paths of the series groups
+    returned (:func:`uncertainty_groups`).
+    """
+    wanted = selected(include)
+    document: dict[str, Any] = {"time": np.ascontiguousarray(result.time, dtype=np.float64)}
+    _series_groups(document, result, wanted)
     if wanted("consistency"):
         document["consistency"] = consistency_json(result.consistency)
     if fits and wanted("fit"):
         document["fit"] = fit_json(fits)
+    if uncertainty is not None and wanted("uncertainty"):
+        mirrored = uncertainty_groups(include)
+        bands: dict[str, Any] = {}
+        _series_groups(bands, uncertainty, lambda group: group in mirrored)
+        document["uncertainty"] = bands
     return document
 
 
@@ -281,6 +307,8 @@ def analysis_json(
     result: AnalysisResult,
     include: Collection[str] | None = None,
     fits: Mapping[str, FittedTrajectory] | None = None,
+    uncertainty: AnalysisResult | None = None,
 ) -> bytes:
     """The response body, ``application/json``."""
-    return orjson.dumps(analysis_document(result, include, fits), option=orjson.OPT_SERIALIZE_NUMPY)
+    document = analysis_document(result, include, fits, uncertainty)
+    return orjson.dumps(document, option=orjson.OPT_SERIALIZE_NUMPY)

@@ -151,7 +151,9 @@ def test_example_with_a_spline(client: TestClient, mav_data: bytes) -> None:
         assert (component["method"], component["degree"]) == ("spline", 5)
         assert 0.5 * NOISE_SIGMA < component["noise_sigma"] < 1.5 * NOISE_SIGMA
         assert 0.5 * NOISE_SIGMA < component["rms_residual"] < 1.5 * NOISE_SIGMA
-        assert component["smoothing"] == pytest.approx(60 * component["noise_sigma"] ** 2)
+        # GCV's noise estimate divides the residuals by n minus the effective parameters.
+        dof = 60 - component["effective_parameters"]
+        assert component["smoothing"] == pytest.approx(dof * component["noise_sigma"] ** 2)
 
 
 def test_upload_answers_csv(client: TestClient, mav_data: bytes) -> None:

@@ -83,7 +83,8 @@ def _answer(result: RunResult, request: AnalysisRequest, media_type: str) -> Res
         return Response(
             analysis_csv(result, request.include), media_type=CSV_CONTENT_TYPE, headers=headers
         )
-    return JSONBytesResponse(analysis_json(result, request.include, result.fits), headers=headers)
+    body = analysis_json(result, request.include, result.fits, result.uncertainty)
+    return JSONBytesResponse(body, headers=headers)
 
 
 @router.post(
