@@ -9,12 +9,15 @@ The report's example (R = (t cos t, t sin 2t, t), rbar = (cos t, sin 2t, cos 2t)
 ``comparison``.  ``examples/mav_data.txt`` (noisy samples of the same rbar)
 gives ``fit``, with the degrees chosen by AICc, and ``fit_report_degrees``
 with the report's degrees (4, 7, 2), whose quadratic cannot follow cos 2t.
+Issue 15's noisy case (:func:`noisy_example`) gives ``uncertainty_kinematics``,
+``uncertainty_comparison`` and ``uncertainty_fit``, drawn with their 2-sigma bands.
 Each file is printed with its size.
 """
 
 from __future__ import annotations
 
 import argparse
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -24,7 +27,7 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from core.analysis import analyze  # noqa: E402
-from core.columnar import read_columnar  # noqa: E402
+from core.columnar import Samples, read_columnar  # noqa: E402
 from core.examples import (  # noqa: E402
     REPORT_MAV,
     REPORT_MOTHERSHIP,
@@ -33,13 +36,38 @@ from core.examples import (  # noqa: E402
     REPORT_TIME_STOP,
 )
 from core.expression_trajectory import compile_trajectory  # noqa: E402
-from core.fitting import fit_polynomial  # noqa: E402
+from core.fitting import fit_polynomial, fit_spline  # noqa: E402
+from core.uncertainty import propagate  # noqa: E402
 from service.figures import render_figure  # noqa: E402
 from service.figures.fit import FitInput  # noqa: E402
+from service.runner import RunResult  # noqa: E402
 
 MAV_DATA = ROOT / "examples" / "mav_data.txt"
 REPORT_FIT_DEGREES = (4, 7, 2)
 """The polynomial degrees the report fits to T, N and B (its section VII)."""
+
+
+NOISY_SIGMA = 1e-3
+NOISY_SAMPLES = 200
+NOISY_SEED = 2026
+
+
+def noisy_example() -> RunResult:
+    """Issue 15's case: rbar = [0.6 + 0.2 sin 0.8t, 0.3 cos 0.6t, 0.1t - 0.3] on [0, 2 pi].
+
+    200 samples with Gaussian noise sigma = 1e-3, fitted by the automatic
+    quintic spline, under the report's mothership; with the 1-sigma bands.
+    """
+    t = np.linspace(0.0, 2.0 * np.pi, NOISY_SAMPLES)
+    exact = np.column_stack([0.6 + 0.2 * np.sin(0.8 * t), 0.3 * np.cos(0.6 * t), 0.1 * t - 0.3])
+    noise = NOISY_SIGMA * np.random.default_rng(NOISY_SEED).standard_normal(exact.shape)
+    fitted = fit_spline(Samples(t, exact + noise))
+    mothership = compile_trajectory(REPORT_MOTHERSHIP)
+    result = analyze(mothership, fitted, t)
+    parts = {f.name: getattr(result, f.name) for f in dataclasses.fields(result)}
+    return RunResult(
+        **parts, fits={"mav": fitted}, uncertainty=propagate(mothership, fitted, result)
+    )
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -65,6 +93,15 @@ def main(argv: list[str] | None = None) -> int:
             )
     else:
         print(f"skipping fit: {MAV_DATA} not found", file=sys.stderr)
+
+    banded = noisy_example()
+    for name in ("kinematics", "comparison"):
+        images[f"uncertainty_{name}"] = render_figure(
+            name, banded, width=args.width, height=args.height
+        )
+    images["uncertainty_fit"] = render_figure(
+        "fit", None, fit=FitInput(banded.fits["mav"], "mav"), width=args.width, height=args.height
+    )
 
     for file_name, image in images.items():
         path = args.out / f"{file_name}.png"

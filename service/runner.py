@@ -89,7 +89,9 @@ class RunResult(AnalysisResult):
     uncertainty: AnalysisResult | None = None
 
 
-def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
+def run_analysis(
+    request: AnalysisRequest, settings: Settings, *, bands_if_fitted: bool = False
+) -> RunResult:
     """Analyse one request.
 
     Parameters
@@ -99,6 +101,9 @@ def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
     settings : Settings
         The app's limits; checked again here (the schema's come from the
         environment at import time and may differ for an app built in code).
+    bands_if_fitted : bool
+        Compute ``uncertainty`` when a body is fitted even if ``include``
+        does not name it (the figures draw it).
 
     Returns
     -------
@@ -139,7 +144,7 @@ def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
         ]
         raise ApiProblem(NO_USABLE_SAMPLE, str(exc), issues) from exc
     run = _with_fits(result, fits, times)
-    if "uncertainty" in (request.include or ()):
+    if "uncertainty" in (request.include or ()) or (bands_if_fitted and fits):
         run = dataclasses.replace(run, uncertainty=propagate(mothership, mav, run))
     return run
 

@@ -69,6 +69,14 @@ def zero_floor(differences: list[Masked], scale: float) -> float:
 def _intrinsic_panels(axes: list[Axes], result: AnalysisResult) -> None:
     transport = result.mav.intrinsic_transport
     direct = result.mav.intrinsic_direct
+    uncertainty = style.uncertainty_of(result)
+    sigma = None if uncertainty is None else uncertainty.mav.intrinsic_transport
+    sigmas = (
+        (None, None, None)
+        if sigma is None
+        else (sigma.speed, sigma.tangential_acceleration, sigma.normal_acceleration)
+    )
+    banded = False
     panels = (
         (
             transport.speed,
@@ -89,14 +97,18 @@ def _intrinsic_panels(axes: list[Axes], result: AnalysisResult) -> None:
             "MAV normal acceleration",
         ),
     )
-    for ax, (first, second, ylabel, title) in zip(axes, panels, strict=True):
+    for ax, (first, second, ylabel, title), spread in zip(axes, panels, sigmas, strict=True):
         style.time_axes(
             ax, result.time, ylabel=ylabel, title=f"{title} (seen from GS)", xlabel=False
         )
+        colour = style.TRANSPORT_STYLE.get("color", "tab:blue")
+        banded = style.band(ax, result.time, first, spread, colour) or banded
         ax.plot(result.time, first, label="transport theorem", **style.TRANSPORT_STYLE)
         ax.plot(result.time, second, label="direct differentiation", **style.DIRECT_STYLE)
         shaded = style.shade_degenerate(ax, result, ["mothership", "mav_relative", "mav"])
     handles, _ = axes[0].get_legend_handles_labels()
+    if banded:
+        handles.append(style.band_handle())
     if shaded:
         handles.append(style.line_handle("frame undefined", **style.UNDEFINED_HANDLE_STYLE))
     style.legend(axes[0], handles, loc="best")
@@ -111,18 +123,24 @@ def _component_panel(
     symbol: str,
     unit: str,
     title: str,
+    sigma: Masked | None = None,
 ) -> None:
     style.time_axes(
         ax, time, ylabel=style.axis_label(f"{symbol}_x, {symbol}_y, {symbol}_z", unit), title=title
     )
     handles = []
+    banded = False
     for k, axis in enumerate("xyz"):
         colour = style.COMPONENT_COLOURS[k]
+        spread = None if sigma is None else sigma[:, k]
+        banded = style.band(ax, time, transport[:, k], spread, colour) or banded
         ax.plot(time, transport[:, k], color=colour, linestyle="-", linewidth=2.0)
         ax.plot(time, direct[:, k], color="black", linestyle="--", linewidth=1.0)
         handles.append(style.line_handle(f"{symbol}_{axis}", color=colour, linewidth=2.0))
     handles.append(style.line_handle("transport (solid)", color="0.4", linestyle="-"))
     handles.append(style.line_handle("direct (dashed)", color="black", linestyle="--"))
+    if banded:
+        handles.append(style.band_handle())
     style.legend(ax, handles, loc="best", ncols=2)
 
 
@@ -193,6 +211,8 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
     axes = fig.subplots(2, 3, sharex=True)
     _intrinsic_panels(list(axes[0]), result)
     mav = result.mav
+    uncertainty = style.uncertainty_of(result)
+    sigma = None if uncertainty is None else uncertainty.mav
     _component_panel(
         axes[1][0],
         result.time,
@@ -201,6 +221,7 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
         symbol="v",
         unit=style.VELOCITY,
         title=f"MAV velocity, {style.GS_FRAME}",
+        sigma=None if sigma is None else sigma.velocity_transport_gs,
     )
     _component_panel(
         axes[1][1],
@@ -210,6 +231,7 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
         symbol="a",
         unit=style.ACCELERATION,
         title=f"MAV acceleration, {style.GS_FRAME}",
+        sigma=None if sigma is None else sigma.acceleration_transport_gs,
     )
     _difference_panel(axes[1][2], result)
     fig.suptitle(

@@ -3,7 +3,9 @@
 For each fitted body, two rows of three panels, one column per component:
 the samples as points with the fitted function drawn densely over the data's
 time range (never beyond it: a fit is not evaluated outside its data), and
-below them the residuals y − fit(t) with the rms band.  The panel titles
+below them the residuals y − fit(t) with the rms band.  The fitted
+function carries its 2-sigma band (the fit's own noise, linear), drawn
+again about zero in the residual panels, where it is visible.  The panel titles
 carry the fit's method, degree and R².
 """
 
@@ -18,6 +20,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from core.fitting import ComponentFit, FittedTrajectory
+from core.uncertainty import derivative_bands
 from service.figures import style
 
 Body = Literal["mothership", "mav"]
@@ -77,14 +80,30 @@ def _describe(report: ComponentFit) -> str:
 
 
 def _data_panel(
-    ax: Axes, t: np.ndarray, y: np.ndarray, dense_t: np.ndarray, dense_y: np.ndarray, colour: str
+    ax: Axes,
+    t: np.ndarray,
+    y: np.ndarray,
+    dense_t: np.ndarray,
+    dense_y: np.ndarray,
+    colour: str,
+    sigma: np.ndarray,
 ) -> None:
+    style.band(ax, dense_t, dense_y, sigma, colour)  # often thinner than the line
     ax.plot(t, y, linestyle="none", **DATA_STYLE)
     ax.plot(dense_t, dense_y, color=colour, linewidth=1.8)
 
 
-def _residual_panel(ax: Axes, t: np.ndarray, residual: np.ndarray, rms: float, colour: str) -> None:
+def _residual_panel(
+    ax: Axes,
+    t: np.ndarray,
+    residual: np.ndarray,
+    rms: float,
+    colour: str,
+    band: tuple[np.ndarray, np.ndarray],
+) -> None:
     ax.axhspan(-rms, rms, color=colour, alpha=0.15, linewidth=0)
+    # The fit's own 2-sigma band, about zero: how far the noise may have moved the fit.
+    style.band(ax, band[0], np.zeros_like(band[1]), band[1], "0.2")
     ax.axhline(0.0, color="0.3", linewidth=0.8)
     ax.vlines(t, 0.0, residual, color=colour, linewidth=0.8)
     ax.plot(t, residual, linestyle="none", marker="o", markersize=3, color=colour)
@@ -99,6 +118,7 @@ def _draw_body(axes: np.ndarray, fit: FitInput, *, last: bool) -> None:
     lo, hi = float(t[0]), float(t[-1])
     dense_t = np.linspace(lo, hi, CURVE_POINTS)
     dense = fitted.derivatives(dense_t, 0)[0]
+    dense_sigma = derivative_bands(fitted, dense_t, 0)[0]
     for j, symbol in enumerate(symbols):
         report = fitted.report.components[j]
         colour = style.COMPONENT_COLOURS[j]
@@ -110,7 +130,7 @@ def _draw_body(axes: np.ndarray, fit: FitInput, *, last: bool) -> None:
             title=f"{symbol}: {_describe(report)}",
             xlabel=False,
         )
-        _data_panel(top, t, samples.position[:, j], dense_t, dense[:, j], colour)
+        _data_panel(top, t, samples.position[:, j], dense_t, dense[:, j], colour, dense_sigma[:, j])
         style.time_axes(
             bottom,
             t,
@@ -118,7 +138,14 @@ def _draw_body(axes: np.ndarray, fit: FitInput, *, last: bool) -> None:
             title=f"residuals: rms {report.rms_residual:.3g} (band ± rms)",
             xlabel=last,
         )
-        _residual_panel(bottom, t, fitted.residuals[:, j], report.rms_residual, colour)
+        _residual_panel(
+            bottom,
+            t,
+            fitted.residuals[:, j],
+            report.rms_residual,
+            colour,
+            (dense_t, dense_sigma[:, j]),
+        )
         margin = 0.015 * (hi - lo)
         for ax in (top, bottom):
             ax.set_xlim(lo - margin, hi + margin)  # whole markers at both ends
@@ -140,9 +167,15 @@ def draw(fig: Figure, fit: FitInput | FittedTrajectory | Sequence[FitInput]) -> 
             style.line_handle("fitted function (one colour per component)", color="0.4", lw=1.8),
             style.line_handle("residual y − fit", color="0.4", marker="o", markersize=3, lw=0.8),
             style.line_handle("± rms of the residuals", color="0.4", alpha=0.25, lw=8),
+            style.line_handle(
+                f"fit ± {style.BAND_SIGMAS:g}σ (noise, linear; about 0 below)",
+                color="0.2",
+                alpha=0.3,
+                lw=8,
+            ),
         ],
         loc="outside lower center",
-        ncols=4,
+        ncols=5,
         fontsize=style.font_size("legend.fontsize"),
         frameon=False,
     )

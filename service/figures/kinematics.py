@@ -29,6 +29,7 @@ class CurveRow:
     title: str
     colour: str
     body: str
+    sigma: CurveKinematics | None = None
 
 
 def draw_rows(fig: Figure, result: AnalysisResult, rows: list[CurveRow]) -> None:
@@ -61,23 +62,46 @@ def draw_rows(fig: Figure, result: AnalysisResult, rows: list[CurveRow]) -> None
             style.time_axes(
                 ax, time, ylabel=ylabel, title=f"{title}: {name}", xlabel=row == len(rows) - 1
             )
+            banded = style.band(ax, time, values, _sigma_of(spec.sigma, column), colour)
             ax.plot(time, values, color=colour, linewidth=1.8, label=f"{symbol}(t)")
             handles, _ = ax.get_legend_handles_labels()
+            if banded:
+                handles.append(style.band_handle())
             if style.shade_degenerate(ax, result, [body]):
                 handles.append(style.line_handle("frame undefined", **style.UNDEFINED_HANDLE_STYLE))
             if column == 0:
                 style.legend(ax, handles, loc="best")
 
 
+_SIGMA_FIELDS = ("speed", "tangential_acceleration", "normal_acceleration")
+
+
+def _sigma_of(sigma: CurveKinematics | None, column: int) -> object:
+    return None if sigma is None else getattr(sigma, _SIGMA_FIELDS[column])
+
+
 def draw(fig: Figure, result: AnalysisResult) -> None:
-    """Fill ``fig`` with the 2 x 3 panels of ``result``."""
+    """Fill ``fig`` with the 2 x 3 panels of ``result``; bands when it carries ``uncertainty``."""
+    sigma = style.uncertainty_of(result)
     draw_rows(
         fig,
         result,
         [
-            CurveRow(result.mothership, "R", "Mothership", style.MOTHERSHIP_COLOUR, "mothership"),
             CurveRow(
-                result.mav_relative, "rbar", "MAV rel. to MS", style.MAV_COLOUR, "mav_relative"
+                result.mothership,
+                "R",
+                "Mothership",
+                style.MOTHERSHIP_COLOUR,
+                "mothership",
+                None if sigma is None else sigma.mothership,
+            ),
+            CurveRow(
+                result.mav_relative,
+                "rbar",
+                "MAV rel. to MS",
+                style.MAV_COLOUR,
+                "mav_relative",
+                None if sigma is None else sigma.mav_relative,
             ),
         ],
     )

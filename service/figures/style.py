@@ -306,3 +306,35 @@ def _svg_pixel_size(svg: bytes, width: int, height: int) -> bytes:
     root = re.sub(rb'\swidth="[^"]*"', b' width="%dpx"' % width, root, count=1)
     root = re.sub(rb'\sheight="[^"]*"', b' height="%dpx"' % height, root, count=1)
     return svg[: match.start()] + root + svg[match.end() :]
+
+
+BAND_SIGMAS = 2.0
+"""Figures draw uncertainty bands at this many sigma (the 2-sigma band holds ~95 %)."""
+
+BAND_ALPHA = 0.22
+
+
+def uncertainty_of(result: Any) -> Any:
+    """The 1-sigma result tree drawn as bands (``RunResult.uncertainty``), or None."""
+    return getattr(result, "uncertainty", None)
+
+
+def band(ax: Axes, time: np.ndarray, values: Any, sigma: Any, colour: str) -> bool:
+    """Shade values ± BAND_SIGMAS sigma (gaps where either is masked); False if sigma is all 0."""
+    if sigma is None:
+        return False
+    centre = np.ma.filled(np.ma.asarray(values, dtype=float), np.nan)
+    width = BAND_SIGMAS * np.ma.filled(np.ma.asarray(sigma, dtype=float), np.nan)
+    if not np.nanmax(np.abs(width), initial=0.0) > 0:
+        return False
+    ax.fill_between(
+        time, centre - width, centre + width, color=colour, alpha=BAND_ALPHA, linewidth=0
+    )
+    return True
+
+
+def band_handle() -> Line2D:
+    """Legend entry of the bands."""
+    return line_handle(
+        f"± {BAND_SIGMAS:g}σ band (data noise, linear)", color="0.4", alpha=0.3, lw=8
+    )

@@ -97,6 +97,10 @@ UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
 """Documented responses of the upload variant."""
 
 
+BANDED_FIGURES = frozenset({"kinematics", "comparison"})
+"""Figures drawn with the uncertainty bands of fitted bodies (``fit`` draws its own)."""
+
+
 def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
     """The image with its media type, shown inline under a telling file name."""
     return Response(
@@ -125,7 +129,7 @@ def draw(
     height: int,
 ) -> Response:
     """Run the analysis of ``request`` and answer the figure ``name`` of it."""
-    result = run_analysis(request, settings)
+    result = run_analysis(request, settings, bands_if_fitted=name in BANDED_FIGURES)
     fits = [
         FitInput(fitted, "mothership" if body == "mothership" else "mav")
         for body, fitted in result.fits.items()
