@@ -323,7 +323,7 @@ def band(ax: Axes, time: np.ndarray, values: Any, sigma: Any, colour: str) -> bo
     """Shade values ± BAND_SIGMAS sigma (gaps where either is masked); False if sigma is all 0."""
     if sigma is None:
         return False
-    centre = np.ma.filled(np.ma.asarray(values, dtype=float), np.nan)
+    centre: np.ndarray = np.ma.filled(np.ma.asarray(values, dtype=float), np.nan)
     width = BAND_SIGMAS * np.ma.filled(np.ma.asarray(sigma, dtype=float), np.nan)
     if not np.nanmax(np.abs(width), initial=0.0) > 0:
         return False
