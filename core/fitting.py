@@ -296,12 +296,16 @@ def polynomial_derivative_rows(
 class _SplineModel:
     """A scipy BSpline behind the :class:`_Model` interface.
 
-    ``covariance`` (n_c, n_c) is that of ``spline.c``; None for exact data.
+    ``covariance`` (n_c, n_c) is that of ``spline.c``; None for exact data,
+    or when it was not computed (``covariance_known`` False).
     """
 
-    def __init__(self, spline: BSpline, covariance: FloatArray | None = None) -> None:
+    def __init__(
+        self, spline: BSpline, covariance: FloatArray | None = None, *, known: bool = True
+    ) -> None:
         self.spline = spline
-        self.covariance = covariance  # None: exact data, no uncertainty
+        self.covariance = covariance  # None: exact data (no uncertainty), or unknown
+        self.covariance_known = known
 
     def __call__(self, t: FloatArray) -> FloatArray:
         return np.asarray(self.spline(t), dtype=np.float64)
@@ -424,6 +428,11 @@ class FittedTrajectory:
             for k, model in enumerate(derivatives[: order + 1]):
                 out[k, :, j] = model(t)
         return out
+
+    @property
+    def covariance_known(self) -> bool:
+        """False when a component's covariance was not computed (see ``MAX_DENSE_COEFFICIENTS``)."""
+        return all(getattr(m, "covariance_known", True) for m in self._models)
 
     def derivative_covariance(self, t: FloatArray, order: int) -> FloatArray:
         """Covariance of the fitted derivatives caused by the data's noise.
@@ -780,7 +789,8 @@ def fit_spline(
         s = 0.0 if smoothing == "auto" else float(smoothing)
         spline, notes = _smoothing_spline(samples.t, y, degree, s)
         covariance = None if exact else _least_squares_covariance(spline, samples.t, y)
-        models.append(_SplineModel(spline, covariance))
+        known = exact or covariance is not None
+        models.append(_SplineModel(spline, covariance, known=known))
         fits.append(_spline_report(j, spline, samples, s, None, notes))
     return FittedTrajectory(samples, models, FitReport(tuple(fits)))
 
@@ -957,8 +967,18 @@ def _cholesky(gram: FloatArray) -> FloatArray:
     raise DataError("the samples are too few or too clustered for a spline of this degree")
 
 
-def _least_squares_covariance(spline: BSpline, t: FloatArray, y: FloatArray) -> FloatArray:
-    """sigma^2 (B^T B)^+ at the spline's knots, sigma from :func:`estimate_noise`."""
+MAX_DENSE_COEFFICIENTS = 1000
+"""A spline of given smoothing with more coefficients has no covariance (it would be dense)."""
+
+
+def _least_squares_covariance(spline: BSpline, t: FloatArray, y: FloatArray) -> FloatArray | None:
+    """sigma^2 (B^T B)^+ at the spline's knots, sigma from :func:`estimate_noise`.
+
+    None (unknown) beyond ``MAX_DENSE_COEFFICIENTS`` coefficients: a small
+    given s on many rows puts a knot at nearly every sample.
+    """
+    if spline.c.shape[0] > MAX_DENSE_COEFFICIENTS:
+        return None
     basis = BSpline.design_matrix(t, spline.t, spline.k)
     gram = np.asarray((basis.T @ basis).toarray())
     return np.asarray(estimate_noise(y) ** 2 * np.linalg.pinv(gram, hermitian=True))

@@ -174,6 +174,8 @@ def propagate(
         ``result.consistency``.
     """
     t = validate_grid(result.time)
+    if not all(getattr(body, "covariance_known", True) for body in (mothership, mav)):
+        return _unknown(result)
     scales = grid_scales(mothership, mav, t)
     parts: dict[tuple[str, ...], list[FloatArray]] = {}
     for start in range(0, t.size, chunk_size):
@@ -185,16 +187,40 @@ def propagate(
     return AnalysisResult(time=result.time, consistency=result.consistency, **groups)
 
 
-def _rebuild(node: Any, path: tuple[str, ...], sigma: Mapping[tuple[str, ...], FloatArray]) -> Any:
-    """``node``'s dataclass tree with each array replaced by its sigma, same mask."""
+def _unknown(result: AnalysisResult) -> AnalysisResult:
+    """Every band masked: a fitted body's covariance is unknown."""
+    sigma = {
+        path: np.zeros_like(v)
+        for g in _GROUPS
+        for path, v in _leaves(getattr(result, g), (g,)).items()
+    }
+    groups = {
+        group: _rebuild(getattr(result, group), (group,), sigma, hide=True) for group in _GROUPS
+    }
+    return AnalysisResult(time=result.time, consistency=result.consistency, **groups)
+
+
+def _rebuild(
+    node: Any,
+    path: tuple[str, ...],
+    sigma: Mapping[tuple[str, ...], FloatArray],
+    *,
+    hide: bool = False,
+) -> Any:
+    """``node``'s dataclass tree with each array replaced by its sigma, same mask.
+
+    ``hide`` masks everything (the sigma is unknown).
+    """
     if dataclasses.is_dataclass(node):
         fields = {
-            f.name: _rebuild(getattr(node, f.name), (*path, f.name), sigma)
+            f.name: _rebuild(getattr(node, f.name), (*path, f.name), sigma, hide=hide)
             for f in dataclasses.fields(node)
         }
         return type(node)(**fields)  # type: ignore[misc]
     mask = np.ma.getmask(node)
     values = sigma[path]
+    if hide:
+        return np.ma.MaskedArray(np.zeros_like(values), mask=np.ones(values.shape, dtype=bool))
     if mask is np.ma.nomask:
         return values.view(np.ma.MaskedArray)
     return np.ma.MaskedArray(np.where(mask, 0.0, values), mask=mask.copy())
@@ -216,6 +242,8 @@ def band_warnings(fitted: Any, t: FloatArray, body: str, order: int) -> list[str
     than ``BAND_WARNING_FRACTION`` of them, naming the body, the derivative
     and the time where the ratio is worst.
     """
+    if not getattr(fitted, "covariance_known", True):
+        return []
     t = np.asarray(t, dtype=np.float64)
     index = np.unique(np.linspace(0, t.size - 1, min(t.size, BAND_WARNING_SAMPLES)).round())
     ts = t[index.astype(int)]

@@ -278,7 +278,8 @@ def slow_requested(request: pytest.FixtureRequest) -> None:
 
 SPLINE_SMALL_NOISY_ACCELERATION = 0.80
 """Measured shortfall: 50 samples at sigma 1e-2 leave the spline's rbar'' biased (GCV's
-smoothing); its band held the truth at 82 % to 89 % of the samples (N component)."""
+smoothing); its band held the truth at 82 % to 89 % of the samples (N component), and the
+MAV's a, built from it, at 89 %."""
 
 
 @pytest.mark.slow
@@ -291,7 +292,7 @@ def test_bands_are_calibrated(method: str, n: int, sigma: float) -> None:
     # 200 draws each, the MAV's v and a through the whole analysis.
     for name, fraction in coverage(method, n, sigma, 200, 17, mav=True).items():
         low = 0.90
-        if (method, n, sigma, name) == ("spline", 50, 1e-2, "acceleration"):
+        if (method, n, sigma) == ("spline", 50, 1e-2) and name in ("acceleration", "mav.a"):
             low = SPLINE_SMALL_NOISY_ACCELERATION
         assert low <= fraction <= 0.99, (name, fraction)
 
@@ -348,3 +349,21 @@ def test_band_warning_names_the_body_the_derivative_and_the_worst_time() -> None
     ), messages
     quiet = fit_spline(noisy(200, 1e-6, np.random.default_rng(2))[1])
     assert band_warnings(quiet, t, "mav", 2) == []
+
+
+def test_a_given_smoothing_on_many_rows_has_unknown_bands_not_a_dense_matrix() -> None:
+    # s = 0 on 3 000 noisy rows interpolates: 3 006 coefficients, a covariance of 72 MB that
+    # is not computed.  The bands are null (masked) throughout, and no warning claims them.
+    t, samples = noisy(3000, SIGMA, np.random.default_rng(6))
+    fitted = fit_spline(samples, smoothing=0.0)
+    assert not fitted.covariance_known
+    mothership = compile_trajectory(MOTHERSHIP)
+    result = analyze(mothership, fitted, t)
+    bands = propagate(mothership, fitted, result)
+    assert np.ma.getmaskarray(bands.mav.acceleration_direct_gs).all()
+    assert np.ma.getmaskarray(bands.mothership.position).all()
+    assert band_warnings(fitted, t, "mav", 2) == []
+    # A given smoothing on few rows: the least-squares covariance at FITPACK's knots.
+    small = fit_spline(noisy(100, SIGMA, np.random.default_rng(6))[1], smoothing=100 * SIGMA**2)
+    assert small.covariance_known
+    assert np.all(derivative_bands(small, t[:50], 2) > 0)
