@@ -103,7 +103,8 @@ def run_analysis(
         environment at import time and may differ for an app built in code).
     bands_if_fitted : bool
         Compute ``uncertainty`` when a body is fitted even if ``include``
-        does not name it (the figures draw it).
+        does not name it (the figures draw it), on grids of at most
+        ``MAX_UNCERTAINTY_SAMPLES``.
 
     Returns
     -------
@@ -144,7 +145,8 @@ def run_analysis(
         ]
         raise ApiProblem(NO_USABLE_SAMPLE, str(exc), issues) from exc
     run = _with_fits(result, fits, times)
-    if "uncertainty" in (request.include or ()) or (bands_if_fitted and fits):
+    bands_for_figure = bands_if_fitted and fits and times.size <= MAX_UNCERTAINTY_SAMPLES
+    if "uncertainty" in (request.include or ()) or bands_for_figure:
         run = dataclasses.replace(run, uncertainty=propagate(mothership, mav, run))
     return run
 
@@ -266,8 +268,32 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
                             f"(the limit UNSTEADY_FRAMES_MAX_DATA_ROWS); got {rows}",
                         )
                     )
+    wants_bands = "uncertainty" in (request.include or ())
+    if wants_bands and grid_size(request, default_samples) > MAX_UNCERTAINTY_SAMPLES:
+        issues.append(
+            FieldError(
+                "include",
+                f"uncertainty is limited to grids of {MAX_UNCERTAINTY_SAMPLES} samples (it "
+                f"re-runs the analysis once per direction of the fits' noise, 12 to 27 times); "
+                f"this grid has {grid_size(request, default_samples)}",
+            )
+        )
     if issues:
         raise ApiProblem(VALIDATION, summarize(issues), issues)
+
+
+MAX_UNCERTAINTY_SAMPLES = 10_000
+"""Largest grid for which ``include: ["uncertainty"]`` is computed (about 2 s of CPU)."""
+
+
+def grid_size(request: AnalysisRequest, default_samples: int) -> int:
+    """Samples of the request's grid (``default_samples`` when ``time`` is left out)."""
+    grid = request.time
+    if isinstance(grid, TimeRange):
+        return grid.samples
+    if isinstance(grid, TimeValues):
+        return len(grid.values)
+    return default_samples
 
 
 def _default_grid_size(request: AnalysisRequest) -> tuple[int, str]:

@@ -8,7 +8,7 @@ from typing import Any
 
 import numpy as np
 from fastapi.testclient import TestClient
-from service_checks import ok
+from service_checks import ok, problem
 
 from core.analysis import analyze
 from core.columnar import Samples
@@ -110,3 +110,10 @@ def test_figures_draw_bands_of_fitted_bodies(client: TestClient) -> None:
         response = client.post(f"/v1/figures/{name}", json=request)
         assert response.status_code == 200, response.text
         assert response.content.startswith(b"\x89PNG")
+
+
+def test_uncertainty_on_a_large_grid_is_refused_before_any_work(client: TestClient) -> None:
+    request = body(["uncertainty"])
+    request["time"] = {"start": 0.0, "stop": 6.0, "samples": 20_000}
+    errors = problem(client.post("/v1/analyses", json=request), 422, "validation-error")
+    assert errors[0]["field"] == "include" and "10000 samples" in errors[0]["message"]
