@@ -27,6 +27,7 @@ from core.expression_trajectory import ExpressionTrajectory, compile_trajectory
 from core.fitting import FittedTrajectory, fit_polynomial, fit_spline
 from core.result import AnalysisResult
 from core.trajectory import Trajectory
+from core.uncertainty import propagate
 
 __all__ = [
     "AnalysisResult",
@@ -45,6 +46,7 @@ __all__ = [
     "fit_polynomial",
     "fit_spline",
     "iter_analysis",
+    "propagate",
     "read_columnar",
     "validate_samples",
 ]

@@ -116,7 +116,8 @@ class FitOptions(BaseModel):
     scaled time (the data's range mapped to [-1, 1]), one degree per
     component or `auto` (lowest AICc among 0 .. `max_degree`).  `spline`:
     smoothing B-spline of degree `spline_degree`, `smoothing` the allowed sum
-    of squared residuals (`auto`: from the noise level the data shows).  A
+    of squared residuals (`auto`: a penalised spline whose smoothing
+    generalised cross-validation chooses, linear in the rows).  A
     fit whose degree is too low for the derivatives the body feeds (the
     mothership's 4th, the MAV's 2nd) is flagged in `consistency.warnings`.
     """
@@ -140,7 +141,8 @@ class FitOptions(BaseModel):
         default="auto",
         description=(
             "Spline only: the allowed sum of squared residuals per component (length^2), "
-            "0 to interpolate, or `auto` (n sigma^2 with sigma estimated from the data)."
+            "0 to interpolate (FITPACK), or `auto` (a penalised spline, its penalty chosen by "
+            "generalised cross-validation)."
         ),
     )
     spline_degree: int = Field(
