@@ -813,10 +813,10 @@ class PenalizedSpline:
     ----------
     spline : BSpline
     covariance : ndarray, shape (n_c, n_c)
-        sigma^2 (B^T B + lambda P)^-1: the Bayesian posterior covariance of
-        the coefficients (Wahba 1983), which includes the smoothing's
-        average bias as well as the noise, and so covers the truth where the
-        frequentist sigma^2 H H^T alone would not.
+        Of the coefficients: between the Bayesian posterior
+        sigma^2 (B^T B + lambda P)^-1 (Wahba 1983), which includes the
+        smoothing's average bias, and the frequentist covariance of the
+        estimate, which does not; see ``BAND_EXPONENT``.
     penalty : float
         lambda, in length^0 time^(2m) (P integrates the squared m-th derivative).
     effective_parameters : float
@@ -878,6 +878,17 @@ def penalty_order(k: int) -> int:
     """
     return k
 
+
+BAND_EXPONENT = 1.3
+"""The automatic spline's covariance is sigma^2 L^-T U diag(shrink^p) U^T L^-1 with p this.
+
+p = 1 is the Bayesian posterior sigma^2 (B^T B + lambda P)^-1 (Wahba 1983),
+which allows for the smoothing's average bias; p = 2 the frequentist
+covariance of the estimate, which ignores the bias.  Monte Carlo (200
+draws of issue 15's curve, 50 to 2 000 samples, noise 1e-4 to 1e-2) put the
+truth's 2nd derivative inside the 2-sigma band at 99.3 % to 99.4 % of the
+samples with p = 1 at 2 000 samples (too wide) and 86 % to 98 % with p = 1.3.
+"""
 
 GCV_GAMMA = 1.4
 """Weight of the effective parameters in the GCV denominator (modified GCV, Kim and Gu 2004).
@@ -944,7 +955,7 @@ def _penalized_spline(t: FloatArray, y: FloatArray, k: int) -> PenalizedSpline:
     rss, edf, shrink = parts(log_lambda)
     sigma = math.sqrt(rss / max(n - edf, 1.0))
     coefficients = to_coefficients @ (shrink * z)
-    covariance = sigma**2 * (to_coefficients * shrink) @ to_coefficients.T
+    covariance = sigma**2 * (to_coefficients * shrink**BAND_EXPONENT) @ to_coefficients.T
     return PenalizedSpline(
         spline=BSpline(knots, coefficients, k),
         covariance=np.asarray(0.5 * (covariance + covariance.T)),
