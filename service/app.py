@@ -12,11 +12,17 @@ from fastapi.routing import APIRoute
 from service.middleware import BodySizeLimitMiddleware, RequestContextMiddleware
 from service.openapi_doc import build_openapi
 from service.problems import install_problem_handlers
-from service.routes import analyses, examples, figures, health
+from service.routes import analyses, errata, examples, figures, health
 from service.settings import Settings, get_settings
 from service.warmup import WarmUp
 
-ROUTERS: list[APIRouter] = [analyses.router, examples.router, figures.router, health.router]
+ROUTERS: list[APIRouter] = [
+    analyses.router,
+    examples.router,
+    errata.router,  # before figures: /v1/figures/errata is not a /v1/figures/{name}
+    figures.router,
+    health.router,
+]
 """Every router the app serves; a new resource module appends its router here."""
 
 DESCRIPTION = """\

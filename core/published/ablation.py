@@ -207,10 +207,17 @@ def _derivatives(trajectory: Trajectory, t: FloatArray, order: int) -> FloatArra
 
 
 def _grid(
-    mothership: Trajectory, mav: Trajectory, mav_as_published: Trajectory | None, t: FloatArray
+    mothership: Trajectory,
+    mav: Trajectory,
+    mav_as_published: Trajectory | None,
+    t: FloatArray,
+    truth: AnalysisResult | None = None,
 ) -> _Grid:
-    truth = analyze(mothership, mav, t)
-    usable = ~np.ma.getmaskarray(truth.mav.velocity_direct_gs).any(axis=-1)
+    if truth is None:
+        truth = analyze(mothership, mav, t)
+    usable: degeneracy.BoolArray = np.asarray(
+        ~np.ma.getmaskarray(truth.mav.velocity_direct_gs).any(axis=-1)
+    )
     ms = substitute_benign(_derivatives(mothership, t, MOTHERSHIP_ORDER), ~usable)
     rbar = {False: _derivatives(mav, t, MAV_ORDER)}
     if mav_as_published is not None:
@@ -306,6 +313,7 @@ def errata_analysis(
     times: FloatArray | Collection[float],
     *,
     mav_as_published: Trajectory | None = None,
+    corrected: AnalysisResult | None = None,
 ) -> ErrataResult:
     """The report's series (its errors reproduced on purpose), the corrected ones, the table.
 
@@ -321,6 +329,8 @@ def errata_analysis(
         rbar(t) as the report's data code reads its file (rbar_B from the
         time column).  Given, the data-code error joins the four formula
         errors in the table and in the published series.
+    corrected : AnalysisResult, optional
+        ``analyze(mothership, mav, times)``, when the caller has it already.
 
     Raises
     ------
@@ -330,7 +340,7 @@ def errata_analysis(
     t = validate_grid(np.asarray(times, dtype=np.float64))
     moved_t = published_grid(t)
     moved = bool(moved_t[0] != t[0])
-    grids = {False: _grid(mothership, mav, mav_as_published, t)}
+    grids = {False: _grid(mothership, mav, mav_as_published, t, corrected)}
     grids[True] = _grid(mothership, mav, mav_as_published, moved_t) if moved else grids[False]
 
     errors = FORMULA_ERRORS + ((DATA_ERROR,) if mav_as_published is not None else ())
@@ -357,4 +367,3 @@ def errata_analysis(
         errors=errors,
         rows=rows,
     )
-

@@ -101,7 +101,12 @@ DATA_COLUMN = PublishedError(
     why="The first column of the file is time; rbar_B is the fourth.",
 )
 
-FORMULA_ERRORS: tuple[PublishedError, ...] = (TRANSPOSE, FULL_POSITION, EULER_ATAN, OMEGA_COMPONENTS)
+FORMULA_ERRORS: tuple[PublishedError, ...] = (
+    TRANSPOSE,
+    FULL_POSITION,
+    EULER_ATAN,
+    OMEGA_COMPONENTS,
+)
 """The four formula errors, in math.md's order."""
 
 DATA_ERROR: PublishedError = DATA_COLUMN

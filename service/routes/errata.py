@@ -1,0 +1,166 @@
+"""``POST /v1/errata``: the course report's method as published, beside the corrected one.
+
+The body is the one ``POST /v1/analyses`` takes (expressions or data); the
+upload variants take its multipart form, where ``data_reading`` says how a
+MAV file is read for the published series.  ``POST /v1/figures/errata``
+draws the report's Fig. 5 as published beside the corrected one, with the
+ablation table as bars.  These routes are registered before the generic
+``/v1/figures/{name}`` ones, so ``errata`` is not taken for a figure name.
+"""
+
+from __future__ import annotations
+
+from typing import Annotated, Any
+
+from fastapi import APIRouter, Body, Depends, Query
+from starlette.responses import Response
+
+from service.dependencies import app_settings, require_json_body
+from service.errata_output import errata_json
+from service.errata_runner import DataReading, run_errata
+from service.errata_schemas import ErrataResponse
+from service.figures import FigureFormat
+from service.figures.errata import render_errata
+from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH
+from service.responses import Problem
+from service.routes.figures import RESPONSES as FIGURE_RESPONSES
+from service.routes.figures import UPLOAD_RESPONSES as FIGURE_UPLOAD_RESPONSES
+from service.routes.figures import FormatQuery, HeightQuery, WidthQuery, figure_response
+from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
+from service.serialize import JSONBytesResponse
+from service.settings import Settings
+from service.uploads import upload_request
+
+router = APIRouter(prefix="/v1", tags=["errata"])
+
+
+def _problem(description: str) -> dict[str, Any]:
+    return {"model": Problem, "description": description}
+
+
+RESPONSES: dict[int | str, dict[str, Any]] = {
+    200: {"model": ErrataResponse, "description": "The published series, ours, and the table."},
+    400: _problem("The body is not valid JSON."),
+    413: _problem("The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES."),
+    415: _problem("The body is not application/json."),
+    422: _problem(
+        "As for POST /v1/analyses: the body does not match the schema, exceeds a limit, or "
+        "the core rejected it."
+    ),
+    500: _problem("A bug: the body hides it; the log has the request id."),
+}
+
+UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
+    **RESPONSES,
+    400: _problem("The `request` field is not valid JSON, or the multipart body is malformed."),
+    413: _problem("A file is larger than UNSTEADY_FRAMES_MAX_UPLOAD_BYTES (naming the file)."),
+    415: _problem("The body is not multipart/form-data."),
+    422: _problem(
+        "As for POST /v1/analyses/upload: a file that cannot be read or fitted "
+        "(`invalid-data`, naming the file, line and column), a `request` field that does "
+        "not match the schema, or the core rejected the analysis."
+    ),
+}
+
+ReadingQuery = Annotated[
+    DataReading,
+    Query(
+        description=(
+            "How `mav_file` is read for the published series: `published` (default), as the "
+            "report's code does, taking rbar_B from column 1 (the time: `bread = "
+            "Pos_read(:,1)`), which adds the data-code error to the table; or `corrected` "
+            "(column 4). The corrected series always read it right."
+        )
+    ),
+]
+
+
+@router.post(
+    "/errata",
+    summary="The report's method as published, beside the corrected one",
+    response_class=JSONBytesResponse,
+    responses=RESPONSES,
+    dependencies=[Depends(require_json_body)],
+)
+def create_errata(
+    request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
+    settings: Annotated[Settings, Depends(app_settings)],
+) -> Response:
+    """The series as the course report computes them (r = R + G rbar; omega from its
+    `atan` Euler angles, body components used as GS ones; alpha x r and
+    omega x (omega x r); its first sample moved from 0 to 1e-4 as its code does),
+    the corrected series (the answer of `POST /v1/analyses`, `include` applying to
+    it), and the ablation table: for the report as published, each error fixed
+    alone, each left in alone, and all fixed, the largest relative difference of
+    v and a between the two approaches and against the corrected truth, with
+    the time and sample index of the peak.
+    """
+    return JSONBytesResponse(errata_json(run_errata(request, settings), request.include))
+
+
+@router.post(
+    "/errata/upload",
+    summary="The errata for uploaded data files (multipart/form-data)",
+    response_class=JSONBytesResponse,
+    responses=UPLOAD_RESPONSES,
+)
+def create_errata_upload(
+    request: Annotated[AnalysisRequest, Depends(upload_request)],
+    settings: Annotated[Settings, Depends(app_settings)],
+    data_reading: ReadingQuery = "published",
+) -> Response:
+    """`POST /v1/errata` for the form of `POST /v1/analyses/upload`.  Only here
+    can the MAV's file be read as the report's code reads it (`data_reading`)."""
+    run = run_errata(request, settings, data_reading)
+    return JSONBytesResponse(errata_json(run, request.include))
+
+
+def _draw(
+    request: AnalysisRequest,
+    settings: Settings,
+    data_reading: DataReading | None,
+    fmt: FigureFormat,
+    width: int,
+    height: int,
+) -> Response:
+    run = run_errata(request, settings, data_reading)
+    image = render_errata(run.errata, fmt=fmt, width=width, height=height)
+    return figure_response(image, "errata", fmt)
+
+
+@router.post(
+    "/figures/errata",
+    summary="The report's Fig. 5 as published beside the corrected one, and the ablation",
+    response_class=Response,
+    responses=FIGURE_RESPONSES,
+    dependencies=[Depends(require_json_body)],
+)
+def create_errata_figure(
+    request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
+    settings: Annotated[Settings, Depends(app_settings)],
+    fmt: FormatQuery = "png",
+    width: WidthQuery = DEFAULT_WIDTH,
+    height: HeightQuery = DEFAULT_HEIGHT,
+) -> Response:
+    """Top row: the MAV's speed, a_T and a_N from the report's two approaches as
+    it computes them (its Fig. 5).  Middle row: the same, corrected (they agree).
+    Bottom: the ablation table of `POST /v1/errata` as bars on a log axis."""
+    return _draw(request, settings, None, fmt, width, height)
+
+
+@router.post(
+    "/figures/errata/upload",
+    summary="The errata figure for uploaded data files (multipart/form-data)",
+    response_class=Response,
+    responses=FIGURE_UPLOAD_RESPONSES,
+)
+def create_errata_figure_upload(
+    request: Annotated[AnalysisRequest, Depends(upload_request)],
+    settings: Annotated[Settings, Depends(app_settings)],
+    data_reading: ReadingQuery = "published",
+    fmt: FormatQuery = "png",
+    width: WidthQuery = DEFAULT_WIDTH,
+    height: HeightQuery = DEFAULT_HEIGHT,
+) -> Response:
+    """`POST /v1/figures/errata` for the upload form, with `data_reading`."""
+    return _draw(request, settings, data_reading, fmt, width, height)
