@@ -201,6 +201,10 @@ class _Grid:
 
 
 def _derivatives(trajectory: Trajectory, t: FloatArray, order: int) -> FloatArray:
+    """Derivatives (order + 1, N, 3), non-finite entries 0 (masked by the truth's usable samples).
+
+    The inputs of the variants that reproduce the report's errors on purpose.
+    """
     with np.errstate(all="ignore"):
         values = np.asarray(trajectory.derivatives(t, order), dtype=np.float64)
     return np.where(np.isfinite(values), values, 0.0)
@@ -213,6 +217,7 @@ def _grid(
     t: FloatArray,
     truth: AnalysisResult | None = None,
 ) -> _Grid:
+    """The truth and the inputs on one grid, for the variants that reproduce errors on purpose."""
     if truth is None:
         truth = analyze(mothership, mav, t)
     usable: degeneracy.BoolArray = np.asarray(
@@ -228,7 +233,10 @@ def _grid(
 def _discrepancy(
     time: FloatArray, value: FloatArray, other: FloatArray, truth: FloatArray, valid: np.ndarray
 ) -> Discrepancy:
-    """Peak of ``|value - other|`` over ``valid`` samples, relative to ``max |truth|`` there."""
+    """Peak of ``|value - other|`` over ``valid`` samples, relative to ``max |truth|`` there.
+
+    Measures how far a reproduction of the report's errors (made on purpose) is off.
+    """
     if not valid.any():
         return Discrepancy(None, None, None, None)
     index = np.flatnonzero(valid)
@@ -251,6 +259,7 @@ def _quantity(
     truth: FloatArray,
     valid: np.ndarray,
 ) -> QuantityDiscrepancies:
+    """A variant's approaches against each other and the truth (its errors in on purpose)."""
     return QuantityDiscrepancies(
         approaches=_discrepancy(time, transport, direct, truth, valid),
         transport_vs_truth=_discrepancy(time, transport, truth, truth, valid),
@@ -259,7 +268,7 @@ def _quantity(
 
 
 def _motion(velocity: FloatArray, acceleration: FloatArray, valid: np.ndarray) -> PublishedMotion:
-    """Fig. 5's speed, a_T and a_N of one of the report's approaches (its errors included)."""
+    """Fig. 5's speed, a_T and a_N of one of the report's approaches, its errors in on purpose."""
     speed = vec.norm(velocity)
     scale = degeneracy.typical_magnitude(velocity, valid)
     moving = valid & ~degeneracy.zero_speed(speed, scale)

@@ -94,13 +94,19 @@ class PublishedKinematics:
 
 
 def _rate_jet(jet: FloatArray) -> FloatArray:
-    """Jet of the derivative: ``out[k] = (k + 1) jet[k + 1]``, one order less."""
+    """Jet of the derivative, ``out[k] = (k + 1) jet[k + 1]``, for the report's ``diff`` calls.
+
+    A helper of the formulas that reproduce the report's errors on purpose.
+    """
     factors = np.arange(1, jet.shape[0], dtype=np.float64)
     return jet[1:] * factors.reshape((-1,) + (1,) * (jet.ndim - 1))
 
 
 def _sin_cos_jet(angle: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """Order-1 jets of sin and cos of an angle jet (>= 2, N), for the report's body rates."""
+    """Order-1 jets of sin and cos of an angle jet (>= 2, N), for the report's body rates.
+
+    A helper of the formulas that reproduce the report's errors on purpose.
+    """
     sin0, cos0 = np.sin(angle[0]), np.cos(angle[0])
     return np.stack([sin0, cos0 * angle[1]]), np.stack([cos0, -sin0 * angle[1]])
 
@@ -135,7 +141,10 @@ def _angle_jet(y: FloatArray, x: FloatArray, quotient: bool) -> tuple[FloatArray
 
 
 def _matrix_times(matrix: FloatArray, vector: FloatArray) -> FloatArray:
-    """Jet of ``M x`` for a matrix jet (K+1, N, 3, 3) and a vector jet (K+1, N, 3)."""
+    """Jet of ``M x`` for a matrix jet (K+1, N, 3, 3) and a vector jet (K+1, N, 3).
+
+    With M = G it reproduces the report's ``G rbar`` (error 1) on purpose.
+    """
     out = jets.scale_vector(vector[..., 0], matrix[..., :, 0])
     for j in (1, 2):
         out = out + jets.scale_vector(vector[..., j], matrix[..., :, j])
