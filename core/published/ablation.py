@@ -37,7 +37,7 @@ from core.published.errors import (
     PUBLISHED_FIRST_SAMPLE,
     PublishedError,
 )
-from core.published.formulas import PublishedKinematics, published_kinematics
+from core.published.formulas import FrameParts, PublishedKinematics, published_kinematics
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
 
@@ -198,6 +198,7 @@ class _Grid:
     usable: degeneracy.BoolArray
     mothership: FloatArray
     rbar: dict[bool, FloatArray]
+    parts: FrameParts
 
 
 def _derivatives(trajectory: Trajectory, t: FloatArray, order: int) -> FloatArray:
@@ -227,7 +228,7 @@ def _grid(
     rbar = {False: _derivatives(mav, t, MAV_ORDER)}
     if mav_as_published is not None:
         rbar[True] = _derivatives(mav_as_published, t, MAV_ORDER)
-    return _Grid(t, truth, usable, ms, rbar)
+    return _Grid(t, truth, usable, ms, rbar, FrameParts(ms))
 
 
 def _discrepancy(
@@ -239,10 +240,10 @@ def _discrepancy(
     """
     if not valid.any():
         return Discrepancy(None, None, None, None)
-    index = np.flatnonzero(valid)
-    delta = vec.norm(value[index] - other[index])
+    index = np.arange(valid.size) if valid.all() else np.flatnonzero(valid)
+    delta = vec.norm(vec.select(value, valid) - vec.select(other, valid))
     peak = int(np.argmax(delta))
-    scale = float(vec.norm(truth[index]).max())
+    scale = float(vec.norm(vec.select(truth, valid)).max())
     max_abs = float(delta[peak])
     return Discrepancy(
         max_rel=max_abs / scale if scale > 0.0 else None,
@@ -291,7 +292,9 @@ def _row(
     """One variant of the report's errors, reproduced on purpose, against the truth."""
     data_error = DATA_ERROR.name in errors_in
     formula_errors = errors_in - {DATA_ERROR.name}
-    kinematics = published_kinematics(grid.mothership, grid.rbar[data_error], formula_errors)
+    kinematics = published_kinematics(
+        grid.mothership, grid.rbar[data_error], formula_errors, parts=grid.parts
+    )
     valid = grid.usable & kinematics.defined
     truth = grid.truth.mav
     v_truth = np.ma.getdata(truth.velocity_direct_gs)
@@ -360,7 +363,10 @@ def errata_analysis(
 
     grid = grids[moved]
     published = published_kinematics(
-        grid.mothership, grid.rbar[mav_as_published is not None], [e.name for e in FORMULA_ERRORS]
+        grid.mothership,
+        grid.rbar[mav_as_published is not None],
+        [e.name for e in FORMULA_ERRORS],
+        parts=grid.parts,
     )
     defined = grid.usable & published.defined
     return ErrataResult(

@@ -145,9 +145,10 @@ def _matrix_times(matrix: FloatArray, vector: FloatArray) -> FloatArray:
 
     With M = G it reproduces the report's ``G rbar`` (error 1) on purpose.
     """
-    out = jets.scale_vector(vector[..., 0], matrix[..., :, 0])
-    for j in (1, 2):
-        out = out + jets.scale_vector(vector[..., j], matrix[..., :, j])
+    out = np.zeros(vector.shape)
+    for k in range(vector.shape[0]):  # Cauchy product: sum over i + j = k of M_i x_j
+        for i in range(k + 1):
+            out[k] += vec.columns_times(matrix[i], vector[k - i])
     return out
 
 
@@ -207,8 +208,69 @@ def _body_rates_jet(phi: FloatArray, theta: FloatArray, psi: FloatArray) -> Floa
     )
 
 
+class FrameParts:
+    """The mothership's frame jets and both Euler variants, computed once per grid.
+
+    Everything of :func:`published_kinematics` that depends on R alone: the
+    jets of Q and G, and, per angle variant (the report's atan angles,
+    reproduced on purpose, or the corrected ones), the body-rate jet and
+    where it is defined.  The ablation's variants on one grid share it.
+
+    Parameters
+    ----------
+    mothership : ndarray, shape (5, N, 3)
+        R and its first four derivatives, GS components, where the frame is defined.
+    """
+
+    def __init__(self, mothership: FloatArray) -> None:
+        frame = frame_jet(mothership, order=2)
+        self.q = np.stack([frame.tangent, frame.normal, frame.binormal], axis=-1)  # (3, N, 3, 3)
+        self.g = np.swapaxes(self.q, -1, -2)
+        self._euler: dict[bool, tuple[tuple[FloatArray, FloatArray, FloatArray], BoolArray]] = {}
+        self._rates: dict[bool, FloatArray] = {}
+        self._rates_gs: dict[bool, FloatArray] = {}
+        self._rho: dict[tuple[int, bool], tuple[FloatArray, FloatArray]] = {}
+
+    def euler(self, published: bool) -> tuple[tuple[FloatArray, FloatArray, FloatArray], BoolArray]:
+        """Angle jets and where defined; ``published`` reproduces the report's on purpose."""
+        if published not in self._euler:
+            with np.errstate(all="ignore"):
+                self._euler[published] = _euler_jets(self.g, published)
+        return self._euler[published]
+
+    def body_rates(self, published: bool) -> FloatArray:
+        """The ``wbf`` jet (2, N, 3) of :meth:`euler`'s angles, 0 where undefined (on purpose)."""
+        if published not in self._rates:
+            (phi, theta, psi), defined = self.euler(published)
+            with np.errstate(all="ignore"):
+                wbf = _body_rates_jet(phi, theta, psi)
+            self._rates[published] = np.where(defined[None, :, None], wbf, 0.0)
+        return self._rates[published]
+
+    def relative_position(self, rbar: FloatArray, transpose: bool) -> FloatArray:
+        """Jet (3, N, 3) of ``M rbar``: M = G reproduces the report's error 1 on purpose.
+
+        ``rbar`` is (3, N, 3), rbar to rbar''; cached per array (kept alive here).
+        """
+        key = (id(rbar), transpose)
+        if key not in self._rho:
+            m = self.g if transpose else self.q
+            self._rho[key] = (rbar, _matrix_times(m, jets.from_derivatives(rbar[:3])))
+        return self._rho[key][1]
+
+    def body_rates_gs(self, published: bool) -> FloatArray:
+        """``Q wbf`` (jet (2, N, 3)): :meth:`body_rates` mapped to GS components."""
+        if published not in self._rates_gs:
+            self._rates_gs[published] = _matrix_times(self.q[:2], self.body_rates(published))
+        return self._rates_gs[published]
+
+
 def published_kinematics(
-    mothership: FloatArray, rbar: FloatArray, errors: Collection[str]
+    mothership: FloatArray,
+    rbar: FloatArray,
+    errors: Collection[str],
+    *,
+    parts: FrameParts | None = None,
 ) -> PublishedKinematics:
     """The report's r, v and a with the named errors left in, reproduced on purpose.
 
@@ -224,6 +286,8 @@ def published_kinematics(
     errors : collection of str
         Names from :data:`core.published.errors.FORMULA_ERRORS` to leave in;
         all four is the report as published, none the corrected method.
+    parts : FrameParts, optional
+        ``FrameParts(mothership)``, shared by calls on the same grid.
 
     Raises
     ------
@@ -234,20 +298,18 @@ def published_kinematics(
     unknown = sorted(chosen - _NAMES)
     if unknown:
         raise ValueError(f"Unknown error names {unknown}; expected some of {sorted(_NAMES)}.")
-    frame = frame_jet(mothership, order=2)
-    q = np.stack([frame.tangent, frame.normal, frame.binormal], axis=-1)  # (3, N, 3, 3) jet
-    g = np.swapaxes(q, -1, -2)
+    if parts is None:
+        parts = FrameParts(mothership)
+    q, g = parts.q, parts.g
     m = g if "transpose" in chosen else q
 
-    with np.errstate(all="ignore"):
-        (phi, theta, psi), defined = _euler_jets(g, published="euler_atan" in chosen)
-        wbf = _body_rates_jet(phi, theta, psi)
-    wbf = np.where(defined[None, :, None], wbf, 0.0)
-    w = wbf if "omega_components" in chosen else _matrix_times(q[:2], wbf)
+    atan = "euler_atan" in chosen
+    (phi, theta, psi), defined = parts.euler(atan)
+    wbf = parts.body_rates(atan)
+    w = wbf if "omega_components" in chosen else parts.body_rates_gs(atan)
     omega, alpha = w[0], w[1]  # jet order 1: alpha = w'
 
-    rbar_jet = jets.from_derivatives(rbar[:3])
-    rho_jet = _matrix_times(m, rbar_jet)
+    rho_jet = parts.relative_position(rbar, "transpose" in chosen)
     r_jet = jets.from_derivatives(mothership[:3]) + rho_jet
     direct = jets.to_derivatives(r_jet)
 
