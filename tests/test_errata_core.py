@@ -184,6 +184,15 @@ def test_a_grid_not_starting_at_zero_is_not_moved() -> None:
     assert np.array_equal(published_grid(crowded), crowded)
 
 
+def test_a_move_onto_an_undefined_sample_is_not_made() -> None:
+    """rbar blows up at t = 1e-4: the report's move would leave no usable sample."""
+    mav = compile_trajectory(["1/(t - 0.0001)", "0", "0"])
+    result = errata_analysis(compile_trajectory(REPORT_MOTHERSHIP), mav, np.array([0.0]))
+    assert result.published_time.tolist() == [0.0]
+    assert not any(row.first_sample_moved for row in result.rows)
+    assert result.published_defined.tolist() == [False]  # the atan's 0/0 is reported, not moved
+
+
 def test_the_atan_division_by_zero_at_t0_is_undefined_not_nan() -> None:
     """At t = 0, G23 = 0 exactly: the report's atan(G13 / -G23) is 0/0 in its rates."""
     mothership = compile_trajectory(REPORT_MOTHERSHIP)

@@ -16,9 +16,10 @@ report's errors, made on purpose.
 Where the report moves its first sample: its MATLAB sets ``time(1) = 1e-4``
 because its ``atan`` divides by zero at t = 0.  A variant that keeps the
 ``euler_atan`` error is evaluated on the grid with a first sample of 0 moved
-to 1e-4 (when the second sample is later than that), and compared with the
-truth at the same times; every other variant, and the corrected series, use
-the grid as given.
+to 1e-4 (when the second sample is later than that, and the truth is
+defined somewhere on the moved grid), and compared with the truth at the
+same times; every other variant, and the corrected series, use the grid as
+given.
 """
 
 from __future__ import annotations
@@ -30,6 +31,7 @@ import numpy as np
 
 from core import degeneracy, vec
 from core.analysis import analyze, validate_grid
+from core.errors import NoUsableSampleError
 from core.frenet import substitute_benign
 from core.published.errors import (
     DATA_ERROR,
@@ -228,7 +230,9 @@ def _grid(
     rbar = {False: _derivatives(mav, t, MAV_ORDER)}
     if mav_as_published is not None:
         rbar[True] = _derivatives(mav_as_published, t, MAV_ORDER)
-    return _Grid(t, truth, usable, ms, rbar, FrameParts(ms))
+    with np.errstate(all="ignore"):  # overflow is caught where the series are answered
+        parts = FrameParts(ms)
+    return _Grid(t, truth, usable, ms, rbar, parts)
 
 
 def _discrepancy(
@@ -289,7 +293,20 @@ def _motion(velocity: FloatArray, acceleration: FloatArray, valid: np.ndarray) -
 def _row(
     kind: str, error: str | None, errors_in: frozenset[str], grid: _Grid, moved: bool
 ) -> AblationRow:
-    """One variant of the report's errors, reproduced on purpose, against the truth."""
+    """One variant of the report's errors, reproduced on purpose, against the truth.
+
+    Overflow inside a variant is not an error here: its series are checked
+    for finiteness where they are answered, and an infinite discrepancy is
+    reported as such.
+    """
+    with np.errstate(all="ignore"):
+        return _measure(kind, error, errors_in, grid, moved)
+
+
+def _measure(
+    kind: str, error: str | None, errors_in: frozenset[str], grid: _Grid, moved: bool
+) -> AblationRow:
+    """:func:`_row`'s work: reproduce the variant's errors on purpose and measure it."""
     data_error = DATA_ERROR.name in errors_in
     formula_errors = errors_in - {DATA_ERROR.name}
     kinematics = published_kinematics(
@@ -350,10 +367,15 @@ def errata_analysis(
         As :func:`core.analysis.analyze`.
     """
     t = validate_grid(np.asarray(times, dtype=np.float64))
+    grids = {False: _grid(mothership, mav, mav_as_published, t, corrected)}
+    grids[True] = grids[False]
     moved_t = published_grid(t)
     moved = bool(moved_t[0] != t[0])
-    grids = {False: _grid(mothership, mav, mav_as_published, t, corrected)}
-    grids[True] = _grid(mothership, mav, mav_as_published, moved_t) if moved else grids[False]
+    if moved:
+        try:
+            grids[True] = _grid(mothership, mav, mav_as_published, moved_t)
+        except NoUsableSampleError:  # nothing defined at 1e-4 and after: do not move
+            moved, moved_t = False, t
 
     errors = FORMULA_ERRORS + ((DATA_ERROR,) if mav_as_published is not None else ())
     rows = []
@@ -362,12 +384,13 @@ def errata_analysis(
         rows.append(_row(kind, error, errors_in, grids[on_moved], on_moved))
 
     grid = grids[moved]
-    published = published_kinematics(
-        grid.mothership,
-        grid.rbar[mav_as_published is not None],
-        [e.name for e in FORMULA_ERRORS],
-        parts=grid.parts,
-    )
+    with np.errstate(all="ignore"):
+        published = published_kinematics(
+            grid.mothership,
+            grid.rbar[mav_as_published is not None],
+            [e.name for e in FORMULA_ERRORS],
+            parts=grid.parts,
+        )
     defined = grid.usable & published.defined
     return ErrataResult(
         time=t,
