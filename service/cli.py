@@ -16,6 +16,7 @@ from typing import Any
 import uvicorn
 from uvicorn.config import LOG_LEVELS, LOGGING_CONFIG
 
+from service.healthcheck import record_address
 from service.settings import Settings, get_settings
 
 APP_FACTORY = "service.app:create_app"
@@ -74,6 +75,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     """Console-script entry point."""
     settings = get_settings()
     args = parse_args(argv, settings)
+    record_address(settings.port_file, args.host, args.port)
     uvicorn.run(
         APP_FACTORY, factory=True, **server_options(settings, args.host, args.port, args.workers)
     )

@@ -8,6 +8,7 @@ lists them; keep the two in step.
 from __future__ import annotations
 
 from functools import lru_cache
+from pathlib import Path
 from typing import Literal
 
 from pydantic import Field
@@ -53,6 +54,11 @@ class Settings(BaseSettings):
     log_level: LogLevel = Field(default="info", description="Uvicorn and application log level.")
     access_log: bool = Field(
         default=True, description="Write one uvicorn access-log line per request."
+    )
+    port_file: Path | None = Field(
+        default=None,
+        description="File where the console script records the host and port it serves "
+        "(read by the container's health check, python -m service.healthcheck).",
     )
 
     @property
