@@ -56,8 +56,8 @@ if [ ! -s "$tarball" ]; then
     # Nothing of the package manager's caches belongs in an image.
     rm -rf "$root"/var/lib/apt/lists/* "$root"/var/cache/apt/*.bin \
         "$root"/var/cache/apt/archives/*.deb "$root"/var/log/*.log
-    tar -C "$root" --numeric-owner -cf "$tarball.partial" .
-    mv "$tarball.partial" "$tarball"
+    tar -C "$root" --numeric-owner -cf "$tarball.partial.$$" .
+    mv "$tarball.partial.$$" "$tarball"
     rm -rf "$root"
     trap - EXIT
 fi
