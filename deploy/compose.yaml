@@ -23,8 +23,9 @@ services:
     # The image's HEALTHCHECK (python -m service.healthcheck) applies.
     stop_grace_period: 15s
     read_only: true
-    tmpfs:
-      - /tmp:size=64m
+    volumes:
+      # On disk, not in memory: long answers are spooled to /tmp.
+      - spool:/tmp
     cap_drop:
       - ALL
     security_opt:
@@ -38,3 +39,5 @@ services:
           cpus: "2"
           memory: 1536m
     restart: unless-stopped
+volumes:
+  spool: {}

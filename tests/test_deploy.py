@@ -146,6 +146,8 @@ def test_resources_match_the_memory_budget() -> None:
     assert mebibytes(compose["reservations"]["memory"]) == mebibytes(MEMORY_BUDGET)
     assert mebibytes(compose["limits"]["memory"]) == limit_mb
     assert float(compose["limits"]["cpus"]) == float(resources["limits"]["cpu"])
+    (tmp,) = manifests()["Deployment"]["spec"]["template"]["spec"]["volumes"]
+    assert "medium" not in tmp["emptyDir"], "spooled answers in /tmp would count as memory"
     security = manifests()["Deployment"]["spec"]["template"]["spec"]["securityContext"]
     user = re.search(r"^USER (\d+)", (ROOT / "Dockerfile").read_text(), re.MULTILINE)
     assert user and security["runAsUser"] == int(user[1])

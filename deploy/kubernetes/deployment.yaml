@@ -65,9 +65,11 @@ spec:
             requests:
               cpu: "1"
               memory: 1Gi
+              ephemeral-storage: 1Gi
             limits:
               cpu: "2"
               memory: 1536Mi
+              ephemeral-storage: 2Gi
           startupProbe:
             httpGet:
               path: /healthz
@@ -101,7 +103,8 @@ spec:
             - name: tmp
               mountPath: /tmp
       volumes:
+        # On disk, not in memory: long answers are spooled to /tmp (a
+        # 100 000-sample JSON answer is about 200 MB; two can be in flight).
         - name: tmp
           emptyDir:
-            medium: Memory
-            sizeLimit: 64Mi
+            sizeLimit: 1Gi
