@@ -50,15 +50,15 @@ class Settings(BaseSettings):
     port: int = Field(
         default=8000, ge=0, le=65535, description="TCP port the console script binds."
     )
-    workers: int = Field(default=1, ge=1, description="Uvicorn worker processes.")
-    log_level: LogLevel = Field(default="info", description="Uvicorn and application log level.")
-    access_log: bool = Field(
-        default=True, description="Write one uvicorn access-log line per request."
-    )
     port_file: Path | None = Field(
         default=None,
         description="File where the console script records the host and port it serves "
         "(read by the container's health check, python -m service.healthcheck).",
+    )
+    workers: int = Field(default=1, ge=1, description="Uvicorn worker processes.")
+    log_level: LogLevel = Field(default="info", description="Uvicorn and application log level.")
+    access_log: bool = Field(
+        default=True, description="Write one uvicorn access-log line per request."
     )
 
     @property
