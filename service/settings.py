@@ -8,6 +8,7 @@ lists them; keep the two in step.
 from __future__ import annotations
 
 from functools import lru_cache
+from pathlib import Path
 from typing import Literal
 
 from pydantic import Field
@@ -48,6 +49,11 @@ class Settings(BaseSettings):
     host: str = Field(default="127.0.0.1", description="Interface the console script binds.")
     port: int = Field(
         default=8000, ge=0, le=65535, description="TCP port the console script binds."
+    )
+    port_file: Path | None = Field(
+        default=None,
+        description="File where the console script records the host and port it serves "
+        "(read by the container's health check, python -m service.healthcheck).",
     )
     workers: int = Field(default=1, ge=1, description="Uvicorn worker processes.")
     log_level: LogLevel = Field(default="info", description="Uvicorn and application log level.")
