@@ -22,7 +22,8 @@ from service.errata_schemas import ErrataResponse
 from service.figures import FigureFormat
 from service.figures.errata import render_errata
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH
-from service.responses import Problem
+from service.routes.analyses import RESPONSES as ANALYSIS_RESPONSES
+from service.routes.analyses import UPLOAD_RESPONSES as ANALYSIS_UPLOAD_RESPONSES
 from service.routes.figures import RESPONSES as FIGURE_RESPONSES
 from service.routes.figures import UPLOAD_RESPONSES as FIGURE_UPLOAD_RESPONSES
 from service.routes.figures import FormatQuery, HeightQuery, WidthQuery, figure_response
@@ -34,33 +35,17 @@ from service.uploads import upload_request
 router = APIRouter(prefix="/v1", tags=["errata"])
 
 
-def _problem(description: str) -> dict[str, Any]:
-    return {"model": Problem, "description": description}
-
-
 RESPONSES: dict[int | str, dict[str, Any]] = {
+    **{status: doc for status, doc in ANALYSIS_RESPONSES.items() if status != 406},
     200: {"model": ErrataResponse, "description": "The published series, ours, and the table."},
-    400: _problem("The body is not valid JSON."),
-    413: _problem("The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES."),
-    415: _problem("The body is not application/json."),
-    422: _problem(
-        "As for POST /v1/analyses: the body does not match the schema, exceeds a limit, or "
-        "the core rejected it."
-    ),
-    500: _problem("A bug: the body hides it; the log has the request id."),
 }
+"""Documented responses: those of POST /v1/analyses (JSON only here, so no 406)."""
 
 UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
-    **RESPONSES,
-    400: _problem("The `request` field is not valid JSON, or the multipart body is malformed."),
-    413: _problem("A file is larger than UNSTEADY_FRAMES_MAX_UPLOAD_BYTES (naming the file)."),
-    415: _problem("The body is not multipart/form-data."),
-    422: _problem(
-        "As for POST /v1/analyses/upload: a file that cannot be read or fitted "
-        "(`invalid-data`, naming the file, line and column), a `request` field that does "
-        "not match the schema, or the core rejected the analysis."
-    ),
+    **{status: doc for status, doc in ANALYSIS_UPLOAD_RESPONSES.items() if status != 406},
+    200: RESPONSES[200],
 }
+"""Documented responses of the upload form: those of POST /v1/analyses/upload."""
 
 ReadingQuery = Annotated[
     DataReading,
