@@ -74,6 +74,12 @@ def test_published_series_are_the_reports(report: dict[str, Any]) -> None:
     g = np.stack([tangent, normal, binormal], axis=1)  # rows T, N, B
     expected = big_r + np.einsum("nij,nj->ni", g, rbar)
     assert np.abs(np.array(published["position"]) - expected).max() < 1e-12
+    # The MATLAB's angles, atan of quotients of G's elements.
+    angles = published["euler_angles"]
+    assert np.allclose(angles["phi"], np.arctan(g[:, 0, 2] / -g[:, 1, 2]), rtol=0, atol=1e-12)
+    theta = np.arctan(np.sqrt(1 - g[:, 2, 2] ** 2) / g[:, 2, 2])
+    assert np.allclose(angles["theta"], theta, rtol=0, atol=1e-12)
+    assert np.allclose(angles["psi"], np.arctan(g[:, 2, 0] / g[:, 2, 1]), rtol=0, atol=1e-12)
     assert published["angular_velocity"] == published["body_rates"]
     speed = np.linalg.norm(np.array(published["velocity"]["transport"]), axis=1)
     assert np.allclose(published["speed"]["transport"], speed, rtol=1e-14, atol=0)
