@@ -279,3 +279,19 @@ def test_every_public_function_says_it_reproduces_an_error_on_purpose() -> None:
             if isinstance(node, ast.FunctionDef):
                 doc = (ast.get_docstring(node) or "").replace("\n", " ")
                 assert "on purpose" in doc, f"{name}.{node.name}"
+
+
+def test_published_series_match_the_matlab_transcription_at_every_sample() -> None:
+    """Not only the peaks: every sample of v and a, both approaches, as published."""
+    result = _errata()
+    m = _reference(frozenset(NAMES))
+    k = result.published
+    pairs = (
+        (k.velocity_transport, m.velocity_transport, m.velocity_truth),
+        (k.velocity_direct, m.velocity_direct, m.velocity_truth),
+        (k.acceleration_transport, m.acceleration_transport, m.acceleration_truth),
+        (k.acceleration_direct, m.acceleration_direct, m.acceleration_truth),
+    )
+    for got, expected, truth in pairs:
+        scale = np.linalg.norm(truth, axis=1).max()
+        assert np.linalg.norm(got - expected, axis=1).max() <= AGREEMENT * scale
