@@ -71,7 +71,9 @@ MIN_ROWS = 2
 _BINARY_CONTROL_FRACTION = 0.10
 """Fraction of control bytes above which the input is taken for binary data."""
 
-_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+_NUMBER = re.compile(r"[+-]?(?:[0-9]+\.?[0-9]*|\.[0-9]+)(?:[eE][+-]?[0-9]+)?")
+_ANY_DIGITS_NUMBER = re.compile(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?")
+"""A number in any script's digits (fullwidth, Arabic-Indic): refused, but never a header."""
 _NON_FINITE = re.compile(r"[+-]?(?:nan|inf|infinity)", re.IGNORECASE)
 _WHITESPACE = re.compile(r"[ \t\f\v]+")
 _BOM = b"\xef\xbb\xbf"
@@ -288,7 +290,7 @@ def _split(content: str, separator: str | None) -> list[str]:
 
 def _looks_numeric(cell: str) -> bool:
     """True for a cell that is a number, finite or not (used by the header rule)."""
-    return bool(_NUMBER.fullmatch(cell) or _NON_FINITE.fullmatch(cell))
+    return bool(_ANY_DIGITS_NUMBER.fullmatch(cell) or _NON_FINITE.fullmatch(cell))
 
 
 def _parse_row(content: str, separator: str | None, line: int, first_line: int) -> list[float]:
@@ -325,6 +327,14 @@ def _parse_cell(cell: str, line: int, column: int) -> float:
         raise DataError(f"expected a finite number, got {_quote(cell)}", line=line, column=column)
     if not cell:
         raise DataError("expected a number, got an empty cell", line=line, column=column)
+    if _ANY_DIGITS_NUMBER.fullmatch(cell):
+        digit = next(char for char in cell if char.isdecimal() and char not in "0123456789")
+        raise DataError(
+            f"expected a number in ASCII digits 0-9, got {_quote(cell)} "
+            f"(the digit {digit!r} is U+{ord(digit):04X})",
+            line=line,
+            column=column,
+        )
     hint = ""
     if re.fullmatch(r"[+-]?\d*,\d+", cell):
         hint = f" (decimal commas are not accepted: write {_quote(cell.replace(',', '.'))})"

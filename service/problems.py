@@ -353,13 +353,21 @@ async def _validation_handler(request: Request, exc: Exception) -> Response:
     raw = list(exc.errors())
     for error in raw:
         if error.get("type") == "json_invalid":
-            loc = tuple(error.get("loc", ()))
-            at = f" at character {loc[-1]}" if len(loc) > 1 else ""
-            reason = (error.get("ctx") or {}).get("error", error.get("msg"))
-            issue = FieldError("body", f"{reason}{at}")
+            reason = str((error.get("ctx") or {}).get("error", error.get("msg")))
+            issue = _json_issue(reason, error.get("loc", ()), exc.body)
             return problem_response(request.scope, MALFORMED_JSON, summarize([issue]), [issue])
     issues = validation_errors(raw)
     return problem_response(request.scope, VALIDATION, summarize(issues), issues)
+
+
+def _json_issue(reason: str, loc: Sequence[Any], doc: Any) -> FieldError:
+    """The body's JSON error at character ``loc[-1]`` of ``doc``, as line and column."""
+    position = loc[-1] if len(loc) > 1 and isinstance(loc[-1], int) else None
+    if position is None or not isinstance(doc, str):
+        return FieldError("body", reason)
+    line = doc.count("\n", 0, position) + 1
+    column = position - (doc.rfind("\n", 0, position) + 1) + 1
+    return FieldError("body", reason, column=column, line=line)
 
 
 async def _http_handler(request: Request, exc: Exception) -> Response:

@@ -45,6 +45,7 @@ from service.problems import (
     INVALID_EXPRESSION,
     INVALID_TIME_GRID,
     NO_USABLE_SAMPLE,
+    NON_FINITE_RESULT,
     VALIDATION,
     ApiProblem,
     FieldError,
@@ -126,10 +127,7 @@ def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
         issue = FieldError("time", str(exc))
         raise ApiProblem(INVALID_TIME_GRID, summarize([issue]), [issue]) from exc
     except NoUsableSampleError as exc:
-        issues = [_reason_issue(reason, request) for reason in exc.reasons] or [
-            FieldError(_source_field(request, "mothership"), str(exc))
-        ]
-        raise ApiProblem(NO_USABLE_SAMPLE, str(exc), issues) from exc
+        raise _no_usable_problem(exc, request) from exc
     return _with_fits(result, fits)
 
 
@@ -297,6 +295,33 @@ def _source_field(request: AnalysisRequest, name: str) -> str:
     if samples is None:
         return f"{name}.position"
     return samples.source or f"{name}.samples"
+
+
+def _no_usable_problem(error: NoUsableSampleError, request: AnalysisRequest) -> ApiProblem:
+    """422 for a grid with no usable sample.
+
+    ``non-finite-result`` when every sample is lost to values that are not
+    finite (the expressions overflow, e.g. ``exp(1000)``, or divide by zero
+    on the whole grid); ``no-usable-sample`` when a degenerate frame (zero
+    speed, zero curvature) is among the reasons.
+    """
+    issues = [_reason_issue(reason, request) for reason in error.reasons] or [
+        FieldError(_source_field(request, "mothership"), str(error))
+    ]
+    overflow = bool(error.reasons) and all(
+        reason.endswith(": not_finite") for reason in error.reasons
+    )
+    if not overflow:
+        return ApiProblem(NO_USABLE_SAMPLE, str(error), issues)
+    fields = ", ".join(dict.fromkeys(issue.field for issue in issues))
+    detail = (
+        f"{fields}: not finite at any sample of the grid (the expressions overflow a double, "
+        "about 1.8e308, divide by zero or leave a function's domain, like log of a negative "
+        "number); rescale them or choose another grid."
+    )
+    message = "not finite at any sample (overflow, division by zero or outside a domain)"
+    issues = [FieldError(issue.field, message) for issue in issues]
+    return ApiProblem(NON_FINITE_RESULT, detail, issues)
 
 
 def _reason_issue(reason: str, request: AnalysisRequest) -> FieldError:

@@ -39,7 +39,10 @@ from service.settings import get_settings
 _LIMITS = get_settings()
 MAX_PARAMETERS = 32
 
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+FiniteFloat = Annotated[float, Strict(), Field(allow_inf_nan=False)]
+"""A JSON number (an integer is fine), finite; never a boolean or a numeric string."""
+StrictInt = Annotated[int, Strict()]
+"""A JSON integer; never a boolean, a string or a float such as 3.0."""
 Expression = Annotated[
     str,
     StringConstraints(min_length=1, max_length=_LIMITS.max_expression_length),
@@ -290,7 +293,7 @@ class TimeRange(BaseModel):
 
     start: FiniteFloat = Field(description="First time (time units).")
     stop: FiniteFloat = Field(description="Last time (time units); greater than start.")
-    samples: int = Field(
+    samples: StrictInt = Field(
         ge=2,
         le=_LIMITS.max_samples,
         description=f"Number of times (UNSTEADY_FRAMES_MAX_SAMPLES, {_LIMITS.max_samples}).",

@@ -29,7 +29,6 @@ Errors name the part: ``mav_file`` with the 1-based ``line`` and ``column``
 
 from __future__ import annotations
 
-import json
 from typing import Annotated, Any
 
 from fastapi import Depends, File, Form, Request, UploadFile
@@ -39,6 +38,7 @@ from starlette.concurrency import run_in_threadpool
 from core.columnar import read_columnar
 from core.errors import DataError
 from service.dependencies import app_settings, require_multipart_body
+from service.json_body import parse_json_field
 from service.problems import (
     FILE_TOO_LARGE,
     INVALID_DATA,
@@ -157,11 +157,7 @@ def _request_object(field: str | bytes | None) -> dict[str, Any]:
     text = _decode_request(field) if isinstance(field, bytes) else field
     if text is None or not text.strip():
         return {}
-    try:
-        value = json.loads(text)
-    except json.JSONDecodeError as exc:
-        issue = FieldError(REQUEST_FIELD, exc.msg, column=exc.colno, line=exc.lineno)
-        raise ApiProblem(MALFORMED_JSON, summarize([issue]), [issue]) from None
+    value = parse_json_field(text, REQUEST_FIELD)
     if not isinstance(value, dict):
         issue = FieldError(
             REQUEST_FIELD, f"Expected a JSON object; got {_json_kind(value)}", column=1, line=1

@@ -322,16 +322,17 @@ def test_bad_samples_are_rejected_naming_the_entry(
 @pytest.mark.parametrize("token", ["NaN", "Infinity", "-Infinity"])
 def test_non_finite_sample_is_rejected_naming_the_entry(client: TestClient, token: str) -> None:
     text = json.dumps({"mothership": MOTHERSHIP, "mav": MAV10})
-    # Python's JSON reader (as FastAPI's) accepts these tokens; the schema must not.
+    # Python's JSON reader accepts these tokens; JSON has none of them, nor has the service.
     position = json.dumps(MAV10["samples"]["position"][4][1])
     text = text.replace(position, token, 1)
     assert token in text
     response = client.post(
         "/v1/analyses", content=text, headers={"content-type": "application/json"}
     )
-    [error] = problem(response, 422, "validation-error")
-    assert error["field"] == "mav.samples.position[4][1]"
-    assert "finite" in error["message"]
+    [error] = problem(response, 400, "malformed-json")
+    assert (error["field"], error["line"]) == ("body", 1)
+    start = text.index(token) + 1
+    assert error["column"] in (start, start + 1)  # at the token, or past its sign
 
 
 # ----------------------------------------------------------------------------

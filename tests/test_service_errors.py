@@ -96,13 +96,13 @@ def test_bad_time_grid_is_named_by_field(client: TestClient, time: Any, field: s
 
 
 def test_non_finite_numbers_are_rejected(client: TestClient) -> None:
-    # Python's json accepts NaN; the schema must not.
+    # Python's json accepts NaN; JSON (RFC 8259) has no such token, and neither has the service.
     content = b'{"mothership": {"position": ["t*cos(t)", "t", "t"]}, "mav": {"position": ["1", "0", "0"]}, "time": {"start": NaN, "stop": 1, "samples": 3}}'  # noqa: E501
     response = client.post(
         "/v1/analyses", content=content, headers={"content-type": "application/json"}
     )
-    [item] = problem(response, 422, "validation-error")["errors"]
-    assert item["field"] == "time.start"
+    [item] = problem(response, 400, "malformed-json")["errors"]
+    assert (item["field"], item["line"], item["column"]) == ("body", 1, content.index(b"NaN") + 1)
 
 
 def test_time_values_not_increasing_is_a_grid_problem(client: TestClient) -> None:
@@ -125,8 +125,7 @@ def test_malformed_json_is_400(client: TestClient) -> None:
         "/v1/analyses", content=b'{"mav": ', headers={"content-type": "application/json"}
     )
     [item] = problem(response, 400, "malformed-json")["errors"]
-    assert item["field"] == "body"
-    assert "character 8" in item["message"]
+    assert (item["field"], item["line"], item["column"]) == ("body", 1, 9)
 
 
 def test_json_that_is_not_an_object_is_rejected(client: TestClient) -> None:

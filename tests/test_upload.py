@@ -278,7 +278,7 @@ def test_malformed_request_json_names_its_line_and_column(
     text = '{\n  "mothership": {"position": ["t", "t", "t",]}\n}'
     response = upload(client, text, mav_file=mav_data)
     [error] = problem(response, 400, "malformed-json")
-    assert (error["field"], error["line"], error["column"]) == ("request", 2, 45)
+    assert (error["field"], error["line"], error["column"]) == ("request", 2, 44)  # the comma
     assert response.json()["detail"].startswith("request: ")
 
 

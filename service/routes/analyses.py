@@ -13,6 +13,7 @@ from starlette.responses import Response
 
 from service.csv_output import CSV_CONTENT_TYPE, analysis_csv
 from service.dependencies import app_settings, require_json_body, response_media_type
+from service.json_body import StrictJsonRoute
 from service.negotiation import CSV_MEDIA_TYPE
 from service.responses import AnalysisResponse, Problem
 from service.runner import RunResult, run_analysis
@@ -21,7 +22,7 @@ from service.serialize import JSONBytesResponse, analysis_json
 from service.settings import Settings
 from service.uploads import upload_request
 
-router = APIRouter(prefix="/v1", tags=["analyses"])
+router = APIRouter(prefix="/v1", tags=["analyses"], route_class=StrictJsonRoute)
 
 
 def _problem(description: str) -> dict[str, Any]:

@@ -26,6 +26,7 @@ from service.figures import (
 )
 from service.figures.fit import FitInput
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH, FIGURE_DESCRIPTIONS
+from service.json_body import StrictJsonRoute
 from service.problems import FIGURE_NEEDS_DATA, ApiProblem, FieldError
 from service.responses import Problem
 from service.runner import run_analysis
@@ -33,7 +34,7 @@ from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.settings import Settings
 from service.uploads import upload_request
 
-router = APIRouter(prefix="/v1/figures", tags=["figures"])
+router = APIRouter(prefix="/v1/figures", tags=["figures"], route_class=StrictJsonRoute)
 
 _NAMES_DOC = "\n".join(f"- `{name}`: {FIGURE_DESCRIPTIONS[name]}" for name in FIGURE_NAMES)
 
