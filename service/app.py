@@ -29,9 +29,15 @@ with a consistency report. Start with `GET /v1/examples/report` and POST it to
 
 
 def operation_id(route: APIRoute) -> str:
-    """Stable operation ids: ``<first tag>-<function name>`` (``default`` if untagged)."""
-    tag = route.tags[0] if route.tags else "default"
-    return f"{tag}-{route.name}"
+    """The id of a route that names none: its function's name in camelCase.
+
+    Every route of the service gives its own (``operation_id="createAnalysis"``,
+    verb then resource), which generated clients use as method names; this
+    fallback keeps a route that forgot one readable (``create_thing`` ->
+    ``createThing``).
+    """
+    head, *rest = route.name.split("_")
+    return head + "".join(part[:1].upper() + part[1:] for part in rest)
 
 
 class UnsteadyFramesApp(FastAPI):

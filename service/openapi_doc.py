@@ -2,7 +2,9 @@
 
 FastAPI files every documented response model under ``application/json``;
 error responses here are ``application/problem+json``, so their content is
-moved there, and the problem types are listed in the ``Problem`` schema.
+moved there (beside the examples the routes give), the problem types are
+listed in the ``Problem`` schema, and the upload routes' form is the
+``UploadForm`` component (:data:`service.uploads.UPLOAD_FORM_SCHEMA`).
 """
 
 from __future__ import annotations
@@ -14,6 +16,7 @@ from fastapi import FastAPI
 from fastapi.openapi.utils import get_openapi
 
 from service.problems import PROBLEM_KINDS, PROBLEM_MEDIA_TYPE
+from service.uploads import UPLOAD_FORM_SCHEMA
 
 
 def build_openapi(app: FastAPI) -> dict[str, Any]:
@@ -33,8 +36,12 @@ def build_openapi(app: FastAPI) -> dict[str, Any]:
             for status, response in operation.get("responses", {}).items():
                 content = response.get("content", {})
                 if status[0] in "45" and "application/json" in content:
-                    content[PROBLEM_MEDIA_TYPE] = content.pop("application/json")
-    problem = document.get("components", {}).get("schemas", {}).get("Problem")
+                    moved = content.pop("application/json")
+                    content[PROBLEM_MEDIA_TYPE] = {**moved, **content.get(PROBLEM_MEDIA_TYPE, {})}
+    schemas = document.setdefault("components", {}).setdefault("schemas", {})
+    schemas["UploadForm"] = UPLOAD_FORM_SCHEMA
+    _drop_unreferenced(schemas, document, prefix="Body_")
+    problem = schemas.get("Problem")
     if problem is not None:
         kinds = "\n".join(
             f"- `{kind.type}` ({kind.status}): {kind.meaning}" for kind in PROBLEM_KINDS
@@ -45,6 +52,18 @@ def build_openapi(app: FastAPI) -> dict[str, Any]:
         )
     app.openapi_schema = document
     return document
+
+
+def _drop_unreferenced(schemas: dict[str, Any], document: dict[str, Any], prefix: str) -> None:
+    """Remove the components named ``prefix...`` that nothing refers to any more.
+
+    FastAPI makes a ``Body_<operation>`` schema of an upload route's form
+    parameters; the routes describe their form as ``UploadForm`` instead.
+    """
+    text = json.dumps(document)
+    for name in [name for name in schemas if name.startswith(prefix)]:
+        if f'"#/components/schemas/{name}"' not in text:
+            del schemas[name]
 
 
 def openapi_text(app: FastAPI) -> str:

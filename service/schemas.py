@@ -231,6 +231,14 @@ class SamplesInput(BaseModel):
         return validate_samples(self.t, self.position, max_rows=max_rows)
 
 
+BODY_SOURCE_SCHEMA: dict[str, Any] = {
+    "oneOf": [{"required": ["position"]}, {"required": ["samples"]}],
+    "not": {"required": ["position", "fit"]},
+}
+"""What the validators of :class:`BodyInput` check, in the schema: exactly one of
+``position`` and ``samples``, and ``fit`` only beside ``samples``."""
+
+
 class BodyInput(BaseModel):
     """One vehicle's trajectory: three expressions in t, or samples and a fit.
 
@@ -239,7 +247,22 @@ class BodyInput(BaseModel):
     mothership's T, N, B for the MAV.
     """
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", json_schema_extra=BODY_SOURCE_SCHEMA)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_nulls(cls, data: Any) -> Any:
+        """A field is given or left out, never ``null`` (as the schema says)."""
+        if isinstance(data, dict):
+            nulls = [name for name in ("position", "samples", "fit") if name in data
+                     and data[name] is None]  # fmt: skip
+            if nulls:
+                raise PydanticCustomError(
+                    "null_field",
+                    "Expected {names} left out or given, not null",
+                    {"names": " and ".join(nulls)},
+                )
+        return data
 
     position: list[Expression] | None = Field(
         None,
@@ -385,6 +408,7 @@ class AnalysisRequest(BaseModel):
         default_factory=dict,
         max_length=MAX_PARAMETERS,
         description='Named constants the expressions may use, e.g. {"a": 3}.',
+        json_schema_extra={"additionalProperties": False},
     )
     time: TimeGrid | None = Field(
         None,

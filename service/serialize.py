@@ -22,7 +22,7 @@ from typing import Any
 
 import numpy as np
 import orjson
-from starlette.responses import Response
+from starlette.responses import JSONResponse
 
 from core.fitting import FittedTrajectory
 from core.result import AnalysisResult, Comparison, ConsistencyReport
@@ -51,10 +51,19 @@ class Series:
         return ".".join(self.path)
 
 
-class JSONBytesResponse(Response):
-    """A response whose body is already JSON bytes (orjson)."""
+class JSONBytesResponse(JSONResponse):
+    """A response whose body is already JSON bytes (orjson).
+
+    A :class:`JSONResponse` so that FastAPI documents the route's model as
+    its schema (a plain ``Response`` adds ``"type": "string"`` beside it).
+    """
 
     media_type = "application/json"
+
+    def render(self, content: Any) -> bytes:
+        if isinstance(content, bytes):
+            return content
+        return orjson.dumps(content)
 
 
 def _curve(group: str, attribute: str, labels: tuple[str, ...]) -> list[Series]:

@@ -29,6 +29,7 @@ Errors name the part: ``mav_file`` with the 1-based ``line`` and ``column``
 
 from __future__ import annotations
 
+import math
 from typing import Annotated, Any
 
 from fastapi import Depends, File, Form, Request, UploadFile
@@ -259,34 +260,15 @@ async def upload_request(
     http_request: Request,
     settings: Annotated[Settings, Depends(app_settings)],
     _multipart: Annotated[None, Depends(require_multipart_body)],
-    mav_file: Annotated[
-        UploadFile | None,
-        File(
-            description=(
-                "The MAV's samples: a time column then its T, N, B components (along the "
-                "mothership's Frenet frame). Whitespace, comma, semicolon or tab separated; "
-                "optional header row; `#` comments; UTF-8; times strictly increasing."
-            )
-        ),
-    ] = None,
-    mothership_file: Annotated[
-        UploadFile | None,
-        File(description="The mothership's samples: a time column then GS x, y, z; same format."),
-    ] = None,
-    request: Annotated[
-        str | UploadFile | None,
-        Form(
-            description=(
-                "JSON object: the rest of the `POST /v1/analyses` body (expressions for a "
-                'body not uploaded, time, parameters, include, and `"mav": {"fit": ...}` for '
-                "an uploaded body; no fit: polynomial, degree auto). A text field (at most "
-                "1 MiB) or a file part (UTF-8). May be left out when both files are uploaded."
-            ),
-            examples=['{"mothership": {"position": ["t*cos(t)", "t*sin(2*t)", "t"]}}'],
-        ),
-    ] = None,
+    mav_file: Annotated[UploadFile | None, File()] = None,
+    mothership_file: Annotated[UploadFile | None, File()] = None,
+    request: Annotated[str | UploadFile | None, Form()] = None,
 ) -> AnalysisRequest:
-    """The dependency of an upload route: read the parts, then parse them in the thread pool."""
+    """The dependency of an upload route: read the parts, then parse them in the thread pool.
+
+    The parts are documented by :data:`UPLOAD_FORM_SCHEMA` (the route's
+    ``openapi_extra={"requestBody": UPLOAD_REQUEST_BODY}``), not by these parameters.
+    """
     form = await http_request.form()
     check_form_fields([key for key, _ in form.multi_items()])
     limit = settings.max_upload_bytes
@@ -294,3 +276,89 @@ async def upload_request(
     mothership = await _read(mothership_file, limit)
     text = await _read_field(request, settings.max_body_bytes)
     return await run_in_threadpool(parse_upload, text, mav, mothership, settings)
+
+
+def _example_rows(count: int = 12) -> str:
+    """Rows of the report's MAV, rbar = (cos t, sin 2t, cos 2t), on [0, 2 pi], 6 digits."""
+    times = [2 * math.pi * i / (count - 1) for i in range(count)]
+    rows = (f"{t:.6g} {math.cos(t):.6g} {math.sin(2 * t):.6g} {math.cos(2 * t):.6g}" for t in times)
+    return "# t T N B\n" + "\n".join(rows) + "\n"
+
+
+UPLOAD_FORM_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "title": "UploadForm",
+    "description": (
+        "The parts of an upload: at least one data file, and `request` unless both "
+        "files are given (it then holds the other body's expressions)."
+    ),
+    "properties": {
+        "mav_file": {
+            "type": "string",
+            "format": "binary",
+            "description": (
+                "The MAV's samples: a time column then its T, N, B components (along the "
+                "mothership's Frenet frame). Whitespace, comma, semicolon or tab separated; "
+                "optional header row; `#` comments; UTF-8; ASCII digits; times strictly "
+                "increasing."
+            ),
+        },
+        "mothership_file": {
+            "type": "string",
+            "format": "binary",
+            "description": "The mothership's samples: a time column then GS x, y, z; same format.",
+        },
+        REQUEST_FIELD: {
+            "type": "string",
+            "contentMediaType": "application/json",
+            "description": (
+                "JSON object: the rest of the `POST /v1/analyses` body (expressions for a "
+                'body not uploaded, time, parameters, include, and `"mav": {"fit": ...}` for '
+                "an uploaded body; no fit: polynomial, degree auto). A text field (at most "
+                "1 MiB) or a file part (UTF-8). May be left out when both files are uploaded."
+            ),
+            "examples": ['{"mothership": {"position": ["t*cos(t)", "t*sin(2*t)", "t"]}}'],
+        },
+    },
+    "additionalProperties": False,
+    "anyOf": [
+        {"required": ["mav_file", "mothership_file"]},
+        {"required": ["mav_file", REQUEST_FIELD]},
+        {"required": ["mothership_file", REQUEST_FIELD]},
+    ],
+}
+"""The form of the upload routes, as strict as :func:`parse_upload` (OpenAPI component
+``UploadForm``): no other field, at least one file, ``request`` unless both files."""
+
+UPLOAD_REQUEST_BODY: dict[str, Any] = {
+    "required": True,
+    "content": {
+        "multipart/form-data": {
+            "schema": {"$ref": "#/components/schemas/UploadForm"},
+            "encoding": {
+                "mav_file": {"contentType": "text/plain"},
+                "mothership_file": {"contentType": "text/plain"},
+            },
+            "examples": {
+                "report": {
+                    "summary": "The report's MAV as data, fitted with the report's degrees",
+                    "value": {
+                        "mav_file": _example_rows(),
+                        REQUEST_FIELD: (
+                            '{"mothership": {"position": ["t*cos(t)", "t*sin(2*t)", "t"]}, '
+                            '"mav": {"fit": {"degree": [4, 7, 2]}}}'
+                        ),
+                    },
+                },
+                "both_files": {
+                    "summary": "Both bodies as data, no request field",
+                    "value": {
+                        "mav_file": _example_rows(),
+                        "mothership_file": _example_rows().replace("# t T N B", "# t x y z"),
+                    },
+                },
+            },
+        }
+    },
+}
+"""The request body of the upload routes (their ``openapi_extra``), with examples."""

@@ -14,19 +14,24 @@ from starlette.responses import Response
 from service.csv_output import CSV_CONTENT_TYPE, analysis_csv
 from service.dependencies import app_settings, require_json_body, response_media_type
 from service.json_body import StrictJsonRoute
-from service.negotiation import CSV_MEDIA_TYPE
-from service.responses import AnalysisResponse, Problem
+from service.negotiation import CSV_MEDIA_TYPE, JSON_MEDIA_TYPE
+from service.problem_examples import ANALYSIS_422, problem_responses
+from service.problems import (
+    BODY_TOO_LARGE,
+    FILE_TOO_LARGE,
+    INTERNAL,
+    MALFORMED_JSON,
+    NOT_ACCEPTABLE,
+    UNSUPPORTED_MEDIA_TYPE,
+)
+from service.responses import AnalysisResponse
 from service.runner import RunResult, run_analysis
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.serialize import JSONBytesResponse, analysis_json
 from service.settings import Settings
-from service.uploads import upload_request
+from service.uploads import UPLOAD_REQUEST_BODY, upload_request
 
 router = APIRouter(prefix="/v1", tags=["analyses"], route_class=StrictJsonRoute)
-
-
-def _problem(description: str) -> dict[str, Any]:
-    return {"model": Problem, "description": description}
 
 
 _CSV_EXAMPLE = (
@@ -34,45 +39,96 @@ _CSV_EXAMPLE = (
     "0.0,0.0,0.0,...,0.0,...\r\n"
 )
 
-RESPONSES: dict[int | str, dict[str, Any]] = {
-    200: {
-        "model": AnalysisResponse,
-        "description": (
-            "The analysis. `application/json` (default) or, with `Accept: text/csv`, "
-            "one row per sample and one column per scalar."
-        ),
-        "content": {CSV_MEDIA_TYPE: {"schema": {"type": "string"}, "example": _CSV_EXAMPLE}},
+ANALYSIS_MEDIA_TYPES: dict[str, dict[str, Any]] = {
+    JSON_MEDIA_TYPE: {},  # the schema is AnalysisResponse (the route's model)
+    CSV_MEDIA_TYPE: {
+        "schema": {
+            "type": "string",
+            "description": (
+                "RFC 4180 CSV with a header row and CRLF line ends: one row per sample, a "
+                "column per scalar named by its JSON path and component "
+                "(`mav.velocity.direct.x`); undefined values are empty cells; no consistency."
+            ),
+        },
+        "example": _CSV_EXAMPLE,
     },
-    400: _problem("The body is not valid JSON."),
-    406: _problem("The Accept header allows neither application/json nor text/csv."),
-    413: _problem("The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES."),
-    415: _problem("The body is not application/json."),
-    422: _problem(
+}
+"""Every media type an analysis answers with (``Accept``), as OpenAPI media-type objects.
+
+The one place to declare an encoding of the analysis: its key must be in
+:data:`service.negotiation.OFFERED` (a test checks both agree), its value
+the schema and example of the bytes.  Both analysis routes and their 200
+use it.
+"""
+
+_SUCCESS = {
+    "model": AnalysisResponse,
+    "description": (
+        "The analysis. `application/json` (default), or another encoding chosen by "
+        "`Accept` (`text/csv`: one row per sample and one column per scalar)."
+    ),
+    "content": ANALYSIS_MEDIA_TYPES,
+}
+_PATH = "/v1/analyses"
+
+RESPONSES: dict[int | str, dict[str, Any]] = {
+    200: _SUCCESS,
+    400: problem_responses("The body is not valid JSON.", (MALFORMED_JSON,), _PATH),
+    406: problem_responses(
+        "The Accept header allows none of the analysis's media types.", (NOT_ACCEPTABLE,), _PATH
+    ),
+    413: problem_responses(
+        "The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES.", (BODY_TOO_LARGE,), _PATH
+    ),
+    415: problem_responses("The body is not application/json.", (UNSUPPORTED_MEDIA_TYPE,), _PATH),
+    422: problem_responses(
         "The body does not match the schema, exceeds a limit, or the core rejected it "
         "(invalid expression, invalid or unfittable samples, time grid, no usable sample, "
-        "non-finite result)."
+        "non-finite result).",
+        ANALYSIS_422,
+        _PATH,
     ),
-    500: _problem("A bug: the body hides it; the log has the request id."),
+    500: problem_responses(
+        "A bug: the body hides it; the log has the request id.", (INTERNAL,), _PATH
+    ),
 }
 """Documented responses; problem bodies are ``application/problem+json``."""
 
+_UPLOAD_PATH = "/v1/analyses/upload"
+
 UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
     **RESPONSES,
-    400: _problem(
+    400: problem_responses(
         "The `request` field is not valid JSON (the error names its line and column), "
-        "or the multipart body is malformed."
+        "or the multipart body is malformed.",
+        (MALFORMED_JSON,),
+        _UPLOAD_PATH,
     ),
-    413: _problem(
+    406: problem_responses(
+        "The Accept header allows none of the analysis's media types.",
+        (NOT_ACCEPTABLE,),
+        _UPLOAD_PATH,
+    ),
+    413: problem_responses(
         "A file is larger than UNSTEADY_FRAMES_MAX_UPLOAD_BYTES (`file-too-large`, naming "
         "the file), or the whole body larger than twice that plus "
-        "UNSTEADY_FRAMES_MAX_BODY_BYTES."
+        "UNSTEADY_FRAMES_MAX_BODY_BYTES.",
+        (FILE_TOO_LARGE, BODY_TOO_LARGE),
+        _UPLOAD_PATH,
     ),
-    415: _problem("The body is not multipart/form-data."),
-    422: _problem(
+    415: problem_responses(
+        "The body is not multipart/form-data.", (UNSUPPORTED_MEDIA_TYPE,), _UPLOAD_PATH
+    ),
+    422: problem_responses(
         "A file cannot be read or fitted (`invalid-data`: the field is the file, with the "
         "line and column of the bad cell or row), the `request` field does not match the "
         "schema (fields `request.<path>`), no file was uploaded, a body is given both as a "
-        "file and in `request`, or the core rejected the analysis."
+        "file and in `request`, or the core rejected the analysis.",
+        ANALYSIS_422,
+        _UPLOAD_PATH,
+    ),
+    500: problem_responses(
+        "A bug: the body hides it; the log has the request id.", (INTERNAL,), _UPLOAD_PATH
     ),
 }
 """Documented responses of the upload route."""
@@ -89,6 +145,7 @@ def _answer(result: RunResult, request: AnalysisRequest, media_type: str) -> Res
 
 @router.post(
     "/analyses",
+    operation_id="createAnalysis",
     summary="Analyse a MAV trajectory through the mothership's moving frame",
     response_class=JSONBytesResponse,
     responses=RESPONSES,
@@ -113,9 +170,11 @@ def create_analysis(
 
 @router.post(
     "/analyses/upload",
+    operation_id="createAnalysisUpload",
     summary="Analyse uploaded data files (multipart/form-data)",
     response_class=JSONBytesResponse,
     responses=UPLOAD_RESPONSES,
+    openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
 )
 def create_analysis_upload(
     request: Annotated[AnalysisRequest, Depends(upload_request)],

@@ -16,6 +16,7 @@ _REPORT_BODY = orjson.dumps(REPORT_EXAMPLE)
 
 @router.get(
     "/report",
+    operation_id="getReportExample",
     summary="The report's example as a request body",
     response_class=JSONBytesResponse,
     responses={200: {"model": AnalysisRequest, "description": "POST it to /v1/analyses."}},

@@ -27,12 +27,21 @@ from service.figures import (
 from service.figures.fit import FitInput
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH, FIGURE_DESCRIPTIONS
 from service.json_body import StrictJsonRoute
-from service.problems import FIGURE_NEEDS_DATA, ApiProblem, FieldError
-from service.responses import Problem
+from service.problem_examples import ANALYSIS_422, problem_responses
+from service.problems import (
+    BODY_TOO_LARGE,
+    FIGURE_NEEDS_DATA,
+    FILE_TOO_LARGE,
+    INTERNAL,
+    MALFORMED_JSON,
+    UNSUPPORTED_MEDIA_TYPE,
+    ApiProblem,
+    FieldError,
+)
 from service.runner import run_analysis
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.settings import Settings
-from service.uploads import upload_request
+from service.uploads import UPLOAD_REQUEST_BODY, upload_request
 
 router = APIRouter(prefix="/v1/figures", tags=["figures"], route_class=StrictJsonRoute)
 
@@ -60,9 +69,8 @@ HeightQuery = Annotated[
 ]
 
 
-def _problem(description: str) -> dict[str, Any]:
-    return {"model": Problem, "description": description}
-
+_PATH = "/v1/figures/comparison"
+_UPLOAD_PATH = "/v1/figures/fit/upload"
 
 RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
@@ -71,28 +79,49 @@ RESPONSES: dict[int | str, dict[str, Any]] = {
             media: {"schema": {"type": "string", "format": "binary"}} for media in FORMATS.values()
         },
     },
-    400: _problem("The body is not valid JSON."),
-    413: _problem("The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES."),
-    415: _problem("The body is not application/json."),
-    422: _problem(
+    400: problem_responses("The body is not valid JSON.", (MALFORMED_JSON,), _PATH),
+    413: problem_responses(
+        "The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES.", (BODY_TOO_LARGE,), _PATH
+    ),
+    415: problem_responses("The body is not application/json.", (UNSUPPORTED_MEDIA_TYPE,), _PATH),
+    422: problem_responses(
         "An unknown figure name, format or a size out of range (the message names the "
         "allowed values); the body does not match the schema or the core rejected it; "
         "or `fit` was asked of an analysis without data input "
-        f"(`{FIGURE_NEEDS_DATA.type}`)."
+        f"(`{FIGURE_NEEDS_DATA.type}`).",
+        (*ANALYSIS_422, FIGURE_NEEDS_DATA),
+        _PATH,
     ),
-    500: _problem("A bug: the body hides it; the log has the request id."),
+    500: problem_responses(
+        "A bug: the body hides it; the log has the request id.", (INTERNAL,), _PATH
+    ),
 }
 """Documented responses; problem bodies are ``application/problem+json``."""
 
 UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
     **RESPONSES,
-    400: _problem("The `request` field is not valid JSON, or the multipart body is malformed."),
-    413: _problem("A file is larger than UNSTEADY_FRAMES_MAX_UPLOAD_BYTES (naming the file)."),
-    415: _problem("The body is not multipart/form-data."),
-    422: _problem(
+    400: problem_responses(
+        "The `request` field is not valid JSON, or the multipart body is malformed.",
+        (MALFORMED_JSON,),
+        _UPLOAD_PATH,
+    ),
+    413: problem_responses(
+        "A file is larger than UNSTEADY_FRAMES_MAX_UPLOAD_BYTES (naming the file).",
+        (FILE_TOO_LARGE, BODY_TOO_LARGE),
+        _UPLOAD_PATH,
+    ),
+    415: problem_responses(
+        "The body is not multipart/form-data.", (UNSUPPORTED_MEDIA_TYPE,), _UPLOAD_PATH
+    ),
+    422: problem_responses(
         "A bad figure name, format or size; a file that cannot be read or fitted "
         "(`invalid-data`, naming the file, line and column); a `request` field that does "
-        "not match the schema; or the core rejected the analysis."
+        "not match the schema; or the core rejected the analysis.",
+        ANALYSIS_422,
+        _UPLOAD_PATH,
+    ),
+    500: problem_responses(
+        "A bug: the body hides it; the log has the request id.", (INTERNAL,), _UPLOAD_PATH
     ),
 }
 """Documented responses of the upload variant."""
@@ -139,6 +168,7 @@ def draw(
 
 @router.post(
     "/{name}",
+    operation_id="createFigure",
     summary="Draw one figure of an analysis (PNG or SVG)",
     response_class=Response,
     responses=RESPONSES,
@@ -163,9 +193,11 @@ def create_figure(
 
 @router.post(
     "/{name}/upload",
+    operation_id="createFigureUpload",
     summary="Draw one figure of an analysis of uploaded data files (multipart/form-data)",
     response_class=Response,
     responses=UPLOAD_RESPONSES,
+    openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
 )
 def create_figure_upload(
     name: NamePath,

@@ -6,8 +6,9 @@ from typing import Annotated
 
 from fastapi import APIRouter, Depends, Request
 
+from service.problem_examples import problem_responses
 from service.problems import NOT_READY, ApiProblem
-from service.responses import Health, Problem, Readiness
+from service.responses import Health, Readiness
 from service.warmup import WarmUp
 
 router = APIRouter(tags=["health"])
@@ -19,7 +20,12 @@ async def _warm_up(request: Request) -> WarmUp:
     return state
 
 
-@router.get("/healthz", summary="Liveness: the process answers", response_model=Health)
+@router.get(
+    "/healthz",
+    operation_id="getHealth",
+    summary="Liveness: the process answers",
+    response_model=Health,
+)
 async def healthz() -> Health:
     """200 whenever the server runs; it does no work."""
     return Health(status="ok")
@@ -27,9 +33,12 @@ async def healthz() -> Health:
 
 @router.get(
     "/readyz",
+    operation_id="getReadiness",
     summary="Readiness: the warm-up analysis has run",
     response_model=Readiness,
-    responses={503: {"model": Problem, "description": "Warm-up still running, or failed."}},
+    responses={
+        503: problem_responses("Warm-up still running, or failed.", (NOT_READY,), "/readyz")
+    },
 )
 async def readyz(warm_up: Annotated[WarmUp, Depends(_warm_up)]) -> Readiness:
     """200 once the report's example has been analysed at start-up (expressions

@@ -1,0 +1,131 @@
+"""Examples of every problem response, for the OpenAPI document.
+
+:func:`problem_responses` is what a route passes in ``responses=`` for one
+status: the :class:`~service.responses.Problem` model, a description and one
+named example per problem type it can answer (``invalid-expression``,
+``validation-error``, ...).  The bodies are real answers' shape (the tests
+validate each against the model and its status); only the request id is
+made up.
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+from service.problems import (
+    INVALID_DATA,
+    INVALID_EXPRESSION,
+    INVALID_TIME_GRID,
+    NO_USABLE_SAMPLE,
+    NON_FINITE_RESULT,
+    PROBLEM_MEDIA_TYPE,
+    UNPROCESSABLE,
+    VALIDATION,
+    FieldError,
+    ProblemKind,
+    summarize,
+)
+from service.responses import Problem
+
+EXAMPLE_REQUEST_ID = "3f0c5a1e9b2d4c7a8e6f1b0d2c4a6e8f"
+
+_TOO_LARGE = "The body is 2500000 bytes; the limit is 2000000 (UNSTEADY_FRAMES_MAX_BODY_BYTES)."
+
+_ERRORS: dict[str, list[FieldError]] = {
+    "malformed-json": [FieldError("body", "trailing comma is not allowed", column=44, line=2)],
+    "validation-error": [FieldError("time.samples", "Input should be a valid integer")],
+    "invalid-expression": [
+        FieldError("mav.position[1]", "unknown function 'sinn'; did you mean 'sin'?", column=1)
+    ],
+    "invalid-time-grid": [
+        FieldError("time", "times must be strictly increasing; sample 2 (1.0) is not after 1.0")
+    ],
+    "no-usable-sample": [FieldError("mothership.position", "undefined: zero_curvature")],
+    "non-finite-result": [
+        FieldError(
+            "mothership.position",
+            "not finite at any sample (overflow, division by zero or outside a domain)",
+        )
+    ],
+    "invalid-data": [FieldError("mav_file", "expected a number, got 'abc'", column=3, line=7)],
+    "analysis-failed": [],
+    "body-too-large": [
+        FieldError(
+            "body",
+            "The body is 2500000 bytes; the limit is 2000000 (UNSTEADY_FRAMES_MAX_BODY_BYTES).",
+        )
+    ],
+    "file-too-large": [
+        FieldError(
+            "mav_file",
+            "The file is over 2000000 bytes (the limit UNSTEADY_FRAMES_MAX_UPLOAD_BYTES)",
+        )
+    ],
+    "unsupported-media-type": [
+        FieldError(
+            "header.content-type", "Expected Content-Type application/json; got 'text/plain'."
+        )
+    ],
+    "not-acceptable": [
+        FieldError("header.accept", "Accept 'image/png' allows none of application/json, text/csv.")
+    ],
+    "figure-needs-data": [
+        FieldError(
+            "path.name",
+            "The 'fit' figure needs data input; this request gives expressions only.",
+        )
+    ],
+    "not-ready": [],
+}
+"""Field errors of each example, by problem slug (empty: the problem names no field)."""
+
+_DETAILS: dict[str, str] = {
+    "analysis-failed": "The core rejected the input.",
+    "body-too-large": _TOO_LARGE,
+    "not-ready": "The warm-up analysis is still running.",
+    "internal": (
+        f"An unexpected error occurred. Quote request id {EXAMPLE_REQUEST_ID} to report it."
+    ),
+}
+
+
+def problem_example(kind: ProblemKind, instance: str) -> dict[str, Any]:
+    """An example body of ``kind`` answered at the path ``instance``."""
+    slug = kind.slug or "internal"
+    errors = _ERRORS.get(slug, [])
+    return {
+        "type": kind.type,
+        "title": kind.title,
+        "status": kind.status,
+        "detail": _DETAILS.get(slug) or summarize(errors),
+        "instance": instance,
+        "request_id": EXAMPLE_REQUEST_ID,
+        "errors": [error.as_json() for error in errors],
+    }
+
+
+def problem_responses(
+    description: str, kinds: tuple[ProblemKind, ...], instance: str
+) -> dict[str, Any]:
+    """One entry of a route's ``responses``: the Problem model and an example per kind."""
+    examples = {
+        kind.slug or "internal": {"summary": kind.title, "value": problem_example(kind, instance)}
+        for kind in kinds
+    }
+    return {
+        "model": Problem,
+        "description": description,
+        "content": {PROBLEM_MEDIA_TYPE: {"examples": examples}},
+    }
+
+
+ANALYSIS_422 = (
+    VALIDATION,
+    INVALID_EXPRESSION,
+    INVALID_TIME_GRID,
+    INVALID_DATA,
+    NO_USABLE_SAMPLE,
+    NON_FINITE_RESULT,
+    UNPROCESSABLE,
+)
+"""What an analysis can answer with 422, in the order of the checks."""
