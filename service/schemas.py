@@ -232,11 +232,20 @@ class SamplesInput(BaseModel):
 
 
 BODY_SOURCE_SCHEMA: dict[str, Any] = {
-    "oneOf": [{"required": ["position"]}, {"required": ["samples"]}],
-    "not": {"required": ["position", "fit"]},
+    "minProperties": 1,
+    "not": {
+        "anyOf": [
+            {"required": ["position", "samples"]},
+            {"required": ["position", "fit"]},
+            {"required": ["fit"], "not": {"required": ["samples"]}},
+        ]
+    },
 }
 """What the validators of :class:`BodyInput` check, in the schema: exactly one of
-``position`` and ``samples``, and ``fit`` only beside ``samples``."""
+``position`` and ``samples``, and ``fit`` only beside ``samples``.
+
+Said with ``minProperties`` and ``not`` (no ``oneOf`` at the top), so that client
+generators still see one object with three optional properties."""
 
 
 class BodyInput(BaseModel):

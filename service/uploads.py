@@ -278,11 +278,20 @@ async def upload_request(
     return await run_in_threadpool(parse_upload, text, mav, mothership, settings)
 
 
-def _example_rows(count: int = 12) -> str:
-    """Rows of the report's MAV, rbar = (cos t, sin 2t, cos 2t), on [0, 2 pi], 6 digits."""
-    times = [2 * math.pi * i / (count - 1) for i in range(count)]
-    rows = (f"{t:.6g} {math.cos(t):.6g} {math.sin(2 * t):.6g} {math.cos(2 * t):.6g}" for t in times)
-    return "# t T N B\n" + "\n".join(rows) + "\n"
+def _example_rows(body: str, count: int = 16) -> str:
+    """The report's trajectories as a data file, on [0, 2 pi], 6 digits.
+
+    ``body`` ``"mav"``: rbar = (cos t, sin 2t, cos 2t) along T, N, B;
+    ``"mothership"``: R = (t cos t, t sin 2t, t) in GS x, y, z.
+    """
+    lines = ["# t T N B" if body == "mav" else "# t x y z"]
+    for i in range(count):
+        t = 2 * math.pi * i / (count - 1)
+        scale = 1.0 if body == "mav" else t
+        last = math.cos(2 * t) if body == "mav" else t
+        values = (t, scale * math.cos(t), scale * math.sin(2 * t), last)
+        lines.append(" ".join(f"{value:.6g}" for value in values))
+    return "\n".join(lines) + "\n"
 
 
 UPLOAD_FORM_SCHEMA: dict[str, Any] = {
@@ -321,11 +330,9 @@ UPLOAD_FORM_SCHEMA: dict[str, Any] = {
         },
     },
     "additionalProperties": False,
-    "anyOf": [
-        {"required": ["mav_file", "mothership_file"]},
-        {"required": ["mav_file", REQUEST_FIELD]},
-        {"required": ["mothership_file", REQUEST_FIELD]},
-    ],
+    # Any two of the three parts: both files, or one file and `request` (a lone
+    # file, a lone `request` and an empty form are refused).
+    "minProperties": 2,
 }
 """The form of the upload routes, as strict as :func:`parse_upload` (OpenAPI component
 ``UploadForm``): no other field, at least one file, ``request`` unless both files."""
@@ -343,7 +350,7 @@ UPLOAD_REQUEST_BODY: dict[str, Any] = {
                 "report": {
                     "summary": "The report's MAV as data, fitted with the report's degrees",
                     "value": {
-                        "mav_file": _example_rows(),
+                        "mav_file": _example_rows("mav"),
                         REQUEST_FIELD: (
                             '{"mothership": {"position": ["t*cos(t)", "t*sin(2*t)", "t"]}, '
                             '"mav": {"fit": {"degree": [4, 7, 2]}}}'
@@ -353,8 +360,8 @@ UPLOAD_REQUEST_BODY: dict[str, Any] = {
                 "both_files": {
                     "summary": "Both bodies as data, no request field",
                     "value": {
-                        "mav_file": _example_rows(),
-                        "mothership_file": _example_rows().replace("# t T N B", "# t x y z"),
+                        "mav_file": _example_rows("mav"),
+                        "mothership_file": _example_rows("mothership"),
                     },
                 },
             },

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from collections.abc import Callable
 from typing import Any
 
@@ -81,15 +82,21 @@ def test_try_it_out_is_prefilled_with_the_report_example(document: dict[str, Any
     assert body["examples"]["report"]["value"] == REPORT_EXAMPLE
 
 
-def test_operation_ids_are_tag_and_function(document: dict[str, Any]) -> None:
+def test_operation_ids_are_explicit_verb_and_resource(document: dict[str, Any]) -> None:
     ids = {
         path: {method: operation["operationId"] for method, operation in item.items()}
         for path, item in document["paths"].items()
     }
-    assert ids["/v1/analyses"] == {"post": "analyses-create_analysis"}
-    assert ids["/v1/examples/report"] == {"get": "examples-report_example"}
-    assert ids["/healthz"] == {"get": "health-healthz"}
-    assert ids["/readyz"] == {"get": "health-readyz"}
+    assert ids["/v1/analyses"] == {"post": "createAnalysis"}
+    assert ids["/v1/analyses/upload"] == {"post": "createAnalysisUpload"}
+    assert ids["/v1/examples/report"] == {"get": "getReportExample"}
+    assert ids["/v1/figures/{name}"] == {"post": "createFigure"}
+    assert ids["/v1/figures/{name}/upload"] == {"post": "createFigureUpload"}
+    assert ids["/healthz"] == {"get": "getHealth"}
+    assert ids["/readyz"] == {"get": "getReadiness"}
+    every = [op for ops in ids.values() for op in ops.values()]
+    assert len(every) == len(set(every))
+    assert all(re.fullmatch(r"[a-z]+(?:[A-Z][a-z]*)*", op) for op in every), every
 
 
 def test_errors_are_documented_as_problem_json(document: dict[str, Any]) -> None:

@@ -364,7 +364,7 @@ def test_json_body_on_the_upload_route_is_415(client: TestClient) -> None:
 def test_upload_is_documented(client: TestClient) -> None:
     document = client.get("/openapi.json").json()
     operation = document["paths"][URL]["post"]
-    assert operation["operationId"] == "analyses-create_analysis_upload"
+    assert operation["operationId"] == "createAnalysisUpload"
     [media] = operation["requestBody"]["content"]
     assert media == "multipart/form-data"
     ref = operation["requestBody"]["content"][media]["schema"]["$ref"].split("/")[-1]
