@@ -28,7 +28,9 @@ the mothership the GS x, y, z).  The rules, in the order they are applied:
   its cells is a number (``t x1 x2 x3``, ``time;T;N;B``).  Only that line can
   be a header; a row mixing numbers and words is a data row with a bad cell,
   so a typo in the first row is reported, not silently taken for a header.
-- **Cells**: decimal numbers as in ``-1``, ``2.5``, ``.5``, ``3e-4``.
+- **Cells**: decimal numbers as in ``-1``, ``2.5``, ``.5``, ``3e-4``, in ASCII
+  digits ``0``-``9`` (other scripts' digits, fullwidth or Arabic-Indic, are
+  rejected at their cell, not read as numbers and not taken for a header).
   ``nan``, ``inf`` and values that overflow to infinity are rejected.
 - **Rows**: exactly 4 cells each; at least 2 rows and at most ``max_rows``.
 - **Time ordering**: times must be *strictly increasing* in file order.

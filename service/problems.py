@@ -71,7 +71,11 @@ class ProblemKind:
 
 
 MALFORMED_JSON = ProblemKind(
-    "malformed-json", 400, "Malformed JSON body", "The body is not valid JSON."
+    "malformed-json",
+    400,
+    "Malformed JSON body",
+    "JSON that does not parse (the body, or an upload's `request` field): a syntax error, "
+    "invalid UTF-8, nesting deeper than 1024, a number beyond a double; `line` and `column`.",
 )
 VALIDATION = ProblemKind(
     "validation-error",
@@ -107,7 +111,8 @@ NON_FINITE_RESULT = ProblemKind(
     "non-finite-result",
     422,
     "Non-finite result",
-    "The trajectories overflow (or divide by zero) somewhere on the grid.",
+    "The trajectories are not finite at any sample of the grid (they overflow, e.g. "
+    "exp(1000), divide by zero or leave a function's domain), or a result overflows.",
 )
 UNPROCESSABLE = ProblemKind(
     "analysis-failed", 422, "Analysis failed", "The core rejected the input for another reason."
