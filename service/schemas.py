@@ -108,6 +108,20 @@ Smoothing = Annotated[
 ]
 
 
+_SPLINE = {"required": ["method"], "properties": {"method": {"const": "spline"}}}
+FIT_OPTIONS_SCHEMA: dict[str, Any] = {
+    "not": {
+        "anyOf": [
+            *({**_SPLINE, "required": ["method", name]} for name in ("degree", "max_degree")),
+            *({"required": [name], "not": _SPLINE} for name in ("smoothing", "spline_degree")),
+        ]
+    }
+}
+"""What the validators of :class:`FitOptions` check, in the schema: ``degree`` and
+``max_degree`` are for a polynomial, ``smoothing`` and ``spline_degree`` need
+``"method": "spline"``."""
+
+
 class FitOptions(BaseModel):
     """How one body's samples are fitted to a smooth trajectory (math.md section 9).
 
@@ -120,7 +134,7 @@ class FitOptions(BaseModel):
     mothership's 4th, the MAV's 2nd) is flagged in `consistency.warnings`.
     """
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", json_schema_extra=FIT_OPTIONS_SCHEMA)
 
     method: Literal["polynomial", "spline"] = Field(
         default="polynomial", description="`polynomial` (default) or `spline`."

@@ -157,8 +157,15 @@ SAMPLES = {"t": [0, 1, 2, 3], "position": [[0, 0, 0], [1, 0, 0], [2, 1, 0], [3, 
         ({**REPORT, "time": {"values": [False, True]}}, False),
         ({**REPORT, "time": {"start": 0, "stop": 1, "samples": True}}, False),
         ({**REPORT, "parameters": {"2x": 1.0}}, False),
+        ({**REPORT, "mav": {"samples": SAMPLES, "fit": {"method": "spline", "spline_degree": 3}}},
+         True),
+        ({**REPORT, "mav": {"samples": SAMPLES, "fit": {"method": "spline", "degree": 3}}},
+         False),
+        ({**REPORT, "mav": {"samples": SAMPLES, "fit": {"smoothing": 0.1}}}, False),
+        ({**REPORT, "mav": {"samples": SAMPLES, "fit": {"method": "polynomial",
+                                                        "spline_degree": 3}}}, False),
     ],
-)
+)  # fmt: skip
 def test_the_schema_refuses_what_the_server_refuses(
     document: dict[str, Any], client: TestClient, body: dict[str, Any], valid: bool
 ) -> None:
