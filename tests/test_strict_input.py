@@ -255,3 +255,20 @@ def test_uploaded_file_with_fullwidth_digits_names_line_and_column(client: TestC
     [error] = problem(response, 422, "invalid-data")
     assert (error["field"], error["line"]) == ("mav_file", index + 1)
     assert "ASCII digits" in error["message"]
+
+
+def test_a_syntax_error_names_its_line_and_column(client: TestClient) -> None:
+    content = b'{\n  "mothership": {"position": ["t", "t", "t"]},\n  "mav": tru\n}'
+    response = client.post("/v1/analyses", content=content, headers=JSON)
+    [error] = problem(response, 400, "malformed-json")
+    assert (error["field"], error["line"]) == ("body", 3)
+    assert content.splitlines()[2][error["column"] - 1 :].startswith(b"tru")
+    assert response.json()["detail"].startswith("body: ")
+
+
+def test_invalid_utf8_after_a_newline_names_its_line(client: TestClient) -> None:
+    content = b'{"mav":\n  "\xc3("}'
+    [error] = problem(client.post("/v1/analyses", content=content, headers=JSON), 400,
+                      "malformed-json")  # fmt: skip
+    assert (error["line"], error["column"]) == (2, 4)
+    assert "byte 0xc3 at byte offset 11" in error["message"]
