@@ -8,6 +8,8 @@ import subprocess
 import sys
 import tempfile
 import time
+from collections.abc import Iterator
+from contextlib import contextmanager
 from pathlib import Path
 
 import httpx
@@ -41,11 +43,21 @@ def wait_healthy(base: str, process: subprocess.Popen[bytes], log: Path) -> None
     raise AssertionError(f"/healthz not up within {STARTUP_TIMEOUT} s:\n{log.read_text()}")
 
 
-def test_console_script_serves_the_report_example_over_a_socket() -> None:
+@contextmanager
+def serve(
+    env_overrides: dict[str, str] | None = None,
+) -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
+    """The console script on a free loopback port until the block ends: (base URL, process).
+
+    The environment is the caller's without ``UNSTEADY_FRAMES_*`` (plus
+    ``env_overrides``); the server is up (``/healthz``) when the block starts
+    and terminated (killed if it lingers) when it ends.
+    """
     assert SCRIPT.exists(), f"{SCRIPT} missing: pip install -e . creates it"
     port = free_port()
     base = f"http://127.0.0.1:{port}"
     env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
+    env |= env_overrides or {}
     with tempfile.TemporaryDirectory() as scratch:
         log = Path(scratch) / "server.log"
         with log.open("wb") as sink:
@@ -57,10 +69,7 @@ def test_console_script_serves_the_report_example_over_a_socket() -> None:
             )
         try:
             wait_healthy(base, process, log)
-            with httpx.Client(base_url=base, timeout=30.0) as client:
-                example = client.get("/v1/examples/report").json()
-                response = client.post("/v1/analyses", json=example)
-                csv = client.post("/v1/analyses", json=example, headers={"accept": "text/csv"})
+            yield base, process
         finally:
             process.terminate()
             try:
@@ -68,26 +77,30 @@ def test_console_script_serves_the_report_example_over_a_socket() -> None:
             except subprocess.TimeoutExpired:
                 process.kill()
                 process.wait()
-        assert response.status_code == 200, response.text
-        assert response.headers["x-request-id"]
-        assert "server" not in response.headers
-        data = response.json()
-        assert csv.status_code == 200 and len(csv.text.splitlines()) == 1 + REPORT_SAMPLES
 
-        times = np.linspace(0.0, REPORT_TIME_STOP, REPORT_SAMPLES)
-        core = analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)
-        np.testing.assert_array_equal(data["time"], times)
-        np.testing.assert_array_equal(data["mav"]["position"], core.mav.position_gs)
-        np.testing.assert_array_equal(
-            data["mav"]["velocity"]["direct"], core.mav.velocity_direct_gs
-        )
-        np.testing.assert_array_equal(
-            data["mav"]["acceleration"]["transport"], core.mav.acceleration_transport_gs
-        )
-        np.testing.assert_array_equal(data["mothership"]["curvature"], core.mothership.curvature)
-        np.testing.assert_array_equal(
-            data["frame_motion"]["rotation"], core.frame_motion.rotation_g
-        )
-        assert data["consistency"]["consistent"] is True
-        assert data["consistency"]["velocity"]["max_rel"] == core.consistency.velocity.max_rel
-        assert process.returncode is not None
+
+def test_console_script_serves_the_report_example_over_a_socket() -> None:
+    with serve() as (base, process):
+        with httpx.Client(base_url=base, timeout=30.0) as client:
+            example = client.get("/v1/examples/report").json()
+            response = client.post("/v1/analyses", json=example)
+            csv = client.post("/v1/analyses", json=example, headers={"accept": "text/csv"})
+    assert response.status_code == 200, response.text
+    assert response.headers["x-request-id"]
+    assert "server" not in response.headers
+    data = response.json()
+    assert csv.status_code == 200 and len(csv.text.splitlines()) == 1 + REPORT_SAMPLES
+
+    times = np.linspace(0.0, REPORT_TIME_STOP, REPORT_SAMPLES)
+    core = analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)
+    np.testing.assert_array_equal(data["time"], times)
+    np.testing.assert_array_equal(data["mav"]["position"], core.mav.position_gs)
+    np.testing.assert_array_equal(data["mav"]["velocity"]["direct"], core.mav.velocity_direct_gs)
+    np.testing.assert_array_equal(
+        data["mav"]["acceleration"]["transport"], core.mav.acceleration_transport_gs
+    )
+    np.testing.assert_array_equal(data["mothership"]["curvature"], core.mothership.curvature)
+    np.testing.assert_array_equal(data["frame_motion"]["rotation"], core.frame_motion.rotation_g)
+    assert data["consistency"]["consistent"] is True
+    assert data["consistency"]["velocity"]["max_rel"] == core.consistency.velocity.max_rel
+    assert process.returncode is not None

@@ -9,16 +9,14 @@ problem at once, and the server does no work after the answer: its CPU time
 from __future__ import annotations
 
 import os
-import subprocess
 import sys
-import tempfile
 import time
 from collections.abc import Iterator
 from pathlib import Path
 
 import httpx
 import pytest
-from test_server import SCRIPT, free_port, wait_healthy
+from test_server import serve
 
 from service.problems import PROBLEM_TYPE_BASE
 from service.schemas import REPORT_EXAMPLE
@@ -40,32 +38,12 @@ def cpu_seconds(pid: int) -> float:
 
 @pytest.fixture(scope="module")
 def server() -> Iterator[tuple[httpx.Client, int]]:
-    port = free_port()
-    base = f"http://127.0.0.1:{port}"
-    env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
-    with tempfile.TemporaryDirectory() as scratch:
-        log = Path(scratch) / "server.log"
-        with log.open("wb") as sink:
-            process = subprocess.Popen(
-                [str(SCRIPT), "--host", "127.0.0.1", "--port", str(port)],
-                stdout=sink,
-                stderr=subprocess.STDOUT,
-                env=env,
-            )
-        try:
-            wait_healthy(base, process, log)
-            with httpx.Client(base_url=base, timeout=30.0) as client:
-                deadline = time.monotonic() + 30
-                while client.get("/readyz").status_code != 200 and time.monotonic() < deadline:
-                    time.sleep(0.1)
-                yield client, process.pid
-        finally:
-            process.terminate()
-            try:
-                process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
+    """The console script over a socket, ready (warm-up done): (client, server pid)."""
+    with serve() as (base, process), httpx.Client(base_url=base, timeout=30.0) as client:
+        deadline = time.monotonic() + 30
+        while client.get("/readyz").status_code != 200 and time.monotonic() < deadline:
+            time.sleep(0.1)
+        yield client, process.pid
 
 
 def assert_idle_after(pid: int) -> None:
