@@ -105,7 +105,13 @@ def test_every_problem_response_has_examples_of_its_status(document: dict[str, A
 def test_upload_operations_have_examples_that_answer_200(
     document: dict[str, Any], client: TestClient
 ) -> None:
-    for path in ("/v1/analyses/upload", "/v1/figures/{name}/upload"):
+    uploads = [
+        path
+        for path, _, operation in _operations(document)
+        if "multipart/form-data" in operation.get("requestBody", {}).get("content", {})
+    ]
+    assert {"/v1/analyses/upload", "/v1/figures/{name}/upload"} <= set(uploads)
+    for path in uploads:
         body = document["paths"][path]["post"]["requestBody"]
         assert body["required"] is True
         examples = body["content"]["multipart/form-data"]["examples"]
