@@ -13,11 +13,17 @@ from service.execution import install_executor
 from service.middleware import BodySizeLimitMiddleware, RequestContextMiddleware
 from service.openapi_doc import build_openapi
 from service.problems import install_problem_handlers
-from service.routes import analyses, examples, figures, health
+from service.routes import analyses, errata, examples, figures, health
 from service.settings import Settings, get_settings
 from service.warmup import WarmUp
 
-ROUTERS: list[APIRouter] = [analyses.router, examples.router, figures.router, health.router]
+ROUTERS: list[APIRouter] = [
+    analyses.router,
+    examples.router,
+    errata.router,  # before figures: /v1/figures/errata is not a /v1/figures/{name}
+    figures.router,
+    health.router,
+]
 """Every router the app serves; a new resource module appends its router here."""
 
 DESCRIPTION = """\
@@ -30,9 +36,15 @@ with a consistency report. Start with `GET /v1/examples/report` and POST it to
 
 
 def operation_id(route: APIRoute) -> str:
-    """Stable operation ids: ``<first tag>-<function name>`` (``default`` if untagged)."""
-    tag = route.tags[0] if route.tags else "default"
-    return f"{tag}-{route.name}"
+    """The id of a route that names none: its function's name in camelCase.
+
+    Every route of the service gives its own (``operation_id="createAnalysis"``,
+    verb then resource), which generated clients use as method names; this
+    fallback keeps a route that forgot one readable (``create_thing`` ->
+    ``createThing``).
+    """
+    head, *rest = route.name.split("_")
+    return head + "".join(part[:1].upper() + part[1:] for part in rest)
 
 
 class UnsteadyFramesApp(FastAPI):

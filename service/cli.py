@@ -18,6 +18,7 @@ from typing import Any
 import uvicorn
 from uvicorn.config import LOG_LEVELS, LOGGING_CONFIG
 
+from service.healthcheck import record_address
 from service.http_protocol import BoundedHttpToolsProtocol
 from service.settings import Settings, get_settings
 
@@ -89,6 +90,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     """
     settings = get_settings()
     args = parse_args(argv, settings)
+    record_address(settings.port_file, args.host, args.port)
     signal.signal(signal.SIGTERM, _exit_cleanly)
     uvicorn.run(
         APP_FACTORY, factory=True, **server_options(settings, args.host, args.port, args.workers)

@@ -24,6 +24,8 @@ from service.serialize import analysis_json, iter_analysis_json
 from service.settings import Settings
 
 JSON_MEDIA_TYPE = "application/json"
+BANDED_FIGURES = frozenset({"kinematics", "comparison"})
+"""Figures drawn with the uncertainty bands of fitted bodies (``fit`` draws its own)."""
 
 
 def analysis_bytes(request: AnalysisRequest, settings: Settings, media_type: str) -> bytes:
@@ -31,7 +33,7 @@ def analysis_bytes(request: AnalysisRequest, settings: Settings, media_type: str
     result = run_analysis(request, settings)
     if media_type == CSV_MEDIA_TYPE:
         return b"".join(iter_analysis_csv(result, request.include, block_rows=None))
-    return analysis_json(result, request.include, result.fits)
+    return analysis_json(result, request.include, result.fits, result.uncertainty)
 
 
 def write_analysis(
@@ -43,7 +45,7 @@ def write_analysis(
     if media_type == CSV_MEDIA_TYPE:
         pieces = iter_analysis_csv(result, request.include)
     else:
-        pieces = iter_analysis_json(result, request.include, result.fits)
+        pieces = iter_analysis_json(result, request.include, result.fits, result.uncertainty)
     for piece in pieces:
         out.write(piece)
 
@@ -73,7 +75,7 @@ def figure_image(
     from service.figures import render_figure  # matplotlib: loaded where figures are drawn
     from service.figures.fit import FitInput
 
-    result = run_analysis(request, settings)
+    result = run_analysis(request, settings, bands_if_fitted=name in BANDED_FIGURES)
     fits = [
         FitInput(fitted, "mothership" if body == "mothership" else "mav")
         for body, fitted in result.fits.items()

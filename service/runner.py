@@ -15,6 +15,9 @@ Rules for data input (documented in the schema and the README):
   (reason ``extrapolated``) with a warning.
 - **Degree too low** for the derivatives a body feeds (the mothership's 4th,
   the MAV's 2nd): a warning per component in ``consistency.warnings``.
+- **Uncertain derivatives**: a warning when a fitted derivative's 1-sigma
+  band is wider than 10 % of its magnitude over more than a tenth of the grid
+  (:func:`core.uncertainty.band_warnings`).
 """
 
 from __future__ import annotations
@@ -46,12 +49,14 @@ from core.fitting import (
 )
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
+from core.uncertainty import band_warnings, propagate
 from service.problems import (
     COMPUTATION_TOO_LARGE,
     INVALID_DATA,
     INVALID_EXPRESSION,
     INVALID_TIME_GRID,
     NO_USABLE_SAMPLE,
+    NON_FINITE_RESULT,
     VALIDATION,
     ApiProblem,
     FieldError,
@@ -83,12 +88,18 @@ class RunResult(AnalysisResult):
         when both are expressions.  Each carries its ``samples``,
         ``residuals`` (N, 3) and ``report``.  Components: GS x, y, z for the
         mothership, along the mothership's T, N, B for the MAV.
+    uncertainty : AnalysisResult or None
+        The 1-sigma of every series (:func:`core.uncertainty.propagate`),
+        when the request's ``include`` names ``uncertainty``; else None.
     """
 
     fits: Mapping[str, FittedTrajectory] = field(default_factory=dict)
+    uncertainty: AnalysisResult | None = None
 
 
-def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
+def run_analysis(
+    request: AnalysisRequest, settings: Settings, *, bands_if_fitted: bool = False
+) -> RunResult:
     """Analyse one request.
 
     Parameters
@@ -98,6 +109,10 @@ def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
     settings : Settings
         The app's limits; checked again here (the schema's come from the
         environment at import time and may differ for an app built in code).
+    bands_if_fitted : bool
+        Compute ``uncertainty`` when a body is fitted even if ``include``
+        does not name it (the figures draw it), on grids of at most
+        ``MAX_UNCERTAINTY_SAMPLES``.
 
     Returns
     -------
@@ -133,11 +148,12 @@ def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
         issue = FieldError("time", str(exc))
         raise ApiProblem(INVALID_TIME_GRID, summarize([issue]), [issue]) from exc
     except NoUsableSampleError as exc:
-        issues = [_reason_issue(reason, request) for reason in exc.reasons] or [
-            FieldError(_source_field(request, "mothership"), str(exc))
-        ]
-        raise ApiProblem(NO_USABLE_SAMPLE, str(exc), issues) from exc
-    return _with_fits(result, fits)
+        raise _no_usable_problem(exc, request) from exc
+    run = _with_fits(result, fits, times)
+    bands_for_figure = bands_if_fitted and fits and times.size <= MAX_UNCERTAINTY_SAMPLES
+    if "uncertainty" in (request.include or ()) or bands_for_figure:
+        run = dataclasses.replace(run, uncertainty=propagate(mothership, mav, run))
+    return run
 
 
 def fit_bodies(request: AnalysisRequest, settings: Settings) -> dict[str, FittedTrajectory]:
@@ -192,8 +208,10 @@ def _data_problem(issue: FieldError) -> ApiProblem:
     return ApiProblem(INVALID_DATA, summarize([issue]), [issue])
 
 
-def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> RunResult:
-    """The result with ``fits`` and the fits' derivative warnings."""
+def _with_fits(
+    result: AnalysisResult, fits: Mapping[str, FittedTrajectory], times: FloatArray
+) -> RunResult:
+    """The result with ``fits``, the fits' derivative warnings and their band warnings."""
     consistency = result.consistency
     extra = [
         message
@@ -201,6 +219,7 @@ def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> 
         for message in (
             *quality_warnings(fitted.report, name),
             *derivative_warnings(fitted.report, NEEDED_ORDER[name], name),
+            *band_warnings(fitted, times, name, NEEDED_ORDER[name]),
         )
     ]
     if extra:
@@ -254,8 +273,32 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
                             f"(the limit UNSTEADY_FRAMES_MAX_DATA_ROWS); got {rows}",
                         )
                     )
+    wants_bands = "uncertainty" in (request.include or ())
+    if wants_bands and grid_size(request, default_samples) > MAX_UNCERTAINTY_SAMPLES:
+        issues.append(
+            FieldError(
+                "include",
+                f"uncertainty is limited to grids of {MAX_UNCERTAINTY_SAMPLES} samples (it "
+                f"re-runs the analysis once per direction of the fits' noise, 12 to 27 times); "
+                f"this grid has {grid_size(request, default_samples)}",
+            )
+        )
     if issues:
         raise ApiProblem(VALIDATION, summarize(issues), issues)
+
+
+MAX_UNCERTAINTY_SAMPLES = 10_000
+"""Largest grid for which ``include: ["uncertainty"]`` is computed (about 2 s of CPU)."""
+
+
+def grid_size(request: AnalysisRequest, default_samples: int) -> int:
+    """Samples of the request's grid (``default_samples`` when ``time`` is left out)."""
+    grid = request.time
+    if isinstance(grid, TimeRange):
+        return grid.samples
+    if isinstance(grid, TimeValues):
+        return len(grid.values)
+    return default_samples
 
 
 def _default_grid_size(request: AnalysisRequest) -> tuple[int, str]:
@@ -307,6 +350,33 @@ def _source_field(request: AnalysisRequest, name: str) -> str:
     if samples is None:
         return f"{name}.position"
     return samples.source or f"{name}.samples"
+
+
+def _no_usable_problem(error: NoUsableSampleError, request: AnalysisRequest) -> ApiProblem:
+    """422 for a grid with no usable sample.
+
+    ``non-finite-result`` when every sample is lost to values that are not
+    finite (the expressions overflow, e.g. ``exp(1000)``, or divide by zero
+    on the whole grid); ``no-usable-sample`` when a degenerate frame (zero
+    speed, zero curvature) is among the reasons.
+    """
+    issues = [_reason_issue(reason, request) for reason in error.reasons] or [
+        FieldError(_source_field(request, "mothership"), str(error))
+    ]
+    overflow = bool(error.reasons) and all(
+        reason.endswith(": not_finite") for reason in error.reasons
+    )
+    if not overflow:
+        return ApiProblem(NO_USABLE_SAMPLE, str(error), issues)
+    fields = ", ".join(dict.fromkeys(issue.field for issue in issues))
+    detail = (
+        f"{fields}: not finite at any sample of the grid (the expressions overflow a double, "
+        "about 1.8e308, divide by zero or leave a function's domain, like log of a negative "
+        "number); rescale them or choose another grid."
+    )
+    message = "not finite at any sample (overflow, division by zero or outside a domain)"
+    issues = [FieldError(issue.field, message) for issue in issues]
+    return ApiProblem(NON_FINITE_RESULT, detail, issues)
 
 
 def _reason_issue(reason: str, request: AnalysisRequest) -> FieldError:

@@ -18,11 +18,11 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Collection, Iterator, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import orjson
-from starlette.responses import Response
+from starlette.responses import JSONResponse
 
 from core.fitting import FittedTrajectory
 from core.result import AnalysisResult, Comparison, ConsistencyReport
@@ -51,10 +51,19 @@ class Series:
         return ".".join(self.path)
 
 
-class JSONBytesResponse(Response):
-    """A response whose body is already JSON bytes (orjson)."""
+class JSONBytesResponse(JSONResponse):
+    """A response whose body is already JSON bytes (orjson).
+
+    A :class:`JSONResponse` so that FastAPI documents the route's model as
+    its schema (a plain ``Response`` adds ``"type": "string"`` beside it).
+    """
 
     media_type = "application/json"
+
+    def render(self, content: Any) -> bytes:
+        if isinstance(content, bytes):
+            return content
+        return orjson.dumps(content)
 
 
 def _curve(group: str, attribute: str, labels: tuple[str, ...]) -> list[Series]:
@@ -145,12 +154,23 @@ SERIES: tuple[Series, ...] = (
 """Every per-sample series, in response order; ``path[0]`` is its group."""
 
 
+ON_REQUEST = frozenset({"uncertainty"})
+"""Groups only ``include`` asks for: left out, the answer has every group but these."""
+
+
 def selected(include: Collection[str] | None) -> Callable[[str], bool]:
-    """Whether a group is wanted (``time`` always is)."""
+    """Whether a group is wanted (``time`` always is; ``uncertainty`` only when named)."""
     if include is None:
-        return lambda group: True
+        return lambda group: group not in ON_REQUEST
     wanted = set(include) | {"time"}
     return lambda group: group in wanted
+
+
+def uncertainty_groups(include: Collection[str] | None) -> set[str]:
+    """The series groups the ``uncertainty`` group mirrors: those returned, or all of them."""
+    groups = {series.path[0] for series in SERIES}
+    named = groups & set(include or ())
+    return named or groups
 
 
 def series_data(series: Series, result: AnalysisResult) -> tuple[FloatArray, Any]:
@@ -274,26 +294,47 @@ def fit_json(fits: Mapping[str, FittedTrajectory]) -> dict[str, Any]:
     return {name: fitted.report.to_dict() for name, fitted in fits.items()}
 
 
-def _skeleton(
+class _Deferred(NamedTuple):
+    """A series of ``result`` to encode when the streamed answer reaches it."""
+
+    series: Series
+    result: AnalysisResult
+
+
+def _series_groups(
+    document: dict[str, Any],
     result: AnalysisResult,
-    include: Collection[str] | None,
-    fits: Mapping[str, FittedTrajectory] | None,
-    leaf: Callable[[Series], Any],
-) -> dict[str, Any]:
-    """The response's nested dicts, each series given by ``leaf(series)``."""
-    wanted = selected(include)
-    document: dict[str, Any] = {"time": np.ascontiguousarray(result.time, dtype=np.float64)}
+    wanted: Callable[[str], bool],
+    defer: bool = False,
+) -> None:
     for series in SERIES:
         if not wanted(series.path[0]):
             continue
         node = document
         for key in series.path[:-1]:
             node = node.setdefault(key, {})
-        node[series.path[-1]] = leaf(series)
+        node[series.path[-1]] = _Deferred(series, result) if defer else _json_series(series, result)
+
+
+def _document(
+    result: AnalysisResult,
+    include: Collection[str] | None,
+    fits: Mapping[str, FittedTrajectory] | None,
+    uncertainty: AnalysisResult | None,
+    defer: bool,
+) -> dict[str, Any]:
+    wanted = selected(include)
+    document: dict[str, Any] = {"time": np.ascontiguousarray(result.time, dtype=np.float64)}
+    _series_groups(document, result, wanted, defer)
     if wanted("consistency"):
         document["consistency"] = consistency_json(result.consistency)
     if fits and wanted("fit"):
         document["fit"] = fit_json(fits)
+    if uncertainty is not None and wanted("uncertainty"):
+        mirrored = uncertainty_groups(include)
+        bands: dict[str, Any] = {}
+        _series_groups(bands, uncertainty, lambda group: group in mirrored, defer)
+        document["uncertainty"] = bands
     return document
 
 
@@ -301,40 +342,44 @@ def analysis_document(
     result: AnalysisResult,
     include: Collection[str] | None = None,
     fits: Mapping[str, FittedTrajectory] | None = None,
+    uncertainty: AnalysisResult | None = None,
 ) -> dict[str, Any]:
     """The response as nested dicts of numpy arrays, lists and plain values.
 
     ``fits`` (the bodies given as samples) adds the ``fit`` group; it is
-    left out when there are none.
+    left out when there are none.  ``uncertainty`` (the 1-sigma of every
+    series, :func:`core.uncertainty.propagate`) adds the ``uncertainty``
+    group when ``include`` names it, with the paths of the series groups
+    returned (:func:`uncertainty_groups`).
     """
-    return _skeleton(result, include, fits, lambda series: _json_series(series, result))
+    return _document(result, include, fits, uncertainty, defer=False)
 
 
 def iter_analysis_json(
     result: AnalysisResult,
     include: Collection[str] | None = None,
     fits: Mapping[str, FittedTrajectory] | None = None,
+    uncertainty: AnalysisResult | None = None,
 ) -> Iterator[bytes]:
     """The bytes of :func:`analysis_json` in pieces, one series at a time.
 
-    Joined, the pieces equal ``analysis_json(result, include, fits)``; only
-    one series is encoded at a time, so a long grid is written to a file
-    without holding its whole answer (about 2 kB a sample) in memory.
+    Joined, the pieces equal ``analysis_json(result, include, fits, uncertainty)``;
+    only a block of one series is encoded at a time, so a long grid is written
+    to a file without holding its whole answer (about 2 kB a sample) in memory.
     """
-    document = _skeleton(result, include, fits, lambda series: series)
-    return _pieces(document, result)
+    return _pieces(_document(result, include, fits, uncertainty, defer=True))
 
 
-def _pieces(node: Any, result: AnalysisResult) -> Iterator[bytes]:
+def _pieces(node: Any) -> Iterator[bytes]:
     # A module-level generator, not a closure: a recursive closure is a reference
-    # cycle that would keep ``result`` (100 MB at 10^5 samples) until the cyclic GC runs.
-    if isinstance(node, Series):
-        yield from _series_pieces(node, result)
+    # cycle that would keep the result (100 MB at 10^5 samples) until the cyclic GC runs.
+    if isinstance(node, _Deferred):
+        yield from _series_pieces(node.series, node.result)
     elif isinstance(node, dict):
         yield b"{"
         for index, (key, value) in enumerate(node.items()):
             yield (b"," if index else b"") + orjson.dumps(key) + b":"
-            yield from _pieces(value, result)
+            yield from _pieces(value)
         yield b"}"
     else:
         yield orjson.dumps(node, option=orjson.OPT_SERIALIZE_NUMPY)
@@ -344,6 +389,8 @@ def analysis_json(
     result: AnalysisResult,
     include: Collection[str] | None = None,
     fits: Mapping[str, FittedTrajectory] | None = None,
+    uncertainty: AnalysisResult | None = None,
 ) -> bytes:
     """The response body, ``application/json``."""
-    return orjson.dumps(analysis_document(result, include, fits), option=orjson.OPT_SERIALIZE_NUMPY)
+    document = analysis_document(result, include, fits, uncertainty)
+    return orjson.dumps(document, option=orjson.OPT_SERIALIZE_NUMPY)

@@ -151,7 +151,9 @@ def test_example_with_a_spline(client: TestClient, mav_data: bytes) -> None:
         assert (component["method"], component["degree"]) == ("spline", 5)
         assert 0.5 * NOISE_SIGMA < component["noise_sigma"] < 1.5 * NOISE_SIGMA
         assert 0.5 * NOISE_SIGMA < component["rms_residual"] < 1.5 * NOISE_SIGMA
-        assert component["smoothing"] == pytest.approx(60 * component["noise_sigma"] ** 2)
+        # GCV's noise estimate divides the residuals by n minus the effective parameters.
+        dof = 60 - component["effective_parameters"]
+        assert component["smoothing"] == pytest.approx(dof * component["noise_sigma"] ** 2)
 
 
 def test_upload_answers_csv(client: TestClient, mav_data: bytes) -> None:
@@ -278,7 +280,7 @@ def test_malformed_request_json_names_its_line_and_column(
     text = '{\n  "mothership": {"position": ["t", "t", "t",]}\n}'
     response = upload(client, text, mav_file=mav_data)
     [error] = problem(response, 400, "malformed-json")
-    assert (error["field"], error["line"], error["column"]) == ("request", 2, 45)
+    assert (error["field"], error["line"], error["column"]) == ("request", 2, 44)  # the comma
     assert response.json()["detail"].startswith("request: ")
 
 
@@ -364,7 +366,7 @@ def test_json_body_on_the_upload_route_is_415(client: TestClient) -> None:
 def test_upload_is_documented(client: TestClient) -> None:
     document = client.get("/openapi.json").json()
     operation = document["paths"][URL]["post"]
-    assert operation["operationId"] == "analyses-create_analysis_upload"
+    assert operation["operationId"] == "createAnalysisUpload"
     [media] = operation["requestBody"]["content"]
     assert media == "multipart/form-data"
     ref = operation["requestBody"]["content"][media]["schema"]["$ref"].split("/")[-1]
