@@ -13,7 +13,7 @@ input the core rejects, exactly as the HTTP answer would say.
 
 from __future__ import annotations
 
-from typing import BinaryIO
+from typing import TYPE_CHECKING, BinaryIO
 
 from service.csv_output import iter_analysis_csv
 from service.negotiation import CSV_MEDIA_TYPE
@@ -22,6 +22,9 @@ from service.runner import run_analysis
 from service.schemas import AnalysisRequest
 from service.serialize import analysis_json, iter_analysis_json
 from service.settings import Settings
+
+if TYPE_CHECKING:
+    from service.errata_runner import DataReading
 
 JSON_MEDIA_TYPE = "application/json"
 BANDED_FIGURES = frozenset({"kinematics", "comparison"})
@@ -83,3 +86,29 @@ def figure_image(
     if name == "fit" and not fits:
         raise needs_data_problem(name)
     return render_figure(name, result, fit=fits or None, fmt=fmt, width=width, height=height)
+
+
+def errata_bytes(
+    request: AnalysisRequest, settings: Settings, data_reading: DataReading | None = None
+) -> bytes:
+    """The body of ``POST /v1/errata``: the published method beside the corrected one."""
+    from service.errata_output import errata_json
+    from service.errata_runner import run_errata
+
+    return errata_json(run_errata(request, settings, data_reading), request.include)
+
+
+def errata_image(
+    request: AnalysisRequest,
+    settings: Settings,
+    data_reading: DataReading | None,
+    fmt: str,
+    width: int,
+    height: int,
+) -> bytes:
+    """The errata figure (the report's Fig. 5 as published and corrected, the ablation)."""
+    from service.errata_runner import run_errata
+    from service.figures.errata import render_errata  # matplotlib: loaded where figures are drawn
+
+    run = run_errata(request, settings, data_reading)
+    return render_errata(run.errata, fmt=fmt, width=width, height=height)

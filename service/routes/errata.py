@@ -12,15 +12,16 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Depends, Query
+from fastapi import APIRouter, Body, Depends, Query, Request
 from starlette.responses import Response
 
+from service.compute import errata_bytes, errata_image
+from service.cost import analysis_cost
 from service.dependencies import app_settings, require_json_body
-from service.errata_output import errata_json
-from service.errata_runner import DataReading, run_errata
+from service.errata_runner import DataReading
 from service.errata_schemas import ErrataResponse
+from service.execution import run_governed
 from service.figures import FigureFormat
-from service.figures.errata import render_errata
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH
 from service.json_body import StrictJsonRoute
 from service.routes.analyses import RESPONSES as ANALYSIS_RESPONSES
@@ -28,6 +29,7 @@ from service.routes.analyses import UPLOAD_RESPONSES as ANALYSIS_UPLOAD_RESPONSE
 from service.routes.figures import RESPONSES as FIGURE_RESPONSES
 from service.routes.figures import UPLOAD_RESPONSES as FIGURE_UPLOAD_RESPONSES
 from service.routes.figures import FormatQuery, HeightQuery, WidthQuery, figure_response
+from service.runner import check_limits
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.serialize import JSONBytesResponse
 from service.settings import Settings
@@ -69,7 +71,8 @@ ReadingQuery = Annotated[
     responses=RESPONSES,
     dependencies=[Depends(require_json_body)],
 )
-def create_errata(
+async def create_errata(
+    http_request: Request,
     request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
     settings: Annotated[Settings, Depends(app_settings)],
 ) -> Response:
@@ -82,7 +85,21 @@ def create_errata(
     v and a between the two approaches and against the corrected truth, with
     the time and sample index of the peak.
     """
-    return JSONBytesResponse(errata_json(run_errata(request, settings), request.include))
+    return JSONBytesResponse(await _errata(http_request, request, settings, None))
+
+
+async def _errata(
+    http_request: Request,
+    request: AnalysisRequest,
+    settings: Settings,
+    data_reading: DataReading | None,
+) -> bytes:
+    """The errata body, computed in a worker under the request's budget."""
+    check_limits(request, settings)
+    cost = analysis_cost(request, settings, figure_pixels=0)
+    body = await run_governed(http_request, cost, errata_bytes, request, settings, data_reading)
+    assert isinstance(body, bytes)
+    return body
 
 
 @router.post(
@@ -93,18 +110,19 @@ def create_errata(
     responses=UPLOAD_RESPONSES,
     openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
 )
-def create_errata_upload(
+async def create_errata_upload(
+    http_request: Request,
     request: Annotated[AnalysisRequest, Depends(upload_request)],
     settings: Annotated[Settings, Depends(app_settings)],
     data_reading: ReadingQuery = "published",
 ) -> Response:
     """`POST /v1/errata` for the form of `POST /v1/analyses/upload`.  Only here
     can the MAV's file be read as the report's code reads it (`data_reading`)."""
-    run = run_errata(request, settings, data_reading)
-    return JSONBytesResponse(errata_json(run, request.include))
+    return JSONBytesResponse(await _errata(http_request, request, settings, data_reading))
 
 
-def _draw(
+async def _draw(
+    http_request: Request,
     request: AnalysisRequest,
     settings: Settings,
     data_reading: DataReading | None,
@@ -112,8 +130,11 @@ def _draw(
     width: int,
     height: int,
 ) -> Response:
-    run = run_errata(request, settings, data_reading)
-    image = render_errata(run.errata, fmt=fmt, width=width, height=height)
+    check_limits(request, settings)
+    cost = analysis_cost(request, settings, figure_pixels=width * height)
+    image = await run_governed(
+        http_request, cost, errata_image, request, settings, data_reading, fmt, width, height
+    )
     return figure_response(image, "errata", fmt)
 
 
@@ -125,7 +146,8 @@ def _draw(
     responses=FIGURE_RESPONSES,
     dependencies=[Depends(require_json_body)],
 )
-def create_errata_figure(
+async def create_errata_figure(
+    http_request: Request,
     request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
     settings: Annotated[Settings, Depends(app_settings)],
     fmt: FormatQuery = "png",
@@ -135,7 +157,7 @@ def create_errata_figure(
     """Top row: the MAV's speed, a_T and a_N from the report's two approaches as
     it computes them (its Fig. 5).  Middle row: the same, corrected (they agree).
     Bottom: the ablation table of `POST /v1/errata` as bars on a log axis."""
-    return _draw(request, settings, None, fmt, width, height)
+    return await _draw(http_request, request, settings, None, fmt, width, height)
 
 
 @router.post(
@@ -146,7 +168,8 @@ def create_errata_figure(
     responses=FIGURE_UPLOAD_RESPONSES,
     openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
 )
-def create_errata_figure_upload(
+async def create_errata_figure_upload(
+    http_request: Request,
     request: Annotated[AnalysisRequest, Depends(upload_request)],
     settings: Annotated[Settings, Depends(app_settings)],
     data_reading: ReadingQuery = "published",
@@ -155,4 +178,4 @@ def create_errata_figure_upload(
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
     """`POST /v1/figures/errata` for the upload form, with `data_reading`."""
-    return _draw(request, settings, data_reading, fmt, width, height)
+    return await _draw(http_request, request, settings, data_reading, fmt, width, height)
