@@ -16,25 +16,31 @@ from dataclasses import dataclass
 import numpy as np
 
 from core import degeneracy
-from core.chunk import ChunkOutput, Scales, analyze_chunk
+from core.chunk import ChunkOutput, analyze_chunk
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
-from core.direct import MIN_FINITE_DIFFERENCE_SAMPLES
 from core.errors import GridError, NoUsableSampleError
 from core.result import (
     AnalysisResult,
+    BodyDerivatives,
     Comparison,
     ConsistencyReport,
     DegenerateInterval,
+    DerivativeChecks,
+    Identities,
     Orthonormality,
 )
 from core.trajectory import FloatArray, Trajectory
 
 DEFAULT_TOLERANCE = 1e-9
-"""Relative tolerance of the exact comparisons (transport vs direct, Euler vs Darboux)."""
+"""Relative tolerance of the exact comparisons (transport vs direct, Euler vs Darboux,
+position, identities)."""
+
+DERIVATIVE_TOLERANCE = 1e-9
+"""Floor of the input-derivative checks; their stencil's error bound (times 10) is added."""
+MOTION_TOLERANCE = 1e-7
+"""Floor of the central-difference checks of v and a; their error bound (times 10) is added."""
 
 DEFAULT_CHUNK_SIZE = 32_768
-SCALE_SAMPLES = 4_096
-FINITE_DIFFERENCE_FLOOR = 1e-12
 
 
 def validate_grid(times: FloatArray) -> FloatArray:
@@ -62,12 +68,6 @@ def validate_grid(times: FloatArray) -> FloatArray:
     return t
 
 
-def grid_scales(mothership: Trajectory, mav: Trajectory, t: FloatArray) -> Scales:
-    """Typical speeds of R, rbar and r over (a sub-sample of) the grid."""
-    index = np.unique(np.linspace(0, t.size - 1, min(t.size, SCALE_SAMPLES)).round().astype(int))
-    return Scales.from_samples(mothership, mav, t[index])
-
-
 def iter_chunks(
     mothership: Trajectory,
     mav: Trajectory,
@@ -82,13 +82,23 @@ def iter_chunks(
 def _chunks(
     mothership: Trajectory, mav: Trajectory, t: FloatArray, chunk_size: int
 ) -> Iterator[ChunkOutput]:
-    """:func:`iter_chunks` on a grid already validated."""
-    if t.size <= chunk_size:
-        yield analyze_chunk(mothership, mav, t, None)
-        return
-    scales = grid_scales(mothership, mav, t)
+    """:func:`iter_chunks` on a grid already validated.
+
+    Each chunk gets the local steps of the whole grid at its samples, so that
+    the degeneracy tests decide the same in chunks as on the whole grid.
+    """
     for start in range(0, t.size, chunk_size):
-        yield analyze_chunk(mothership, mav, t[start : start + chunk_size], scales, offset=start)
+        stop = min(start + chunk_size, t.size)
+        dt = degeneracy.local_step(
+            t[start:stop],
+            before=float(t[start - 1]) if start > 0 else None,
+            after=float(t[stop]) if stop < t.size else None,
+        )
+        yield analyze_chunk(mothership, mav, t[start:stop], dt, offset=start)
+
+
+def _new() -> ComparisonAccumulator:
+    return ComparisonAccumulator()
 
 
 @dataclass
@@ -99,10 +109,16 @@ class _ReportBuilder:
     mothership: Trajectory
     mav: Trajectory
     tolerance: float
-    velocity: ComparisonAccumulator = dataclasses.field(default_factory=ComparisonAccumulator)
-    acceleration: ComparisonAccumulator = dataclasses.field(default_factory=ComparisonAccumulator)
-    angular: ComparisonAccumulator = dataclasses.field(default_factory=ComparisonAccumulator)
-    finite: ComparisonAccumulator = dataclasses.field(default_factory=ComparisonAccumulator)
+    velocity: ComparisonAccumulator = dataclasses.field(default_factory=_new)
+    acceleration: ComparisonAccumulator = dataclasses.field(default_factory=_new)
+    angular: ComparisonAccumulator = dataclasses.field(default_factory=_new)
+    position: ComparisonAccumulator = dataclasses.field(default_factory=_new)
+    mav_velocity: ComparisonAccumulator = dataclasses.field(default_factory=_new)
+    mav_acceleration: ComparisonAccumulator = dataclasses.field(default_factory=_new)
+    derivatives: dict[str, tuple[str, list[ComparisonAccumulator]]] = dataclasses.field(
+        default_factory=dict
+    )
+    identities: dict[str, ComparisonAccumulator] = dataclasses.field(default_factory=dict)
     frames: OrthonormalityAccumulator = dataclasses.field(default_factory=OrthonormalityAccumulator)
     runs: list[degeneracy.Run] = dataclasses.field(default_factory=list)
     usable: int = 0
@@ -111,10 +127,56 @@ class _ReportBuilder:
         self.velocity.merge(chunk.velocity)
         self.acceleration.merge(chunk.acceleration)
         self.angular.merge(chunk.angular_velocity)
-        self.finite.merge(chunk.finite_difference)
+        self.position.merge(chunk.position)
+        self.mav_velocity.merge(chunk.mav_velocity)
+        self.mav_acceleration.merge(chunk.mav_acceleration)
+        for body, checks in (
+            ("mothership", chunk.mothership_derivatives),
+            ("mav_relative", chunk.mav_relative_derivatives),
+        ):
+            _, orders = self.derivatives.setdefault(
+                body, (checks.method, [ComparisonAccumulator() for _ in checks.orders])
+            )
+            for total, part in zip(orders, checks.orders, strict=True):
+                total.merge(part)
+        for name, part in chunk.identities.items():
+            self.identities.setdefault(name, ComparisonAccumulator()).merge(part)
         self.frames.merge(chunk.orthonormality)
         self.runs.extend(chunk.runs)
         self.usable += chunk.usable_samples
+
+    def _derivative_checks(self) -> DerivativeChecks:
+        bodies = {
+            body: BodyDerivatives(
+                method, tuple(a.finish_with_bound(DERIVATIVE_TOLERANCE) for a in orders)
+            )
+            for body, (method, orders) in self.derivatives.items()
+        }
+        return DerivativeChecks(
+            mothership=bodies["mothership"],
+            mav_relative=bodies["mav_relative"],
+            mav_velocity=self.mav_velocity.finish_with_bound(MOTION_TOLERANCE),
+            mav_acceleration=self.mav_acceleration.finish_with_bound(MOTION_TOLERANCE),
+        )
+
+    def _identities(self) -> Identities:
+        done = {name: a.finish(self.tolerance) for name, a in self.identities.items()}
+
+        def group(prefix: str) -> dict[str, Comparison]:
+            return {
+                name.split(".", 1)[1]: value
+                for name, value in done.items()
+                if name.startswith(prefix + ".")
+            }
+
+        return Identities(
+            frenet_serret=group("frenet_serret"),
+            speed=group("speed"),
+            acceleration_components=group("acceleration_components"),
+            relative_position=done["relative_position"],
+            euler_rotation=done["euler_rotation"],
+            euler_body_rates=done["euler_body_rates"],
+        )
 
     def finish(self, *, require_usable: bool = True) -> ConsistencyReport:
         runs = degeneracy.merge_runs(self.runs)
@@ -136,26 +198,29 @@ class _ReportBuilder:
             for r in runs
         ]
         warnings = self._warnings(intervals)
-        finite_difference = (
-            self.finite.finish_with_bound(FINITE_DIFFERENCE_FLOOR) if self.finite.count else None
-        )
         velocity = self.velocity.finish(self.tolerance)
         acceleration = self.acceleration.finish(self.tolerance)
         angular = self.angular.finish(self.tolerance)
+        position = self.position.finish(self.tolerance)
+        derivatives = self._derivative_checks()
+        identities = self._identities()
         orthonormality = self.frames.finish()
         checks: list[Comparison | Orthonormality] = [
             velocity,
             acceleration,
             angular,
+            position,
             orthonormality,
+            *derivatives.comparisons(),
+            *identities.comparisons(),
         ]
-        if finite_difference is not None:
-            checks.append(finite_difference)
         return ConsistencyReport(
             velocity=velocity,
             acceleration=acceleration,
             angular_velocity=angular,
-            finite_difference=finite_difference,
+            position=position,
+            derivatives=derivatives,
+            identities=identities,
             orthonormality=orthonormality,
             tolerance=self.tolerance,
             consistent=all(c.passed for c in checks),
@@ -165,11 +230,6 @@ class _ReportBuilder:
 
     def _warnings(self, intervals: list[DegenerateInterval]) -> list[str]:
         warnings = []
-        if self.finite.count == 0:
-            warnings.append(
-                "Finite-difference check skipped: it needs runs of at least "
-                f"{MIN_FINITE_DIFFERENCE_SAMPLES} consecutive usable samples."
-            )
         if self.angular.count == 0:
             warnings.append(
                 "Euler-rate angular velocity not compared: the 3-1-3 angles are singular "

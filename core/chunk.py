@@ -7,20 +7,16 @@ never call each other.
 
 from __future__ import annotations
 
+import dataclasses
 from dataclasses import dataclass, field
+from typing import TypeVar
 
 import numpy as np
 
-from core import degeneracy, vec
+from core import degeneracy, identities, stencils, vec
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.degeneracy import BoolArray
-from core.direct import (
-    MIN_FINITE_DIFFERENCE_SAMPLES,
-    direct_kinematics,
-    finite_difference_error_bound,
-    finite_difference_velocity,
-    frame_jet,
-)
+from core.direct import FrameJet, direct_kinematics, frame_jet
 from core.euler import body_rates_313, euler_angles_313
 from core.frenet import FrenetState, frenet_state, substitute_benign
 from core.result import (
@@ -36,6 +32,30 @@ from core.trajectory import FloatArray, Trajectory
 
 MOTHERSHIP_ORDER = 4  # alpha needs tau', hence R''''
 MAV_ORDER = 3  # rbar'' for the transport theorem, rbar''' for the torsion of rbar
+
+
+_PRODUCT_SAFE = 1e300
+"""Products |v| |a| below this need no scaling."""
+CHECK_SAMPLES = 512
+"""Samples per chunk of the derivative checks and the identities (a stride beyond)."""
+
+_Sliceable = TypeVar("_Sliceable")
+
+
+def _every(series: _Sliceable, every: slice) -> _Sliceable:
+    """A result dataclass (or FrameJet) with every series sliced along its sample axis."""
+    if every.step == 1:
+        return series
+    values = {}
+    for f in dataclasses.fields(series):  # type: ignore[arg-type]
+        value = getattr(series, f.name)
+        if dataclasses.is_dataclass(value):
+            values[f.name] = _every(value, every)
+        elif isinstance(series, FrameJet):
+            values[f.name] = value[:, every]  # jets: (K + 1, N, 3)
+        else:
+            values[f.name] = value[every]
+    return type(series)(**values)
 
 
 def masked(values: FloatArray, valid: BoolArray) -> np.ma.MaskedArray:
@@ -65,69 +85,32 @@ def _outside(trajectory: Trajectory, t: FloatArray) -> BoolArray:
     return (t < lo - slack) | (t > hi + slack)
 
 
-@dataclass(frozen=True)
-class CurveScale:
-    """Typical (RMS) speed and acceleration of a curve over the grid."""
+def _classify(
+    d: FloatArray, finite: BoolArray, dt: FloatArray, state: FrenetState
+) -> tuple[BoolArray, BoolArray]:
+    """(moving, curved): where T is defined, and where N and B are too (local tests).
 
-    speed: float
-    acceleration: float
-
-    @classmethod
-    def of(cls, d: FloatArray, finite: BoolArray) -> CurveScale:
-        """Scale of a curve from its derivatives (>= 3, N, 3) at the finite samples."""
-        return cls(
-            degeneracy.typical_magnitude(d[1], finite),
-            degeneracy.typical_magnitude(d[2], finite),
-        )
-
-
-@dataclass(frozen=True)
-class Scales:
-    """Typical magnitudes over the grid, for the scale-aware degeneracy tests.
-
-    ``mav`` is the typical speed of the MAV's GS motion r(t).
+    ``state`` is ``frenet_state(d[1], d[2], d[3])``: the tests reuse its norms.
     """
-
-    mothership: CurveScale
-    mav_relative: CurveScale
-    mav: float
-
-    @classmethod
-    def from_samples(cls, mothership: Trajectory, mav: Trajectory, t: FloatArray) -> Scales:
-        """Scales from a sub-sample ``t`` (shape (M,)) of the grid."""
-        ms, ms_finite = _evaluate(mothership, t, MOTHERSHIP_ORDER)
-        rb, rb_finite = _evaluate(mav, t, 2)
-        ms_scale = CurveScale.of(ms, ms_finite)
-        _, frame_ok = _classify(ms, ms_finite, ms_scale)
-        usable = frame_ok & rb_finite
-        mav_scale = 0.0
-        if usable.any():
-            direct = direct_kinematics(substitute_benign(ms, ~frame_ok), rb)
-            mav_scale = degeneracy.typical_magnitude(direct.velocity_gs, usable)
-        return cls(ms_scale, CurveScale.of(rb, rb_finite), mav_scale)
-
-
-def _classify(d: FloatArray, finite: BoolArray, scale: CurveScale) -> tuple[BoolArray, BoolArray]:
-    """(moving, curved): where T is defined, and where N and B are too."""
-    moving = finite & ~degeneracy.zero_speed(vec.norm(d[1]), scale.speed)
-    curved = moving & ~degeneracy.collinear(d[1], d[2], scale.acceleration)
+    m1, m2, _ = state.scales
+    higher = [vec.norm(x) for x in d[3:]]  # X''' and X'''' when there is one
+    acceleration = m2 * state.scaled_acceleration_norm
+    speed_change = degeneracy.change_over_step([acceleration, *higher], dt)
+    moving = finite & ~degeneracy.zero_speed(state.speed, speed_change, m1)
+    floor = degeneracy.ACCELERATION_RTOL * degeneracy.change_over_step(higher, dt) / m2
+    curved = moving & ~degeneracy.collinear(
+        state.scaled_cross_norm, state.scaled_speed, state.scaled_acceleration_norm, floor
+    )
     return moving, curved
 
 
 def _curve(
-    d: FloatArray,
-    finite: BoolArray,
-    moving: BoolArray,
-    curved: BoolArray,
-    state: FrenetState | None = None,
+    d: FloatArray, finite: BoolArray, moving: BoolArray, curved: BoolArray, state: FrenetState
 ) -> CurveKinematics:
     """Masked intrinsic kinematics of a curve from its derivatives (4, N, 3).
 
-    ``state`` is ``frenet_state(d[1], d[2], d[3], moving, curved)`` when the
-    caller has it already.
+    ``state`` is ``frenet_state(d[1], d[2], d[3])``.
     """
-    if state is None:
-        state = frenet_state(d[1], d[2], d[3], moving, curved)
     return CurveKinematics(
         position=masked(d[0], finite),
         velocity=masked(d[1], finite),
@@ -144,14 +127,21 @@ def _curve(
 
 
 def _motion(
-    velocity: FloatArray, acceleration: FloatArray, valid: BoolArray, scale: float
+    velocity: FloatArray, acceleration: FloatArray, valid: BoolArray, dt: FloatArray
 ) -> tuple[MotionKinematics, BoolArray]:
     """Speed, a_T, a_N of (v, a), each shape (N,), and where the speed is nonzero."""
     speed = vec.norm(velocity)
-    moving = valid & ~degeneracy.zero_speed(speed, scale)
-    safe_speed = np.where(moving, speed, 1.0)
-    a_t = vec.dot(velocity, acceleration) / safe_speed
-    a_n = vec.norm(vec.cross(velocity, acceleration)) / safe_speed
+    magnitude = vec.norm(acceleration)
+    moving = valid & ~degeneracy.zero_speed(speed, magnitude * dt)
+    if float(speed.max(initial=0.0)) * float(magnitude.max(initial=0.0)) < _PRODUCT_SAFE:
+        safe = np.where(moving, speed, 1.0)
+        a_t = vec.dot(velocity, acceleration) / safe
+        a_n = vec.norm(vec.cross(velocity, acceleration)) / safe
+    else:  # products beyond the float range: from the unit-scaled velocity
+        unit_velocity, scale = vec.scaled(velocity)
+        safe = np.where(moving, speed / scale, 1.0)
+        a_t = vec.dot(unit_velocity, acceleration) / safe
+        a_n = vec.norm(vec.cross(unit_velocity, acceleration)) / safe
     return (
         MotionKinematics(
             speed=masked(speed, valid),
@@ -172,13 +162,49 @@ def _runs_of_curve(
     )
 
 
-def _finite_difference_valid(valid: BoolArray) -> BoolArray:
-    """Samples whose finite-difference stencil (neighbours, or 3 at an end) is all valid."""
-    ok = valid.copy()
-    ok[1:-1] &= valid[:-2] & valid[2:]
-    ok[0] &= valid[1] & valid[2]
-    ok[-1] &= valid[-2] & valid[-3]
-    return ok
+@dataclass(frozen=True)
+class DerivativeAccumulators:
+    """Per-chunk statistics of one body's derivative checks (orders 1 .. K)."""
+
+    method: str
+    orders: list[ComparisonAccumulator]
+
+
+def _derivative_check(
+    trajectory: Trajectory, t: FloatArray, d: FloatArray, finite: BoolArray, dt: FloatArray
+) -> tuple[DerivativeAccumulators, FloatArray]:
+    """Each consumed derivative of ``trajectory`` against its reference; and the time scale."""
+    reference = stencils.derivative_reference(trajectory, t, d, dt)
+    valid = finite & reference.valid
+    orders = []
+    for k in range(1, d.shape[0]):
+        accumulator = ComparisonAccumulator()
+        accumulator.add(t, d[k], reference.derivatives[k - 1], valid, bound=reference.bound[k - 1])
+        orders.append(accumulator)
+    return DerivativeAccumulators(reference.method, orders), reference.scale
+
+
+def _identities(
+    t: FloatArray,
+    mothership: CurveKinematics,
+    mav_relative: CurveKinematics,
+    mav: MavKinematics,
+    frame_motion: FrameMotion,
+    mothership_frame: FrameJet,
+    mav_relative_frame: FrameJet,
+) -> dict[str, ComparisonAccumulator]:
+    """The identities of :mod:`core.identities` on the returned series, flat by name."""
+    out = {
+        "frenet_serret.mothership": identities.frenet_serret(t, mothership, mothership_frame),
+        "frenet_serret.mav_relative": identities.frenet_serret(t, mav_relative, mav_relative_frame),
+        "relative_position": identities.relative_position(t, mav, mav_relative, frame_motion),
+        "euler_rotation": identities.euler_rotation(t, frame_motion),
+        "euler_body_rates": identities.euler_body_rates(t, frame_motion),
+    }
+    speed, components = identities.intrinsic(t, mothership, mav_relative, mav)
+    out.update({f"speed.{body}": value for body, value in speed.items()})
+    out.update({f"acceleration_components.{body}": value for body, value in components.items()})
+    return out
 
 
 @dataclass(frozen=True)
@@ -194,7 +220,12 @@ class ChunkOutput:
     velocity: ComparisonAccumulator
     acceleration: ComparisonAccumulator
     angular_velocity: ComparisonAccumulator
-    finite_difference: ComparisonAccumulator
+    position: ComparisonAccumulator
+    mothership_derivatives: DerivativeAccumulators
+    mav_relative_derivatives: DerivativeAccumulators
+    mav_velocity: ComparisonAccumulator
+    mav_acceleration: ComparisonAccumulator
+    identities: dict[str, ComparisonAccumulator]
     orthonormality: OrthonormalityAccumulator
     usable_samples: int
     runs: list[degeneracy.Run] = field(default_factory=list)
@@ -215,36 +246,34 @@ def analyze_chunk(
     mothership: Trajectory,
     mav: Trajectory,
     t: FloatArray,
-    scales: Scales | None,
+    dt: FloatArray | None = None,
     *,
     offset: int = 0,
 ) -> ChunkOutput:
     """Every series of math.md on the times ``t`` (shape (N,)).
 
-    ``scales`` are the grid's typical speeds (None: ``t`` is the whole grid,
-    take them from it); ``offset`` is the index of ``t[0]`` in the whole grid
-    (for the reported runs).
+    ``dt`` is the local grid step at each sample (:func:`core.degeneracy.local_step`
+    of the whole grid; None: ``t`` is the whole grid); ``offset`` is the index
+    of ``t[0]`` in the whole grid (for the reported runs).
     """
+    if dt is None:
+        dt = degeneracy.local_step(t)
     ms, ms_finite = _evaluate(mothership, t, MOTHERSHIP_ORDER)
     rb, rb_finite = _evaluate(mav, t, MAV_ORDER)
-    if scales is None:  # the chunk is the whole grid: its own typical magnitudes
-        ms_scale, rb_scale = CurveScale.of(ms, ms_finite), CurveScale.of(rb, rb_finite)
-    else:
-        ms_scale, rb_scale = scales.mothership, scales.mav_relative
 
-    ms_moving, ms_frame = _classify(ms, ms_finite, ms_scale)
-    rb_moving, rb_curved = _classify(rb, rb_finite, rb_scale)
+    ms_state = frenet_state(ms[1], ms[2], ms[3])
+    rb_state = frenet_state(rb[1], rb[2], rb[3])
+    ms_moving, ms_frame = _classify(ms, ms_finite, dt, ms_state)
+    rb_moving, rb_curved = _classify(rb, rb_finite, dt, rb_state)
     usable = ms_frame & rb_finite  # where the MAV's GS kinematics are defined
 
     # Rotating-frame approach (math.md section 4) on a copy of R's derivatives in
     # which samples without a frame are replaced by a regular one (masked below).
-    ms_state = frenet_state(ms[1], ms[2], ms[3], ms_moving, ms_frame)
     if ms_frame.all():  # the usual case: nothing to replace, the state is the frame's
         ms_regular, frame = ms, ms_state
     else:
         ms_regular = substitute_benign(ms, ~ms_frame)
-        everywhere = np.ones(t.shape, dtype=bool)
-        frame = frenet_state(ms_regular[1], ms_regular[2], ms_regular[3], everywhere, everywhere)
+        frame = frenet_state(ms_regular[1], ms_regular[2], ms_regular[3])
     frame_q = frame.frame_q
     rotation = darboux_rotation(frame, *ms_regular[1:5])
     transport = transport_kinematics(ms_regular[:3], frame_q, rb[:3], rotation)
@@ -260,34 +289,93 @@ def analyze_chunk(
     omega_euler_frenet = body_rates_313(angles)
     omega_euler_gs = frenet_to_gs(q_jet[0], omega_euler_frenet)
 
-    mav_scale = (
-        degeneracy.typical_magnitude(direct.velocity_gs, usable) if scales is None else scales.mav
+    transport_motion, _ = _motion(transport.velocity_gs, transport.acceleration_gs, usable, dt)
+    direct_motion, mav_moving = _motion(direct.velocity_gs, direct.acceleration_gs, usable, dt)
+
+    mothership_kinematics = _curve(ms, ms_finite, ms_moving, ms_frame, ms_state)
+    mav_relative_kinematics = _curve(rb, rb_finite, rb_moving, rb_curved, rb_state)
+    mav_kinematics = MavKinematics(
+        position_gs=masked(transport.position_gs, usable),
+        relative_position_gs=masked(transport.relative_position_gs, usable),
+        velocity_transport_gs=masked(transport.velocity_gs, usable),
+        velocity_direct_gs=masked(direct.velocity_gs, usable),
+        acceleration_transport_gs=masked(transport.acceleration_gs, usable),
+        acceleration_direct_gs=masked(direct.acceleration_gs, usable),
+        intrinsic_transport=transport_motion,
+        intrinsic_direct=direct_motion,
     )
-    transport_motion, _ = _motion(
-        transport.velocity_gs, transport.acceleration_gs, usable, mav_scale
-    )
-    direct_motion, mav_moving = _motion(
-        direct.velocity_gs, direct.acceleration_gs, usable, mav_scale
+    frame_motion = FrameMotion(
+        rotation_g=masked(np.swapaxes(frame_q, -1, -2), ms_frame),
+        angular_velocity_darboux_gs=masked(rotation.omega_gs, ms_frame),
+        angular_velocity_euler_gs=masked(omega_euler_gs, regular_angles),
+        angular_velocity_frenet=masked(rotation.omega_frenet, ms_frame),
+        angular_acceleration_gs=masked(rotation.alpha_gs, ms_frame),
+        euler_phi=masked(angles.phi, regular_angles),
+        euler_theta=masked(angles.theta, ms_frame),
+        euler_psi=masked(angles.psi, regular_angles),
+        euler_phi_rate=masked(angles.phi_rate, regular_angles),
+        euler_theta_rate=masked(angles.theta_rate, regular_angles),
+        euler_psi_rate=masked(angles.psi_rate, regular_angles),
+        angular_velocity_euler_frenet=masked(omega_euler_frenet, regular_angles),
     )
 
+    # The consistency report's statistics (math.md section 11).
     velocity = ComparisonAccumulator()
     velocity.add(t, transport.velocity_gs, direct.velocity_gs, usable)
     acceleration = ComparisonAccumulator()
     acceleration.add(t, transport.acceleration_gs, direct.acceleration_gs, usable)
     angular = ComparisonAccumulator()
     angular.add(t, omega_euler_gs, rotation.omega_gs, regular_angles)
+    position = ComparisonAccumulator()
+    position.add(t, np.ma.getdata(mav_kinematics.position_gs), direct.position_gs, usable)
     orthonormality = OrthonormalityAccumulator()
     orthonormality.add(frame_q, ms_frame)
-    finite_difference = ComparisonAccumulator()
-    if t.size >= MIN_FINITE_DIFFERENCE_SAMPLES:
-        fd_valid = _finite_difference_valid(usable)
-        finite_difference.add(
-            t,
-            finite_difference_velocity(t, transport.position_gs),
-            direct.velocity_gs,
-            fd_valid,
-            bound=finite_difference_error_bound(t, direct.acceleration_gs),
-        )
+
+    # The checks that evaluate the trajectories again, and the identities, run on
+    # every sample of a chunk of up to CHECK_SAMPLES and on an evenly strided
+    # subset of a longer one: their cost stays a small fraction of the analysis.
+    every = slice(0, None, max(1, -(-t.size // CHECK_SAMPLES)))
+    ts, dts = t[every], dt[every]
+    ms_derivatives, ms_scale = _derivative_check(
+        mothership, ts, ms[:, every], ms_finite[every], dts
+    )
+    rb_derivatives, rb_scale = _derivative_check(mav, ts, rb[:, every], rb_finite[every], dts)
+    rotation_rate = frame.speed[every] * np.hypot(frame.curvature[every], frame.torsion[every])
+    with np.errstate(divide="ignore"):
+        rotation_scale = 1.0 / rotation_rate
+    r_scale = stencils.with_fallback(
+        np.minimum(np.minimum(ms_scale, rb_scale), rotation_scale), dts
+    )
+    motion = stencils.motion_reference(
+        mothership,
+        mav,
+        ts,
+        stencils.position_from_inputs(ms_regular[:3, every], rb[0, every]),
+        r_scale,
+    )
+    motion_valid = usable[every] & motion.valid
+    mav_velocity = ComparisonAccumulator()
+    mav_velocity.add(
+        ts, direct.velocity_gs[every], motion.velocity, motion_valid, motion.velocity_bound
+    )
+    mav_acceleration = ComparisonAccumulator()
+    mav_acceleration.add(
+        ts,
+        direct.acceleration_gs[every],
+        motion.acceleration,
+        motion_valid,
+        motion.acceleration_bound,
+    )
+    rb_regular = substitute_benign(rb[:, every], ~rb_curved[every])
+    checks = _identities(
+        ts,
+        _every(mothership_kinematics, every),
+        _every(mav_relative_kinematics, every),
+        _every(mav_kinematics, every),
+        _every(frame_motion, every),
+        _every(frame_jets, every),
+        frame_jet(rb_regular, order=1),
+    )
 
     runs = (
         _runs_of_curve("mothership", ms_finite, ms_moving, ms_frame, offset)
@@ -301,36 +389,19 @@ def analyze_chunk(
     return ChunkOutput(
         offset=offset,
         time=t,
-        mothership=_curve(ms, ms_finite, ms_moving, ms_frame, ms_state),
-        mav_relative=_curve(rb, rb_finite, rb_moving, rb_curved),
-        mav=MavKinematics(
-            position_gs=masked(transport.position_gs, usable),
-            relative_position_gs=masked(transport.relative_position_gs, usable),
-            velocity_transport_gs=masked(transport.velocity_gs, usable),
-            velocity_direct_gs=masked(direct.velocity_gs, usable),
-            acceleration_transport_gs=masked(transport.acceleration_gs, usable),
-            acceleration_direct_gs=masked(direct.acceleration_gs, usable),
-            intrinsic_transport=transport_motion,
-            intrinsic_direct=direct_motion,
-        ),
-        frame_motion=FrameMotion(
-            rotation_g=masked(np.swapaxes(frame_q, -1, -2), ms_frame),
-            angular_velocity_darboux_gs=masked(rotation.omega_gs, ms_frame),
-            angular_velocity_euler_gs=masked(omega_euler_gs, regular_angles),
-            angular_velocity_frenet=masked(rotation.omega_frenet, ms_frame),
-            angular_acceleration_gs=masked(rotation.alpha_gs, ms_frame),
-            euler_phi=masked(angles.phi, regular_angles),
-            euler_theta=masked(angles.theta, ms_frame),
-            euler_psi=masked(angles.psi, regular_angles),
-            euler_phi_rate=masked(angles.phi_rate, regular_angles),
-            euler_theta_rate=masked(angles.theta_rate, regular_angles),
-            euler_psi_rate=masked(angles.psi_rate, regular_angles),
-            angular_velocity_euler_frenet=masked(omega_euler_frenet, regular_angles),
-        ),
+        mothership=mothership_kinematics,
+        mav_relative=mav_relative_kinematics,
+        mav=mav_kinematics,
+        frame_motion=frame_motion,
         velocity=velocity,
         acceleration=acceleration,
         angular_velocity=angular,
-        finite_difference=finite_difference,
+        position=position,
+        mothership_derivatives=ms_derivatives,
+        mav_relative_derivatives=rb_derivatives,
+        mav_velocity=mav_velocity,
+        mav_acceleration=mav_acceleration,
+        identities=checks,
         orthonormality=orthonormality,
         usable_samples=int(usable.sum()),
         runs=runs,

@@ -1,7 +1,9 @@
 """Comparisons of the consistency report, accumulated chunk by chunk.
 
-Each accumulator keeps only combinable statistics (maxima, sums, counts), so
-a grid processed in chunks gives the same report as one processed whole.
+Each accumulator keeps only combinable statistics (maxima, scaled sums,
+counts), so a grid processed in chunks gives the same report as one
+processed whole.  Sums of squares are kept relative to the running maximum
+(as LAPACK's nrm2 does), so that they cannot overflow.
 """
 
 from __future__ import annotations
@@ -18,8 +20,20 @@ from core.trajectory import FloatArray
 ORTHONORMALITY_TOLERANCE = 1e-12
 """Bound on max |Q^T Q - I| and |det Q - 1|: a few hundred ulps."""
 
-FINITE_DIFFERENCE_SAFETY = 10.0
-"""The finite-difference check passes within this multiple of its own error estimate."""
+BOUND_SAFETY = 10.0
+"""A stencil check passes within this multiple of its own error estimate (plus its floor)."""
+
+
+def row_norms(x: FloatArray) -> FloatArray:
+    """Euclidean norm of each sample of a series: |x| for (N,), per row for (N, ...)."""
+    if x.ndim == 1:
+        return np.abs(x)
+    flat = x.reshape(x.shape[0], -1)
+    if flat.shape[1] == 3:
+        return vec.norm(flat)
+    m = np.abs(flat).max(axis=1)
+    safe = np.where(m > 0.0, m, 1.0)
+    return np.sqrt(((flat / safe[:, None]) ** 2).sum(axis=1)) * safe
 
 
 @dataclass
@@ -27,13 +41,14 @@ class ComparisonAccumulator:
     """Running statistics of ``|value - reference|`` (Euclidean norm per sample).
 
     ``bound_max`` optionally tracks the largest expected error (used by the
-    finite-difference check, whose tolerance comes from its truncation error).
+    stencil checks, whose tolerance comes from their error bound).
+    ``scaled_sum_squares`` is the sum of ``(|delta| / max_abs)^2``.
     """
 
     max_abs: float = 0.0
     at_time: float | None = None
     reference_max: float = 0.0
-    sum_squares: float = 0.0
+    scaled_sum_squares: float = 0.0
     count: int = 0
     bound_max: float = 0.0
 
@@ -50,7 +65,7 @@ class ComparisonAccumulator:
         Parameters
         ----------
         time : ndarray, shape (N,)
-        value, reference : ndarray, shape (N, 3)
+        value, reference : ndarray, shape (N,) or (N, ...)
         valid : ndarray of bool, shape (N,)
         bound : ndarray, shape (N,), optional
             Expected error per sample.
@@ -58,26 +73,41 @@ class ComparisonAccumulator:
         if not valid.any():
             return
         reference = vec.select(reference, valid)
-        delta = vec.norm(vec.select(value, valid) - reference)
+        delta = row_norms(vec.select(value, valid) - reference)
         worst = int(np.argmax(delta))
-        if self.at_time is None or delta[worst] > self.max_abs:
-            self.max_abs = float(delta[worst])
-            self.at_time = float(vec.select(time, valid)[worst])
-        self.reference_max = max(self.reference_max, float(vec.norm(reference).max()))
-        self.sum_squares += float(np.dot(delta, delta))
-        self.count += int(delta.size)
+        peak = float(delta[worst])
+        self._fold(peak, float(vec.select(time, valid)[worst]), delta, int(delta.size))
+        self.reference_max = max(self.reference_max, float(row_norms(reference).max()))
         if bound is not None:
             self.bound_max = max(self.bound_max, float(bound[valid].max()))
+
+    def _fold(self, peak: float, at_time: float, delta: FloatArray | None, count: int) -> None:
+        sum_squares = 0.0
+        if delta is not None and peak > 0.0:
+            sum_squares = float(np.square(delta / peak).sum())
+        self._merge_squares(peak, sum_squares)
+        if self.at_time is None or peak > self.max_abs:
+            self.max_abs, self.at_time = peak, at_time
+        self.count += count
+
+    def _merge_squares(self, peak: float, sum_squares: float) -> None:
+        """Fold a sum of squares relative to ``peak`` into ours (relative to max_abs)."""
+        if peak > self.max_abs:
+            ratio = self.max_abs / peak
+            self.scaled_sum_squares = self.scaled_sum_squares * ratio * ratio + sum_squares
+        elif peak > 0.0:
+            ratio = peak / self.max_abs
+            self.scaled_sum_squares += sum_squares * ratio * ratio
 
     def merge(self, other: ComparisonAccumulator) -> None:
         """Fold another chunk's statistics into this one."""
         if other.count == 0:
             return
+        self._merge_squares(other.max_abs, other.scaled_sum_squares)
         if self.at_time is None or other.max_abs > self.max_abs:
             self.max_abs, self.at_time = other.max_abs, other.at_time
-        self.reference_max = max(self.reference_max, other.reference_max)
-        self.sum_squares += other.sum_squares
         self.count += other.count
+        self.reference_max = max(self.reference_max, other.reference_max)
         self.bound_max = max(self.bound_max, other.bound_max)
 
     def max_rel(self) -> float:
@@ -89,7 +119,11 @@ class ComparisonAccumulator:
     def finish(self, tolerance: float) -> Comparison:
         """The :class:`Comparison`, with the verdict ``max_rel <= tolerance``."""
         max_rel = self.max_rel()
-        rms = float(np.sqrt(self.sum_squares / self.count)) if self.count else 0.0
+        rms = (
+            self.max_abs * float(np.sqrt(self.scaled_sum_squares / self.count))
+            if self.count
+            else 0.0
+        )
         return Comparison(
             max_abs=self.max_abs,
             max_rel=max_rel,
@@ -101,10 +135,10 @@ class ComparisonAccumulator:
         )
 
     def finish_with_bound(self, floor: float) -> Comparison:
-        """As :meth:`finish`, the tolerance being the error estimate times a safety factor."""
+        """As :meth:`finish`, the tolerance being ``floor`` plus the error bound times a safety."""
         tolerance = floor
         if self.reference_max > 0:
-            tolerance += FINITE_DIFFERENCE_SAFETY * self.bound_max / self.reference_max
+            tolerance += BOUND_SAFETY * self.bound_max / self.reference_max
         return self.finish(tolerance)
 
 

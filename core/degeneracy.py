@@ -1,24 +1,34 @@
 """Where a Frenet frame or an Euler angle is undefined (math.md section 7).
 
-Thresholds are scale-aware: invariant to the units of length and time.
+Every decision is local and scale-free: it compares a sample's own
+magnitudes with each other over the local time step ``dt`` (the larger
+spacing to the sample's neighbours on the grid), so it is invariant to the
+units of length and of time, and a curve whose speed spans many decades
+(an exponential spiral) is judged sample by sample.
 
-- Zero speed: ``|X'| <= SPEED_RTOL * s_typ``, with ``s_typ`` the RMS speed of
-  the curve over the grid (a sub-sample of it for long grids).
+- Zero speed: ``|X'| <= SPEED_RTOL * v_loc`` with the local speed scale
+  ``v_loc = max(|X''| dt, |X'''| dt^2 / 2, |X''''| dt^3 / 6)`` (the change of
+  X' over one step, from the derivatives that are available): a speed that
+  changes by a million times its size within one step is a stop at this
+  grid's resolution.  An exact 0 is always a stop; a single sample
+  (no step) is a stop only at exactly 0.
 - Zero curvature: the sine of the angle between X' and X'',
   ``|X' x X''| / (|X'| |X''|)``, is at most ``SINE_TOL`` (1 mrad, as SPICE
-  uses for two-vector frames).  ``|X''|`` in that sine is floored at
-  ``ACCELERATION_RTOL * a_typ`` (RMS of ``|X''|`` over the grid), so an
-  acceleration that is negligible against the curve's own counts as zero
-  (a cubic's inflection, where X'' vanishes, included).
+  uses for two-vector frames), with ``|X''|`` floored at
+  ``ACCELERATION_RTOL * a_loc``, ``a_loc = max(|X'''| dt, |X''''| dt^2 / 2)``,
+  so that an acceleration negligible against its own change over a step
+  counts as zero (a cubic's inflection included).
 - Euler singularity: ``sin(theta) <= EULER_SINE_TOL`` (B within 1 mrad of +-k),
   where phi and psi, and their rates, are undefined on their own.
-- Float range: a speed below ``TINY_SPEED`` or ``|X' x X''|`` below
-  ``TINY_CROSS`` also counts as zero, since the frame's derivatives divide by
-  their cubes and squares, which float64 cannot hold there.
+- Float range: a speed whose largest component is below ``TINY_SPEED``
+  (subnormal territory, where the scaled derivatives lose their digits)
+  also counts as zero.
 
-Near these points Frenet quantities lose precision as 1 / sine; at the
-thresholds the loss is about three digits, which keeps the two derivative
-approaches in agreement to better than 1e-10 relative.
+Norms and cross products are formed from unit-scaled vectors, so no square
+overflows or underflows.  Near these points Frenet quantities lose
+precision as 1 / sine; at the thresholds the loss is about three digits,
+which keeps the two derivative approaches in agreement to better than 1e-10
+relative.
 """
 
 from __future__ import annotations
@@ -35,45 +45,90 @@ SPEED_RTOL = 1e-6
 SINE_TOL = 1e-3
 EULER_SINE_TOL = 1e-3
 ACCELERATION_RTOL = 1e-6
-TINY_SPEED = 1e-100
-TINY_CROSS = 1e-150
+TINY_SPEED = 1e-300
 
 BoolArray = NDArray[np.bool_]
 
 
-def typical_magnitude(vectors: FloatArray, usable: BoolArray) -> float:
-    """RMS of ``|vectors|`` over the usable samples; 0.0 when there are none.
+def local_step(
+    t: FloatArray, before: float | None = None, after: float | None = None
+) -> FloatArray:
+    """The local time step at each sample: the larger spacing to its neighbours.
 
     Parameters
     ----------
-    vectors : ndarray, shape (N, 3)
-    usable : ndarray of bool, shape (N,)
+    t : ndarray, shape (N,)
+        Strictly increasing times.
+    before, after : float, optional
+        The grid's samples just before ``t[0]`` and just after ``t[-1]`` (when
+        ``t`` is a chunk of a longer grid), so that chunks see the whole grid's
+        steps.
+
+    Returns
+    -------
+    ndarray, shape (N,)
+        0 for a grid of one sample.
     """
-    if not usable.any():
-        return 0.0
-    chosen = vec.select(vectors, usable)
-    return float(np.sqrt(np.mean(vec.dot(chosen, chosen))))
+    full = np.concatenate(
+        ([before] if before is not None else [], t, [after] if after is not None else [])
+    )
+    step = np.diff(full)
+    left = np.concatenate(([0.0], step))
+    right = np.concatenate((step, [0.0]))
+    dt = np.maximum(left, right)
+    first = 1 if before is not None else 0
+    return dt[first : first + t.size]
 
 
-def zero_speed(speed: FloatArray, speed_scale: float) -> BoolArray:
-    """Samples whose speed is at most ``SPEED_RTOL * speed_scale`` (or ``TINY_SPEED``)."""
-    return np.asarray(speed <= max(SPEED_RTOL * speed_scale, TINY_SPEED))
+def change_over_step(norms: list[FloatArray], dt: FloatArray) -> FloatArray:
+    """``max_j norms[j] dt^(j+1) / (j+1)!``: how much the lower derivative moves in one step.
+
+    Parameters
+    ----------
+    norms : list of ndarray, each shape (N,)
+        |D_0|, |D_1|, ...: norms of the derivatives above the one judged.
+    dt : ndarray, shape (N,)
+        Local time step (:func:`local_step`).
+    """
+    scale = np.zeros(dt.shape)
+    factor = np.ones(dt.shape)
+    with np.errstate(over="ignore"):  # a change beyond the float range decides the same
+        for j, d in enumerate(norms):
+            factor = factor * dt / (j + 1)
+            scale = np.maximum(scale, d * factor)
+    return scale
 
 
-def collinear(d1: FloatArray, d2: FloatArray, acceleration_scale: float) -> BoolArray:
+def zero_speed(
+    speed: FloatArray, change: FloatArray, largest: FloatArray | None = None
+) -> BoolArray:
+    """Samples where the speed vanishes against its own change over one step.
+
+    Parameters
+    ----------
+    speed : ndarray, shape (N,)
+        |X'|.
+    change : ndarray, shape (N,)
+        :func:`change_over_step` of |X''|, |X'''|, ...
+    largest : ndarray, shape (N,), optional
+        Largest |component| of X' (below ``TINY_SPEED`` counts as zero).
+    """
+    stopped = speed <= SPEED_RTOL * change
+    if largest is not None:
+        stopped |= largest < TINY_SPEED
+    return np.asarray(stopped)
+
+
+def collinear(
+    cross_norm: FloatArray, d1_norm: FloatArray, d2_norm: FloatArray, d2_floor: FloatArray
+) -> BoolArray:
     """Samples where X' and X'' are within ``SINE_TOL`` rad of parallel, or X'' negligible.
 
-    Parameters
-    ----------
-    d1, d2 : ndarray, shape (N, 3)
-        X' and X''.
-    acceleration_scale : float
-        Typical |X''| over the grid.
+    All four in one consistent scaling of X' and X'' (e.g. unit-scaled):
+    ``|X' x X''|``, ``|X'|``, ``|X''|`` and the floor of ``|X''|``
+    (``ACCELERATION_RTOL`` times the change of X'' over one step).
     """
-    cross_norm = vec.norm(vec.cross(d1, d2))
-    floor = ACCELERATION_RTOL * acceleration_scale
-    reference = vec.norm(d1) * np.maximum(vec.norm(d2), floor)
-    return np.asarray((cross_norm <= SINE_TOL * reference) | (cross_norm <= TINY_CROSS))
+    return np.asarray(cross_norm <= SINE_TOL * d1_norm * np.maximum(d2_norm, d2_floor))
 
 
 @dataclass(frozen=True)

@@ -5,8 +5,6 @@ arithmetic (:mod:`core.jets`) through the norms, cross products and
 quotients that build T, N and B from the derivatives of R.  Nothing here uses
 the angular velocity, the angular acceleration or the Frenet-Serret
 formulas: this is the independent check of :mod:`core.rotating`.
-
-A finite-difference velocity of the sampled r is a third, approximate check.
 """
 
 from __future__ import annotations
@@ -15,7 +13,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from core import jets, vec
+from core import jets
 from core.trajectory import FloatArray
 
 
@@ -45,7 +43,11 @@ def frame_jet(mothership: FloatArray, order: int) -> FrameJet:
     velocity = jets.from_derivatives(mothership[1 : order + 2])
     acceleration = jets.from_derivatives(mothership[2 : order + 3])
     tangent = jets.normalize(velocity)
-    binormal = jets.normalize(jets.cross(velocity, acceleration))
+    # B = (X' x X'') / |X' x X''| is unchanged by positive constant factors of X' and
+    # X'': the cross product is formed from unit-scaled jets so that it cannot overflow.
+    binormal = jets.normalize(
+        jets.cross(jets.unit_scaled(velocity)[0], jets.unit_scaled(acceleration)[0])
+    )
     normal = jets.cross(binormal, tangent)
     return FrameJet(tangent=tangent, normal=normal, binormal=binormal)
 
@@ -81,37 +83,3 @@ def direct_kinematics(
         position = position + jets.scale_vector(rbar_jet[:, :, axis], unit)
     r = jets.to_derivatives(position)
     return DirectKinematics(position_gs=r[0], velocity_gs=r[1], acceleration_gs=r[2])
-
-
-MIN_FINITE_DIFFERENCE_SAMPLES = 5
-
-
-def finite_difference_velocity(time: FloatArray, position: FloatArray) -> FloatArray:
-    """Second-order finite-difference derivative of sampled positions.
-
-    Parameters
-    ----------
-    time : ndarray, shape (N,), strictly increasing, N >= 5
-    position : ndarray, shape (N, 3)
-
-    Returns
-    -------
-    ndarray, shape (N, 3)
-        Central differences inside, one-sided second-order at the ends
-        (``numpy.gradient`` with ``edge_order=2``); error O(h^2).
-    """
-    return np.gradient(position, time, axis=0, edge_order=2)
-
-
-def finite_difference_error_bound(time: FloatArray, acceleration: FloatArray) -> FloatArray:
-    """Leading truncation-error estimate of :func:`finite_difference_velocity`.
-
-    ``h^2 |r'''| / 6`` for central differences and ``h^2 |r'''| / 3`` at the
-    ends, with h the local step and r''' estimated from the exact acceleration
-    by central differences.  Shape (N,), in velocity units.
-    """
-    jerk = vec.norm(np.gradient(acceleration, time, axis=0, edge_order=2))
-    step = np.gradient(time)
-    bound = step**2 * jerk / 6.0
-    bound[[0, -1]] *= 2.0
-    return bound

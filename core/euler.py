@@ -21,6 +21,10 @@ import numpy as np
 from core.trajectory import FloatArray
 
 
+_SQUARE_SAFE = 1e-150
+"""Below this sin(theta) is treated as 0: its square would underflow."""
+
+
 @dataclass(frozen=True)
 class EulerAngles:
     """3-1-3 angles of G and their rates, each shape (N,), rad and rad/time.
@@ -53,20 +57,20 @@ def euler_angles_313(rotation_g: FloatArray, rotation_g_rate: FloatArray) -> Eul
     rotation_g_rate : ndarray, shape (N, 3, 3)
         G', the exact time derivative of G.
 
-    Where sin(theta) is 0 the phi and psi rates divide by a denominator of 1
+    Where sin(theta) is 0 (below 1e-150) the phi and psi rates divide by a denominator of 1
     instead (finite garbage that the caller masks).
     """
     g, dg = rotation_g, rotation_g_rate
     g31, g32, g33 = g[:, 2, 0], g[:, 2, 1], g[:, 2, 2]
     g13, g23 = g[:, 0, 2], g[:, 1, 2]
     sin_theta = np.hypot(g31, g32)
-    regular = sin_theta > 0.0
+    regular = sin_theta > _SQUARE_SAFE  # (the caller masks far above this)
     safe_sin = np.where(regular, sin_theta, 1.0)
 
     sin_theta_rate = (g31 * dg[:, 2, 0] + g32 * dg[:, 2, 1]) / safe_sin
     theta_rate = _atan2_rate(sin_theta, g33, sin_theta_rate, dg[:, 2, 2])
     phi_rate = (-g32 * dg[:, 2, 0] + g31 * dg[:, 2, 1]) / safe_sin**2
-    psi_denominator = np.where(regular, g13**2 + g23**2, 1.0)
+    psi_denominator = np.where(regular & (np.hypot(g13, g23) > _SQUARE_SAFE), g13**2 + g23**2, 1.0)
     psi_rate = (g23 * dg[:, 0, 2] - g13 * dg[:, 1, 2]) / psi_denominator
     return EulerAngles(
         phi=np.arctan2(g31, -g32),

@@ -43,6 +43,10 @@ class FrenetState:
     """Frenet frame and intrinsic quantities at N samples.
 
     Finite at every sample; callers mask where a quantity is undefined.
+    Computed from the unit-scaled derivatives ``X^(k) / m_k`` (``m_k`` the
+    largest |component| of X^(k) at that sample), so that nothing is squared
+    or multiplied outside the float range: every quantity is finite wherever
+    its true value is a float.
 
     Attributes
     ----------
@@ -54,12 +58,16 @@ class FrenetState:
         a_N = |c| / s, with c = X' x X''.
     curvature, torsion : ndarray, shape (N,)
         kappa = |c| / s^3, tau = (c . X''') / |c|^2.
-    binormal_vector : ndarray, shape (N, 3)
-        c = X' x X'' (not normalised).
-    binormal_vector_norm : ndarray, shape (N,)
-        |c|.
     tangent, normal, binormal : ndarray, shape (N, 3)
         T, N, B.
+    scales : ndarray, shape (3, N)
+        m_1, m_2, m_3: the largest |component| of X', X'', X''' (1 where 0).
+    scaled_speed, scaled_acceleration_norm : ndarray, shape (N,)
+        |X'| / m_1 and |X''| / m_2.
+    scaled_cross : ndarray, shape (N, 3)
+        c / (m_1 m_2) = (X' / m_1) x (X'' / m_2).
+    scaled_cross_norm : ndarray, shape (N,)
+        |c| / (m_1 m_2).
     """
 
     speed: FloatArray
@@ -67,11 +75,14 @@ class FrenetState:
     normal_acceleration: FloatArray
     curvature: FloatArray
     torsion: FloatArray
-    binormal_vector: FloatArray
-    binormal_vector_norm: FloatArray
     tangent: FloatArray
     normal: FloatArray
     binormal: FloatArray
+    scales: FloatArray
+    scaled_speed: FloatArray
+    scaled_acceleration_norm: FloatArray
+    scaled_cross: FloatArray
+    scaled_cross_norm: FloatArray
 
     @property
     def frame_q(self) -> FloatArray:
@@ -79,40 +90,47 @@ class FrenetState:
         return np.stack([self.tangent, self.normal, self.binormal], axis=-1)
 
 
-def frenet_state(
-    d1: FloatArray, d2: FloatArray, d3: FloatArray, moving: BoolArray, curved: BoolArray
-) -> FrenetState:
+def frenet_state(d1: FloatArray, d2: FloatArray, d3: FloatArray) -> FrenetState:
     """Frenet frame and intrinsic quantities from the first three derivatives.
 
     Parameters
     ----------
     d1, d2, d3 : ndarray, shape (N, 3)
         X', X'', X''' (finite).
-    moving : ndarray of bool, shape (N,)
-        Speed nonzero: T, a_T, a_N and kappa are defined there.
-    curved : ndarray of bool, shape (N,)
-        ``moving`` and X' x X'' nonzero: N, B and tau are defined there too.
 
-    Divisions use a denominator of 1 where the quantity is undefined, so every
-    entry is finite; the caller masks with ``moving`` and ``curved``.
+    Divisions use a denominator of 1 where it is 0 (X' = 0: T, a_T, a_N and
+    kappa are undefined; X' x X'' = 0: N, B and tau are), so every entry is
+    finite where the true value is; near those points entries may be huge or
+    infinite.  The caller decides where the frame is defined
+    (:mod:`core.degeneracy`) and masks the rest.
     """
-    speed = vec.norm(d1)
-    c = vec.cross(d1, d2)
+    u, m1 = vec.scaled(d1)
+    w, m2 = vec.scaled(d2)
+    z, m3 = vec.scaled(d3)
+    u_norm = vec.norm(u)
+    w_norm = vec.norm(w)
+    c = vec.cross(u, w)
     c_norm = vec.norm(c)
-    safe_speed = np.where(moving, speed, 1.0)
-    safe_c_norm = np.where(curved, c_norm, 1.0)
-    tangent = d1 / safe_speed[:, None]
-    binormal = c / safe_c_norm[:, None]
+    safe_u = np.where(u_norm > 0.0, u_norm, 1.0)
+    safe_c = np.where(c_norm > 0.0, c_norm, 1.0)
+    tangent = u / safe_u[:, None]
+    binormal = c / safe_c[:, None]
     normal = vec.cross(binormal, tangent)
+    with np.errstate(over="ignore"):  # near a stop: masked by the caller
+        curvature = (m2 / m1) / m1 * (c_norm / safe_u**3)
+        torsion = (m3 / m1) / m2 * (vec.dot(c, z) / safe_c**2)
     return FrenetState(
-        speed=speed,
-        tangential_acceleration=vec.dot(d1, d2) / safe_speed,
-        normal_acceleration=c_norm / safe_speed,
-        curvature=c_norm / safe_speed**3,
-        torsion=vec.dot(c, d3) / safe_c_norm**2,
-        binormal_vector=c,
-        binormal_vector_norm=c_norm,
+        speed=m1 * u_norm,
+        tangential_acceleration=m2 * (vec.dot(u, w) / safe_u),
+        normal_acceleration=m2 * (c_norm / safe_u),
+        curvature=curvature,
+        torsion=torsion,
         tangent=tangent,
         normal=normal,
         binormal=binormal,
+        scales=np.stack([m1, m2, m3]),
+        scaled_speed=u_norm,
+        scaled_acceleration_norm=w_norm,
+        scaled_cross=c,
+        scaled_cross_norm=c_norm,
     )

@@ -99,10 +99,30 @@ def sqrt(a: FloatArray) -> FloatArray:
 
 
 def norm(v: FloatArray) -> FloatArray:
-    """Jet of the Euclidean norm of a vector jet; its value must be nonzero."""
-    return sqrt(dot(v, v))
+    """Jet of the Euclidean norm of a vector jet; its value must be nonzero.
+
+    The jet is scaled by its value's largest |component| before squaring, so
+    that the squares stay in the float range.
+    """
+    scaled, scale = unit_scaled(v)
+    return sqrt(dot(scaled, scaled)) * scale
+
+
+def unit_scaled(v: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``(v / m, m)``: the vector jet divided by its value's largest |component| per sample.
+
+    ``m`` (shape (N,)) is a constant of each sample, so ``v / m`` is the jet of
+    the scaled function; 1 where the value is 0.
+    """
+    _, m = vec.scaled(v[0])
+    return v / m[None, :, None], m
 
 
 def normalize(v: FloatArray) -> FloatArray:
-    """Jet of the unit vector ``v / |v|``; ``|v|`` must be nonzero."""
-    return scale_vector(reciprocal(norm(v)), v)
+    """Jet of the unit vector ``v / |v|``; ``|v|`` must be nonzero.
+
+    ``v / |v|`` does not change when v is multiplied by a positive constant, so
+    it is computed from the unit-scaled jet: nothing overflows.
+    """
+    scaled, _ = unit_scaled(v)
+    return scale_vector(reciprocal(sqrt(dot(scaled, scaled))), scaled)

@@ -215,6 +215,81 @@ class DegenerateInterval:
 
 
 @dataclass(frozen=True)
+class BodyDerivatives:
+    """The derivatives of one body the analysis consumed, against references.
+
+    Attributes
+    ----------
+    method : str
+        How the references were computed: ``complex_step`` (exact to
+        rounding), ``central_difference`` or ``one_sided_difference``.
+    orders : tuple of Comparison
+        ``orders[k - 1]`` compares X^(k) with the reference from X^(k-1).
+    """
+
+    method: str
+    orders: tuple[Comparison, ...]
+
+
+@dataclass(frozen=True)
+class DerivativeChecks:
+    """Every consumed input derivative, and the MAV's v and a, against the trajectories.
+
+    Attributes
+    ----------
+    mothership : BodyDerivatives
+        R' to R'''' (GS components).
+    mav_relative : BodyDerivatives
+        rbar' to rbar''' (Frenet components).
+    mav_velocity, mav_acceleration : Comparison
+        Direct v and a against central differences of r(t +- h), t +- 2h,
+        r composed from R, R', R'' and rbar at those times.
+    """
+
+    mothership: BodyDerivatives
+    mav_relative: BodyDerivatives
+    mav_velocity: Comparison
+    mav_acceleration: Comparison
+
+    def comparisons(self) -> list[Comparison]:
+        """Every comparison of the group."""
+        return [
+            *self.mothership.orders,
+            *self.mav_relative.orders,
+            self.mav_velocity,
+            self.mav_acceleration,
+        ]
+
+
+@dataclass(frozen=True)
+class Identities:
+    """Identities between returned fields (see :mod:`core.identities`).
+
+    ``frenet_serret`` is keyed by ``mothership`` and ``mav_relative``;
+    ``speed`` and ``acceleration_components`` by ``mothership``,
+    ``mav_relative``, ``mav_transport`` and ``mav_direct``.
+    """
+
+    frenet_serret: dict[str, Comparison]
+    speed: dict[str, Comparison]
+    acceleration_components: dict[str, Comparison]
+    relative_position: Comparison
+    euler_rotation: Comparison
+    euler_body_rates: Comparison
+
+    def comparisons(self) -> list[Comparison]:
+        """Every comparison of the group."""
+        return [
+            *self.frenet_serret.values(),
+            *self.speed.values(),
+            *self.acceleration_components.values(),
+            self.relative_position,
+            self.euler_rotation,
+            self.euler_body_rates,
+        ]
+
+
+@dataclass(frozen=True)
 class ConsistencyReport:
     """The evidence that the numbers are right.
 
@@ -222,9 +297,12 @@ class ConsistencyReport:
         Transport theorem vs direct differentiation (reference).
     angular_velocity : Comparison
         Euler-rate omega vs Darboux omega (reference).
-    finite_difference : Comparison or None
-        Direct v vs central differences of the sampled r (O(h^2)); None when
-        the grid is too short or irregular for it.
+    position : Comparison
+        Returned r vs the position of the direct path's own jet (reference).
+    derivatives : DerivativeChecks
+        Consumed input derivatives and the MAV's v and a vs the trajectories.
+    identities : Identities
+        Returned fields vs each other and independent jets.
     orthonormality : Orthonormality
     tolerance : float
         Relative tolerance of the exact comparisons.
@@ -237,7 +315,9 @@ class ConsistencyReport:
     velocity: Comparison
     acceleration: Comparison
     angular_velocity: Comparison
-    finite_difference: Comparison | None
+    position: Comparison
+    derivatives: DerivativeChecks
+    identities: Identities
     orthonormality: Orthonormality
     tolerance: float
     consistent: bool

@@ -51,22 +51,32 @@ def darboux_rotation(
     d1, d2, d3, d4 : ndarray, shape (N, 3)
         X', X'', X''', X'''' in GS components.
     """
+    # Written with the unit-scaled derivatives X^(k) / m_k of the Frenet state, so that
+    # no intermediate (|c|^2 with c = X' x X'', s^3, ...) leaves the float range:
+    #   c = m1 m2 ch,  c' = X' x X''' = m1 m3 (u x z),  c . c' = m1^2 m2 m3 (ch . (u x z)).
     s = frame.speed
-    c = frame.binormal_vector
-    c_norm = frame.binormal_vector_norm
     s_rate = frame.tangential_acceleration
-    c_rate = vec.cross(d1, d3)  # c' = X' x X''' (X'' x X'' = 0)
-    c_dot_c_rate = vec.dot(c, c_rate)
+    tau = frame.torsion
+    m1, m2, m3 = frame.scales
+    u, z = d1 / m1[:, None], d3 / m3[:, None]
+    y, m4 = vec.scaled(d4)
+    ch, ch_norm = frame.scaled_cross, frame.scaled_cross_norm
+    u_norm = s / m1
+    cz = vec.cross(u, z)
+    c_dot_c_rate = vec.dot(ch, cz)  # (c . c') / (m1^2 m2 m3)
 
-    s_kappa = c_norm / s**2
-    s_tau = s * frame.torsion
-    s_kappa_rate = c_dot_c_rate / (c_norm * s**2) - 2.0 * c_norm * s_rate / s**3
-    # math.md's tau' = ((c'.X''' + c.X'''') |c|^2 - 2 (c.X''') (c.c')) / |c|^4, written
-    # with tau = (c.X''') / |c|^2 so that no |c|^4 (which underflows early) is formed.
-    tau_rate = (vec.dot(c_rate, d3) + vec.dot(c, d4) - 2.0 * frame.torsion * c_dot_c_rate) / (
-        c_norm**2
-    )
-    s_tau_rate = s_rate * frame.torsion + s * tau_rate
+    s_kappa = frame.normal_acceleration / s  # |c| / s^2
+    s_tau = s * tau
+    # (s kappa)' = (c . c') / (|c| s^2) - 2 |c| s' / s^3
+    s_kappa_rate = (m3 / m1) * c_dot_c_rate / (ch_norm * u_norm**2) - 2.0 * s_kappa * s_rate / s
+    # tau' = ((c' . X''' + c . X'''') |c|^2 - 2 (c . X''') (c . c')) / |c|^4, with
+    # tau = (c . X''') / |c|^2 so that no |c|^4 is formed.
+    tau_rate = (
+        (m3 / m1) * (m3 / m2) / m2 * vec.dot(cz, z)
+        + (m4 / m1) / m2 * vec.dot(ch, y)
+        - 2.0 * tau * (m3 / m2) * c_dot_c_rate
+    ) / ch_norm**2
+    s_tau_rate = s_rate * tau + s * tau_rate
 
     tangent, binormal = frame.tangent, frame.binormal
     omega_gs = s_tau[:, None] * tangent + s_kappa[:, None] * binormal

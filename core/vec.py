@@ -3,7 +3,9 @@
 Thin, allocation-lean replacements for ``np.cross``, ``np.linalg.norm`` and
 ``einsum`` dot products: on the short stacks the service sees (N ~ 100) the
 generic numpy routines spend more time in argument handling than in
-arithmetic.
+arithmetic.  :func:`norm` scales before squaring where the squares would
+leave the float range, so it is exact to rounding from the smallest
+subnormal to the largest float.
 """
 
 from __future__ import annotations
@@ -13,9 +15,18 @@ from numpy.typing import NDArray
 
 from core.trajectory import FloatArray
 
+_SQUARES_MAX = 1e300
+"""A sum of squares below this did not overflow."""
+_SQUARES_MIN = 1e-290
+"""A sum of squares above this kept its digits (no subnormal squares)."""
+
 
 def cross(a: FloatArray, b: FloatArray) -> FloatArray:
-    """Row-wise cross product of two stacks of 3-vectors (broadcasting)."""
+    """Row-wise cross product of two stacks of 3-vectors (broadcasting).
+
+    Not scaled: callers whose vectors may exceed 1e154 in norm pass unit-scaled
+    vectors (:func:`scaled`) and multiply the scales back themselves.
+    """
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     out = np.empty(np.broadcast_shapes(a.shape, b.shape))
@@ -30,9 +41,42 @@ def dot(a: FloatArray, b: FloatArray) -> FloatArray:
     return a[..., 0] * b[..., 0] + a[..., 1] * b[..., 1] + a[..., 2] * b[..., 2]
 
 
+def max_abs(a: FloatArray) -> FloatArray:
+    """Row-wise largest |component|, shape (...,)."""
+    return np.maximum(np.maximum(np.abs(a[..., 0]), np.abs(a[..., 1])), np.abs(a[..., 2]))
+
+
+def scaled(a: FloatArray) -> tuple[FloatArray, FloatArray]:
+    """``(a / m, m)`` with ``m`` the row-wise largest |component| (1 where a row is 0).
+
+    The scaled rows have components in [-1, 1] and a norm in [1, sqrt(3)]
+    (or 0), so their products and squares stay inside the float range.
+    """
+    m = max_abs(a)
+    m = np.where(m > 0.0, m, 1.0)
+    return a / m[..., None], m
+
+
 def norm(a: FloatArray) -> FloatArray:
-    """Row-wise Euclidean norm, shape (...,)."""
-    return np.sqrt(dot(a, a))
+    """Row-wise Euclidean norm, shape (...,); no overflow or underflow of the squares.
+
+    The plain ``sqrt(a . a)`` where the squares are safely inside the float
+    range; rows outside it (and rows of zeros) are recomputed scaled.
+    """
+    with np.errstate(over="ignore", under="ignore"):
+        squares = dot(a, a)
+    if squares.size == 0:
+        return np.sqrt(squares)
+    if squares.max() < _SQUARES_MAX and squares.min() > _SQUARES_MIN:
+        return np.sqrt(squares)
+    out = np.sqrt(squares)
+    redo = ~((squares < _SQUARES_MAX) & (squares > _SQUARES_MIN))
+    rows = a[redo]
+    m = max_abs(rows)
+    safe_m = np.where(m > 0.0, m, 1.0)
+    u = rows / safe_m[..., None]
+    out[redo] = np.sqrt(dot(u, u)) * safe_m
+    return out
 
 
 def select(a: FloatArray, rows: NDArray[np.bool_]) -> FloatArray:

@@ -228,18 +228,103 @@ class DegenerateInterval(_Doc):
     samples: int = Field(description="Number of affected samples.")
 
 
+class OrderComparison(Comparison):
+    """One consumed derivative X^(k) against its reference from X^(k-1)."""
+
+    order: int = Field(description="k: the derivative compared (1 = X').")
+
+
+class BodyDerivatives(_Doc):
+    """The derivatives of one body the analysis consumed, against the trajectory itself."""
+
+    method: str = Field(
+        description=(
+            "How the references were computed: complex_step (Im X^(k-1)(t + ih) / h, h = "
+            "1e-20 T: exact to rounding, for expressions without abs/sign/atan2/cbrt and "
+            "polynomial fits), central_difference (the 5-point stencil at t +- h, t +- 2h, "
+            "h = eps^(1/5) T) or one_sided_difference (5 points inside one spline piece). T "
+            "is the sample's own time scale."
+        )
+    )
+    orders: list[OrderComparison] = Field(
+        description=(
+            "X' .. X'''' (mothership) or X' .. X''' (mav_relative); tolerance 1e-9 plus 10 "
+            "times the stencil's error bound relative to the largest reference."
+        )
+    )
+
+
+class DerivativeChecks(_Doc):
+    """Every input derivative the analysis consumed, and the MAV's v and a, checked."""
+
+    mothership: BodyDerivatives = Field(description="R' to R'''' (GS components).")
+    mav_relative: BodyDerivatives = Field(description="rbar' to rbar''' (Frenet components).")
+    mav_velocity: Comparison = Field(
+        description=(
+            "Direct v against central differences of r(t +- h), r(t +- 2h) (r composed from "
+            "R, R', R'' and rbar there; h = eps^(1/6) T); tolerance 1e-7 plus 10 times the "
+            "stencil's error bound."
+        )
+    )
+    mav_acceleration: Comparison = Field(
+        description="Direct a against the 5-point second difference of the same r values."
+    )
+
+
+class BodyIdentity(_Doc):
+    """An identity checked for every body."""
+
+    mothership: Comparison
+    mav_relative: Comparison
+    mav_transport: Comparison = Field(description="The MAV's GS motion, transport-theorem v, a.")
+    mav_direct: Comparison = Field(description="The MAV's GS motion, direct v, a.")
+
+
+class CurveIdentity(_Doc):
+    """An identity checked for each curve with a Frenet frame."""
+
+    mothership: Comparison
+    mav_relative: Comparison
+
+
+class Identities(_Doc):
+    """Returned fields against each other and against independent jets (tolerance 1e-9)."""
+
+    frenet_serret: CurveIdentity = Field(
+        description=(
+            "T' = s kappa N, N' = -s kappa T + s tau B, B' = -s tau N with the returned s, "
+            "kappa, tau, T, N, B and the primes from jets of the frame."
+        )
+    )
+    speed: BodyIdentity = Field(description="Returned speed against |returned velocity|.")
+    acceleration_components: BodyIdentity = Field(
+        description="hypot(a_T, a_N) against |returned acceleration| (a_T^2 + a_N^2 = |a|^2)."
+    )
+    relative_position: Comparison = Field(
+        description="Returned rho against G^T rbar from the returned G and rbar."
+    )
+    euler_rotation: Comparison = Field(
+        description="R3(psi) R1(theta) R3(phi) from the returned angles against the returned G."
+    )
+    euler_body_rates: Comparison = Field(
+        description=(
+            "The 3-1-3 body rates from the returned angles and rates, and the returned "
+            "euler_body_rates, against angular_velocity_frenet."
+        )
+    )
+
+
 class Consistency(_Doc):
     """The evidence that the numbers are right."""
 
     velocity: Comparison = Field(description="Transport-theorem v against direct v.")
     acceleration: Comparison = Field(description="Transport-theorem a against direct a.")
     angular_velocity: Comparison = Field(description="Euler-rate omega against Darboux omega.")
-    finite_difference: Comparison | None = Field(
-        description=(
-            "Direct v against central differences of the sampled r (error O(h^2)); "
-            "null when the grid is too short for it."
-        )
+    position: Comparison = Field(
+        description="Returned r against the position of the direct path's own jet (exact)."
     )
+    derivatives: DerivativeChecks
+    identities: Identities
     orthonormality: Orthonormality
     tolerance: float | None = Field(description="Relative tolerance of the exact comparisons.")
     consistent: bool = Field(description="Every comparison passed.")

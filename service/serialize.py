@@ -25,7 +25,14 @@ import orjson
 from starlette.responses import Response
 
 from core.fitting import FittedTrajectory
-from core.result import AnalysisResult, Comparison, ConsistencyReport
+from core.result import (
+    AnalysisResult,
+    BodyDerivatives,
+    Comparison,
+    ConsistencyReport,
+    DerivativeChecks,
+    Identities,
+)
 from core.trajectory import FloatArray
 from service.problems import NON_FINITE_RESULT, ApiProblem, FieldError
 
@@ -215,6 +222,38 @@ def _comparison(comparison: Comparison | None) -> dict[str, Any] | None:
     }
 
 
+def _body_derivatives(body: BodyDerivatives) -> dict[str, Any]:
+    return {
+        "method": body.method,
+        "orders": [
+            {"order": k, **(_comparison(c) or {})} for k, c in enumerate(body.orders, start=1)
+        ],
+    }
+
+
+def _derivatives(checks: DerivativeChecks) -> dict[str, Any]:
+    return {
+        "mothership": _body_derivatives(checks.mothership),
+        "mav_relative": _body_derivatives(checks.mav_relative),
+        "mav_velocity": _comparison(checks.mav_velocity),
+        "mav_acceleration": _comparison(checks.mav_acceleration),
+    }
+
+
+def _identities(identities: Identities) -> dict[str, Any]:
+    def group(comparisons: Mapping[str, Comparison]) -> dict[str, Any]:
+        return {name: _comparison(c) for name, c in comparisons.items()}
+
+    return {
+        "frenet_serret": group(identities.frenet_serret),
+        "speed": group(identities.speed),
+        "acceleration_components": group(identities.acceleration_components),
+        "relative_position": _comparison(identities.relative_position),
+        "euler_rotation": _comparison(identities.euler_rotation),
+        "euler_body_rates": _comparison(identities.euler_body_rates),
+    }
+
+
 def consistency_json(report: ConsistencyReport) -> dict[str, Any]:
     """The consistency report as plain JSON values."""
     ortho = report.orthonormality
@@ -222,7 +261,9 @@ def consistency_json(report: ConsistencyReport) -> dict[str, Any]:
         "velocity": _comparison(report.velocity),
         "acceleration": _comparison(report.acceleration),
         "angular_velocity": _comparison(report.angular_velocity),
-        "finite_difference": _comparison(report.finite_difference),
+        "position": _comparison(report.position),
+        "derivatives": _derivatives(report.derivatives),
+        "identities": _identities(report.identities),
         "orthonormality": {
             "max_deviation": _number(ortho.max_deviation),
             "det_min": _number(ortho.det_min),

@@ -8,6 +8,8 @@ import sympy as sp
 from sympy_reference import SympyMav, SympyTrajectory, T, relative_error
 
 from core.analysis import analyze
+from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+from core.expression_trajectory import compile_trajectory
 
 REPORT_R = [T * sp.cos(T), T * sp.sin(2 * T), T]
 REPORT_RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]
@@ -77,9 +79,23 @@ def test_report_example_consistency_report_is_clean(report_result):
     assert report.orthonormality.max_deviation < 1e-14
     assert abs(report.orthonormality.det_min - 1) < 1e-14
     assert report.degenerate == []
-    # Central differences with h = 2 pi / 99 are O(h^2): percent level, not better.
-    fd = report.finite_difference
-    assert fd is not None and fd.passed and 1e-4 < fd.max_rel < 1.0
+    assert report.position.max_rel < 1e-15
+    # Central differences of r at t +- h, t +- 2h, h ~ 1e-3: near 1e-10, within 1e-7.
+    for check in (report.derivatives.mav_velocity, report.derivatives.mav_acceleration):
+        assert check.passed and check.max_rel < 1e-9 and check.tolerance < 3e-7
+    # sympy_reference trajectories have no complex evaluation: the real 5-point stencil.
+    for body in (report.derivatives.mothership, report.derivatives.mav_relative):
+        assert body.method == "central_difference"
+        assert all(c.passed and c.max_rel < 1e-11 and c.samples == 100 for c in body.orders)
+    assert all(c.passed and c.max_rel < 1e-14 for c in report.identities.comparisons())
+
+
+def test_report_example_compiled_derivatives_pass_the_complex_step_to_rounding():
+    ms, mav = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)
+    report = analyze(ms, mav, REPORT_GRID).consistency
+    for body in (report.derivatives.mothership, report.derivatives.mav_relative):
+        assert body.method == "complex_step"
+        assert all(c.passed and c.max_rel < 1e-15 and c.samples == 100 for c in body.orders)
 
 
 def test_report_example_has_no_undefined_value(report_result):

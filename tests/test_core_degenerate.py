@@ -151,11 +151,15 @@ def test_bad_grids_are_rejected_with_the_offending_sample(grid, message):
         analyze(SympyTrajectory(HELIX), SympyTrajectory(RBAR), grid)
 
 
-def test_short_grid_skips_the_finite_difference_check_with_a_warning():
-    result = analyze(SympyTrajectory(HELIX), SympyTrajectory(RBAR), np.array([0.0, 1.0, 2.0]))
-    assert result.consistency.finite_difference is None
-    assert any("Finite-difference" in w for w in result.consistency.warnings)
-    assert result.consistency.consistent
+@pytest.mark.parametrize("n", [1, 2, 3])
+def test_short_grids_keep_every_check(n):
+    # The stencils are taken at t +- h from the trajectory, not from the grid.
+    result = analyze(SympyTrajectory(HELIX), SympyTrajectory(RBAR), np.linspace(0.0, 2.0, n))
+    report = result.consistency
+    assert report.consistent and report.degenerate == []
+    assert report.derivatives.mav_acceleration.samples == n
+    assert report.derivatives.mothership.method == "central_difference"
+    assert all(c.samples == n for c in report.derivatives.mothership.orders)
 
 
 def test_a_chunk_wholly_inside_a_degenerate_stretch_is_not_an_error():

@@ -115,14 +115,29 @@ def test_chunked_analysis_equals_whole_grid_analysis(trajectories, result):
             if dataclasses.is_dataclass(a):
                 a, b = a.speed, b.speed
             assert np.array_equal(np.ma.getdata(a), np.ma.getdata(b)), f.name
-    assert chunked.consistency.velocity == result.consistency.velocity
-    assert chunked.consistency.acceleration == result.consistency.acceleration
+    for name in ("velocity", "acceleration", "position"):
+        _assert_same_comparison(
+            getattr(chunked.consistency, name), getattr(result.consistency, name)
+        )
+    derivatives = zip(
+        chunked.consistency.derivatives.comparisons(),
+        result.consistency.derivatives.comparisons(),
+        strict=True,
+    )
+    for part, whole in derivatives:
+        assert part.samples == whole.samples and part.passed and whole.passed
+
+
+def _assert_same_comparison(part, whole):
+    # The sums of squares are folded in another order: the rms may differ in its last bits.
+    assert dataclasses.replace(part, rms=0.0) == dataclasses.replace(whole, rms=0.0)
+    assert part.rms == pytest.approx(whole.rms, rel=1e-12)
 
 
 def test_streamed_report_equals_the_analysis_report(trajectories, result):
     report = check_consistency(*trajectories, GRID, chunk_size=16)
-    assert report.velocity == result.consistency.velocity
-    assert report.angular_velocity == result.consistency.angular_velocity
+    _assert_same_comparison(report.velocity, result.consistency.velocity)
+    _assert_same_comparison(report.angular_velocity, result.consistency.angular_velocity)
     assert report.orthonormality == result.consistency.orthonormality
     assert report.consistent
 

@@ -83,9 +83,17 @@ def test_consistency_matches_the_core_report(
     assert consistency["tolerance"] == expected.tolerance
     assert consistency["orthonormality"]["passed"] is True
     assert consistency["degenerate"] == []
-    assert set(consistency["finite_difference"]) == {
+    assert set(consistency["position"]) == {
         "max_abs", "max_rel", "rms", "at_time", "tolerance", "passed", "samples",
     }  # fmt: skip
+    derivatives = consistency["derivatives"]
+    assert derivatives["mothership"]["method"] == "complex_step"
+    assert [o["order"] for o in derivatives["mothership"]["orders"]] == [1, 2, 3, 4]
+    assert [o["order"] for o in derivatives["mav_relative"]["orders"]] == [1, 2, 3]
+    assert derivatives["mav_acceleration"]["passed"] is True
+    identities = consistency["identities"]
+    assert set(identities["speed"]) == {"mothership", "mav_relative", "mav_transport", "mav_direct"}
+    assert identities["euler_rotation"]["max_rel"] == expected.identities.euler_rotation.max_rel
 
 
 def test_transport_and_direct_agree_in_the_response(report: dict[str, Any]) -> None:
