@@ -38,7 +38,6 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import NDArray
 
-from core import vec
 from core.trajectory import FloatArray
 
 SPEED_RTOL = 1e-6

@@ -20,7 +20,6 @@ import numpy as np
 
 from core.trajectory import FloatArray
 
-
 _SQUARE_SAFE = 1e-150
 """Below this sin(theta) is treated as 0: its square would underflow."""
 
