@@ -170,3 +170,56 @@ def test_a_chunk_wholly_inside_a_degenerate_stretch_is_not_an_error():
     assert chunks[0].consistency.velocity.samples == 0
     assert chunks[-1].consistency.velocity.samples == 10
     assert np.ma.count_masked(chunks[0].mav.position_gs) == 30
+
+
+SPIRAL = ["exp(t)*cos(t)", "exp(t)*sin(t)", "t"]
+
+
+@pytest.mark.parametrize("stop", [300.0, 360.0, 700.0])
+def test_exponential_spiral_is_judged_sample_by_sample(stop):
+    # The speed spans 300 decades: no sample is a stop, none is straight; the squares
+    # of e^700 overflow, the scaled norms do not.  B tends to k (the curve is planar to
+    # rounding), so the Euler angles become singular: that is genuine.
+    from core.expression_trajectory import compile_trajectory
+
+    t = np.linspace(0.0, stop, 50)
+    result = analyze(compile_trajectory(SPIRAL), compile_trajectory(["cos(t)", "sin(2*t)", "1"]), t)
+    report = result.consistency
+    assert report.consistent
+    reasons = {(i.body, i.reason) for i in report.degenerate}
+    assert reasons <= {("mothership", "euler_singularity")}
+    assert report.velocity.samples == 50 and report.position.samples == 50
+    assert np.ma.count_masked(result.mothership.binormal) == 0
+    _assert_no_nan(result)
+    speed = result.mothership.speed
+    # |R'(0)| = sqrt(3), |R'(t)| -> e^t sqrt(2)
+    assert speed[-1] / speed[0] == pytest.approx(np.exp(stop) * np.sqrt(2 / 3), rel=1e-12)
+
+
+def test_degeneracy_is_invariant_to_units_on_a_spiral_and_an_inflection():
+    t = np.linspace(-1.0, 1.0, 21)
+    cases = [
+        ([T, T**3, T**4 + T], RBAR),
+        ([sp.exp(T) * sp.cos(3 * T), sp.exp(T) * sp.sin(3 * T), T], RBAR),
+    ]
+    for mothership, rbar in cases:
+        base = analyze(SympyTrajectory(mothership), SympyTrajectory(rbar), t)
+        u = T / 3600
+        scaled = analyze(
+            SympyTrajectory([1e-3 * c.subs(T, u) for c in mothership]),
+            SympyTrajectory([1e-3 * c.subs(T, u) for c in rbar]),
+            t * 3600.0,
+        )
+        assert [(i.body, i.reason, i.samples) for i in scaled.consistency.degenerate] == [
+            (i.body, i.reason, i.samples) for i in base.consistency.degenerate
+        ]
+        assert scaled.consistency.consistent and base.consistency.consistent
+
+
+def test_a_near_stop_is_judged_against_the_local_step():
+    # R' = 2 (t - 1e-9): at t = 0 the speed is 2e-9 while it changes by 2 dt per step;
+    # the neighbours, 0.1 away, move normally.
+    curve = SympyTrajectory([(T - sp.Rational(1, 10**9)) ** 2, T**3, T**4])
+    result = analyze(curve, SympyTrajectory(RBAR), np.linspace(-1.0, 1.0, 21))
+    assert _intervals(result, "mothership") == [("zero_speed", 0.0, 0.0, 1)]
+    assert result.consistency.consistent

@@ -5,6 +5,7 @@ from __future__ import annotations
 import os
 
 import numpy as np
+import pytest
 import sympy as sp
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
@@ -55,3 +56,19 @@ def test_transport_and_direct_agree_wherever_the_frame_is_defined(mothership, rb
     assert report.orthonormality.passed
     for value in (result.mav.velocity_transport_gs, result.mav.acceleration_direct_gs):
         assert np.isfinite(np.ma.getdata(value)).all()
+
+
+@pytest.mark.parametrize("exponent", [-300, -160, 0, 160, 300])
+def test_norms_and_frames_are_exact_across_the_float_range(exponent):
+    from core import vec
+    from core.frenet import frenet_state
+
+    scale = 10.0**exponent
+    d1 = np.array([[3.0, 4.0, 0.0], [0.0, 1.0, 1.0]]) * scale
+    d2 = np.array([[0.0, 0.0, 2.0], [-1.0, 0.0, 0.0]]) * scale
+    d3 = np.array([[1.0, 0.0, 0.0], [0.0, -1.0, 0.0]]) * scale
+    assert np.allclose(vec.norm(d1) / scale, [5.0, np.sqrt(2.0)], rtol=1e-15)
+    state = frenet_state(d1, d2, d3)
+    assert np.allclose(state.tangent, [[0.6, 0.8, 0.0], [0.0, 2**-0.5, 2**-0.5]], rtol=1e-15)
+    assert np.allclose(state.curvature * scale, [2.0 / 25.0, 0.5], rtol=1e-14)
+    assert np.all(np.isfinite(state.torsion))
