@@ -7,16 +7,14 @@ never call each other.
 
 from __future__ import annotations
 
-import dataclasses
 from dataclasses import dataclass, field
-from typing import TypeVar
 
 import numpy as np
 
 from core import degeneracy, identities, stencils, vec
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.degeneracy import BoolArray
-from core.direct import FrameJet, direct_kinematics, frame_jet
+from core.direct import direct_kinematics, frame_jet
 from core.euler import body_rates_313, euler_angles_313
 from core.frenet import FrenetState, frenet_state, substitute_benign
 from core.result import (
@@ -39,24 +37,6 @@ _PRODUCT_SAFE = 1e300
 CHECK_SAMPLES = 512
 """Samples per chunk of the derivative checks and the identities (a stride beyond)."""
 
-_Sliceable = TypeVar("_Sliceable")
-
-
-def _every(series: _Sliceable, every: slice) -> _Sliceable:
-    """A result dataclass (or FrameJet) with every series sliced along its sample axis."""
-    if every.step == 1:
-        return series
-    values = {}
-    for f in dataclasses.fields(series):  # type: ignore[arg-type]
-        value = getattr(series, f.name)
-        if dataclasses.is_dataclass(value):
-            values[f.name] = _every(value, every)
-        elif isinstance(series, FrameJet):
-            values[f.name] = value[:, every]  # jets: (K + 1, N, 3)
-        else:
-            values[f.name] = value[every]
-    return type(series)(**values)
-
 
 def masked(values: FloatArray, valid: BoolArray) -> np.ma.MaskedArray:
     """``values`` (shape (N, ...)) masked where not ``valid`` (shape (N,)), data 0 there."""
@@ -71,7 +51,8 @@ def _evaluate(trajectory: Trajectory, t: FloatArray, order: int) -> tuple[FloatA
     """Derivatives (order + 1, N, 3) with non-finite samples zeroed, and the finite mask."""
     with np.errstate(all="ignore"):
         values = np.asarray(trajectory.derivatives(t, order), dtype=np.float64)
-    finite: BoolArray = np.asarray(np.isfinite(values).all(axis=(0, 2)))
+    # all(axis=0).all(axis=1): 3x faster than all(axis=(0, 2)) on (K + 1, N, 3)
+    finite: BoolArray = np.asarray(np.asarray(np.isfinite(values).all(axis=0)).all(axis=1))
     if not finite.all():
         values = np.where(finite[None, :, None], values, 0.0)
     return values, finite
@@ -86,18 +67,17 @@ def _outside(trajectory: Trajectory, t: FloatArray) -> BoolArray:
 
 
 def _classify(
-    d: FloatArray, finite: BoolArray, dt: FloatArray, state: FrenetState
+    norms: list[FloatArray], finite: BoolArray, dt: FloatArray, state: FrenetState
 ) -> tuple[BoolArray, BoolArray]:
     """(moving, curved): where T is defined, and where N and B are too (local tests).
 
-    ``state`` is ``frenet_state(d[1], d[2], d[3])``: the tests reuse its norms.
+    ``norms`` are |X'|, |X''|, ... (each shape (N,)); ``state`` is the curve's
+    :func:`frenet_state`, whose scaled norms the collinearity test reuses.
     """
-    m1, m2, _ = state.scales
-    higher = [vec.norm(x) for x in d[3:]]  # X''' and X'''' when there is one
-    acceleration = m2 * state.scaled_acceleration_norm
-    speed_change = degeneracy.change_over_step([acceleration, *higher], dt)
+    m1, m2 = state.scales
+    speed_change = degeneracy.change_over_step(norms[1:], dt)
     moving = finite & ~degeneracy.zero_speed(state.speed, speed_change, m1)
-    floor = degeneracy.ACCELERATION_RTOL * degeneracy.change_over_step(higher, dt) / m2
+    floor = degeneracy.ACCELERATION_RTOL * degeneracy.change_over_step(norms[2:], dt) / m2
     curved = moving & ~degeneracy.collinear(
         state.scaled_cross_norm, state.scaled_speed, state.scaled_acceleration_norm, floor
     )
@@ -186,22 +166,32 @@ def _derivative_check(
 
 def _identities(
     t: FloatArray,
+    every: slice,
     mothership: CurveKinematics,
     mav_relative: CurveKinematics,
     mav: MavKinematics,
     frame_motion: FrameMotion,
-    mothership_frame: FrameJet,
-    mav_relative_frame: FrameJet,
+    mothership_frame_rate: FloatArray,
+    mav_relative_frame_rate: FloatArray,
 ) -> dict[str, ComparisonAccumulator]:
-    """The identities of :mod:`core.identities` on the returned series, flat by name."""
+    """The identities of :mod:`core.identities` on the returned series, flat by name.
+
+    ``t`` are the times of the samples ``every``; the frame rates Q' are given there.
+    """
     out = {
-        "frenet_serret.mothership": identities.frenet_serret(t, mothership, mothership_frame),
-        "frenet_serret.mav_relative": identities.frenet_serret(t, mav_relative, mav_relative_frame),
-        "relative_position": identities.relative_position(t, mav, mav_relative, frame_motion),
-        "euler_rotation": identities.euler_rotation(t, frame_motion),
-        "euler_body_rates": identities.euler_body_rates(t, frame_motion),
+        "frenet_serret.mothership": identities.frenet_serret(
+            t, mothership, mothership_frame_rate, every
+        ),
+        "frenet_serret.mav_relative": identities.frenet_serret(
+            t, mav_relative, mav_relative_frame_rate, every
+        ),
+        "relative_position": identities.relative_position(
+            t, mav, mav_relative, frame_motion, every
+        ),
+        "euler_rotation": identities.euler_rotation(t, frame_motion, every),
+        "euler_body_rates": identities.euler_body_rates(t, frame_motion, every),
     }
-    speed, components = identities.intrinsic(t, mothership, mav_relative, mav)
+    speed, components = identities.intrinsic(t, mothership, mav_relative, mav, every)
     out.update({f"speed.{body}": value for body, value in speed.items()})
     out.update({f"acceleration_components.{body}": value for body, value in components.items()})
     return out
@@ -261,10 +251,15 @@ def analyze_chunk(
     ms, ms_finite = _evaluate(mothership, t, MOTHERSHIP_ORDER)
     rb, rb_finite = _evaluate(mav, t, MAV_ORDER)
 
-    ms_state = frenet_state(ms[1], ms[2], ms[3])
-    rb_state = frenet_state(rb[1], rb[2], rb[3])
-    ms_moving, ms_frame = _classify(ms, ms_finite, dt, ms_state)
-    rb_moving, rb_curved = _classify(rb, rb_finite, dt, rb_state)
+    ms_norms = [vec.norm(x) for x in ms[1:]]  # |R'| .. |R''''|
+    rb_norms = [vec.norm(x) for x in rb[1:]]
+    # Scale before squaring only where some magnitude is extreme (math.md section 7).
+    ms_scaled = not vec.in_safe_range(*ms_norms)
+    rb_scaled = not vec.in_safe_range(*rb_norms)
+    ms_state = frenet_state(ms[1], ms[2], ms[3], scale=ms_scaled)
+    rb_state = frenet_state(rb[1], rb[2], rb[3], scale=rb_scaled)
+    ms_moving, ms_frame = _classify(ms_norms, ms_finite, dt, ms_state)
+    rb_moving, rb_curved = _classify(rb_norms, rb_finite, dt, rb_state)
     usable = ms_frame & rb_finite  # where the MAV's GS kinematics are defined
 
     # Rotating-frame approach (math.md section 4) on a copy of R's derivatives in
@@ -273,13 +268,13 @@ def analyze_chunk(
         ms_regular, frame = ms, ms_state
     else:
         ms_regular = substitute_benign(ms, ~ms_frame)
-        frame = frenet_state(ms_regular[1], ms_regular[2], ms_regular[3])
+        frame = frenet_state(ms_regular[1], ms_regular[2], ms_regular[3], scale=ms_scaled)
     frame_q = frame.frame_q
-    rotation = darboux_rotation(frame, *ms_regular[1:5])
+    rotation = darboux_rotation(frame, *ms_regular[1:5], scale=ms_scaled)
     transport = transport_kinematics(ms_regular[:3], frame_q, rb[:3], rotation)
 
     # Direct approach (math.md section 5): jets of T, N, B and of r = R + Q rbar.
-    frame_jets = frame_jet(ms_regular, order=2)
+    frame_jets = frame_jet(ms_regular, order=2, scale=ms_scaled)
     direct = direct_kinematics(ms_regular, rb[:3], frame_jets)
 
     # Euler angles (math.md section 6) from the exact G and G' of the frame's jet.
@@ -369,12 +364,13 @@ def analyze_chunk(
     rb_regular = substitute_benign(rb[:, every], ~rb_curved[every])
     checks = _identities(
         ts,
-        _every(mothership_kinematics, every),
-        _every(mav_relative_kinematics, every),
-        _every(mav_kinematics, every),
-        _every(frame_motion, every),
-        _every(frame_jets, every),
-        frame_jet(rb_regular, order=1),
+        every,
+        mothership_kinematics,
+        mav_relative_kinematics,
+        mav_kinematics,
+        frame_motion,
+        q_jet[1][every],
+        frame_jet(rb_regular, order=1, scale=rb_scaled).derivatives_q()[1],
     )
 
     runs = (

@@ -99,7 +99,7 @@ def change_over_step(norms: list[FloatArray], dt: FloatArray) -> FloatArray:
 
 
 def zero_speed(
-    speed: FloatArray, change: FloatArray, largest: FloatArray | None = None
+    speed: FloatArray, change: FloatArray, largest: FloatArray | float | None = None
 ) -> BoolArray:
     """Samples where the speed vanishes against its own change over one step.
 

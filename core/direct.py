@@ -31,7 +31,7 @@ class FrameJet:
         return jets.to_derivatives(stacked)
 
 
-def frame_jet(mothership: FloatArray, order: int) -> FrameJet:
+def frame_jet(mothership: FloatArray, order: int, *, scale: bool = True) -> FrameJet:
     """Jet of order ``order`` of T, N, B.
 
     Parameters
@@ -39,15 +39,19 @@ def frame_jet(mothership: FloatArray, order: int) -> FrameJet:
     mothership : ndarray, shape (order + 3, N, 3)
         R, R', ..., R^(order + 2) in GS components, at samples where the
         frame is defined.
+    scale : bool
+        Unit-scale the jets of X' and X'' first (False only when the norms of
+        the derivatives are known to lie in ``core.vec.SAFE_MIN`` .. ``SAFE_MAX``).
     """
     velocity = jets.from_derivatives(mothership[1 : order + 2])
     acceleration = jets.from_derivatives(mothership[2 : order + 3])
-    tangent = jets.normalize(velocity)
-    # B = (X' x X'') / |X' x X''| is unchanged by positive constant factors of X' and
-    # X'': the cross product is formed from unit-scaled jets so that it cannot overflow.
-    binormal = jets.normalize(
-        jets.cross(jets.unit_scaled(velocity)[0], jets.unit_scaled(acceleration)[0])
-    )
+    # T and B do not change when X' and X'' are multiplied by positive constants: they
+    # are formed from the unit-scaled jets, so that no square or product overflows.
+    if scale:
+        velocity = jets.unit_scaled(velocity)[0]
+        acceleration = jets.unit_scaled(acceleration)[0]
+    tangent = jets.normalize_scaled(velocity)
+    binormal = jets.normalize_scaled(jets.cross(velocity, acceleration))
     normal = jets.cross(binormal, tangent)
     return FrameJet(tangent=tangent, normal=normal, binormal=binormal)
 

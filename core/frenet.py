@@ -60,8 +60,9 @@ class FrenetState:
         kappa = |c| / s^3, tau = (c . X''') / |c|^2.
     tangent, normal, binormal : ndarray, shape (N, 3)
         T, N, B.
-    scales : ndarray, shape (3, N)
-        m_1, m_2, m_3: the largest |component| of X', X'', X''' (1 where 0).
+    scales : tuple of 2 ndarray of shape (N,), or of 2 floats
+        m_1, m_2: the largest |component| of X' and X'' (1 where 0), or 1.0
+        and 1.0 when the state was computed unscaled.
     scaled_speed, scaled_acceleration_norm : ndarray, shape (N,)
         |X'| / m_1 and |X''| / m_2.
     scaled_cross : ndarray, shape (N, 3)
@@ -78,7 +79,7 @@ class FrenetState:
     tangent: FloatArray
     normal: FloatArray
     binormal: FloatArray
-    scales: FloatArray
+    scales: tuple[FloatArray | float, FloatArray | float]
     scaled_speed: FloatArray
     scaled_acceleration_norm: FloatArray
     scaled_cross: FloatArray
@@ -90,13 +91,18 @@ class FrenetState:
         return np.stack([self.tangent, self.normal, self.binormal], axis=-1)
 
 
-def frenet_state(d1: FloatArray, d2: FloatArray, d3: FloatArray) -> FrenetState:
+def frenet_state(
+    d1: FloatArray, d2: FloatArray, d3: FloatArray, *, scale: bool = True
+) -> FrenetState:
     """Frenet frame and intrinsic quantities from the first three derivatives.
 
     Parameters
     ----------
     d1, d2, d3 : ndarray, shape (N, 3)
         X', X'', X''' (finite).
+    scale : bool
+        Work with unit-scaled X' and X'' (False only when their norms are known
+        to lie in ``core.vec.SAFE_MIN`` .. ``SAFE_MAX``: then m_1 = m_2 = 1).
 
     Divisions use a denominator of 1 where it is 0 (X' = 0: T, a_T, a_N and
     kappa are undefined; X' x X'' = 0: N, B and tau are), so every entry is
@@ -104,9 +110,13 @@ def frenet_state(d1: FloatArray, d2: FloatArray, d3: FloatArray) -> FrenetState:
     infinite.  The caller decides where the frame is defined
     (:mod:`core.degeneracy`) and masks the rest.
     """
-    u, m1 = vec.scaled(d1)
-    w, m2 = vec.scaled(d2)
-    z, m3 = vec.scaled(d3)
+    m1: FloatArray | float
+    m2: FloatArray | float
+    if scale:
+        u, m1 = vec.scaled(d1)
+        w, m2 = vec.scaled(d2)
+    else:
+        u, m1, w, m2 = d1, 1.0, d2, 1.0
     u_norm = vec.norm(u)
     w_norm = vec.norm(w)
     c = vec.cross(u, w)
@@ -118,7 +128,7 @@ def frenet_state(d1: FloatArray, d2: FloatArray, d3: FloatArray) -> FrenetState:
     normal = vec.cross(binormal, tangent)
     with np.errstate(over="ignore"):  # near a stop: masked by the caller
         curvature = (m2 / m1) / m1 * (c_norm / safe_u**3)
-        torsion = (m3 / m1) / m2 * (vec.dot(c, z) / safe_c**2)
+        torsion = vec.dot(c, d3) / m1 / m2 / safe_c**2  # c is O(1): c . X''' cannot overflow
     return FrenetState(
         speed=m1 * u_norm,
         tangential_acceleration=m2 * (vec.dot(u, w) / safe_u),
@@ -128,7 +138,7 @@ def frenet_state(d1: FloatArray, d2: FloatArray, d3: FloatArray) -> FrenetState:
         tangent=tangent,
         normal=normal,
         binormal=binormal,
-        scales=np.stack([m1, m2, m3]),
+        scales=(m1, m2),
         scaled_speed=u_norm,
         scaled_acceleration_norm=w_norm,
         scaled_cross=c,

@@ -1,7 +1,7 @@
 """Identities between the returned fields (math.md section 11).
 
 Each check reads the series exactly as the result returns them (masked
-arrays of :mod:`core.result`) and compares them with each other or with
+arrays of :mod:`core.result`, at the samples ``every``) and compares them with each other or with
 jets that neither approach returns, so that a single wrong returned number
 (one field off by 1e-6, a sign, a transpose) cannot pass:
 
@@ -26,7 +26,6 @@ import numpy as np
 
 from core import vec
 from core.consistency import ComparisonAccumulator
-from core.direct import FrameJet
 from core.result import CurveKinematics, FrameMotion, MavKinematics, MotionKinematics
 from core.trajectory import FloatArray
 
@@ -34,23 +33,42 @@ BODIES = ("mothership", "mav_relative", "mav_transport", "mav_direct")
 """The bodies of the speed and acceleration-components identities."""
 
 
-def _data(x: np.ma.MaskedArray) -> FloatArray:
-    return np.asarray(np.ma.getdata(x), dtype=np.float64)
+ALL = slice(None)
 
 
-def _defined(x: np.ma.MaskedArray) -> np.ndarray:
-    """Samples (axis 0) where no component of ``x`` is masked."""
-    mask = np.ma.getmaskarray(x)
-    return ~mask.reshape(mask.shape[0], -1).any(axis=1)
+def _data(x: np.ma.MaskedArray, every: slice) -> FloatArray:
+    """The samples ``every`` of a returned series, as plain floats (a view)."""
+    return np.ma.getdata(x)[every]
+
+
+def _defined(x: np.ma.MaskedArray, every: slice) -> np.ndarray:
+    """Samples ``every`` (axis 0) where no component of ``x`` is masked."""
+    mask = np.ma.getmask(x)
+    if mask is np.ma.nomask:
+        return np.ones(np.ma.getdata(x)[every].shape[0], dtype=bool)
+    rows = np.asarray(mask)[every]
+    return np.asarray(~rows.reshape(rows.shape[0], -1).any(axis=1))
 
 
 def frenet_serret(
-    time: FloatArray, curve: CurveKinematics, frame: FrameJet
+    time: FloatArray, curve: CurveKinematics, frame_rate: FloatArray, every: slice = ALL
 ) -> ComparisonAccumulator:
-    """T', N', B' of the jets against the Frenet-Serret right-hand sides (N, 9)."""
-    derivatives = frame.derivatives_q()[1]  # (N, 3, 3), columns T', N', B'
-    s, kappa, tau = _data(curve.speed), _data(curve.curvature), _data(curve.torsion)
-    tangent, normal, binormal = _data(curve.tangent), _data(curve.normal), _data(curve.binormal)
+    """T', N', B' of the frame's jets against the Frenet-Serret right-hand sides (N, 9).
+
+    ``frame_rate`` is Q' = [T' N' B'] from the jets (shape (N, 3, 3)) at the
+    samples ``every`` of the curve's series (``time`` too).
+    """
+    derivatives = frame_rate
+    s, kappa, tau = (
+        _data(curve.speed, every),
+        _data(curve.curvature, every),
+        _data(curve.torsion, every),
+    )
+    tangent, normal, binormal = (
+        _data(curve.tangent, every),
+        _data(curve.normal, every),
+        _data(curve.binormal, every),
+    )
     s_kappa, s_tau = (s * kappa)[:, None], (s * tau)[:, None]
     right = np.concatenate(
         [s_kappa * normal, -s_kappa * tangent + s_tau * binormal, -s_tau * normal], axis=1
@@ -58,18 +76,22 @@ def frenet_serret(
     left = np.concatenate(
         [derivatives[:, :, 0], derivatives[:, :, 1], derivatives[:, :, 2]], axis=1
     )
-    valid = _defined(curve.torsion) & _defined(curve.normal) & _defined(curve.speed)
+    valid = (
+        _defined(curve.torsion, every)
+        & _defined(curve.normal, every)
+        & _defined(curve.speed, every)
+    )
     accumulator = ComparisonAccumulator()
     accumulator.add(time, right, left, valid)
     return accumulator
 
 
 def _speed(
-    time: FloatArray, speed: np.ma.MaskedArray, velocity: np.ma.MaskedArray
+    time: FloatArray, speed: np.ma.MaskedArray, velocity: np.ma.MaskedArray, every: slice
 ) -> ComparisonAccumulator:
     accumulator = ComparisonAccumulator()
-    valid = _defined(speed) & _defined(velocity)
-    accumulator.add(time, _data(speed), vec.norm(_data(velocity)), valid)
+    valid = _defined(speed, every) & _defined(velocity, every)
+    accumulator.add(time, _data(speed, every), vec.norm(_data(velocity, every)), valid)
     return accumulator
 
 
@@ -78,11 +100,15 @@ def _components(
     tangential: np.ma.MaskedArray,
     normal: np.ma.MaskedArray,
     acceleration: np.ma.MaskedArray,
+    every: slice,
 ) -> ComparisonAccumulator:
     accumulator = ComparisonAccumulator()
-    valid = _defined(tangential) & _defined(normal) & _defined(acceleration)
+    valid = _defined(tangential, every) & _defined(normal, every) & _defined(acceleration, every)
     accumulator.add(
-        time, np.hypot(_data(tangential), _data(normal)), vec.norm(_data(acceleration)), valid
+        time,
+        np.hypot(_data(tangential, every), _data(normal, every)),
+        vec.norm(_data(acceleration, every)),
+        valid,
     )
     return accumulator
 
@@ -92,6 +118,7 @@ def intrinsic(
     mothership: CurveKinematics,
     mav_relative: CurveKinematics,
     mav: MavKinematics,
+    every: slice = ALL,
 ) -> tuple[dict[str, ComparisonAccumulator], dict[str, ComparisonAccumulator]]:
     """(speed, acceleration_components) identities for every body, keyed by :data:`BODIES`."""
     motions: dict[
@@ -110,30 +137,35 @@ def intrinsic(
     speed = {}
     components = {}
     for body, (kinematics, velocity, acceleration) in motions.items():
-        speed[body] = _speed(time, kinematics.speed, velocity)
+        speed[body] = _speed(time, kinematics.speed, velocity, every)
         components[body] = _components(
             time,
             kinematics.tangential_acceleration,
             kinematics.normal_acceleration,
             acceleration,
+            every,
         )
     return speed, components
 
 
 def relative_position(
-    time: FloatArray, mav: MavKinematics, mav_relative: CurveKinematics, frame: FrameMotion
+    time: FloatArray,
+    mav: MavKinematics,
+    mav_relative: CurveKinematics,
+    frame: FrameMotion,
+    every: slice = ALL,
 ) -> ComparisonAccumulator:
     """Returned rho against G^T rbar (returned G and rbar)."""
-    g = _data(frame.rotation_g)
-    rbar = _data(mav_relative.position)
+    g = _data(frame.rotation_g, every)
+    rbar = _data(mav_relative.position, every)
     rho = g[:, 0, :] * rbar[:, 0:1] + g[:, 1, :] * rbar[:, 1:2] + g[:, 2, :] * rbar[:, 2:3]
     valid = (
-        _defined(mav.relative_position_gs)
-        & _defined(frame.rotation_g)
-        & _defined(mav_relative.position)
+        _defined(mav.relative_position_gs, every)
+        & _defined(frame.rotation_g, every)
+        & _defined(mav_relative.position, every)
     )
     accumulator = ComparisonAccumulator()
-    accumulator.add(time, _data(mav.relative_position_gs), rho, valid)
+    accumulator.add(time, _data(mav.relative_position_gs, every), rho, valid)
     return accumulator
 
 
@@ -155,23 +187,35 @@ def rotation_313(phi: FloatArray, theta: FloatArray, psi: FloatArray) -> FloatAr
     return g
 
 
-def euler_rotation(time: FloatArray, frame: FrameMotion) -> ComparisonAccumulator:
+def euler_rotation(
+    time: FloatArray, frame: FrameMotion, every: slice = ALL
+) -> ComparisonAccumulator:
     """G from the returned angles against the returned G, where the angles are regular."""
-    phi, theta, psi = _data(frame.euler_phi), _data(frame.euler_theta), _data(frame.euler_psi)
-    valid = _defined(frame.euler_phi) & _defined(frame.euler_psi) & _defined(frame.rotation_g)
+    phi, theta, psi = (
+        _data(frame.euler_phi, every),
+        _data(frame.euler_theta, every),
+        _data(frame.euler_psi, every),
+    )
+    valid = (
+        _defined(frame.euler_phi, every)
+        & _defined(frame.euler_psi, every)
+        & _defined(frame.rotation_g, every)
+    )
     accumulator = ComparisonAccumulator()
-    accumulator.add(time, rotation_313(phi, theta, psi), _data(frame.rotation_g), valid)
+    accumulator.add(time, rotation_313(phi, theta, psi), _data(frame.rotation_g, every), valid)
     return accumulator
 
 
-def euler_body_rates(time: FloatArray, frame: FrameMotion) -> ComparisonAccumulator:
+def euler_body_rates(
+    time: FloatArray, frame: FrameMotion, every: slice = ALL
+) -> ComparisonAccumulator:
     """Body rates from the returned angles and rates, and the returned ones, against omega_F."""
     phi_rate, theta_rate, psi_rate = (
-        _data(frame.euler_phi_rate),
-        _data(frame.euler_theta_rate),
-        _data(frame.euler_psi_rate),
+        _data(frame.euler_phi_rate, every),
+        _data(frame.euler_theta_rate, every),
+        _data(frame.euler_psi_rate, every),
     )
-    theta, psi = _data(frame.euler_theta), _data(frame.euler_psi)
+    theta, psi = _data(frame.euler_theta, every), _data(frame.euler_psi, every)
     st, ct, sp, cp = np.sin(theta), np.cos(theta), np.sin(psi), np.cos(psi)
     body = np.stack(
         [
@@ -181,13 +225,13 @@ def euler_body_rates(time: FloatArray, frame: FrameMotion) -> ComparisonAccumula
         ],
         axis=-1,
     )
-    omega_frenet = _data(frame.angular_velocity_frenet)
-    value = np.concatenate([body, _data(frame.angular_velocity_euler_frenet)], axis=1)
+    omega_frenet = _data(frame.angular_velocity_frenet, every)
+    value = np.concatenate([body, _data(frame.angular_velocity_euler_frenet, every)], axis=1)
     reference = np.concatenate([omega_frenet, omega_frenet], axis=1)
     valid = (
-        _defined(frame.euler_phi_rate)
-        & _defined(frame.angular_velocity_euler_frenet)
-        & _defined(frame.angular_velocity_frenet)
+        _defined(frame.euler_phi_rate, every)
+        & _defined(frame.angular_velocity_euler_frenet, every)
+        & _defined(frame.angular_velocity_frenet, every)
     )
     accumulator = ComparisonAccumulator()
     accumulator.add(time, value, reference, valid)

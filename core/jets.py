@@ -124,5 +124,9 @@ def normalize(v: FloatArray) -> FloatArray:
     ``v / |v|`` does not change when v is multiplied by a positive constant, so
     it is computed from the unit-scaled jet: nothing overflows.
     """
-    scaled, _ = unit_scaled(v)
-    return scale_vector(reciprocal(sqrt(dot(scaled, scaled))), scaled)
+    return normalize_scaled(unit_scaled(v)[0])
+
+
+def normalize_scaled(v: FloatArray) -> FloatArray:
+    """:func:`normalize` of a jet whose value has components of order 1 (no rescaling)."""
+    return scale_vector(reciprocal(sqrt(dot(v, v))), v)

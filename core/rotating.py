@@ -40,7 +40,13 @@ class FrameRotation:
 
 
 def darboux_rotation(
-    frame: FrenetState, d1: FloatArray, d2: FloatArray, d3: FloatArray, d4: FloatArray
+    frame: FrenetState,
+    d1: FloatArray,
+    d2: FloatArray,
+    d3: FloatArray,
+    d4: FloatArray,
+    *,
+    scale: bool = True,
 ) -> FrameRotation:
     """Closed-form omega and alpha of the Frenet frame of X(t).
 
@@ -50,6 +56,10 @@ def darboux_rotation(
         Frenet state of X built from ``d1, d2, d3``.
     d1, d2, d3, d4 : ndarray, shape (N, 3)
         X', X'', X''', X'''' in GS components.
+    scale : bool
+        Work with unit-scaled X''' and X'''' (False only when the norms of X' to
+        X'''' are known to lie in ``core.vec.SAFE_MIN`` .. ``SAFE_MAX`` and
+        ``frame`` was computed unscaled).
     """
     # Written with the unit-scaled derivatives X^(k) / m_k of the Frenet state, so that
     # no intermediate (|c|^2 with c = X' x X'', s^3, ...) leaves the float range:
@@ -57,9 +67,15 @@ def darboux_rotation(
     s = frame.speed
     s_rate = frame.tangential_acceleration
     tau = frame.torsion
-    m1, m2, m3 = frame.scales
-    u, z = d1 / m1[:, None], d3 / m3[:, None]
-    y, m4 = vec.scaled(d4)
+    m1, m2 = frame.scales
+    m3: FloatArray | float
+    m4: FloatArray | float
+    if scale:
+        z, m3 = vec.scaled(d3)
+        y, m4 = vec.scaled(d4)
+    else:
+        z, m3, y, m4 = d3, 1.0, d4, 1.0
+    u = d1 / m1[:, None] if isinstance(m1, np.ndarray) else d1
     ch, ch_norm = frame.scaled_cross, frame.scaled_cross_norm
     u_norm = s / m1
     cz = vec.cross(u, z)

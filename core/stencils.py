@@ -43,8 +43,8 @@ SECOND_DERIVATIVE_STEP = EPS ** (1 / 6)
 """h / T of the stencils of r, which also give the second derivative (eps / h^2 rounding)."""
 EVALUATION_ULPS = 16.0
 """Assumed rounding of one evaluation of a trajectory, in units of eps times its magnitude."""
-SPLINE_PIECE_FRACTION = 0.1
-"""A one-sided stencil spans at most 4 h = 0.4 of its spline piece."""
+SPLINE_PIECE_FRACTION = 0.09
+"""h of a one-sided stencil in a spline piece: its 5 h span at most 0.45 of the piece."""
 
 ComplexEvaluator = Callable[[np.ndarray, int], np.ndarray]
 """Complex times (N,) and an order K to values (K + 1, N, 3) of X .. X^(K)."""
@@ -174,7 +174,7 @@ def complex_evaluator(trajectory: Trajectory) -> ComplexEvaluator | None:
     return _expression_evaluator(trajectory) or _polynomial_evaluator(trajectory)
 
 
-def _spline_knots(trajectory: Trajectory) -> FloatArray | None:
+def spline_knots(trajectory: Trajectory) -> FloatArray | None:
     """The distinct knots of a spline fit, sorted; None for anything else."""
     chains = getattr(trajectory, "_derivatives", None)
     if chains is None or not all(hasattr(chain[0], "spline") for chain in chains):
@@ -188,7 +188,7 @@ def _spline_knots(trajectory: Trajectory) -> FloatArray | None:
 
 def _finite_rows(values: np.ndarray) -> np.ndarray:
     """(K, N, 3) -> (N,): every entry of the sample finite."""
-    return np.asarray(np.isfinite(values).all(axis=(0, 2)))
+    return np.asarray(np.isfinite(values).all(axis=0).all(axis=1))
 
 
 def derivative_reference(
@@ -213,7 +213,7 @@ def derivative_reference(
         reference = _complex_step(evaluator, t, order, scale, own_scale)
         if reference is not None:
             return reference
-    knots = _spline_knots(trajectory)
+    knots = spline_knots(trajectory)
     if knots is not None:
         return _one_sided(trajectory, t, consumed, scale, knots, own_scale)
     return _central(trajectory, t, order, scale, own_scale)
@@ -271,6 +271,22 @@ def _central(
     return Reference("central_difference", derivatives, bound, valid, own_scale)
 
 
+def _piece_step(t: FloatArray, h: FloatArray, knots: FloatArray) -> FloatArray:
+    """Signed steps (N,) that keep t + j step, j <= 5, inside the spline piece of t.
+
+    A spline is right-continuous at its knots: its piece at t is [k_i, k_i+1).
+    The stencil goes forward from the first half of a piece (and outside the
+    knots), backward from the second half, with h at most 0.09 of the piece.
+    """
+    index = np.clip(np.searchsorted(knots, t, side="right"), 1, max(knots.size - 1, 1))
+    lo = knots[index - 1] if knots.size > 1 else t - 1.0
+    hi = knots[index] if knots.size > 1 else t + 1.0
+    inside = (t >= lo) & (t < hi)
+    width = np.where(inside, hi - lo, np.inf)
+    h = _power_of_two(np.minimum(h, SPLINE_PIECE_FRACTION * width))
+    return np.where(inside & (hi - t < t - lo), -h, h)
+
+
 _FORWARD = np.array([-25.0, 48.0, -36.0, 16.0, -3.0]) / 12.0
 """f'(t) h = sum_j c_j f(t + j h), j = 0 .. 4; exact for polynomials of degree 4."""
 
@@ -284,16 +300,8 @@ def _one_sided(
     own_scale: FloatArray,
 ) -> Reference:
     order = consumed.shape[0] - 1
-    # The piece [k_i, k_i+1) holding t (a spline is right-continuous at its knots).
-    index = np.clip(np.searchsorted(knots, t, side="right"), 1, max(knots.size - 1, 1))
-    lo = knots[index - 1] if knots.size > 1 else t - 1.0
-    hi = knots[index] if knots.size > 1 else t + 1.0
-    inside = (t >= lo) & (t < hi)
-    width = np.where(inside, hi - lo, np.inf)
-    h = _power_of_two(np.minimum(CENTRAL_STEP * scale, SPLINE_PIECE_FRACTION * width))
-    # Forward from the start of a piece (and outside the knots); backward from its end.
-    direction = np.where(inside & (hi - t < t - lo), -1.0, 1.0)
-    step = direction * h
+    step = _piece_step(t, CENTRAL_STEP * scale, knots)
+    h = np.abs(step)
     offsets = np.arange(5.0)
     values = _stencil_values(trajectory, t[None, :] + offsets[:, None] * step[None, :], order - 1)
     with np.errstate(all="ignore"):
@@ -351,6 +359,9 @@ def motion_reference(
 ) -> MotionReference:
     """v and a of the MAV from r evaluated at t +- h, t +- 2h.
 
+    Where a body is a spline (whose higher derivatives jump at its knots),
+    one-sided stencils on t, t +- h, ..., t +- 5h inside one piece instead.
+
     Parameters
     ----------
     mothership, mav : Trajectory
@@ -360,12 +371,13 @@ def motion_reference(
     scale : ndarray, shape (N,)
         Time scale of r at each sample; ``h = eps^(1/6) scale``.
     """
-    h = _power_of_two(SECOND_DERIVATIVE_STEP * scale)
+    knots = [k for k in (spline_knots(mothership), spline_knots(mav)) if k is not None]
+    h = SECOND_DERIVATIVE_STEP * scale
+    if knots:
+        return _one_sided_motion(mothership, mav, t, position, h, np.unique(np.concatenate(knots)))
+    h = _power_of_two(h)
     offsets = np.array([-2.0, -1.0, 1.0, 2.0])
-    times = t[None, :] + offsets[:, None] * h[None, :]
-    ms = _stencil_values(mothership, times, 2)  # (4, 3, N, 3)
-    rb = _stencil_values(mav, times, 0)[:, 0]  # (4, N, 3)
-    m2, m1, p1, p2 = position_from_inputs(np.moveaxis(ms, 1, 0), rb)
+    m2, m1, p1, p2 = _positions(mothership, mav, t[None, :] + offsets[:, None] * h[None, :])
     h1 = h[:, None]
     with np.errstate(all="ignore"):
         v3 = (p1 - m1) / (2.0 * h1)
@@ -378,14 +390,57 @@ def motion_reference(
         acceleration_bound = (64.0 / 12.0) * rounding / h**2 + vec.norm(
             a5 - a3
         ) * SECOND_DERIVATIVE_STEP**2
-    stacked = np.stack([m2, m1, p1, p2, v5, a5])
-    valid = np.asarray(np.isfinite(stacked).all(axis=(0, 2)))
-    velocity_bound = np.where(valid, velocity_bound, 0.0)
-    acceleration_bound = np.where(valid, acceleration_bound, 0.0)
+    return _motion(np.stack([m2, m1, p1, p2]), v5, a5, velocity_bound, acceleration_bound)
+
+
+def _positions(mothership: Trajectory, mav: Trajectory, times: FloatArray) -> FloatArray:
+    """r at the stencil times (J, N): shape (J, N, 3)."""
+    ms = _stencil_values(mothership, times, 2)  # (J, 3, N, 3)
+    rb = _stencil_values(mav, times, 0)[:, 0]  # (J, N, 3)
+    return position_from_inputs(np.moveaxis(ms, 1, 0), rb)
+
+
+def _motion(
+    values: FloatArray,
+    velocity: FloatArray,
+    acceleration: FloatArray,
+    velocity_bound: FloatArray,
+    acceleration_bound: FloatArray,
+) -> MotionReference:
+    stacked = np.concatenate([values, velocity[None], acceleration[None]])
+    valid = np.asarray(np.isfinite(stacked).all(axis=0).all(axis=1))
     return MotionReference(
-        velocity=np.where(valid[:, None], v5, 0.0),
-        velocity_bound=velocity_bound,
-        acceleration=np.where(valid[:, None], a5, 0.0),
-        acceleration_bound=acceleration_bound,
+        velocity=np.where(valid[:, None], velocity, 0.0),
+        velocity_bound=np.where(valid, velocity_bound, 0.0),
+        acceleration=np.where(valid[:, None], acceleration, 0.0),
+        acceleration_bound=np.where(valid, acceleration_bound, 0.0),
         valid=valid,
     )
+
+
+_FORWARD_SECOND = np.array([45.0, -154.0, 214.0, -156.0, 61.0, -10.0]) / 12.0
+"""f''(t) h^2 = sum_j c_j f(t + j h), j = 0 .. 5; error O(h^4)."""
+
+
+def _one_sided_motion(
+    mothership: Trajectory,
+    mav: Trajectory,
+    t: FloatArray,
+    position: FloatArray,
+    h: FloatArray,
+    knots: FloatArray,
+) -> MotionReference:
+    step = _piece_step(t, h, knots)
+    offsets = np.arange(1.0, 6.0)
+    values = np.concatenate(
+        [position[None], _positions(mothership, mav, t[None, :] + offsets[:, None] * step[None, :])]
+    )
+    hh = np.abs(step)
+    with np.errstate(all="ignore"):
+        velocity = np.tensordot(_FORWARD, values[:5], axes=1) / step[:, None]
+        acceleration = np.tensordot(_FORWARD_SECOND, values, axes=1) / (hh**2)[:, None]
+        magnitude = np.maximum.reduce([vec.norm(v) for v in values])
+        rounding = EVALUATION_ULPS * EPS * magnitude
+        velocity_bound = (128.0 / 12.0) * rounding / hh
+        acceleration_bound = (640.0 / 12.0) * rounding / hh**2
+    return _motion(values[1:], velocity, acceleration, velocity_bound, acceleration_bound)

@@ -79,6 +79,24 @@ def norm(a: FloatArray) -> FloatArray:
     return out
 
 
+SAFE_MIN, SAFE_MAX = 1e-60, 1e60
+"""Norms in this range multiply, up to five at a time, without leaving the float range."""
+
+
+def in_safe_range(*norms: FloatArray) -> bool:
+    """Every nonzero entry of every array of norms lies in [SAFE_MIN, SAFE_MAX].
+
+    Formulas whose terms are products of at most five such norms may then be
+    evaluated unscaled; otherwise callers scale (:func:`scaled`).
+    """
+    for n in norms:
+        if n.size and not (
+            n.max() <= SAFE_MAX and np.min(n, where=n > 0.0, initial=np.inf) >= SAFE_MIN
+        ):
+            return False
+    return True
+
+
 def select(a: FloatArray, rows: NDArray[np.bool_]) -> FloatArray:
     """``a[rows]``, without the copy when every row is selected."""
     return a if rows.all() else a[rows]

@@ -207,8 +207,8 @@ def _curve_field(body: int, field: str, factor: float = 1.0 + 1e-6) -> Patch:
 def _torsion_sign_in_use() -> Patch:
     original = core.chunk.darboux_rotation
 
-    def rotation(frame, *derivatives):  # type: ignore[no-untyped-def]
-        return original(dataclasses.replace(frame, torsion=-frame.torsion), *derivatives)
+    def rotation(frame, *derivatives, **options):  # type: ignore[no-untyped-def]
+        return original(dataclasses.replace(frame, torsion=-frame.torsion), *derivatives, **options)
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
         monkeypatch.setattr(core.chunk, "darboux_rotation", rotation)
@@ -225,8 +225,8 @@ def _wrong_alpha(kind: str) -> Patch:
     """
     original = core.chunk.darboux_rotation
 
-    def rotation(frame, *derivatives):  # type: ignore[no-untyped-def]
-        right = original(frame, *derivatives)
+    def rotation(frame, *derivatives, **options):  # type: ignore[no-untyped-def]
+        right = original(frame, *derivatives, **options)
         if kind == "binormal term dropped":
             b = frame.binormal
             alpha = right.alpha_gs - vec.dot(right.alpha_gs, b)[:, None] * b

@@ -1,0 +1,59 @@
+"""The derivative checks on fitted data: the method each kind of fit gets, and its power."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from core import analyze, fit_polynomial, fit_spline
+from core.columnar import validate_samples
+
+DATA_T = np.linspace(0.0, 2.0 * np.pi, 60)
+R = np.stack([DATA_T * np.cos(DATA_T), DATA_T * np.sin(2 * DATA_T), DATA_T], -1)
+RBAR = np.stack([np.cos(DATA_T), np.sin(2 * DATA_T), np.cos(2 * DATA_T)], -1)
+OFF_GRID = np.linspace(0.0, 2.0 * np.pi, 97)
+
+
+def _fits(kind: str):  # type: ignore[no-untyped-def]
+    ms, rb = validate_samples(DATA_T, R), validate_samples(DATA_T, RBAR)
+    if kind == "polynomial":
+        return fit_polynomial(ms, [8, 8, 1]), fit_polynomial(rb, 8)
+    degree = 5 if kind == "quintic spline" else 3
+    return fit_spline(ms, degree=degree), fit_spline(rb, degree=degree)
+
+
+METHOD = {
+    "polynomial": "complex_step",
+    "quintic spline": "one_sided_difference",
+    "cubic spline": "one_sided_difference",
+}
+
+
+@pytest.mark.parametrize("kind", METHOD)
+@pytest.mark.parametrize("grid", [DATA_T, OFF_GRID], ids=["on the knots", "between"])
+def test_fitted_bodies_pass_their_derivative_checks(kind, grid):
+    report = analyze(*_fits(kind), grid).consistency
+    assert report.consistent
+    for body in (report.derivatives.mothership, report.derivatives.mav_relative):
+        assert body.method == METHOD[kind]
+        assert all(c.samples == grid.size for c in body.orders)
+    motion = report.derivatives
+    assert motion.mav_velocity.max_rel < 1e-7 and motion.mav_acceleration.max_rel < 1e-6
+
+
+@pytest.mark.parametrize("kind", METHOD)
+@pytest.mark.parametrize("order", [1, 2, 3])
+def test_a_fitted_derivative_one_percent_off_is_caught(kind, order, monkeypatch):
+    mothership, mav = _fits(kind)
+    right = type(mothership).derivatives.__get__(mothership)
+
+    def derivatives(t, k):  # type: ignore[no-untyped-def]
+        out = right(t, k)
+        if k >= order:
+            out[order] *= 1.01
+        return out
+
+    monkeypatch.setattr(mothership, "derivatives", derivatives)
+    report = analyze(mothership, mav, OFF_GRID).consistency
+    assert not report.consistent
+    assert not report.derivatives.mothership.orders[order - 1].passed
