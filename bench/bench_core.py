@@ -90,6 +90,9 @@ def peak_rss_mib_of_streamed_run(n: int) -> float:
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max-exponent", type=int, default=6)
+    parser.add_argument(
+        "--repeats", type=int, default=5, help="repeats of core warm up to N = 10^4 (best taken)"
+    )
     args = parser.parse_args()
     print(
         f"{'N':>9} {'core warm':>11} {'core cold':>11} {'sympy way':>11} "
@@ -97,7 +100,7 @@ def main() -> None:
     )
     for exponent in range(2, min(args.max_exponent, 6) + 1):
         n = 10**exponent
-        repeats = 5 if n <= 10**4 else 2
+        repeats = args.repeats if n <= 10**4 else 2
         warm = best_of(repeats, core_warm, n)
         cold = best_of(2, core_cold, n)
         reference = best_of(1, sympy_way, n)

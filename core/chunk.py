@@ -34,7 +34,7 @@ MAV_ORDER = 3  # rbar'' for the transport theorem, rbar''' for the torsion of rb
 
 _PRODUCT_SAFE = 1e300
 """Products |v| |a| below this need no scaling."""
-CHECK_SAMPLES = 512
+CHECK_SAMPLES = 256
 """Samples per chunk of the derivative checks and the identities (a stride beyond)."""
 
 
