@@ -354,3 +354,15 @@ def test_an_injected_error_makes_the_report_inconsistent(
     report = _report(case)
     assert not report.consistent, f"{error} passed on the {case}"
     assert _failed(report)
+
+
+@pytest.mark.parametrize("n", [1, 2, 5, 1000, 40_000])
+@pytest.mark.parametrize("error", ["R^(4) 1 % off", "rbar^(2) 1 % off"])
+def test_a_one_percent_input_error_fails_at_any_grid_size(n, error, monkeypatch):
+    # The stencils' h comes from each sample's own time scale, not from the grid;
+    # 40 000 samples are two chunks, each checked on a strided subset.
+    ERRORS[error](monkeypatch)
+    mothership, mav, _ = CASES["report example"]
+    t = np.linspace(0.1, 2.0 * np.pi, n)
+    report = analyze(compile_trajectory(mothership), compile_trajectory(mav), t).consistency
+    assert not report.consistent
