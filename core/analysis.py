@@ -122,6 +122,7 @@ class _ReportBuilder:
     frames: OrthonormalityAccumulator = dataclasses.field(default_factory=OrthonormalityAccumulator)
     runs: list[degeneracy.Run] = dataclasses.field(default_factory=list)
     usable: int = 0
+    unsmooth: int = 0
 
     def add(self, chunk: ChunkOutput) -> None:
         self.velocity.merge(chunk.velocity)
@@ -144,6 +145,7 @@ class _ReportBuilder:
         self.frames.merge(chunk.orthonormality)
         self.runs.extend(chunk.runs)
         self.usable += chunk.usable_samples
+        self.unsmooth += chunk.unsmooth_samples
 
     def _derivative_checks(self) -> DerivativeChecks:
         bodies = {
@@ -230,6 +232,11 @@ class _ReportBuilder:
 
     def _warnings(self, intervals: list[DegenerateInterval]) -> list[str]:
         warnings = []
+        if self.unsmooth:
+            warnings.append(
+                f"{self.unsmooth} sample checks left out of the derivative checks: a "
+                "trajectory is not smooth within t +- 2h there (a kink of abs or sign)."
+            )
         if self.angular.count == 0:
             warnings.append(
                 "Euler-rate angular velocity not compared: the 3-1-3 angles are singular "

@@ -148,6 +148,7 @@ class DerivativeAccumulators:
 
     method: str
     orders: list[ComparisonAccumulator]
+    unsmooth: int = 0
 
 
 def _derivative_check(
@@ -161,7 +162,8 @@ def _derivative_check(
         accumulator = ComparisonAccumulator()
         accumulator.add(t, d[k], reference.derivatives[k - 1], valid, bound=reference.bound[k - 1])
         orders.append(accumulator)
-    return DerivativeAccumulators(reference.method, orders), reference.scale
+    unsmooth = int((finite & ~reference.valid).sum()) if reference.unsmooth else 0
+    return DerivativeAccumulators(reference.method, orders, unsmooth), reference.scale
 
 
 def _identities(
@@ -219,6 +221,8 @@ class ChunkOutput:
     orthonormality: OrthonormalityAccumulator
     usable_samples: int
     runs: list[degeneracy.Run] = field(default_factory=list)
+    unsmooth_samples: int = 0
+    """Samples left out of a stencil check: not smooth within t +- 2h."""
 
     def result(self, report: ConsistencyReport) -> AnalysisResult:
         """This chunk's series with the given report."""
@@ -401,4 +405,7 @@ def analyze_chunk(
         orthonormality=orthonormality,
         usable_samples=int(usable.sum()),
         runs=runs,
+        unsmooth_samples=ms_derivatives.unsmooth
+        + rb_derivatives.unsmooth
+        + (0 if motion.rough is None else int((usable[every] & motion.rough).sum())),
     )

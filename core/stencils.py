@@ -43,6 +43,9 @@ SECOND_DERIVATIVE_STEP = EPS ** (1 / 6)
 """h / T of the stencils of r, which also give the second derivative (eps / h^2 rounding)."""
 EVALUATION_ULPS = 16.0
 """Assumed rounding of one evaluation of a trajectory, in units of eps times its magnitude."""
+ROUGH_RTOL = 1e-3
+"""Central differences at h and 2h further apart than this (relative) mean a kink there:
+smooth functions give about (h / T)^2 = 5e-7."""
 SPLINE_PIECE_FRACTION = 0.09
 """h of a one-sided stencil in a spline piece: its 5 h span at most 0.45 of the piece."""
 
@@ -83,6 +86,9 @@ class Reference:
         Where every stencil value was finite.
     scale : ndarray, shape (N,)
         The body's own time scale (:func:`time_scale`; inf where it has none).
+    unsmooth : int
+        Samples left out because the trajectory is not smooth within the
+        stencil (its two Richardson levels disagree: a kink of abs or sign).
     """
 
     method: str
@@ -90,6 +96,7 @@ class Reference:
     bound: FloatArray
     valid: np.ndarray
     scale: FloatArray
+    unsmooth: int = 0
 
 
 def time_scale(derivatives: FloatArray) -> FloatArray:
@@ -265,10 +272,16 @@ def _central(
         # |d1 - d2| / 3 ~ h^2 |f'''| / 6 is the error of d1; the stencil's is smaller
         # by about (h / T)^2 for a function of time scale T.
         truncation = vec.norm(d1 - d2) / 3.0 * CENTRAL_STEP**2
-    valid = _finite_rows(values.reshape(-1, t.shape[0], 3)) & _finite_rows(derivatives)
+        # A kink within t +- 2h (abs, sign) makes the two levels disagree at first order.
+        rough = (
+            truncation / CENTRAL_STEP**2 > ROUGH_RTOL * vec.norm(derivatives) + 10.0 * rounding
+        ).any(axis=0)
+    finite = _finite_rows(values.reshape(-1, t.shape[0], 3)) & _finite_rows(derivatives)
+    valid = finite & ~rough
     derivatives = np.where(valid[None, :, None], derivatives, 0.0)
     bound = np.where(valid[None, :], rounding + truncation, 0.0)
-    return Reference("central_difference", derivatives, bound, valid, own_scale)
+    unsmooth = int((finite & rough).sum())
+    return Reference("central_difference", derivatives, bound, valid, own_scale, unsmooth)
 
 
 def _piece_step(t: FloatArray, h: FloatArray, knots: FloatArray) -> FloatArray:
@@ -348,6 +361,8 @@ class MotionReference:
     acceleration: FloatArray
     acceleration_bound: FloatArray
     valid: np.ndarray
+    rough: np.ndarray | None = None
+    """Where the stencil was finite but not smooth (left out of ``valid``)."""
 
 
 def motion_reference(
@@ -390,7 +405,10 @@ def motion_reference(
         acceleration_bound = (64.0 / 12.0) * rounding / h**2 + vec.norm(
             a5 - a3
         ) * SECOND_DERIVATIVE_STEP**2
-    return _motion(np.stack([m2, m1, p1, p2]), v5, a5, velocity_bound, acceleration_bound)
+        rough = (vec.norm(v5 - v3) > ROUGH_RTOL * vec.norm(v5) + 10.0 * rounding / h) | (
+            vec.norm(a5 - a3) > ROUGH_RTOL * vec.norm(a5) + 100.0 * rounding / h**2
+        )
+    return _motion(np.stack([m2, m1, p1, p2]), v5, a5, velocity_bound, acceleration_bound, rough)
 
 
 def _positions(mothership: Trajectory, mav: Trajectory, times: FloatArray) -> FloatArray:
@@ -406,15 +424,18 @@ def _motion(
     acceleration: FloatArray,
     velocity_bound: FloatArray,
     acceleration_bound: FloatArray,
+    rough: np.ndarray | None = None,
 ) -> MotionReference:
     stacked = np.concatenate([values, velocity[None], acceleration[None]])
-    valid = np.asarray(np.isfinite(stacked).all(axis=0).all(axis=1))
+    finite = np.asarray(np.isfinite(stacked).all(axis=0).all(axis=1))
+    valid = finite if rough is None else finite & ~rough
     return MotionReference(
         velocity=np.where(valid[:, None], velocity, 0.0),
         velocity_bound=np.where(valid, velocity_bound, 0.0),
         acceleration=np.where(valid[:, None], acceleration, 0.0),
         acceleration_bound=np.where(valid, acceleration_bound, 0.0),
         valid=valid,
+        rough=None if rough is None else finite & rough,
     )
 
 

@@ -57,3 +57,17 @@ def test_a_fitted_derivative_one_percent_off_is_caught(kind, order, monkeypatch)
     report = analyze(mothership, mav, OFF_GRID).consistency
     assert not report.consistent
     assert not report.derivatives.mothership.orders[order - 1].passed
+
+
+def test_a_kink_inside_a_stencil_is_left_out_with_a_warning_not_failed():
+    # abs() is not analytic: real stencils; the sample at t = 3 is 1e-4 from the kink,
+    # inside t +- 2h, where the two Richardson levels disagree at first order.
+    from core.examples import REPORT_MAV
+    from core.expression_trajectory import compile_trajectory
+
+    mothership = compile_trajectory(["t*cos(t)", "abs(t - 3.0001)*t", "t"])
+    report = analyze(mothership, compile_trajectory(REPORT_MAV), np.linspace(0, 6, 61)).consistency
+    assert report.consistent
+    assert report.derivatives.mothership.method == "central_difference"
+    assert report.derivatives.mothership.orders[0].samples == 60
+    assert any("not smooth" in w for w in report.warnings)
