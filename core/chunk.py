@@ -75,9 +75,9 @@ def _classify(
     :func:`frenet_state`, whose scaled norms the collinearity test reuses.
     """
     m1, m2 = state.scales
-    speed_change = degeneracy.change_over_step(norms[1:], dt)
+    speed_change = degeneracy.change_over_step(norms[1:2], dt)  # |X''| dt
     moving = finite & ~degeneracy.zero_speed(state.speed, speed_change, m1)
-    floor = degeneracy.ACCELERATION_RTOL * degeneracy.change_over_step(norms[2:], dt) / m2
+    floor = degeneracy.ACCELERATION_RTOL * degeneracy.change_over_step(norms[2:3], dt) / m2
     curved = moving & ~degeneracy.collinear(
         state.scaled_cross_norm, state.scaled_speed, state.scaled_acceleration_norm, floor
     )

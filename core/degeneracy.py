@@ -1,21 +1,21 @@
 """Where a Frenet frame or an Euler angle is undefined (math.md section 7).
 
 Every decision is local and scale-free: it compares a sample's own
-magnitudes with each other over the local time step ``dt`` (the larger
+magnitudes with each other over the local time step ``dt`` (the smaller
 spacing to the sample's neighbours on the grid), so it is invariant to the
 units of length and of time, and a curve whose speed spans many decades
 (an exponential spiral) is judged sample by sample.
 
-- Zero speed: ``|X'| <= SPEED_RTOL * v_loc`` with the local speed scale
-  ``v_loc = max(|X''| dt, |X'''| dt^2 / 2, |X''''| dt^3 / 6)`` (the change of
-  X' over one step, from the derivatives that are available): a speed that
-  changes by a million times its size within one step is a stop at this
-  grid's resolution.  An exact 0 is always a stop; a single sample
-  (no step) is a stop only at exactly 0.
+- Zero speed: ``|X'| <= SPEED_RTOL * |X''| dt`` (the first-order change of
+  X' over one step): a speed that changes by a million times its size
+  within one step is a stop at this grid's resolution.  An exact 0 is
+  always a stop; a single sample (no step) is a stop only at exactly 0.
+  (Higher Taylor terms are left out: over a long irregular step they grow
+  as dt^k and would call a regular sample a stop.)
 - Zero curvature: the sine of the angle between X' and X'',
   ``|X' x X''| / (|X'| |X''|)``, is at most ``SINE_TOL`` (1 mrad, as SPICE
   uses for two-vector frames), with ``|X''|`` floored at
-  ``ACCELERATION_RTOL * a_loc``, ``a_loc = max(|X'''| dt, |X''''| dt^2 / 2)``,
+  ``ACCELERATION_RTOL * |X'''| dt``,
   so that an acceleration negligible against its own change over a step
   counts as zero (a cubic's inflection included).
 - Euler singularity: ``sin(theta) <= EULER_SINE_TOL`` (B within 1 mrad of +-k),
@@ -52,7 +52,7 @@ BoolArray = NDArray[np.bool_]
 def local_step(
     t: FloatArray, before: float | None = None, after: float | None = None
 ) -> FloatArray:
-    """The local time step at each sample: the larger spacing to its neighbours.
+    """The local time step at each sample: the smaller spacing to its neighbours.
 
     Parameters
     ----------
@@ -72,9 +72,10 @@ def local_step(
         ([before] if before is not None else [], t, [after] if after is not None else [])
     )
     step = np.diff(full)
-    left = np.concatenate(([0.0], step))
-    right = np.concatenate((step, [0.0]))
-    dt = np.maximum(left, right)
+    left = np.concatenate(([np.inf], step))
+    right = np.concatenate((step, [np.inf]))
+    dt = np.minimum(left, right)
+    dt = np.where(np.isfinite(dt), dt, 0.0)
     first = 1 if before is not None else 0
     return dt[first : first + t.size]
 

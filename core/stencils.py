@@ -337,19 +337,19 @@ def position_from_inputs(mothership: FloatArray, rbar: FloatArray) -> FloatArray
     A third composition, sharing neither the transport theorem's nor the
     direct path's code.  Shapes: mothership (3, ..., 3), rbar (..., 3).
     """
-    u, _ = vec.scaled(mothership[1])
-    w, _ = vec.scaled(mothership[2])
-    with np.errstate(all="ignore"):
+    with np.errstate(all="ignore"):  # stencil times where a body is not finite: left out
+        u, _ = vec.scaled(mothership[1])
+        w, _ = vec.scaled(mothership[2])
         tangent = u / vec.norm(u)[..., None]
         c = vec.cross(u, w)
         binormal = c / vec.norm(c)[..., None]
-    normal = vec.cross(binormal, tangent)
-    return (
-        mothership[0]
-        + rbar[..., 0:1] * tangent
-        + rbar[..., 1:2] * normal
-        + rbar[..., 2:3] * binormal
-    )
+        normal = vec.cross(binormal, tangent)
+        return (
+            mothership[0]
+            + rbar[..., 0:1] * tangent
+            + rbar[..., 1:2] * normal
+            + rbar[..., 2:3] * binormal
+        )
 
 
 @dataclass(frozen=True)
