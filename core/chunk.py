@@ -243,12 +243,15 @@ def analyze_chunk(
     dt: FloatArray | None = None,
     *,
     offset: int = 0,
+    checks: bool = True,
 ) -> ChunkOutput:
     """Every series of math.md on the times ``t`` (shape (N,)).
 
     ``dt`` is the local grid step at each sample (:func:`core.degeneracy.local_step`
     of the whole grid; None: ``t`` is the whole grid); ``offset`` is the index
-    of ``t[0]`` in the whole grid (for the reported runs).
+    of ``t[0]`` in the whole grid (for the reported runs).  ``checks=False``
+    leaves out the report's stencil checks and identities (they evaluate the
+    trajectories at other times): for callers that want the series only.
     """
     if dt is None:
         dt = degeneracy.local_step(t)
@@ -330,52 +333,64 @@ def analyze_chunk(
     orthonormality = OrthonormalityAccumulator()
     orthonormality.add(frame_q, ms_frame)
 
-    # The checks that evaluate the trajectories again, and the identities, run on
-    # every sample of a chunk of up to CHECK_SAMPLES and on an evenly strided
-    # subset of a longer one: their cost stays a small fraction of the analysis.
-    every = slice(0, None, max(1, -(-t.size // CHECK_SAMPLES)))
-    ts, dts = t[every], dt[every]
-    ms_derivatives, ms_scale = _derivative_check(
-        mothership, ts, ms[:, every], ms_finite[every], dts
-    )
-    rb_derivatives, rb_scale = _derivative_check(mav, ts, rb[:, every], rb_finite[every], dts)
-    rotation_rate = frame.speed[every] * np.hypot(frame.curvature[every], frame.torsion[every])
-    with np.errstate(divide="ignore"):
-        rotation_scale = 1.0 / rotation_rate
-    r_scale = stencils.with_fallback(
-        np.minimum(np.minimum(ms_scale, rb_scale), rotation_scale), dts
-    )
-    motion = stencils.motion_reference(
-        mothership,
-        mav,
-        ts,
-        stencils.position_from_inputs(ms_regular[:3, every], rb[0, every]),
-        r_scale,
-    )
-    motion_valid = usable[every] & motion.valid
-    mav_velocity = ComparisonAccumulator()
-    mav_velocity.add(
-        ts, direct.velocity_gs[every], motion.velocity, motion_valid, motion.velocity_bound
-    )
-    mav_acceleration = ComparisonAccumulator()
-    mav_acceleration.add(
-        ts,
-        direct.acceleration_gs[every],
-        motion.acceleration,
-        motion_valid,
-        motion.acceleration_bound,
-    )
-    rb_regular = substitute_benign(rb[:, every], ~rb_curved[every])
-    checks = _identities(
-        ts,
-        every,
-        mothership_kinematics,
-        mav_relative_kinematics,
-        mav_kinematics,
-        frame_motion,
-        q_jet[1][every],
-        frame_jet(rb_regular, order=1, scale=rb_scaled).derivatives_q()[1],
-    )
+    if checks:
+        # The checks that evaluate the trajectories again, and the identities, run on
+        # every sample of a chunk of up to CHECK_SAMPLES and on an evenly strided
+        # subset of a longer one: their cost stays a small fraction of the analysis.
+        every = slice(0, None, max(1, -(-t.size // CHECK_SAMPLES)))
+        ts, dts = t[every], dt[every]
+        ms_derivatives, ms_scale = _derivative_check(
+            mothership, ts, ms[:, every], ms_finite[every], dts
+        )
+        rb_derivatives, rb_scale = _derivative_check(mav, ts, rb[:, every], rb_finite[every], dts)
+        rotation_rate = frame.speed[every] * np.hypot(frame.curvature[every], frame.torsion[every])
+        with np.errstate(divide="ignore"):
+            rotation_scale = 1.0 / rotation_rate
+        r_scale = stencils.with_fallback(
+            np.minimum(np.minimum(ms_scale, rb_scale), rotation_scale), dts
+        )
+        motion = stencils.motion_reference(
+            mothership,
+            mav,
+            ts,
+            stencils.position_from_inputs(ms_regular[:3, every], rb[0, every]),
+            r_scale,
+        )
+        motion_valid = usable[every] & motion.valid
+        mav_velocity = ComparisonAccumulator()
+        mav_velocity.add(
+            ts, direct.velocity_gs[every], motion.velocity, motion_valid, motion.velocity_bound
+        )
+        mav_acceleration = ComparisonAccumulator()
+        mav_acceleration.add(
+            ts,
+            direct.acceleration_gs[every],
+            motion.acceleration,
+            motion_valid,
+            motion.acceleration_bound,
+        )
+        rb_regular = substitute_benign(rb[:, every], ~rb_curved[every])
+        checks_done = _identities(
+            ts,
+            every,
+            mothership_kinematics,
+            mav_relative_kinematics,
+            mav_kinematics,
+            frame_motion,
+            q_jet[1][every],
+            frame_jet(rb_regular, order=1, scale=rb_scaled).derivatives_q()[1],
+        )
+        unsmooth = (
+            ms_derivatives.unsmooth
+            + rb_derivatives.unsmooth
+            + (0 if motion.rough is None else int((usable[every] & motion.rough).sum()))
+        )
+    else:  # the series alone (e.g. the uncertainty bands' perturbed runs)
+        ms_derivatives = DerivativeAccumulators("none", [])
+        rb_derivatives = DerivativeAccumulators("none", [])
+        mav_velocity, mav_acceleration = ComparisonAccumulator(), ComparisonAccumulator()
+        checks_done = {}
+        unsmooth = 0
 
     runs = (
         _runs_of_curve("mothership", ms_finite, ms_moving, ms_frame, offset)
@@ -401,11 +416,9 @@ def analyze_chunk(
         mav_relative_derivatives=rb_derivatives,
         mav_velocity=mav_velocity,
         mav_acceleration=mav_acceleration,
-        identities=checks,
+        identities=checks_done,
         orthonormality=orthonormality,
         usable_samples=int(usable.sum()),
         runs=runs,
-        unsmooth_samples=ms_derivatives.unsmooth
-        + rb_derivatives.unsmooth
-        + (0 if motion.rough is None else int((usable[every] & motion.rough).sum())),
+        unsmooth_samples=unsmooth,
     )
