@@ -27,9 +27,9 @@ from typing import Any
 
 import numpy as np
 
-from core import vec
-from core.analysis import DEFAULT_CHUNK_SIZE, grid_scales, validate_grid
-from core.chunk import MAV_ORDER, MOTHERSHIP_ORDER, Scales, analyze_chunk
+from core import degeneracy, vec
+from core.analysis import DEFAULT_CHUNK_SIZE, validate_grid
+from core.chunk import MAV_ORDER, MOTHERSHIP_ORDER, analyze_chunk
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
 
@@ -117,14 +117,16 @@ def _directions(
 
 
 def _chunk_variance(
-    mothership: Trajectory, mav: Trajectory, t: FloatArray, scales: Scales
+    mothership: Trajectory, mav: Trajectory, t: FloatArray, dt: FloatArray
 ) -> dict[tuple[str, ...], FloatArray]:
     """Variance of every series on the chunk ``t`` (shape (N,)), by field path."""
     with np.errstate(all="ignore"):
         ms = np.nan_to_num(np.asarray(mothership.derivatives(t, MOTHERSHIP_ORDER)))
         rb = np.nan_to_num(np.asarray(mav.derivatives(t, MAV_ORDER)))
     ms_range, rb_range = mothership.time_range, mav.time_range
-    base = _series(analyze_chunk(_Shifted(ms, ms_range), _Shifted(rb, rb_range), t, scales))
+    base = _series(
+        analyze_chunk(_Shifted(ms, ms_range), _Shifted(rb, rb_range), t, dt, checks=False)
+    )
     variance = {path: np.zeros_like(value) for path, value in base.items()}
     bodies = ((0, mothership, ms), (1, mav, rb))
     for index, trajectory, derivatives in bodies:
@@ -138,7 +140,7 @@ def _chunk_variance(
             pair = [_Shifted(ms, ms_range), _Shifted(rb, rb_range)]
             pair[index] = _Shifted(shifted, trajectory.time_range)
             with np.errstate(all="ignore"):
-                run = _series(analyze_chunk(pair[0], pair[1], t, scales))
+                run = _series(analyze_chunk(pair[0], pair[1], t, dt, checks=False))
             for path, value in run.items():
                 difference = value - base[path]
                 if path in ANGLES:
@@ -176,10 +178,15 @@ def propagate(
     t = validate_grid(result.time)
     if not all(getattr(body, "covariance_known", True) for body in (mothership, mav)):
         return _unknown(result)
-    scales = grid_scales(mothership, mav, t)
     parts: dict[tuple[str, ...], list[FloatArray]] = {}
     for start in range(0, t.size, chunk_size):
-        chunk = _chunk_variance(mothership, mav, t[start : start + chunk_size], scales)
+        stop = min(start + chunk_size, t.size)
+        dt = degeneracy.local_step(
+            t[start:stop],
+            before=float(t[start - 1]) if start > 0 else None,
+            after=float(t[stop]) if stop < t.size else None,
+        )
+        chunk = _chunk_variance(mothership, mav, t[start:stop], dt)
         for path, value in chunk.items():
             parts.setdefault(path, []).append(value)
     sigma = {path: np.sqrt(np.concatenate(values)) for path, values in parts.items()}

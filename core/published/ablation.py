@@ -272,11 +272,13 @@ def _quantity(
     )
 
 
-def _motion(velocity: FloatArray, acceleration: FloatArray, valid: np.ndarray) -> PublishedMotion:
+def _motion(
+    velocity: FloatArray, acceleration: FloatArray, valid: np.ndarray, time: FloatArray
+) -> PublishedMotion:
     """Fig. 5's speed, a_T and a_N of one of the report's approaches, its errors in on purpose."""
     speed = vec.norm(velocity)
-    scale = degeneracy.typical_magnitude(velocity, valid)
-    moving = valid & ~degeneracy.zero_speed(speed, scale)
+    change = vec.norm(acceleration) * degeneracy.local_step(time)  # the speed's change in a step
+    moving = valid & ~degeneracy.zero_speed(speed, change)
     safe = np.where(moving, speed, 1.0)
     return PublishedMotion(
         speed=np.ma.MaskedArray(np.where(valid, speed, 0.0), mask=~valid),
@@ -398,9 +400,11 @@ def errata_analysis(
         published=published,
         published_defined=defined,
         published_transport=_motion(
-            published.velocity_transport, published.acceleration_transport, defined
+            published.velocity_transport, published.acceleration_transport, defined, grid.time
         ),
-        published_direct=_motion(published.velocity_direct, published.acceleration_direct, defined),
+        published_direct=_motion(
+            published.velocity_direct, published.acceleration_direct, defined, grid.time
+        ),
         corrected=grids[False].truth,
         errors=errors,
         rows=rows,
