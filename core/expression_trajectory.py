@@ -165,6 +165,12 @@ def _check_components(components: Sequence[str]) -> tuple[str, str, str]:
     return texts[0], texts[1], texts[2]
 
 
+def compile_cache_info() -> tuple[int, int]:
+    """(hits, misses) of this process's compiled-trajectory cache since start-up."""
+    info = _compile.cache_info()
+    return info.hits, info.misses
+
+
 @functools.lru_cache(maxsize=_CACHE_SIZE)
 def _compile(
     texts: tuple[str, str, str],

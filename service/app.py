@@ -8,7 +8,11 @@ from typing import Any
 
 from fastapi import APIRouter, FastAPI
 from fastapi.routing import APIRoute
+from starlette.middleware.cors import CORSMiddleware
+from starlette.middleware.gzip import GZipMiddleware
 
+from service import metrics
+from service.docs_pages import install_docs
 from service.middleware import BodySizeLimitMiddleware, RequestContextMiddleware
 from service.openapi_doc import build_openapi
 from service.problems import install_problem_handlers
@@ -16,8 +20,20 @@ from service.routes import analyses, examples, figures, health
 from service.settings import Settings, get_settings
 from service.warmup import WarmUp
 
-ROUTERS: list[APIRouter] = [analyses.router, examples.router, figures.router, health.router]
+ROUTERS: list[APIRouter] = [
+    analyses.router,
+    examples.router,
+    figures.router,
+    health.router,
+    metrics.router,
+]
 """Every router the app serves; a new resource module appends its router here."""
+
+GZIP_MINIMUM_BYTES = 1400
+"""Smallest body worth compressing: about one TCP segment (problems, /healthz go as they are)."""
+GZIP_LEVEL = 1
+"""zlib level: level 1 has most of level 6's ratio on these numbers at several times
+the speed (docs/benchmarks.md), and a 200 MB answer is compressed as it is sent."""
 
 DESCRIPTION = """\
 Transforms a micro air vehicle's trajectory, given relative to a mothership's
@@ -54,16 +70,31 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         description=DESCRIPTION,
         generate_unique_id_function=operation_id,
         lifespan=_lifespan,
+        docs_url=None,
+        redoc_url=None,
     )
     app.state.settings = settings
     app.state.warm_up = WarmUp()
     install_problem_handlers(app)
     for router in ROUTERS:
         app.include_router(router)
+    install_docs(app)
+    # Outermost last: metrics, request id, CORS, gzip, body limit, the app.
     app.add_middleware(
         BodySizeLimitMiddleware,
         max_body_bytes=settings.max_body_bytes,
         max_multipart_bytes=settings.max_multipart_bytes,
     )
+    app.add_middleware(GZipMiddleware, minimum_size=GZIP_MINIMUM_BYTES, compresslevel=GZIP_LEVEL)
+    if settings.cors_origin_list:
+        app.add_middleware(
+            CORSMiddleware,
+            allow_origins=settings.cors_origin_list,
+            allow_methods=["GET", "POST", "OPTIONS"],
+            allow_headers=["Content-Type", "Accept", "X-Request-ID"],
+            expose_headers=["X-Request-ID", "Content-Disposition"],
+            max_age=600,
+        )
     app.add_middleware(RequestContextMiddleware)
+    app.add_middleware(metrics.MetricsMiddleware)
     return app

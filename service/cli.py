@@ -9,27 +9,15 @@ only.
 from __future__ import annotations
 
 import argparse
-import copy
 from collections.abc import Sequence
 from typing import Any
 
 import uvicorn
-from uvicorn.config import LOG_LEVELS, LOGGING_CONFIG
 
+from service.log_format import log_config
 from service.settings import Settings, get_settings
 
 APP_FACTORY = "service.app:create_app"
-
-
-def log_config(level: str) -> dict[str, Any]:
-    """Uvicorn's logging configuration plus the service's own logger."""
-    config = copy.deepcopy(LOGGING_CONFIG)
-    config["loggers"]["unsteady_frames"] = {
-        "handlers": ["default"],
-        "level": LOG_LEVELS[level],
-        "propagate": False,
-    }
-    return config
 
 
 def server_options(settings: Settings, host: str, port: int, workers: int) -> dict[str, Any]:
@@ -39,7 +27,7 @@ def server_options(settings: Settings, host: str, port: int, workers: int) -> di
         "port": port,
         "workers": workers,
         "log_level": settings.log_level,
-        "log_config": log_config(settings.log_level),
+        "log_config": log_config(settings.log_level, settings.log_format),
         "access_log": settings.access_log,
         "server_header": False,
     }

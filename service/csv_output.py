@@ -29,8 +29,13 @@ def column_names(series: Series) -> list[str]:
     return [f"{series.name}.{component}" for component in series.components]
 
 
-def analysis_csv(result: AnalysisResult, include: Collection[str] | None = None) -> bytes:
-    """The wanted series as CSV (RFC 4180, CRLF line ends, a header row)."""
+def analysis_table(
+    result: AnalysisResult, include: Collection[str] | None = None
+) -> tuple[list[str], FloatArray]:
+    """Column names and the (samples, columns) float64 table; NaN where undefined.
+
+    Shared by the CSV and the Arrow encodings, so that both have the same columns.
+    """
     wanted = selected(include)
     count = result.time.shape[0]
     names = ["time"]
@@ -42,10 +47,15 @@ def analysis_csv(result: AnalysisResult, include: Collection[str] | None = None)
         block = data.reshape(count, -1)
         if rows is not None:
             block = block.copy()
-            block[rows] = np.nan  # written as an empty cell below
+            block[rows] = np.nan  # undefined: an empty CSV cell, an Arrow null
         names.extend(column_names(series))
         blocks.append(block)
-    table = np.hstack(blocks)
+    return names, np.hstack(blocks)
+
+
+def analysis_csv(result: AnalysisResult, include: Collection[str] | None = None) -> bytes:
+    """The wanted series as CSV (RFC 4180, CRLF line ends, a header row)."""
+    names, table = analysis_table(result, include)
     # orjson writes the matrix as "[[a,b,null],[c,d,e]]" in shortest round-trip
     # form, with NaN as null: strip the brackets, rows become lines.
     encoded = orjson.dumps(table, option=orjson.OPT_SERIALIZE_NUMPY)

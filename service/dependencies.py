@@ -39,7 +39,7 @@ async def require_multipart_body(request: Request) -> None:
 
 
 async def response_media_type(request: Request) -> str:
-    """JSON or CSV, from the ``Accept`` header; 406 when it allows neither."""
+    """JSON, CSV or Arrow, from the ``Accept`` header; 406 when it allows none."""
     accept = request.headers.get("accept")
     media = choose_media_type(accept)
     if media is None:

@@ -14,6 +14,7 @@ import uuid
 from starlette.datastructures import MutableHeaders
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from service.log_format import REQUEST_ID
 from service.problems import (
     BODY_TOO_LARGE,
     INTERNAL,
@@ -54,6 +55,7 @@ class RequestContextMiddleware:
         sent = _header(scope, b"x-request-id")
         request_id = sent if sent and _CLIENT_ID.fullmatch(sent) else uuid.uuid4().hex
         scope[REQUEST_ID_KEY] = request_id
+        token = REQUEST_ID.set(request_id)  # on every log line of this request
         started = False
 
         async def send_with_id(message: Message) -> None:
@@ -80,6 +82,8 @@ class RequestContextMiddleware:
                 f"An unexpected error occurred. Quote request id {request_id} to report it.",
             )
             await response(scope, receive, send_with_id)
+        finally:
+            REQUEST_ID.reset(token)
 
 
 def is_multipart(scope: Scope) -> bool:

@@ -4,7 +4,8 @@ from __future__ import annotations
 
 JSON_MEDIA_TYPE = "application/json"
 CSV_MEDIA_TYPE = "text/csv"
-OFFERED = (JSON_MEDIA_TYPE, CSV_MEDIA_TYPE)
+ARROW_MEDIA_TYPE = "application/vnd.apache.arrow.stream"
+OFFERED = (JSON_MEDIA_TYPE, CSV_MEDIA_TYPE, ARROW_MEDIA_TYPE)
 """What an analysis can be answered as, in the server's order of preference."""
 
 

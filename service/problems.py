@@ -52,6 +52,8 @@ PROBLEM_MEDIA_TYPE = "application/problem+json"
 PROBLEM_TYPE_BASE = "https://unsteady-frames.dev/problems/"
 REQUEST_ID_KEY = "unsteady_frames.request_id"
 """Key of the request id in the ASGI scope (set by the request-context middleware)."""
+PROBLEM_TYPE_KEY = "unsteady_frames.problem_type"
+"""Key of the answered problem's ``type`` in the ASGI scope (read by the metrics)."""
 
 logger = logging.getLogger("unsteady_frames")
 
@@ -135,7 +137,8 @@ NOT_ACCEPTABLE = ProblemKind(
     "not-acceptable",
     406,
     "Not acceptable",
-    "The Accept header allows neither application/json nor text/csv.",
+    "The Accept header allows none of application/json, text/csv, "
+    "application/vnd.apache.arrow.stream.",
 )
 FIGURE_NEEDS_DATA = ProblemKind(
     "figure-needs-data",
@@ -239,6 +242,7 @@ def problem_response(
     headers: Mapping[str, str] | None = None,
 ) -> Response:
     """The ``application/problem+json`` response for one problem."""
+    scope[PROBLEM_TYPE_KEY] = kind.type
     body = {
         "type": kind.type,
         "title": title or kind.title,

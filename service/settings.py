@@ -14,6 +14,7 @@ from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 LogLevel = Literal["critical", "error", "warning", "info", "debug", "trace"]
+LogFormat = Literal["text", "json"]
 
 
 class Settings(BaseSettings):
@@ -54,6 +55,22 @@ class Settings(BaseSettings):
     access_log: bool = Field(
         default=True, description="Write one uvicorn access-log line per request."
     )
+    cors_origins: str = Field(
+        default="",
+        description=(
+            "Origins allowed to call the API from a browser, comma-separated "
+            "(https://app.example.org,http://localhost:3000; * for any); empty: none."
+        ),
+    )
+    log_format: LogFormat = Field(
+        default="text",
+        description="text (uvicorn's lines) or json (one JSON object per line, with request_id).",
+    )
+
+    @property
+    def cors_origin_list(self) -> list[str]:
+        """:attr:`cors_origins` split at commas, blanks dropped."""
+        return [origin.strip() for origin in self.cors_origins.split(",") if origin.strip()]
 
     @property
     def max_multipart_bytes(self) -> int:

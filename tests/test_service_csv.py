@@ -26,7 +26,7 @@ def report_csv(client: TestClient) -> list[list[str]]:
     response = client.post("/v1/analyses", json=REPORT_EXAMPLE, headers=CSV)
     assert response.status_code == 200, response.text
     assert response.headers["content-type"] == "text/csv; charset=utf-8; header=present"
-    assert response.headers["vary"] == "Accept"
+    assert "Accept" in response.headers["vary"].split(", ")
     assert response.text.endswith("\r\n")
     return rows(response.text)
 

@@ -100,7 +100,11 @@ def test_errors_are_documented_as_problem_json(document: dict[str, Any]) -> None
         assert content["application/problem+json"]["schema"] == {
             "$ref": "#/components/schemas/Problem"
         }
-    assert set(responses["200"]["content"]) == {"application/json", "text/csv"}
+    assert set(responses["200"]["content"]) == {
+        "application/json",
+        "text/csv",
+        "application/vnd.apache.arrow.stream",
+    }
     assert "HTTPValidationError" not in document["components"]["schemas"]
     assert "invalid-expression" in document["components"]["schemas"]["Problem"]["description"]
 

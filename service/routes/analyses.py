@@ -11,9 +11,11 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Body, Depends
 from starlette.responses import Response
 
+from service.arrow_output import analysis_arrow
 from service.csv_output import CSV_CONTENT_TYPE, analysis_csv
 from service.dependencies import app_settings, require_json_body, response_media_type
-from service.negotiation import CSV_MEDIA_TYPE
+from service.metrics import record_samples
+from service.negotiation import ARROW_MEDIA_TYPE, CSV_MEDIA_TYPE
 from service.responses import AnalysisResponse, Problem
 from service.runner import RunResult, run_analysis
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
@@ -38,12 +40,20 @@ RESPONSES: dict[int | str, dict[str, Any]] = {
         "model": AnalysisResponse,
         "description": (
             "The analysis. `application/json` (default) or, with `Accept: text/csv`, "
-            "one row per sample and one column per scalar."
+            "one row per sample and one column per scalar; with "
+            "`Accept: application/vnd.apache.arrow.stream`, the same columns as an Arrow "
+            "IPC stream (float64, null where undefined)."
         ),
-        "content": {CSV_MEDIA_TYPE: {"schema": {"type": "string"}, "example": _CSV_EXAMPLE}},
+        "content": {
+            CSV_MEDIA_TYPE: {"schema": {"type": "string"}, "example": _CSV_EXAMPLE},
+            ARROW_MEDIA_TYPE: {"schema": {"type": "string", "format": "binary"}},
+        },
     },
     400: _problem("The body is not valid JSON."),
-    406: _problem("The Accept header allows neither application/json nor text/csv."),
+    406: _problem(
+        "The Accept header allows none of application/json, text/csv, "
+        "application/vnd.apache.arrow.stream."
+    ),
     413: _problem("The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES."),
     415: _problem("The body is not application/json."),
     422: _problem(
@@ -79,6 +89,11 @@ UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
 
 def _answer(result: RunResult, request: AnalysisRequest, media_type: str) -> Response:
     headers = {"Vary": "Accept"}
+    record_samples(int(result.time.shape[0]))
+    if media_type == ARROW_MEDIA_TYPE:
+        return Response(
+            analysis_arrow(result, request.include), media_type=ARROW_MEDIA_TYPE, headers=headers
+        )
     if media_type == CSV_MEDIA_TYPE:
         return Response(
             analysis_csv(result, request.include), media_type=CSV_CONTENT_TYPE, headers=headers

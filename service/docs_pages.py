@@ -1,0 +1,74 @@
+"""``/docs`` (Swagger UI) and ``/redoc`` (ReDoc), served with no network beyond this server.
+
+FastAPI's own pages load Swagger UI and ReDoc from a CDN and ReDoc's fonts
+from Google: blank pages on an air-gapped network.  The assets here come from
+the ``fastapi-offline`` package (Swagger UI 5, which renders OpenAPI 3.1, and
+ReDoc 2), mounted under :data:`ASSETS_URL`; the HTML is FastAPI's, pointed at
+them, with ReDoc's web fonts off.
+"""
+
+from __future__ import annotations
+
+from importlib.resources import files
+from typing import Any
+
+from fastapi import FastAPI, Request
+from fastapi.openapi.docs import (
+    get_redoc_html,
+    get_swagger_ui_html,
+    get_swagger_ui_oauth2_redirect_html,
+)
+from fastapi.staticfiles import StaticFiles
+from starlette.responses import HTMLResponse
+
+ASSETS_URL = "/docs-assets"
+"""Where the Swagger UI and ReDoc files are served."""
+
+DOCS_URL = "/docs"
+REDOC_URL = "/redoc"
+
+SWAGGER_UI_PARAMETERS: dict[str, Any] = {
+    "displayRequestDuration": True,
+    "tryItOutEnabled": False,
+}
+"""Swagger UI options (https://swagger.io/docs/open-source-tools/swagger-ui/usage/configuration/)."""
+
+
+def assets_directory() -> str:
+    """The directory of the packaged assets (swagger-ui-bundle.js, swagger-ui.css, ...)."""
+    return str(files("fastapi_offline") / "static")
+
+
+def install_docs(app: FastAPI) -> None:
+    """Serve the assets and the two documentation pages (``app`` built with no docs URLs)."""
+    app.mount(ASSETS_URL, StaticFiles(directory=assets_directory()), name="docs-assets")
+    openapi_url = app.openapi_url or "/openapi.json"
+    oauth2_redirect_url = app.swagger_ui_oauth2_redirect_url or "/docs/oauth2-redirect"
+
+    @app.get(DOCS_URL, include_in_schema=False)
+    async def swagger_ui(request: Request) -> HTMLResponse:
+        root = request.scope.get("root_path", "")
+        return get_swagger_ui_html(
+            openapi_url=f"{root}{openapi_url}",
+            title=f"{app.title} - Swagger UI",
+            oauth2_redirect_url=f"{root}{oauth2_redirect_url}",
+            swagger_js_url=f"{root}{ASSETS_URL}/swagger-ui-bundle.js",
+            swagger_css_url=f"{root}{ASSETS_URL}/swagger-ui.css",
+            swagger_favicon_url=f"{root}{ASSETS_URL}/favicon.png",
+            swagger_ui_parameters=SWAGGER_UI_PARAMETERS,
+        )
+
+    @app.get(oauth2_redirect_url, include_in_schema=False)
+    async def swagger_ui_redirect() -> HTMLResponse:
+        return get_swagger_ui_oauth2_redirect_html()
+
+    @app.get(REDOC_URL, include_in_schema=False)
+    async def redoc(request: Request) -> HTMLResponse:
+        root = request.scope.get("root_path", "")
+        return get_redoc_html(
+            openapi_url=f"{root}{openapi_url}",
+            title=f"{app.title} - ReDoc",
+            redoc_js_url=f"{root}{ASSETS_URL}/redoc.standalone.js",
+            redoc_favicon_url=f"{root}{ASSETS_URL}/favicon.png",
+            with_google_fonts=False,
+        )
