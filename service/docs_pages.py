@@ -4,7 +4,9 @@ FastAPI's own pages load Swagger UI and ReDoc from a CDN and ReDoc's fonts
 from Google: blank pages on an air-gapped network.  The assets here come from
 the ``fastapi-offline`` package (Swagger UI 5, which renders OpenAPI 3.1, and
 ReDoc 2), mounted under :data:`ASSETS_URL`; the HTML is FastAPI's, pointed at
-them, with ReDoc's web fonts off.
+them, with ReDoc's web fonts and Swagger UI's online validator off.  The pages
+carry a Content-Security-Policy that allows nothing from another origin, so a
+leftover external reference (ReDoc's "by Redocly" logo) is not even requested.
 """
 
 from __future__ import annotations
@@ -29,9 +31,23 @@ REDOC_URL = "/redoc"
 
 SWAGGER_UI_PARAMETERS: dict[str, Any] = {
     "displayRequestDuration": True,
-    "tryItOutEnabled": False,
+    "validatorUrl": None,  # no badge fetched from validator.swagger.io
 }
 """Swagger UI options (https://swagger.io/docs/open-source-tools/swagger-ui/usage/configuration/)."""
+
+
+DOCS_CSP = (
+    "default-src 'self'; script-src 'self' 'unsafe-inline'; style-src 'self' 'unsafe-inline'; "
+    "img-src 'self' data:; font-src 'self' data:; worker-src 'self' blob:; "
+    "connect-src 'self'; frame-ancestors 'self'"
+)
+"""Content-Security-Policy of the two pages: this origin only (their bootstrap
+scripts are inline; ReDoc runs its search in a ``blob:`` worker)."""
+
+
+def _same_origin_only(page: HTMLResponse) -> HTMLResponse:
+    page.headers["Content-Security-Policy"] = DOCS_CSP
+    return page
 
 
 def assets_directory() -> str:
@@ -48,7 +64,7 @@ def install_docs(app: FastAPI) -> None:
     @app.get(DOCS_URL, include_in_schema=False)
     async def swagger_ui(request: Request) -> HTMLResponse:
         root = request.scope.get("root_path", "")
-        return get_swagger_ui_html(
+        page = get_swagger_ui_html(
             openapi_url=f"{root}{openapi_url}",
             title=f"{app.title} - Swagger UI",
             oauth2_redirect_url=f"{root}{oauth2_redirect_url}",
@@ -57,6 +73,7 @@ def install_docs(app: FastAPI) -> None:
             swagger_favicon_url=f"{root}{ASSETS_URL}/favicon.png",
             swagger_ui_parameters=SWAGGER_UI_PARAMETERS,
         )
+        return _same_origin_only(page)
 
     @app.get(oauth2_redirect_url, include_in_schema=False)
     async def swagger_ui_redirect() -> HTMLResponse:
@@ -65,10 +82,11 @@ def install_docs(app: FastAPI) -> None:
     @app.get(REDOC_URL, include_in_schema=False)
     async def redoc(request: Request) -> HTMLResponse:
         root = request.scope.get("root_path", "")
-        return get_redoc_html(
+        page = get_redoc_html(
             openapi_url=f"{root}{openapi_url}",
             title=f"{app.title} - ReDoc",
             redoc_js_url=f"{root}{ASSETS_URL}/redoc.standalone.js",
             redoc_favicon_url=f"{root}{ASSETS_URL}/favicon.png",
             with_google_fonts=False,
         )
+        return _same_origin_only(page)

@@ -92,9 +92,12 @@ def test_columns_are_the_csv_columns_and_include_applies(client: TestClient) -> 
 
 def test_json_stays_the_default_and_q_values_choose(client: TestClient) -> None:
     preferred = f"application/json;q=0.5, {ARROW}"
-    assert client.post("/v1/analyses", json=REPORT_EXAMPLE, headers={"accept": preferred}).headers[
-        "content-type"
-    ] == ARROW
+    assert (
+        client.post("/v1/analyses", json=REPORT_EXAMPLE, headers={"accept": preferred}).headers[
+            "content-type"
+        ]
+        == ARROW
+    )
     default = client.post("/v1/analyses", json=REPORT_EXAMPLE, headers={"accept": "*/*"})
     assert default.headers["content-type"].startswith("application/json")
 

@@ -84,7 +84,9 @@ def test_no_cors_by_default(client: TestClient) -> None:
 
 
 def test_a_large_answer_is_gzipped_and_decodes_to_the_same_json(client: TestClient) -> None:
-    plain = client.post("/v1/analyses", json=REPORT_EXAMPLE, headers={"accept-encoding": "identity"})
+    plain = client.post(
+        "/v1/analyses", json=REPORT_EXAMPLE, headers={"accept-encoding": "identity"}
+    )
     assert "content-encoding" not in plain.headers
     # Read the raw bytes: httpx would decompress them silently.
     with client.stream(

@@ -33,9 +33,11 @@ def test_requests_samples_and_latency_are_counted(client: TestClient) -> None:
     after = scrape(client)
     route = {"method": "POST", "route": "/v1/analyses"}
     requests = "unsteady_frames_http_requests_total"
-    assert value(after, requests, **route, status="200") - value(
-        before, requests, **route, status="200"
-    ) == 2
+    assert (
+        value(after, requests, **route, status="200")
+        - value(before, requests, **route, status="200")
+        == 2
+    )
     samples = "unsteady_frames_samples_analysed_total"
     assert value(after, samples) - value(before, samples) == 2 * 37
     count = "unsteady_frames_http_request_duration_seconds_count"

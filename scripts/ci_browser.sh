@@ -1,0 +1,16 @@
+#!/usr/bin/env bash
+# CI: /docs and /redoc in a real headless Chromium with no network beyond loopback.
+# Installs Debian's chromium (apt) and Playwright for Python (the project's
+# `browser` extra), which drives /usr/bin/chromium: `playwright install` would
+# download a browser build and is never run.  Expects the project's venv active.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+echo "== browser (Chromium, Playwright)"
+if ! [ -x /usr/bin/chromium ]; then
+    apt-get update -q
+    DEBIAN_FRONTEND=noninteractive apt-get install -y -q chromium
+fi
+python -m pip install --quiet -e '.[browser]'
+/usr/bin/chromium --version 2>/dev/null | head -n 1
+UNSTEADY_FRAMES_CHROMIUM=/usr/bin/chromium python -m pytest -q -p no:cacheprovider \
+    tests/test_docs_browser.py tests/test_docs_offline.py
