@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+
 JSON_MEDIA_TYPE = "application/json"
 CSV_MEDIA_TYPE = "text/csv"
 ARROW_MEDIA_TYPE = "application/vnd.apache.arrow.stream"
@@ -45,16 +47,17 @@ def _quality(offer: str, ranges: list[tuple[str, float]]) -> float:
     return best_quality
 
 
-def choose_media_type(accept: str | None) -> str | None:
-    """The offered media type the ``Accept`` header prefers; ``None`` if it allows neither.
+def choose_media_type(accept: str | None, offered: Sequence[str] = OFFERED) -> str | None:
+    """The ``offered`` media type the ``Accept`` header prefers; ``None`` if it allows none.
 
-    No header, or an empty one, means JSON.  Ties go to JSON.
+    No header, or an empty one, means the first offer (JSON).  Ties go to the
+    earlier offer.
     """
     if accept is None or not accept.strip():
-        return JSON_MEDIA_TYPE
+        return offered[0]
     ranges = _ranges(accept)
     best, best_quality = None, 0.0
-    for offer in OFFERED:
+    for offer in offered:
         quality = _quality(offer, ranges)
         if quality > best_quality:
             best, best_quality = offer, quality

@@ -11,6 +11,9 @@ a dotted "exact zero" line at a floor below every nonzero difference (a
 decade under the smallest one, and at most :data:`FLOOR_RELATIVE` times the
 largest |v| or |a|), and the connecting line has a gap there, so a zero
 never looks like a small number.
+
+Given ``samples`` (the request's analysis, when ``result`` is the same on a
+denser grid), dots mark them, and the verdicts are those of the request.
 """
 
 from __future__ import annotations
@@ -66,37 +69,35 @@ def zero_floor(differences: list[Masked], scale: float) -> float:
     return max(ceiling, tiny)
 
 
-def _intrinsic_panels(axes: list[Axes], result: AnalysisResult) -> None:
-    transport = result.mav.intrinsic_transport
-    direct = result.mav.intrinsic_direct
-    panels = (
-        (
-            transport.speed,
-            direct.speed,
-            style.axis_label("speed |r'|", style.VELOCITY),
-            "MAV speed",
-        ),
-        (
-            transport.tangential_acceleration,
-            direct.tangential_acceleration,
-            style.axis_label("a_T", style.ACCELERATION),
-            "MAV tangential acceleration",
-        ),
-        (
-            transport.normal_acceleration,
-            direct.normal_acceleration,
-            style.axis_label("a_N", style.ACCELERATION),
-            "MAV normal acceleration",
-        ),
+def _intrinsic(result: AnalysisResult, approach: str) -> tuple[Masked, Masked, Masked]:
+    curve = getattr(result.mav, f"intrinsic_{approach}")
+    return curve.speed, curve.tangential_acceleration, curve.normal_acceleration
+
+
+def _intrinsic_panels(
+    axes: list[Axes], result: AnalysisResult, samples: AnalysisResult | None = None
+) -> None:
+    labels = (
+        (style.axis_label("speed |r'|", style.VELOCITY), "MAV speed"),
+        (style.axis_label("a_T", style.ACCELERATION), "MAV tangential acceleration"),
+        (style.axis_label("a_N", style.ACCELERATION), "MAV normal acceleration"),
     )
-    for ax, (first, second, ylabel, title) in zip(axes, panels, strict=True):
+    transport, direct = _intrinsic(result, "transport"), _intrinsic(result, "direct")
+    marks = _intrinsic(samples, "transport") if samples else (None,) * 3
+    for ax, first, second, mark, (ylabel, title) in zip(
+        axes, transport, direct, marks, labels, strict=True
+    ):
         style.time_axes(
             ax, result.time, ylabel=ylabel, title=f"{title} (seen from GS)", xlabel=False
         )
         ax.plot(result.time, first, label="transport theorem", **style.TRANSPORT_STYLE)
         ax.plot(result.time, second, label="direct differentiation", **style.DIRECT_STYLE)
+        if samples is not None:
+            style.mark_samples(ax, samples.time, mark, "black")
         shaded = style.shade_degenerate(ax, result, ["mothership", "mav_relative", "mav"])
     handles, _ = axes[0].get_legend_handles_labels()
+    if samples is not None:
+        handles.append(style.samples_handle("black"))
     if shaded:
         handles.append(style.line_handle("frame undefined", **style.UNDEFINED_HANDLE_STYLE))
     style.legend(axes[0], handles, loc="best")
@@ -111,6 +112,7 @@ def _component_panel(
     symbol: str,
     unit: str,
     title: str,
+    marks: tuple[np.ndarray, Masked] | None = None,
 ) -> None:
     style.time_axes(
         ax, time, ylabel=style.axis_label(f"{symbol}_x, {symbol}_y, {symbol}_z", unit), title=title
@@ -120,13 +122,19 @@ def _component_panel(
         colour = style.COMPONENT_COLOURS[k]
         ax.plot(time, transport[:, k], color=colour, linestyle="-", linewidth=2.0)
         ax.plot(time, direct[:, k], color="black", linestyle="--", linewidth=1.0)
+        if marks is not None:
+            style.mark_samples(ax, marks[0], marks[1][:, k], colour)
         handles.append(style.line_handle(f"{symbol}_{axis}", color=colour, linewidth=2.0))
     handles.append(style.line_handle("transport (solid)", color="0.4", linestyle="-"))
     handles.append(style.line_handle("direct (dashed)", color="black", linestyle="--"))
+    if marks is not None:
+        handles.append(style.samples_handle())
     style.legend(ax, handles, loc="best", ncols=2)
 
 
-def _difference_panel(ax: Axes, result: AnalysisResult) -> None:
+def _difference_panel(
+    ax: Axes, result: AnalysisResult, samples: AnalysisResult | None = None
+) -> None:
     mav = result.mav
     dv, v_scale = difference_norms(mav.velocity_transport_gs, mav.velocity_direct_gs)
     da, a_scale = difference_norms(mav.acceleration_transport_gs, mav.acceleration_direct_gs)
@@ -149,7 +157,7 @@ def _difference_panel(ax: Axes, result: AnalysisResult) -> None:
             result.time,
             np.ma.masked_where(zero, values),
             color=colour,
-            marker=".",
+            marker="." if samples is None else "none",
             markersize=4,
             linewidth=1.0,
             label=label,
@@ -167,7 +175,15 @@ def _difference_panel(ax: Axes, result: AnalysisResult) -> None:
     highest = max(float(d.max()) if d.count() else floor for d in (dv, da))
     # Room above the data for the legend: four decades over the largest difference.
     ax.set_ylim(floor / 3, max(highest, floor) * 1e4)
-    consistency = result.consistency
+    if samples is not None:
+        sv, _ = difference_norms(samples.mav.velocity_transport_gs, samples.mav.velocity_direct_gs)
+        sa, _ = difference_norms(
+            samples.mav.acceleration_transport_gs, samples.mav.acceleration_direct_gs
+        )
+        for values, colour in ((sv, "tab:blue"), (sa, "tab:orange")):
+            style.mark_samples(ax, samples.time, np.ma.masked_where(values == 0, values), colour)
+        handles.append(style.samples_handle())
+    consistency = (samples or result).consistency
     for symbol, comparison in (("v", consistency.velocity), ("a", consistency.acceleration)):
         handles.append(style.line_handle(_verdict(symbol, comparison), linestyle="none"))
     handles.append(
@@ -188,11 +204,12 @@ def _verdict(symbol: str, comparison: Comparison) -> str:
     )
 
 
-def draw(fig: Figure, result: AnalysisResult) -> None:
-    """Fill ``fig`` with the 2 x 3 comparison panels of ``result``."""
+def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = None) -> None:
+    """Fill ``fig`` with the 2 x 3 comparison panels of ``result``, dots at ``samples``."""
     axes = fig.subplots(2, 3, sharex=True)
-    _intrinsic_panels(list(axes[0]), result)
+    _intrinsic_panels(list(axes[0]), result, samples)
     mav = result.mav
+    marked = samples.mav if samples else None
     _component_panel(
         axes[1][0],
         result.time,
@@ -201,6 +218,7 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
         symbol="v",
         unit=style.VELOCITY,
         title=f"MAV velocity, {style.GS_FRAME}",
+        marks=(samples.time, marked.velocity_transport_gs) if samples and marked else None,
     )
     _component_panel(
         axes[1][1],
@@ -210,8 +228,9 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
         symbol="a",
         unit=style.ACCELERATION,
         title=f"MAV acceleration, {style.GS_FRAME}",
+        marks=(samples.time, marked.acceleration_transport_gs) if samples and marked else None,
     )
-    _difference_panel(axes[1][2], result)
+    _difference_panel(axes[1][2], result, samples)
     fig.suptitle(
         "MAV kinematics from the ground station, two ways:\n"
         "transport theorem (solid) vs direct differentiation of r(t) = R + Q rbar (dashed)",

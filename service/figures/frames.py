@@ -4,6 +4,8 @@ Left, the mothership's path R(t) in GS components with its T, N, B at about
 twelve evenly spaced samples; right, the MAV's path relative to the
 mothership, rbar(t), in the mothership's Frenet components, with the Frenet
 frame of rbar itself (the MAV's own T, N, B as a curve in that frame).
+Given ``samples`` (the request's analysis, when ``result`` is the same on a
+denser grid), dots mark the requested samples on both paths.
 """
 
 from __future__ import annotations
@@ -30,6 +32,7 @@ def draw_frenet_curve(
     axis_labels: tuple[str, str, str],
     title: str,
     arrows: int = ARROWS,
+    marks: CurveKinematics | None = None,
 ) -> None:
     """Draw one curve with its T, N, B arrows, equal aspect and a legend.
 
@@ -46,10 +49,15 @@ def draw_frenet_curve(
     arrows : int
         Approximate number of samples with a triad; samples where the frame
         is undefined (masked) get none.
+    marks : CurveKinematics, optional
+        The same curve at the requested samples, drawn as dots.
     """
     position = np.asarray(curve.position, dtype=float)
     ax.plot(position[:, 0], position[:, 1], position[:, 2], color="0.25", linewidth=1.6)
     ax.scatter(*position[0], color="0.25", s=18, depthshade=False)
+    if marks is not None:
+        dots = np.asarray(marks.position, dtype=float)
+        ax.plot(dots[:, 0], dots[:, 1], dots[:, 2], color="black", **style.SAMPLE_MARK_STYLE)
 
     extent = float(np.ptp(position, axis=0).max()) if position.size else 1.0
     length = ARROW_FRACTION * (extent if extent > 0 else 1.0)
@@ -80,12 +88,13 @@ def draw_frenet_curve(
         style.line_handle("tangent T", color=style.FRENET_COLOURS["T"], linewidth=2),
         style.line_handle("normal N", color=style.FRENET_COLOURS["N"], linewidth=2),
         style.line_handle("binormal B", color=style.FRENET_COLOURS["B"], linewidth=2),
+        *([style.samples_handle("black")] if marks is not None else []),
     ]
     style.legend(ax, handles, loc="upper left")
 
 
-def draw(fig: Figure, result: AnalysisResult) -> None:
-    """Fill ``fig`` with the two frame plots of ``result``."""
+def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = None) -> None:
+    """Fill ``fig`` with the two frame plots of ``result``, dots at ``samples``."""
     left = fig.add_subplot(1, 2, 1, projection="3d")
     right = fig.add_subplot(1, 2, 2, projection="3d")
     gs = style.GS_FRAME
@@ -99,6 +108,7 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
             style.axis_label("z", style.LENGTH),
         ),
         title=f"Mothership R(t) and its Frenet frame\n{gs}",
+        marks=samples.mothership if samples else None,
     )
     draw_frenet_curve(
         right,
@@ -111,6 +121,7 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
         ),
         title=f"MAV relative to the mothership, rbar(t), and its Frenet frame\n"
         f"mothership's {style.FRENET_FRAME}",
+        marks=samples.mav_relative if samples else None,
     )
     fig.suptitle(
         "Frenet frames (arrows at evenly spaced samples; start of each path marked)",

@@ -3,7 +3,8 @@
 The report's Fig. 3: top row the mothership's curve R(t) (seen from the
 ground station), bottom row the MAV's curve rbar(t) in the mothership's
 Frenet components.  Undefined samples (masked) are gaps; degenerate
-intervals the analysis reported are shaded.
+intervals the analysis reported are shaded.  Given ``samples`` (the request's
+analysis, when ``result`` is the same on a denser grid), dots mark them.
 """
 
 from __future__ import annotations
@@ -29,10 +30,23 @@ class CurveRow:
     title: str
     colour: str
     body: str
+    marks: CurveKinematics | None = None
 
 
-def draw_rows(fig: Figure, result: AnalysisResult, rows: list[CurveRow]) -> None:
-    """One row of (speed, a_T, a_N) panels against time per curve."""
+def _intrinsic(curve: CurveKinematics) -> tuple[object, object, object]:
+    return curve.speed, curve.tangential_acceleration, curve.normal_acceleration
+
+
+def draw_rows(
+    fig: Figure,
+    result: AnalysisResult,
+    rows: list[CurveRow],
+    samples: AnalysisResult | None = None,
+) -> None:
+    """One row of (speed, a_T, a_N) panels against time per curve.
+
+    A row's ``marks`` (the same curve at ``samples.time``) are drawn as dots.
+    """
     axes = fig.subplots(len(rows), 3, sharex=True, squeeze=False)
     time = result.time
     for row, spec in enumerate(rows):
@@ -43,43 +57,54 @@ def draw_rows(fig: Figure, result: AnalysisResult, rows: list[CurveRow]) -> None
             spec.colour,
             spec.body,
         )
-        series = (
-            (curve.speed, style.axis_label(f"speed |{symbol}'|", style.VELOCITY), "speed"),
-            (
-                curve.tangential_acceleration,
-                style.axis_label("a_T", style.ACCELERATION),
-                "tangential acceleration",
-            ),
-            (
-                curve.normal_acceleration,
-                style.axis_label("a_N", style.ACCELERATION),
-                "normal acceleration",
-            ),
+        labels = (
+            (style.axis_label(f"speed |{symbol}'|", style.VELOCITY), "speed"),
+            (style.axis_label("a_T", style.ACCELERATION), "tangential acceleration"),
+            (style.axis_label("a_N", style.ACCELERATION), "normal acceleration"),
         )
-        for column, (values, ylabel, name) in enumerate(series):
+        marked = _intrinsic(spec.marks) if spec.marks is not None and samples else (None,) * 3
+        for column, (values, (ylabel, name), marks) in enumerate(
+            zip(_intrinsic(curve), labels, marked, strict=True)
+        ):
             ax = axes[row][column]
             style.time_axes(
                 ax, time, ylabel=ylabel, title=f"{title}: {name}", xlabel=row == len(rows) - 1
             )
             ax.plot(time, values, color=colour, linewidth=1.8, label=f"{symbol}(t)")
             handles, _ = ax.get_legend_handles_labels()
+            if marks is not None and samples is not None:
+                style.mark_samples(ax, samples.time, marks, "black")
+                handles.append(style.samples_handle("black"))
             if style.shade_degenerate(ax, result, [body]):
                 handles.append(style.line_handle("frame undefined", **style.UNDEFINED_HANDLE_STYLE))
             if column == 0:
                 style.legend(ax, handles, loc="best")
 
 
-def draw(fig: Figure, result: AnalysisResult) -> None:
-    """Fill ``fig`` with the 2 x 3 panels of ``result``."""
+def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = None) -> None:
+    """Fill ``fig`` with the 2 x 3 panels of ``result``, dots at ``samples``."""
     draw_rows(
         fig,
         result,
         [
-            CurveRow(result.mothership, "R", "Mothership", style.MOTHERSHIP_COLOUR, "mothership"),
             CurveRow(
-                result.mav_relative, "rbar", "MAV rel. to MS", style.MAV_COLOUR, "mav_relative"
+                result.mothership,
+                "R",
+                "Mothership",
+                style.MOTHERSHIP_COLOUR,
+                "mothership",
+                samples.mothership if samples else None,
+            ),
+            CurveRow(
+                result.mav_relative,
+                "rbar",
+                "MAV rel. to MS",
+                style.MAV_COLOUR,
+                "mav_relative",
+                samples.mav_relative if samples else None,
             ),
         ],
+        samples,
     )
     fig.suptitle(
         "Speed and acceleration components\n"

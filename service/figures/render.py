@@ -67,7 +67,7 @@ class FigureInputError(FigureError):
     """The figure needs an input the request did not give (``fit`` without data)."""
 
 
-_DRAW: dict[str, Callable[[Figure, AnalysisResult], None]] = {
+_DRAW: dict[str, Callable[[Figure, AnalysisResult, AnalysisResult | None], None]] = {
     "frames": frames.draw,
     "kinematics": kinematics.draw,
     "trajectory": trajectory.draw,
@@ -112,6 +112,7 @@ def render_figure(
     fmt: str = "png",
     width: int = DEFAULT_WIDTH,
     height: int = DEFAULT_HEIGHT,
+    samples: AnalysisResult | None = None,
 ) -> bytes:
     """Draw one figure and return it encoded.
 
@@ -128,6 +129,10 @@ def render_figure(
     width, height : int
         Size in pixels (PNG) or CSS pixels (the SVG's ``width``/``height``),
         within :data:`WIDTH_RANGE` and :data:`HEIGHT_RANGE`.
+    samples : AnalysisResult, optional
+        The analysis at the requested samples when ``result`` is the same
+        analysis on a denser grid (as ``POST /v1/figures`` draws expressions): the curves are drawn
+        from ``result``, the samples marked with dots.  Not used by ``fit``.
 
     Returns
     -------
@@ -154,7 +159,7 @@ def render_figure(
         if result is None:
             raise FigureInputError(f"The {name!r} figure needs an analysis result.")
         fig = style.new_figure(width, height)
-        _DRAW[name](fig, result)
+        _DRAW[name](fig, result, samples)
     return style.save(fig, fmt, width, height)
 
 

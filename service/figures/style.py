@@ -17,6 +17,7 @@ import re
 from collections.abc import Sequence
 from typing import Any
 
+import matplotlib
 import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.backends.backend_agg import FigureCanvasAgg
@@ -28,6 +29,11 @@ from mpl_toolkits.mplot3d import Axes3D
 from PIL import Image
 
 from core.result import AnalysisResult
+
+matplotlib.rcParams["svg.fonttype"] = "none"
+"""SVG text as <text> elements (searchable, selectable), not glyph paths.  Set once
+at import, never toggled: matplotlib's SVG writer reads the global rcParam while it
+renders, and a per-call rc_context would race between threads."""
 
 DPI = 100
 """Pixels per inch at the reference size: 1200 x 800 pixels is a 12 x 8 inch figure."""
@@ -142,6 +148,28 @@ def legend(ax: Axes, handles: Sequence[Any] | None = None, **kwargs: Any) -> Non
 def line_handle(label: str, **style: Any) -> Line2D:
     """A legend entry that is not drawn anywhere (for arrows and line styles)."""
     return Line2D([], [], label=label, **style)
+
+
+SAMPLE_MARK_STYLE: dict[str, Any] = {
+    "linestyle": "none",
+    "marker": "o",
+    "markersize": 2.8,
+    "markeredgewidth": 0.0,
+    "zorder": 3,
+}
+"""The requested samples on a curve drawn on a denser grid."""
+
+SAMPLES_LABEL = "requested samples"
+
+
+def mark_samples(ax: Axes, time: np.ndarray, values: Any, colour: str) -> None:
+    """Dots at the requested samples (masked values are left out)."""
+    ax.plot(time, values, color=colour, **SAMPLE_MARK_STYLE)
+
+
+def samples_handle(colour: str = "0.25") -> Line2D:
+    """The legend entry of :func:`mark_samples`."""
+    return line_handle(SAMPLES_LABEL, color=colour, **SAMPLE_MARK_STYLE)
 
 
 FRAME_REASONS: tuple[str, ...] = ("zero_speed", "zero_curvature")
@@ -274,7 +302,8 @@ def save(fig: Figure, fmt: str, width: int, height: int) -> bytes:
 
     PNG is ``width`` x ``height`` pixels, 8-bit RGB (the figure is opaque, so
     the alpha channel matplotlib writes would only add about 10 % of bytes).
-    The SVG's ``width`` and ``height`` attributes say ``"<width>px"`` and
+    SVG text is text (``svg.fonttype: none``), in the viewer's font.  The SVG's
+    ``width`` and ``height`` attributes say ``"<width>px"`` and
     ``"<height>px"`` (matplotlib writes points, 72 per inch; its ``viewBox``
     is kept, so the drawing scales to the asked pixel size).  Timestamps and
     the producing software are left out: equal inputs give equal PNG bytes.

@@ -4,7 +4,8 @@ R red and r blue as in the report; thin grey segments join R to r at about
 twelve evenly spaced samples (the relative position rho = Q rbar), so the
 spiral of the MAV around the mothership reads at a glance.  Beside the 3D
 view, the top (x-y) and side (x-z) projections at equal scale, where a 3D
-perspective hides depth.
+perspective hides depth.  Given ``samples`` (the request's analysis, when
+``result`` is the same on a denser grid), dots mark the requested samples.
 """
 
 from __future__ import annotations
@@ -21,7 +22,14 @@ LINKS = 12
 """How many samples get an R-to-r segment."""
 
 
-def draw(fig: Figure, result: AnalysisResult) -> None:
+def _positions(result: AnalysisResult) -> tuple[np.ndarray, np.ndarray]:
+    """R and r (NaN where r is undefined) as float arrays, shape (N, 3), GS components."""
+    mav = result.mav.position_gs
+    mav_plot = np.where(np.ma.getmaskarray(mav), np.nan, np.ma.getdata(mav).astype(float))
+    return np.asarray(result.mothership.position, dtype=float), mav_plot
+
+
+def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = None) -> None:
     """Fill ``fig`` with R(t) and r(t) in GS components: 3D view and two projections."""
     grid = fig.add_gridspec(2, 2, width_ratios=(1.75, 1.0))
     ax: Axes3D = fig.add_subplot(grid[:, 0], projection="3d")
@@ -37,6 +45,12 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
     for index in links:
         segment = np.stack([ms[index], mav_data[index]])
         ax.plot(segment[:, 0], segment[:, 1], segment[:, 2], color="0.5", linewidth=0.9)
+    marks = _positions(samples) if samples is not None else None
+    if marks is not None:
+        for points, colour in zip(marks, (style.MOTHERSHIP_COLOUR, style.MAV_COLOUR), strict=True):
+            ax.plot(
+                points[:, 0], points[:, 1], points[:, 2], color=colour, **style.SAMPLE_MARK_STYLE
+            )
     ax.scatter(*ms[0], color=style.MOTHERSHIP_COLOUR, s=30, depthshade=False)
     if defined.size:
         ax.scatter(*mav_data[defined[0]], color=style.MAV_COLOUR, s=30, depthshade=False)
@@ -61,16 +75,22 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
             style.line_handle(
                 "start (t = t₀)", color="0.3", marker="o", linestyle="none", markersize=5
             ),
+            *([style.samples_handle()] if marks is not None else []),
         ],
         loc="upper left",
     )
-    _projections(fig, grid, ms, mav_plot, links)
+    _projections(fig, grid, ms, mav_plot, links, marks)
 
 
 def _projections(
-    fig: Figure, grid: GridSpec, ms: np.ndarray, mav: np.ndarray, links: np.ndarray
+    fig: Figure,
+    grid: GridSpec,
+    ms: np.ndarray,
+    mav: np.ndarray,
+    links: np.ndarray,
+    marks: tuple[np.ndarray, np.ndarray] | None = None,
 ) -> None:
-    """Top (x-y) and side (x-z) views at equal scale."""
+    """Top (x-y) and side (x-z) views at equal scale; ``marks``: (R, r) at the samples."""
     for row, (k, name) in enumerate(((1, "y"), (2, "z"))):
         ax = fig.add_subplot(grid[row, 1])
         ax.plot(ms[:, 0], ms[:, k], color=style.MOTHERSHIP_COLOUR, linewidth=1.8)
@@ -82,6 +102,11 @@ def _projections(
                 color="0.5",
                 linewidth=0.8,
             )
+        if marks is not None:
+            for points, colour in zip(
+                marks, (style.MOTHERSHIP_COLOUR, style.MAV_COLOUR), strict=True
+            ):
+                ax.plot(points[:, 0], points[:, k], color=colour, **style.SAMPLE_MARK_STYLE)
         ax.set_aspect("equal", adjustable="datalim")
         view = "top view (x-y)" if name == "y" else "side view (x-z)"
         style.style_axes(ax, title=f"{view}, {style.GS_FRAME}")

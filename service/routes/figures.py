@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Depends, Path, Query
+from fastapi import APIRouter, Body, Depends, Path, Query, Request
 from starlette.responses import Response
 
 from service.dependencies import app_settings, require_json_body
@@ -26,10 +26,12 @@ from service.figures import (
 )
 from service.figures.fit import FitInput
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH, FIGURE_DESCRIPTIONS
-from service.problems import FIGURE_NEEDS_DATA, ApiProblem, FieldError
+from service.metrics import record_samples
+from service.negotiation import choose_media_type
+from service.problems import FIGURE_NEEDS_DATA, NOT_ACCEPTABLE, ApiProblem, FieldError
 from service.responses import Problem
-from service.runner import run_analysis
-from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
+from service.runner import RunResult, run_analysis
+from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest, TimeRange
 from service.settings import Settings
 from service.uploads import upload_request
 
@@ -39,8 +41,36 @@ _NAMES_DOC = "\n".join(f"- `{name}`: {FIGURE_DESCRIPTIONS[name]}" for name in FI
 
 NamePath = Annotated[FigureName, Path(description=f"Which figure:\n\n{_NAMES_DOC}")]
 FormatQuery = Annotated[
-    FigureFormat, Query(alias="format", description="`png` (default) or `svg`.")
+    FigureFormat | None,
+    Query(
+        alias="format",
+        description=(
+            "`png` or `svg`; left out, the `Accept` header chooses (`image/png`, "
+            "`image/svg+xml`; PNG when it allows both or is absent)."
+        ),
+    ),
 ]
+
+DENSE_SAMPLES = 2000
+"""Expressions are drawn on at least this many equally spaced times (the curve, not
+the grid); the requested samples are marked on the curves."""
+
+_FORMAT_OF_MEDIA = {media: fmt for fmt, media in FORMATS.items()}
+
+
+async def figure_format(request: Request, fmt: FormatQuery = None) -> FigureFormat:
+    """``?format=``, else the format ``Accept`` prefers; 406 when it allows neither."""
+    if fmt is not None:
+        return fmt
+    accept = request.headers.get("accept")
+    media = choose_media_type(accept, tuple(FORMATS.values()))
+    if media is None:
+        offered = ", ".join(FORMATS.values())
+        message = f"Accept '{accept}' allows none of {offered}; or give ?format=png|svg."
+        raise ApiProblem(NOT_ACCEPTABLE, message, [FieldError("header.accept", message)])
+    return _FORMAT_OF_MEDIA[media]
+
+
 WidthQuery = Annotated[
     int,
     Query(
@@ -65,12 +95,16 @@ def _problem(description: str) -> dict[str, Any]:
 
 RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
-        "description": "The figure: `image/png` or `image/svg+xml` (per `format`).",
+        "description": (
+            "The figure: `image/png` or `image/svg+xml` (per `format`, else `Accept`). "
+            "Expressions are drawn on at least 2000 times, the requested samples as dots."
+        ),
         "content": {
             media: {"schema": {"type": "string", "format": "binary"}} for media in FORMATS.values()
         },
     },
     400: _problem("The body is not valid JSON."),
+    406: _problem("No `format` and the Accept header allows neither image/png nor image/svg+xml."),
     413: _problem("The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES."),
     415: _problem("The body is not application/json."),
     422: _problem(
@@ -102,7 +136,7 @@ def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
     return Response(
         image,
         media_type=FORMATS[fmt],
-        headers={"Content-Disposition": f'inline; filename="{name}.{fmt}"'},
+        headers={"Content-Disposition": f'inline; filename="{name}.{fmt}"', "Vary": "Accept"},
     )
 
 
@@ -126,14 +160,42 @@ def draw(
 ) -> Response:
     """Run the analysis of ``request`` and answer the figure ``name`` of it."""
     result = run_analysis(request, settings)
+    record_samples(int(result.time.shape[0]))
     fits = [
         FitInput(fitted, "mothership" if body == "mothership" else "mav")
         for body, fitted in result.fits.items()
     ]
     if name == "fit" and not fits:
         raise needs_data_problem(name)
-    image = render_figure(name, result, fit=fits or None, fmt=fmt, width=width, height=height)
+    dense = None if fits else dense_analysis(request, result, settings)
+    image = render_figure(
+        name,
+        dense or result,
+        fit=fits or None,
+        fmt=fmt,
+        width=width,
+        height=height,
+        samples=result if dense else None,
+    )
     return figure_response(image, name, fmt)
+
+
+def dense_analysis(
+    request: AnalysisRequest, result: RunResult, settings: Settings
+) -> RunResult | None:
+    """The analysis of ``request`` on :data:`DENSE_SAMPLES` equally spaced times over its
+    grid's span, for drawing; ``None`` when the grid is dense already or the dense one
+    cannot be analysed (say a pole between two requested samples): then the request's
+    own samples are drawn, as for data input."""
+    times = result.time
+    count = min(DENSE_SAMPLES, settings.max_samples)
+    if times.shape[0] >= count or times.shape[0] < 2:
+        return None
+    grid = TimeRange(start=float(times[0]), stop=float(times[-1]), samples=count)
+    try:
+        return run_analysis(request.model_copy(update={"time": grid}), settings)
+    except ApiProblem:
+        return None
 
 
 @router.post(
@@ -147,7 +209,7 @@ def create_figure(
     name: NamePath,
     request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
     settings: Annotated[Settings, Depends(app_settings)],
-    fmt: FormatQuery = "png",
+    fmt: Annotated[FigureFormat, Depends(figure_format)],
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
@@ -170,7 +232,7 @@ def create_figure_upload(
     name: NamePath,
     request: Annotated[AnalysisRequest, Depends(upload_request)],
     settings: Annotated[Settings, Depends(app_settings)],
-    fmt: FormatQuery = "png",
+    fmt: Annotated[FigureFormat, Depends(figure_format)],
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
