@@ -6,9 +6,11 @@ Usage::
 
 The report's example (R = (t cos t, t sin 2t, t), rbar = (cos t, sin 2t, cos 2t),
 100 samples on [0, 2 pi]) gives ``frames``, ``kinematics``, ``trajectory`` and
-``comparison``.  ``examples/mav_data.txt`` (noisy samples of the same rbar)
-gives ``fit``, with the degrees chosen by AICc, and ``fit_report_degrees``
-with the report's degrees (4, 7, 2), whose quadratic cannot follow cos 2t.
+``comparison``, drawn as ``POST /v1/figures/{name}`` draws them: the curves on
+2000 times, the 100 requested samples as dots.  ``examples/mav_data.txt``
+(noisy samples of the same rbar) gives ``fit``, with the degrees chosen by
+AICc, and ``fit_report_degrees`` with the report's degrees (4, 7, 2), whose
+quadratic cannot follow cos 2t.
 Each file is printed with its size.
 """
 
@@ -18,24 +20,17 @@ import argparse
 import sys
 from pathlib import Path
 
-import numpy as np
-
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from core.analysis import analyze  # noqa: E402
 from core.columnar import read_columnar  # noqa: E402
-from core.examples import (  # noqa: E402
-    REPORT_MAV,
-    REPORT_MOTHERSHIP,
-    REPORT_SAMPLES,
-    REPORT_TIME_START,
-    REPORT_TIME_STOP,
-)
-from core.expression_trajectory import compile_trajectory  # noqa: E402
 from core.fitting import fit_polynomial  # noqa: E402
 from service.figures import render_figure  # noqa: E402
 from service.figures.fit import FitInput  # noqa: E402
+from service.routes.figures import dense_analysis  # noqa: E402
+from service.runner import run_analysis  # noqa: E402
+from service.schemas import REPORT_EXAMPLE, AnalysisRequest  # noqa: E402
+from service.settings import Settings  # noqa: E402
 
 MAV_DATA = ROOT / "examples" / "mav_data.txt"
 REPORT_FIT_DEGREES = (4, 7, 2)
@@ -50,11 +45,19 @@ def main(argv: list[str] | None = None) -> int:
     args = parser.parse_args(argv)
     args.out.mkdir(parents=True, exist_ok=True)
 
-    times = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, REPORT_SAMPLES)
-    result = analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)
+    request = AnalysisRequest.model_validate(REPORT_EXAMPLE)
+    settings = Settings()
+    result = run_analysis(request, settings)
+    dense = dense_analysis(request, result, settings)
     images: dict[str, bytes] = {}
     for name in ("frames", "kinematics", "trajectory", "comparison"):
-        images[name] = render_figure(name, result, width=args.width, height=args.height)
+        images[name] = render_figure(
+            name,
+            dense or result,
+            samples=result if dense else None,
+            width=args.width,
+            height=args.height,
+        )
 
     if MAV_DATA.exists():
         samples = read_columnar(MAV_DATA.read_bytes())

@@ -13,7 +13,8 @@ largest |v| or |a|), and the connecting line has a gap there, so a zero
 never looks like a small number.
 
 Given ``samples`` (the request's analysis, when ``result`` is the same on a
-denser grid), dots mark them, and the verdicts are those of the request.
+denser grid), dots mark them, and the difference panel shows the request's
+samples only (the difference is rounding noise; the report measures it there).
 """
 
 from __future__ import annotations
@@ -132,9 +133,7 @@ def _component_panel(
     style.legend(ax, handles, loc="best", ncols=2)
 
 
-def _difference_panel(
-    ax: Axes, result: AnalysisResult, samples: AnalysisResult | None = None
-) -> None:
+def _difference_panel(ax: Axes, result: AnalysisResult) -> None:
     mav = result.mav
     dv, v_scale = difference_norms(mav.velocity_transport_gs, mav.velocity_direct_gs)
     da, a_scale = difference_norms(mav.acceleration_transport_gs, mav.acceleration_direct_gs)
@@ -157,7 +156,7 @@ def _difference_panel(
             result.time,
             np.ma.masked_where(zero, values),
             color=colour,
-            marker="." if samples is None else "none",
+            marker=".",
             markersize=4,
             linewidth=1.0,
             label=label,
@@ -175,15 +174,7 @@ def _difference_panel(
     highest = max(float(d.max()) if d.count() else floor for d in (dv, da))
     # Room above the data for the legend: four decades over the largest difference.
     ax.set_ylim(floor / 3, max(highest, floor) * 1e4)
-    if samples is not None:
-        sv, _ = difference_norms(samples.mav.velocity_transport_gs, samples.mav.velocity_direct_gs)
-        sa, _ = difference_norms(
-            samples.mav.acceleration_transport_gs, samples.mav.acceleration_direct_gs
-        )
-        for values, colour in ((sv, "tab:blue"), (sa, "tab:orange")):
-            style.mark_samples(ax, samples.time, np.ma.masked_where(values == 0, values), colour)
-        handles.append(style.samples_handle())
-    consistency = (samples or result).consistency
+    consistency = result.consistency
     for symbol, comparison in (("v", consistency.velocity), ("a", consistency.acceleration)):
         handles.append(style.line_handle(_verdict(symbol, comparison), linestyle="none"))
     handles.append(
@@ -230,7 +221,9 @@ def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = N
         title=f"MAV acceleration, {style.GS_FRAME}",
         marks=(samples.time, marked.acceleration_transport_gs) if samples and marked else None,
     )
-    _difference_panel(axes[1][2], result, samples)
+    # The difference is rounding noise: drawn at the requested samples, which the
+    # consistency report measures, not on the dense grid.
+    _difference_panel(axes[1][2], samples or result)
     fig.suptitle(
         "MAV kinematics from the ground station, two ways:\n"
         "transport theorem (solid) vs direct differentiation of r(t) = R + Q rbar (dashed)",
