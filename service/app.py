@@ -32,8 +32,8 @@ ROUTERS: list[APIRouter] = [
 GZIP_MINIMUM_BYTES = 1400
 """Smallest body worth compressing: about one TCP segment (problems, /healthz go as they are)."""
 GZIP_LEVEL = 1
-"""zlib level: level 1 has most of level 6's ratio on these numbers at several times
-the speed (docs/benchmarks.md), and a 200 MB answer is compressed as it is sent."""
+"""zlib level: 6% larger than level 6 on a 100 000-sample answer at an eighth of
+the time; level 9, Starlette's default, would take a minute (docs/benchmarks.md)."""
 
 DESCRIPTION = """\
 Transforms a micro air vehicle's trajectory, given relative to a mothership's
