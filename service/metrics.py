@@ -99,6 +99,8 @@ class CompileCacheCollector(Collector):
 REGISTRY.register(CompileCacheCollector())
 
 UNMATCHED = "unmatched"
+METHODS = frozenset({"GET", "HEAD", "POST", "PUT", "PATCH", "DELETE", "OPTIONS"})
+"""Methods counted by name; any other token a client sends is counted as ``other``."""
 
 
 def record_samples(count: int) -> None:
@@ -143,6 +145,7 @@ class MetricsMiddleware:
             await self.app(scope, receive, send_counting)
         finally:
             method = str(scope.get("method", ""))
+            method = method if method in METHODS else "other"
             route = route_label(scope)
             REQUESTS.labels(method, route, str(status)).inc()
             LATENCY.labels(method, route).observe(time.perf_counter() - started)

@@ -9,8 +9,6 @@ this server is blocked and recorded: the pages must work without them.
 from __future__ import annotations
 
 import os
-import subprocess
-import tempfile
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -18,7 +16,7 @@ from urllib.parse import urlsplit
 
 import httpx
 import pytest
-from test_server import SCRIPT, free_port, wait_healthy
+from live_server import live_server
 
 CHROMIUM = Path(os.environ.get("UNSTEADY_FRAMES_CHROMIUM", "/usr/bin/chromium"))
 CHROMIUM_ARGS = [
@@ -54,28 +52,8 @@ def _require_browser() -> None:
 @pytest.fixture(scope="module")
 def base_url() -> Iterator[str]:
     _require_browser()
-    port = free_port()
-    base = f"http://127.0.0.1:{port}"
-    env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
-    with tempfile.TemporaryDirectory() as scratch:
-        log = Path(scratch) / "server.log"
-        with log.open("wb") as sink:
-            process = subprocess.Popen(
-                [str(SCRIPT), "--host", "127.0.0.1", "--port", str(port)],
-                stdout=sink,
-                stderr=subprocess.STDOUT,
-                env=env,
-            )
-        try:
-            wait_healthy(base, process, log)
-            yield base
-        finally:
-            process.terminate()
-            try:
-                process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
+    with live_server() as server:
+        yield server.base_url
 
 
 @pytest.fixture(scope="module")

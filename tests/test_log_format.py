@@ -5,14 +5,10 @@ from __future__ import annotations
 
 import json
 import logging
-import os
-import subprocess
-import tempfile
-from pathlib import Path
 from typing import Any
 
 import httpx
-from test_server import SCRIPT, free_port, wait_healthy
+from live_server import live_server
 
 from service.log_format import REQUEST_ID, RequestIdFilter, log_config
 from service.schemas import REPORT_EXAMPLE
@@ -20,33 +16,12 @@ from service.schemas import REPORT_EXAMPLE
 
 def serve_and_log(env_extra: dict[str, str], calls: list[tuple[str, str, Any]]) -> list[str]:
     """Run the console script, make ``calls`` (method, path, json), stop it; its log lines."""
-    port = free_port()
-    base = f"http://127.0.0.1:{port}"
-    env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
-    env.update(env_extra)
-    with tempfile.TemporaryDirectory() as scratch:
-        log = Path(scratch) / "server.log"
-        with log.open("wb") as sink:
-            process = subprocess.Popen(
-                [str(SCRIPT), "--host", "127.0.0.1", "--port", str(port)],
-                stdout=sink,
-                stderr=subprocess.STDOUT,
-                env=env,
-            )
-        try:
-            wait_healthy(base, process, log)
-            with httpx.Client(base_url=base, timeout=30.0) as client:
-                for number, (method, path, body) in enumerate(calls):
-                    headers = {"x-request-id": f"trace-{number}"}
-                    client.request(method, path, json=body, headers=headers)
-        finally:
-            process.terminate()
-            try:
-                process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
-        return log.read_text().splitlines()
+    with live_server(env_extra) as server:
+        with httpx.Client(base_url=server.base_url, timeout=30.0) as client:
+            for number, (method, path, body) in enumerate(calls):
+                headers = {"x-request-id": f"trace-{number}"}
+                client.request(method, path, json=body, headers=headers)
+    return server.log_lines()
 
 
 def test_json_lines_carry_the_request_id_access_log_included() -> None:
