@@ -137,8 +137,9 @@ NOT_ACCEPTABLE = ProblemKind(
     "not-acceptable",
     406,
     "Not acceptable",
-    "The Accept header allows none of application/json, text/csv, "
-    "application/vnd.apache.arrow.stream.",
+    "The Accept header allows none of the offered media types (an analysis: "
+    "application/json, text/csv, application/vnd.apache.arrow.stream; a figure without "
+    "`format`: image/png, image/svg+xml).",
 )
 FIGURE_NEEDS_DATA = ProblemKind(
     "figure-needs-data",
