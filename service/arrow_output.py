@@ -24,6 +24,7 @@ def analysis_arrow(result: AnalysisResult, include: Collection[str] | None = Non
     """The wanted series as an Arrow IPC stream (float64 columns, nulls where undefined)."""
     names, table = analysis_table(result, include)
     columns = np.asfortranarray(table)  # each column contiguous
+    del table  # at 100 000 samples each copy is 80 MB
     arrays = []
     for index in range(columns.shape[1]):
         column = columns[:, index]
