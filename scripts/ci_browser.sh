@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# CI: /docs and /redoc in a real headless Chromium with no network beyond loopback.
+# CI: /docs, /redoc and CORS in a real headless Chromium with no network beyond loopback.
 # Installs Debian's chromium (apt) and Playwright for Python (the project's
 # `browser` extra), which drives /usr/bin/chromium: `playwright install` would
 # download a browser build and is never run.  Expects the project's venv active.

@@ -1,4 +1,4 @@
-"""/docs and /redoc in a real headless Chromium with no network beyond loopback.
+"""/docs, /redoc and CORS in a real headless Chromium with no network beyond loopback.
 
 Needs Debian's ``chromium`` and Playwright for Python (``scripts/ci_browser.sh``
 installs both); skipped without them, except under CI (``CI=true``), where a
@@ -9,7 +9,9 @@ this server is blocked and recorded: the pages must work without them.
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Iterator
+from http.server import BaseHTTPRequestHandler, ThreadingHTTPServer
 from pathlib import Path
 from typing import Any
 from urllib.parse import urlsplit
@@ -140,3 +142,79 @@ def test_redoc_renders_every_operation(offline_page: tuple[Page, list[str]], bas
     assert sections.count() == len(operations(base_url))
     assert "Analyse a MAV trajectory" in page.inner_text("body")
     assert blocked == []
+
+
+APP_PAGE = "<!doctype html><title>another origin</title><p>app</p>"
+CALL_API = """async (api) => {
+    const example = await (await fetch(api + "/v1/examples/report")).json();
+    const response = await fetch(api + "/v1/analyses", {
+        method: "POST",
+        headers: {"Content-Type": "application/json"},
+        body: JSON.stringify(example),
+    });
+    const data = await response.json();
+    return {status: response.status, consistent: data.consistency.consistent,
+            requestId: response.headers.get("X-Request-ID")};
+}"""
+
+
+class _AppPage(BaseHTTPRequestHandler):
+    def do_GET(self) -> None:  # noqa: N802 - the name http.server calls
+        body = APP_PAGE.encode()
+        self.send_response(200)
+        self.send_header("Content-Type", "text/html")
+        self.send_header("Content-Length", str(len(body)))
+        self.end_headers()
+        self.wfile.write(body)
+
+    def log_message(self, format: str, *args: Any) -> None:  # noqa: A002 - quiet
+        pass
+
+
+@pytest.fixture(scope="module")
+def app_origin() -> Iterator[str]:
+    """Another origin on loopback (a second port) serving a blank app page.
+
+    Served for real: Chromium's local-network rules let only a loopback page
+    call a loopback API, so a page Playwright fulfils itself would be refused
+    for another reason than CORS.
+    """
+    server = ThreadingHTTPServer(("127.0.0.1", 0), _AppPage)
+    thread = threading.Thread(target=server.serve_forever, daemon=True)
+    thread.start()
+    try:
+        yield f"http://127.0.0.1:{server.server_address[1]}"
+    finally:
+        server.shutdown()
+        server.server_close()
+
+
+def _page_on(browser: Browser, origin: str) -> Page:
+    page = browser.new_context(service_workers="block").new_page()
+    page.set_default_timeout(TIMEOUT_MS)
+    page.goto(f"{origin}/app.html")
+    return page
+
+
+def test_a_page_on_an_allowed_origin_calls_the_api_and_others_cannot(
+    browser: Browser, base_url: str, app_origin: str
+) -> None:
+    with live_server({"UNSTEADY_FRAMES_CORS_ORIGINS": app_origin}) as allowing:
+        page = _page_on(browser, app_origin)
+        try:
+            answer = page.evaluate(CALL_API, allowing.base_url)  # preflighted: JSON body
+        finally:
+            page.context.close()
+    assert answer["status"] == 200
+    assert answer["consistent"] is True
+    assert answer["requestId"]  # exposed to the page
+
+    page = _page_on(browser, app_origin)
+    console: list[str] = []
+    page.on("console", lambda message: console.append(message.text))
+    try:
+        with pytest.raises(Exception, match="Failed to fetch"):
+            page.evaluate(CALL_API, base_url)  # the default server sends no CORS headers
+    finally:
+        page.context.close()
+    assert any("Access-Control-Allow-Origin" in line for line in console), console
