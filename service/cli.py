@@ -14,6 +14,7 @@ from typing import Any
 
 import uvicorn
 
+from service.healthcheck import record_address
 from service.log_format import log_config
 from service.settings import Settings, get_settings
 
@@ -62,6 +63,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     """Console-script entry point."""
     settings = get_settings()
     args = parse_args(argv, settings)
+    record_address(settings.port_file, args.host, args.port)
     uvicorn.run(
         APP_FACTORY, factory=True, **server_options(settings, args.host, args.port, args.workers)
     )
