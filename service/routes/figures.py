@@ -96,8 +96,7 @@ def _problem(description: str) -> dict[str, Any]:
 RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
         "description": (
-            "The figure: `image/png` or `image/svg+xml` (per `format`, else `Accept`). "
-            "Expressions are drawn on at least 2000 times, the requested samples as dots."
+            "The figure: `image/png` or `image/svg+xml` (per `format`, else `Accept`)."
         ),
         "content": {
             media: {"schema": {"type": "string", "format": "binary"}} for media in FORMATS.values()
@@ -217,7 +216,9 @@ def create_figure(
     the report's Figs. 2-6 (corrected) from `frames`, `kinematics`,
     `trajectory`, `comparison` and `fit`.  Axes carry quantity, units and
     frame; undefined samples are gaps.  `fit` needs a body given as `samples`
-    (422 otherwise).
+    (422 otherwise).  Expressions are drawn on 2000 equally spaced times over the
+    request's span (the curve, not the grid), the requested samples as dots;
+    data input is drawn at the requested times.
     """
     return draw(name, request, settings, fmt, width, height)
 
