@@ -8,8 +8,10 @@ import logging
 from typing import Any
 
 import httpx
+from fastapi.testclient import TestClient
 from live_server import live_server
 
+from service.app import create_app
 from service.log_format import REQUEST_ID, RequestIdFilter, log_config
 from service.schemas import REPORT_EXAMPLE
 
@@ -66,3 +68,26 @@ def test_json_configuration_formats_both_uvicorn_streams() -> None:
         assert config["formatters"][name]["()"].endswith("JsonLineFormatter")
     assert all(handler["filters"] == ["request_id"] for handler in config["handlers"].values())
     assert log_config("info")["formatters"]["access"]["()"] == "uvicorn.logging.AccessFormatter"
+
+
+def test_the_traceback_line_of_a_crash_names_the_request() -> None:
+    app = create_app()
+
+    @app.get("/crash")
+    def crash() -> None:
+        raise RuntimeError("boom")
+
+    records: list[logging.LogRecord] = []
+    handler = logging.Handler()
+    handler.emit = records.append  # type: ignore[method-assign]
+    handler.addFilter(RequestIdFilter())
+    logger = logging.getLogger("unsteady_frames")
+    logger.addHandler(handler)
+    try:
+        with TestClient(app, raise_server_exceptions=False) as client:
+            response = client.get("/crash", headers={"x-request-id": "crash-7"})
+    finally:
+        logger.removeHandler(handler)
+    assert response.status_code == 500
+    assert records and all(r.request_id == "crash-7" for r in records)  # type: ignore[attr-defined]
+    assert any(r.exc_info is not None for r in records)

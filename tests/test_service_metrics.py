@@ -5,6 +5,8 @@ from __future__ import annotations
 from fastapi.testclient import TestClient
 from prometheus_client.parser import text_string_to_metric_families
 
+from service.app import create_app
+from service.metrics import REGISTRY
 from service.schemas import REPORT_EXAMPLE
 
 Sample = tuple[str, tuple[tuple[str, str], ...]]
@@ -76,3 +78,24 @@ def test_route_label_is_the_template(client: TestClient) -> None:
     labels = {"method": "POST", "route": "/v1/figures/{name}", "status": "200"}
     assert value(values, "unsteady_frames_http_requests_total", **labels) >= 1
     assert value(values, "process_resident_memory_bytes") > 0
+
+
+def test_a_crash_is_counted_as_a_500_problem() -> None:
+    app = create_app()
+
+    @app.get("/crash")
+    def crash() -> None:
+        raise RuntimeError("boom")
+
+    labels = {"method": "GET", "route": "/crash", "status": "500"}
+    problem = {"type": "about:blank", "status": "500"}
+    before_requests = REGISTRY.get_sample_value("unsteady_frames_http_requests_total", labels) or 0
+    before_problems = REGISTRY.get_sample_value("unsteady_frames_problems_total", problem) or 0
+    with TestClient(app, raise_server_exceptions=False) as client:
+        response = client.get("/crash")
+    assert response.status_code == 500
+    assert response.headers["content-type"] == "application/problem+json"
+    after_requests = REGISTRY.get_sample_value("unsteady_frames_http_requests_total", labels)
+    after_problems = REGISTRY.get_sample_value("unsteady_frames_problems_total", problem)
+    assert after_requests == before_requests + 1
+    assert after_problems == before_problems + 1
