@@ -80,7 +80,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     for router in ROUTERS:
         app.include_router(router)
     install_docs(app)
-    # Outermost last: metrics, request id, CORS, gzip, body limit, the app.
+    # Each add_middleware wraps the ones before it. Outermost first: metrics,
+    # request id, CORS, gzip, body limit, then the app.
     app.add_middleware(
         BodySizeLimitMiddleware,
         max_body_bytes=settings.max_body_bytes,
