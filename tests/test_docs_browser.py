@@ -18,7 +18,7 @@ from urllib.parse import urlsplit
 
 import httpx
 import pytest
-from live_server import live_server
+from test_server import serve
 
 CHROMIUM = Path(os.environ.get("UNSTEADY_FRAMES_CHROMIUM", "/usr/bin/chromium"))
 CHROMIUM_ARGS = [
@@ -54,8 +54,8 @@ def _require_browser() -> None:
 @pytest.fixture(scope="module")
 def base_url() -> Iterator[str]:
     _require_browser()
-    with live_server() as server:
-        yield server.base_url
+    with serve() as (base, _):
+        yield base
 
 
 @pytest.fixture(scope="module")
@@ -199,10 +199,10 @@ def _page_on(browser: Browser, origin: str) -> Page:
 def test_a_page_on_an_allowed_origin_calls_the_api_and_others_cannot(
     browser: Browser, base_url: str, app_origin: str
 ) -> None:
-    with live_server({"UNSTEADY_FRAMES_CORS_ORIGINS": app_origin}) as allowing:
+    with serve({"UNSTEADY_FRAMES_CORS_ORIGINS": app_origin}) as (allowing, _):
         page = _page_on(browser, app_origin)
         try:
-            answer = page.evaluate(CALL_API, allowing.base_url)  # preflighted: JSON body
+            answer = page.evaluate(CALL_API, allowing)  # preflighted: JSON body
         finally:
             page.context.close()
     assert answer["status"] == 200

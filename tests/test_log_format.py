@@ -5,11 +5,13 @@ from __future__ import annotations
 
 import json
 import logging
+import tempfile
+from pathlib import Path
 from typing import Any
 
 import httpx
 from fastapi.testclient import TestClient
-from live_server import live_server
+from test_server import serve
 
 from service.app import create_app
 from service.log_format import REQUEST_ID, RequestIdFilter, log_config
@@ -18,12 +20,14 @@ from service.schemas import REPORT_EXAMPLE
 
 def serve_and_log(env_extra: dict[str, str], calls: list[tuple[str, str, Any]]) -> list[str]:
     """Run the console script, make ``calls`` (method, path, json), stop it; its log lines."""
-    with live_server(env_extra) as server:
-        with httpx.Client(base_url=server.base_url, timeout=30.0) as client:
-            for number, (method, path, body) in enumerate(calls):
-                headers = {"x-request-id": f"trace-{number}"}
-                client.request(method, path, json=body, headers=headers)
-    return server.log_lines()
+    with tempfile.TemporaryDirectory() as scratch:
+        log = Path(scratch) / "server.log"
+        with serve(env_extra, log_path=log) as (base, _):
+            with httpx.Client(base_url=base, timeout=30.0) as client:
+                for number, (method, path, body) in enumerate(calls):
+                    headers = {"x-request-id": f"trace-{number}"}
+                    client.request(method, path, json=body, headers=headers)
+        return log.read_text().splitlines()
 
 
 def test_json_lines_carry_the_request_id_access_log_included() -> None:
