@@ -76,7 +76,7 @@ def test_analysis_media_types_are_declared_once_and_offered(document: dict[str, 
     assert list(ANALYSIS_MEDIA_TYPES) == list(OFFERED)
     for path in ("/v1/analyses", "/v1/analyses/upload"):
         content = document["paths"][path]["post"]["responses"]["200"]["content"]
-        assert list(content) == list(OFFERED), path
+        assert sorted(content) == sorted(OFFERED), path  # the committed file sorts keys
         assert content["application/json"]["schema"] == {
             "$ref": "#/components/schemas/AnalysisResponse"
         }
