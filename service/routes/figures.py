@@ -12,6 +12,7 @@ from __future__ import annotations
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Body, Depends, Path, Query, Request
+from pydantic.json_schema import SkipJsonSchema
 from starlette.responses import Response
 
 from service.dependencies import app_settings, require_json_body
@@ -52,7 +53,7 @@ _NAMES_DOC = "\n".join(f"- `{name}`: {FIGURE_DESCRIPTIONS[name]}" for name in FI
 
 NamePath = Annotated[FigureName, Path(description=f"Which figure:\n\n{_NAMES_DOC}")]
 FormatQuery = Annotated[
-    FigureFormat | None,
+    FigureFormat | SkipJsonSchema[None],  # documented as the plain enum, not required
     Query(
         alias="format",
         description=(
