@@ -15,6 +15,9 @@ Rules for data input (documented in the schema and the README):
   (reason ``extrapolated``) with a warning.
 - **Degree too low** for the derivatives a body feeds (the mothership's 4th,
   the MAV's 2nd): a warning per component in ``consistency.warnings``.
+- **Uncertain derivatives**: a warning when a fitted derivative's 1-sigma
+  band is wider than 10 % of its magnitude over more than a tenth of the grid
+  (:func:`core.uncertainty.band_warnings`).
 """
 
 from __future__ import annotations
@@ -40,6 +43,7 @@ from core.fitting import (
 )
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
+from core.uncertainty import band_warnings, propagate
 from service.problems import (
     INVALID_DATA,
     INVALID_EXPRESSION,
@@ -77,12 +81,18 @@ class RunResult(AnalysisResult):
         when both are expressions.  Each carries its ``samples``,
         ``residuals`` (N, 3) and ``report``.  Components: GS x, y, z for the
         mothership, along the mothership's T, N, B for the MAV.
+    uncertainty : AnalysisResult or None
+        The 1-sigma of every series (:func:`core.uncertainty.propagate`),
+        when the request's ``include`` names ``uncertainty``; else None.
     """
 
     fits: Mapping[str, FittedTrajectory] = field(default_factory=dict)
+    uncertainty: AnalysisResult | None = None
 
 
-def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
+def run_analysis(
+    request: AnalysisRequest, settings: Settings, *, bands_if_fitted: bool = False
+) -> RunResult:
     """Analyse one request.
 
     Parameters
@@ -92,6 +102,10 @@ def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
     settings : Settings
         The app's limits; checked again here (the schema's come from the
         environment at import time and may differ for an app built in code).
+    bands_if_fitted : bool
+        Compute ``uncertainty`` when a body is fitted even if ``include``
+        does not name it (the figures draw it), on grids of at most
+        ``MAX_UNCERTAINTY_SAMPLES``.
 
     Returns
     -------
@@ -128,7 +142,11 @@ def run_analysis(request: AnalysisRequest, settings: Settings) -> RunResult:
         raise ApiProblem(INVALID_TIME_GRID, summarize([issue]), [issue]) from exc
     except NoUsableSampleError as exc:
         raise _no_usable_problem(exc, request) from exc
-    return _with_fits(result, fits)
+    run = _with_fits(result, fits, times)
+    bands_for_figure = bands_if_fitted and fits and times.size <= MAX_UNCERTAINTY_SAMPLES
+    if "uncertainty" in (request.include or ()) or bands_for_figure:
+        run = dataclasses.replace(run, uncertainty=propagate(mothership, mav, run))
+    return run
 
 
 def fit_bodies(request: AnalysisRequest, settings: Settings) -> dict[str, FittedTrajectory]:
@@ -183,8 +201,10 @@ def _data_problem(issue: FieldError) -> ApiProblem:
     return ApiProblem(INVALID_DATA, summarize([issue]), [issue])
 
 
-def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> RunResult:
-    """The result with ``fits`` and the fits' derivative warnings."""
+def _with_fits(
+    result: AnalysisResult, fits: Mapping[str, FittedTrajectory], times: FloatArray
+) -> RunResult:
+    """The result with ``fits``, the fits' derivative warnings and their band warnings."""
     consistency = result.consistency
     extra = [
         message
@@ -192,6 +212,7 @@ def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> 
         for message in (
             *quality_warnings(fitted.report, name),
             *derivative_warnings(fitted.report, NEEDED_ORDER[name], name),
+            *band_warnings(fitted, times, name, NEEDED_ORDER[name]),
         )
     ]
     if extra:
@@ -245,8 +266,32 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
                             f"(the limit UNSTEADY_FRAMES_MAX_DATA_ROWS); got {rows}",
                         )
                     )
+    wants_bands = "uncertainty" in (request.include or ())
+    if wants_bands and grid_size(request, default_samples) > MAX_UNCERTAINTY_SAMPLES:
+        issues.append(
+            FieldError(
+                "include",
+                f"uncertainty is limited to grids of {MAX_UNCERTAINTY_SAMPLES} samples (it "
+                f"re-runs the analysis once per direction of the fits' noise, 12 to 27 times); "
+                f"this grid has {grid_size(request, default_samples)}",
+            )
+        )
     if issues:
         raise ApiProblem(VALIDATION, summarize(issues), issues)
+
+
+MAX_UNCERTAINTY_SAMPLES = 10_000
+"""Largest grid for which ``include: ["uncertainty"]`` is computed (about 2 s of CPU)."""
+
+
+def grid_size(request: AnalysisRequest, default_samples: int) -> int:
+    """Samples of the request's grid (``default_samples`` when ``time`` is left out)."""
+    grid = request.time
+    if isinstance(grid, TimeRange):
+        return grid.samples
+    if isinstance(grid, TimeValues):
+        return len(grid.values)
+    return default_samples
 
 
 def _default_grid_size(request: AnalysisRequest) -> tuple[int, str]:

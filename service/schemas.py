@@ -57,7 +57,9 @@ Expression = Annotated[
 ParameterName = Annotated[
     str, StringConstraints(pattern=r"^[A-Za-z_][A-Za-z0-9_]*$", max_length=32)
 ]
-Group = Literal["time", "mothership", "mav_relative", "mav", "frame_motion", "consistency", "fit"]
+Group = Literal[
+    "time", "mothership", "mav_relative", "mav", "frame_motion", "consistency", "fit", "uncertainty"
+]
 GROUPS: tuple[Group, ...] = (
     "time",
     "mothership",
@@ -69,6 +71,8 @@ GROUPS: tuple[Group, ...] = (
 """The groups of every response, in response order."""
 DATA_GROUPS: tuple[Group, ...] = ("fit",)
 """Groups present only when a body is given as samples; they come after GROUPS."""
+ON_REQUEST_GROUPS: tuple[Group, ...] = ("uncertainty",)
+"""Groups returned only when ``include`` names them (they cost more than the analysis)."""
 
 MAX_POLYNOMIAL_DEGREE = 20
 """Highest polynomial degree a fit may ask for (``degree`` and ``max_degree``)."""
@@ -129,7 +133,8 @@ class FitOptions(BaseModel):
     scaled time (the data's range mapped to [-1, 1]), one degree per
     component or `auto` (lowest AICc among 0 .. `max_degree`).  `spline`:
     smoothing B-spline of degree `spline_degree`, `smoothing` the allowed sum
-    of squared residuals (`auto`: from the noise level the data shows).  A
+    of squared residuals (`auto`: a penalised spline whose smoothing
+    generalised cross-validation chooses, linear in the rows).  A
     fit whose degree is too low for the derivatives the body feeds (the
     mothership's 4th, the MAV's 2nd) is flagged in `consistency.warnings`.
     """
@@ -153,7 +158,8 @@ class FitOptions(BaseModel):
         default="auto",
         description=(
             "Spline only: the allowed sum of squared residuals per component (length^2), "
-            "0 to interpolate, or `auto` (n sigma^2 with sigma estimated from the data)."
+            "0 to interpolate (FITPACK), or `auto` (a penalised spline, its penalty chosen by "
+            "generalised cross-validation)."
         ),
     )
     spline_degree: int = Field(
@@ -446,10 +452,13 @@ class AnalysisRequest(BaseModel):
     )
     include: list[Group] | None = Field(
         None,
-        max_length=len(GROUPS) + len(DATA_GROUPS),
+        max_length=len(GROUPS) + len(DATA_GROUPS) + len(ON_REQUEST_GROUPS),
         description=(
-            "Response groups to return (top-level keys); left out, all of them. "
-            "`time` is always returned; `fit` only when a body is given as samples."
+            "Response groups to return (top-level keys); left out, all of them but "
+            "`uncertainty`. `time` is always returned; `fit` only when a body is given as "
+            "samples. `uncertainty` (only when named: it costs 13 to 100 analyses) is the "
+            "1-sigma of each series of the other groups returned (all series groups when "
+            "none is named), propagated linearly from the fits' noise."
         ),
     )
 

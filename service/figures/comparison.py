@@ -78,6 +78,14 @@ def _intrinsic(result: AnalysisResult, approach: str) -> tuple[Masked, Masked, M
 def _intrinsic_panels(
     axes: list[Axes], result: AnalysisResult, samples: AnalysisResult | None = None
 ) -> None:
+    uncertainty = style.uncertainty_of(result)
+    sigma = None if uncertainty is None else uncertainty.mav.intrinsic_transport
+    sigmas = (
+        (None, None, None)
+        if sigma is None
+        else (sigma.speed, sigma.tangential_acceleration, sigma.normal_acceleration)
+    )
+    banded = False
     labels = (
         (style.axis_label("speed |r'|", style.VELOCITY), "MAV speed"),
         (style.axis_label("a_T", style.ACCELERATION), "MAV tangential acceleration"),
@@ -85,12 +93,14 @@ def _intrinsic_panels(
     )
     transport, direct = _intrinsic(result, "transport"), _intrinsic(result, "direct")
     marks = _intrinsic(samples, "transport") if samples else (None,) * 3
-    for ax, first, second, mark, (ylabel, title) in zip(
-        axes, transport, direct, marks, labels, strict=True
+    for ax, first, second, mark, (ylabel, title), spread in zip(
+        axes, transport, direct, marks, labels, sigmas, strict=True
     ):
         style.time_axes(
             ax, result.time, ylabel=ylabel, title=f"{title} (seen from GS)", xlabel=False
         )
+        colour = style.TRANSPORT_STYLE.get("color", "tab:blue")
+        banded = style.band(ax, result.time, first, spread, colour) or banded
         ax.plot(result.time, first, label="transport theorem", **style.TRANSPORT_STYLE)
         ax.plot(result.time, second, label="direct differentiation", **style.DIRECT_STYLE)
         if samples is not None:
@@ -99,6 +109,8 @@ def _intrinsic_panels(
     handles, _ = axes[0].get_legend_handles_labels()
     if samples is not None:
         handles.append(style.samples_handle("black"))
+    if banded:
+        handles.append(style.band_handle())
     if shaded:
         handles.append(style.line_handle("frame undefined", **style.UNDEFINED_HANDLE_STYLE))
     style.legend(axes[0], handles, loc="best")
@@ -114,13 +126,17 @@ def _component_panel(
     unit: str,
     title: str,
     marks: tuple[np.ndarray, Masked] | None = None,
+    sigma: Masked | None = None,
 ) -> None:
     style.time_axes(
         ax, time, ylabel=style.axis_label(f"{symbol}_x, {symbol}_y, {symbol}_z", unit), title=title
     )
     handles = []
+    banded = False
     for k, axis in enumerate("xyz"):
         colour = style.COMPONENT_COLOURS[k]
+        spread = None if sigma is None else sigma[:, k]
+        banded = style.band(ax, time, transport[:, k], spread, colour) or banded
         ax.plot(time, transport[:, k], color=colour, linestyle="-", linewidth=2.0)
         ax.plot(time, direct[:, k], color="black", linestyle="--", linewidth=1.0)
         if marks is not None:
@@ -130,6 +146,8 @@ def _component_panel(
     handles.append(style.line_handle("direct (dashed)", color="black", linestyle="--"))
     if marks is not None:
         handles.append(style.samples_handle())
+    if banded:
+        handles.append(style.band_handle())
     style.legend(ax, handles, loc="best", ncols=2)
 
 
@@ -201,6 +219,8 @@ def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = N
     _intrinsic_panels(list(axes[0]), result, samples)
     mav = result.mav
     marked = samples.mav if samples else None
+    uncertainty = style.uncertainty_of(result)
+    sigma = None if uncertainty is None else uncertainty.mav
     _component_panel(
         axes[1][0],
         result.time,
@@ -210,6 +230,7 @@ def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = N
         unit=style.VELOCITY,
         title=f"MAV velocity, {style.GS_FRAME}",
         marks=(samples.time, marked.velocity_transport_gs) if samples and marked else None,
+        sigma=None if sigma is None else sigma.velocity_transport_gs,
     )
     _component_panel(
         axes[1][1],
@@ -220,6 +241,7 @@ def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = N
         unit=style.ACCELERATION,
         title=f"MAV acceleration, {style.GS_FRAME}",
         marks=(samples.time, marked.acceleration_transport_gs) if samples and marked else None,
+        sigma=None if sigma is None else sigma.acceleration_transport_gs,
     )
     # The difference is rounding noise: drawn at the requested samples, which the
     # consistency report measures, not on the dense grid.

@@ -31,6 +31,7 @@ class CurveRow:
     colour: str
     body: str
     marks: CurveKinematics | None = None
+    sigma: CurveKinematics | None = None
 
 
 def _intrinsic(curve: CurveKinematics) -> tuple[object, object, object]:
@@ -70,19 +71,31 @@ def draw_rows(
             style.time_axes(
                 ax, time, ylabel=ylabel, title=f"{title}: {name}", xlabel=row == len(rows) - 1
             )
+            banded = style.band(ax, time, values, _sigma_of(spec.sigma, column), colour)
             ax.plot(time, values, color=colour, linewidth=1.8, label=f"{symbol}(t)")
             handles, _ = ax.get_legend_handles_labels()
             if marks is not None and samples is not None:
                 style.mark_samples(ax, samples.time, marks, "black")
                 handles.append(style.samples_handle("black"))
+            if banded:
+                handles.append(style.band_handle())
             if style.shade_degenerate(ax, result, [body]):
                 handles.append(style.line_handle("frame undefined", **style.UNDEFINED_HANDLE_STYLE))
             if column == 0:
                 style.legend(ax, handles, loc="best")
 
 
+_SIGMA_FIELDS = ("speed", "tangential_acceleration", "normal_acceleration")
+
+
+def _sigma_of(sigma: CurveKinematics | None, column: int) -> object:
+    return None if sigma is None else getattr(sigma, _SIGMA_FIELDS[column])
+
+
 def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = None) -> None:
-    """Fill ``fig`` with the 2 x 3 panels of ``result``, dots at ``samples``."""
+    """Fill ``fig`` with the 2 x 3 panels of ``result``, dots at ``samples``; bands when it
+    carries ``uncertainty``."""
+    sigma = style.uncertainty_of(result)
     draw_rows(
         fig,
         result,
@@ -93,7 +106,8 @@ def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = N
                 "Mothership",
                 style.MOTHERSHIP_COLOUR,
                 "mothership",
-                samples.mothership if samples else None,
+                marks=samples.mothership if samples else None,
+                sigma=None if sigma is None else sigma.mothership,
             ),
             CurveRow(
                 result.mav_relative,
@@ -101,7 +115,8 @@ def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = N
                 "MAV rel. to MS",
                 style.MAV_COLOUR,
                 "mav_relative",
-                samples.mav_relative if samples else None,
+                marks=samples.mav_relative if samples else None,
+                sigma=None if sigma is None else sigma.mav_relative,
             ),
         ],
         samples,
