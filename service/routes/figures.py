@@ -12,7 +12,6 @@ from __future__ import annotations
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Body, Depends, Path, Query, Request
-from pydantic.json_schema import SkipJsonSchema
 from starlette.responses import Response
 
 from service.dependencies import app_settings, require_json_body
@@ -53,7 +52,7 @@ _NAMES_DOC = "\n".join(f"- `{name}`: {FIGURE_DESCRIPTIONS[name]}" for name in FI
 
 NamePath = Annotated[FigureName, Path(description=f"Which figure:\n\n{_NAMES_DOC}")]
 FormatQuery = Annotated[
-    FigureFormat | SkipJsonSchema[None],  # documented as the plain enum, not required
+    FigureFormat,
     Query(
         alias="format",
         description=(
@@ -70,7 +69,12 @@ the grid); the requested samples are marked on the curves."""
 _FORMAT_OF_MEDIA = {media: fmt for fmt, media in FORMATS.items()}
 
 
-async def figure_format(request: Request, fmt: FormatQuery = None) -> FigureFormat:
+async def figure_format(
+    request: Request,
+    # None when absent (not validated): documented as the plain enum, not required, and a
+    # bad value is an error of query.format alone.
+    fmt: FormatQuery = None,  # type: ignore[assignment]
+) -> FigureFormat:
     """``?format=``, else the format ``Accept`` prefers; 406 when it allows neither."""
     if fmt is not None:
         return fmt
