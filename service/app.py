@@ -8,7 +8,11 @@ from typing import Any
 
 from fastapi import APIRouter, FastAPI
 from fastapi.routing import APIRoute
+from starlette.middleware.cors import CORSMiddleware
+from starlette.middleware.gzip import GZipMiddleware
 
+from service import metrics
+from service.docs_pages import install_docs
 from service.execution import install_executor
 from service.middleware import BodySizeLimitMiddleware, RequestContextMiddleware
 from service.openapi_doc import build_openapi
@@ -23,8 +27,15 @@ ROUTERS: list[APIRouter] = [
     errata.router,  # before figures: /v1/figures/errata is not a /v1/figures/{name}
     figures.router,
     health.router,
+    metrics.router,
 ]
 """Every router the app serves; a new resource module appends its router here."""
+
+GZIP_MINIMUM_BYTES = 1400
+"""Smallest body worth compressing: about one TCP segment (problems, /healthz go as they are)."""
+GZIP_LEVEL = 1
+"""zlib level: 6% larger than level 6 on a 100 000-sample answer at an eighth of
+the time; level 9, Starlette's default, would take a minute (docs/benchmarks.md)."""
 
 DESCRIPTION = """\
 Transforms a micro air vehicle's trajectory, given relative to a mothership's
@@ -71,6 +82,8 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         description=DESCRIPTION,
         generate_unique_id_function=operation_id,
         lifespan=_lifespan,
+        docs_url=None,
+        redoc_url=None,
     )
     app.state.settings = settings
     executor = install_executor(app, settings)
@@ -78,10 +91,24 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     install_problem_handlers(app)
     for router in ROUTERS:
         app.include_router(router)
+    install_docs(app)
+    # Each add_middleware wraps the ones before it. Outermost first: metrics,
+    # request id, CORS, gzip, body limit, then the app.
     app.add_middleware(
         BodySizeLimitMiddleware,
         max_body_bytes=settings.max_body_bytes,
         max_multipart_bytes=settings.max_multipart_bytes,
     )
+    app.add_middleware(GZipMiddleware, minimum_size=GZIP_MINIMUM_BYTES, compresslevel=GZIP_LEVEL)
+    if settings.cors_origin_list:
+        app.add_middleware(
+            CORSMiddleware,
+            allow_origins=settings.cors_origin_list,
+            allow_methods=["GET", "POST", "OPTIONS"],
+            allow_headers=["Content-Type", "Accept", "X-Request-ID"],
+            expose_headers=["X-Request-ID", "Content-Disposition"],
+            max_age=600,
+        )
     app.add_middleware(RequestContextMiddleware)
+    app.add_middleware(metrics.MetricsMiddleware)
     return app

@@ -16,24 +16,31 @@ from __future__ import annotations
 from typing import TYPE_CHECKING, BinaryIO
 
 from service.csv_output import iter_analysis_csv
-from service.negotiation import CSV_MEDIA_TYPE
+from service.negotiation import ARROW_MEDIA_TYPE, CSV_MEDIA_TYPE
 from service.problems import FIGURE_NEEDS_DATA, ApiProblem, FieldError
-from service.runner import run_analysis
-from service.schemas import AnalysisRequest
+from service.runner import RunResult, run_analysis
+from service.schemas import AnalysisRequest, TimeRange
 from service.serialize import analysis_json, iter_analysis_json
 from service.settings import Settings
 
 if TYPE_CHECKING:
     from service.errata_runner import DataReading
 
-JSON_MEDIA_TYPE = "application/json"
 BANDED_FIGURES = frozenset({"kinematics", "comparison"})
 """Figures drawn with the uncertainty bands of fitted bodies (``fit`` draws its own)."""
 
+DENSE_SAMPLES = 2000
+"""Expressions are drawn on at least this many equally spaced times (the curve, not
+the grid); the requested samples are marked on the curves."""
+
 
 def analysis_bytes(request: AnalysisRequest, settings: Settings, media_type: str) -> bytes:
-    """The body of ``POST /v1/analyses``: JSON, or CSV for ``media_type`` ``text/csv``."""
+    """The body of ``POST /v1/analyses``: JSON, CSV or Arrow, as ``media_type`` says."""
     result = run_analysis(request, settings)
+    if media_type == ARROW_MEDIA_TYPE:
+        from service.arrow_output import analysis_arrow  # pyarrow: loaded where it is used
+
+        return analysis_arrow(result, request.include)
     if media_type == CSV_MEDIA_TYPE:
         return b"".join(iter_analysis_csv(result, request.include, block_rows=None))
     return analysis_json(result, request.include, result.fits, result.uncertainty)
@@ -45,6 +52,11 @@ def write_analysis(
     """The same body as :func:`analysis_bytes`, written to ``out`` one series (or row block)
     at a time: memory for the result, not for the whole text of a long grid."""
     result = run_analysis(request, settings)
+    if media_type == ARROW_MEDIA_TYPE:
+        from service.arrow_output import analysis_arrow
+
+        out.write(analysis_arrow(result, request.include))
+        return
     if media_type == CSV_MEDIA_TYPE:
         pieces = iter_analysis_csv(result, request.include)
     else:
@@ -85,7 +97,34 @@ def figure_image(
     ]
     if name == "fit" and not fits:
         raise needs_data_problem(name)
-    return render_figure(name, result, fit=fits or None, fmt=fmt, width=width, height=height)
+    dense = None if fits else dense_analysis(request, result, settings)
+    return render_figure(
+        name,
+        dense or result,
+        fit=fits or None,
+        fmt=fmt,
+        width=width,
+        height=height,
+        samples=result if dense else None,
+    )
+
+
+def dense_analysis(
+    request: AnalysisRequest, result: RunResult, settings: Settings
+) -> RunResult | None:
+    """The analysis of ``request`` on :data:`DENSE_SAMPLES` equally spaced times over its
+    grid's span, for drawing; ``None`` when the grid is dense already or the dense one
+    cannot be analysed (say a pole between two requested samples): then the request's
+    own samples are drawn, as for data input."""
+    times = result.time
+    count = min(DENSE_SAMPLES, settings.max_samples)
+    if times.shape[0] >= count or times.shape[0] < 2:
+        return None
+    grid = TimeRange(start=float(times[0]), stop=float(times[-1]), samples=count)
+    try:
+        return run_analysis(request.model_copy(update={"time": grid}), settings)
+    except ApiProblem:
+        return None
 
 
 def errata_bytes(

@@ -29,6 +29,39 @@ def column_names(series: Series) -> list[str]:
     return [f"{series.name}.{component}" for component in series.components]
 
 
+def table_blocks(
+    result: AnalysisResult, include: Collection[str] | None = None
+) -> tuple[list[str], list[FloatArray]]:
+    """Column names and the table's column blocks, each (samples, k) float64; NaN where
+    undefined.
+
+    Shared by the CSV and the Arrow encodings, so that both have the same columns.
+    """
+    wanted = selected(include)
+    count = result.time.shape[0]
+    names = ["time"]
+    blocks: list[FloatArray] = [np.asarray(result.time, dtype=np.float64).reshape(count, 1)]
+    for series in SERIES:
+        if not wanted(series.path[0]):
+            continue
+        data, rows = series_data(series, result)
+        block = data.reshape(count, -1)
+        if rows is not None:
+            block = block.copy()
+            block[rows] = np.nan  # undefined: an empty CSV cell, an Arrow null
+        names.extend(column_names(series))
+        blocks.append(block)
+    return names, blocks
+
+
+def analysis_table(
+    result: AnalysisResult, include: Collection[str] | None = None
+) -> tuple[list[str], FloatArray]:
+    """Column names and the (samples, columns) float64 table; NaN where undefined."""
+    names, blocks = table_blocks(result, include)
+    return names, np.hstack(blocks)
+
+
 def analysis_csv(result: AnalysisResult, include: Collection[str] | None = None) -> bytes:
     """The wanted series as CSV (RFC 4180, CRLF line ends, a header row)."""
     return b"".join(iter_analysis_csv(result, include, block_rows=None))
@@ -44,20 +77,8 @@ def iter_analysis_csv(
     ``block_rows`` rows are encoded at a time (None: all at once), so a long
     grid is written out without holding the whole table as text.
     """
-    wanted = selected(include)
+    names, blocks = table_blocks(result, include)
     count = result.time.shape[0]
-    names = ["time"]
-    blocks: list[FloatArray] = [np.asarray(result.time, dtype=np.float64).reshape(count, 1)]
-    for series in SERIES:
-        if not wanted(series.path[0]):
-            continue
-        data, rows = series_data(series, result)
-        block = data.reshape(count, -1)
-        if rows is not None:
-            block = block.copy()
-            block[rows] = np.nan  # written as an empty cell below
-        names.extend(column_names(series))
-        blocks.append(block)
     yield ",".join(names).encode() + b"\r\n"
     step = block_rows or max(count, 1)
     for start in range(0, count, step):

@@ -35,6 +35,7 @@ from starlette.types import Receive, Scope
 
 from service.admission import Lane
 from service.cost import Cost
+from service.metrics import record_worker_cache
 from service.middleware import STARTED_KEY
 from service.problems import (
     COMPUTATION_TIMEOUT,
@@ -164,7 +165,9 @@ class Executor:
 
     def _outcome(self, result: asyncio.Future[Any]) -> Any:
         try:
-            return result.result()
+            answer = result.result()
+            record_worker_cache(answer.cache_hits, answer.cache_misses)
+            return answer.value
         except TimeoutError:
             self._timeout("computing")
         except ApiProblem as problem:

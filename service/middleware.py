@@ -15,6 +15,7 @@ import uuid
 from starlette.datastructures import MutableHeaders
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from service.log_format import REQUEST_ID
 from service.problems import (
     BODY_TOO_LARGE,
     INTERNAL,
@@ -59,6 +60,7 @@ class RequestContextMiddleware:
         request_id = sent if sent and _CLIENT_ID.fullmatch(sent) else uuid.uuid4().hex
         scope[REQUEST_ID_KEY] = request_id
         scope[STARTED_KEY] = time.monotonic()
+        token = REQUEST_ID.set(request_id)  # on every log line of this request
         started = False
 
         async def send_with_id(message: Message) -> None:
@@ -87,6 +89,8 @@ class RequestContextMiddleware:
                 f"An unexpected error occurred. Quote request id {request_id} to report it.",
             )
             await response(scope, receive, send_with_id)
+        finally:
+            REQUEST_ID.reset(token)
 
 
 def is_multipart(scope: Scope) -> bool:

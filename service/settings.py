@@ -16,6 +16,7 @@ from pydantic import Field
 from pydantic_settings import BaseSettings, SettingsConfigDict
 
 LogLevel = Literal["critical", "error", "warning", "info", "debug", "trace"]
+LogFormat = Literal["text", "json"]
 
 
 class Settings(BaseSettings):
@@ -113,6 +114,23 @@ class Settings(BaseSettings):
         if self.max_concurrent is not None:
             return self.max_concurrent
         return max(1, (os.cpu_count() or 1) // self.workers)
+
+    cors_origins: str = Field(
+        default="",
+        description=(
+            "Origins allowed to call the API from a browser, comma-separated "
+            "(https://app.example.org,http://localhost:3000; * for any); empty: none."
+        ),
+    )
+    log_format: LogFormat = Field(
+        default="text",
+        description="text (uvicorn's lines) or json (one JSON object per line, with request_id).",
+    )
+
+    @property
+    def cors_origin_list(self) -> list[str]:
+        """:attr:`cors_origins` split at commas, blanks dropped."""
+        return [origin.strip() for origin in self.cors_origins.split(",") if origin.strip()]
 
     @property
     def max_multipart_bytes(self) -> int:

@@ -18,12 +18,14 @@ import threading
 from collections.abc import Callable, Iterator
 from concurrent.futures import Future
 from contextlib import contextmanager
+from dataclasses import dataclass
 from multiprocessing import forkserver
 from typing import Any
 
 from pebble import ProcessPool
 
 from core.errors import UnsteadyFramesError
+from core.expression_trajectory import compile_cache_info
 from service.problems import core_problem
 from service.settings import Settings
 
@@ -92,15 +94,27 @@ def _fixed_mmap_threshold() -> None:
         _MALLOPT(M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES)
 
 
-def call(function: Callable[..., Any], args: tuple[Any, ...]) -> Any:
+@dataclass(frozen=True)
+class WorkerAnswer:
+    """A job's value, with the compile-cache hits and misses the job made (for metrics)."""
+
+    value: Any
+    cache_hits: int
+    cache_misses: int
+
+
+def call(function: Callable[..., Any], args: tuple[Any, ...]) -> WorkerAnswer:
     """Run ``function(*args)`` in a worker; core errors come back as problems (picklable).
 
     Afterwards the worker hands the memory the job freed back to the system
     (``malloc_trim``): otherwise each worker would keep the peak of the largest
     job it ever ran.
     """
+    hits, misses = compile_cache_info()
     try:
-        return function(*args)
+        value = function(*args)
+        after_hits, after_misses = compile_cache_info()
+        return WorkerAnswer(value, after_hits - hits, after_misses - misses)
     except UnsteadyFramesError as exc:
         raise core_problem(exc) from None
     finally:

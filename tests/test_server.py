@@ -46,12 +46,14 @@ def wait_healthy(base: str, process: subprocess.Popen[bytes], log: Path) -> None
 @contextmanager
 def serve(
     env_overrides: dict[str, str] | None = None,
+    log_path: Path | None = None,
 ) -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
     """The console script on a free loopback port until the block ends: (base URL, process).
 
     The environment is the caller's without ``UNSTEADY_FRAMES_*`` (plus
     ``env_overrides``); the server is up (``/healthz``) when the block starts
-    and terminated (killed if it lingers) when it ends.
+    and terminated (killed if it lingers) when it ends.  Its output goes to
+    ``log_path`` if given (kept for the caller), else to a file removed at the end.
     """
     assert SCRIPT.exists(), f"{SCRIPT} missing: pip install -e . creates it"
     port = free_port()
@@ -59,7 +61,7 @@ def serve(
     env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
     env |= env_overrides or {}
     with tempfile.TemporaryDirectory() as scratch:
-        log = Path(scratch) / "server.log"
+        log = log_path or Path(scratch) / "server.log"
         with log.open("wb") as sink:
             process = subprocess.Popen(
                 [str(SCRIPT), "--host", "127.0.0.1", "--port", str(port)],

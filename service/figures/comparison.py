@@ -11,6 +11,10 @@ a dotted "exact zero" line at a floor below every nonzero difference (a
 decade under the smallest one, and at most :data:`FLOOR_RELATIVE` times the
 largest |v| or |a|), and the connecting line has a gap there, so a zero
 never looks like a small number.
+
+Given ``samples`` (the request's analysis, when ``result`` is the same on a
+denser grid), dots mark them, and the difference panel shows the request's
+samples only (the difference is rounding noise; the report measures it there).
 """
 
 from __future__ import annotations
@@ -66,9 +70,14 @@ def zero_floor(differences: list[Masked], scale: float) -> float:
     return max(ceiling, tiny)
 
 
-def _intrinsic_panels(axes: list[Axes], result: AnalysisResult) -> None:
-    transport = result.mav.intrinsic_transport
-    direct = result.mav.intrinsic_direct
+def _intrinsic(result: AnalysisResult, approach: str) -> tuple[Masked, Masked, Masked]:
+    curve = getattr(result.mav, f"intrinsic_{approach}")
+    return curve.speed, curve.tangential_acceleration, curve.normal_acceleration
+
+
+def _intrinsic_panels(
+    axes: list[Axes], result: AnalysisResult, samples: AnalysisResult | None = None
+) -> None:
     uncertainty = style.uncertainty_of(result)
     sigma = None if uncertainty is None else uncertainty.mav.intrinsic_transport
     sigmas = (
@@ -77,27 +86,16 @@ def _intrinsic_panels(axes: list[Axes], result: AnalysisResult) -> None:
         else (sigma.speed, sigma.tangential_acceleration, sigma.normal_acceleration)
     )
     banded = False
-    panels = (
-        (
-            transport.speed,
-            direct.speed,
-            style.axis_label("speed |r'|", style.VELOCITY),
-            "MAV speed",
-        ),
-        (
-            transport.tangential_acceleration,
-            direct.tangential_acceleration,
-            style.axis_label("a_T", style.ACCELERATION),
-            "MAV tangential acceleration",
-        ),
-        (
-            transport.normal_acceleration,
-            direct.normal_acceleration,
-            style.axis_label("a_N", style.ACCELERATION),
-            "MAV normal acceleration",
-        ),
+    labels = (
+        (style.axis_label("speed |r'|", style.VELOCITY), "MAV speed"),
+        (style.axis_label("a_T", style.ACCELERATION), "MAV tangential acceleration"),
+        (style.axis_label("a_N", style.ACCELERATION), "MAV normal acceleration"),
     )
-    for ax, (first, second, ylabel, title), spread in zip(axes, panels, sigmas, strict=True):
+    transport, direct = _intrinsic(result, "transport"), _intrinsic(result, "direct")
+    marks = _intrinsic(samples, "transport") if samples else (None,) * 3
+    for ax, first, second, mark, (ylabel, title), spread in zip(
+        axes, transport, direct, marks, labels, sigmas, strict=True
+    ):
         style.time_axes(
             ax, result.time, ylabel=ylabel, title=f"{title} (seen from GS)", xlabel=False
         )
@@ -105,8 +103,12 @@ def _intrinsic_panels(axes: list[Axes], result: AnalysisResult) -> None:
         banded = style.band(ax, result.time, first, spread, colour) or banded
         ax.plot(result.time, first, label="transport theorem", **style.TRANSPORT_STYLE)
         ax.plot(result.time, second, label="direct differentiation", **style.DIRECT_STYLE)
+        if samples is not None:
+            style.mark_samples(ax, samples.time, mark, "black")
         shaded = style.shade_degenerate(ax, result, ["mothership", "mav_relative", "mav"])
     handles, _ = axes[0].get_legend_handles_labels()
+    if samples is not None:
+        handles.append(style.samples_handle("black"))
     if banded:
         handles.append(style.band_handle())
     if shaded:
@@ -123,6 +125,7 @@ def _component_panel(
     symbol: str,
     unit: str,
     title: str,
+    marks: tuple[np.ndarray, Masked] | None = None,
     sigma: Masked | None = None,
 ) -> None:
     style.time_axes(
@@ -136,9 +139,13 @@ def _component_panel(
         banded = style.band(ax, time, transport[:, k], spread, colour) or banded
         ax.plot(time, transport[:, k], color=colour, linestyle="-", linewidth=2.0)
         ax.plot(time, direct[:, k], color="black", linestyle="--", linewidth=1.0)
+        if marks is not None:
+            style.mark_samples(ax, marks[0], marks[1][:, k], colour)
         handles.append(style.line_handle(f"{symbol}_{axis}", color=colour, linewidth=2.0))
     handles.append(style.line_handle("transport (solid)", color="0.4", linestyle="-"))
     handles.append(style.line_handle("direct (dashed)", color="black", linestyle="--"))
+    if marks is not None:
+        handles.append(style.samples_handle())
     if banded:
         handles.append(style.band_handle())
     style.legend(ax, handles, loc="best", ncols=2)
@@ -206,11 +213,12 @@ def _verdict(symbol: str, comparison: Comparison) -> str:
     )
 
 
-def draw(fig: Figure, result: AnalysisResult) -> None:
-    """Fill ``fig`` with the 2 x 3 comparison panels of ``result``."""
+def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = None) -> None:
+    """Fill ``fig`` with the 2 x 3 comparison panels of ``result``, dots at ``samples``."""
     axes = fig.subplots(2, 3, sharex=True)
-    _intrinsic_panels(list(axes[0]), result)
+    _intrinsic_panels(list(axes[0]), result, samples)
     mav = result.mav
+    marked = samples.mav if samples else None
     uncertainty = style.uncertainty_of(result)
     sigma = None if uncertainty is None else uncertainty.mav
     _component_panel(
@@ -221,6 +229,7 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
         symbol="v",
         unit=style.VELOCITY,
         title=f"MAV velocity, {style.GS_FRAME}",
+        marks=(samples.time, marked.velocity_transport_gs) if samples and marked else None,
         sigma=None if sigma is None else sigma.velocity_transport_gs,
     )
     _component_panel(
@@ -231,9 +240,12 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
         symbol="a",
         unit=style.ACCELERATION,
         title=f"MAV acceleration, {style.GS_FRAME}",
+        marks=(samples.time, marked.acceleration_transport_gs) if samples and marked else None,
         sigma=None if sigma is None else sigma.acceleration_transport_gs,
     )
-    _difference_panel(axes[1][2], result)
+    # The difference is rounding noise: drawn at the requested samples, which the
+    # consistency report measures, not on the dense grid.
+    _difference_panel(axes[1][2], samples or result)
     fig.suptitle(
         "MAV kinematics from the ground station, two ways:\n"
         "transport theorem (solid) vs direct differentiation of r(t) = R + Q rbar (dashed)",

@@ -3,7 +3,8 @@
 The report's Fig. 3: top row the mothership's curve R(t) (seen from the
 ground station), bottom row the MAV's curve rbar(t) in the mothership's
 Frenet components.  Undefined samples (masked) are gaps; degenerate
-intervals the analysis reported are shaded.
+intervals the analysis reported are shaded.  Given ``samples`` (the request's
+analysis, when ``result`` is the same on a denser grid), dots mark them.
 """
 
 from __future__ import annotations
@@ -29,11 +30,24 @@ class CurveRow:
     title: str
     colour: str
     body: str
+    marks: CurveKinematics | None = None
     sigma: CurveKinematics | None = None
 
 
-def draw_rows(fig: Figure, result: AnalysisResult, rows: list[CurveRow]) -> None:
-    """One row of (speed, a_T, a_N) panels against time per curve."""
+def _intrinsic(curve: CurveKinematics) -> tuple[object, object, object]:
+    return curve.speed, curve.tangential_acceleration, curve.normal_acceleration
+
+
+def draw_rows(
+    fig: Figure,
+    result: AnalysisResult,
+    rows: list[CurveRow],
+    samples: AnalysisResult | None = None,
+) -> None:
+    """One row of (speed, a_T, a_N) panels against time per curve.
+
+    A row's ``marks`` (the same curve at ``samples.time``) are drawn as dots.
+    """
     axes = fig.subplots(len(rows), 3, sharex=True, squeeze=False)
     time = result.time
     for row, spec in enumerate(rows):
@@ -44,20 +58,15 @@ def draw_rows(fig: Figure, result: AnalysisResult, rows: list[CurveRow]) -> None
             spec.colour,
             spec.body,
         )
-        series = (
-            (curve.speed, style.axis_label(f"speed |{symbol}'|", style.VELOCITY), "speed"),
-            (
-                curve.tangential_acceleration,
-                style.axis_label("a_T", style.ACCELERATION),
-                "tangential acceleration",
-            ),
-            (
-                curve.normal_acceleration,
-                style.axis_label("a_N", style.ACCELERATION),
-                "normal acceleration",
-            ),
+        labels = (
+            (style.axis_label(f"speed |{symbol}'|", style.VELOCITY), "speed"),
+            (style.axis_label("a_T", style.ACCELERATION), "tangential acceleration"),
+            (style.axis_label("a_N", style.ACCELERATION), "normal acceleration"),
         )
-        for column, (values, ylabel, name) in enumerate(series):
+        marked = _intrinsic(spec.marks) if spec.marks is not None and samples else (None,) * 3
+        for column, (values, (ylabel, name), marks) in enumerate(
+            zip(_intrinsic(curve), labels, marked, strict=True)
+        ):
             ax = axes[row][column]
             style.time_axes(
                 ax, time, ylabel=ylabel, title=f"{title}: {name}", xlabel=row == len(rows) - 1
@@ -65,6 +74,9 @@ def draw_rows(fig: Figure, result: AnalysisResult, rows: list[CurveRow]) -> None
             banded = style.band(ax, time, values, _sigma_of(spec.sigma, column), colour)
             ax.plot(time, values, color=colour, linewidth=1.8, label=f"{symbol}(t)")
             handles, _ = ax.get_legend_handles_labels()
+            if marks is not None and samples is not None:
+                style.mark_samples(ax, samples.time, marks, "black")
+                handles.append(style.samples_handle("black"))
             if banded:
                 handles.append(style.band_handle())
             if style.shade_degenerate(ax, result, [body]):
@@ -80,8 +92,9 @@ def _sigma_of(sigma: CurveKinematics | None, column: int) -> object:
     return None if sigma is None else getattr(sigma, _SIGMA_FIELDS[column])
 
 
-def draw(fig: Figure, result: AnalysisResult) -> None:
-    """Fill ``fig`` with the 2 x 3 panels of ``result``; bands when it carries ``uncertainty``."""
+def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = None) -> None:
+    """Fill ``fig`` with the 2 x 3 panels of ``result``, dots at ``samples``; bands when it
+    carries ``uncertainty``."""
     sigma = style.uncertainty_of(result)
     draw_rows(
         fig,
@@ -93,7 +106,8 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
                 "Mothership",
                 style.MOTHERSHIP_COLOUR,
                 "mothership",
-                None if sigma is None else sigma.mothership,
+                marks=samples.mothership if samples else None,
+                sigma=None if sigma is None else sigma.mothership,
             ),
             CurveRow(
                 result.mav_relative,
@@ -101,9 +115,11 @@ def draw(fig: Figure, result: AnalysisResult) -> None:
                 "MAV rel. to MS",
                 style.MAV_COLOUR,
                 "mav_relative",
-                None if sigma is None else sigma.mav_relative,
+                marks=samples.mav_relative if samples else None,
+                sigma=None if sigma is None else sigma.mav_relative,
             ),
         ],
+        samples,
     )
     fig.suptitle(
         "Speed and acceleration components\n"

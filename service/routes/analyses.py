@@ -11,13 +11,14 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Body, Depends, Request
 from starlette.responses import Response
 
-from service.compute import JSON_MEDIA_TYPE, analysis_bytes, analysis_to_file
+from service.compute import analysis_bytes, analysis_to_file
 from service.cost import analysis_cost
 from service.csv_output import CSV_CONTENT_TYPE
 from service.dependencies import app_settings, require_json_body, response_media_type
 from service.execution import discard, executor_of, run_governed, spooled_response
 from service.json_body import StrictJsonRoute
-from service.negotiation import CSV_MEDIA_TYPE
+from service.metrics import record_samples
+from service.negotiation import ARROW_MEDIA_TYPE, CSV_MEDIA_TYPE, JSON_MEDIA_TYPE
 from service.problem_examples import (
     ANALYSIS_422,
     OVERLOAD_503,
@@ -60,6 +61,17 @@ ANALYSIS_MEDIA_TYPES: dict[str, dict[str, Any]] = {
         },
         "example": _CSV_EXAMPLE,
     },
+    ARROW_MEDIA_TYPE: {
+        "schema": {
+            "type": "string",
+            "format": "binary",
+            "description": (
+                "Apache Arrow IPC stream: the CSV's columns and names, float64, null where "
+                "the CSV has an empty cell; no consistency. Read it with "
+                "`pyarrow.ipc.open_stream(body)` or `polars.read_ipc_stream(body)`."
+            ),
+        },
+    },
 }
 """Every media type an analysis answers with (``Accept``), as OpenAPI media-type objects.
 
@@ -73,7 +85,8 @@ _SUCCESS = {
     "model": AnalysisResponse,
     "description": (
         "The analysis. `application/json` (default), or another encoding chosen by "
-        "`Accept` (`text/csv`: one row per sample and one column per scalar)."
+        "`Accept` (`text/csv`: one row per sample and one column per scalar; "
+        "`application/vnd.apache.arrow.stream`: the same columns as an Arrow IPC stream)."
     ),
     "content": ANALYSIS_MEDIA_TYPES,
 }
@@ -156,20 +169,22 @@ async def answer_analysis(
     check_limits(request, settings)
     cost = analysis_cost(request, settings)
     headers = {"Vary": "Accept"}
-    csv = media_type == CSV_MEDIA_TYPE
-    content_type = CSV_CONTENT_TYPE if csv else JSON_MEDIA_TYPE
+    content_type = {CSV_MEDIA_TYPE: CSV_CONTENT_TYPE}.get(media_type, media_type)
+    suffix = {CSV_MEDIA_TYPE: ".csv", ARROW_MEDIA_TYPE: ".arrow"}.get(media_type, ".json")
     if cost.spool:
-        path = executor_of(http_request).spool_path(".csv" if csv else ".json")
+        path = executor_of(http_request).spool_path(suffix)
         try:
             await run_governed(
                 http_request, cost, analysis_to_file, request, settings, media_type, path
             )
+            record_samples(cost.samples)
             return spooled_response(path, content_type, headers)
         except BaseException:
             discard(path)
             raise
     body = await run_governed(http_request, cost, analysis_bytes, request, settings, media_type)
-    if csv:
+    record_samples(cost.samples)
+    if media_type != JSON_MEDIA_TYPE:
         return Response(body, media_type=content_type, headers=headers)
     return JSONBytesResponse(body, headers=headers)
 

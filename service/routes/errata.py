@@ -28,7 +28,7 @@ from service.routes.analyses import RESPONSES as ANALYSIS_RESPONSES
 from service.routes.analyses import UPLOAD_RESPONSES as ANALYSIS_UPLOAD_RESPONSES
 from service.routes.figures import RESPONSES as FIGURE_RESPONSES
 from service.routes.figures import UPLOAD_RESPONSES as FIGURE_UPLOAD_RESPONSES
-from service.routes.figures import FormatQuery, HeightQuery, WidthQuery, figure_response
+from service.routes.figures import HeightQuery, WidthQuery, figure_format, figure_response
 from service.runner import check_limits
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.serialize import JSONBytesResponse
@@ -150,7 +150,7 @@ async def create_errata_figure(
     http_request: Request,
     request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
     settings: Annotated[Settings, Depends(app_settings)],
-    fmt: FormatQuery = "png",
+    fmt: Annotated[FigureFormat, Depends(figure_format)],
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
@@ -172,8 +172,8 @@ async def create_errata_figure_upload(
     http_request: Request,
     request: Annotated[AnalysisRequest, Depends(upload_request)],
     settings: Annotated[Settings, Depends(app_settings)],
+    fmt: Annotated[FigureFormat, Depends(figure_format)],
     data_reading: ReadingQuery = "published",
-    fmt: FormatQuery = "png",
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:

@@ -33,6 +33,8 @@ from service.figures import (
 )
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH, FIGURE_DESCRIPTIONS
 from service.json_body import StrictJsonRoute
+from service.metrics import record_samples
+from service.negotiation import choose_media_type
 from service.problem_examples import (
     ANALYSIS_422,
     OVERLOAD_503,
@@ -45,7 +47,10 @@ from service.problems import (
     FILE_TOO_LARGE,
     INTERNAL,
     MALFORMED_JSON,
+    NOT_ACCEPTABLE,
     UNSUPPORTED_MEDIA_TYPE,
+    ApiProblem,
+    FieldError,
 )
 from service.runner import check_limits
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
@@ -58,8 +63,37 @@ _NAMES_DOC = "\n".join(f"- `{name}`: {FIGURE_DESCRIPTIONS[name]}" for name in FI
 
 NamePath = Annotated[FigureName, Path(description=f"Which figure:\n\n{_NAMES_DOC}")]
 FormatQuery = Annotated[
-    FigureFormat, Query(alias="format", description="`png` (default) or `svg`.")
+    FigureFormat,
+    Query(
+        alias="format",
+        description=(
+            "`png` or `svg`; left out, the `Accept` header chooses (`image/png`, "
+            "`image/svg+xml`; PNG when it allows both or is absent)."
+        ),
+    ),
 ]
+
+_FORMAT_OF_MEDIA = {media: fmt for fmt, media in FORMATS.items()}
+
+
+async def figure_format(
+    request: Request,
+    # None when absent (not validated): documented as the plain enum, not required, and a
+    # bad value is an error of query.format alone.
+    fmt: FormatQuery = None,  # type: ignore[assignment]
+) -> FigureFormat:
+    """``?format=``, else the format ``Accept`` prefers; 406 when it allows neither."""
+    if fmt is not None:
+        return fmt
+    accept = request.headers.get("accept")
+    media = choose_media_type(accept, tuple(FORMATS.values()))
+    if media is None:
+        offered = ", ".join(FORMATS.values())
+        message = f"Accept '{accept}' allows none of {offered}; or give ?format=png|svg."
+        raise ApiProblem(NOT_ACCEPTABLE, message, [FieldError("header.accept", message)])
+    return _FORMAT_OF_MEDIA[media]
+
+
 WidthQuery = Annotated[
     int,
     Query(
@@ -83,12 +117,19 @@ _UPLOAD_PATH = "/v1/figures/fit/upload"
 
 RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
-        "description": "The figure: `image/png` or `image/svg+xml` (per `format`).",
+        "description": (
+            "The figure: `image/png` or `image/svg+xml` (per `format`, else `Accept`)."
+        ),
         "content": {
             media: {"schema": {"type": "string", "format": "binary"}} for media in FORMATS.values()
         },
     },
     400: problem_responses("The body is not valid JSON.", (MALFORMED_JSON,), _PATH),
+    406: problem_responses(
+        "No `format`, and the Accept header allows neither image/png nor image/svg+xml.",
+        (NOT_ACCEPTABLE,),
+        _PATH,
+    ),
     413: problem_responses(
         "The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES.", (BODY_TOO_LARGE,), _PATH
     ),
@@ -113,6 +154,11 @@ UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
     400: problem_responses(
         "The `request` field is not valid JSON, or the multipart body is malformed.",
         (MALFORMED_JSON,),
+        _UPLOAD_PATH,
+    ),
+    406: problem_responses(
+        "No `format`, and the Accept header allows neither image/png nor image/svg+xml.",
+        (NOT_ACCEPTABLE,),
         _UPLOAD_PATH,
     ),
     413: problem_responses(
@@ -143,7 +189,7 @@ def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
     return Response(
         image,
         media_type=FORMATS[fmt],
-        headers={"Content-Disposition": f'inline; filename="{name}.{fmt}"'},
+        headers={"Content-Disposition": f'inline; filename="{name}.{fmt}"', "Vary": "Accept"},
     )
 
 
@@ -162,6 +208,7 @@ async def draw(
     image = await run_governed(
         http_request, cost, figure_image, name, request, settings, fmt, width, height
     )
+    record_samples(cost.samples)
     return figure_response(image, name, fmt)
 
 
@@ -178,7 +225,7 @@ async def create_figure(
     name: NamePath,
     request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
     settings: Annotated[Settings, Depends(app_settings)],
-    fmt: FormatQuery = "png",
+    fmt: Annotated[FigureFormat, Depends(figure_format)],
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
@@ -186,7 +233,9 @@ async def create_figure(
     the report's Figs. 2-6 (corrected) from `frames`, `kinematics`,
     `trajectory`, `comparison` and `fit`.  Axes carry quantity, units and
     frame; undefined samples are gaps.  `fit` needs a body given as `samples`
-    (422 otherwise).
+    (422 otherwise).  Expressions are drawn on 2000 equally spaced times over the
+    request's span (the curve, not the grid), the requested samples as dots;
+    data input is drawn at the requested times.
     """
     return await draw(http_request, name, request, settings, fmt, width, height)
 
@@ -204,7 +253,7 @@ async def create_figure_upload(
     name: NamePath,
     request: Annotated[AnalysisRequest, Depends(upload_request)],
     settings: Annotated[Settings, Depends(app_settings)],
-    fmt: FormatQuery = "png",
+    fmt: Annotated[FigureFormat, Depends(figure_format)],
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
