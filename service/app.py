@@ -70,6 +70,7 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
     try:
         yield
     finally:
+        app.state.warm_up.stop()
         app.state.executor.close()  # after uvicorn's graceful drain: stops what is left
 
 

@@ -29,6 +29,11 @@ class WarmUp:
     done: threading.Event = field(default_factory=threading.Event)
     error: str | None = None
     workers: Callable[[], None] | None = None
+    stopping: threading.Event = field(default_factory=threading.Event)
+
+    def stop(self) -> None:
+        """The app is shutting down: a warm-up cut short by it is not a failure."""
+        self.stopping.set()
 
     def start(self, settings: Settings) -> threading.Thread:
         """Run the warm-up analysis in a daemon thread."""
@@ -47,7 +52,8 @@ class WarmUp:
             if self.workers is not None:
                 self.workers()
         except Exception as exc:  # readiness reports it; the log has the traceback
-            logger.exception("warm-up analysis failed")
             self.error = type(exc).__name__
+            if not self.stopping.is_set():
+                logger.exception("warm-up analysis failed")
         finally:
             self.done.set()
