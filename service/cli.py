@@ -1,4 +1,8 @@
-"""``unsteady-frames``: start the service with uvicorn.
+"""``unsteady-frames``: start the service with uvicorn, or run a subcommand.
+
+``unsteady-frames [serve] [--host ...]`` serves; ``unsteady-frames analyze``,
+``figure`` and ``batch`` run the service's work locally, without a server
+(:mod:`service.commands`; this module only dispatches to them).
 
 Host, port and workers come from the flags, else from the environment
 (``UNSTEADY_FRAMES_HOST``, ``_PORT``, ``_WORKERS``, ``_LOG_LEVEL``), else the
@@ -10,6 +14,8 @@ from __future__ import annotations
 
 import argparse
 import copy
+import importlib
+import sys
 from collections.abc import Sequence
 from typing import Any
 
@@ -19,6 +25,12 @@ from uvicorn.config import LOG_LEVELS, LOGGING_CONFIG
 from service.settings import Settings, get_settings
 
 APP_FACTORY = "service.app:create_app"
+SUBCOMMANDS = {
+    "analyze": "service.commands.analyze",
+    "figure": "service.commands.figure",
+    "batch": "service.commands.batch",
+}
+"""Subcommand -> its module (a ``main(argv) -> int``); anything else is the server's flags."""
 
 
 def log_config(level: str) -> dict[str, Any]:
@@ -49,6 +61,10 @@ def parse_args(argv: Sequence[str] | None, settings: Settings) -> argparse.Names
     parser = argparse.ArgumentParser(
         prog="unsteady-frames",
         description="Serve the Unsteady Frames API (open /docs once it runs).",
+        epilog=(
+            "Subcommands, run without a server: unsteady-frames analyze | figure | batch "
+            "(each with --help)."
+        ),
     )
     parser.add_argument(
         "--host", default=settings.host, help="interface to bind (UNSTEADY_FRAMES_HOST)"
@@ -71,7 +87,14 @@ def parse_args(argv: Sequence[str] | None, settings: Settings) -> argparse.Names
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    """Console-script entry point."""
+    """Console-script entry point: a subcommand, else serve (``serve`` may be said)."""
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    if args_list and args_list[0] in SUBCOMMANDS:
+        command = importlib.import_module(SUBCOMMANDS[args_list[0]])
+        sys.exit(command.main(args_list[1:]))
+    if args_list and args_list[0] == "serve":
+        args_list = args_list[1:]
+    argv = args_list
     settings = get_settings()
     args = parse_args(argv, settings)
     uvicorn.run(

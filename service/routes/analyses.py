@@ -11,13 +11,13 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Body, Depends
 from starlette.responses import Response
 
-from service.csv_output import CSV_CONTENT_TYPE, analysis_csv
+from service.answers import analysis_body
+from service.csv_output import CSV_CONTENT_TYPE
 from service.dependencies import app_settings, require_json_body, response_media_type
 from service.negotiation import CSV_MEDIA_TYPE
 from service.responses import AnalysisResponse, Problem
-from service.runner import RunResult, run_analysis
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
-from service.serialize import JSONBytesResponse, analysis_json
+from service.serialize import JSONBytesResponse
 from service.settings import Settings
 from service.uploads import upload_request
 
@@ -77,13 +77,13 @@ UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
 """Documented responses of the upload route."""
 
 
-def _answer(result: RunResult, request: AnalysisRequest, media_type: str) -> Response:
+def _answer(request: AnalysisRequest, settings: Settings, media_type: str) -> Response:
+    """The answer; its body is :func:`service.answers.analysis_body`'s (the CLI's too)."""
     headers = {"Vary": "Accept"}
+    body = analysis_body(request, settings, media_type)
     if media_type == CSV_MEDIA_TYPE:
-        return Response(
-            analysis_csv(result, request.include), media_type=CSV_CONTENT_TYPE, headers=headers
-        )
-    return JSONBytesResponse(analysis_json(result, request.include, result.fits), headers=headers)
+        return Response(body, media_type=CSV_CONTENT_TYPE, headers=headers)
+    return JSONBytesResponse(body, headers=headers)
 
 
 @router.post(
@@ -107,7 +107,7 @@ def create_analysis(
     data (`samples`, fitted as `fit` says; the response then has `fit`, the fit
     report).  `include` limits the response to named groups.
     """
-    return _answer(run_analysis(request, settings), request, media_type)
+    return _answer(request, settings, media_type)
 
 
 @router.post(
@@ -133,4 +133,4 @@ def create_analysis_upload(
     outside the data's range are flagged `extrapolated`.  Bad data answers a
     problem naming the file with the line and column.
     """
-    return _answer(run_analysis(request, settings), request, media_type)
+    return _answer(request, settings, media_type)

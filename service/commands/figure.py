@@ -1,0 +1,87 @@
+"""``unsteady-frames figure NAME REQUEST.json -o fig.png``: one figure, drawn here.
+
+The image is the one ``POST /v1/figures/{name}`` answers: the route's own
+:func:`service.routes.figures.draw` makes it.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+from pathlib import Path
+from typing import cast
+
+from service.commands.analyze import add_data_options
+from service.commands.local import (
+    EXIT_PROBLEM,
+    EXIT_USAGE,
+    UsageError,
+    load_request,
+    print_problem,
+    write_output,
+)
+from service.figures import FIGURE_NAMES, FORMATS, HEIGHT_RANGE, WIDTH_RANGE, FigureFormat
+from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH
+from service.problems import ApiProblem
+from service.routes.figures import draw
+from service.settings import get_settings
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(
+        prog="unsteady-frames figure",
+        description="Draw one figure of a request locally (no server), as POST /v1/figures/NAME.",
+    )
+    parser.add_argument("name", metavar="NAME", choices=FIGURE_NAMES, help=", ".join(FIGURE_NAMES))
+    parser.add_argument("request", metavar="REQUEST", help="the request body (JSON file, - for stdin)")
+    add_data_options(parser)
+    parser.add_argument(
+        "--format",
+        choices=sorted(FORMATS),
+        help="png or svg (default: from the -o suffix, else png)",
+    )
+    parser.add_argument(
+        "--width", type=int, default=DEFAULT_WIDTH, help=f"pixels, {WIDTH_RANGE[0]}-{WIDTH_RANGE[1]}"
+    )
+    parser.add_argument(
+        "--height",
+        type=int,
+        default=DEFAULT_HEIGHT,
+        help=f"pixels, {HEIGHT_RANGE[0]}-{HEIGHT_RANGE[1]}",
+    )
+    parser.add_argument("-o", "--output", metavar="FILE", help="write here (default: stdout)")
+    return parser
+
+
+def _format(args: argparse.Namespace) -> FigureFormat:
+    if args.format is not None:
+        return cast(FigureFormat, args.format)
+    suffix = Path(args.output).suffix.lstrip(".").lower() if args.output else ""
+    return cast(FigureFormat, suffix if suffix in FORMATS else "png")
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the subcommand; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    for option, value, (low, high) in (
+        ("--width", args.width, WIDTH_RANGE),
+        ("--height", args.height, HEIGHT_RANGE),
+    ):
+        if not low <= value <= high:
+            parser.error(f"{option} must be {low} to {high}; got {value}")
+    if args.output in (None, "-") and sys.stdout.isatty():
+        parser.error("an image is not for the terminal: give -o FILE")
+    settings = get_settings()
+    try:
+        request = load_request(args.request, settings, args.mav_file, args.mothership_file)
+        response = draw(args.name, request, settings, _format(args), args.width, args.height)
+        write_output(bytes(response.body), args.output)
+    except ApiProblem as problem:
+        print_problem(problem, args.request)
+        return EXIT_PROBLEM
+    except UsageError as exc:
+        print(f"unsteady-frames figure: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    return 0
