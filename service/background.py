@@ -15,8 +15,9 @@ from __future__ import annotations
 import socket
 import threading
 import time
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from contextlib import contextmanager
+from typing import Any
 
 import uvicorn
 
@@ -28,7 +29,10 @@ STARTUP_TIMEOUT_S = 30.0
 
 @contextmanager
 def background_server(
-    settings: Settings | None = None, *, app: object = None, host: str = "127.0.0.1"
+    settings: Settings | None = None,
+    *,
+    app: Callable[..., Any] | None = None,
+    host: str = "127.0.0.1",
 ) -> Iterator[str]:
     """Serve ``app`` (default: ``create_app(settings)``) until the block ends; yields the base URL.
 
@@ -47,7 +51,10 @@ def background_server(
     )
     server = uvicorn.Server(config)
     thread = threading.Thread(
-        target=server.run, kwargs={"sockets": [listener]}, name="unsteady-frames-server", daemon=True
+        target=server.run,
+        kwargs={"sockets": [listener]},
+        name="unsteady-frames-server",
+        daemon=True,
     )
     thread.start()
     try:

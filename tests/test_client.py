@@ -198,7 +198,7 @@ class Refusing:
             self.seen.append((scope["path"], client[1]))
             if self.refuse > 0:
                 self.refuse -= 1
-                body = b'{"type":"about:blank","title":"Busy","status":503,"detail":"busy","errors":[]}'
+                body = b'{"type":"about:blank","title":"Busy","status":503,"detail":"busy"}'
                 await send(
                     {
                         "type": "http.response.start",

@@ -6,18 +6,18 @@ import json
 import os
 from collections.abc import Mapping, Sequence
 from pathlib import Path
-from typing import IO, Any, Union
+from typing import IO, Any
 
 import numpy as np
 
-BodySpec = Union[Mapping[str, Any], Sequence[str]]
+BodySpec = Mapping[str, Any] | Sequence[str]
 """A body: the JSON object (``{"position": [...]}``, ``{"samples": ..., "fit": ...}``),
 or just its three position expressions."""
 
-TimeSpec = Union[Mapping[str, Any], Sequence[float], np.ndarray]
-"""A time grid: ``{"start", "stop", "samples"}``, ``{"values": [...]}``, or the times themselves."""
+TimeSpec = Mapping[str, Any] | Sequence[float] | np.ndarray
+"""A time grid: ``{"start", "stop", "samples"}``, ``{"values": [...]}``, or the times."""
 
-DataFile = Union[str, os.PathLike[str], bytes, IO[bytes]]
+DataFile = str | os.PathLike[str] | bytes | IO[bytes]
 """An uploaded file: a path, its bytes, or a binary file object."""
 
 
@@ -84,7 +84,7 @@ def analysis_body(
 
 
 def file_part(name: str, data: DataFile) -> tuple[str, bytes, str]:
-    """``(filename, content, media type)`` of one uploaded file, read now (so a retry can resend)."""
+    """``(filename, content, media type)`` of one file, read now (a retry resends it)."""
     if isinstance(data, bytes):
         return (f"{name}.txt", data, "text/plain")
     if isinstance(data, str | os.PathLike):

@@ -78,9 +78,7 @@ def _analysis_call(
     if mav_file is None and mothership_file is None:
         return _json_call("/v1/analyses", document, accept)
     data, files = upload_parts(document, mav_file, mothership_file)
-    return _Call(
-        "POST", "/v1/analyses/upload", data=data, files=files, headers={"accept": accept}
-    )
+    return _Call("POST", "/v1/analyses/upload", data=data, files=files, headers={"accept": accept})
 
 
 def _figure_call(
@@ -110,9 +108,7 @@ def _checked(response: httpx.Response) -> httpx.Response:
     return response
 
 
-def _transport_options(
-    policy: RetryPolicy, limits: httpx.Limits | None
-) -> dict[str, Any]:
+def _transport_options(policy: RetryPolicy, limits: httpx.Limits | None) -> dict[str, Any]:
     return {"retries": policy.connect_retries, "limits": limits or DEFAULT_LIMITS}
 
 
@@ -205,7 +201,7 @@ class Client:
         return result
 
     def ready(self) -> bool:
-        """``GET /readyz``: True once the warm-up analysis ran, False while it is not ready (503)."""
+        """``GET /readyz``: True once the warm-up analysis ran, False while not ready (503)."""
         response = self._send(_Call("GET", "/readyz"), retry=False)
         if response.status_code == 503:
             return False
@@ -226,7 +222,7 @@ class Client:
             _time.sleep(interval)
 
     def report_example(self) -> dict[str, Any]:
-        """``GET /v1/examples/report``: the report's request body; ``analyze(**example)`` posts it."""
+        """``GET /v1/examples/report``: the report's body; ``analyze(**example)`` posts it."""
         result: dict[str, Any] = _checked(self._send(_Call("GET", "/v1/examples/report"))).json()
         return result
 

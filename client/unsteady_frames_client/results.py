@@ -112,7 +112,8 @@ class SeriesGroup(Mapping[str, Any]):
         try:
             return self[key]
         except KeyError:
-            raise AttributeError(f"{self._path!r} has no {key!r}; it has {list(self._node)}") from None
+            known = list(self._node)
+            raise AttributeError(f"{self._path!r} has no {key!r}; it has {known}") from None
 
     def __iter__(self) -> Iterator[str]:
         return iter(self._node)
@@ -246,12 +247,13 @@ class Analysis:
             values.append(flat.reshape(-1))
         repeats = [len(v) // count for v in values]
         times = [np.repeat(self.time, r) for r in repeats]
-        frame = pd.DataFrame(
+        if not values:
+            return pd.DataFrame(columns=["time", "series", "component", "value"])
+        return pd.DataFrame(
             {
-                "time": np.concatenate(times) if times else np.empty(0),
-                "series": np.concatenate(names) if names else np.empty(0, dtype=object),
-                "component": np.concatenate(components) if components else np.empty(0, dtype=object),
-                "value": np.concatenate(values) if values else np.empty(0),
+                "time": np.concatenate(times),
+                "series": np.concatenate(names),
+                "component": np.concatenate(components),
+                "value": np.concatenate(values),
             }
         )
-        return frame

@@ -1,4 +1,4 @@
-"""When to try a request again: a 503 (or 429) that says ``Retry-After``, a bounded number of times."""
+"""When to try a request again: a 503 (or 429) with ``Retry-After``, a bounded number of times."""
 
 from __future__ import annotations
 

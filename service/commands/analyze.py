@@ -1,4 +1,4 @@
-"""``unsteady-frames analyze REQUEST.json|-``: one analysis, run here, written as the API answers it.
+"""``unsteady-frames analyze REQUEST.json|-``: one analysis, run here, written as the API answers.
 
 The bytes written are :func:`service.answers.analysis_body`'s, the function
 the routes answer with: the same request gives the same file as
@@ -49,7 +49,9 @@ def build_parser() -> argparse.ArgumentParser:
             "POST /v1/analyses would give, byte for byte."
         ),
     )
-    parser.add_argument("request", metavar="REQUEST", help="the request body (JSON file, - for stdin)")
+    parser.add_argument(
+        "request", metavar="REQUEST", help="the request body (JSON file, - for stdin)"
+    )
     add_data_options(parser)
     parser.add_argument(
         "--format", choices=sorted(OUTPUT_FORMATS), default="json", help="answer format (json)"

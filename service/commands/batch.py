@@ -78,9 +78,7 @@ def request_files(folder: Path) -> list[Path]:
     return sorted(path for path in folder.glob("*.json") if path.is_file())
 
 
-def _run(
-    files: Sequence[Path], output_dir: Path | None, fmt: str, jobs: int
-) -> Iterator[Outcome]:
+def _run(files: Sequence[Path], output_dir: Path | None, fmt: str, jobs: int) -> Iterator[Outcome]:
     if jobs == 1:
         for path in files:
             yield analyse_file(path, output_dir, fmt)

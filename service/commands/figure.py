@@ -34,7 +34,9 @@ def build_parser() -> argparse.ArgumentParser:
         description="Draw one figure of a request locally (no server), as POST /v1/figures/NAME.",
     )
     parser.add_argument("name", metavar="NAME", choices=FIGURE_NAMES, help=", ".join(FIGURE_NAMES))
-    parser.add_argument("request", metavar="REQUEST", help="the request body (JSON file, - for stdin)")
+    parser.add_argument(
+        "request", metavar="REQUEST", help="the request body (JSON file, - for stdin)"
+    )
     add_data_options(parser)
     parser.add_argument(
         "--format",
@@ -42,7 +44,10 @@ def build_parser() -> argparse.ArgumentParser:
         help="png or svg (default: from the -o suffix, else png)",
     )
     parser.add_argument(
-        "--width", type=int, default=DEFAULT_WIDTH, help=f"pixels, {WIDTH_RANGE[0]}-{WIDTH_RANGE[1]}"
+        "--width",
+        type=int,
+        default=DEFAULT_WIDTH,
+        help=f"pixels, {WIDTH_RANGE[0]}-{WIDTH_RANGE[1]}",
     )
     parser.add_argument(
         "--height",

@@ -42,7 +42,7 @@ class UsageError(Exception):
 
 
 def read_limited(source: str | Path, limit: int) -> bytes:
-    """At most ``limit + 1`` bytes of a file, or of stdin for ``-`` (enough to tell it is too big)."""
+    """At most ``limit + 1`` bytes of a file (``-``: stdin), enough to tell it is too big."""
     if str(source) == STDIN:
         return sys.stdin.buffer.read(limit + 1)
     try:
@@ -87,7 +87,9 @@ def load_request(
         return parse_request(text, settings)
     mav = None if mav_file is None else read_limited(mav_file, settings.max_upload_bytes)
     mothership = (
-        None if mothership_file is None else read_limited(mothership_file, settings.max_upload_bytes)
+        None
+        if mothership_file is None
+        else read_limited(mothership_file, settings.max_upload_bytes)
     )
     return parse_upload(text, mav, mothership, settings)
 
