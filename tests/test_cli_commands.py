@@ -138,32 +138,51 @@ def test_figure_refuses_a_bad_name_size_or_a_fit_without_data(
     assert not Path(out).exists()
 
 
-@pytest.mark.parametrize(
-    "text",
-    [
-        b'{"mothership": {"position": ["t*cos(t)", "sinn(t)", "t"]}, "mav": '
-        b'{"position": ["1", "0", "0"]}}',
-        b'{"mothership": {"position": ["t", "0", "0"]}, "mav": {"position": ["1", "0", "0"]}}',
-        b'{"mothership": {"position": ["t"]}, "mav": {"position": ["1", "0", "0"]}, "x": 1}',
-        b'{"mothership": ',
-    ],
-    ids=["expression", "no-usable-sample", "schema", "malformed"],
-)
-def test_bad_input_exits_non_zero_with_the_http_problem_on_stderr(
-    http: httpx.Client, text: bytes
-) -> None:
-    """The console script reading stdin, as a user runs it."""
-    env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
-    finished = subprocess.run(
-        [str(SCRIPT), "analyze", "-"], input=text, capture_output=True, env=env, timeout=60
-    )
-    assert finished.returncode == 1 and finished.stdout == b""
-    printed = json.loads(finished.stderr)
-    answer = http.post("/v1/analyses", content=text, headers={"content-type": "application/json"})
+BAD_BODIES = {
+    "expression": b'{"mothership": {"position": ["t*cos(t)", "sinn(t)", "t"]}, "mav": '
+    b'{"position": ["1", "0", "0"]}}',
+    "no-usable-sample": b'{"mothership": {"position": ["t", "0", "0"]}, "mav": '
+    b'{"position": ["1", "0", "0"]}}',
+    "schema": b'{"mothership": {"position": ["t"]}, "mav": {"position": ["1", "0", "0"]}, "x": 1}',
+    "malformed": b'{"mothership": ',
+}
+
+
+def same_problem(printed: dict[str, Any], answer: httpx.Response) -> None:
     expected = answer.json()
     for key in ("type", "title", "status", "detail", "errors"):
         assert printed[key] == expected[key], key
-    assert printed["instance"] == "-"
+
+
+@pytest.mark.parametrize("name", list(BAD_BODIES))
+def test_bad_input_exits_non_zero_with_the_http_problem_on_stderr(
+    http: httpx.Client, tmp_path: Path, capsys: pytest.CaptureFixture[str], name: str
+) -> None:
+    request = tmp_path / "request.json"
+    request.write_bytes(BAD_BODIES[name])
+    code, err = run(["analyze", str(request), "-o", str(tmp_path / "out.json")], capsys)
+    assert code == 1 and not (tmp_path / "out.json").exists()
+    printed = json.loads(err)
+    headers = {"content-type": "application/json"}
+    same_problem(printed, http.post("/v1/analyses", content=BAD_BODIES[name], headers=headers))
+    assert printed["instance"] == str(request)
+
+
+def test_the_console_script_reads_stdin_and_exits_1_on_a_problem(http: httpx.Client) -> None:
+    """As a user runs it: the installed script, the request on stdin."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
+    command = [str(SCRIPT), "analyze", "-"]
+    text = BAD_BODIES["expression"]
+    finished = subprocess.run(command, input=text, capture_output=True, env=env, timeout=60)
+    assert finished.returncode == 1 and finished.stdout == b""
+    headers = {"content-type": "application/json"}
+    same_problem(
+        json.loads(finished.stderr), http.post("/v1/analyses", content=text, headers=headers)
+    )
+    good = json.dumps(REPORT_EXAMPLE).encode()
+    finished = subprocess.run(command, input=good, capture_output=True, env=env, timeout=60)
+    assert finished.returncode == 0 and finished.stderr == b""
+    assert finished.stdout == http.post("/v1/analyses", content=good, headers=headers).content
 
 
 def test_unreadable_files_are_usage_errors(

@@ -281,6 +281,7 @@ def test_the_client_imports_neither_core_nor_service() -> None:
     subprocess.run([sys.executable, "-c", code], check=True, cwd="/")
 
 
+@pytest.mark.slow
 def test_the_client_builds_as_its_own_wheel(tmp_path: Path) -> None:
     source = tmp_path / "client"
     shutil.copytree(

@@ -13,6 +13,7 @@ when any was refused.
 from __future__ import annotations
 
 import argparse
+import multiprocessing
 import os
 import sys
 import time
@@ -78,12 +79,22 @@ def request_files(folder: Path) -> list[Path]:
     return sorted(path for path in folder.glob("*.json") if path.is_file())
 
 
+def _worker_context() -> multiprocessing.context.BaseContext:
+    """Workers forked from a clean server process with this module loaded (never from
+    a parent that runs threads); spawned where there is no fork server."""
+    if "forkserver" not in multiprocessing.get_all_start_methods():
+        return multiprocessing.get_context("spawn")
+    context = multiprocessing.get_context("forkserver")
+    context.set_forkserver_preload([__name__])
+    return context
+
+
 def _run(files: Sequence[Path], output_dir: Path | None, fmt: str, jobs: int) -> Iterator[Outcome]:
     if jobs == 1:
         for path in files:
             yield analyse_file(path, output_dir, fmt)
         return
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
+    with ProcessPoolExecutor(max_workers=jobs, mp_context=_worker_context()) as pool:
         futures: list[Future[Outcome]] = [
             pool.submit(analyse_file, path, output_dir, fmt) for path in files
         ]
