@@ -96,8 +96,8 @@ def test_analyze_writes_the_http_answer_byte_for_byte(
 def test_analyze_with_a_data_file_is_the_upload_answer(
     http: httpx.Client, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    rest = {"mothership": REPORT_EXAMPLE["mothership"], "mav": {"fit": {"degree": [2, 2, 2]}}}
-    request = write(tmp_path, "request.json", rest)
+    request = ROOT / "examples" / "mav_fit_request.json"  # the README's example
+    rest = json.loads(request.read_text())
     out = tmp_path / "answer.json"
     argv = ["analyze", str(request), "--mav-file", str(MAV_DATA), "-o", str(out)]
     assert run(argv, capsys) == (0, "")
@@ -108,7 +108,8 @@ def test_analyze_with_a_data_file_is_the_upload_answer(
     )
     assert answer.status_code == 200, answer.text
     assert out.read_bytes() == answer.content
-    assert json.loads(answer.content)["fit"]["mav"]["components"][0]["degree"] == 2
+    fit = json.loads(answer.content)["fit"]["mav"]["components"]
+    assert [component["degree"] for component in fit] == [4, 7, 2]
 
 
 def test_figure_writes_the_http_answer(
@@ -236,6 +237,15 @@ def test_batch_analyses_a_folder_in_parallel_with_a_summary(
     single = tmp_path / "single.json"
     code, _ = run(["analyze", str(folder / "b_sampled.json"), "-o", str(single)], capsys)
     assert code == 0 and (out / "b_sampled.json").read_bytes() == single.read_bytes()
+
+
+def test_batch_of_the_examples_folder_is_all_consistent(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit) as finished:
+        main(["batch", str(ROOT / "examples" / "requests"), "-j", "1"])
+    assert finished.value.code == 0
+    rows = [line.split() for line in capsys.readouterr().out.splitlines()[1:-1]]
+    assert [row[0] for row in rows] == ["helix.json", "report.json", "report_dense.json"]
+    assert all(row[2] == "yes" and float(row[3]) < 1e-12 for row in rows)
 
 
 def test_batch_of_an_empty_or_missing_folder_is_a_usage_error(
