@@ -96,8 +96,9 @@ def _figure_call(
     if height is not None:
         params["height"] = height
     if mav_file is None and mothership_file is None:
-        call = _json_call(f"/v1/figures/{name}", document, None)
-        return _Call("POST", call.path, content=call.content, params=params, headers=call.headers)
+        headers = {"content-type": JSON}
+        path = f"/v1/figures/{name}"
+        return _Call("POST", path, content=dumps(document), params=params, headers=headers)
     data, files = upload_parts(document, mav_file, mothership_file)
     return _Call("POST", f"/v1/figures/{name}/upload", data=data, files=files, params=params)
 
