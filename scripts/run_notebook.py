@@ -9,6 +9,7 @@ keeps no outputs; ``--output`` writes the executed copy elsewhere, to look at.
 from __future__ import annotations
 
 import argparse
+import tempfile
 from pathlib import Path
 
 import nbformat
@@ -24,13 +25,17 @@ def main() -> None:
     parser.add_argument("--output", type=Path, help="write the executed notebook here")
     args = parser.parse_args()
     notebook = nbformat.read(args.notebook, as_version=4)
-    client = NotebookClient(
-        notebook,
-        km=KernelManager(kernel_name="python3", transport="ipc"),  # a local socket, not TCP
-        timeout=CELL_TIMEOUT_S,
-        resources={"metadata": {"path": str(args.notebook.resolve().parent)}},
-    )
-    client.execute()
+    with tempfile.TemporaryDirectory() as sockets:
+        # The kernel's channels on local sockets (an absolute path: the kernel
+        # runs in the notebook's folder), not on TCP ports.
+        kernel = KernelManager(kernel_name="python3", transport="ipc", ip=f"{sockets}/kernel")
+        client = NotebookClient(
+            notebook,
+            km=kernel,
+            timeout=CELL_TIMEOUT_S,
+            resources={"metadata": {"path": str(args.notebook.resolve().parent)}},
+        )
+        client.execute()
     cells = [cell for cell in notebook.cells if cell.cell_type == "code"]
     print(f"{args.notebook}: {len(cells)} code cells executed without error")
     if args.output is not None:
