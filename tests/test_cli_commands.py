@@ -6,10 +6,14 @@ same request over a real socket.
 
 from __future__ import annotations
 
+import fcntl
 import json
 import os
+import pty
+import struct
 import subprocess
 import sys
+import termios
 from collections.abc import Iterator
 from pathlib import Path
 from typing import Any
@@ -19,7 +23,7 @@ import pytest
 
 from service.background import background_server
 from service.cli import main
-from service.schemas import REPORT_EXAMPLE
+from service.schemas import HELIX_EXAMPLE, REPORT_EXAMPLE
 
 ROOT = Path(__file__).resolve().parents[1]
 MAV_DATA = ROOT / "examples" / "mav_data.txt"
@@ -222,7 +226,9 @@ def test_batch_analyses_a_folder_in_parallel_with_a_summary(
     with pytest.raises(SystemExit) as finished:
         main(["batch", str(folder), "-o", str(out), "-j", "2"])
     assert finished.value.code == 1  # one file refused
-    table = capsys.readouterr().out.splitlines()
+    printed = capsys.readouterr()
+    assert printed.err == ""  # no progress bar: stderr is not a terminal
+    table = printed.out.splitlines()
     assert table[0].split() == ["file", "samples", "consistent", "v", "max_rel", "a", "max_rel",
                                 "time", "(s)"]  # fmt: skip
     report_row = table[1].split()
@@ -237,6 +243,30 @@ def test_batch_analyses_a_folder_in_parallel_with_a_summary(
     single = tmp_path / "single.json"
     code, _ = run(["analyze", str(folder / "b_sampled.json"), "-o", str(single)], capsys)
     assert code == 0 and (out / "b_sampled.json").read_bytes() == single.read_bytes()
+
+
+def test_batch_shows_a_progress_bar_on_a_terminal(tmp_path: Path) -> None:
+    """The console script on a pseudo-terminal of 100 columns."""
+    write(tmp_path, "helix.json", {**HELIX_EXAMPLE, "include": None})
+    pid, fd = pty.fork()
+    if pid == 0:  # the child: stdout and stderr are the terminal
+        fcntl.ioctl(1, termios.TIOCSWINSZ, struct.pack("HHHH", 40, 100, 0, 0))
+        os.execv(str(SCRIPT), [str(SCRIPT), "batch", str(tmp_path), "-j", "1"])
+    output = b""
+    while True:
+        try:
+            chunk = os.read(fd, 65536)
+        except OSError:  # the child closed the terminal
+            break
+        if not chunk:
+            break
+        output += chunk
+    _, status = os.waitpid(pid, 0)
+    os.close(fd)
+    assert os.waitstatus_to_exitcode(status) == 0
+    text = output.decode()
+    assert "100%|" in text and "1/1" in text
+    assert "helix.json" in text and "1 file, 0 refused" in text
 
 
 def test_batch_of_the_examples_folder_is_all_consistent(capsys: pytest.CaptureFixture[str]) -> None:

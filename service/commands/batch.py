@@ -191,7 +191,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     sys.stdout.write(summary_table(outcomes))
     refused = sum(outcome.problem is not None for outcome in outcomes)
     sys.stdout.write(
-        f"{len(outcomes)} files, {refused} refused, {time.perf_counter() - start:.2f} s "
+        f"{len(outcomes)} file{'s' if len(outcomes) != 1 else ''}, {refused} refused, "
+        f"{time.perf_counter() - start:.2f} s "
         f"with {jobs} worker{'s' if jobs > 1 else ''}\n"
     )
     return EXIT_PROBLEM if refused else 0
