@@ -71,7 +71,11 @@ class ProblemKind:
 
 
 MALFORMED_JSON = ProblemKind(
-    "malformed-json", 400, "Malformed JSON body", "The body is not valid JSON."
+    "malformed-json",
+    400,
+    "Malformed JSON body",
+    "JSON that does not parse (the body, or an upload's `request` field): a syntax error, "
+    "invalid UTF-8, nesting deeper than 1024, a number beyond a double; `line` and `column`.",
 )
 VALIDATION = ProblemKind(
     "validation-error",
@@ -107,7 +111,8 @@ NON_FINITE_RESULT = ProblemKind(
     "non-finite-result",
     422,
     "Non-finite result",
-    "The trajectories overflow (or divide by zero) somewhere on the grid.",
+    "The trajectories are not finite at any sample of the grid (they overflow, e.g. "
+    "exp(1000), divide by zero or leave a function's domain), or a result overflows.",
 )
 UNPROCESSABLE = ProblemKind(
     "analysis-failed", 422, "Analysis failed", "The core rejected the input for another reason."
@@ -353,13 +358,21 @@ async def _validation_handler(request: Request, exc: Exception) -> Response:
     raw = list(exc.errors())
     for error in raw:
         if error.get("type") == "json_invalid":
-            loc = tuple(error.get("loc", ()))
-            at = f" at character {loc[-1]}" if len(loc) > 1 else ""
-            reason = (error.get("ctx") or {}).get("error", error.get("msg"))
-            issue = FieldError("body", f"{reason}{at}")
+            reason = str((error.get("ctx") or {}).get("error", error.get("msg")))
+            issue = _json_issue(reason, error.get("loc", ()), exc.body)
             return problem_response(request.scope, MALFORMED_JSON, summarize([issue]), [issue])
     issues = validation_errors(raw)
     return problem_response(request.scope, VALIDATION, summarize(issues), issues)
+
+
+def _json_issue(reason: str, loc: Sequence[Any], doc: Any) -> FieldError:
+    """The body's JSON error at character ``loc[-1]`` of ``doc``, as line and column."""
+    position = loc[-1] if len(loc) > 1 and isinstance(loc[-1], int) else None
+    if position is None or not isinstance(doc, str):
+        return FieldError("body", reason)
+    line = doc.count("\n", 0, position) + 1
+    column = position - (doc.rfind("\n", 0, position) + 1) + 1
+    return FieldError("body", reason, column=column, line=line)
 
 
 async def _http_handler(request: Request, exc: Exception) -> Response:

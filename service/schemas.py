@@ -39,7 +39,10 @@ from service.settings import get_settings
 _LIMITS = get_settings()
 MAX_PARAMETERS = 32
 
-FiniteFloat = Annotated[float, Field(allow_inf_nan=False)]
+FiniteFloat = Annotated[float, Strict(), Field(allow_inf_nan=False)]
+"""A JSON number (an integer is fine), finite; never a boolean or a numeric string."""
+StrictInt = Annotated[int, Strict()]
+"""A JSON integer; never a boolean, a string or a float such as 3.0."""
 Expression = Annotated[
     str,
     StringConstraints(min_length=1, max_length=_LIMITS.max_expression_length),
@@ -105,6 +108,20 @@ Smoothing = Annotated[
 ]
 
 
+_SPLINE = {"required": ["method"], "properties": {"method": {"const": "spline"}}}
+FIT_OPTIONS_SCHEMA: dict[str, Any] = {
+    "not": {
+        "anyOf": [
+            *({**_SPLINE, "required": ["method", name]} for name in ("degree", "max_degree")),
+            *({"required": [name], "not": _SPLINE} for name in ("smoothing", "spline_degree")),
+        ]
+    }
+}
+"""What the validators of :class:`FitOptions` check, in the schema: ``degree`` and
+``max_degree`` are for a polynomial, ``smoothing`` and ``spline_degree`` need
+``"method": "spline"``."""
+
+
 class FitOptions(BaseModel):
     """How one body's samples are fitted to a smooth trajectory (math.md section 9).
 
@@ -117,7 +134,7 @@ class FitOptions(BaseModel):
     mothership's 4th, the MAV's 2nd) is flagged in `consistency.warnings`.
     """
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", json_schema_extra=FIT_OPTIONS_SCHEMA)
 
     method: Literal["polynomial", "spline"] = Field(
         default="polynomial", description="`polynomial` (default) or `spline`."
@@ -228,6 +245,23 @@ class SamplesInput(BaseModel):
         return validate_samples(self.t, self.position, max_rows=max_rows)
 
 
+BODY_SOURCE_SCHEMA: dict[str, Any] = {
+    "minProperties": 1,
+    "not": {
+        "anyOf": [
+            {"required": ["position", "samples"]},
+            {"required": ["position", "fit"]},
+            {"required": ["fit"], "not": {"required": ["samples"]}},
+        ]
+    },
+}
+"""What the validators of :class:`BodyInput` check, in the schema: exactly one of
+``position`` and ``samples``, and ``fit`` only beside ``samples``.
+
+Said with ``minProperties`` and ``not`` (no ``oneOf`` at the top), so that client
+generators still see one object with three optional properties."""
+
+
 class BodyInput(BaseModel):
     """One vehicle's trajectory: three expressions in t, or samples and a fit.
 
@@ -236,7 +270,22 @@ class BodyInput(BaseModel):
     mothership's T, N, B for the MAV.
     """
 
-    model_config = ConfigDict(extra="forbid")
+    model_config = ConfigDict(extra="forbid", json_schema_extra=BODY_SOURCE_SCHEMA)
+
+    @model_validator(mode="before")
+    @classmethod
+    def _no_nulls(cls, data: Any) -> Any:
+        """A field is given or left out, never ``null`` (as the schema says)."""
+        if isinstance(data, dict):
+            nulls = [name for name in ("position", "samples", "fit") if name in data
+                     and data[name] is None]  # fmt: skip
+            if nulls:
+                raise PydanticCustomError(
+                    "null_field",
+                    "Expected {names} left out or given, not null",
+                    {"names": " and ".join(nulls)},
+                )
+        return data
 
     position: list[Expression] | None = Field(
         None,
@@ -290,7 +339,7 @@ class TimeRange(BaseModel):
 
     start: FiniteFloat = Field(description="First time (time units).")
     stop: FiniteFloat = Field(description="Last time (time units); greater than start.")
-    samples: int = Field(
+    samples: StrictInt = Field(
         ge=2,
         le=_LIMITS.max_samples,
         description=f"Number of times (UNSTEADY_FRAMES_MAX_SAMPLES, {_LIMITS.max_samples}).",
@@ -382,6 +431,7 @@ class AnalysisRequest(BaseModel):
         default_factory=dict,
         max_length=MAX_PARAMETERS,
         description='Named constants the expressions may use, e.g. {"a": 3}.',
+        json_schema_extra={"additionalProperties": False},
     )
     time: TimeGrid | None = Field(
         None,

@@ -278,7 +278,7 @@ def test_malformed_request_json_names_its_line_and_column(
     text = '{\n  "mothership": {"position": ["t", "t", "t",]}\n}'
     response = upload(client, text, mav_file=mav_data)
     [error] = problem(response, 400, "malformed-json")
-    assert (error["field"], error["line"], error["column"]) == ("request", 2, 45)
+    assert (error["field"], error["line"], error["column"]) == ("request", 2, 44)  # the comma
     assert response.json()["detail"].startswith("request: ")
 
 
@@ -364,7 +364,7 @@ def test_json_body_on_the_upload_route_is_415(client: TestClient) -> None:
 def test_upload_is_documented(client: TestClient) -> None:
     document = client.get("/openapi.json").json()
     operation = document["paths"][URL]["post"]
-    assert operation["operationId"] == "analyses-create_analysis_upload"
+    assert operation["operationId"] == "createAnalysisUpload"
     [media] = operation["requestBody"]["content"]
     assert media == "multipart/form-data"
     ref = operation["requestBody"]["content"][media]["schema"]["$ref"].split("/")[-1]

@@ -17,9 +17,9 @@ from typing import IO, Any
 
 from pydantic import ValidationError
 
+from service.json_body import parse_json_field
 from service.problems import (
     BODY_TOO_LARGE,
-    MALFORMED_JSON,
     VALIDATION,
     ApiProblem,
     FieldError,
@@ -53,7 +53,7 @@ def read_limited(source: str | Path, limit: int) -> bytes:
 
 
 def parse_request(text: bytes, settings: Settings) -> AnalysisRequest:
-    """A request body (JSON bytes) validated as ``POST /v1/analyses`` validates it."""
+    """A request body (JSON bytes) parsed and validated as ``POST /v1/analyses`` does it."""
     if len(text) > settings.max_body_bytes:
         issue = FieldError(
             "body",
@@ -61,13 +61,7 @@ def parse_request(text: bytes, settings: Settings) -> AnalysisRequest:
             "(the limit UNSTEADY_FRAMES_MAX_BODY_BYTES)",
         )
         raise ApiProblem(BODY_TOO_LARGE, summarize([issue]), [issue])
-    try:
-        document = json.loads(text)
-    except ValueError as exc:
-        reason = exc.msg if isinstance(exc, json.JSONDecodeError) else str(exc)
-        at = f" at character {exc.pos}" if isinstance(exc, json.JSONDecodeError) else ""
-        issue = FieldError("body", f"{reason}{at}")
-        raise ApiProblem(MALFORMED_JSON, summarize([issue]), [issue]) from None
+    document = parse_json_field(text, "body")  # the routes' strict parser
     try:
         return AnalysisRequest.model_validate(document)
     except ValidationError as exc:

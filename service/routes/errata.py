@@ -22,6 +22,7 @@ from service.errata_schemas import ErrataResponse
 from service.figures import FigureFormat
 from service.figures.errata import render_errata
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH
+from service.json_body import StrictJsonRoute
 from service.routes.analyses import RESPONSES as ANALYSIS_RESPONSES
 from service.routes.analyses import UPLOAD_RESPONSES as ANALYSIS_UPLOAD_RESPONSES
 from service.routes.figures import RESPONSES as FIGURE_RESPONSES
@@ -30,9 +31,9 @@ from service.routes.figures import FormatQuery, HeightQuery, WidthQuery, figure_
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.serialize import JSONBytesResponse
 from service.settings import Settings
-from service.uploads import upload_request
+from service.uploads import UPLOAD_REQUEST_BODY, upload_request
 
-router = APIRouter(prefix="/v1", tags=["errata"])
+router = APIRouter(prefix="/v1", tags=["errata"], route_class=StrictJsonRoute)
 
 
 RESPONSES: dict[int | str, dict[str, Any]] = {
@@ -62,6 +63,7 @@ ReadingQuery = Annotated[
 
 @router.post(
     "/errata",
+    operation_id="createErrata",
     summary="The report's method as published, beside the corrected one",
     response_class=JSONBytesResponse,
     responses=RESPONSES,
@@ -85,9 +87,11 @@ def create_errata(
 
 @router.post(
     "/errata/upload",
+    operation_id="createErrataUpload",
     summary="The errata for uploaded data files (multipart/form-data)",
     response_class=JSONBytesResponse,
     responses=UPLOAD_RESPONSES,
+    openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
 )
 def create_errata_upload(
     request: Annotated[AnalysisRequest, Depends(upload_request)],
@@ -115,6 +119,7 @@ def _draw(
 
 @router.post(
     "/figures/errata",
+    operation_id="createErrataFigure",
     summary="The report's Fig. 5 as published beside the corrected one, and the ablation",
     response_class=Response,
     responses=FIGURE_RESPONSES,
@@ -135,9 +140,11 @@ def create_errata_figure(
 
 @router.post(
     "/figures/errata/upload",
+    operation_id="createErrataFigureUpload",
     summary="The errata figure for uploaded data files (multipart/form-data)",
     response_class=Response,
     responses=FIGURE_UPLOAD_RESPONSES,
+    openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
 )
 def create_errata_figure_upload(
     request: Annotated[AnalysisRequest, Depends(upload_request)],
