@@ -20,7 +20,7 @@ def encode_analysis(result: RunResult, request: AnalysisRequest, media_type: str
     """The answer's body for a result already computed (JSON or CSV, per ``media_type``)."""
     if media_type == CSV_MEDIA_TYPE:
         return analysis_csv(result, request.include)
-    return analysis_json(result, request.include, result.fits)
+    return analysis_json(result, request.include, result.fits, result.uncertainty)
 
 
 def analysis_body(
