@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import copy
 import importlib
+import signal
 import sys
 from collections.abc import Sequence
 from typing import Any
@@ -23,6 +24,7 @@ import uvicorn
 from uvicorn.config import LOG_LEVELS, LOGGING_CONFIG
 
 from service.healthcheck import record_address
+from service.http_protocol import BoundedHttpToolsProtocol
 from service.settings import Settings, get_settings
 
 APP_FACTORY = "service.app:create_app"
@@ -55,6 +57,8 @@ def server_options(settings: Settings, host: str, port: int, workers: int) -> di
         "log_config": log_config(settings.log_level),
         "access_log": settings.access_log,
         "server_header": False,
+        "http": BoundedHttpToolsProtocol,  # header size and header-read time bounded
+        "timeout_graceful_shutdown": settings.shutdown_timeout_s,  # SIGTERM drains this long
     }
 
 
@@ -87,8 +91,18 @@ def parse_args(argv: Sequence[str] | None, settings: Settings) -> argparse.Names
     return args
 
 
+def _exit_cleanly(signum: int, frame: object) -> None:
+    sys.exit(0)
+
+
 def main(argv: Sequence[str] | None = None) -> None:
-    """Console-script entry point: a subcommand, else serve (``serve`` may be said)."""
+    """Console-script entry point: a subcommand, else serve (``serve`` may be said).
+
+    On SIGTERM uvicorn stops accepting, drains in-flight requests for at most
+    ``UNSTEADY_FRAMES_SHUTDOWN_TIMEOUT_S``, runs the app's shutdown (which stops
+    the worker processes), then raises the signal again: this handler makes
+    that an exit with status 0, a clean stop.
+    """
     args_list = list(sys.argv[1:] if argv is None else argv)
     if args_list and args_list[0] in SUBCOMMANDS:
         command = importlib.import_module(SUBCOMMANDS[args_list[0]])
@@ -99,6 +113,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     settings = get_settings()
     args = parse_args(argv, settings)
     record_address(settings.port_file, args.host, args.port)
+    signal.signal(signal.SIGTERM, _exit_cleanly)
     uvicorn.run(
         APP_FACTORY, factory=True, **server_options(settings, args.host, args.port, args.workers)
     )

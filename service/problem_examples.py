@@ -13,12 +13,15 @@ from __future__ import annotations
 from typing import Any
 
 from service.problems import (
+    COMPUTATION_TIMEOUT,
+    COMPUTATION_TOO_LARGE,
     INVALID_DATA,
     INVALID_EXPRESSION,
     INVALID_TIME_GRID,
     NO_USABLE_SAMPLE,
     NON_FINITE_RESULT,
     PROBLEM_MEDIA_TYPE,
+    SERVER_BUSY,
     UNPROCESSABLE,
     VALIDATION,
     FieldError,
@@ -76,6 +79,15 @@ _ERRORS: dict[str, list[FieldError]] = {
         )
     ],
     "not-ready": [],
+    "computation-too-large": [
+        FieldError(
+            "time.samples",
+            "The request needs about 700 MB (500000 samples, 0 data rows); the limit is "
+            "512 MB (UNSTEADY_FRAMES_MAX_REQUEST_MEMORY_MB)",
+        )
+    ],
+    "computation-timeout": [],
+    "server-busy": [],
 }
 """Field errors of each example, by problem slug (empty: the problem names no field)."""
 
@@ -83,6 +95,12 @@ _DETAILS: dict[str, str] = {
     "analysis-failed": "The core rejected the input.",
     "body-too-large": _TOO_LARGE,
     "not-ready": "The warm-up analysis is still running.",
+    "computation-timeout": (
+        "The request ran past its budget of 10 s while computing "
+        "(UNSTEADY_FRAMES_REQUEST_TIMEOUT_S); the work was stopped. Ask for less "
+        "(fewer samples, simpler expressions, fewer data rows) or retry later."
+    ),
+    "server-busy": "The server is busy (2 heavy requests computing, 16 queued); retry in 5 s.",
     "internal": (
         f"An unexpected error occurred. Quote request id {EXAMPLE_REQUEST_ID} to report it."
     ),
@@ -127,5 +145,15 @@ ANALYSIS_422 = (
     NO_USABLE_SAMPLE,
     NON_FINITE_RESULT,
     UNPROCESSABLE,
+    COMPUTATION_TOO_LARGE,
 )
 """What an analysis can answer with 422, in the order of the checks."""
+
+OVERLOAD_503 = (COMPUTATION_TIMEOUT, SERVER_BUSY)
+"""What any computing route can answer with 503 (resource governance)."""
+
+OVERLOAD_DESCRIPTION = (
+    "The request ran past UNSTEADY_FRAMES_REQUEST_TIMEOUT_S and was stopped "
+    "(`computation-timeout`), or every computation slot and queue place is taken "
+    "(`server-busy`); `Retry-After` says when to retry."
+)

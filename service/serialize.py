@@ -16,9 +16,9 @@ written as ``null``.
 from __future__ import annotations
 
 import math
-from collections.abc import Callable, Collection, Mapping
+from collections.abc import Callable, Collection, Iterator, Mapping
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, NamedTuple
 
 import numpy as np
 import orjson
@@ -224,6 +224,29 @@ def _json_series(series: Series, result: AnalysisResult) -> Any:
     return out
 
 
+STREAM_BLOCK_ROWS = 8_192
+"""Rows of a series encoded at a time when streaming (orjson's buffer for a whole
+(10^5, 3, 3) series peaks at 80 MB; a series with undefined samples also goes
+through Python lists, about 40 bytes a number)."""
+
+
+def _series_pieces(series: Series, result: AnalysisResult) -> Iterator[bytes]:
+    """One series' JSON, a block of rows at a time (the same bytes as at once)."""
+    data, rows = series_data(series, result)
+    yield b"["
+    for start in range(0, data.shape[0], STREAM_BLOCK_ROWS):
+        stop = start + STREAM_BLOCK_ROWS
+        block: Any = data[start:stop]
+        if rows is not None:
+            block = block.tolist()
+            for index in np.flatnonzero(rows[start:stop]).tolist():
+                block[index] = None
+        yield (b"," if start else b"") + orjson.dumps(block, option=orjson.OPT_SERIALIZE_NUMPY)[
+            1:-1
+        ]
+    yield b"]"
+
+
 def _number(value: float | None) -> float | None:
     return value if value is not None and math.isfinite(value) else None
 
@@ -312,8 +335,18 @@ def fit_json(fits: Mapping[str, FittedTrajectory]) -> dict[str, Any]:
     return {name: fitted.report.to_dict() for name, fitted in fits.items()}
 
 
+class _Deferred(NamedTuple):
+    """A series of ``result`` to encode when the streamed answer reaches it."""
+
+    series: Series
+    result: AnalysisResult
+
+
 def _series_groups(
-    document: dict[str, Any], result: AnalysisResult, wanted: Callable[[str], bool]
+    document: dict[str, Any],
+    result: AnalysisResult,
+    wanted: Callable[[str], bool],
+    defer: bool = False,
 ) -> None:
     for series in SERIES:
         if not wanted(series.path[0]):
@@ -321,7 +354,29 @@ def _series_groups(
         node = document
         for key in series.path[:-1]:
             node = node.setdefault(key, {})
-        node[series.path[-1]] = _json_series(series, result)
+        node[series.path[-1]] = _Deferred(series, result) if defer else _json_series(series, result)
+
+
+def _document(
+    result: AnalysisResult,
+    include: Collection[str] | None,
+    fits: Mapping[str, FittedTrajectory] | None,
+    uncertainty: AnalysisResult | None,
+    defer: bool,
+) -> dict[str, Any]:
+    wanted = selected(include)
+    document: dict[str, Any] = {"time": np.ascontiguousarray(result.time, dtype=np.float64)}
+    _series_groups(document, result, wanted, defer)
+    if wanted("consistency"):
+        document["consistency"] = consistency_json(result.consistency)
+    if fits and wanted("fit"):
+        document["fit"] = fit_json(fits)
+    if uncertainty is not None and wanted("uncertainty"):
+        mirrored = uncertainty_groups(include)
+        bands: dict[str, Any] = {}
+        _series_groups(bands, uncertainty, lambda group: group in mirrored, defer)
+        document["uncertainty"] = bands
+    return document
 
 
 def analysis_document(
@@ -338,19 +393,37 @@ def analysis_document(
     group when ``include`` names it, with the paths of the series groups
     returned (:func:`uncertainty_groups`).
     """
-    wanted = selected(include)
-    document: dict[str, Any] = {"time": np.ascontiguousarray(result.time, dtype=np.float64)}
-    _series_groups(document, result, wanted)
-    if wanted("consistency"):
-        document["consistency"] = consistency_json(result.consistency)
-    if fits and wanted("fit"):
-        document["fit"] = fit_json(fits)
-    if uncertainty is not None and wanted("uncertainty"):
-        mirrored = uncertainty_groups(include)
-        bands: dict[str, Any] = {}
-        _series_groups(bands, uncertainty, lambda group: group in mirrored)
-        document["uncertainty"] = bands
-    return document
+    return _document(result, include, fits, uncertainty, defer=False)
+
+
+def iter_analysis_json(
+    result: AnalysisResult,
+    include: Collection[str] | None = None,
+    fits: Mapping[str, FittedTrajectory] | None = None,
+    uncertainty: AnalysisResult | None = None,
+) -> Iterator[bytes]:
+    """The bytes of :func:`analysis_json` in pieces, one series at a time.
+
+    Joined, the pieces equal ``analysis_json(result, include, fits, uncertainty)``;
+    only a block of one series is encoded at a time, so a long grid is written
+    to a file without holding its whole answer (about 2 kB a sample) in memory.
+    """
+    return _pieces(_document(result, include, fits, uncertainty, defer=True))
+
+
+def _pieces(node: Any) -> Iterator[bytes]:
+    # A module-level generator, not a closure: a recursive closure is a reference
+    # cycle that would keep the result (100 MB at 10^5 samples) until the cyclic GC runs.
+    if isinstance(node, _Deferred):
+        yield from _series_pieces(node.series, node.result)
+    elif isinstance(node, dict):
+        yield b"{"
+        for index, (key, value) in enumerate(node.items()):
+            yield (b"," if index else b"") + orjson.dumps(key) + b":"
+            yield from _pieces(value)
+        yield b"}"
+    else:
+        yield orjson.dumps(node, option=orjson.OPT_SERIALIZE_NUMPY)
 
 
 def analysis_json(

@@ -1,7 +1,7 @@
 """``unsteady-frames analyze REQUEST.json|-``: one analysis, run here, written as the API answers.
 
-The bytes written are :func:`service.answers.analysis_body`'s, the function
-the routes answer with: the same request gives the same file as
+The bytes written are :func:`service.compute.analysis_bytes`'s, the function
+the routes answer with (in a worker process): the same request gives the same file as
 ``POST /v1/analyses`` (or ``/v1/analyses/upload`` with data files) over HTTP.
 """
 
@@ -11,7 +11,6 @@ import argparse
 import sys
 from collections.abc import Sequence
 
-from service.answers import analysis_body
 from service.commands.local import (
     EXIT_PROBLEM,
     EXIT_USAGE,
@@ -20,6 +19,7 @@ from service.commands.local import (
     print_problem,
     write_output,
 )
+from service.compute import analysis_bytes
 from service.negotiation import CSV_MEDIA_TYPE, JSON_MEDIA_TYPE
 from service.problems import ApiProblem
 from service.settings import get_settings
@@ -66,7 +66,7 @@ def main(argv: Sequence[str] | None = None) -> int:
     settings = get_settings()
     try:
         request = load_request(args.request, settings, args.mav_file, args.mothership_file)
-        body = analysis_body(request, settings, OUTPUT_FORMATS[args.format])
+        body = analysis_bytes(request, settings, OUTPUT_FORMATS[args.format])
         write_output(body, args.output)
     except ApiProblem as problem:
         print_problem(problem, args.request)

@@ -4,7 +4,7 @@ Every ``*.json`` file directly in DIR (sorted by name) is one request body.
 The files are analysed in worker processes (``--jobs``, default one per
 core), with a progress bar on a terminal, and each answer is written to
 ``OUT/<name>.json`` (or ``.csv``) when ``-o OUT`` is given: the bytes of
-:func:`service.answers.encode_analysis`, as over HTTP.  A summary table
+:func:`service.compute.encode_analysis`, as over HTTP.  A summary table
 follows (file, samples, consistent, max_rel of v and of a, seconds), then
 each failed file's problem.  Exit status 0 when every file was analysed, 1
 when any was refused.
@@ -24,9 +24,9 @@ from pathlib import Path
 
 from tqdm import tqdm
 
-from service.answers import encode_analysis
 from service.commands.analyze import OUTPUT_FORMATS
 from service.commands.local import EXIT_PROBLEM, EXIT_USAGE, UsageError, load_request
+from service.compute import encode_analysis
 from service.problems import ApiProblem
 from service.runner import run_analysis
 from service.settings import get_settings

@@ -1,7 +1,7 @@
 """``unsteady-frames figure NAME REQUEST.json -o fig.png``: one figure, drawn here.
 
 The image is the one ``POST /v1/figures/{name}`` answers: the route's own
-:func:`service.routes.figures.draw` makes it.
+:func:`service.compute.figure_image` makes it (the route runs it in a worker process).
 """
 
 from __future__ import annotations
@@ -21,10 +21,10 @@ from service.commands.local import (
     print_problem,
     write_output,
 )
+from service.compute import figure_image
 from service.figures import FIGURE_NAMES, FORMATS, HEIGHT_RANGE, WIDTH_RANGE, FigureFormat
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH
 from service.problems import ApiProblem
-from service.routes.figures import draw
 from service.settings import get_settings
 
 
@@ -81,8 +81,8 @@ def main(argv: Sequence[str] | None = None) -> int:
     settings = get_settings()
     try:
         request = load_request(args.request, settings, args.mav_file, args.mothership_file)
-        response = draw(args.name, request, settings, _format(args), args.width, args.height)
-        write_output(bytes(response.body), args.output)
+        image = figure_image(args.name, request, settings, _format(args), args.width, args.height)
+        write_output(image, args.output)
     except ApiProblem as problem:
         print_problem(problem, args.request)
         return EXIT_PROBLEM

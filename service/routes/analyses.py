@@ -8,15 +8,22 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Depends
+from fastapi import APIRouter, Body, Depends, Request
 from starlette.responses import Response
 
-from service.answers import analysis_body
+from service.compute import JSON_MEDIA_TYPE, analysis_bytes, analysis_to_file
+from service.cost import analysis_cost
 from service.csv_output import CSV_CONTENT_TYPE
 from service.dependencies import app_settings, require_json_body, response_media_type
+from service.execution import discard, executor_of, run_governed, spooled_response
 from service.json_body import StrictJsonRoute
-from service.negotiation import CSV_MEDIA_TYPE, JSON_MEDIA_TYPE
-from service.problem_examples import ANALYSIS_422, problem_responses
+from service.negotiation import CSV_MEDIA_TYPE
+from service.problem_examples import (
+    ANALYSIS_422,
+    OVERLOAD_503,
+    OVERLOAD_DESCRIPTION,
+    problem_responses,
+)
 from service.problems import (
     BODY_TOO_LARGE,
     FILE_TOO_LARGE,
@@ -26,6 +33,7 @@ from service.problems import (
     UNSUPPORTED_MEDIA_TYPE,
 )
 from service.responses import AnalysisResponse
+from service.runner import check_limits
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.serialize import JSONBytesResponse
 from service.settings import Settings
@@ -91,6 +99,7 @@ RESPONSES: dict[int | str, dict[str, Any]] = {
     500: problem_responses(
         "A bug: the body hides it; the log has the request id.", (INTERNAL,), _PATH
     ),
+    503: problem_responses(OVERLOAD_DESCRIPTION, OVERLOAD_503, _PATH),
 }
 """Documented responses; problem bodies are ``application/problem+json``."""
 
@@ -130,16 +139,38 @@ UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
     500: problem_responses(
         "A bug: the body hides it; the log has the request id.", (INTERNAL,), _UPLOAD_PATH
     ),
+    503: problem_responses(OVERLOAD_DESCRIPTION, OVERLOAD_503, _UPLOAD_PATH),
 }
 """Documented responses of the upload route."""
 
 
-def _answer(request: AnalysisRequest, settings: Settings, media_type: str) -> Response:
-    """The answer; its body is :func:`service.answers.analysis_body`'s (the CLI's too)."""
+async def answer_analysis(
+    http_request: Request, request: AnalysisRequest, settings: Settings, media_type: str
+) -> Response:
+    """The analysis answer of ``request``, computed in a worker under the request's budget.
+
+    Limits and the cost estimate are checked first (422 before any work); a
+    long grid's answer is written to a spool file a series at a time and
+    streamed from there.
+    """
+    check_limits(request, settings)
+    cost = analysis_cost(request, settings)
     headers = {"Vary": "Accept"}
-    body = analysis_body(request, settings, media_type)
-    if media_type == CSV_MEDIA_TYPE:
-        return Response(body, media_type=CSV_CONTENT_TYPE, headers=headers)
+    csv = media_type == CSV_MEDIA_TYPE
+    content_type = CSV_CONTENT_TYPE if csv else JSON_MEDIA_TYPE
+    if cost.spool:
+        path = executor_of(http_request).spool_path(".csv" if csv else ".json")
+        try:
+            await run_governed(
+                http_request, cost, analysis_to_file, request, settings, media_type, path
+            )
+            return spooled_response(path, content_type, headers)
+        except BaseException:
+            discard(path)
+            raise
+    body = await run_governed(http_request, cost, analysis_bytes, request, settings, media_type)
+    if csv:
+        return Response(body, media_type=content_type, headers=headers)
     return JSONBytesResponse(body, headers=headers)
 
 
@@ -151,7 +182,8 @@ def _answer(request: AnalysisRequest, settings: Settings, media_type: str) -> Re
     responses=RESPONSES,
     dependencies=[Depends(require_json_body)],
 )
-def create_analysis(
+async def create_analysis(
+    http_request: Request,
     request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
     media_type: Annotated[str, Depends(response_media_type)],
     settings: Annotated[Settings, Depends(app_settings)],
@@ -165,7 +197,7 @@ def create_analysis(
     data (`samples`, fitted as `fit` says; the response then has `fit`, the fit
     report).  `include` limits the response to named groups.
     """
-    return _answer(request, settings, media_type)
+    return await answer_analysis(http_request, request, settings, media_type)
 
 
 @router.post(
@@ -176,7 +208,8 @@ def create_analysis(
     responses=UPLOAD_RESPONSES,
     openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
 )
-def create_analysis_upload(
+async def create_analysis_upload(
+    http_request: Request,
     request: Annotated[AnalysisRequest, Depends(upload_request)],
     media_type: Annotated[str, Depends(response_media_type)],
     settings: Annotated[Settings, Depends(app_settings)],
@@ -193,4 +226,4 @@ def create_analysis_upload(
     outside the data's range are flagged `extrapolated`.  Bad data answers a
     problem naming the file with the line and column.
     """
-    return _answer(request, settings, media_type)
+    return await answer_analysis(http_request, request, settings, media_type)

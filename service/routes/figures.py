@@ -3,18 +3,26 @@
 The body is the one ``POST /v1/analyses`` takes; the figure is drawn from
 the same :func:`~service.runner.run_analysis` result.  Name, format and size
 are checked by the route's types before any work (422 problems naming the
-allowed values); rendering runs in FastAPI's thread pool (plain ``def``), and
-each figure is private to its thread (:mod:`service.figures`).
+allowed values); the analysis and the rendering run in a worker process under
+the request's budget (:mod:`service.execution`), and each figure is private to
+its thread (:mod:`service.figures`).
 """
 
 from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Depends, Path, Query
+from fastapi import APIRouter, Body, Depends, Path, Query, Request
 from starlette.responses import Response
 
+from service.compute import (  # noqa: F401 - BANDED_FIGURES, needs_data_problem re-exported
+    BANDED_FIGURES,
+    figure_image,
+    needs_data_problem,
+)
+from service.cost import analysis_cost
 from service.dependencies import app_settings, require_json_body
+from service.execution import run_governed
 from service.figures import (
     FIGURE_NAMES,
     FORMATS,
@@ -22,12 +30,15 @@ from service.figures import (
     WIDTH_RANGE,
     FigureFormat,
     FigureName,
-    render_figure,
 )
-from service.figures.fit import FitInput
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH, FIGURE_DESCRIPTIONS
 from service.json_body import StrictJsonRoute
-from service.problem_examples import ANALYSIS_422, problem_responses
+from service.problem_examples import (
+    ANALYSIS_422,
+    OVERLOAD_503,
+    OVERLOAD_DESCRIPTION,
+    problem_responses,
+)
 from service.problems import (
     BODY_TOO_LARGE,
     FIGURE_NEEDS_DATA,
@@ -35,10 +46,8 @@ from service.problems import (
     INTERNAL,
     MALFORMED_JSON,
     UNSUPPORTED_MEDIA_TYPE,
-    ApiProblem,
-    FieldError,
 )
-from service.runner import run_analysis
+from service.runner import check_limits
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.settings import Settings
 from service.uploads import UPLOAD_REQUEST_BODY, upload_request
@@ -95,6 +104,7 @@ RESPONSES: dict[int | str, dict[str, Any]] = {
     500: problem_responses(
         "A bug: the body hides it; the log has the request id.", (INTERNAL,), _PATH
     ),
+    503: problem_responses(OVERLOAD_DESCRIPTION, OVERLOAD_503, _PATH),
 }
 """Documented responses; problem bodies are ``application/problem+json``."""
 
@@ -123,12 +133,9 @@ UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
     500: problem_responses(
         "A bug: the body hides it; the log has the request id.", (INTERNAL,), _UPLOAD_PATH
     ),
+    503: problem_responses(OVERLOAD_DESCRIPTION, OVERLOAD_503, _UPLOAD_PATH),
 }
 """Documented responses of the upload variant."""
-
-
-BANDED_FIGURES = frozenset({"kinematics", "comparison"})
-"""Figures drawn with the uncertainty bands of fitted bodies (``fit`` draws its own)."""
 
 
 def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
@@ -140,17 +147,8 @@ def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
     )
 
 
-def needs_data_problem(name: str) -> ApiProblem:
-    """422 for ``fit`` asked of expressions only: says where data input goes."""
-    message = (
-        f"The {name!r} figure needs data input (sampled positions fitted to a trajectory); "
-        "this request gives expressions only. Give a body `samples` (with `fit`), or send "
-        f"the data files to POST /v1/figures/{name}/upload."
-    )
-    return ApiProblem(FIGURE_NEEDS_DATA, message, [FieldError("path.name", message)])
-
-
-def draw(
+async def draw(
+    http_request: Request,
     name: FigureName,
     request: AnalysisRequest,
     settings: Settings,
@@ -158,15 +156,12 @@ def draw(
     width: int,
     height: int,
 ) -> Response:
-    """Run the analysis of ``request`` and answer the figure ``name`` of it."""
-    result = run_analysis(request, settings, bands_if_fitted=name in BANDED_FIGURES)
-    fits = [
-        FitInput(fitted, "mothership" if body == "mothership" else "mav")
-        for body, fitted in result.fits.items()
-    ]
-    if name == "fit" and not fits:
-        raise needs_data_problem(name)
-    image = render_figure(name, result, fit=fits or None, fmt=fmt, width=width, height=height)
+    """Run the analysis of ``request`` and answer the figure ``name`` of it (in a worker)."""
+    check_limits(request, settings)
+    cost = analysis_cost(request, settings, figure_pixels=width * height)
+    image = await run_governed(
+        http_request, cost, figure_image, name, request, settings, fmt, width, height
+    )
     return figure_response(image, name, fmt)
 
 
@@ -178,7 +173,8 @@ def draw(
     responses=RESPONSES,
     dependencies=[Depends(require_json_body)],
 )
-def create_figure(
+async def create_figure(
+    http_request: Request,
     name: NamePath,
     request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
     settings: Annotated[Settings, Depends(app_settings)],
@@ -192,7 +188,7 @@ def create_figure(
     frame; undefined samples are gaps.  `fit` needs a body given as `samples`
     (422 otherwise).
     """
-    return draw(name, request, settings, fmt, width, height)
+    return await draw(http_request, name, request, settings, fmt, width, height)
 
 
 @router.post(
@@ -203,7 +199,8 @@ def create_figure(
     responses=UPLOAD_RESPONSES,
     openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
 )
-def create_figure_upload(
+async def create_figure_upload(
+    http_request: Request,
     name: NamePath,
     request: Annotated[AnalysisRequest, Depends(upload_request)],
     settings: Annotated[Settings, Depends(app_settings)],
@@ -216,4 +213,4 @@ def create_figure_upload(
     the field `request`.  `fit` shows the data points, the fitted curves and
     the residuals per component (the report's Fig. 6).
     """
-    return draw(name, request, settings, fmt, width, height)
+    return await draw(http_request, name, request, settings, fmt, width, height)

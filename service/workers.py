@@ -1,0 +1,159 @@
+"""Long-lived worker processes where a request's work can be stopped.
+
+Symbolic differentiation, lambdify and fits cannot be interrupted from
+another thread; a process can.  :class:`WorkerPool` keeps warm workers
+(pebble's ``ProcessPool``, started from a forkserver that has imported the
+numeric stack, each worker having compiled the report's example), runs one
+job per worker, and on a timeout or a cancel terminates the worker that runs
+it: its CPU is released at once and a fresh worker takes its place.
+"""
+
+from __future__ import annotations
+
+import ctypes
+import ctypes.util
+import multiprocessing
+import os
+import threading
+from collections.abc import Callable, Iterator
+from concurrent.futures import Future
+from contextlib import contextmanager
+from multiprocessing import forkserver
+from typing import Any
+
+from pebble import ProcessPool
+
+from core.errors import UnsteadyFramesError
+from service.problems import core_problem
+from service.settings import Settings
+
+PRELOAD = ["service.compute"]
+"""Imported once by the forkserver, so a new worker starts in milliseconds."""
+
+
+@contextmanager
+def _safe_path() -> Iterator[None]:
+    """Start the forkserver without the working directory on its ``sys.path``.
+
+    It runs as ``python -c``, whose ``sys.path[0]`` is the working directory
+    (Python 3.11 ignores the parent's path while preloading): another checkout
+    there would be imported in place of the installed service.
+    """
+    before = os.environ.get("PYTHONSAFEPATH")
+    os.environ["PYTHONSAFEPATH"] = "1"
+    try:
+        yield
+    finally:
+        if before is None:
+            os.environ.pop("PYTHONSAFEPATH", None)
+        else:
+            os.environ["PYTHONSAFEPATH"] = before
+
+
+def _init_worker(settings: Settings, nice: int) -> None:
+    """In each new worker: lower its priority by ``nice``; a worker of normal priority
+    (the light lane's, where the report's example runs) compiles that example, so its
+    first request is warm."""
+    _fixed_mmap_threshold()
+    if nice:
+        os.nice(nice)
+        return
+    from core.examples import REPORT_SAMPLES
+    from service.runner import run_analysis
+    from service.schemas import REPORT_EXAMPLE, AnalysisRequest
+
+    own = settings.model_copy(update={"max_samples": max(settings.max_samples, REPORT_SAMPLES)})
+    try:
+        run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), own)
+    except Exception:  # the request that needs it will say what is wrong
+        pass
+
+
+def _libc_function(name: str) -> Callable[..., int] | None:
+    library = ctypes.util.find_library("c")
+    try:
+        return getattr(ctypes.CDLL(library), name) if library else None  # type: ignore[no-any-return]
+    except (OSError, AttributeError):  # not glibc
+        return None
+
+
+_TRIM = _libc_function("malloc_trim")
+_MALLOPT = _libc_function("mallopt")
+M_MMAP_THRESHOLD = -3
+MMAP_THRESHOLD_BYTES = 256 * 1024
+"""Allocations from this size up (numpy arrays of a long grid) get their own mapping,
+returned to the system when freed.  glibc would otherwise raise the threshold after
+the first large free, serve later arrays from the heap and keep it fragmented: a
+worker's memory grew by 100 MB per large request."""
+
+
+def _fixed_mmap_threshold() -> None:
+    if _MALLOPT is not None:
+        _MALLOPT(M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES)
+
+
+def call(function: Callable[..., Any], args: tuple[Any, ...]) -> Any:
+    """Run ``function(*args)`` in a worker; core errors come back as problems (picklable).
+
+    Afterwards the worker hands the memory the job freed back to the system
+    (``malloc_trim``): otherwise each worker would keep the peak of the largest
+    job it ever ran.
+    """
+    try:
+        return function(*args)
+    except UnsteadyFramesError as exc:
+        raise core_problem(exc) from None
+    finally:
+        # No gc.collect(): with SymPy loaded a full collection takes 0.1 s; refcounting
+        # has already freed the job's arrays, and malloc_trim takes 0.1 ms.
+        if _TRIM is not None:
+            _TRIM(0)
+
+
+class WorkerPool:
+    """``size`` warm worker processes (niceness ``nice``), started on first use.
+
+    ``submit`` returns a future; ``future.cancel()`` on a running job
+    terminates its worker, and a job running past ``timeout`` seconds is
+    terminated by the pool (the future raises :class:`TimeoutError`).
+    """
+
+    def __init__(self, size: int, settings: Settings, nice: int = 0) -> None:
+        self.size = size
+        self.nice = nice
+        self._settings = settings
+        self._pool: ProcessPool | None = None
+        self._lock = threading.Lock()
+
+    def _started(self) -> ProcessPool:
+        with self._lock:
+            if self._pool is None:
+                context = multiprocessing.get_context("forkserver")
+                context.set_forkserver_preload(PRELOAD)
+                with _safe_path():
+                    forkserver.ensure_running()
+                self._pool = ProcessPool(
+                    max_workers=self.size,
+                    context=context,
+                    initializer=_init_worker,
+                    initargs=(self._settings, self.nice),
+                )
+            return self._pool
+
+    def start(self) -> None:
+        """Start the workers now (otherwise at the first job)."""
+        self._started()
+
+    def submit(
+        self, function: Callable[..., Any], args: tuple[Any, ...], timeout: float
+    ) -> Future[Any]:
+        """Run ``function(*args)`` in a worker, stopped after ``timeout`` seconds."""
+        return self._started().schedule(call, args=(function, args), timeout=max(timeout, 0.01))
+
+    def close(self, timeout: float = 5.0) -> None:
+        """Stop every worker (running jobs are terminated) and wait for them."""
+        with self._lock:
+            pool, self._pool = self._pool, None
+        if pool is not None:
+            pool.stop()
+            pool.join(timeout=timeout)
