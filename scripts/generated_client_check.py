@@ -4,7 +4,7 @@ Run by ``scripts/ci_generated_client.sh`` in the generator's environment::
 
     python scripts/generated_client_check.py http://127.0.0.1:8000 examples/mav_data.txt
 
-Uses only the generated package ``unsteady_frames_client`` and the standard
+Uses only the generated package ``unsteady_frames_openapi_client`` and the standard
 library.  Checks, each through the typed client unless said otherwise: the
 report's example as a typed request and a typed JSON answer; an upload of a
 data file (``UploadForm``); an invalid expression as a typed ``Problem``;
@@ -20,12 +20,12 @@ import math
 import sys
 from pathlib import Path
 
-from unsteady_frames_client import Client
-from unsteady_frames_client.api.analyses import create_analysis, create_analysis_upload
-from unsteady_frames_client.api.examples import get_report_example
-from unsteady_frames_client.api.figures import create_figure
-from unsteady_frames_client.api.health import get_readiness
-from unsteady_frames_client.models import (
+from unsteady_frames_openapi_client import Client
+from unsteady_frames_openapi_client.api.analyses import create_analysis, create_analysis_upload
+from unsteady_frames_openapi_client.api.examples import get_report_example
+from unsteady_frames_openapi_client.api.figures import create_figure
+from unsteady_frames_openapi_client.api.health import get_readiness
+from unsteady_frames_openapi_client.models import (
     AnalysisRequest,
     AnalysisResponse,
     CreateFigureFormat,
@@ -33,7 +33,7 @@ from unsteady_frames_client.models import (
     Problem,
     UploadForm,
 )
-from unsteady_frames_client.types import File
+from unsteady_frames_openapi_client.types import File
 
 PROBLEMS = "https://unsteady-frames.dev/problems/"
 REPORT_MOTHERSHIP = ["t*cos(t)", "t*sin(2*t)", "t"]

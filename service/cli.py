@@ -1,4 +1,8 @@
-"""``unsteady-frames``: start the service with uvicorn.
+"""``unsteady-frames``: start the service with uvicorn, or run a subcommand.
+
+``unsteady-frames [serve] [--host ...]`` serves; ``unsteady-frames analyze``,
+``figure`` and ``batch`` run the service's work locally, without a server
+(:mod:`service.commands`; this module only dispatches to them).
 
 Host, port and workers come from the flags, else from the environment
 (``UNSTEADY_FRAMES_HOST``, ``_PORT``, ``_WORKERS``, ``_LOG_LEVEL``), else the
@@ -9,6 +13,7 @@ only.
 from __future__ import annotations
 
 import argparse
+import importlib
 import signal
 import sys
 from collections.abc import Sequence
@@ -22,6 +27,12 @@ from service.log_format import log_config
 from service.settings import Settings, get_settings
 
 APP_FACTORY = "service.app:create_app"
+SUBCOMMANDS = {
+    "analyze": "service.commands.analyze",
+    "figure": "service.commands.figure",
+    "batch": "service.commands.batch",
+}
+"""Subcommand -> its module (a ``main(argv) -> int``); anything else is the server's flags."""
 
 
 def server_options(settings: Settings, host: str, port: int, workers: int) -> dict[str, Any]:
@@ -43,6 +54,10 @@ def parse_args(argv: Sequence[str] | None, settings: Settings) -> argparse.Names
     parser = argparse.ArgumentParser(
         prog="unsteady-frames",
         description="Serve the Unsteady Frames API (open /docs once it runs).",
+        epilog=(
+            "Subcommands, run without a server: unsteady-frames analyze | figure | batch "
+            "(each with --help)."
+        ),
     )
     parser.add_argument(
         "--host", default=settings.host, help="interface to bind (UNSTEADY_FRAMES_HOST)"
@@ -69,13 +84,20 @@ def _exit_cleanly(signum: int, frame: object) -> None:
 
 
 def main(argv: Sequence[str] | None = None) -> None:
-    """Console-script entry point.
+    """Console-script entry point: a subcommand, else serve (``serve`` may be said).
 
     On SIGTERM uvicorn stops accepting, drains in-flight requests for at most
     ``UNSTEADY_FRAMES_SHUTDOWN_TIMEOUT_S``, runs the app's shutdown (which stops
     the worker processes), then raises the signal again: this handler makes
     that an exit with status 0, a clean stop.
     """
+    args_list = list(sys.argv[1:] if argv is None else argv)
+    if args_list and args_list[0] in SUBCOMMANDS:
+        command = importlib.import_module(SUBCOMMANDS[args_list[0]])
+        sys.exit(command.main(args_list[1:]))
+    if args_list and args_list[0] == "serve":
+        args_list = args_list[1:]
+    argv = args_list
     settings = get_settings()
     args = parse_args(argv, settings)
     record_address(settings.port_file, args.host, args.port)

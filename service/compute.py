@@ -36,7 +36,12 @@ the grid); the requested samples are marked on the curves."""
 
 def analysis_bytes(request: AnalysisRequest, settings: Settings, media_type: str) -> bytes:
     """The body of ``POST /v1/analyses``: JSON, CSV or Arrow, as ``media_type`` says."""
-    result = run_analysis(request, settings)
+    return encode_analysis(run_analysis(request, settings), request, media_type)
+
+
+def encode_analysis(result: RunResult, request: AnalysisRequest, media_type: str) -> bytes:
+    """:func:`analysis_bytes` of a result already computed (``unsteady-frames batch``
+    reads the consistency report from the result as well)."""
     if media_type == ARROW_MEDIA_TYPE:
         from service.arrow_output import analysis_arrow  # pyarrow: loaded where it is used
 
