@@ -101,7 +101,8 @@ class _References(HTMLParser):
 
 
 def check_docs(base: str) -> list[str]:
-    """/docs answers a Swagger UI page, and every asset it loads from the server answers 200."""
+    """/docs answers a Swagger UI page that loads every asset from the server itself
+    (offline), and each of them answers 200."""
     status, content_type, raw = fetch(f"{base}/docs")
     page = raw.decode("utf-8", "replace")
     if status != 200 or "text/html" not in content_type or "swagger" not in page.lower():
@@ -111,8 +112,9 @@ def check_docs(base: str) -> list[str]:
     urls = parser.urls + re.findall(r"""url:\s*['"]([^'"]+)['"]""", page)
     failures = []
     for url in urls:
-        if re.match(r"^[a-z]+://", url):
+        if re.match(r"^[a-z]+://", url) and not url.startswith(base + "/"):
             print(f"  /docs loads {url} from another host (not offline)")
+            failures.append(f"/docs loads {url} from another host: not offline")
             continue
         status, _, _ = fetch(url if url.startswith("http") else base + "/" + url.lstrip("/"))
         print(f"  /docs asset {url}: {status}")
