@@ -92,8 +92,13 @@ def test_expensive_expressions_stop_at_the_budget(small_budget: LiveServer) -> N
 
 @pytest.mark.parametrize("rows", [4_000, 100_000])
 def test_spline_of_hard_data_is_stopped_or_fast(small_budget: LiveServer, rows: int) -> None:
-    request = {"mothership": {"position": ["t*cos(t)", "t*sin(2*t)", "t"]}}
-    request["mav"] = {"fit": {"method": "spline"}}  # type: ignore[dict-item]
+    # Only the report comes back: the bound is on the fit and the analysis, not on
+    # sending a 100 000-sample answer (196 MB of JSON) over the socket.
+    request: dict[str, object] = {
+        "mothership": {"position": ["t*cos(t)", "t*sin(2*t)", "t"]},
+        "mav": {"fit": {"method": "spline"}},
+        "include": ["consistency"],
+    }
     started = time.monotonic()
     response = httpx.post(
         f"{small_budget.base}/v1/analyses/upload",
