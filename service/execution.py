@@ -35,7 +35,7 @@ from starlette.types import Receive, Scope
 
 from service.admission import Lane
 from service.cost import Cost
-from service.metrics import record_worker_cache
+from service.metrics import record_samples, record_worker_cache
 from service.middleware import STARTED_KEY
 from service.problems import (
     COMPUTATION_TIMEOUT,
@@ -203,8 +203,11 @@ def executor_of(http_request: Request) -> Executor:
 async def run_governed(
     http_request: Request, cost: Cost, function: Callable[..., Any], *args: Any
 ) -> Any:
-    """``function(*args)`` under the budget, lane and cancellation of ``http_request``."""
-    return await executor_of(http_request).run(http_request, cost, function, *args)
+    """``function(*args)`` under the budget, lane and cancellation of ``http_request``;
+    its grid's samples are counted in the metrics once it succeeded."""
+    value = await executor_of(http_request).run(http_request, cost, function, *args)
+    record_samples(cost.samples)
+    return value
 
 
 def spooled_response(path: str, media_type: str, headers: Mapping[str, str]) -> Response:

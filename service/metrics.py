@@ -10,7 +10,8 @@ What is counted (all names start ``unsteady_frames_``):
 - ``problems_total{type, status}``: every problem response by its ``type`` URI and
   status: the requests refused by the limits (``body-too-large``,
   ``validation-error``, ...), and every other error.
-- ``samples_analysed_total``: time samples analysed (analyses and figures).
+- ``samples_analysed_total``: time samples analysed (analyses, figures, errata;
+  counted once a request succeeded in its worker).
 - ``compile_cache_hits_total``, ``compile_cache_misses_total``: the compiled
   trajectory cache of :mod:`core.expression_trajectory`, in this process and in
   its worker processes (each job's change comes back with its answer,

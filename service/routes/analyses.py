@@ -17,7 +17,6 @@ from service.csv_output import CSV_CONTENT_TYPE
 from service.dependencies import app_settings, require_json_body, response_media_type
 from service.execution import discard, executor_of, run_governed, spooled_response
 from service.json_body import StrictJsonRoute
-from service.metrics import record_samples
 from service.negotiation import ARROW_MEDIA_TYPE, CSV_MEDIA_TYPE, JSON_MEDIA_TYPE
 from service.problem_examples import (
     ANALYSIS_422,
@@ -177,13 +176,11 @@ async def answer_analysis(
             await run_governed(
                 http_request, cost, analysis_to_file, request, settings, media_type, path
             )
-            record_samples(cost.samples)
             return spooled_response(path, content_type, headers)
         except BaseException:
             discard(path)
             raise
     body = await run_governed(http_request, cost, analysis_bytes, request, settings, media_type)
-    record_samples(cost.samples)
     if media_type != JSON_MEDIA_TYPE:
         return Response(body, media_type=content_type, headers=headers)
     return JSONBytesResponse(body, headers=headers)

@@ -33,7 +33,6 @@ from service.figures import (
 )
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH, FIGURE_DESCRIPTIONS
 from service.json_body import StrictJsonRoute
-from service.metrics import record_samples
 from service.negotiation import choose_media_type
 from service.problem_examples import (
     ANALYSIS_422,
@@ -208,7 +207,6 @@ async def draw(
     image = await run_governed(
         http_request, cost, figure_image, name, request, settings, fmt, width, height
     )
-    record_samples(cost.samples)
     return figure_response(image, name, fmt)
 
 
