@@ -56,7 +56,8 @@ class Cost:
         Estimated peak memory of the work.
     heavy : bool
         Counted against UNSTEADY_FRAMES_MAX_CONCURRENT (long grids, much
-        data, splines, figures); light requests have a lane of their own.
+        data, splines, figures, uncertainty bands); light requests have a
+        lane of their own.
     spool : bool
         The answer is written to a file as it is encoded.
     """
@@ -155,7 +156,12 @@ def analysis_cost(request: AnalysisRequest, settings: Settings, *, figure_pixels
                 "give fewer rows"
             )
             refuse(COMPUTATION_TOO_LARGE, f"{where}: {message}", [FieldError(where, message)])
-    heavy = bool(figure_pixels) or splines or samples > HEAVY_SAMPLES or rows > HEAVY_SAMPLES
+    # Uncertainty bands re-run the analysis once per covariance direction (13x to 104x
+    # its cost): never in the light lane that small requests rely on.
+    bands = request.include is not None and "uncertainty" in request.include
+    heavy = (
+        bool(figure_pixels) or splines or bands or samples > HEAVY_SAMPLES or rows > HEAVY_SAMPLES
+    )
     return Cost(samples, rows, memory, heavy, spool)
 
 

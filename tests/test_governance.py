@@ -64,6 +64,14 @@ def test_memory_estimate_grows_with_the_samples_and_spools_long_grids() -> None:
     assert 50e6 < long.memory_bytes < settings.max_request_memory_mb * 1e6
 
 
+def test_uncertainty_bands_take_the_heavy_lane_even_on_a_short_grid() -> None:
+    bands = AnalysisRequest.model_validate(
+        {**REPORT_EXAMPLE, "include": ["mav_relative", "uncertainty"]}
+    )
+    assert analysis_cost(bands, Settings()).heavy
+    assert not analysis_cost(report_request(100), Settings()).heavy
+
+
 def test_fit_work_counts_the_candidates_and_refuses_beyond_the_bound() -> None:
     auto, fixed = FitOptions(), FitOptions(degree=3)
     assert fit_work(1000, auto) == 3 * 1000 * 13 * 13
