@@ -1,0 +1,70 @@
+"""Compiled per-sample kernels (numba) and their numpy reference.
+
+The per-sample work of an analysis chunk runs in four kernels, each a loop
+over the samples that writes into preallocated arrays and computes its own
+validity masks:
+
+- :mod:`core.kernels.curve`: Frenet frame, intrinsic kinematics and the
+  degeneracy classification of one curve (math.md sections 2 and 7);
+- :mod:`core.kernels.transport`: Darboux omega and alpha, transport theorem
+  on rho = Q rbar (section 4);
+- :mod:`core.kernels.direct`: jets of T, N, B and of r = R + Q rbar
+  (section 5); shares no code with the transport kernel;
+- :mod:`core.kernels.euler`: 3-1-3 angles, their rates and the body rates
+  from the direct path's Q and Q' (section 6);
+
+plus :mod:`core.kernels.motion` (speed, a_T, a_N of a pair v, a).
+:mod:`core.kernels.reference` implements the same functions with the
+readable numpy code of :mod:`core.frenet`, :mod:`core.rotating`,
+:mod:`core.direct` and :mod:`core.euler`: it is what the kernels are tested
+against, and the fallback where numba is missing.
+
+Selection: :func:`backend` is ``"numba"`` when numba imports and the
+environment variable ``UNSTEADY_FRAMES_KERNELS`` is not ``numpy``.  Numba's
+compiled code is cached on disk in ``NUMBA_CACHE_DIR``, which defaults to
+``$XDG_CACHE_HOME/unsteady-frames/numba`` (``~/.cache/...``) when unset.
+"""
+
+from __future__ import annotations
+
+import os
+from pathlib import Path
+from typing import Literal
+
+BACKEND_VARIABLE = "UNSTEADY_FRAMES_KERNELS"
+"""Environment variable choosing the kernels: ``numba`` (default) or ``numpy``."""
+
+Backend = Literal["numba", "numpy"]
+
+
+def default_cache_dir() -> Path:
+    """Numba's disk cache when ``NUMBA_CACHE_DIR`` is unset: a per-user cache folder."""
+    base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+    return Path(base) / "unsteady-frames" / "numba"
+
+
+def _configure_cache() -> None:
+    """Point numba's disk cache at a writable folder before numba is imported."""
+    if not os.environ.get("NUMBA_CACHE_DIR"):
+        os.environ["NUMBA_CACHE_DIR"] = str(default_cache_dir())
+
+
+def _numba_importable() -> bool:
+    _configure_cache()
+    try:
+        import numba  # noqa: F401
+    except ImportError:
+        return False
+    return True
+
+
+NUMBA_AVAILABLE = _numba_importable()
+"""Whether numba imports on this platform."""
+
+
+def backend() -> Backend:
+    """The kernels in use: ``numba`` unless numba is missing or ``numpy`` is asked for."""
+    wanted = os.environ.get(BACKEND_VARIABLE, "numba").strip().lower()
+    if wanted == "numpy" or not NUMBA_AVAILABLE:
+        return "numpy"
+    return "numba"

@@ -1,0 +1,102 @@
+"""Kernel: 3-1-3 Euler angles of the frame, their rates and the body rates (math.md section 6).
+
+The per-sample twin of :func:`core.euler.euler_angles_313` and
+:func:`core.euler.body_rates_313` on G = Q^T and G' = Q'^T, then
+omega = Q omega_F; every angle from atan2.  The singularity threshold is
+:data:`core.degeneracy.EULER_SINE_TOL`.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from core import degeneracy
+from core.kernels._jit import jit
+from core.trajectory import FloatArray
+
+EULER_SINE_TOL = degeneracy.EULER_SINE_TOL
+_SQUARE_SAFE = 1e-150
+"""Below this sin(theta) is treated as 0 (as in :mod:`core.euler`)."""
+
+
+@jit
+def euler_kernel(
+    frame_q: FloatArray,
+    frame_q_rate: FloatArray,
+    frame_valid: np.ndarray,
+    phi: FloatArray,
+    theta: FloatArray,
+    psi: FloatArray,
+    phi_rate: FloatArray,
+    theta_rate: FloatArray,
+    psi_rate: FloatArray,
+    angular_velocity_frenet: FloatArray,
+    angular_velocity_gs: FloatArray,
+    regular: np.ndarray,
+) -> None:
+    """Angles, rates and the Euler-rate angular velocity, into the given arrays.
+
+    Parameters
+    ----------
+    frame_q, frame_q_rate : ndarray, shape (N, 3, 3)
+        Q = [T N B] (columns) and its exact derivative Q'.
+    frame_valid : ndarray of bool, shape (N,)
+        Where the frame is defined.
+    phi, theta, psi : ndarray, shape (N,)
+        Out: the angles, rad; theta where ``frame_valid``, phi and psi where ``regular``.
+    phi_rate, theta_rate, psi_rate : ndarray, shape (N,)
+        Out: their rates, rad/time, where ``regular``.
+    angular_velocity_frenet, angular_velocity_gs : ndarray, shape (N, 3)
+        Out: omega_F from the rates (Frenet components) and Q omega_F (GS), where ``regular``.
+    regular : ndarray of bool, shape (N,)
+        Out: ``frame_valid`` and sin(theta) > ``EULER_SINE_TOL``.
+
+    Every output is 0 where its mask is False.
+    """
+    for n in range(frame_q.shape[0]):
+        q = frame_q[n]
+        dq = frame_q_rate[n]
+        # G = Q^T: G31 = Q13, G32 = Q23, G33 = Q33, G13 = Q31, G23 = Q32.
+        g31, g32, g33, g13, g23 = q[0, 2], q[1, 2], q[2, 2], q[2, 0], q[2, 1]
+        dg31, dg32, dg33, dg13, dg23 = dq[0, 2], dq[1, 2], dq[2, 2], dq[2, 0], dq[2, 1]
+        sin_theta = math.hypot(g31, g32)
+        nonzero = sin_theta > _SQUARE_SAFE
+        safe_sin = sin_theta if nonzero else 1.0
+        sin_theta_rate = (g31 * dg31 + g32 * dg32) / safe_sin
+        theta_value = math.atan2(sin_theta, g33)
+        is_regular = frame_valid[n] and sin_theta > EULER_SINE_TOL
+        regular[n] = is_regular
+        theta[n] = theta_value if frame_valid[n] else 0.0
+        if not is_regular:
+            phi[n] = psi[n] = phi_rate[n] = theta_rate[n] = psi_rate[n] = 0.0
+            for c in range(3):
+                angular_velocity_frenet[n, c] = 0.0
+                angular_velocity_gs[n, c] = 0.0
+            continue
+        theta_dot = (g33 * sin_theta_rate - sin_theta * dg33) / (g33 * g33 + sin_theta * sin_theta)
+        phi_dot = (-g32 * dg31 + g31 * dg32) / (safe_sin * safe_sin)
+        squares = g13 * g13 + g23 * g23
+        psi_hypot = math.sqrt(squares)  # hypot(G13, G23) = sin(theta) >= EULER_SINE_TOL here
+        psi_denominator = squares if psi_hypot > _SQUARE_SAFE else 1.0
+        psi_dot = (g23 * dg13 - g13 * dg23) / psi_denominator
+        phi[n] = math.atan2(g31, -g32)
+        psi[n] = math.atan2(g13, g23)
+        phi_rate[n], theta_rate[n], psi_rate[n] = phi_dot, theta_dot, psi_dot
+        # sin(psi), cos(psi), cos(theta) from the elements (psi = atan2(G13, G23), theta =
+        # atan2(sin(theta), G33)): equal to the reference's sin and cos to rounding, without
+        # three calls of the math library.
+        safe_psi_hypot = psi_hypot if psi_hypot > 0.0 else 1.0
+        sin_psi = g13 / safe_psi_hypot
+        cos_psi = g23 / safe_psi_hypot if psi_hypot > 0.0 else 1.0
+        cos_theta = g33 / math.sqrt(sin_theta * sin_theta + g33 * g33)
+        phi_rate_sin = phi_dot * sin_theta
+        w0 = phi_rate_sin * sin_psi + theta_dot * cos_psi
+        w1 = phi_rate_sin * cos_psi - theta_dot * sin_psi
+        w2 = phi_dot * cos_theta + psi_dot
+        angular_velocity_frenet[n, 0] = w0
+        angular_velocity_frenet[n, 1] = w1
+        angular_velocity_frenet[n, 2] = w2
+        for c in range(3):
+            angular_velocity_gs[n, c] = q[c, 0] * w0 + q[c, 1] * w1 + q[c, 2] * w2

@@ -1,0 +1,147 @@
+"""The kernels' numpy reference: the same functions as :mod:`core.kernels.steps`, readable.
+
+Each function runs the vectorised numpy code of :mod:`core.frenet`,
+:mod:`core.degeneracy`, :mod:`core.rotating`, :mod:`core.direct` and
+:mod:`core.euler` on a whole chunk and writes the result into the given
+arrays, 0 where a mask is False.  It is what the compiled kernels are tested
+against, and the fallback where numba is missing.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from core import degeneracy, vec
+from core.degeneracy import BoolArray
+from core.direct import direct_kinematics, frame_jet
+from core.euler import body_rates_313, euler_angles_313
+from core.frenet import frenet_state, substitute_benign
+from core.kernels.arrays import CurveArrays, DirectArrays, EulerArrays, MotionArrays, TransportArrays
+from core.rotating import darboux_rotation, frenet_to_gs, transport_kinematics
+from core.trajectory import FloatArray
+
+_PRODUCT_SAFE = 1e300
+"""Products |v| |a| below this need no scaling."""
+
+
+def _put(out: FloatArray, values: FloatArray, valid: BoolArray) -> None:
+    """``out[:] = values`` where ``valid`` (shape (N,)), 0 elsewhere."""
+    shape = valid.shape + (1,) * (values.ndim - 1)
+    np.copyto(out, np.where(valid.reshape(shape), values, 0.0))
+
+
+def needs_scaling(d: FloatArray, first: int, last: int) -> bool:
+    """Whether the norms of ``d[first]`` .. ``d[last]`` leave ``core.vec``'s safe range."""
+    return not vec.in_safe_range(*[vec.norm(x) for x in d[first : last + 1]])
+
+
+def curve(d: FloatArray, dt: FloatArray, finite: BoolArray, scaled: bool, out: CurveArrays) -> None:
+    """Frenet state and (moving, curved) of a curve from its derivatives (K + 1, N, 3), K >= 3."""
+    state = frenet_state(d[1], d[2], d[3], scale=scaled)
+    m1, m2 = state.scales
+    speed_change = degeneracy.change_over_step([vec.norm(d[2])], dt)  # |X''| dt
+    moving = finite & ~degeneracy.zero_speed(state.speed, speed_change, m1)
+    floor = degeneracy.ACCELERATION_RTOL * degeneracy.change_over_step([vec.norm(d[3])], dt) / m2
+    curved = moving & ~degeneracy.collinear(
+        state.scaled_cross_norm, state.scaled_speed, state.scaled_acceleration_norm, floor
+    )
+    with np.errstate(invalid="ignore"):  # inf * 0 never reaches a valid sample
+        _put(out.speed, state.speed, finite)
+        _put(out.tangential_acceleration, state.tangential_acceleration, moving)
+        _put(out.normal_acceleration, state.normal_acceleration, moving)
+        _put(out.curvature, state.curvature, moving)
+        _put(out.torsion, state.torsion, curved)
+        _put(out.tangent, state.tangent, moving)
+        _put(out.normal, state.normal, curved)
+        _put(out.binormal, state.binormal, curved)
+    out.moving[:] = moving
+    out.curved[:] = curved
+
+
+def transport(
+    mothership: FloatArray,
+    mav_relative: FloatArray,
+    frame_valid: BoolArray,
+    mav_relative_finite: BoolArray,
+    scaled: bool,
+    out: TransportArrays,
+) -> None:
+    """Darboux omega, alpha and the transport theorem (math.md section 4), masked."""
+    regular = substitute_benign(mothership, ~frame_valid)
+    frame = frenet_state(regular[1], regular[2], regular[3], scale=scaled)
+    rotation = darboux_rotation(frame, *regular[1:5], scale=scaled)
+    kinematics = transport_kinematics(regular[:3], frame.frame_q, mav_relative[:3], rotation)
+    usable = frame_valid & mav_relative_finite
+    _put(out.omega_gs, rotation.omega_gs, frame_valid)
+    _put(out.omega_frenet, rotation.omega_frenet, frame_valid)
+    _put(out.alpha_gs, rotation.alpha_gs, frame_valid)
+    _put(out.relative_position_gs, kinematics.relative_position_gs, usable)
+    _put(out.position_gs, kinematics.position_gs, usable)
+    _put(out.velocity_gs, kinematics.velocity_gs, usable)
+    _put(out.acceleration_gs, kinematics.acceleration_gs, usable)
+
+
+def direct(
+    mothership: FloatArray,
+    mav_relative: FloatArray,
+    frame_valid: BoolArray,
+    mav_relative_finite: BoolArray,
+    scaled: bool,
+    out: DirectArrays,
+) -> None:
+    """Jets of the frame and of r = R + Q rbar (math.md section 5), masked."""
+    regular = substitute_benign(mothership, ~frame_valid)
+    jets = frame_jet(regular, order=2, scale=scaled)
+    kinematics = direct_kinematics(regular, mav_relative[:3], jets)
+    q_jet = jets.derivatives_q()
+    usable = frame_valid & mav_relative_finite
+    _put(out.position_gs, kinematics.position_gs, usable)
+    _put(out.velocity_gs, kinematics.velocity_gs, usable)
+    _put(out.acceleration_gs, kinematics.acceleration_gs, usable)
+    _put(out.frame_q, q_jet[0], frame_valid)
+    _put(out.frame_q_rate, q_jet[1], frame_valid)
+
+
+def euler(
+    frame_q: FloatArray, frame_q_rate: FloatArray, frame_valid: BoolArray, out: EulerArrays
+) -> None:
+    """3-1-3 angles and rates of G = Q^T, the body rates and Q omega_F (math.md section 6)."""
+    angles = euler_angles_313(np.swapaxes(frame_q, -1, -2), np.swapaxes(frame_q_rate, -1, -2))
+    regular = frame_valid & (angles.sin_theta > degeneracy.EULER_SINE_TOL)
+    omega_frenet = body_rates_313(angles)
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):  # masked samples
+        _put(out.phi, angles.phi, regular)
+        _put(out.theta, angles.theta, frame_valid)
+        _put(out.psi, angles.psi, regular)
+        _put(out.phi_rate, angles.phi_rate, regular)
+        _put(out.theta_rate, angles.theta_rate, regular)
+        _put(out.psi_rate, angles.psi_rate, regular)
+        _put(out.angular_velocity_frenet, omega_frenet, regular)
+        _put(out.angular_velocity_gs, frenet_to_gs(frame_q, omega_frenet), regular)
+    out.regular[:] = regular
+
+
+def motion(
+    velocity: FloatArray,
+    acceleration: FloatArray,
+    valid: BoolArray,
+    dt: FloatArray,
+    out: MotionArrays,
+) -> None:
+    """Speed, a_T and a_N of (v, a), each shape (N,), and where the speed is nonzero."""
+    speed = vec.norm(velocity)
+    magnitude = vec.norm(acceleration)
+    moving = valid & ~degeneracy.zero_speed(speed, magnitude * dt)
+    if float(speed.max(initial=0.0)) * float(magnitude.max(initial=0.0)) < _PRODUCT_SAFE:
+        safe = np.where(moving, speed, 1.0)
+        a_t = vec.dot(velocity, acceleration) / safe
+        a_n = vec.norm(vec.cross(velocity, acceleration)) / safe
+    else:  # products beyond the float range: from the unit-scaled velocity
+        unit_velocity, scale = vec.scaled(velocity)
+        safe = np.where(moving, speed / scale, 1.0)
+        a_t = vec.dot(unit_velocity, acceleration) / safe
+        a_n = vec.norm(vec.cross(unit_velocity, acceleration)) / safe
+    _put(out.speed, speed, valid)
+    _put(out.tangential_acceleration, a_t, moving)
+    _put(out.normal_acceleration, a_n, moving)
+    out.moving[:] = moving

@@ -1,0 +1,176 @@
+"""The per-sample steps of a chunk, on the backend :func:`core.kernels.backend` chooses.
+
+Each function has the signature of its twin in :mod:`core.kernels.reference`
+and writes into the given arrays.  With numba they run the compiled kernels
+(:mod:`core.kernels.curve`, ``transport``, ``direct``, ``euler``, ``motion``);
+without it, or with ``UNSTEADY_FRAMES_KERNELS=numpy``, the numpy reference.
+The choice is made on every call, so tests can switch it.
+"""
+
+from __future__ import annotations
+
+from types import ModuleType
+
+from core.degeneracy import BoolArray
+from core.kernels import backend, reference
+from core.kernels.arrays import CurveArrays, DirectArrays, EulerArrays, MotionArrays, TransportArrays
+from core.trajectory import FloatArray
+
+_compiled: dict[str, ModuleType] = {}
+
+
+def _kernel(name: str) -> ModuleType | None:
+    """The compiled kernel module ``name``, or None when the numpy reference is in use."""
+    if backend() != "numba":
+        return None
+    if not _compiled:
+        from core.kernels import curve as curve_kernels
+        from core.kernels import direct as direct_kernels
+        from core.kernels import euler as euler_kernels
+        from core.kernels import motion as motion_kernels
+        from core.kernels import transport as transport_kernels
+
+        _compiled.update(
+            curve=curve_kernels,
+            transport=transport_kernels,
+            direct=direct_kernels,
+            euler=euler_kernels,
+            motion=motion_kernels,
+        )
+    return _compiled[name]
+
+
+def needs_scaling(d: FloatArray, first: int, last: int) -> bool:
+    """Whether some nonzero |d[k]|, k in first .. last, leaves ``core.vec``'s safe range."""
+    kernels = _kernel("curve")
+    if kernels is None:
+        return reference.needs_scaling(d, first, last)
+    return bool(kernels.needs_scaling(d, first, last))
+
+
+def curve(d: FloatArray, dt: FloatArray, finite: BoolArray, scaled: bool, out: CurveArrays) -> None:
+    """Frenet state and (moving, curved) of a curve from its derivatives (K + 1, N, 3), K >= 3."""
+    kernels = _kernel("curve")
+    if kernels is None:
+        reference.curve(d, dt, finite, scaled, out)
+        return
+    kernels.curve_kernel(
+        d,
+        dt,
+        finite,
+        scaled,
+        out.speed,
+        out.tangential_acceleration,
+        out.normal_acceleration,
+        out.curvature,
+        out.torsion,
+        out.tangent,
+        out.normal,
+        out.binormal,
+        out.moving,
+        out.curved,
+    )
+
+
+def transport(
+    mothership: FloatArray,
+    mav_relative: FloatArray,
+    frame_valid: BoolArray,
+    mav_relative_finite: BoolArray,
+    scaled: bool,
+    out: TransportArrays,
+) -> None:
+    """Darboux omega, alpha and the transport theorem (math.md section 4)."""
+    kernels = _kernel("transport")
+    if kernels is None:
+        reference.transport(mothership, mav_relative, frame_valid, mav_relative_finite, scaled, out)
+        return
+    kernels.transport_kernel(
+        mothership,
+        mav_relative,
+        frame_valid,
+        mav_relative_finite,
+        scaled,
+        out.omega_gs,
+        out.omega_frenet,
+        out.alpha_gs,
+        out.relative_position_gs,
+        out.position_gs,
+        out.velocity_gs,
+        out.acceleration_gs,
+    )
+
+
+def direct(
+    mothership: FloatArray,
+    mav_relative: FloatArray,
+    frame_valid: BoolArray,
+    mav_relative_finite: BoolArray,
+    scaled: bool,
+    out: DirectArrays,
+) -> None:
+    """Jets of the frame and of r = R + Q rbar (math.md section 5)."""
+    kernels = _kernel("direct")
+    if kernels is None:
+        reference.direct(mothership, mav_relative, frame_valid, mav_relative_finite, scaled, out)
+        return
+    kernels.direct_kernel(
+        mothership,
+        mav_relative,
+        frame_valid,
+        mav_relative_finite,
+        scaled,
+        out.position_gs,
+        out.velocity_gs,
+        out.acceleration_gs,
+        out.frame_q,
+        out.frame_q_rate,
+    )
+
+
+def euler(
+    frame_q: FloatArray, frame_q_rate: FloatArray, frame_valid: BoolArray, out: EulerArrays
+) -> None:
+    """3-1-3 angles and rates of G = Q^T, the body rates and Q omega_F (math.md section 6)."""
+    kernels = _kernel("euler")
+    if kernels is None:
+        reference.euler(frame_q, frame_q_rate, frame_valid, out)
+        return
+    kernels.euler_kernel(
+        frame_q,
+        frame_q_rate,
+        frame_valid,
+        out.phi,
+        out.theta,
+        out.psi,
+        out.phi_rate,
+        out.theta_rate,
+        out.psi_rate,
+        out.angular_velocity_frenet,
+        out.angular_velocity_gs,
+        out.regular,
+    )
+
+
+def motion(
+    velocity: FloatArray,
+    acceleration: FloatArray,
+    valid: BoolArray,
+    dt: FloatArray,
+    out: MotionArrays,
+) -> None:
+    """Speed, a_T and a_N of (v, a) and where the speed is nonzero."""
+    kernels = _kernel("motion")
+    if kernels is None:
+        reference.motion(velocity, acceleration, valid, dt, out)
+        return
+    kernels.motion_kernel(
+        velocity,
+        acceleration,
+        valid,
+        dt,
+        out.speed,
+        out.tangential_acceleration,
+        out.normal_acceleration,
+        out.moving,
+    )
