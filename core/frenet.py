@@ -126,8 +126,9 @@ def frenet_state(
     tangent = u / safe_u[:, None]
     binormal = c / safe_c[:, None]
     normal = vec.cross(binormal, tangent)
-    with np.errstate(over="ignore"):  # near a stop: masked by the caller
-        curvature = (m2 / m1) / m1 * (c_norm / safe_u**3)
+    with np.errstate(over="ignore", invalid="ignore"):  # near a stop: masked by the caller
+        # 0 where c = 0 (an inflection) even when (m2 / m1) / m1 overflows: never inf * 0
+        curvature = np.where(c_norm > 0.0, (m2 / m1) / m1 * (c_norm / safe_u**3), 0.0)
         torsion = vec.dot(c, d3) / m1 / m2 / safe_c**2  # c is O(1): c . X''' cannot overflow
     return FrenetState(
         speed=m1 * u_norm,

@@ -84,7 +84,8 @@ def frenet_sample(
     tx, ty, tz = ux / safe_u, uy / safe_u, uz / safe_u
     bx, by, bz = cx / safe_c, cy / safe_c, cz / safe_c
     nx, ny, nz = vec3.cross(bx, by, bz, tx, ty, tz)
-    curvature = (m2 / m1) / m1 * (c_norm / math.pow(safe_u, 3.0))
+    # 0 where c = 0 (an inflection) even when (m2 / m1) / m1 overflows: never inf * 0
+    curvature = (m2 / m1) / m1 * (c_norm / math.pow(safe_u, 3.0)) if c_norm > 0.0 else 0.0
     torsion = vec3.dot(cx, cy, cz, d3x, d3y, d3z) / m1 / m2 / (safe_c * safe_c)
     return (
         m1,

@@ -45,15 +45,14 @@ def curve(d: FloatArray, dt: FloatArray, finite: BoolArray, scaled: bool, out: C
     curved = moving & ~degeneracy.collinear(
         state.scaled_cross_norm, state.scaled_speed, state.scaled_acceleration_norm, floor
     )
-    with np.errstate(invalid="ignore"):  # inf * 0 never reaches a valid sample
-        _put(out.speed, state.speed, finite)
-        _put(out.tangential_acceleration, state.tangential_acceleration, moving)
-        _put(out.normal_acceleration, state.normal_acceleration, moving)
-        _put(out.curvature, state.curvature, moving)
-        _put(out.torsion, state.torsion, curved)
-        _put(out.tangent, state.tangent, moving)
-        _put(out.normal, state.normal, curved)
-        _put(out.binormal, state.binormal, curved)
+    _put(out.speed, state.speed, finite)
+    _put(out.tangential_acceleration, state.tangential_acceleration, moving)
+    _put(out.normal_acceleration, state.normal_acceleration, moving)
+    _put(out.curvature, state.curvature, moving)
+    _put(out.torsion, state.torsion, curved)
+    _put(out.tangent, state.tangent, moving)
+    _put(out.normal, state.normal, curved)
+    _put(out.binormal, state.binormal, curved)
     out.moving[:] = moving
     out.curved[:] = curved
 
@@ -106,10 +105,10 @@ def euler(
     frame_q: FloatArray, frame_q_rate: FloatArray, frame_valid: BoolArray, out: EulerArrays
 ) -> None:
     """3-1-3 angles and rates of G = Q^T, the body rates and Q omega_F (math.md section 6)."""
-    angles = euler_angles_313(np.swapaxes(frame_q, -1, -2), np.swapaxes(frame_q_rate, -1, -2))
-    regular = frame_valid & (angles.sin_theta > degeneracy.EULER_SINE_TOL)
-    omega_frenet = body_rates_313(angles)
-    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):  # masked samples
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):  # Q = 0 where masked
+        angles = euler_angles_313(np.swapaxes(frame_q, -1, -2), np.swapaxes(frame_q_rate, -1, -2))
+        omega_frenet = body_rates_313(angles)
+        regular = frame_valid & (angles.sin_theta > degeneracy.EULER_SINE_TOL)
         _put(out.phi, angles.phi, regular)
         _put(out.theta, angles.theta, frame_valid)
         _put(out.psi, angles.psi, regular)

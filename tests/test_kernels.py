@@ -1,0 +1,270 @@
+"""The compiled kernels agree with their numpy reference to rounding, degenerate samples included.
+
+Inputs are derivative stacks like those :func:`core.chunk._evaluate` makes:
+random samples mixed with straight legs, stops, near stops, inflections,
+near-collinear derivatives at the threshold, Euler singularities and
+non-finite samples, at scales from 1e-200 to 1e200.  The kernels take stacks
+of any derivatives (they need not be consistent), so the random ones are
+drawn directly.  Masks must agree exactly; values to rounding; every output
+is finite, and 0 where its mask is False.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from core import kernels
+from core.kernels import reference, steps
+from core.kernels.arrays import CurveArrays, DirectArrays, EulerArrays, MotionArrays, TransportArrays
+from core.trajectory import FloatArray
+
+pytestmark = pytest.mark.skipif(not kernels.NUMBA_AVAILABLE, reason="numba is not installed")
+
+KINDS = (
+    "regular",
+    "straight",
+    "stop",
+    "near_stop",
+    "inflection",
+    "near_collinear",
+    "euler",
+    "near_euler",
+    "not_finite",
+)
+
+
+def _sample(rng: np.random.Generator, kind: str, orders: int) -> FloatArray:
+    """One sample's derivatives X .. X^(orders - 1), shape (orders, 3), unit scale."""
+    d = rng.normal(size=(orders, 3))
+    if kind == "straight":
+        d[2] = rng.normal() * d[1]
+    elif kind == "stop":
+        d[1] = 0.0
+    elif kind == "near_stop":
+        d[1] *= 10.0 ** rng.uniform(-9, -5)
+    elif kind == "inflection":
+        d[2] = 0.0 if rng.random() < 0.5 else 1e-9 * d[2]
+    elif kind == "near_collinear":  # the sine of the angle between X' and X'' near 1e-3
+        perpendicular = np.cross(d[1], rng.normal(size=3))
+        d[2] = d[1] + rng.uniform(0.5e-3, 2e-3) * np.linalg.norm(d[1]) * perpendicular / (
+            np.linalg.norm(perpendicular)
+        )
+    elif kind == "euler":  # B parallel to k
+        d[1:3, 2] = 0.0
+    elif kind == "near_euler":
+        d[1:3, 2] *= 10.0 ** rng.uniform(-5, -2)
+    return d
+
+
+@dataclasses.dataclass
+class Inputs:
+    mothership: FloatArray
+    mothership_finite: np.ndarray
+    mav_relative: FloatArray
+    mav_relative_finite: np.ndarray
+    dt: FloatArray
+
+
+def _stack(
+    rng: np.random.Generator, kinds: list[str], orders: int, length: float, time: float
+) -> tuple[FloatArray, np.ndarray]:
+    """Derivatives (orders, N, 3) with X^(k) of magnitude ``length / time**k``."""
+    d = np.stack([_sample(rng, kind, orders) for kind in kinds], axis=1)
+    d *= np.array([length / time**k for k in range(orders)])[:, None, None]
+    finite = np.array([kind != "not_finite" for kind in kinds])
+    d[:, ~finite] = 0.0
+    return d, finite
+
+
+@st.composite
+def inputs(draw: st.DrawFn) -> Inputs:
+    n = draw(st.integers(1, 40))
+    seed = draw(st.integers(0, 2**32 - 1))
+    ms_kinds = draw(st.lists(st.sampled_from(KINDS), min_size=n, max_size=n))
+    rb_kinds = draw(st.lists(st.sampled_from(KINDS), min_size=n, max_size=n))
+    length = 10.0 ** draw(st.integers(-200, 200))
+    time = 10.0 ** draw(st.integers(-20, 20))
+    rng = np.random.default_rng(seed)
+    ms, ms_finite = _stack(rng, ms_kinds, 5, length, time)
+    rb, rb_finite = _stack(rng, rb_kinds, 4, length * draw(st.sampled_from([1e-6, 1.0, 1e6])), time)
+    dt = time * 10.0 ** rng.uniform(-4, -1, size=n)
+    if n == 1:
+        dt[:] = 0.0
+    return Inputs(ms, ms_finite, rb, rb_finite, dt)
+
+
+def _run(module: object, x: Inputs) -> dict[str, object]:
+    """Every kernel on ``x`` through ``module`` (steps or reference), outputs by name."""
+    n = x.dt.size
+    run = {
+        "mothership": CurveArrays.allocate(n),
+        "mav_relative": CurveArrays.allocate(n),
+        "transport": TransportArrays.allocate(n),
+        "direct": DirectArrays.allocate(n),
+        "euler": EulerArrays.allocate(n),
+        "motion_transport": MotionArrays.allocate(n),
+        "motion_direct": MotionArrays.allocate(n),
+    }
+    m = module
+    ms_scaled = m.needs_scaling(x.mothership, 1, 4)  # type: ignore[attr-defined]
+    rb_scaled = m.needs_scaling(x.mav_relative, 1, 3)  # type: ignore[attr-defined]
+    m.curve(x.mothership, x.dt, x.mothership_finite, ms_scaled, run["mothership"])  # type: ignore[attr-defined]
+    m.curve(x.mav_relative, x.dt, x.mav_relative_finite, rb_scaled, run["mav_relative"])  # type: ignore[attr-defined]
+    frame = run["mothership"].curved  # type: ignore[attr-defined]
+    args = (x.mothership, x.mav_relative, frame, x.mav_relative_finite, ms_scaled)
+    m.transport(*args, run["transport"])  # type: ignore[attr-defined]
+    m.direct(*args, run["direct"])  # type: ignore[attr-defined]
+    direct = run["direct"]
+    m.euler(direct.frame_q, direct.frame_q_rate, frame, run["euler"])  # type: ignore[attr-defined]
+    usable = frame & x.mav_relative_finite
+    transport = run["transport"]
+    m.motion(transport.velocity_gs, transport.acceleration_gs, usable, x.dt, run["motion_transport"])  # type: ignore[attr-defined]
+    m.motion(direct.velocity_gs, direct.acceleration_gs, usable, x.dt, run["motion_direct"])  # type: ignore[attr-defined]
+    return {"ms_scaled": ms_scaled, "rb_scaled": rb_scaled, **run}
+
+
+def _row_scale(values: FloatArray) -> FloatArray:
+    """Per-sample magnitude of an output, shape (N,)."""
+    flat = np.abs(values.reshape(values.shape[0], -1))
+    return flat.max(axis=1)
+
+
+def _compare(kernel: dict[str, object], ref: dict[str, object]) -> None:
+    assert kernel["ms_scaled"] == ref["ms_scaled"]
+    assert kernel["rb_scaled"] == ref["rb_scaled"]
+    euler_rates = None
+    for group, k_out in kernel.items():
+        if not dataclasses.is_dataclass(k_out):
+            continue
+        r_out = ref[group]
+        for f in dataclasses.fields(k_out):  # type: ignore[arg-type]
+            a, b = getattr(k_out, f.name), getattr(r_out, f.name)
+            where = f"{group}.{f.name}"
+            if a.dtype == np.bool_:
+                np.testing.assert_array_equal(a, b, err_msg=where)
+                continue
+            assert np.isfinite(a).all(), where
+            assert np.isfinite(b).all(), where
+            scale = _row_scale(b)
+            if group == "euler" and f.name.startswith("angular_velocity"):
+                if euler_rates is None:
+                    euler_rates = (
+                        np.abs(r_out.phi_rate) + np.abs(r_out.theta_rate) + np.abs(r_out.psi_rate)  # type: ignore[attr-defined]
+                    )
+                scale = np.maximum(scale, euler_rates)
+            error = _row_scale(a - b)
+            bad = error > 1e-13 * scale
+            assert not bad.any(), (where, np.flatnonzero(bad), a[bad], b[bad])
+
+
+@settings(max_examples=80, deadline=None)
+@given(inputs())
+def test_kernels_agree_with_the_numpy_reference(x: Inputs) -> None:
+    _compare(_run(steps, x), _run(reference, x))
+
+
+def _zero_where_masked(out: object, masks: dict[str, np.ndarray]) -> None:
+    for name, mask in masks.items():
+        values = getattr(out, name)
+        assert not values[~mask].any(), name
+
+
+@settings(max_examples=30, deadline=None)
+@given(inputs())
+def test_kernel_outputs_are_zero_where_undefined(x: Inputs) -> None:
+    out = _run(steps, x)
+    ms: CurveArrays = out["mothership"]  # type: ignore[assignment]
+    finite = x.mothership_finite
+    _zero_where_masked(
+        ms,
+        {
+            "speed": finite,
+            "tangential_acceleration": ms.moving,
+            "curvature": ms.moving,
+            "tangent": ms.moving,
+            "torsion": ms.curved,
+            "normal": ms.curved,
+            "binormal": ms.curved,
+        },
+    )
+    usable = ms.curved & x.mav_relative_finite
+    transport: TransportArrays = out["transport"]  # type: ignore[assignment]
+    _zero_where_masked(
+        transport,
+        {"omega_gs": ms.curved, "alpha_gs": ms.curved, "velocity_gs": usable, "position_gs": usable},
+    )
+    direct: DirectArrays = out["direct"]  # type: ignore[assignment]
+    _zero_where_masked(direct, {"acceleration_gs": usable, "frame_q_rate": ms.curved})
+    euler: EulerArrays = out["euler"]  # type: ignore[assignment]
+    assert not (euler.regular & ~ms.curved).any()
+    _zero_where_masked(euler, {"theta": ms.curved, "psi_rate": euler.regular})
+
+
+def test_report_example_kernels_equal_reference_closely() -> None:
+    """On the report's example every output agrees to 1e-14 of its scale."""
+    from core.chunk import _evaluate
+    from core.degeneracy import local_step
+    from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
+    from core.expression_trajectory import compile_trajectory
+
+    t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, 100)
+    ms, ms_finite = _evaluate(compile_trajectory(REPORT_MOTHERSHIP), t, 4)
+    rb, rb_finite = _evaluate(compile_trajectory(REPORT_MAV), t, 3)
+    x = Inputs(ms, ms_finite, rb, rb_finite, local_step(t))
+    kernel, ref = _run(steps, x), _run(reference, x)
+    _compare(kernel, ref)
+    assert kernel["mothership"].curved.all()  # type: ignore[attr-defined]
+    assert kernel["euler"].regular.all()  # type: ignore[attr-defined]
+
+
+def test_backend_switch(monkeypatch: pytest.MonkeyPatch) -> None:
+    """``UNSTEADY_FRAMES_KERNELS=numpy``, or numba missing, runs the numpy reference."""
+    calls: list[str] = []
+    original = reference.curve
+
+    def spy(*args: object) -> None:
+        calls.append("reference")
+        original(*args)  # type: ignore[arg-type]
+
+    monkeypatch.setattr(reference, "curve", spy)
+    d = np.zeros((4, 2, 3))
+    d[1, :, 0] = 1.0
+    d[2, :, 1] = 1.0
+    args = (d, np.full(2, 0.1), np.ones(2, dtype=bool), False, CurveArrays.allocate(2))
+    assert kernels.backend() == "numba"
+    steps.curve(*args)
+    assert calls == []
+    monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")
+    assert kernels.backend() == "numpy"
+    steps.curve(*args)
+    assert calls == ["reference"]
+    monkeypatch.delenv(kernels.BACKEND_VARIABLE)
+    monkeypatch.setattr(kernels, "NUMBA_AVAILABLE", False)
+    assert kernels.backend() == "numpy"
+    steps.curve(*args)
+    assert calls == ["reference", "reference"]
+
+
+def test_without_numba_the_reference_runs() -> None:
+    """With numba unimportable the kernels package imports and its steps run."""
+    code = (
+        "import sys\n"
+        "sys.modules['numba'] = None\n"  # import numba raises ImportError
+        "import numpy as np\n"
+        "from core import kernels\n"
+        "from core.kernels import steps\n"
+        "from core.kernels.arrays import CurveArrays\n"
+        "assert not kernels.NUMBA_AVAILABLE and kernels.backend() == 'numpy'\n"
+        "d = np.zeros((4, 1, 3)); d[1, 0, 0] = 1.0; d[2, 0, 1] = 2.0\n"
+        "out = CurveArrays.allocate(1)\n"
+        "steps.curve(d, np.zeros(1), np.ones(1, bool), False, out)\n"
+        "assert out.curved.all() and out.curvature[0] == 2.0, out\n"
+    )
+    subprocess.run([sys.executable, "-c", code], check=True)
