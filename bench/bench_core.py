@@ -22,10 +22,10 @@ import time
 import numpy as np
 import sympy as sp
 
-from core import expression_trajectory
 from core.analysis import analyze, check_consistency
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
-from core.expression_trajectory import compile_trajectory
+from core.expressions import trajectory as expression_trajectory
+from core.expressions.trajectory import compile_trajectory
 
 
 def best_of(repeats: int, function, n: int) -> float:  # type: ignore[no-untyped-def]
@@ -73,7 +73,7 @@ def peak_rss_mib_of_streamed_run(n: int) -> float:
     code = (
         "import numpy as np\n"
         "from core.analysis import check_consistency\n"
-        "from core.expression_trajectory import compile_trajectory\n"
+        "from core.expressions.trajectory import compile_trajectory\n"
         "from core.examples import *\n"
         f"t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, {n})\n"
         "r = check_consistency(compile_trajectory(REPORT_MOTHERSHIP), "

@@ -26,8 +26,9 @@ import numpy as np
 from core.analysis import analyze
 from core.columnar import Samples
 from core.examples import REPORT_MOTHERSHIP
-from core.expression_trajectory import compile_trajectory
-from core.fitting import fit_polynomial, fit_spline
+from core.expressions.trajectory import compile_trajectory
+from core.fitting.polynomial import fit_polynomial
+from core.fitting.spline import fit_spline
 from core.uncertainty import propagate
 
 

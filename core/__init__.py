@@ -23,8 +23,10 @@ from core.errors import (
     NoUsableSampleError,
     UnsteadyFramesError,
 )
-from core.expression_trajectory import ExpressionTrajectory, compile_trajectory
-from core.fitting import FittedTrajectory, fit_polynomial, fit_spline
+from core.expressions.trajectory import ExpressionTrajectory, compile_trajectory
+from core.fitting.polynomial import fit_polynomial
+from core.fitting.spline import fit_spline
+from core.fitting.trajectory import FittedTrajectory
 from core.result import AnalysisResult
 from core.trajectory import Trajectory
 from core.uncertainty import propagate

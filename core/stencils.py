@@ -174,7 +174,7 @@ def _polynomial_evaluator(trajectory: Trajectory) -> ComplexEvaluator | None:
 def complex_evaluator(trajectory: Trajectory) -> ComplexEvaluator | None:
     """A function evaluating X .. X^(K) at complex times, or None where X is not analytic.
 
-    Expressions (:class:`core.expression_trajectory.ExpressionTrajectory`) free
+    Expressions (:class:`core.expressions.trajectory.ExpressionTrajectory`) free
     of non-analytic functions, and polynomial fits, qualify; splines and other
     trajectories do not.
     """

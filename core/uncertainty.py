@@ -1,8 +1,9 @@
 """Uncertainty bands: the fits' noise pushed linearly through the analysis (math.md section 12).
 
 A fitted body's derivatives at a sample t_i are linear in its coefficients,
-so they have a covariance C_i (:meth:`~core.fitting.FittedTrajectory.derivative_covariance`,
-per component, shape (K + 1, K + 1)).  Every output of the analysis at t_i
+so they have a covariance C_i
+(:meth:`~core.fitting.trajectory.FittedTrajectory.derivative_covariance`, per
+component, shape (K + 1, K + 1)).  Every output of the analysis at t_i
 depends only on the two bodies' derivatives at t_i, so to first order
 
     Var(f_i) = g_i^T C_i g_i = sum_p (g_i . sqrt(lambda_p) u_p)^2,

@@ -31,8 +31,9 @@ sys.path.insert(0, str(ROOT))
 from core.analysis import analyze  # noqa: E402
 from core.columnar import Samples, read_columnar  # noqa: E402
 from core.examples import REPORT_MOTHERSHIP  # noqa: E402
-from core.expression_trajectory import compile_trajectory  # noqa: E402
-from core.fitting import fit_polynomial, fit_spline  # noqa: E402
+from core.expressions.trajectory import compile_trajectory  # noqa: E402
+from core.fitting.polynomial import fit_polynomial  # noqa: E402
+from core.fitting.spline import fit_spline  # noqa: E402
 from core.uncertainty import propagate  # noqa: E402
 from service.figures import render_figure  # noqa: E402
 from service.figures.fit import FitInput  # noqa: E402

@@ -21,8 +21,8 @@ from typing import Literal
 import numpy as np
 
 from core.columnar import Samples
-from core.expression_trajectory import compile_trajectory
-from core.expressions import ExpressionLimits
+from core.expressions.grammar import ExpressionLimits
+from core.expressions.trajectory import compile_trajectory
 from core.published import ErrataResult, errata_analysis
 from core.trajectory import Trajectory
 from service.runner import RunResult, fit_bodies, run_analysis, time_grid

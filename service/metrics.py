@@ -13,7 +13,7 @@ What is counted (all names start ``unsteady_frames_``):
 - ``samples_analysed_total``: time samples analysed (analyses, figures, errata;
   counted once a request succeeded in its worker).
 - ``compile_cache_hits_total``, ``compile_cache_misses_total``: the compiled
-  trajectory cache of :mod:`core.expression_trajectory`, in this process and in
+  trajectory cache of :mod:`core.expressions.trajectory`, in this process and in
   its worker processes (each job's change comes back with its answer,
   :func:`record_worker_cache`).
 - prometheus-client's ``process_*`` (memory, CPU, open files) and ``python_*``.
@@ -44,7 +44,7 @@ from starlette.responses import Response
 from starlette.routing import BaseRoute
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from core.expression_trajectory import compile_cache_info
+from core.expressions.trajectory import compile_cache_info
 from service.problems import PROBLEM_TYPE_KEY
 
 PREFIX = "unsteady_frames"

@@ -37,16 +37,13 @@ from core.errors import (
     NoUsableSampleError,
 )
 from core.examples import REPORT_SAMPLES, REPORT_TIME_START, REPORT_TIME_STOP
-from core.expression_trajectory import compile_trajectory
-from core.expressions import ExpressionLimits, check_parameters
-from core.fitting import (
-    NEEDED_ORDER,
-    FittedTrajectory,
-    derivative_warnings,
-    fit_polynomial,
-    fit_spline,
-    quality_warnings,
-)
+from core.expressions.grammar import ExpressionLimits
+from core.expressions.parser import check_parameters
+from core.expressions.trajectory import compile_trajectory
+from core.fitting.polynomial import fit_polynomial
+from core.fitting.spline import fit_spline
+from core.fitting.trajectory import FittedTrajectory
+from core.fitting.warnings import NEEDED_ORDER, derivative_warnings, quality_warnings
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
 from core.uncertainty import band_warnings, propagate

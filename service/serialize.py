@@ -24,7 +24,7 @@ import numpy as np
 import orjson
 from starlette.responses import JSONResponse
 
-from core.fitting import FittedTrajectory
+from core.fitting.trajectory import FittedTrajectory
 from core.result import (
     AnalysisResult,
     BodyDerivatives,

@@ -25,7 +25,7 @@ from typing import Any
 from pebble import ProcessPool
 
 from core.errors import UnsteadyFramesError
-from core.expression_trajectory import compile_cache_info
+from core.expressions.trajectory import compile_cache_info
 from service.problems import core_problem
 from service.settings import Settings
 

@@ -19,7 +19,7 @@ import pytest
 
 from core.analysis import analyze
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES, REPORT_TIME_STOP
-from core.expression_trajectory import compile_trajectory
+from core.expressions.trajectory import compile_trajectory
 from service.app import create_app
 from service.background import background_server
 from service.schemas import REPORT_EXAMPLE

@@ -63,7 +63,7 @@ def test_a_kink_inside_a_stencil_is_left_out_with_a_warning_not_failed():
     # abs() is not analytic: real stencils; the sample at t = 3 is 1e-4 from the kink,
     # inside t +- 2h, where the two Richardson levels disagree at first order.
     from core.examples import REPORT_MAV
-    from core.expression_trajectory import compile_trajectory
+    from core.expressions.trajectory import compile_trajectory
 
     mothership = compile_trajectory(["t*cos(t)", "abs(t - 3.0001)*t", "t"])
     report = analyze(mothership, compile_trajectory(REPORT_MAV), np.linspace(0, 6, 61)).consistency

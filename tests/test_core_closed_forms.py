@@ -9,7 +9,7 @@ from sympy_reference import SympyMav, SympyTrajectory, T, relative_error
 
 from core.analysis import analyze
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
-from core.expression_trajectory import compile_trajectory
+from core.expressions.trajectory import compile_trajectory
 
 REPORT_R = [T * sp.cos(T), T * sp.sin(2 * T), T]
 REPORT_RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]

@@ -180,7 +180,7 @@ def test_exponential_spiral_is_judged_sample_by_sample(stop):
     # The speed spans 300 decades: no sample is a stop, none is straight; the squares
     # of e^700 overflow, the scaled norms do not.  B tends to k (the curve is planar to
     # rounding), so the Euler angles become singular: that is genuine.
-    from core.expression_trajectory import compile_trajectory
+    from core.expressions.trajectory import compile_trajectory
 
     t = np.linspace(0.0, stop, 50)
     result = analyze(compile_trajectory(SPIRAL), compile_trajectory(["cos(t)", "sin(2*t)", "1"]), t)

@@ -19,7 +19,7 @@ import pytest
 from matlab_reference import MatlabSeries, matlab_series, max_relative
 
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES
-from core.expression_trajectory import compile_trajectory
+from core.expressions.trajectory import compile_trajectory
 from core.published import FORMULA_ERRORS, AblationRow, ErrataResult, errata_analysis
 from core.published.ablation import published_grid
 from core.published.formulas import published_kinematics

@@ -13,8 +13,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from core.errors import ExpressionError
-from core.expression_trajectory import compile_trajectory
-from core.expressions import DEFAULT_LIMITS, T_SYMBOL, ExpressionLimits, parse_expression
+from core.expressions.grammar import DEFAULT_LIMITS, T_SYMBOL, ExpressionLimits
+from core.expressions.parser import parse_expression
+from core.expressions.trajectory import compile_trajectory
 from core.trajectory import Trajectory
 
 t = T_SYMBOL

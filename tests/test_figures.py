@@ -31,8 +31,9 @@ from core.examples import (
     REPORT_TIME_START,
     REPORT_TIME_STOP,
 )
-from core.expression_trajectory import compile_trajectory
-from core.fitting import FittedTrajectory, fit_polynomial
+from core.expressions.trajectory import compile_trajectory
+from core.fitting.polynomial import fit_polynomial
+from core.fitting.trajectory import FittedTrajectory
 from core.result import AnalysisResult
 from service.figures import (
     FIGURE_NAMES,

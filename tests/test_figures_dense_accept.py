@@ -11,7 +11,7 @@ from fastapi.testclient import TestClient
 
 from core.analysis import analyze
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_STOP
-from core.expression_trajectory import compile_trajectory
+from core.expressions.trajectory import compile_trajectory
 from service import compute as figures_compute
 from service.compute import DENSE_SAMPLES, dense_analysis
 from service.problems import NON_FINITE_RESULT, ApiProblem

@@ -16,15 +16,11 @@ from scipy.interpolate import BSpline
 
 from core.columnar import Samples, read_columnar
 from core.errors import DataError
-from core.fitting import (
-    NEEDED_ORDER,
-    FittedTrajectory,
-    derivative_warnings,
-    estimate_noise,
-    fit_polynomial,
-    fit_spline,
-    quality_warnings,
-)
+from core.fitting.noise import estimate_noise
+from core.fitting.polynomial import fit_polynomial
+from core.fitting.spline import fit_spline
+from core.fitting.trajectory import FittedTrajectory
+from core.fitting.warnings import NEEDED_ORDER, derivative_warnings, quality_warnings
 from core.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -17,7 +17,7 @@ from fastapi.testclient import TestClient
 
 from core.analysis import analyze
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
-from core.expression_trajectory import compile_trajectory
+from core.expressions.trajectory import compile_trajectory
 from service import refusals
 from service.app import create_app
 from service.compute import analysis_bytes, write_analysis

@@ -21,7 +21,7 @@ import core.chunk
 from core import vec
 from core.analysis import analyze
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
-from core.expression_trajectory import compile_trajectory
+from core.expressions.trajectory import compile_trajectory
 from core.result import ConsistencyReport
 from core.rotating import FrameRotation, TransportKinematics, frenet_to_gs
 

@@ -17,7 +17,7 @@ import numpy as np
 
 from core.analysis import analyze
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES, REPORT_TIME_STOP
-from core.expression_trajectory import compile_trajectory
+from core.expressions.trajectory import compile_trajectory
 
 SCRIPT = Path(sys.executable).parent / "unsteady-frames"
 STARTUP_TIMEOUT = 30.0

@@ -11,7 +11,7 @@ from fastapi.testclient import TestClient
 
 from core.analysis import analyze
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES, REPORT_TIME_STOP
-from core.expression_trajectory import compile_trajectory
+from core.expressions.trajectory import compile_trajectory
 from core.result import AnalysisResult
 from service.responses import AnalysisResponse
 from service.schemas import GROUPS, HELIX_EXAMPLE, REPORT_EXAMPLE

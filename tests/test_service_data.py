@@ -12,7 +12,7 @@ from fastapi.testclient import TestClient
 from service_checks import ok, problem
 
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
-from core.fitting import ComponentFit
+from core.fitting.report import ComponentFit
 from service.app import create_app
 from service.schemas import GROUPS
 from service.settings import Settings

@@ -12,8 +12,8 @@ from service_checks import ok, problem
 
 from core.analysis import analyze
 from core.columnar import Samples
-from core.expression_trajectory import compile_trajectory
-from core.fitting import fit_spline
+from core.expressions.trajectory import compile_trajectory
+from core.fitting.spline import fit_spline
 from core.uncertainty import propagate
 
 MOTHERSHIP = {"position": ["10*cos(t/5)", "10*sin(t/5)", "t"]}

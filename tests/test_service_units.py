@@ -10,7 +10,7 @@ import orjson
 import pytest
 
 from core.analysis import analyze
-from core.expression_trajectory import compile_trajectory
+from core.expressions.trajectory import compile_trajectory
 from core.result import AnalysisResult
 from service.cli import log_config, parse_args, server_options
 from service.negotiation import choose_media_type

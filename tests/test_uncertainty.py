@@ -20,13 +20,11 @@ from scipy.interpolate import BSpline
 
 from core.analysis import analyze
 from core.columnar import Samples
-from core.expression_trajectory import compile_trajectory
-from core.fitting import (
-    MAX_SPLINE_INTERVALS,
-    FittedTrajectory,
-    fit_polynomial,
-    fit_spline,
-)
+from core.expressions.trajectory import compile_trajectory
+from core.fitting.penalized_spline import MAX_SPLINE_INTERVALS
+from core.fitting.polynomial import fit_polynomial
+from core.fitting.spline import fit_spline
+from core.fitting.trajectory import FittedTrajectory
 from core.result import AnalysisResult
 from core.uncertainty import band_warnings, derivative_bands, propagate
 

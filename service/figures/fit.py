@@ -19,7 +19,8 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from core.fitting import ComponentFit, FittedTrajectory
+from core.fitting.report import ComponentFit
+from core.fitting.trajectory import FittedTrajectory
 from core.uncertainty import derivative_bands
 from service.figures import style
 

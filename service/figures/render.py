@@ -12,7 +12,7 @@ from typing import Literal, get_args
 
 from matplotlib.figure import Figure
 
-from core.fitting import FittedTrajectory
+from core.fitting.trajectory import FittedTrajectory
 from core.result import AnalysisResult
 from service.figures import comparison, frames, kinematics, style, trajectory
 from service.figures import fit as fit_figure

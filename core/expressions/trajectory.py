@@ -1,7 +1,7 @@
 """Trajectories given as three expressions of t, differentiated symbolically.
 
 :func:`compile_trajectory` parses the three component texts with
-:func:`core.expressions.parse_expression`, differentiates each up to
+:func:`core.expressions.parser.parse_expression`, differentiates each up to
 ``max_order`` with SymPy and compiles every derivative order to one numpy
 function of t.  The result implements :class:`core.trajectory.Trajectory`.
 Compiled trajectories are cached, so repeating a request costs nothing.
@@ -18,16 +18,12 @@ import numpy as np
 import sympy
 
 from core.errors import ExpressionError, ExpressionTooComplexError
-from core.expressions import (
-    DEFAULT_LIMITS,
-    T_SYMBOL,
-    ExpressionLimits,
-    check_parameters,
-    parse_expression,
-)
+from core.expressions.grammar import DEFAULT_LIMITS, T_SYMBOL, ExpressionLimits
+from core.expressions.parser import check_parameters, parse_expression
 from core.trajectory import FloatArray
 
 _CACHE_SIZE = 256
+
 _TRIAL_TIMES = np.array([0.5, 1.5])
 """Times of the evaluation run at compile time (any times would do: see _trial)."""
 
@@ -50,7 +46,7 @@ class ExpressionTrajectory:
     parameters : dict of str to int or float
         The parameter values substituted into the texts.
     expressions : tuple of 3 sympy.Expr
-        The parsed components, expressions of ``core.expressions.T_SYMBOL``.
+        The parsed components, expressions of ``core.expressions.grammar.T_SYMBOL``.
     max_order : int
         Highest derivative order compiled.
     """
