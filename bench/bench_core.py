@@ -1,34 +1,46 @@
-"""Core speed on the report's example, against the way a sympy user does it.
+"""Core speed on the report's example, against its floors and the way a sympy user does it.
 
-Run: ``python bench/bench_core.py`` (add ``--max-exponent 7`` for N = 10^7,
-which uses the streamed ``check_consistency`` and reports its peak memory).
+Run: ``python bench/bench_core.py`` (``--max-exponent 7`` adds N = 10^7 streamed
+with ``check_consistency`` and its peak memory; ``--sympy-max-exponent`` bounds
+the slow sympy ways, 4 by default).
 
-For each N it prints:
-- ``core warm``: ``analyze`` with the compiled expressions cached;
-- ``core cold``: compile the expressions (parse, differentiate, lambdify) and analyze;
-- ``sympy way``: compose r(t) = R + T rbar_T + N rbar_N + B rbar_B symbolically,
-  differentiate twice, lambdify and evaluate r, v and a;
-and the ratios sympy / core.  Times are the best of a few repeats, in ms.
+For each N it prints, in ms (best of a few repeats):
+- ``warm``: ``analyze`` with the compiled expressions cached;
+- ``cold``: compile the expressions (parse, differentiate, lambdify) and analyze;
+- ``eval``: the floor of evaluating the derivatives alone (R to R'''', rbar to rbar''');
+- ``write``: the floor of writing 100 float64 series of N samples;
+- ``sympy``: compose r(t) = R + T rbar_T + N rbar_N + B rbar_B symbolically,
+  differentiate twice, lambdify and evaluate r, v and a, sympy's cache cleared
+  before each run (else a second run reuses the first one's derivatives);
+- ``sympy cse``: the same with ``lambdify(..., cse=True)``, its best form;
+and the ratios warm / eval, warm / write and sympy cse / warm.  Then the
+issue's targets (N = 10^4 warm, N = 10^6 time and peak memory, the cold
+compile), each with its floor's ratio from the same run.
 """
 
 from __future__ import annotations
 
 import argparse
-import resource
+import os
 import subprocess
 import sys
 import time
+from collections.abc import Callable
 
 import numpy as np
 import sympy as sp
 
+from core import kernels
 from core.analysis import analyze, check_consistency
+from core.chunk import MAV_ORDER, MOTHERSHIP_ORDER
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
 from core.expressions import trajectory as expression_trajectory
 from core.expressions.trajectory import compile_trajectory
 
+SERIES = 100
 
-def best_of(repeats: int, function, n: int) -> float:  # type: ignore[no-untyped-def]
+
+def best_of(repeats: int, function: Callable[[int], object], n: int) -> float:
     """Best wall time of ``repeats`` calls ``function(n)``, in seconds."""
     best = float("inf")
     for _ in range(repeats):
@@ -39,20 +51,58 @@ def best_of(repeats: int, function, n: int) -> float:  # type: ignore[no-untyped
 
 
 def grid(n: int) -> np.ndarray:
+    """The report's time range on ``n`` samples."""
     return np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, n)
 
 
+def bodies() -> tuple[expression_trajectory.ExpressionTrajectory, ...]:
+    """The report's trajectories, compiled to the orders the analysis consumes (cached)."""
+    return (
+        compile_trajectory(REPORT_MOTHERSHIP, max_order=MOTHERSHIP_ORDER),
+        compile_trajectory(REPORT_MAV, max_order=MAV_ORDER),
+    )
+
+
 def core_warm(n: int) -> None:
-    ms, mav = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)
+    ms, mav = bodies()
     analyze(ms, mav, grid(n))
 
 
-def core_cold(n: int) -> None:
+def compile_cold(_: int = 0) -> None:
+    """Compile both trajectories afresh (the core's cache cleared, sympy's left as it is)."""
     expression_trajectory._compile.cache_clear()
+    bodies()
+
+
+def core_cold(n: int) -> None:
+    compile_cold()
     core_warm(n)
 
 
-def sympy_way(n: int) -> None:
+def floor_evaluate(n: int) -> None:
+    ms, mav = bodies()
+    t = grid(n)
+    ms.derivatives(t, MOTHERSHIP_ORDER)
+    mav.derivatives(t, MAV_ORDER)
+
+
+def floor_write(n: int) -> None:
+    out = np.empty((SERIES, n))
+    out.fill(1.0)
+
+
+def floor_differentiate(_: int = 0) -> None:
+    """Differentiating the six components with sympy alone, to the orders compiled."""
+    t = sp.Symbol("t", real=True)
+    for texts, order in ((REPORT_MOTHERSHIP, MOTHERSHIP_ORDER), (REPORT_MAV, MAV_ORDER)):
+        for text in texts:
+            expression = sp.sympify(text, locals={"t": t})
+            for _ in range(order):
+                expression = expression.diff(t)
+
+
+def _sympy_way(n: int, cse: bool) -> None:
+    sp.core.cache.clear_cache()
     t = sp.Symbol("t", real=True)
     big_r = sp.Matrix([t * sp.cos(t), t * sp.sin(2 * t), t])
     rbar = sp.Matrix([sp.cos(t), sp.sin(2 * t), sp.cos(2 * t)])
@@ -64,65 +114,120 @@ def sympy_way(n: int) -> None:
     r = big_r + rbar[0] * tangent + rbar[1] * normal + rbar[2] * binormal
     v = r.diff(t)
     a = v.diff(t)
-    function = sp.lambdify(t, [list(r), list(v), list(a)], "numpy")
+    function = sp.lambdify(t, [list(r), list(v), list(a)], "numpy", cse=cse)
     np.asarray(function(grid(n)))
 
 
-def peak_rss_mib_of_streamed_run(n: int) -> float:
-    """Peak resident memory of a fresh process streaming N samples, MiB."""
+def sympy_way(n: int) -> None:
+    _sympy_way(n, cse=False)
+
+
+def sympy_way_cse(n: int) -> None:
+    _sympy_way(n, cse=True)
+
+
+def peak_rss_mib(n: int, streamed: bool) -> tuple[float, float]:
+    """(seconds, peak resident MiB) of a fresh process analysing N samples once."""
+    call = "check_consistency" if streamed else "analyze"
     code = (
+        "import time\n"
         "import numpy as np\n"
-        "from core.analysis import check_consistency\n"
-        "from core.expressions.trajectory import compile_trajectory\n"
-        "from core.examples import *\n"
-        f"t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, {n})\n"
-        "r = check_consistency(compile_trajectory(REPORT_MOTHERSHIP), "
-        "compile_trajectory(REPORT_MAV), t)\n"
-        "assert r.consistent, r\n"
+        "from core.analysis import analyze, check_consistency\n"
+        "from bench.bench_core import bodies, grid\n"
+        "ms, mav = bodies()\n"
+        "analyze(ms, mav, grid(1000))\n"  # compile and JIT-load outside the timing
+        f"t = grid({n})\n"
+        "start = time.perf_counter()\n"
+        f"r = {call}(ms, mav, t)\n"
+        "elapsed = time.perf_counter() - start\n"
         # VmHWM, not ru_maxrss: Linux carries the parent's peak into ru_maxrss across exec.
         "hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM')][0]\n"
-        "print(int(hwm.split()[1]) / 1024)\n"
+        "print(elapsed, int(hwm.split()[1]) / 1024)\n"
     )
-    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
-    return float(out.stdout.strip())
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    out = subprocess.run(
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root
+    )
+    elapsed, peak = out.stdout.split()
+    return float(elapsed), float(peak)
+
+
+def _verdict(value: float, limit: float) -> str:
+    return "met" if value <= limit else "NOT met"
 
 
 def main() -> None:
-    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--max-exponent", type=int, default=6)
+    parser.add_argument("--sympy-max-exponent", type=int, default=4)
     parser.add_argument(
-        "--repeats", type=int, default=5, help="repeats of core warm up to N = 10^4 (best taken)"
+        "--repeats", type=int, default=7, help="repeats up to N = 10^4 (best taken)"
     )
     args = parser.parse_args()
-    print(
-        f"{'N':>9} {'core warm':>11} {'core cold':>11} {'sympy way':>11} "
-        f"{'sympy/warm':>11} {'sympy/cold':>11}"
+    print(f"kernels: {kernels.backend()}")
+    core_warm(100)  # compile the expressions and load the kernels before timing
+    header = (
+        f"{'N':>9} {'warm':>9} {'cold':>9} {'eval':>9} {'write':>9} {'sympy':>9} "
+        f"{'sympy cse':>10} {'warm/eval':>10} {'warm/write':>11} {'cse/warm':>9}"
     )
+    print(header)
+    rows: dict[int, dict[str, float]] = {}
     for exponent in range(2, min(args.max_exponent, 6) + 1):
         n = 10**exponent
         repeats = args.repeats if n <= 10**4 else 2
-        warm = best_of(repeats, core_warm, n)
-        cold = best_of(2, core_cold, n)
-        reference = best_of(1, sympy_way, n)
+        row = {
+            "warm": best_of(repeats, core_warm, n),
+            "cold": best_of(min(repeats, 3), core_cold, n),
+            "eval": best_of(repeats, floor_evaluate, n),
+            "write": best_of(repeats, floor_write, n),
+        }
+        slow = exponent <= args.sympy_max_exponent
+        row["sympy"] = best_of(1, sympy_way, n) if slow else float("nan")
+        row["cse"] = best_of(1, sympy_way_cse, n) if slow else float("nan")
+        rows[n] = row
         print(
-            f"{n:>9} {warm * 1e3:>11.2f} {cold * 1e3:>11.2f} {reference * 1e3:>11.1f} "
-            f"{reference / warm:>11.0f} {reference / cold:>11.1f}"
+            f"{n:>9} {row['warm'] * 1e3:>9.2f} {row['cold'] * 1e3:>9.2f} "
+            f"{row['eval'] * 1e3:>9.2f} {row['write'] * 1e3:>9.2f} {row['sympy'] * 1e3:>9.0f} "
+            f"{row['cse'] * 1e3:>10.0f} {row['warm'] / row['eval']:>10.2f} "
+            f"{row['warm'] / row['write']:>11.2f} {row['cse'] / row['warm']:>9.0f}"
         )
+
+    print("\ntargets")
+    if 10**4 in rows:
+        row = rows[10**4]
+        print(
+            f"  N = 10^4 warm: {row['warm'] * 1e3:.2f} ms (at most 3 ms: "
+            f"{_verdict(row['warm'], 3e-3)}), {row['warm'] / row['eval']:.2f}x evaluating "
+            f"the derivatives alone, sympy way with cse / warm = {row['cse'] / row['warm']:.0f}"
+        )
+    if 10**6 in rows:
+        elapsed, peak = peak_rss_mib(10**6, streamed=False)
+        row = rows[10**6]
+        print(
+            f"  N = 10^6: {row['warm']:.3f} s in this process, {elapsed:.3f} s in a fresh one "
+            f"(at most 0.8 s: {_verdict(row['warm'], 0.8)}), {row['warm'] / row['eval']:.2f}x "
+            f"evaluating the derivatives alone, {row['warm'] / row['write']:.2f}x writing "
+            f"{SERIES} series; peak memory of the fresh process {peak:.0f} MiB "
+            f"(under 1 GB: {_verdict(peak * 2**20, 1e9)})"
+        )
+    compile_time = best_of(args.repeats, compile_cold, 0)
+    differentiate = best_of(args.repeats, floor_differentiate, 0)
+    print(
+        f"  cold compile of the report example: {compile_time * 1e3:.2f} ms (at most 25 ms: "
+        f"{_verdict(compile_time, 25e-3)}), {compile_time / differentiate:.2f}x "
+        f"differentiating with sympy alone ({differentiate * 1e3:.2f} ms)"
+    )
     if args.max_exponent >= 7:
         n = 10**7
-        t = grid(n)
-        ms, mav = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)
+        ms, mav = bodies()
         start = time.perf_counter()
-        check_consistency(ms, mav, t)
+        check_consistency(ms, mav, grid(n))
         elapsed = time.perf_counter() - start
+        _, peak = peak_rss_mib(n, streamed=True)
         print(
-            f"N = 10^7 streamed (check_consistency): {elapsed:.1f} s, "
-            f"peak RSS of a fresh process {peak_rss_mib_of_streamed_run(n):.0f} MiB"
+            f"  N = 10^7 streamed (check_consistency): {elapsed:.1f} s, "
+            f"peak RSS of a fresh process {peak:.0f} MiB"
         )
-    print(
-        f"peak RSS of this process: "
-        f"{resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024:.0f} MiB"
-    )
 
 
 if __name__ == "__main__":

@@ -29,6 +29,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from core.analysis import analyze
+from core.chunk import MAV_ORDER, MOTHERSHIP_ORDER
 from core.errors import (
     DataError,
     ExpressionError,
@@ -68,6 +69,10 @@ _BODY_FIELDS = {"mothership": "mothership", "mav_relative": "mav", "mav": "mav"}
 
 BODIES = ("mothership", "mav")
 """The request's bodies, in request (and response) order."""
+
+DERIVATIVE_ORDERS = {"mothership": MOTHERSHIP_ORDER, "mav": MAV_ORDER}
+"""Highest derivative compiled for each body's expressions: what the analysis consumes
+(the MAV's 4th derivative is never used)."""
 
 
 @dataclass(frozen=True)
@@ -333,7 +338,9 @@ def _trajectory(
 ) -> Trajectory:
     assert body.position is not None  # the schema gives exactly one of position and samples
     try:
-        return compile_trajectory(body.position, request.parameters, limits=limits)
+        return compile_trajectory(
+            body.position, request.parameters, max_order=DERIVATIVE_ORDERS[name], limits=limits
+        )
     except ExpressionTooComplexError as exc:
         problem = expression_problem(exc, f"{name}.position")
         raise ApiProblem(COMPUTATION_TOO_LARGE, problem.detail, problem.errors) from exc

@@ -14,6 +14,8 @@ from __future__ import annotations
 import dataclasses
 import subprocess
 import sys
+from types import ModuleType
+from typing import Any
 
 import numpy as np
 import pytest
@@ -22,7 +24,13 @@ from hypothesis import strategies as st
 
 from core import kernels
 from core.kernels import reference, steps
-from core.kernels.arrays import CurveArrays, DirectArrays, EulerArrays, MotionArrays, TransportArrays
+from core.kernels.arrays import (
+    CurveArrays,
+    DirectArrays,
+    EulerArrays,
+    MotionArrays,
+    TransportArrays,
+)
 from core.trajectory import FloatArray
 
 pytestmark = pytest.mark.skipif(not kernels.NUMBA_AVAILABLE, reason="numba is not installed")
@@ -100,51 +108,66 @@ def inputs(draw: st.DrawFn) -> Inputs:
     return Inputs(ms, ms_finite, rb, rb_finite, dt)
 
 
-def _run(module: object, x: Inputs) -> dict[str, object]:
-    """Every kernel on ``x`` through ``module`` (steps or reference), outputs by name."""
+@dataclasses.dataclass
+class Outputs:
+    """Every kernel's outputs on one input."""
+
+    ms_scaled: bool
+    rb_scaled: bool
+    mothership: CurveArrays
+    mav_relative: CurveArrays
+    transport: TransportArrays
+    direct: DirectArrays
+    euler: EulerArrays
+    motion_transport: MotionArrays
+    motion_direct: MotionArrays
+
+    def groups(self) -> dict[str, Any]:
+        return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)[2:]}
+
+
+def _run(m: ModuleType, x: Inputs) -> Outputs:
+    """Every kernel on ``x`` through ``m`` (:mod:`core.kernels.steps` or ``reference``)."""
     n = x.dt.size
-    run = {
-        "mothership": CurveArrays.allocate(n),
-        "mav_relative": CurveArrays.allocate(n),
-        "transport": TransportArrays.allocate(n),
-        "direct": DirectArrays.allocate(n),
-        "euler": EulerArrays.allocate(n),
-        "motion_transport": MotionArrays.allocate(n),
-        "motion_direct": MotionArrays.allocate(n),
-    }
-    m = module
-    ms_scaled = m.needs_scaling(x.mothership, 1, 4)  # type: ignore[attr-defined]
-    rb_scaled = m.needs_scaling(x.mav_relative, 1, 3)  # type: ignore[attr-defined]
-    m.curve(x.mothership, x.dt, x.mothership_finite, ms_scaled, run["mothership"])  # type: ignore[attr-defined]
-    m.curve(x.mav_relative, x.dt, x.mav_relative_finite, rb_scaled, run["mav_relative"])  # type: ignore[attr-defined]
-    frame = run["mothership"].curved  # type: ignore[attr-defined]
-    args = (x.mothership, x.mav_relative, frame, x.mav_relative_finite, ms_scaled)
-    m.transport(*args, run["transport"])  # type: ignore[attr-defined]
-    m.direct(*args, run["direct"])  # type: ignore[attr-defined]
-    direct = run["direct"]
-    m.euler(direct.frame_q, direct.frame_q_rate, frame, run["euler"])  # type: ignore[attr-defined]
+    out = Outputs(
+        m.needs_scaling(x.mothership, 1, 4),
+        m.needs_scaling(x.mav_relative, 1, 3),
+        CurveArrays.allocate(n),
+        CurveArrays.allocate(n),
+        TransportArrays.allocate(n),
+        DirectArrays.allocate(n),
+        EulerArrays.allocate(n),
+        MotionArrays.allocate(n),
+        MotionArrays.allocate(n),
+    )
+    m.curve(x.mothership, x.dt, x.mothership_finite, out.ms_scaled, out.mothership)
+    m.curve(x.mav_relative, x.dt, x.mav_relative_finite, out.rb_scaled, out.mav_relative)
+    frame = out.mothership.curved
+    args = (x.mothership, x.mav_relative, frame, x.mav_relative_finite, out.ms_scaled)
+    m.transport(*args, out.transport)
+    m.direct(*args, out.direct)
+    m.euler(out.direct.frame_q, out.direct.frame_q_rate, frame, out.euler)
     usable = frame & x.mav_relative_finite
-    transport = run["transport"]
-    m.motion(transport.velocity_gs, transport.acceleration_gs, usable, x.dt, run["motion_transport"])  # type: ignore[attr-defined]
-    m.motion(direct.velocity_gs, direct.acceleration_gs, usable, x.dt, run["motion_direct"])  # type: ignore[attr-defined]
-    return {"ms_scaled": ms_scaled, "rb_scaled": rb_scaled, **run}
+    transport, direct = out.transport, out.direct
+    m.motion(transport.velocity_gs, transport.acceleration_gs, usable, x.dt, out.motion_transport)
+    m.motion(direct.velocity_gs, direct.acceleration_gs, usable, x.dt, out.motion_direct)
+    return out
 
 
 def _row_scale(values: FloatArray) -> FloatArray:
     """Per-sample magnitude of an output, shape (N,)."""
     flat = np.abs(values.reshape(values.shape[0], -1))
-    return flat.max(axis=1)
+    return np.asarray(flat.max(axis=1, initial=0.0))
 
 
-def _compare(kernel: dict[str, object], ref: dict[str, object]) -> None:
-    assert kernel["ms_scaled"] == ref["ms_scaled"]
-    assert kernel["rb_scaled"] == ref["rb_scaled"]
-    euler_rates = None
-    for group, k_out in kernel.items():
-        if not dataclasses.is_dataclass(k_out):
-            continue
-        r_out = ref[group]
-        for f in dataclasses.fields(k_out):  # type: ignore[arg-type]
+def _compare(kernel: Outputs, ref: Outputs) -> None:
+    assert kernel.ms_scaled == ref.ms_scaled
+    assert kernel.rb_scaled == ref.rb_scaled
+    euler = ref.euler
+    euler_rates = np.abs(euler.phi_rate) + np.abs(euler.theta_rate) + np.abs(euler.psi_rate)
+    for group, k_out in kernel.groups().items():
+        r_out = ref.groups()[group]
+        for f in dataclasses.fields(k_out):
             a, b = getattr(k_out, f.name), getattr(r_out, f.name)
             where = f"{group}.{f.name}"
             if a.dtype == np.bool_:
@@ -154,10 +177,7 @@ def _compare(kernel: dict[str, object], ref: dict[str, object]) -> None:
             assert np.isfinite(b).all(), where
             scale = _row_scale(b)
             if group == "euler" and f.name.startswith("angular_velocity"):
-                if euler_rates is None:
-                    euler_rates = (
-                        np.abs(r_out.phi_rate) + np.abs(r_out.theta_rate) + np.abs(r_out.psi_rate)  # type: ignore[attr-defined]
-                    )
+                # sin(psi), cos(psi) and cos(theta) differ in the last bit: times the rates
                 scale = np.maximum(scale, euler_rates)
             error = _row_scale(a - b)
             bad = error > 1e-13 * scale
@@ -170,7 +190,7 @@ def test_kernels_agree_with_the_numpy_reference(x: Inputs) -> None:
     _compare(_run(steps, x), _run(reference, x))
 
 
-def _zero_where_masked(out: object, masks: dict[str, np.ndarray]) -> None:
+def _zero_where_masked(out: Any, masks: dict[str, np.ndarray]) -> None:
     for name, mask in masks.items():
         values = getattr(out, name)
         assert not values[~mask].any(), name
@@ -180,12 +200,11 @@ def _zero_where_masked(out: object, masks: dict[str, np.ndarray]) -> None:
 @given(inputs())
 def test_kernel_outputs_are_zero_where_undefined(x: Inputs) -> None:
     out = _run(steps, x)
-    ms: CurveArrays = out["mothership"]  # type: ignore[assignment]
-    finite = x.mothership_finite
+    ms = out.mothership
     _zero_where_masked(
         ms,
         {
-            "speed": finite,
+            "speed": x.mothership_finite,
             "tangential_acceleration": ms.moving,
             "curvature": ms.moving,
             "tangent": ms.moving,
@@ -195,24 +214,23 @@ def test_kernel_outputs_are_zero_where_undefined(x: Inputs) -> None:
         },
     )
     usable = ms.curved & x.mav_relative_finite
-    transport: TransportArrays = out["transport"]  # type: ignore[assignment]
     _zero_where_masked(
-        transport,
-        {"omega_gs": ms.curved, "alpha_gs": ms.curved, "velocity_gs": usable, "position_gs": usable},
+        out.transport,
+        {"omega_gs": ms.curved, "alpha_gs": ms.curved, "velocity_gs": usable},
     )
-    direct: DirectArrays = out["direct"]  # type: ignore[assignment]
-    _zero_where_masked(direct, {"acceleration_gs": usable, "frame_q_rate": ms.curved})
-    euler: EulerArrays = out["euler"]  # type: ignore[assignment]
-    assert not (euler.regular & ~ms.curved).any()
-    _zero_where_masked(euler, {"theta": ms.curved, "psi_rate": euler.regular})
+    _zero_where_masked(out.direct, {"acceleration_gs": usable, "frame_q_rate": ms.curved})
+    assert not (out.euler.regular & ~ms.curved).any()
+    _zero_where_masked(out.euler, {"theta": ms.curved, "psi_rate": out.euler.regular})
+    _zero_where_masked(out.motion_direct, {"speed": usable, "normal_acceleration": usable})
 
 
 def test_report_example_kernels_equal_reference_closely() -> None:
     """On the report's example every output agrees to 1e-14 of its scale."""
+    from core.expression_trajectory import compile_trajectory
+
     from core.chunk import _evaluate
     from core.degeneracy import local_step
     from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
-    from core.expression_trajectory import compile_trajectory
 
     t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, 100)
     ms, ms_finite = _evaluate(compile_trajectory(REPORT_MOTHERSHIP), t, 4)
@@ -220,8 +238,8 @@ def test_report_example_kernels_equal_reference_closely() -> None:
     x = Inputs(ms, ms_finite, rb, rb_finite, local_step(t))
     kernel, ref = _run(steps, x), _run(reference, x)
     _compare(kernel, ref)
-    assert kernel["mothership"].curved.all()  # type: ignore[attr-defined]
-    assert kernel["euler"].regular.all()  # type: ignore[attr-defined]
+    assert kernel.mothership.curved.all()
+    assert kernel.euler.regular.all()
 
 
 def test_backend_switch(monkeypatch: pytest.MonkeyPatch) -> None:

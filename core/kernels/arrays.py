@@ -16,16 +16,6 @@ import numpy as np
 from core.degeneracy import BoolArray
 from core.trajectory import FloatArray
 
-
-def _allocate(cls: type[Self], n: int) -> Self:
-    """Fresh, uninitialised arrays of each field's shape for ``n`` samples."""
-    values = {}
-    for f in fields(cls):  # type: ignore[arg-type]
-        dtype, tail = _SHAPES[str(f.type)]
-        values[f.name] = np.empty((n, *tail), dtype=dtype)
-    return cls(**values)
-
-
 _SHAPES: dict[str, tuple[type, tuple[int, ...]]] = {
     "Scalar": (np.float64, ()),
     "Vector": (np.float64, (3,)),
@@ -42,8 +32,21 @@ Mask = BoolArray
 """Shape (N,)."""
 
 
+class _Arrays:
+    """Base of the output groups: allocation from the fields' annotations."""
+
+    @classmethod
+    def allocate(cls, n: int) -> Self:
+        """Fresh, uninitialised arrays of each field's shape for ``n`` samples."""
+        values: dict[str, np.ndarray] = {}
+        for f in fields(cls):  # type: ignore[arg-type]
+            dtype, tail = _SHAPES[str(f.type)]
+            values[f.name] = np.empty((n, *tail), dtype=dtype)
+        return cls(**values)
+
+
 @dataclass(frozen=True)
-class CurveArrays:
+class CurveArrays(_Arrays):
     """Intrinsic kinematics of a curve (:func:`core.kernels.steps.curve`).
 
     ``speed`` is valid where the derivatives are finite; ``tangential_acceleration``,
@@ -62,14 +65,9 @@ class CurveArrays:
     moving: Mask
     curved: Mask
 
-    @classmethod
-    def allocate(cls, n: int) -> Self:
-        """Fresh arrays for ``n`` samples."""
-        return _allocate(cls, n)
-
 
 @dataclass(frozen=True)
-class TransportArrays:
+class TransportArrays(_Arrays):
     """The rotating-frame approach (:func:`core.kernels.steps.transport`), GS components.
 
     ``omega_gs``, ``omega_frenet`` (Frenet components) and ``alpha_gs`` are valid
@@ -84,14 +82,9 @@ class TransportArrays:
     velocity_gs: Vector
     acceleration_gs: Vector
 
-    @classmethod
-    def allocate(cls, n: int) -> Self:
-        """Fresh arrays for ``n`` samples."""
-        return _allocate(cls, n)
-
 
 @dataclass(frozen=True)
-class DirectArrays:
+class DirectArrays(_Arrays):
     """The direct approach (:func:`core.kernels.steps.direct`), GS components.
 
     r, v and a valid where the frame and the MAV's position are; Q = [T N B]
@@ -104,14 +97,9 @@ class DirectArrays:
     frame_q: Matrix
     frame_q_rate: Matrix
 
-    @classmethod
-    def allocate(cls, n: int) -> Self:
-        """Fresh arrays for ``n`` samples."""
-        return _allocate(cls, n)
-
 
 @dataclass(frozen=True)
-class EulerArrays:
+class EulerArrays(_Arrays):
     """3-1-3 angles (rad), rates (rad/time) and the Euler-rate angular velocity.
 
     ``theta`` is valid where the frame is; everything else where ``regular``.
@@ -127,22 +115,12 @@ class EulerArrays:
     angular_velocity_gs: Vector
     regular: Mask
 
-    @classmethod
-    def allocate(cls, n: int) -> Self:
-        """Fresh arrays for ``n`` samples."""
-        return _allocate(cls, n)
-
 
 @dataclass(frozen=True)
-class MotionArrays:
+class MotionArrays(_Arrays):
     """Speed (valid where v and a are), a_T and a_N (where ``moving``) of a pair v, a."""
 
     speed: Scalar
     tangential_acceleration: Scalar
     normal_acceleration: Scalar
     moving: Mask
-
-    @classmethod
-    def allocate(cls, n: int) -> Self:
-        """Fresh arrays for ``n`` samples."""
-        return _allocate(cls, n)

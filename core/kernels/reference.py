@@ -16,7 +16,13 @@ from core.degeneracy import BoolArray
 from core.direct import direct_kinematics, frame_jet
 from core.euler import body_rates_313, euler_angles_313
 from core.frenet import frenet_state, substitute_benign
-from core.kernels.arrays import CurveArrays, DirectArrays, EulerArrays, MotionArrays, TransportArrays
+from core.kernels.arrays import (
+    CurveArrays,
+    DirectArrays,
+    EulerArrays,
+    MotionArrays,
+    TransportArrays,
+)
 from core.rotating import darboux_rotation, frenet_to_gs, transport_kinematics
 from core.trajectory import FloatArray
 

@@ -13,7 +13,13 @@ from types import ModuleType
 
 from core.degeneracy import BoolArray
 from core.kernels import backend, reference
-from core.kernels.arrays import CurveArrays, DirectArrays, EulerArrays, MotionArrays, TransportArrays
+from core.kernels.arrays import (
+    CurveArrays,
+    DirectArrays,
+    EulerArrays,
+    MotionArrays,
+    TransportArrays,
+)
 from core.trajectory import FloatArray
 
 _compiled: dict[str, ModuleType] = {}
