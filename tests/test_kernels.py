@@ -226,7 +226,7 @@ def test_kernel_outputs_are_zero_where_undefined(x: Inputs) -> None:
 
 def test_report_example_kernels_equal_reference_closely() -> None:
     """On the report's example every output agrees to 1e-14 of its scale."""
-    from core.expression_trajectory import compile_trajectory
+    from core.expressions.trajectory import compile_trajectory
 
     from core.chunk import _evaluate
     from core.degeneracy import local_step
