@@ -34,6 +34,11 @@ USER 10001:10001
 WORKDIR /home/app
 EXPOSE 8000
 
+# The numba kernels, compiled once here into their disk cache: the service is ready
+# within a second of starting (read-only at run time, the cache is copied to /tmp).
+ENV NUMBA_CACHE_DIR=/home/app/.cache/unsteady-frames/numba
+RUN python -m core.kernels.warm
+
 # Checks the address the server recorded in UNSTEADY_FRAMES_PORT_FILE, so a
 # container started with `unsteady-frames --port 9000` is checked on 9000.
 HEALTHCHECK --interval=30s --timeout=5s --start-period=20s --retries=3 \

@@ -1,6 +1,7 @@
 """The start-up analysis that /readyz waits for.
 
-It analyses the report's example once in a background thread, so expression
+It loads the compiled kernels (:mod:`core.kernels.warm`) and analyses the
+report's example once in a background thread, so the JIT, expression
 compilation (cached by the core) and the numerics are exercised before the
 service says it is ready, without delaying liveness.
 """
@@ -12,6 +13,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from core.examples import REPORT_SAMPLES
+from core.kernels.warm import warm_up as warm_up_kernels
 from service.problems import logger
 from service.runner import run_analysis
 from service.schemas import REPORT_EXAMPLE, AnalysisRequest
@@ -48,6 +50,7 @@ class WarmUp:
         # a user's request.  The same expression limits, so the core's cache is warm.
         own = settings.model_copy(update={"max_samples": max(settings.max_samples, REPORT_SAMPLES)})
         try:
+            warm_up_kernels()  # compiled or loaded from numba's disk cache
             run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), own)
             if self.workers is not None:
                 self.workers()

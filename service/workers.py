@@ -26,11 +26,13 @@ from pebble import ProcessPool
 
 from core.errors import UnsteadyFramesError
 from core.expressions.trajectory import compile_cache_info
+from core.kernels.warm import warm_up as warm_up_kernels
 from service.problems import core_problem
 from service.settings import Settings
 
-PRELOAD = ["service.compute"]
-"""Imported once by the forkserver, so a new worker starts in milliseconds."""
+PRELOAD = ["service.compute", "core.kernels.preload"]
+"""Imported once by the forkserver, so a new worker starts in milliseconds, its kernels
+compiled."""
 
 
 @contextmanager
@@ -57,6 +59,10 @@ def _init_worker(settings: Settings, nice: int) -> None:
     (the light lane's, where the report's example runs) compiles that example, so its
     first request is warm."""
     _fixed_mmap_threshold()
+    try:
+        warm_up_kernels()  # every worker: the JIT's code, from numba's disk cache
+    except Exception:  # the request that needs them will say what is wrong
+        pass
     if nice:
         os.nice(nice)
         return

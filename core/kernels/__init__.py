@@ -22,12 +22,15 @@ against, and the fallback where numba is missing.
 Selection: :func:`backend` is ``"numba"`` when numba imports and the
 environment variable ``UNSTEADY_FRAMES_KERNELS`` is not ``numpy``.  Numba's
 compiled code is cached on disk in ``NUMBA_CACHE_DIR``, which defaults to
-``$XDG_CACHE_HOME/unsteady-frames/numba`` (``~/.cache/...``) when unset.
+``$XDG_CACHE_HOME/unsteady-frames/numba`` (``~/.cache/...``) when unset, and
+falls back to a copy in the temporary directory where it is read-only.
 """
 
 from __future__ import annotations
 
 import os
+import shutil
+import tempfile
 from pathlib import Path
 from typing import Literal
 
@@ -43,10 +46,31 @@ def default_cache_dir() -> Path:
     return Path(base) / "unsteady-frames" / "numba"
 
 
+def _writable(folder: Path) -> bool:
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+        tempfile.TemporaryFile(dir=folder).close()
+    except OSError:
+        return False
+    return True
+
+
 def _configure_cache() -> None:
-    """Point numba's disk cache at a writable folder before numba is imported."""
-    if not os.environ.get("NUMBA_CACHE_DIR"):
-        os.environ["NUMBA_CACHE_DIR"] = str(default_cache_dir())
+    """Point numba's disk cache at a writable folder before numba is imported.
+
+    ``NUMBA_CACHE_DIR``, else :func:`default_cache_dir`.  Numba uses only a
+    writable cache (it refuses to compile at all when it has none): where the
+    folder is read-only (a read-only root file system with a cache warmed at
+    build time), its files are copied to a folder of the temporary directory,
+    which is used instead.
+    """
+    wanted = Path(os.environ.get("NUMBA_CACHE_DIR") or default_cache_dir())
+    if not _writable(wanted):
+        fallback = Path(tempfile.gettempdir()) / f"unsteady-frames-numba-{os.getuid()}"
+        if wanted.is_dir():
+            shutil.copytree(wanted, fallback, dirs_exist_ok=True)
+        wanted = fallback
+    os.environ["NUMBA_CACHE_DIR"] = str(wanted)
 
 
 def _numba_importable() -> bool:

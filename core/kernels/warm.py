@@ -1,0 +1,55 @@
+"""Compile (or load from numba's disk cache) every kernel before the first request needs it.
+
+``python -m core.kernels.warm`` does it and prints the time: the container
+image runs it at build time, so that its disk cache is warm and the service
+is ready within a second of starting.
+"""
+
+from __future__ import annotations
+
+import time
+
+import numpy as np
+
+from core.kernels import backend, steps
+from core.kernels.arrays import (
+    CurveArrays,
+    DirectArrays,
+    EulerArrays,
+    MotionArrays,
+    TransportArrays,
+)
+
+
+def warm_up() -> float:
+    """Run each kernel once on two samples of a helix; the seconds it took."""
+    start = time.perf_counter()
+    t = np.array([0.0, 0.5])
+    d = np.empty((5, 2, 3))
+    for k in range(5):  # derivatives of (cos t, sin t, t)
+        d[k, :, 0] = np.cos(t + k * np.pi / 2)
+        d[k, :, 1] = np.sin(t + k * np.pi / 2)
+        d[k, :, 2] = t if k == 0 else (1.0 if k == 1 else 0.0)
+    dt = np.full(2, 0.5)
+    finite = np.ones(2, dtype=bool)
+    curve = CurveArrays.allocate(2)
+    scaled = steps.needs_scaling(d, 1, 4)
+    steps.curve(d, dt, finite, scaled, curve)
+    transport = TransportArrays.allocate(2)
+    steps.transport(d, d[:4], curve.curved, finite, scaled, transport)
+    direct = DirectArrays.allocate(2)
+    steps.direct(d, d[:4], curve.curved, finite, scaled, direct)
+    steps.euler(direct.frame_q, direct.frame_q_rate, curve.curved, EulerArrays.allocate(2))
+    motion = MotionArrays.allocate(2)
+    steps.motion(transport.velocity_gs, transport.acceleration_gs, finite, dt, motion)
+    return time.perf_counter() - start
+
+
+def main() -> None:
+    """Warm the kernels and say how long it took."""
+    seconds = warm_up()
+    print(f"kernels ({backend()}) ready in {seconds:.2f} s")
+
+
+if __name__ == "__main__":
+    main()
