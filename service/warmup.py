@@ -13,11 +13,29 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from core.examples import REPORT_SAMPLES
+from core.expressions.grammar import ExpressionLimits
+from core.expressions.trajectory import compile_trajectory
 from core.kernels.warm import warm_up as warm_up_kernels
 from service.problems import logger
-from service.runner import run_analysis
+from service.runner import BODIES, DERIVATIVE_ORDERS, run_analysis
 from service.schemas import REPORT_EXAMPLE, AnalysisRequest
 from service.settings import Settings
+
+
+def compile_report_loops(settings: Settings) -> None:
+    """Compile the numba loops of the report example's expressions, as the app compiles them.
+
+    The report's example is the documented first request; its loops
+    (:mod:`core.expressions.compiled`) load from numba's disk cache in some 40 ms.
+    """
+    limits = ExpressionLimits(max_length=settings.max_expression_length)
+    for name in BODIES:
+        texts = REPORT_EXAMPLE[name]["position"]
+        order = DERIVATIVE_ORDERS[name]
+        trajectory = compile_trajectory(
+            texts, REPORT_EXAMPLE["parameters"], max_order=order, limits=limits
+        )
+        trajectory.compile_loop()
 
 
 @dataclass
@@ -52,6 +70,7 @@ class WarmUp:
         try:
             warm_up_kernels()  # compiled or loaded from numba's disk cache
             run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), own)
+            compile_report_loops(own)
             if self.workers is not None:
                 self.workers()
         except Exception as exc:  # readiness reports it; the log has the traceback

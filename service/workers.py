@@ -69,10 +69,12 @@ def _init_worker(settings: Settings, nice: int) -> None:
     from core.examples import REPORT_SAMPLES
     from service.runner import run_analysis
     from service.schemas import REPORT_EXAMPLE, AnalysisRequest
+    from service.warmup import compile_report_loops
 
     own = settings.model_copy(update={"max_samples": max(settings.max_samples, REPORT_SAMPLES)})
     try:
         run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), own)
+        compile_report_loops(own)
     except Exception:  # the request that needs it will say what is wrong
         pass
 

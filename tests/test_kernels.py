@@ -226,11 +226,10 @@ def test_kernel_outputs_are_zero_where_undefined(x: Inputs) -> None:
 
 def test_report_example_kernels_equal_reference_closely() -> None:
     """On the report's example every output agrees to 1e-14 of its scale."""
-    from core.expressions.trajectory import compile_trajectory
-
     from core.chunk import _evaluate
     from core.degeneracy import local_step
     from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
+    from core.expressions.trajectory import compile_trajectory
 
     t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, 100)
     ms, ms_finite = _evaluate(compile_trajectory(REPORT_MOTHERSHIP), t, 4)

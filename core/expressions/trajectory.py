@@ -11,13 +11,16 @@ from __future__ import annotations
 
 import functools
 import linecache
+import threading
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
 import numpy as np
 import sympy
 
+from core import kernels
 from core.errors import ExpressionError, ExpressionTooComplexError
+from core.expressions import compiled
 from core.expressions.grammar import DEFAULT_LIMITS, T_SYMBOL, ExpressionLimits
 from core.expressions.parser import check_parameters, parse_expression
 from core.trajectory import FloatArray
@@ -59,11 +62,18 @@ class ExpressionTrajectory:
         parameters: dict[str, int | float],
         expressions: tuple[sympy.Expr, ...],
         functions: tuple[NumpyFunction, ...],
+        numeric: tuple[tuple[sympy.Expr, ...], ...] = (),
     ) -> None:
         self.components = components
         self.parameters = parameters
         self.expressions = expressions
         self._functions = functions
+        self._numeric = numeric  # numeric[k][c]: what the numpy functions compute
+        self._evaluated = 0
+        self._loop: compiled.CompiledDerivatives | None = None
+        self._loop_source: str | None = None
+        self._loop_failed = False
+        self._lock = threading.Lock()
 
     @property
     def max_order(self) -> int:
@@ -100,10 +110,61 @@ class ExpressionTrajectory:
         times = np.asarray(t, dtype=np.float64)
         if times.ndim != 1:
             raise ValueError(f"Expected `t` of shape (N,), got shape {times.shape}.")
+        loop = self._loop or self._loop_if_it_pays(times.shape[0])
+        if loop is not None:
+            out = np.empty((self.max_order + 1, times.shape[0], 3))
+            loop(times, out)
+            return out[: order + 1]
         out = np.empty((order + 1, times.shape[0], 3))
         for k in range(order + 1):
             out[k] = _evaluate(self._functions[k], times)
         return out
+
+    def _loop_if_it_pays(self, samples: int) -> compiled.CompiledDerivatives | None:
+        """The compiled loop once this trajectory has evaluated enough samples to pay for it.
+
+        ``samples`` are counted first; see :mod:`core.expressions.compiled` for the
+        break-even.  None until then, and where numba is missing or fails.
+        """
+        self._evaluated += samples
+        if self._loop_failed or self._evaluated < compiled.BREAK_EVEN_CACHED_SAMPLES:
+            return None
+        if self._evaluated < compiled.BREAK_EVEN_SAMPLES and not compiled.cached(self._source()):
+            return None
+        return self.compile_loop()
+
+    def _source(self) -> str:
+        if self._loop_source is None:
+            self._loop_source = compiled.source(self._numeric)
+        return self._loop_source
+
+    def compile_loop(self) -> compiled.CompiledDerivatives | None:
+        """Compile (or load from the disk cache) the numba loop of every order now.
+
+        Used from then on by :meth:`derivatives`; None, and the numpy functions
+        kept, where numba is missing, cannot compile the expressions or disagrees
+        with numpy beyond rounding at trial times.
+        """
+        with self._lock:
+            if self._loop is None and not self._loop_failed:
+                self._loop = self._compiled_loop()
+                self._loop_failed = self._loop is None
+        return self._loop
+
+    def _compiled_loop(self) -> compiled.CompiledDerivatives | None:
+        if kernels.backend() != "numba" or not self._numeric:
+            return None
+        try:
+            loop = compiled.compile_derivatives(self._source())
+            trial = np.empty((self.max_order + 1, _TRIAL_TIMES.shape[0], 3))
+            with np.errstate(all="ignore"):
+                loop(_TRIAL_TIMES, trial)
+        except Exception:  # an expression numba cannot compile: numpy it stays
+            return None
+        reference = np.stack([_evaluate(f, _TRIAL_TIMES) for f in self._functions])
+        if not np.allclose(trial, reference, rtol=1e-12, atol=0.0, equal_nan=True):
+            return None
+        return loop
 
 
 def compile_trajectory(
@@ -182,10 +243,12 @@ def _compile(
         _derivative_chain(index, expression, max_order, limits.max_derivative_ops)
         for index, expression in enumerate(expressions)
     ]
-    functions = tuple(
+    compiled_orders = [
         _compile_order(order, [chain[order] for chain in chains]) for order in range(max_order + 1)
-    )
-    return ExpressionTrajectory(texts, parameters, expressions, functions)
+    ]
+    functions = tuple(function for function, _ in compiled_orders)
+    numeric = tuple(forms for _, forms in compiled_orders)
+    return ExpressionTrajectory(texts, parameters, expressions, functions, numeric)
 
 
 def _parse_component(
@@ -251,15 +314,17 @@ def _numeric_form(index: int, order: int, expression: sympy.Expr) -> sympy.Expr:
     return numeric
 
 
-def _compile_order(order: int, expressions: list[sympy.Expr]) -> NumpyFunction:
-    """One numpy function returning the 3 components of derivative ``order``."""
+def _compile_order(
+    order: int, expressions: list[sympy.Expr]
+) -> tuple[NumpyFunction, tuple[sympy.Expr, ...]]:
+    """One numpy function returning the 3 components of derivative ``order``; their forms."""
     numeric = [_numeric_form(index, order, e) for index, e in enumerate(expressions)]
     function = _lambdify(numeric)
     try:
         _trial(function)
     except (ArithmeticError, TypeError, NameError, ValueError) as error:
         raise _evaluation_error(numeric, error) from None
-    return function
+    return function, tuple(numeric)
 
 
 def _lambdify(expressions: list[sympy.Expr]) -> NumpyFunction:

@@ -1,8 +1,9 @@
 """Compile (or load from numba's disk cache) every kernel before the first request needs it.
 
-``python -m core.kernels.warm`` does it and prints the time: the container
-image runs it at build time, so that its disk cache is warm and the service
-is ready within a second of starting.
+``python -m core.kernels.warm`` does it, plus the report example's compiled
+expressions, and prints the times: the container image runs it at build
+time, so that its disk cache is warm and the service is ready within a
+second of starting.
 """
 
 from __future__ import annotations
@@ -45,10 +46,29 @@ def warm_up() -> float:
     return time.perf_counter() - start
 
 
+def warm_report_example() -> float:
+    """Compile the report example's expression loops (:mod:`core.expressions.compiled`).
+
+    With the core's default limits; another process's trajectories of the same
+    texts generate the same code and load it from numba's disk cache.
+    Returns the seconds it took.
+    """
+    from core.chunk import MAV_ORDER, MOTHERSHIP_ORDER
+    from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+    from core.expressions.trajectory import compile_trajectory
+
+    start = time.perf_counter()
+    compile_trajectory(REPORT_MOTHERSHIP, max_order=MOTHERSHIP_ORDER).compile_loop()
+    compile_trajectory(REPORT_MAV, max_order=MAV_ORDER).compile_loop()
+    return time.perf_counter() - start
+
+
 def main() -> None:
-    """Warm the kernels and say how long it took."""
+    """Warm the kernels and the report example's loops; say how long it took."""
     seconds = warm_up()
     print(f"kernels ({backend()}) ready in {seconds:.2f} s")
+    seconds = warm_report_example()
+    print(f"the report example's compiled expressions ready in {seconds:.2f} s")
 
 
 if __name__ == "__main__":
