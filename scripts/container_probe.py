@@ -14,6 +14,7 @@ from __future__ import annotations
 
 import json
 import math
+import os
 import re
 import sys
 import time
@@ -23,6 +24,8 @@ from html.parser import HTMLParser
 from typing import Any
 
 STARTUP_TIMEOUT_S = 120.0
+READY_S = float(os.environ.get("READY_WITHIN_S", "5"))
+"""Start to ready (issue 12): the kernels load from the disk cache warmed at build time."""
 AGREEMENT = 1e-9
 """Largest |transport - direct| / max |direct| accepted for v and a (math.md, 1e-9)."""
 
@@ -125,12 +128,16 @@ def check_docs(base: str) -> list[str]:
 
 def main(argv: list[str]) -> int:
     base = argv[1].rstrip("/") if len(argv) > 1 else "http://127.0.0.1:8000"
-    deadline = time.monotonic() + STARTUP_TIMEOUT_S
+    started = time.monotonic()
+    deadline = started + STARTUP_TIMEOUT_S
     wait_for(f"{base}/healthz", deadline)
     print(f"{base}/healthz: 200")
     wait_for(f"{base}/readyz", deadline)
-    print(f"{base}/readyz: 200")
+    ready = time.monotonic() - started
+    print(f"{base}/readyz: 200, {ready:.1f} s after the probe started (at most {READY_S:.0f} s)")
     failures = check_report(base) + check_docs(base)
+    if ready > READY_S:
+        failures.append(f"ready {ready:.1f} s after start, more than {READY_S:.0f} s")
     for failure in failures:
         print(f"FAILED: {failure}", file=sys.stderr)
     print("probe: " + ("failed" if failures else "report example and /docs ok"))

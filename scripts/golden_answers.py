@@ -5,11 +5,20 @@ Usage::
     python scripts/golden_answers.py record BASELINE.json   # before the change
     python scripts/golden_answers.py compare BASELINE.json  # after: lists what differs
 
+    python scripts/golden_answers.py record-bodies FOLDER    # the bodies themselves
+    python scripts/golden_answers.py compare-numbers FOLDER  # numbers equal to rounding
+
 Each case is one request to the app (in process, lifespan run); its status,
 content type and the SHA-256 of its body are recorded (request ids and
 SVG element ids, which change on every run, are blanked first).  ``compare`` prints
 every case that differs and exits 1 if any does.  The baseline is a
 developer's file, kept outside the repository.
+
+``compare-numbers`` is for a change allowed to move the last digits (the
+compiled kernels of issue 12): a body that is not byte-identical passes when
+its structure and text are the same and every number agrees to ``RTOL``
+relative to the scale of the list holding it (JSON, CSV cells, Arrow
+columns, SVG coordinates).
 """
 
 from __future__ import annotations
@@ -139,7 +148,8 @@ def _cases() -> list[tuple[str, str, str, dict[str, Any]]]:
     return cases
 
 
-def _answers() -> dict[str, dict[str, Any]]:
+def _answers(bodies: dict[str, bytes] | None = None) -> dict[str, dict[str, Any]]:
+    """Each case's status, content type and body hash; the bodies too into ``bodies``."""
     out: dict[str, dict[str, Any]] = {}
     with TestClient(create_app(), raise_server_exceptions=False) as client:
         deadline = time.monotonic() + 60
@@ -158,15 +168,146 @@ def _answers() -> dict[str, dict[str, Any]]:
                 "sha256": hashlib.sha256(content).hexdigest(),
                 "bytes": len(content),
             }
+            if bodies is not None:
+                bodies[name] = content
     return out
+
+
+# ---------------------------------------------------------------------------
+# Numbers equal to rounding: the kernels (issue 12) may change the last digits.
+
+RTOL = 1e-9
+"""Largest relative difference of a number accepted as rounding, against the scale of
+the list it is in (a vector, a series)."""
+ATOL = 1e-12
+"""Numbers both below this (rounding-level error statistics, 0 vs 1e-17) are equal."""
+_NUMBER = re.compile(rb"-?\d+\.?\d*(?:[eE][-+]?\d+)?")
+
+
+def _leaves(value: Any, path: str, out: list[tuple[str, Any, float]], scale: float) -> None:
+    """Every scalar of a JSON value with its path and the scale of the list holding it."""
+    if isinstance(value, dict):
+        for key in sorted(value):
+            _leaves(value[key], f"{path}.{key}", out, 0.0)
+    elif isinstance(value, list):
+        numbers = [abs(v) for v in value if isinstance(v, int | float) and not isinstance(v, bool)]
+        inner = max(numbers, default=0.0)
+        for i, item in enumerate(value):
+            _leaves(item, f"{path}[{i}]", out, max(scale, inner))
+    else:
+        out.append((path, value, scale))
+
+
+def _numbers_differ(a: Any, b: Any, scale: float) -> float | None:
+    """The relative difference of two numbers beyond rounding, else None (also for equal)."""
+    if isinstance(a, bool) or isinstance(b, bool) or not isinstance(a, int | float):
+        return None if a == b else float("inf")
+    if not isinstance(b, int | float):
+        return float("inf")
+    gap = abs(a - b)
+    if gap <= ATOL or gap <= RTOL * max(abs(a), abs(b), scale):
+        return None
+    return gap / max(abs(a), abs(b), scale)
+
+
+def _compare_json(old: Any, new: Any) -> tuple[float, list[str]]:
+    """(largest relative difference within rounding, differences beyond it)."""
+    first: list[tuple[str, Any, float]] = []
+    second: list[tuple[str, Any, float]] = []
+    _leaves(old, "", first, 0.0)
+    _leaves(new, "", second, 0.0)
+    if [p for p, _, _ in first] != [p for p, _, _ in second]:
+        return 0.0, ["the structure differs"]
+    largest, bad = 0.0, []
+    for (path, a, scale), (_, b, _) in zip(first, second, strict=True):
+        beyond = _numbers_differ(a, b, scale)
+        if beyond is not None:
+            bad.append(f"{path}: {a!r} -> {b!r}")
+        elif isinstance(a, float) and isinstance(b, float) and a != b:
+            largest = max(largest, abs(a - b) / max(abs(a), abs(b), scale, ATOL))
+    return largest, bad
+
+
+def _parsed(content: bytes, content_type: str) -> Any:
+    """The body as a JSON-like value for the numeric comparison."""
+    if "json" in content_type:
+        return json.loads(content)
+    if content_type.startswith("text/csv"):
+        rows = content.decode().splitlines()
+        return [[_cell(c) for c in row.split(",")] for row in rows]
+    if "arrow" in content_type:
+        import pyarrow as pa
+
+        table = pa.ipc.open_stream(content).read_all()
+        return {"schema": str(table.schema), "columns": table.to_pydict()}
+    if content_type.startswith("image/svg"):
+        return {
+            "text": _NUMBER.sub(b"#", content).decode(),
+            "numbers": [float(n) for n in _NUMBER.findall(content)],
+        }
+    return content.decode("latin-1")
+
+
+def _cell(text: str) -> Any:
+    try:
+        return float(text)
+    except ValueError:
+        return text
+
+
+def record_bodies(folder: Path) -> int:
+    """Write every answer's body to ``folder`` (``NAME.body``) with its metadata."""
+    bodies: dict[str, bytes] = {}
+    answers = _answers(bodies)
+    folder.mkdir(parents=True, exist_ok=True)
+    for name, content in bodies.items():
+        (folder / f"{name}.body").write_bytes(content)
+    (folder / "answers.json").write_text(json.dumps(answers, indent=1, sort_keys=True) + "\n")
+    print(f"recorded {len(bodies)} bodies in {folder}")
+    return 0
+
+
+def compare_numbers(folder: Path) -> int:
+    """Compare the answers with recorded bodies: bytes, else numbers to rounding."""
+    bodies: dict[str, bytes] = {}
+    answers = _answers(bodies)
+    baseline = json.loads((folder / "answers.json").read_text())
+    failed = 0
+    for name in sorted(set(baseline) | set(answers)):
+        old, new = baseline.get(name), answers.get(name)
+        if old is None or new is None:
+            print(f"DIFFERS {name}: only in {'the answers' if old is None else 'the baseline'}")
+            failed += 1
+            continue
+        if old == new:
+            print(f"identical {name}")
+            continue
+        if (old["status"], old["content_type"]) != (new["status"], new["content_type"]):
+            print(f"DIFFERS {name}: {old} -> {new}")
+            failed += 1
+            continue
+        content_type = new["content_type"] or ""
+        before = _parsed((folder / f"{name}.body").read_bytes(), content_type)
+        largest, bad = _compare_json(before, _parsed(bodies[name], content_type))
+        if bad:
+            failed += 1
+            print(f"DIFFERS {name}: {len(bad)} values beyond rounding, e.g. {bad[:3]}")
+        else:
+            print(f"rounding {name}: largest relative difference {largest:.1e}")
+    print(f"{len(answers) - failed} of {len(answers)} answers equal to rounding (rtol {RTOL})")
+    return 1 if failed else 0
 
 
 def main(argv: list[str]) -> int:
     """Record (``record FILE``) or compare (``compare FILE``) the answers."""
-    if len(argv) != 2 or argv[0] not in {"record", "compare"}:
+    if len(argv) != 2 or argv[0] not in {"record", "compare", "record-bodies", "compare-numbers"}:
         print(__doc__)
         return 2
     mode, path = argv
+    if mode == "record-bodies":
+        return record_bodies(Path(path))
+    if mode == "compare-numbers":
+        return compare_numbers(Path(path))
     answers = _answers()
     if mode == "record":
         Path(path).write_text(json.dumps(answers, indent=1, sort_keys=True) + "\n")
