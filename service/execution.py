@@ -35,6 +35,7 @@ from starlette.types import Receive, Scope
 
 from service.admission import Lane
 from service.cost import Cost
+from service.logger import logger
 from service.metrics import record_samples, record_worker_cache
 from service.middleware import STARTED_KEY
 from service.problems import (
@@ -42,7 +43,6 @@ from service.problems import (
     COMPUTATION_TOO_LARGE,
     SERVER_BUSY,
     ApiProblem,
-    logger,
 )
 from service.refusals import refuse
 from service.settings import Settings

@@ -16,12 +16,12 @@ from starlette.datastructures import MutableHeaders
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from service.log_format import REQUEST_ID
+from service.logger import logger
 from service.problems import (
     BODY_TOO_LARGE,
     INTERNAL,
     REQUEST_ID_KEY,
     FieldError,
-    logger,
     problem_response,
 )
 from service.settings import MULTIPART_OVERHEAD_BYTES

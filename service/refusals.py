@@ -12,7 +12,8 @@ import math
 from collections.abc import Callable, Sequence
 from typing import NoReturn
 
-from service.problems import ApiProblem, FieldError, ProblemKind, logger
+from service.logger import logger
+from service.problems import ApiProblem, FieldError, ProblemKind
 
 REFUSAL_HOOKS: list[Callable[[ProblemKind], None]] = []
 """Called with the kind of every refusal, in the process that answers it."""

@@ -3,8 +3,9 @@
 ``run_analysis`` turns the request's lists into numpy arrays and trajectories
 (compiled expressions, or fits of sampled data) and calls
 :func:`core.analysis.analyze`; it does no maths of its own.  Figures and
-uploads reuse it, so it owns the mapping of core errors to field-level
-problems (``mav.position[1]``, ``mav.samples.t[9]``, ``mav_file``, ``time``).
+uploads reuse it, so it names the request field each core error concerns
+(``mav.position[1]``, ``mav.samples.t[9]``, ``mav_file``, ``time``); the problem
+type is the table's (:mod:`service.errors.table`).
 
 Rules for data input (documented in the schema and the README):
 
@@ -29,13 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from core.analysis import analyze
-from core.errors import (
-    DataError,
-    ExpressionError,
-    ExpressionTooComplexError,
-    GridError,
-    NoUsableSampleError,
-)
+from core.errors import DataError, ExpressionError, GridError, NoUsableSampleError
 from core.examples import REPORT_SAMPLES, REPORT_TIME_START, REPORT_TIME_STOP
 from core.expression_trajectory import compile_trajectory
 from core.expressions import ExpressionLimits, check_parameters
@@ -50,20 +45,10 @@ from core.fitting import (
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
 from core.uncertainty import band_warnings, propagate
-from service.problems import (
-    COMPUTATION_TOO_LARGE,
-    INVALID_DATA,
-    INVALID_EXPRESSION,
-    INVALID_TIME_GRID,
-    NO_USABLE_SAMPLE,
-    NON_FINITE_RESULT,
-    VALIDATION,
-    ApiProblem,
-    FieldError,
-    expression_problem,
-    summarize,
-)
-from service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange, TimeValues
+from service.errors.problem import ApiProblem, FieldError
+from service.errors.table import core_problem, expression_issue
+from service.limits import MAX_UNCERTAINTY_SAMPLES, check_limits
+from service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange
 from service.settings import Settings
 
 _BODY_FIELDS = {"mothership": "mothership", "mav_relative": "mav", "mav": "mav"}
@@ -129,8 +114,7 @@ def run_analysis(
     try:
         check_parameters(request.parameters)
     except ExpressionError as exc:
-        issue = FieldError("parameters", exc.message)
-        raise ApiProblem(INVALID_EXPRESSION, summarize([issue]), [issue]) from exc
+        raise core_problem(exc, [FieldError("parameters", exc.message)]) from exc
     fits = fit_bodies(request, settings)
     limits = ExpressionLimits(max_length=settings.max_expression_length)
     mothership: Trajectory = (
@@ -145,8 +129,7 @@ def run_analysis(
     try:
         result = analyze(mothership, mav, times)
     except GridError as exc:
-        issue = FieldError("time", str(exc))
-        raise ApiProblem(INVALID_TIME_GRID, summarize([issue]), [issue]) from exc
+        raise core_problem(exc, [FieldError("time", str(exc))]) from exc
     except NoUsableSampleError as exc:
         raise _no_usable_problem(exc, request) from exc
     run = _with_fits(result, fits, times)
@@ -190,7 +173,8 @@ def _fit(body: BodyInput, name: str, settings: Settings) -> FittedTrajectory:
         samples = body.samples.to_samples(settings.max_data_rows)
     except DataError as exc:
         field_name = f"{where}.{exc.entry}" if exc.entry and source is None else where
-        raise _data_problem(FieldError(field_name, exc.message, exc.column, exc.line)) from exc
+        issue = FieldError(field_name, exc.message, exc.column, exc.line)
+        raise core_problem(exc, [issue]) from exc
     options = body.fit or FitOptions()
     try:
         if options.method == "spline":
@@ -201,11 +185,7 @@ def _fit(body: BodyInput, name: str, settings: Settings) -> FittedTrajectory:
         column = None
         if exc.component is not None and source is not None:
             column = exc.component + 2
-        raise _data_problem(FieldError(where, exc.message, column)) from exc
-
-
-def _data_problem(issue: FieldError) -> ApiProblem:
-    return ApiProblem(INVALID_DATA, summarize([issue]), [issue])
+        raise core_problem(exc, [FieldError(where, exc.message, column)]) from exc
 
 
 def _with_fits(
@@ -226,88 +206,6 @@ def _with_fits(
         consistency = dataclasses.replace(consistency, warnings=[*consistency.warnings, *extra])
     parts = {f.name: getattr(result, f.name) for f in dataclasses.fields(AnalysisResult)}
     return RunResult(**{**parts, "consistency": consistency}, fits=dict(fits))
-
-
-def check_limits(request: AnalysisRequest, settings: Settings) -> None:
-    """422 before any allocation when the request asks for more than ``settings`` allow."""
-    issues: list[FieldError] = []
-    grid = request.time
-    default_samples, default_source = _default_grid_size(request)
-    if grid is None and default_samples > settings.max_samples:
-        issues.append(
-            FieldError(
-                "time",
-                f"Left out, the grid is {default_source} with {default_samples} samples; "
-                f"at most {settings.max_samples} are allowed",
-            )
-        )
-    if isinstance(grid, TimeRange) and grid.samples > settings.max_samples:
-        issues.append(
-            FieldError(
-                "time.samples", f"At most {settings.max_samples} samples; got {grid.samples}"
-            )
-        )
-    if isinstance(grid, TimeValues) and len(grid.values) > settings.max_samples:
-        issues.append(
-            FieldError(
-                "time.values", f"At most {settings.max_samples} samples; got {len(grid.values)}"
-            )
-        )
-    for name, body in (("mothership", request.mothership), ("mav", request.mav)):
-        for index, text in enumerate(body.position or ()):
-            if len(text) > settings.max_expression_length:
-                issues.append(
-                    FieldError(
-                        f"{name}.position[{index}]",
-                        f"At most {settings.max_expression_length} characters; got {len(text)}",
-                    )
-                )
-        if body.samples is not None and body.samples.source is None:
-            for part in ("t", "position"):
-                rows = len(getattr(body.samples, part))
-                if rows > settings.max_data_rows:
-                    issues.append(
-                        FieldError(
-                            f"{name}.samples.{part}",
-                            f"At most {settings.max_data_rows} samples "
-                            f"(the limit UNSTEADY_FRAMES_MAX_DATA_ROWS); got {rows}",
-                        )
-                    )
-    wants_bands = "uncertainty" in (request.include or ())
-    if wants_bands and grid_size(request, default_samples) > MAX_UNCERTAINTY_SAMPLES:
-        issues.append(
-            FieldError(
-                "include",
-                f"uncertainty is limited to grids of {MAX_UNCERTAINTY_SAMPLES} samples (it "
-                f"re-runs the analysis once per direction of the fits' noise, 12 to 27 times); "
-                f"this grid has {grid_size(request, default_samples)}",
-            )
-        )
-    if issues:
-        raise ApiProblem(VALIDATION, summarize(issues), issues)
-
-
-MAX_UNCERTAINTY_SAMPLES = 10_000
-"""Largest grid for which ``include: ["uncertainty"]`` is computed (about 2 s of CPU)."""
-
-
-def grid_size(request: AnalysisRequest, default_samples: int) -> int:
-    """Samples of the request's grid (``default_samples`` when ``time`` is left out)."""
-    grid = request.time
-    if isinstance(grid, TimeRange):
-        return grid.samples
-    if isinstance(grid, TimeValues):
-        return len(grid.values)
-    return default_samples
-
-
-def _default_grid_size(request: AnalysisRequest) -> tuple[int, str]:
-    """Samples of the grid used when ``time`` is left out, and what it is."""
-    for name in ("mav", "mothership"):
-        samples = getattr(request, name).samples
-        if samples is not None:
-            return len(samples.t), f"the {name} data's times"
-    return REPORT_SAMPLES, "the report's grid"
 
 
 def time_grid(
@@ -337,11 +235,8 @@ def _trajectory(
     assert body.position is not None  # the schema gives exactly one of position and samples
     try:
         return compile_trajectory(body.position, request.parameters, limits=limits)
-    except ExpressionTooComplexError as exc:
-        problem = expression_problem(exc, f"{name}.position")
-        raise ApiProblem(COMPUTATION_TOO_LARGE, problem.detail, problem.errors) from exc
-    except ExpressionError as exc:
-        raise expression_problem(exc, f"{name}.position") from exc
+    except ExpressionError as exc:  # ExpressionTooComplexError too: the table tells them apart
+        raise core_problem(exc, [expression_issue(exc, f"{name}.position")]) from exc
 
 
 def _source_field(request: AnalysisRequest, name: str) -> str:
@@ -363,20 +258,7 @@ def _no_usable_problem(error: NoUsableSampleError, request: AnalysisRequest) -> 
     issues = [_reason_issue(reason, request) for reason in error.reasons] or [
         FieldError(_source_field(request, "mothership"), str(error))
     ]
-    overflow = bool(error.reasons) and all(
-        reason.endswith(": not_finite") for reason in error.reasons
-    )
-    if not overflow:
-        return ApiProblem(NO_USABLE_SAMPLE, str(error), issues)
-    fields = ", ".join(dict.fromkeys(issue.field for issue in issues))
-    detail = (
-        f"{fields}: not finite at any sample of the grid (the expressions overflow a double, "
-        "about 1.8e308, divide by zero or leave a function's domain, like log of a negative "
-        "number); rescale them or choose another grid."
-    )
-    message = "not finite at any sample (overflow, division by zero or outside a domain)"
-    issues = [FieldError(issue.field, message) for issue in issues]
-    return ApiProblem(NON_FINITE_RESULT, detail, issues)
+    return core_problem(error, issues)
 
 
 def _reason_issue(reason: str, request: AnalysisRequest) -> FieldError:

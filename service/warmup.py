@@ -12,7 +12,7 @@ from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from core.examples import REPORT_SAMPLES
-from service.problems import logger
+from service.logger import logger
 from service.runner import run_analysis
 from service.schemas import REPORT_EXAMPLE, AnalysisRequest
 from service.settings import Settings

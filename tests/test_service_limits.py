@@ -10,7 +10,8 @@ import pytest
 from fastapi.testclient import TestClient
 
 from service.app import create_app
-from service.schemas import MAX_PARAMETERS, REPORT_EXAMPLE
+from service.limits import MAX_PARAMETERS
+from service.schemas import REPORT_EXAMPLE
 from service.settings import Settings
 
 

@@ -15,15 +15,16 @@ from service.compute import analysis_bytes, analysis_to_file
 from service.cost import analysis_cost
 from service.csv_output import CSV_CONTENT_TYPE
 from service.dependencies import app_settings, require_json_body, response_media_type
-from service.execution import discard, executor_of, run_governed, spooled_response
-from service.json_body import StrictJsonRoute
-from service.negotiation import ARROW_MEDIA_TYPE, CSV_MEDIA_TYPE, JSON_MEDIA_TYPE
-from service.problem_examples import (
+from service.errors.examples import (
     ANALYSIS_422,
     OVERLOAD_503,
     OVERLOAD_DESCRIPTION,
     problem_responses,
 )
+from service.execution import discard, executor_of, run_governed, spooled_response
+from service.json_body import StrictJsonRoute
+from service.limits import check_limits
+from service.negotiation import ARROW_MEDIA_TYPE, CSV_MEDIA_TYPE, JSON_MEDIA_TYPE
 from service.problems import (
     BODY_TOO_LARGE,
     FILE_TOO_LARGE,
@@ -33,7 +34,6 @@ from service.problems import (
     UNSUPPORTED_MEDIA_TYPE,
 )
 from service.responses import AnalysisResponse
-from service.runner import check_limits
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.serialize import JSONBytesResponse
 from service.settings import Settings

@@ -24,12 +24,12 @@ from service.execution import run_governed
 from service.figures import FigureFormat
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH
 from service.json_body import StrictJsonRoute
+from service.limits import check_limits
 from service.routes.analyses import RESPONSES as ANALYSIS_RESPONSES
 from service.routes.analyses import UPLOAD_RESPONSES as ANALYSIS_UPLOAD_RESPONSES
 from service.routes.figures import RESPONSES as FIGURE_RESPONSES
 from service.routes.figures import UPLOAD_RESPONSES as FIGURE_UPLOAD_RESPONSES
 from service.routes.figures import HeightQuery, WidthQuery, figure_format, figure_response
-from service.runner import check_limits
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.serialize import JSONBytesResponse
 from service.settings import Settings

@@ -22,6 +22,12 @@ from service.compute import (  # noqa: F401 - BANDED_FIGURES, needs_data_problem
 )
 from service.cost import analysis_cost
 from service.dependencies import app_settings, require_json_body
+from service.errors.examples import (
+    ANALYSIS_422,
+    OVERLOAD_503,
+    OVERLOAD_DESCRIPTION,
+    problem_responses,
+)
 from service.execution import run_governed
 from service.figures import (
     FIGURE_NAMES,
@@ -33,13 +39,8 @@ from service.figures import (
 )
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH, FIGURE_DESCRIPTIONS
 from service.json_body import StrictJsonRoute
+from service.limits import check_limits
 from service.negotiation import choose_media_type
-from service.problem_examples import (
-    ANALYSIS_422,
-    OVERLOAD_503,
-    OVERLOAD_DESCRIPTION,
-    problem_responses,
-)
 from service.problems import (
     BODY_TOO_LARGE,
     FIGURE_NEEDS_DATA,
@@ -51,7 +52,6 @@ from service.problems import (
     ApiProblem,
     FieldError,
 )
-from service.runner import check_limits
 from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 from service.settings import Settings
 from service.uploads import UPLOAD_REQUEST_BODY, upload_request

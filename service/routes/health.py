@@ -6,7 +6,7 @@ from typing import Annotated
 
 from fastapi import APIRouter, Depends, Request
 
-from service.problem_examples import problem_responses
+from service.errors.examples import problem_responses
 from service.problems import NOT_READY, ApiProblem
 from service.responses import Health, Readiness
 from service.warmup import WarmUp

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Any
 
-from service.problems import (
+from service.errors.catalogue import (
     COMPUTATION_TIMEOUT,
     COMPUTATION_TOO_LARGE,
     INVALID_DATA,
@@ -20,14 +20,13 @@ from service.problems import (
     INVALID_TIME_GRID,
     NO_USABLE_SAMPLE,
     NON_FINITE_RESULT,
-    PROBLEM_MEDIA_TYPE,
     SERVER_BUSY,
     UNPROCESSABLE,
     VALIDATION,
-    FieldError,
     ProblemKind,
-    summarize,
 )
+from service.errors.problem import FieldError, summarize
+from service.errors.response import PROBLEM_MEDIA_TYPE
 from service.responses import Problem
 
 EXAMPLE_REQUEST_ID = "3f0c5a1e9b2d4c7a8e6f1b0d2c4a6e8f"

@@ -2,14 +2,16 @@
 
 The configurable limits (samples, expression length, data rows) come from the
 process's environment when this module is imported, so the OpenAPI document shows the
-limits in force; :func:`service.runner.run_analysis` checks them again against
-the app's own :class:`~service.settings.Settings`.  Response models, declared
+limits in force; :func:`service.limits.check_limits` checks them again against
+the app's own :class:`~service.settings.Settings`.  The union tags (``TimeRange``,
+``DegreeAuto``, ...) are left out of error paths by
+:data:`service.errors.validation.UNION_TAGS`.  Response models, declared
 for the docs only, are in :mod:`service.responses`.
 """
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import (
     BaseModel,
@@ -27,17 +29,11 @@ from pydantic import (
 from pydantic_core import PydanticCustomError
 
 from core.columnar import Samples, validate_samples
-from core.examples import (
-    REPORT_MAV,
-    REPORT_MOTHERSHIP,
-    REPORT_SAMPLES,
-    REPORT_TIME_START,
-    REPORT_TIME_STOP,
-)
+from core.examples import REPORT_SAMPLES
+from service.limits import MAX_PARAMETERS, MAX_POLYNOMIAL_DEGREE
 from service.settings import get_settings
 
 _LIMITS = get_settings()
-MAX_PARAMETERS = 32
 
 FiniteFloat = Annotated[float, Strict(), Field(allow_inf_nan=False)]
 """A JSON number (an integer is fine), finite; never a boolean or a numeric string."""
@@ -73,9 +69,6 @@ DATA_GROUPS: tuple[Group, ...] = ("fit",)
 """Groups present only when a body is given as samples; they come after GROUPS."""
 ON_REQUEST_GROUPS: tuple[Group, ...] = ("uncertainty",)
 """Groups returned only when ``include`` names them (they cost more than the analysis)."""
-
-MAX_POLYNOMIAL_DEGREE = 20
-"""Highest polynomial degree a fit may ask for (``degree`` and ``max_degree``)."""
 
 PolynomialDegree = Annotated[int, Strict(), Field(ge=0, le=MAX_POLYNOMIAL_DEGREE)]
 
@@ -342,6 +335,8 @@ class TimeRange(BaseModel):
     """``samples`` equally spaced times from ``start`` to ``stop``, both included."""
 
     model_config = ConfigDict(extra="forbid")
+    count_field: ClassVar[str] = "samples"
+    """The field that sets the number of times (error paths name it)."""
 
     start: FiniteFloat = Field(description="First time (time units).")
     stop: FiniteFloat = Field(description="Last time (time units); greater than start.")
@@ -363,11 +358,18 @@ class TimeRange(BaseModel):
             )
         return stop
 
+    @property
+    def sample_count(self) -> int:
+        """Return the number of times of the grid."""
+        return self.samples
+
 
 class TimeValues(BaseModel):
     """Explicit sample times, strictly increasing."""
 
     model_config = ConfigDict(extra="forbid")
+    count_field: ClassVar[str] = "values"
+    """The field that sets the number of times (error paths name it)."""
 
     values: list[FiniteFloat] = Field(
         min_length=1,
@@ -378,38 +380,17 @@ class TimeValues(BaseModel):
         ),
     )
 
+    @property
+    def sample_count(self) -> int:
+        """Return the number of times of the grid."""
+        return len(self.values)
+
 
 def _time_kind(value: Any) -> str:
     if isinstance(value, TimeValues) or (isinstance(value, dict) and "values" in value):
         return "TimeValues"
     return "TimeRange"
 
-
-UNION_TAGS = frozenset(
-    {
-        "TimeRange",
-        "TimeValues",
-        "DegreeList",
-        "DegreeNumber",
-        "DegreeAuto",
-        "SmoothingValue",
-        "SmoothingAuto",
-    }
-)
-"""Tags of the discriminated unions; left out of error field paths."""
-
-LIMIT_SETTINGS: dict[tuple[str, str], str] = {
-    ("samples", "less_than_equal"): "UNSTEADY_FRAMES_MAX_SAMPLES",
-    ("values", "too_long"): "UNSTEADY_FRAMES_MAX_SAMPLES",
-    ("position", "string_too_long"): "UNSTEADY_FRAMES_MAX_EXPRESSION_LENGTH",
-    ("samples.t", "too_long"): "UNSTEADY_FRAMES_MAX_DATA_ROWS",
-    ("samples.position", "too_long"): "UNSTEADY_FRAMES_MAX_DATA_ROWS",
-}
-"""(field name, pydantic error type) of a configurable limit -> its variable.
-
-The name is the field's own, or, for an error on the field itself (not on
-one of its items), its parent's and its own joined by a dot where the own
-name alone is ambiguous (``samples.position``)."""
 
 TimeGrid = Annotated[
     Annotated[TimeRange, Tag("TimeRange")] | Annotated[TimeValues, Tag("TimeValues")],
@@ -461,34 +442,3 @@ class AnalysisRequest(BaseModel):
             "none is named), propagated linearly from the fits' noise."
         ),
     )
-
-
-REPORT_EXAMPLE: dict[str, Any] = {
-    "mothership": {"position": list(REPORT_MOTHERSHIP)},
-    "mav": {"position": list(REPORT_MAV)},
-    "parameters": {},
-    "time": {"start": REPORT_TIME_START, "stop": REPORT_TIME_STOP, "samples": REPORT_SAMPLES},
-}
-"""The report's example as a request body (``GET /v1/examples/report``)."""
-
-HELIX_EXAMPLE: dict[str, Any] = {
-    "mothership": {"position": ["a*cos(t)", "a*sin(t)", "b*t"]},
-    "mav": {"position": ["0", "1", "0"]},
-    "parameters": {"a": 3.0, "b": 4.0},
-    "time": {"start": 0.0, "stop": 6.283185307179586, "samples": 9},
-    "include": ["mothership", "consistency"],
-}
-"""A helix (curvature a/(a^2+b^2), torsion b/(a^2+b^2), speed sqrt(a^2+b^2))."""
-
-ANALYSIS_EXAMPLES: dict[str, dict[str, Any]] = {
-    "report": {
-        "summary": "The report's example",
-        "description": "R = (t cos t, t sin 2t, t), rbar = (cos t, sin 2t, cos 2t), 100 samples.",
-        "value": REPORT_EXAMPLE,
-    },
-    "helix": {
-        "summary": "A helix with parameters",
-        "description": "Closed form: curvature 3/25, torsion 4/25, speed 5; two groups only.",
-        "value": HELIX_EXAMPLE,
-    },
-}

@@ -1,0 +1,119 @@
+"""Every limit of one request: the numbers, the variables that set them, and the checks.
+
+The configurable numbers are fields of :class:`~service.settings.Settings`
+(each one the variable ``UNSTEADY_FRAMES_<NAME>``); the fixed ones are the
+constants below.  The request schema (:mod:`service.schemas.requests`) puts
+them in its types, from the environment at import time, so that the OpenAPI
+document shows the limits in force; :func:`check_limits` checks them again
+against the app's own settings (an app built in code may have others)
+before anything is allocated.  What a request will cost (memory, fit work)
+is :mod:`service.cost`; the body size, a middleware's
+(:class:`service.middleware.BodySizeLimitMiddleware`).
+
+This module imports no request model at run time: the models import it.
+"""
+
+from __future__ import annotations
+
+from typing import TYPE_CHECKING
+
+from core.examples import REPORT_SAMPLES
+from service.errors.catalogue import VALIDATION
+from service.errors.problem import FieldError, field_problem
+from service.settings import Settings
+
+if TYPE_CHECKING:
+    from service.schemas.requests import AnalysisRequest
+
+MAX_PARAMETERS = 32
+"""Most named parameters one request may give."""
+MAX_POLYNOMIAL_DEGREE = 20
+"""Highest polynomial degree a fit may ask for (``degree`` and ``max_degree``)."""
+MAX_UNCERTAINTY_SAMPLES = 10_000
+"""Largest grid for which ``include: ["uncertainty"]`` is computed (about 2 s of CPU)."""
+
+LIMIT_SETTINGS: dict[tuple[str, str], str] = {
+    ("samples", "less_than_equal"): "UNSTEADY_FRAMES_MAX_SAMPLES",
+    ("values", "too_long"): "UNSTEADY_FRAMES_MAX_SAMPLES",
+    ("position", "string_too_long"): "UNSTEADY_FRAMES_MAX_EXPRESSION_LENGTH",
+    ("samples.t", "too_long"): "UNSTEADY_FRAMES_MAX_DATA_ROWS",
+    ("samples.position", "too_long"): "UNSTEADY_FRAMES_MAX_DATA_ROWS",
+}
+"""(field name, pydantic error type) of a configurable limit -> its variable.
+
+The name is the field's own, or, for an error on the field itself (not on
+one of its items), its parent's and its own joined by a dot where the own
+name alone is ambiguous (``samples.position``)."""
+
+
+def check_limits(request: AnalysisRequest, settings: Settings) -> None:
+    """Refuse (422 ``validation-error``) a request over ``settings``' limits.
+
+    Checked before any allocation: the grid's samples (given, or those of the
+    grid used when ``time`` is left out), each expression's length, the rows
+    of samples given inline, and the grid of an ``uncertainty`` request.
+
+    Raises
+    ------
+    ApiProblem
+        Naming every field over its limit.
+    """
+    issues: list[FieldError] = []
+    grid = request.time
+    default_samples, default_source = _default_grid_size(request)
+    if grid is None and default_samples > settings.max_samples:
+        issues.append(
+            FieldError(
+                "time",
+                f"Left out, the grid is {default_source} with {default_samples} samples; "
+                f"at most {settings.max_samples} are allowed",
+            )
+        )
+    if grid is not None and grid.sample_count > settings.max_samples:
+        issues.append(
+            FieldError(
+                f"time.{grid.count_field}",
+                f"At most {settings.max_samples} samples; got {grid.sample_count}",
+            )
+        )
+    for name, body in (("mothership", request.mothership), ("mav", request.mav)):
+        for index, text in enumerate(body.position or ()):
+            if len(text) > settings.max_expression_length:
+                issues.append(
+                    FieldError(
+                        f"{name}.position[{index}]",
+                        f"At most {settings.max_expression_length} characters; got {len(text)}",
+                    )
+                )
+        if body.samples is not None and body.samples.source is None:
+            for part in ("t", "position"):
+                rows = len(getattr(body.samples, part))
+                if rows > settings.max_data_rows:
+                    issues.append(
+                        FieldError(
+                            f"{name}.samples.{part}",
+                            f"At most {settings.max_data_rows} samples "
+                            f"(the limit UNSTEADY_FRAMES_MAX_DATA_ROWS); got {rows}",
+                        )
+                    )
+    samples = default_samples if grid is None else grid.sample_count
+    if "uncertainty" in (request.include or ()) and samples > MAX_UNCERTAINTY_SAMPLES:
+        issues.append(
+            FieldError(
+                "include",
+                f"uncertainty is limited to grids of {MAX_UNCERTAINTY_SAMPLES} samples (it "
+                f"re-runs the analysis once per direction of the fits' noise, 12 to 27 times); "
+                f"this grid has {samples}",
+            )
+        )
+    if issues:
+        raise field_problem(VALIDATION, issues)
+
+
+def _default_grid_size(request: AnalysisRequest) -> tuple[int, str]:
+    """Return the samples of the grid used when ``time`` is left out, and what it is."""
+    for name in ("mav", "mothership"):
+        samples = getattr(request, name).samples
+        if samples is not None:
+            return len(samples.t), f"the {name} data's times"
+    return REPORT_SAMPLES, "the report's grid"

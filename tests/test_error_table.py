@@ -1,0 +1,77 @@
+"""The one table from core errors to problem types (service.errors.table)."""
+
+from __future__ import annotations
+
+import inspect
+
+import pytest
+
+import core.errors
+from core.errors import (
+    DataError,
+    ExpressionError,
+    ExpressionTooComplexError,
+    GridError,
+    NoUsableSampleError,
+    UnsteadyFramesError,
+)
+from service.errors.catalogue import (
+    COMPUTATION_TOO_LARGE,
+    INVALID_DATA,
+    INVALID_EXPRESSION,
+    INVALID_TIME_GRID,
+    NO_USABLE_SAMPLE,
+    NON_FINITE_RESULT,
+    PROBLEM_KINDS,
+    UNPROCESSABLE,
+)
+from service.errors.problem import FieldError
+from service.errors.table import CORE_ERROR_KINDS, core_problem, problem_kind
+
+
+def test_every_core_error_class_has_its_own_row() -> None:
+    classes = {
+        cls
+        for _, cls in inspect.getmembers(core.errors, inspect.isclass)
+        if issubclass(cls, UnsteadyFramesError)
+    }
+    rows = [cls for cls, _ in CORE_ERROR_KINDS]
+    assert set(rows) == classes
+    assert len(rows) == len(set(rows))
+    assert all(kind in PROBLEM_KINDS for _, kind in CORE_ERROR_KINDS)
+
+
+@pytest.mark.parametrize(
+    ("error", "kind"),
+    [
+        (ExpressionTooComplexError("derivatives too large", component=1), COMPUTATION_TOO_LARGE),
+        (ExpressionError("unknown function 'sinn'", component=1, offset=0), INVALID_EXPRESSION),
+        (GridError("times must be strictly increasing"), INVALID_TIME_GRID),
+        (DataError("expected a number, got 'abc'", line=7, column=3), INVALID_DATA),
+        (NoUsableSampleError("no usable sample", ["mothership: zero_speed"]), NO_USABLE_SAMPLE),
+        (NoUsableSampleError("no usable sample", ["mav: not_finite"]), NON_FINITE_RESULT),
+        (UnsteadyFramesError("something else"), UNPROCESSABLE),
+    ],
+)
+def test_the_same_kind_with_and_without_field_context(
+    error: UnsteadyFramesError, kind: object
+) -> None:
+    assert problem_kind(error) is kind
+    assert core_problem(error).kind is kind
+    assert core_problem(error, [FieldError("mav.position[1]", "why")]).kind is kind
+
+
+def test_an_expression_problem_names_the_component_and_column() -> None:
+    problem = core_problem(ExpressionError("unknown function 'sinn'", component=1, offset=0))
+    assert [error.as_json() for error in problem.errors] == [
+        {"field": "position[1]", "column": 1, "message": "unknown function 'sinn'"}
+    ]
+    assert problem.detail == "position[1]: unknown function 'sinn' (column 1)"
+
+
+def test_a_grid_never_finite_names_every_field_once() -> None:
+    error = NoUsableSampleError("no usable sample", ["mothership: not_finite", "mav: not_finite"])
+    fields = [FieldError("mothership.position", "a"), FieldError("mav.position", "b")]
+    problem = core_problem(error, fields)
+    assert problem.detail.startswith("mothership.position, mav.position: not finite at any")
+    assert [issue.field for issue in problem.errors] == ["mothership.position", "mav.position"]
