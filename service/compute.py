@@ -25,6 +25,7 @@ from service.settings import Settings
 
 if TYPE_CHECKING:
     from service.errata_runner import DataReading
+    from service.figures.render import FigureFormat, FigureName
 
 BANDED_FIGURES = frozenset({"kinematics", "comparison"})
 """Figures drawn with the uncertainty bands of fitted bodies (``fit`` draws its own)."""
@@ -89,7 +90,12 @@ def needs_data_problem(name: str) -> ApiProblem:
 
 
 def figure_image(
-    name: str, request: AnalysisRequest, settings: Settings, fmt: str, width: int, height: int
+    name: FigureName,
+    request: AnalysisRequest,
+    settings: Settings,
+    fmt: FigureFormat,
+    width: int,
+    height: int,
 ) -> bytes:
     """The figure ``name`` of the analysis of ``request``, encoded as ``fmt`` (png or svg)."""
     from service.figures import render_figure  # matplotlib: loaded where figures are drawn

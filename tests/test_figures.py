@@ -36,9 +36,6 @@ from core.fitting import FittedTrajectory, fit_polynomial
 from core.result import AnalysisResult
 from service.figures import (
     FIGURE_NAMES,
-    FigureInputError,
-    FigureOptionError,
-    UnknownFigureError,
     comparison,
     kinematics,
     render_figure,
@@ -184,32 +181,6 @@ def test_pyplot_is_never_imported() -> None:
         "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'"
     )
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)
-
-
-def test_unknown_name_is_rejected_naming_the_figures(report: AnalysisResult) -> None:
-    with pytest.raises(UnknownFigureError, match="expected one of frames, kinematics"):
-        render_figure("orbit", report)
-
-
-@pytest.mark.parametrize(
-    ("options", "message"),
-    [
-        ({"fmt": "gif"}, "Expected format 'png' or 'svg'; got 'gif'"),
-        ({"width": 199}, "width to be a whole number of pixels from 200 to 4000; got 199"),
-        ({"height": 3001}, "height to be a whole number of pixels from 150 to 3000; got 3001"),
-        ({"width": 640.5}, "got 640.5"),
-    ],
-)
-def test_bad_format_and_sizes_are_rejected(
-    report: AnalysisResult, options: dict[str, object], message: str
-) -> None:
-    with pytest.raises(FigureOptionError, match=message):
-        render_figure("frames", report, **options)  # type: ignore[arg-type]
-
-
-def test_fit_without_data_is_rejected(report: AnalysisResult) -> None:
-    with pytest.raises(FigureInputError, match="needs data input"):
-        render_figure("fit", report)
 
 
 def test_undefined_samples_are_gaps_not_zeros(degenerate: AnalysisResult) -> None:

@@ -43,30 +43,6 @@ DEFAULT_WIDTH = 1200
 DEFAULT_HEIGHT = 800
 
 
-class FigureError(ValueError):
-    """A figure request that cannot be drawn; ``message`` says why, for a person."""
-
-    def __init__(self, message: str) -> None:
-        self.message = message
-        super().__init__(message)
-
-
-class UnknownFigureError(FigureError):
-    """The figure name is not one of :data:`FIGURE_NAMES`."""
-
-
-class FigureOptionError(FigureError):
-    """Format or size out of range; ``parameter`` names the offending option."""
-
-    def __init__(self, message: str, *, parameter: str) -> None:
-        self.parameter = parameter
-        super().__init__(message)
-
-
-class FigureInputError(FigureError):
-    """The figure needs an input the request did not give (``fit`` without data)."""
-
-
 _DRAW: dict[str, Callable[[Figure, AnalysisResult, AnalysisResult | None], None]] = {
     "frames": frames.draw,
     "kinematics": kinematics.draw,
@@ -75,41 +51,12 @@ _DRAW: dict[str, Callable[[Figure, AnalysisResult, AnalysisResult | None], None]
 }
 
 
-def check_figure_request(name: str, fmt: str, width: int, height: int) -> None:
-    """Validate a figure request before any work is done.
-
-    Raises
-    ------
-    UnknownFigureError
-        ``name`` is not in :data:`FIGURE_NAMES` (the message lists them).
-    FigureOptionError
-        ``fmt`` is not ``"png"`` or ``"svg"``, or a size is outside
-        :data:`WIDTH_RANGE` / :data:`HEIGHT_RANGE`.
-    """
-    if name not in FIGURE_NAMES:
-        raise UnknownFigureError(
-            f"Unknown figure {name!r}; expected one of {', '.join(FIGURE_NAMES)}."
-        )
-    if fmt not in FORMATS:
-        raise FigureOptionError(f"Expected format 'png' or 'svg'; got {fmt!r}.", parameter="format")
-    for parameter, value, (low, high) in (
-        ("width", width, WIDTH_RANGE),
-        ("height", height, HEIGHT_RANGE),
-    ):
-        if isinstance(value, bool) or not isinstance(value, int) or not low <= value <= high:
-            raise FigureOptionError(
-                f"Expected {parameter} to be a whole number of pixels from {low} to {high}; "
-                f"got {value!r}.",
-                parameter=parameter,
-            )
-
-
 def render_figure(
-    name: str,
+    name: FigureName,
     result: AnalysisResult | None,
     *,
     fit: fit_figure.FitInput | FittedTrajectory | Sequence[fit_figure.FitInput] | None = None,
-    fmt: str = "png",
+    fmt: FigureFormat = "png",
     width: int = DEFAULT_WIDTH,
     height: int = DEFAULT_HEIGHT,
     samples: AnalysisResult | None = None,
@@ -139,35 +86,21 @@ def render_figure(
     bytes
         The PNG or SVG document (media type ``FORMATS[fmt]``).
 
-    Raises
-    ------
-    UnknownFigureError, FigureOptionError
-        See :func:`check_figure_request`.
-    FigureInputError
-        ``fit`` without ``fit`` data, or another figure without ``result``.
+    Notes
+    -----
+    The arguments are checked before any work by the callers: the route's
+    types (``POST /v1/figures/{name}``: name, format and size, 422), the
+    command line's choices, and :func:`service.compute.figure_image` (``fit``
+    of an analysis without data: 422 ``figure-needs-data``).
     """
-    check_figure_request(name, fmt, width, height)
+    fig = style.new_figure(width, height)
     if name == "fit":
-        if fit is None or (isinstance(fit, Sequence) and not fit):
-            raise FigureInputError(
-                "The 'fit' figure needs data input (samples fitted to a trajectory); "
-                "this request has expressions only."
-            )
-        fig = style.new_figure(width, height)
+        assert fit is not None, "the 'fit' figure draws fitted data"
         fit_figure.draw(fig, fit)
     else:
-        if result is None:
-            raise FigureInputError(f"The {name!r} figure needs an analysis result.")
-        fig = style.new_figure(width, height)
+        assert result is not None, f"the {name!r} figure draws an analysis"
         _DRAW[name](fig, result, samples)
     return style.save(fig, fmt, width, height)
-
-
-def media_type(fmt: str) -> str:
-    """The media type of ``fmt`` (``"image/png"`` or ``"image/svg+xml"``)."""
-    if fmt not in FORMATS:
-        raise FigureOptionError(f"Expected format 'png' or 'svg'; got {fmt!r}.", parameter="format")
-    return FORMATS[fmt]
 
 
 __all__ = [
@@ -176,15 +109,9 @@ __all__ = [
     "FIGURE_DESCRIPTIONS",
     "FIGURE_NAMES",
     "FORMATS",
-    "FigureFormat",
-    "FigureName",
     "HEIGHT_RANGE",
     "WIDTH_RANGE",
-    "FigureError",
-    "FigureInputError",
-    "FigureOptionError",
-    "UnknownFigureError",
-    "check_figure_request",
-    "media_type",
+    "FigureFormat",
+    "FigureName",
     "render_figure",
 ]
