@@ -16,6 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from core.examples import REPORT_SAMPLES
+from service.limits import MAX_FIT_WORK
 from service.problems import COMPUTATION_TOO_LARGE, FieldError
 from service.refusals import refuse
 from service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange, TimeValues
@@ -38,8 +39,6 @@ SPOOL_BLOCK_BYTES = 10 * MB
 """Most a spooled answer holds at once (a block of rows of one series and its text)."""
 HEAVY_SAMPLES = 10_000
 """More grid samples or data rows than this make a request heavy."""
-MAX_FIT_WORK = 2_000_000_000
-"""Largest fit work (rows x candidates x basis size x 3 components, ~1 ns each)."""
 
 
 @dataclass(frozen=True)

@@ -6,9 +6,14 @@ constants below.  The request schema (:mod:`service.schemas.requests`) puts
 them in its types, from the environment at import time, so that the OpenAPI
 document shows the limits in force; :func:`check_limits` checks them again
 against the app's own settings (an app built in code may have others)
-before anything is allocated.  What a request will cost (memory, fit work)
-is :mod:`service.cost`; the body size, a middleware's
-(:class:`service.middleware.BodySizeLimitMiddleware`).
+before anything is allocated.  What a request will cost (memory against
+``UNSTEADY_FRAMES_MAX_REQUEST_MEMORY_MB``, fit work against
+:data:`MAX_FIT_WORK`) is estimated and refused by :mod:`service.cost`; the
+body size of an HTTP request, as it streams in, by
+:class:`service.middleware.BodySizeLimitMiddleware`.  The checks of sizes
+already known are here: :func:`check_limits` (a validated request),
+:func:`check_upload_sizes` (an upload's files and ``request`` field) and
+:func:`check_body_size` (a body read by the command line).
 
 This module imports no request model at run time: the models import it.
 """
@@ -18,7 +23,7 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from core.examples import REPORT_SAMPLES
-from service.errors.catalogue import VALIDATION
+from service.errors.catalogue import BODY_TOO_LARGE, FILE_TOO_LARGE, VALIDATION
 from service.errors.problem import FieldError, field_problem
 from service.settings import Settings
 
@@ -31,6 +36,10 @@ MAX_POLYNOMIAL_DEGREE = 20
 """Highest polynomial degree a fit may ask for (``degree`` and ``max_degree``)."""
 MAX_UNCERTAINTY_SAMPLES = 10_000
 """Largest grid for which ``include: ["uncertainty"]`` is computed (about 2 s of CPU)."""
+MAX_FIT_WORK = 2_000_000_000
+"""Largest fit work (rows x candidates x basis size x 3 components, ~1 ns each).
+
+Checked with the request's other costs by :func:`service.cost.analysis_cost`."""
 
 LIMIT_SETTINGS: dict[tuple[str, str], str] = {
     ("samples", "less_than_equal"): "UNSTEADY_FRAMES_MAX_SAMPLES",
@@ -117,3 +126,52 @@ def _default_grid_size(request: AnalysisRequest) -> tuple[int, str]:
         if samples is not None:
             return len(samples.t), f"the {name} data's times"
     return REPORT_SAMPLES, "the report's grid"
+
+
+def check_upload_sizes(
+    files: dict[str, int], request_field: str, request_size: int | None, settings: Settings
+) -> None:
+    """Refuse an upload's file over ``max_upload_bytes`` or ``request`` field over the body limit.
+
+    Parameters
+    ----------
+    files : dict of str to int
+        The size in bytes of each uploaded file, by its form field (``mav_file``).
+    request_field : str
+        The name of the form field with the JSON body (``request``).
+    request_size : int or None
+        Its length (characters or bytes); None when it was not sent.
+    settings : Settings
+        The app's limits.
+
+    Raises
+    ------
+    ApiProblem
+        413 ``file-too-large`` naming the first file over the limit; 422
+        ``validation-error`` for the ``request`` field.
+    """
+    for field, size in files.items():
+        if size > settings.max_upload_bytes:
+            message = (
+                f"The file is over {settings.max_upload_bytes} bytes "
+                "(the limit UNSTEADY_FRAMES_MAX_UPLOAD_BYTES)"
+            )
+            raise field_problem(FILE_TOO_LARGE, [FieldError(field, message)])
+    if request_size is not None and request_size > settings.max_body_bytes:
+        issue = FieldError(
+            request_field,
+            f"At most {settings.max_body_bytes} characters "
+            f"(the limit UNSTEADY_FRAMES_MAX_BODY_BYTES); got {request_size}",
+        )
+        raise field_problem(VALIDATION, [issue])
+
+
+def check_body_size(size: int, settings: Settings) -> None:
+    """Refuse (413 ``body-too-large``) a request body of ``size`` bytes over the limit."""
+    if size > settings.max_body_bytes:
+        issue = FieldError(
+            "body",
+            f"The request is over {settings.max_body_bytes} bytes "
+            "(the limit UNSTEADY_FRAMES_MAX_BODY_BYTES)",
+        )
+        raise field_problem(BODY_TOO_LARGE, [issue])

@@ -41,8 +41,8 @@ from service.cost import upload_cost
 from service.dependencies import app_settings, require_multipart_body
 from service.execution import run_governed
 from service.json_body import parse_json_field
+from service.limits import check_upload_sizes
 from service.problems import (
-    FILE_TOO_LARGE,
     INVALID_DATA,
     MALFORMED_JSON,
     VALIDATION,
@@ -106,7 +106,9 @@ def parse_upload(
         for body, data in (("mothership", mothership_file), ("mav", mav_file))
         if data is not None
     }
-    _check_sizes(request_field, files, settings)
+    sized = {UPLOAD_FIELDS[body]: len(data) for body, data in files.items()}
+    request_size = None if request_field is None else len(request_field)
+    check_upload_sizes(sized, REQUEST_FIELD, request_size, settings)
     payload = _request_object(request_field)
     issues = _conflicts(payload, files)
     if issues:
@@ -131,27 +133,6 @@ def parse_upload(
     except ValidationError as exc:
         issues = validation_errors(exc.errors(), prefix=(REQUEST_FIELD,))
         raise ApiProblem(VALIDATION, summarize(issues), issues) from None
-
-
-def _check_sizes(
-    request_field: str | bytes | None, files: dict[str, bytes], settings: Settings
-) -> None:
-    """413 for a file over ``max_upload_bytes``; 422 for a ``request`` over the body limit."""
-    for body, data in files.items():
-        if len(data) > settings.max_upload_bytes:
-            message = (
-                f"The file is over {settings.max_upload_bytes} bytes "
-                "(the limit UNSTEADY_FRAMES_MAX_UPLOAD_BYTES)"
-            )
-            issue = FieldError(UPLOAD_FIELDS[body], message)
-            raise ApiProblem(FILE_TOO_LARGE, summarize([issue]), [issue])
-    if request_field is not None and len(request_field) > settings.max_body_bytes:
-        issue = FieldError(
-            REQUEST_FIELD,
-            f"At most {settings.max_body_bytes} characters "
-            f"(the limit UNSTEADY_FRAMES_MAX_BODY_BYTES); got {len(request_field)}",
-        )
-        raise ApiProblem(VALIDATION, summarize([issue]), [issue])
 
 
 def _request_object(field: str | bytes | None) -> dict[str, Any]:

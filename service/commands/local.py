@@ -18,11 +18,10 @@ from typing import IO, Any
 from pydantic import ValidationError
 
 from service.json_body import parse_json_field
+from service.limits import check_body_size
 from service.problems import (
-    BODY_TOO_LARGE,
     VALIDATION,
     ApiProblem,
-    FieldError,
     summarize,
     validation_errors,
 )
@@ -54,13 +53,7 @@ def read_limited(source: str | Path, limit: int) -> bytes:
 
 def parse_request(text: bytes, settings: Settings) -> AnalysisRequest:
     """A request body (JSON bytes) parsed and validated as ``POST /v1/analyses`` does it."""
-    if len(text) > settings.max_body_bytes:
-        issue = FieldError(
-            "body",
-            f"The request is over {settings.max_body_bytes} bytes "
-            "(the limit UNSTEADY_FRAMES_MAX_BODY_BYTES)",
-        )
-        raise ApiProblem(BODY_TOO_LARGE, summarize([issue]), [issue])
+    check_body_size(len(text), settings)
     document = parse_json_field(text, "body")  # the routes' strict parser
     try:
         return AnalysisRequest.model_validate(document)
