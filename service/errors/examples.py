@@ -15,6 +15,7 @@ from typing import Any
 from service.errors.catalogue import (
     COMPUTATION_TIMEOUT,
     COMPUTATION_TOO_LARGE,
+    INTERNAL,
     INVALID_DATA,
     INVALID_EXPRESSION,
     INVALID_TIME_GRID,
@@ -107,7 +108,7 @@ _DETAILS: dict[str, str] = {
 
 
 def problem_example(kind: ProblemKind, instance: str) -> dict[str, Any]:
-    """An example body of ``kind`` answered at the path ``instance``."""
+    """Return an example body of ``kind`` answered at the path ``instance``."""
     slug = kind.slug or "internal"
     errors = _ERRORS.get(slug, [])
     return {
@@ -124,7 +125,7 @@ def problem_example(kind: ProblemKind, instance: str) -> dict[str, Any]:
 def problem_responses(
     description: str, kinds: tuple[ProblemKind, ...], instance: str
 ) -> dict[str, Any]:
-    """One entry of a route's ``responses``: the Problem model and an example per kind."""
+    """Return one entry of a route's ``responses``: the Problem model, an example per kind."""
     examples = {
         kind.slug or "internal": {"summary": kind.title, "value": problem_example(kind, instance)}
         for kind in kinds
@@ -156,3 +157,34 @@ OVERLOAD_DESCRIPTION = (
     "(`computation-timeout`), or every computation slot and queue place is taken "
     "(`server-busy`); `Retry-After` says when to retry."
 )
+
+
+INTERNAL_DESCRIPTION = "A bug: the body hides it; the log has the request id."
+"""The documented 500 of every route."""
+
+
+def route_problems(
+    path: str, problems: dict[int, tuple[str, tuple[ProblemKind, ...]]]
+) -> dict[int | str, dict[str, Any]]:
+    """Return a route's documented problem responses: those given, then its 500 and 503.
+
+    Parameters
+    ----------
+    path : str
+        The route's path, the ``instance`` of the examples.
+    problems : dict of int to (str, tuple of ProblemKind)
+        By status, the description and the kinds the route answers with.
+
+    Returns
+    -------
+    dict
+        For ``responses=``: each status's :func:`problem_responses`, then 500
+        (a bug) and 503 (:data:`OVERLOAD_503`).
+    """
+    documented: dict[int | str, dict[str, Any]] = {
+        status: problem_responses(description, kinds, path)
+        for status, (description, kinds) in problems.items()
+    }
+    documented[500] = problem_responses(INTERNAL_DESCRIPTION, (INTERNAL,), path)
+    documented[503] = problem_responses(OVERLOAD_DESCRIPTION, OVERLOAD_503, path)
+    return documented

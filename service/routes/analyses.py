@@ -8,36 +8,29 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Depends, Request
+from fastapi import APIRouter, Depends, Request
 from starlette.responses import Response
 
 from service.compute import analysis_bytes, analysis_to_file
-from service.cost import analysis_cost
 from service.csv_output import CSV_CONTENT_TYPE
-from service.dependencies import app_settings, require_json_body, response_media_type
-from service.errors.examples import (
-    ANALYSIS_422,
-    OVERLOAD_503,
-    OVERLOAD_DESCRIPTION,
-    problem_responses,
-)
+from service.dependencies import require_json_body, response_media_type
+from service.errors.examples import ANALYSIS_422, route_problems
 from service.execution import discard, executor_of, run_governed, spooled_response
 from service.json_body import StrictJsonRoute
-from service.limits import check_limits
 from service.negotiation import ARROW_MEDIA_TYPE, CSV_MEDIA_TYPE, JSON_MEDIA_TYPE
 from service.problems import (
     BODY_TOO_LARGE,
     FILE_TOO_LARGE,
-    INTERNAL,
     MALFORMED_JSON,
     NOT_ACCEPTABLE,
     UNSUPPORTED_MEDIA_TYPE,
 )
 from service.responses import AnalysisResponse
-from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
+from service.routes.common import AnalysisBody, AppSettings, UploadedAnalysis, checked_cost
+from service.schemas import AnalysisRequest
 from service.serialize import JSONBytesResponse
 from service.settings import Settings
-from service.uploads import UPLOAD_REQUEST_BODY, upload_request
+from service.uploads import UPLOAD_REQUEST_BODY
 
 router = APIRouter(prefix="/v1", tags=["analyses"], route_class=StrictJsonRoute)
 
@@ -90,68 +83,57 @@ _SUCCESS = {
     "content": ANALYSIS_MEDIA_TYPES,
 }
 _PATH = "/v1/analyses"
+_NOT_ACCEPTABLE = (NOT_ACCEPTABLE,)
 
 RESPONSES: dict[int | str, dict[str, Any]] = {
     200: _SUCCESS,
-    400: problem_responses("The body is not valid JSON.", (MALFORMED_JSON,), _PATH),
-    406: problem_responses(
-        "The Accept header allows none of the analysis's media types.", (NOT_ACCEPTABLE,), _PATH
-    ),
-    413: problem_responses(
-        "The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES.", (BODY_TOO_LARGE,), _PATH
-    ),
-    415: problem_responses("The body is not application/json.", (UNSUPPORTED_MEDIA_TYPE,), _PATH),
-    422: problem_responses(
-        "The body does not match the schema, exceeds a limit, or the core rejected it "
-        "(invalid expression, invalid or unfittable samples, time grid, no usable sample, "
-        "non-finite result).",
-        ANALYSIS_422,
+    **route_problems(
         _PATH,
+        {
+            400: ("The body is not valid JSON.", (MALFORMED_JSON,)),
+            406: ("The Accept header allows none of the analysis's media types.", _NOT_ACCEPTABLE),
+            413: ("The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES.", (BODY_TOO_LARGE,)),
+            415: ("The body is not application/json.", (UNSUPPORTED_MEDIA_TYPE,)),
+            422: (
+                "The body does not match the schema, exceeds a limit, or the core rejected it "
+                "(invalid expression, invalid or unfittable samples, time grid, no usable "
+                "sample, non-finite result).",
+                ANALYSIS_422,
+            ),
+        },
     ),
-    500: problem_responses(
-        "A bug: the body hides it; the log has the request id.", (INTERNAL,), _PATH
-    ),
-    503: problem_responses(OVERLOAD_DESCRIPTION, OVERLOAD_503, _PATH),
 }
 """Documented responses; problem bodies are ``application/problem+json``."""
 
 _UPLOAD_PATH = "/v1/analyses/upload"
 
 UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
-    **RESPONSES,
-    400: problem_responses(
-        "The `request` field is not valid JSON (the error names its line and column), "
-        "or the multipart body is malformed.",
-        (MALFORMED_JSON,),
+    200: _SUCCESS,
+    **route_problems(
         _UPLOAD_PATH,
+        {
+            400: (
+                "The `request` field is not valid JSON (the error names its line and column), "
+                "or the multipart body is malformed.",
+                (MALFORMED_JSON,),
+            ),
+            406: ("The Accept header allows none of the analysis's media types.", _NOT_ACCEPTABLE),
+            413: (
+                "A file is larger than UNSTEADY_FRAMES_MAX_UPLOAD_BYTES (`file-too-large`, "
+                "naming the file), or the whole body larger than twice that plus "
+                "UNSTEADY_FRAMES_MAX_BODY_BYTES.",
+                (FILE_TOO_LARGE, BODY_TOO_LARGE),
+            ),
+            415: ("The body is not multipart/form-data.", (UNSUPPORTED_MEDIA_TYPE,)),
+            422: (
+                "A file cannot be read or fitted (`invalid-data`: the field is the file, with "
+                "the line and column of the bad cell or row), the `request` field does not "
+                "match the schema (fields `request.<path>`), no file was uploaded, a body is "
+                "given both as a file and in `request`, or the core rejected the analysis.",
+                ANALYSIS_422,
+            ),
+        },
     ),
-    406: problem_responses(
-        "The Accept header allows none of the analysis's media types.",
-        (NOT_ACCEPTABLE,),
-        _UPLOAD_PATH,
-    ),
-    413: problem_responses(
-        "A file is larger than UNSTEADY_FRAMES_MAX_UPLOAD_BYTES (`file-too-large`, naming "
-        "the file), or the whole body larger than twice that plus "
-        "UNSTEADY_FRAMES_MAX_BODY_BYTES.",
-        (FILE_TOO_LARGE, BODY_TOO_LARGE),
-        _UPLOAD_PATH,
-    ),
-    415: problem_responses(
-        "The body is not multipart/form-data.", (UNSUPPORTED_MEDIA_TYPE,), _UPLOAD_PATH
-    ),
-    422: problem_responses(
-        "A file cannot be read or fitted (`invalid-data`: the field is the file, with the "
-        "line and column of the bad cell or row), the `request` field does not match the "
-        "schema (fields `request.<path>`), no file was uploaded, a body is given both as a "
-        "file and in `request`, or the core rejected the analysis.",
-        ANALYSIS_422,
-        _UPLOAD_PATH,
-    ),
-    500: problem_responses(
-        "A bug: the body hides it; the log has the request id.", (INTERNAL,), _UPLOAD_PATH
-    ),
-    503: problem_responses(OVERLOAD_DESCRIPTION, OVERLOAD_503, _UPLOAD_PATH),
 }
 """Documented responses of the upload route."""
 
@@ -165,8 +147,7 @@ async def answer_analysis(
     long grid's answer is written to a spool file a series at a time and
     streamed from there.
     """
-    check_limits(request, settings)
-    cost = analysis_cost(request, settings)
+    cost = checked_cost(request, settings)
     headers = {"Vary": "Accept"}
     content_type = {CSV_MEDIA_TYPE: CSV_CONTENT_TYPE}.get(media_type, media_type)
     suffix = {CSV_MEDIA_TYPE: ".csv", ARROW_MEDIA_TYPE: ".arrow"}.get(media_type, ".json")
@@ -196,9 +177,9 @@ async def answer_analysis(
 )
 async def create_analysis(
     http_request: Request,
-    request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
+    request: AnalysisBody,
     media_type: Annotated[str, Depends(response_media_type)],
-    settings: Annotated[Settings, Depends(app_settings)],
+    settings: AppSettings,
 ) -> Response:
     """Transform the MAV's trajectory into GS components and compute its kinematics
     two independent ways (transport theorem; direct differentiation), with the
@@ -222,9 +203,9 @@ async def create_analysis(
 )
 async def create_analysis_upload(
     http_request: Request,
-    request: Annotated[AnalysisRequest, Depends(upload_request)],
+    request: UploadedAnalysis,
     media_type: Annotated[str, Depends(response_media_type)],
-    settings: Annotated[Settings, Depends(app_settings)],
+    settings: AppSettings,
 ) -> Response:
     """The analysis of `POST /v1/analyses` with a body's trajectory from a data file.
 

@@ -12,28 +12,26 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Depends, Query, Request
+from fastapi import APIRouter, Depends, Query, Request
 from starlette.responses import Response
 
 from service.compute import errata_bytes, errata_image
-from service.cost import analysis_cost
-from service.dependencies import app_settings, require_json_body
+from service.dependencies import require_json_body
 from service.errata_runner import DataReading
 from service.errata_schemas import ErrataResponse
-from service.execution import run_governed
 from service.figures import FigureFormat
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH
 from service.json_body import StrictJsonRoute
-from service.limits import check_limits
 from service.routes.analyses import RESPONSES as ANALYSIS_RESPONSES
 from service.routes.analyses import UPLOAD_RESPONSES as ANALYSIS_UPLOAD_RESPONSES
+from service.routes.common import AnalysisBody, AppSettings, UploadedAnalysis, governed
 from service.routes.figures import RESPONSES as FIGURE_RESPONSES
 from service.routes.figures import UPLOAD_RESPONSES as FIGURE_UPLOAD_RESPONSES
-from service.routes.figures import HeightQuery, WidthQuery, figure_format, figure_response
-from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
+from service.routes.figures import ChosenFormat, HeightQuery, WidthQuery, figure_response
+from service.schemas import AnalysisRequest
 from service.serialize import JSONBytesResponse
 from service.settings import Settings
-from service.uploads import UPLOAD_REQUEST_BODY, upload_request
+from service.uploads import UPLOAD_REQUEST_BODY
 
 router = APIRouter(prefix="/v1", tags=["errata"], route_class=StrictJsonRoute)
 
@@ -73,8 +71,8 @@ ReadingQuery = Annotated[
 )
 async def create_errata(
     http_request: Request,
-    request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
-    settings: Annotated[Settings, Depends(app_settings)],
+    request: AnalysisBody,
+    settings: AppSettings,
 ) -> Response:
     """The series as the course report computes them (r = R + G rbar; omega from its
     `atan` Euler angles, body components used as GS ones; alpha x r and
@@ -94,12 +92,10 @@ async def _errata(
     settings: Settings,
     data_reading: DataReading | None,
 ) -> bytes:
-    """The errata body, computed in a worker under the request's budget."""
-    check_limits(request, settings)
-    cost = analysis_cost(request, settings, figure_pixels=0)
-    body = await run_governed(http_request, cost, errata_bytes, request, settings, data_reading)
-    assert isinstance(body, bytes)
-    return body
+    """Compute the errata body in a worker under the request's budget."""
+    return await governed(
+        http_request, request, settings, errata_bytes, request, settings, data_reading
+    )
 
 
 @router.post(
@@ -112,8 +108,8 @@ async def _errata(
 )
 async def create_errata_upload(
     http_request: Request,
-    request: Annotated[AnalysisRequest, Depends(upload_request)],
-    settings: Annotated[Settings, Depends(app_settings)],
+    request: UploadedAnalysis,
+    settings: AppSettings,
     data_reading: ReadingQuery = "published",
 ) -> Response:
     """`POST /v1/errata` for the form of `POST /v1/analyses/upload`.  Only here
@@ -130,10 +126,14 @@ async def _draw(
     width: int,
     height: int,
 ) -> Response:
-    check_limits(request, settings)
-    cost = analysis_cost(request, settings, figure_pixels=width * height)
-    image = await run_governed(
-        http_request, cost, errata_image, request, settings, data_reading, fmt, width, height
+    """Draw the errata figure in a worker under the request's budget."""
+    image = await governed(
+        http_request,
+        request,
+        settings,
+        errata_image,
+        *(request, settings, data_reading, fmt, width, height),
+        figure_pixels=width * height,
     )
     return figure_response(image, "errata", fmt)
 
@@ -148,9 +148,9 @@ async def _draw(
 )
 async def create_errata_figure(
     http_request: Request,
-    request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
-    settings: Annotated[Settings, Depends(app_settings)],
-    fmt: Annotated[FigureFormat, Depends(figure_format)],
+    request: AnalysisBody,
+    settings: AppSettings,
+    fmt: ChosenFormat,
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
@@ -170,9 +170,9 @@ async def create_errata_figure(
 )
 async def create_errata_figure_upload(
     http_request: Request,
-    request: Annotated[AnalysisRequest, Depends(upload_request)],
-    settings: Annotated[Settings, Depends(app_settings)],
-    fmt: Annotated[FigureFormat, Depends(figure_format)],
+    request: UploadedAnalysis,
+    settings: AppSettings,
+    fmt: ChosenFormat,
     data_reading: ReadingQuery = "published",
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Body, Depends, Path, Query, Request
+from fastapi import APIRouter, Depends, Path, Query, Request
 from starlette.responses import Response
 
 from service.compute import (  # noqa: F401 - BANDED_FIGURES, needs_data_problem re-exported
@@ -20,15 +20,8 @@ from service.compute import (  # noqa: F401 - BANDED_FIGURES, needs_data_problem
     figure_image,
     needs_data_problem,
 )
-from service.cost import analysis_cost
-from service.dependencies import app_settings, require_json_body
-from service.errors.examples import (
-    ANALYSIS_422,
-    OVERLOAD_503,
-    OVERLOAD_DESCRIPTION,
-    problem_responses,
-)
-from service.execution import run_governed
+from service.dependencies import require_json_body
+from service.errors.examples import ANALYSIS_422, route_problems
 from service.figures import (
     FIGURE_NAMES,
     FORMATS,
@@ -39,22 +32,21 @@ from service.figures import (
 )
 from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH, FIGURE_DESCRIPTIONS
 from service.json_body import StrictJsonRoute
-from service.limits import check_limits
 from service.negotiation import choose_media_type
 from service.problems import (
     BODY_TOO_LARGE,
     FIGURE_NEEDS_DATA,
     FILE_TOO_LARGE,
-    INTERNAL,
     MALFORMED_JSON,
     NOT_ACCEPTABLE,
     UNSUPPORTED_MEDIA_TYPE,
     ApiProblem,
     FieldError,
 )
-from service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
+from service.routes.common import AnalysisBody, AppSettings, UploadedAnalysis, governed
+from service.schemas import AnalysisRequest
 from service.settings import Settings
-from service.uploads import UPLOAD_REQUEST_BODY, upload_request
+from service.uploads import UPLOAD_REQUEST_BODY
 
 router = APIRouter(prefix="/v1/figures", tags=["figures"], route_class=StrictJsonRoute)
 
@@ -93,6 +85,9 @@ async def figure_format(
     return _FORMAT_OF_MEDIA[media]
 
 
+ChosenFormat = Annotated[FigureFormat, Depends(figure_format)]
+"""The figure's format: ``?format=``, else the one ``Accept`` prefers."""
+
 WidthQuery = Annotated[
     int,
     Query(
@@ -114,6 +109,11 @@ HeightQuery = Annotated[
 _PATH = "/v1/figures/comparison"
 _UPLOAD_PATH = "/v1/figures/fit/upload"
 
+_NOT_ACCEPTABLE = (
+    "No `format`, and the Accept header allows neither image/png nor image/svg+xml.",
+    (NOT_ACCEPTABLE,),
+)
+
 RESPONSES: dict[int | str, dict[str, Any]] = {
     200: {
         "description": (
@@ -123,62 +123,48 @@ RESPONSES: dict[int | str, dict[str, Any]] = {
             media: {"schema": {"type": "string", "format": "binary"}} for media in FORMATS.values()
         },
     },
-    400: problem_responses("The body is not valid JSON.", (MALFORMED_JSON,), _PATH),
-    406: problem_responses(
-        "No `format`, and the Accept header allows neither image/png nor image/svg+xml.",
-        (NOT_ACCEPTABLE,),
+    **route_problems(
         _PATH,
+        {
+            400: ("The body is not valid JSON.", (MALFORMED_JSON,)),
+            406: _NOT_ACCEPTABLE,
+            413: ("The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES.", (BODY_TOO_LARGE,)),
+            415: ("The body is not application/json.", (UNSUPPORTED_MEDIA_TYPE,)),
+            422: (
+                "An unknown figure name, format or a size out of range (the message names the "
+                "allowed values); the body does not match the schema or the core rejected it; "
+                "or `fit` was asked of an analysis without data input "
+                f"(`{FIGURE_NEEDS_DATA.type}`).",
+                (*ANALYSIS_422, FIGURE_NEEDS_DATA),
+            ),
+        },
     ),
-    413: problem_responses(
-        "The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES.", (BODY_TOO_LARGE,), _PATH
-    ),
-    415: problem_responses("The body is not application/json.", (UNSUPPORTED_MEDIA_TYPE,), _PATH),
-    422: problem_responses(
-        "An unknown figure name, format or a size out of range (the message names the "
-        "allowed values); the body does not match the schema or the core rejected it; "
-        "or `fit` was asked of an analysis without data input "
-        f"(`{FIGURE_NEEDS_DATA.type}`).",
-        (*ANALYSIS_422, FIGURE_NEEDS_DATA),
-        _PATH,
-    ),
-    500: problem_responses(
-        "A bug: the body hides it; the log has the request id.", (INTERNAL,), _PATH
-    ),
-    503: problem_responses(OVERLOAD_DESCRIPTION, OVERLOAD_503, _PATH),
 }
 """Documented responses; problem bodies are ``application/problem+json``."""
 
 UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
-    **RESPONSES,
-    400: problem_responses(
-        "The `request` field is not valid JSON, or the multipart body is malformed.",
-        (MALFORMED_JSON,),
+    200: RESPONSES[200],
+    **route_problems(
         _UPLOAD_PATH,
+        {
+            400: (
+                "The `request` field is not valid JSON, or the multipart body is malformed.",
+                (MALFORMED_JSON,),
+            ),
+            406: _NOT_ACCEPTABLE,
+            413: (
+                "A file is larger than UNSTEADY_FRAMES_MAX_UPLOAD_BYTES (naming the file).",
+                (FILE_TOO_LARGE, BODY_TOO_LARGE),
+            ),
+            415: ("The body is not multipart/form-data.", (UNSUPPORTED_MEDIA_TYPE,)),
+            422: (
+                "A bad figure name, format or size; a file that cannot be read or fitted "
+                "(`invalid-data`, naming the file, line and column); a `request` field that "
+                "does not match the schema; or the core rejected the analysis.",
+                ANALYSIS_422,
+            ),
+        },
     ),
-    406: problem_responses(
-        "No `format`, and the Accept header allows neither image/png nor image/svg+xml.",
-        (NOT_ACCEPTABLE,),
-        _UPLOAD_PATH,
-    ),
-    413: problem_responses(
-        "A file is larger than UNSTEADY_FRAMES_MAX_UPLOAD_BYTES (naming the file).",
-        (FILE_TOO_LARGE, BODY_TOO_LARGE),
-        _UPLOAD_PATH,
-    ),
-    415: problem_responses(
-        "The body is not multipart/form-data.", (UNSUPPORTED_MEDIA_TYPE,), _UPLOAD_PATH
-    ),
-    422: problem_responses(
-        "A bad figure name, format or size; a file that cannot be read or fitted "
-        "(`invalid-data`, naming the file, line and column); a `request` field that does "
-        "not match the schema; or the core rejected the analysis.",
-        ANALYSIS_422,
-        _UPLOAD_PATH,
-    ),
-    500: problem_responses(
-        "A bug: the body hides it; the log has the request id.", (INTERNAL,), _UPLOAD_PATH
-    ),
-    503: problem_responses(OVERLOAD_DESCRIPTION, OVERLOAD_503, _UPLOAD_PATH),
 }
 """Documented responses of the upload variant."""
 
@@ -202,10 +188,13 @@ async def draw(
     height: int,
 ) -> Response:
     """Run the analysis of ``request`` and answer the figure ``name`` of it (in a worker)."""
-    check_limits(request, settings)
-    cost = analysis_cost(request, settings, figure_pixels=width * height)
-    image = await run_governed(
-        http_request, cost, figure_image, name, request, settings, fmt, width, height
+    image = await governed(
+        http_request,
+        request,
+        settings,
+        figure_image,
+        *(name, request, settings, fmt, width, height),
+        figure_pixels=width * height,
     )
     return figure_response(image, name, fmt)
 
@@ -221,9 +210,9 @@ async def draw(
 async def create_figure(
     http_request: Request,
     name: NamePath,
-    request: Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)],
-    settings: Annotated[Settings, Depends(app_settings)],
-    fmt: Annotated[FigureFormat, Depends(figure_format)],
+    request: AnalysisBody,
+    settings: AppSettings,
+    fmt: ChosenFormat,
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
@@ -249,9 +238,9 @@ async def create_figure(
 async def create_figure_upload(
     http_request: Request,
     name: NamePath,
-    request: Annotated[AnalysisRequest, Depends(upload_request)],
-    settings: Annotated[Settings, Depends(app_settings)],
-    fmt: Annotated[FigureFormat, Depends(figure_format)],
+    request: UploadedAnalysis,
+    settings: AppSettings,
+    fmt: ChosenFormat,
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
