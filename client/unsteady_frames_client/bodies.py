@@ -52,7 +52,6 @@ def time_object(time: TimeSpec) -> dict[str, Any]:
 
 
 def analysis_body(
-    *,
     mothership: BodySpec | None,
     mav: BodySpec | None,
     parameters: Mapping[str, float] | None = None,
@@ -60,10 +59,11 @@ def analysis_body(
     include: Sequence[str] | None = None,
     frame: Any = None,
 ) -> dict[str, Any]:
-    """The JSON body of ``POST /v1/analyses``; a field left as None is not sent.
+    """Return the JSON body of ``POST /v1/analyses``; a field left as None is not sent.
 
-    ``mothership`` and ``mav`` may be None only for an upload (the file gives
-    them); ``frame`` is sent only when given.
+    The arguments are the body's fields, in the order of the operations'
+    keywords.  ``mothership`` and ``mav`` may be None only for an upload (the
+    file gives them); ``frame`` is sent only when given.
     """
     document: dict[str, Any] = {}
     if mothership is not None:

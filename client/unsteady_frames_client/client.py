@@ -15,7 +15,7 @@ import asyncio
 import functools
 import time
 from collections.abc import Callable, Coroutine, Mapping
-from typing import Any, Concatenate, ParamSpec, TypeVar
+from typing import Any, Concatenate, Generic, ParamSpec, TypeVar
 
 import httpx
 
@@ -27,10 +27,33 @@ DEFAULT_TIMEOUT = 60.0
 DEFAULT_LIMITS = httpx.Limits(max_connections=10, max_keepalive_connections=10)
 P = ParamSpec("P")
 R = TypeVar("R")
+TransportT = TypeVar("TransportT", httpx.BaseTransport, httpx.AsyncBaseTransport)
 
 
-def _transport_options(policy: RetryPolicy, limits: httpx.Limits | None) -> dict[str, Any]:
-    return {"retries": policy.connect_retries, "limits": limits or DEFAULT_LIMITS}
+class _Pooled(Generic[TransportT]):
+    """The constructor both clients share: a retry policy and one pooled httpx client."""
+
+    def __init__(
+        self,
+        base_url: str,
+        timeout: float | httpx.Timeout = DEFAULT_TIMEOUT,
+        *,
+        retry: RetryPolicy | None = None,
+        limits: httpx.Limits | None = None,
+        headers: Mapping[str, str] | None = None,
+        transport: TransportT | None = None,
+    ) -> None:
+        self.retry = retry or RetryPolicy()
+        options = {"retries": self.retry.connect_retries, "limits": limits or DEFAULT_LIMITS}
+        self._open(
+            {"base_url": base_url, "timeout": timeout, "headers": headers}, transport, options
+        )
+
+    def _open(
+        self, client: dict[str, Any], transport: TransportT | None, pool: dict[str, Any]
+    ) -> None:
+        """Open the httpx client with ``client`` options, on ``transport`` or a pool."""
+        raise NotImplementedError
 
 
 def _sync(build: Callable[P, Operation[R]]) -> Callable[Concatenate[Client, P], R]:
@@ -55,7 +78,7 @@ def _async(
     return method
 
 
-class Client:
+class Client(_Pooled[httpx.BaseTransport]):
     """A synchronous client of the Unsteady Frames API.
 
     Parameters
@@ -80,22 +103,10 @@ class Client:
     :mod:`unsteady_frames_client.operations` for each one's arguments).
     """
 
-    def __init__(
-        self,
-        base_url: str,
-        timeout: float | httpx.Timeout = DEFAULT_TIMEOUT,
-        *,
-        retry: RetryPolicy | None = None,
-        limits: httpx.Limits | None = None,
-        headers: Mapping[str, str] | None = None,
-        transport: httpx.BaseTransport | None = None,
+    def _open(
+        self, client: dict[str, Any], transport: httpx.BaseTransport | None, pool: dict[str, Any]
     ) -> None:
-        self.retry = retry or RetryPolicy()
-        if transport is None:
-            transport = httpx.HTTPTransport(**_transport_options(self.retry, limits))
-        self._http = httpx.Client(
-            base_url=base_url, timeout=timeout, headers=headers, transport=transport
-        )
+        self._http = httpx.Client(**client, transport=transport or httpx.HTTPTransport(**pool))
 
     def __enter__(self) -> Client:
         return self
@@ -146,7 +157,7 @@ class Client:
             time.sleep(interval)
 
 
-class AsyncClient:
+class AsyncClient(_Pooled[httpx.AsyncBaseTransport]):
     """The :class:`Client`'s operations as coroutines, on ``httpx.AsyncClient``.
 
     Same parameters and methods; use ``async with AsyncClient(url) as api:``
@@ -154,21 +165,14 @@ class AsyncClient:
     the connection pool).
     """
 
-    def __init__(
+    def _open(
         self,
-        base_url: str,
-        timeout: float | httpx.Timeout = DEFAULT_TIMEOUT,
-        *,
-        retry: RetryPolicy | None = None,
-        limits: httpx.Limits | None = None,
-        headers: Mapping[str, str] | None = None,
-        transport: httpx.AsyncBaseTransport | None = None,
+        client: dict[str, Any],
+        transport: httpx.AsyncBaseTransport | None,
+        pool: dict[str, Any],
     ) -> None:
-        self.retry = retry or RetryPolicy()
-        if transport is None:
-            transport = httpx.AsyncHTTPTransport(**_transport_options(self.retry, limits))
         self._http = httpx.AsyncClient(
-            base_url=base_url, timeout=timeout, headers=headers, transport=transport
+            **client, transport=transport or httpx.AsyncHTTPTransport(**pool)
         )
 
     async def __aenter__(self) -> AsyncClient:

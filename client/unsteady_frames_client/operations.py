@@ -153,14 +153,7 @@ def analyze(
     is its JSON object or just its three expressions; ``time`` may be the
     times themselves (a list or an array).
     """
-    document = analysis_body(
-        mothership=mothership,
-        mav=mav,
-        parameters=parameters,
-        time=time,
-        include=include,
-        frame=frame,
-    )
+    document = analysis_body(mothership, mav, parameters, time, include, frame)
     return Operation(_body_call("/v1/analyses", document, None, None, accept=JSON), _analysis)
 
 
@@ -174,14 +167,7 @@ def analyze_csv(
     frame: Any = None,
 ) -> Operation[str]:
     """``POST /v1/analyses`` answered as CSV (``Accept: text/csv``): the text."""
-    document = analysis_body(
-        mothership=mothership,
-        mav=mav,
-        parameters=parameters,
-        time=time,
-        include=include,
-        frame=frame,
-    )
+    document = analysis_body(mothership, mav, parameters, time, include, frame)
     return Operation(_body_call("/v1/analyses", document, None, None, accept=CSV), _text)
 
 
@@ -204,14 +190,7 @@ def analyze_upload(
     """
     if mav_file is None and mothership_file is None:
         raise ValueError("an upload needs mav_file or mothership_file")
-    document = analysis_body(
-        mothership=mothership,
-        mav=mav,
-        parameters=parameters,
-        time=time,
-        include=include,
-        frame=frame,
-    )
+    document = analysis_body(mothership, mav, parameters, time, include, frame)
     call = _body_call("/v1/analyses", document, mav_file, mothership_file, accept=JSON)
     return Operation(call, _analysis)
 
@@ -242,13 +221,6 @@ def figure(
         params["width"] = width
     if height is not None:
         params["height"] = height
-    document = analysis_body(
-        mothership=mothership,
-        mav=mav,
-        parameters=parameters,
-        time=time,
-        include=include,
-        frame=frame,
-    )
+    document = analysis_body(mothership, mav, parameters, time, include, frame)
     call = _body_call(f"/v1/figures/{name}", document, mav_file, mothership_file, params)
     return Operation(call, _content)
