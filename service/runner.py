@@ -208,7 +208,7 @@ def _with_fits(
 def time_grid(
     request: AnalysisRequest, fits: Mapping[str, FittedTrajectory] | None = None
 ) -> FloatArray:
-    """The request's times as a float64 array.
+    """Return the request's times as a float64 array.
 
     Left out: the data's own times, the MAV's if it is fitted, else the
     mothership's (``fits`` as from :func:`fit_bodies`); the report's grid

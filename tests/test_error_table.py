@@ -30,6 +30,7 @@ from service.errors.table import CORE_ERROR_KINDS, core_problem, problem_kind
 
 
 def test_every_core_error_class_has_its_own_row() -> None:
+    """Each class of core/errors.py is in the table once, with a documented kind."""
     classes = {
         cls
         for _, cls in inspect.getmembers(core.errors, inspect.isclass)
@@ -56,12 +57,14 @@ def test_every_core_error_class_has_its_own_row() -> None:
 def test_the_same_kind_with_and_without_field_context(
     error: UnsteadyFramesError, kind: object
 ) -> None:
+    """The route's fallback and the runner (with field context) answer one kind."""
     assert problem_kind(error) is kind
     assert core_problem(error).kind is kind
     assert core_problem(error, [FieldError("mav.position[1]", "why")]).kind is kind
 
 
 def test_an_expression_problem_names_the_component_and_column() -> None:
+    """Without field context the path is ``position[component]``, with the column."""
     problem = core_problem(ExpressionError("unknown function 'sinn'", component=1, offset=0))
     assert [error.as_json() for error in problem.errors] == [
         {"field": "position[1]", "column": 1, "message": "unknown function 'sinn'"}
@@ -70,6 +73,7 @@ def test_an_expression_problem_names_the_component_and_column() -> None:
 
 
 def test_a_grid_never_finite_names_every_field_once() -> None:
+    """Every reason ``not_finite``: non-finite-result, each field named once."""
     error = NoUsableSampleError("no usable sample", ["mothership: not_finite", "mav: not_finite"])
     fields = [FieldError("mothership.position", "a"), FieldError("mav.position", "b")]
     problem = core_problem(error, fields)

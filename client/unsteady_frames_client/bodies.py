@@ -36,7 +36,7 @@ def dumps(document: Any) -> bytes:
 
 
 def body_object(body: BodySpec) -> dict[str, Any]:
-    """A body's JSON object; three expressions become ``{"position": [...]}``."""
+    """Return a body's JSON object; three expressions become ``{"position": [...]}``."""
     if isinstance(body, Mapping):
         return dict(body)
     if isinstance(body, str | bytes):
@@ -45,7 +45,7 @@ def body_object(body: BodySpec) -> dict[str, Any]:
 
 
 def time_object(time: TimeSpec) -> dict[str, Any]:
-    """A time grid's JSON object; a sequence of times becomes ``{"values": [...]}``."""
+    """Return a time grid's JSON object; a sequence of times becomes ``{"values": [...]}``."""
     if isinstance(time, Mapping):
         return dict(time)
     return {"values": np.asarray(time, dtype=np.float64).tolist()}
@@ -100,7 +100,7 @@ def upload_parts(
     mav_file: DataFile | None,
     mothership_file: DataFile | None,
 ) -> tuple[dict[str, str], dict[str, tuple[str, bytes, str]]]:
-    """The form fields (``request``: the JSON rest of the body) and files of an upload."""
+    """Return the form fields (``request``: the JSON rest of the body) and files of an upload."""
     files = {}
     if mav_file is not None:
         files["mav_file"] = file_part("mav_file", mav_file)

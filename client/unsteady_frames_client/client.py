@@ -57,7 +57,7 @@ class _Pooled(Generic[TransportT]):
 
 
 def _sync(build: Callable[P, Operation[R]]) -> Callable[Concatenate[Client, P], R]:
-    """The operation ``build`` as a method of :class:`Client` (same signature and docstring)."""
+    """Return the operation ``build`` as a method of :class:`Client` (same signature, docstring)."""
 
     @functools.wraps(build)
     def method(self: Client, /, *args: P.args, **kwargs: P.kwargs) -> R:
@@ -69,7 +69,7 @@ def _sync(build: Callable[P, Operation[R]]) -> Callable[Concatenate[Client, P], 
 def _async(
     build: Callable[P, Operation[R]],
 ) -> Callable[Concatenate[AsyncClient, P], Coroutine[Any, Any, R]]:
-    """The operation ``build`` as a coroutine method of :class:`AsyncClient`."""
+    """Return the operation ``build`` as a coroutine method of :class:`AsyncClient`."""
 
     @functools.wraps(build)
     async def method(self: AsyncClient, /, *args: P.args, **kwargs: P.kwargs) -> R:

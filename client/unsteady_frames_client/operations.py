@@ -65,7 +65,7 @@ class Operation(Generic[R]):
 
 
 def checked(response: httpx.Response) -> httpx.Response:
-    """The response, unless it is an error answer: then its :class:`ProblemError`."""
+    """Return the response, unless it is an error answer: then raise its :class:`ProblemError`."""
     if response.is_error:
         raise ProblemError.from_response(response)
     return response

@@ -141,7 +141,7 @@ UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
 async def answer_analysis(
     http_request: Request, request: AnalysisRequest, settings: Settings, media_type: str
 ) -> Response:
-    """The analysis answer of ``request``, computed in a worker under the request's budget.
+    """Answer the analysis of ``request``, computed in a worker under the request's budget.
 
     Limits and the cost estimate are checked first (422 before any work); a
     long grid's answer is written to a spool file a series at a time and

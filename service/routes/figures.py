@@ -15,11 +15,7 @@ from typing import Annotated, Any
 from fastapi import APIRouter, Depends, Path, Query, Request
 from starlette.responses import Response
 
-from service.compute import (  # noqa: F401 - BANDED_FIGURES, needs_data_problem re-exported
-    BANDED_FIGURES,
-    figure_image,
-    needs_data_problem,
-)
+from service.compute import figure_image
 from service.dependencies import require_json_body
 from service.errors.examples import ANALYSIS_422, route_problems
 from service.figures import (
@@ -170,7 +166,7 @@ UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
 
 
 def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
-    """The image with its media type, shown inline under a telling file name."""
+    """Return the image with its media type, shown inline under a telling file name."""
     return Response(
         image,
         media_type=FORMATS[fmt],

@@ -119,6 +119,13 @@ FIT_OPTIONS_SCHEMA: dict[str, Any] = {
 ``"method": "spline"``."""
 
 
+METHOD_OPTIONS: dict[str, tuple[str, str]] = {
+    "polynomial": ("degree", "max_degree"),
+    "spline": ("spline_degree", "smoothing"),
+}
+"""The options of each fitting method; one given with the other method is refused."""
+
+
 class FitOptions(BaseModel):
     """How one body's samples are fitted to a smooth trajectory (math.md section 9).
 
@@ -163,23 +170,17 @@ class FitOptions(BaseModel):
         description="Spline only: the degree k, 3 to 5 (a quintic has 4 continuous derivatives).",
     )
 
-    @field_validator("degree", "max_degree")
+    @field_validator("degree", "max_degree", "smoothing", "spline_degree")
     @classmethod
-    def _polynomial_only(cls, value: Any, info: ValidationInfo) -> Any:
-        if info.data.get("method") == "spline":
+    def _for_its_method(cls, value: Any, info: ValidationInfo) -> Any:
+        """Refuse an option of the other method (``degree`` beside ``"method": "spline"``)."""
+        own = next(method for method, names in METHOD_OPTIONS.items() if info.field_name in names)
+        other = next(method for method in METHOD_OPTIONS if method != own)
+        if info.data.get("method") == other:
             raise PydanticCustomError(
-                "polynomial_only",
-                "Applies to method 'polynomial' only; a spline takes spline_degree and smoothing",
-            )
-        return value
-
-    @field_validator("smoothing", "spline_degree")
-    @classmethod
-    def _spline_only(cls, value: Any, info: ValidationInfo) -> Any:
-        if info.data.get("method") == "polynomial":
-            raise PydanticCustomError(
-                "spline_only",
-                "Applies to method 'spline' only; a polynomial takes degree and max_degree",
+                f"{own}_only",
+                f"Applies to method '{own}' only; a {other} takes "
+                + " and ".join(METHOD_OPTIONS[other]),
             )
         return value
 
@@ -222,7 +223,7 @@ class SamplesInput(BaseModel):
 
     @classmethod
     def from_file(cls, samples: Samples, source: str) -> SamplesInput:
-        """Samples already read and checked (an uploaded file), named by ``source``.
+        """Wrap samples already read and checked (an uploaded file), named by ``source``.
 
         ``source`` is the form field the data came from (``mav_file``); the
         runner names it in data and fit errors.
@@ -238,7 +239,7 @@ class SamplesInput(BaseModel):
         return self._source
 
     def to_samples(self, max_rows: int) -> Samples:
-        """The checked core :class:`~core.columnar.Samples` (DataError if invalid)."""
+        """Return the checked core :class:`~core.columnar.Samples` (DataError if invalid)."""
         if self._validated is not None:
             return self._validated
         return validate_samples(self.t, self.position, max_rows=max_rows)
@@ -274,7 +275,7 @@ class BodyInput(BaseModel):
     @model_validator(mode="before")
     @classmethod
     def _no_nulls(cls, data: Any) -> Any:
-        """A field is given or left out, never ``null`` (as the schema says)."""
+        """Refuse ``null`` for a field: it is given or left out (as the schema says)."""
         if isinstance(data, dict):
             nulls = [name for name in ("position", "samples", "fit") if name in data
                      and data[name] is None]  # fmt: skip
