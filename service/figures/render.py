@@ -101,17 +101,3 @@ def render_figure(
         assert result is not None, f"the {name!r} figure draws an analysis"
         _DRAW[name](fig, result, samples)
     return style.save(fig, fmt, width, height)
-
-
-__all__ = [
-    "DEFAULT_HEIGHT",
-    "DEFAULT_WIDTH",
-    "FIGURE_DESCRIPTIONS",
-    "FIGURE_NAMES",
-    "FORMATS",
-    "HEIGHT_RANGE",
-    "WIDTH_RANGE",
-    "FigureFormat",
-    "FigureName",
-    "render_figure",
-]
