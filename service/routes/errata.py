@@ -127,13 +127,9 @@ async def _draw(
     height: int,
 ) -> Response:
     """Draw the errata figure in a worker under the request's budget."""
+    pixels, job = width * height, (request, settings, data_reading, fmt, width, height)
     image = await governed(
-        http_request,
-        request,
-        settings,
-        errata_image,
-        *(request, settings, data_reading, fmt, width, height),
-        figure_pixels=width * height,
+        http_request, request, settings, errata_image, *job, figure_pixels=pixels
     )
     return figure_response(image, "errata", fmt)
 

@@ -40,8 +40,6 @@ from service.problems import (
     FieldError,
 )
 from service.routes.common import AnalysisBody, AppSettings, UploadedAnalysis, governed
-from service.schemas import AnalysisRequest
-from service.settings import Settings
 from service.uploads import UPLOAD_REQUEST_BODY
 
 router = APIRouter(prefix="/v1/figures", tags=["figures"], route_class=StrictJsonRoute)
@@ -174,27 +172,6 @@ def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
     )
 
 
-async def draw(
-    http_request: Request,
-    name: FigureName,
-    request: AnalysisRequest,
-    settings: Settings,
-    fmt: FigureFormat,
-    width: int,
-    height: int,
-) -> Response:
-    """Run the analysis of ``request`` and answer the figure ``name`` of it (in a worker)."""
-    image = await governed(
-        http_request,
-        request,
-        settings,
-        figure_image,
-        *(name, request, settings, fmt, width, height),
-        figure_pixels=width * height,
-    )
-    return figure_response(image, name, fmt)
-
-
 @router.post(
     "/{name}",
     operation_id="createFigure",
@@ -220,7 +197,11 @@ async def create_figure(
     request's span (the curve, not the grid), the requested samples as dots;
     data input is drawn at the requested times.
     """
-    return await draw(http_request, name, request, settings, fmt, width, height)
+    pixels, job = width * height, (name, request, settings, fmt, width, height)
+    image = await governed(
+        http_request, request, settings, figure_image, *job, figure_pixels=pixels
+    )
+    return figure_response(image, name, fmt)
 
 
 @router.post(
@@ -245,4 +226,8 @@ async def create_figure_upload(
     the field `request`.  `fit` shows the data points, the fitted curves and
     the residuals per component (the report's Fig. 6).
     """
-    return await draw(http_request, name, request, settings, fmt, width, height)
+    pixels, job = width * height, (name, request, settings, fmt, width, height)
+    image = await governed(
+        http_request, request, settings, figure_image, *job, figure_pixels=pixels
+    )
+    return figure_response(image, name, fmt)
