@@ -15,11 +15,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from core.examples import REPORT_SAMPLES
-from service.limits import MAX_FIT_WORK
+from service.limits import MAX_FIT_WORK, default_grid_size
 from service.problems import COMPUTATION_TOO_LARGE, FieldError
 from service.refusals import refuse
-from service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange, TimeValues
+from service.schemas import AnalysisRequest, BodyInput, FitOptions
 from service.settings import Settings
 
 MB = 1_000_000
@@ -71,15 +70,9 @@ class Cost:
 def grid_samples(request: AnalysisRequest) -> tuple[int, str]:
     """The grid's sample count and the field that sets it."""
     grid = request.time
-    if isinstance(grid, TimeRange):
-        return grid.samples, "time.samples"
-    if isinstance(grid, TimeValues):
-        return len(grid.values), "time.values"
-    for name in ("mav", "mothership"):
-        samples = getattr(request, name).samples
-        if samples is not None:
-            return len(samples.t), "time"
-    return REPORT_SAMPLES, "time"
+    if grid is not None:
+        return grid.sample_count, f"time.{grid.count_field}"
+    return default_grid_size(request)[0], "time"
 
 
 def _rows(body: BodyInput) -> int:

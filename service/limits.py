@@ -69,7 +69,7 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
     """
     issues: list[FieldError] = []
     grid = request.time
-    default_samples, default_source = _default_grid_size(request)
+    default_samples, default_source = default_grid_size(request)
     if grid is None and default_samples > settings.max_samples:
         issues.append(
             FieldError(
@@ -119,8 +119,13 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
         raise field_problem(VALIDATION, issues)
 
 
-def _default_grid_size(request: AnalysisRequest) -> tuple[int, str]:
-    """Return the samples of the grid used when ``time`` is left out, and what it is."""
+def default_grid_size(request: AnalysisRequest) -> tuple[int, str]:
+    """Return the samples of the grid used when ``time`` is left out, and what it is.
+
+    The data's own times (the MAV's when it is given as samples, else the
+    mothership's), else the report's grid, as :func:`service.runner.time_grid`
+    builds it.
+    """
     for name in ("mav", "mothership"):
         samples = getattr(request, name).samples
         if samples is not None:
