@@ -20,6 +20,8 @@ from core import degeneracy
 from core.chunk import ChunkOutput, analyze_chunk
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.errors import GridError, NoUsableSampleError
+from core.fitting.trajectory import FittedTrajectory
+from core.fitting.warnings import NEEDED_ORDER, body_warnings
 from core.result import (
     AnalysisResult,
     BodyDerivatives,
@@ -312,7 +314,8 @@ def analyze(
     if t.size <= chunk_size:
         [chunk] = _chunks(mothership, mav, t, chunk_size)
         builder.add(chunk)
-        return chunk.result(builder.finish())
+        result = chunk.result(builder.finish())
+        return dataclasses.replace(result, warnings=fit_warnings(mothership, mav, t))
     # Each chunk is copied into arrays for the whole grid as it comes and then
     # dropped: the peak is the result plus one chunk (whose series may be views
     # of larger work arrays), not every chunk at once and then their join.
@@ -326,8 +329,43 @@ def analyze(
         del chunk
     report = builder.finish()
     return AnalysisResult(
-        time=t, **{group: _build(buffers[group]) for group in GROUPS}, consistency=report
+        time=t,
+        **{group: _build(buffers[group]) for group in GROUPS},
+        consistency=report,
+        warnings=fit_warnings(mothership, mav, t),
     )
+
+
+def fit_warnings(mothership: Trajectory, mav: Trajectory, times: FloatArray) -> list[str]:
+    """Warn about the fitted bodies, as :func:`analyze` reports them in ``warnings``.
+
+    For each body that is a :class:`~core.fitting.trajectory.FittedTrajectory`
+    (mothership first): its :func:`core.fitting.warnings.body_warnings` (poor
+    fits, derivatives its degree cannot supply), then its
+    :func:`core.uncertainty.band_warnings` over the grid.  Messages name the
+    MAV's rbar ``"mav"``.
+
+    Parameters
+    ----------
+    mothership, mav : Trajectory
+        R(t) and rbar(t), as given to :func:`analyze`.
+    times : ndarray, shape (N,)
+        The grid, validated.
+
+    Returns
+    -------
+    list of str
+        Empty when neither body is fitted.
+    """
+    # core.uncertainty builds on this module (validate_grid), so it is imported here.
+    from core.uncertainty import band_warnings
+
+    messages: list[str] = []
+    for body, trajectory in (("mothership", mothership), ("mav", mav)):
+        if isinstance(trajectory, FittedTrajectory):
+            messages += body_warnings(trajectory.report, body)
+            messages += band_warnings(trajectory, times, body, NEEDED_ORDER[body])
+    return messages
 
 
 def check_consistency(

@@ -11,7 +11,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from core import degeneracy, identities, stencils, vec
+from core import degeneracy, identities, stencils, time_range, vec
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.degeneracy import BoolArray
 from core.direct import direct_kinematics, frame_jet
@@ -59,11 +59,8 @@ def _evaluate(trajectory: Trajectory, t: FloatArray, order: int) -> tuple[FloatA
 
 
 def _outside(trajectory: Trajectory, t: FloatArray) -> BoolArray:
-    if trajectory.time_range is None:
-        return np.zeros(t.shape, dtype=bool)
-    lo, hi = trajectory.time_range
-    slack = 1e-9 * max(hi - lo, abs(lo), abs(hi), 1e-300)
-    return (t < lo - slack) | (t > hi + slack)
+    """Flag the samples outside the trajectory's data time range (one rule: core.time_range)."""
+    return time_range.outside(trajectory.time_range, t)
 
 
 def _classify(

@@ -339,6 +339,12 @@ class AnalysisResult:
     mav : MavKinematics
     frame_motion : FrameMotion
     consistency : ConsistencyReport
+    warnings : list of str
+        About the fitted inputs, one message each: a fit that explains
+        too little of its data, a degree too low for the derivatives a body
+        feeds, a derivative whose 1-sigma band is wide
+        (:func:`core.analysis.fit_warnings`); empty when both bodies are
+        expressions.  The checks' own caveats are in ``consistency.warnings``.
     """
 
     time: FloatArray
@@ -347,3 +353,4 @@ class AnalysisResult:
     mav: MavKinematics
     frame_motion: FrameMotion
     consistency: ConsistencyReport
+    warnings: list[str] = field(default_factory=list)

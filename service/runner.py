@@ -43,10 +43,9 @@ from core.expressions.trajectory import compile_trajectory
 from core.fitting.polynomial import fit_polynomial
 from core.fitting.spline import fit_spline
 from core.fitting.trajectory import FittedTrajectory
-from core.fitting.warnings import NEEDED_ORDER, derivative_warnings, quality_warnings
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
-from core.uncertainty import band_warnings, propagate
+from core.uncertainty import propagate
 from service.problems import (
     COMPUTATION_TOO_LARGE,
     INVALID_DATA,
@@ -146,7 +145,7 @@ def run_analysis(
         raise ApiProblem(INVALID_TIME_GRID, summarize([issue]), [issue]) from exc
     except NoUsableSampleError as exc:
         raise _no_usable_problem(exc, request) from exc
-    run = _with_fits(result, fits, times)
+    run = _with_fits(result, fits)
     bands_for_figure = bands_if_fitted and fits and times.size <= MAX_UNCERTAINTY_SAMPLES
     if "uncertainty" in (request.include or ()) or bands_for_figure:
         run = dataclasses.replace(run, uncertainty=propagate(mothership, mav, run))
@@ -205,22 +204,17 @@ def _data_problem(issue: FieldError) -> ApiProblem:
     return ApiProblem(INVALID_DATA, summarize([issue]), [issue])
 
 
-def _with_fits(
-    result: AnalysisResult, fits: Mapping[str, FittedTrajectory], times: FloatArray
-) -> RunResult:
-    """The result with ``fits``, the fits' derivative warnings and their band warnings."""
+def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> RunResult:
+    """The result with ``fits``, and the core's fit warnings after ``consistency.warnings``.
+
+    The response has one list of warnings (``consistency.warnings``); the
+    core decides them (:func:`core.analysis.fit_warnings`), this only lays them out.
+    """
     consistency = result.consistency
-    extra = [
-        message
-        for name, fitted in fits.items()
-        for message in (
-            *quality_warnings(fitted.report, name),
-            *derivative_warnings(fitted.report, NEEDED_ORDER[name], name),
-            *band_warnings(fitted, times, name, NEEDED_ORDER[name]),
+    if result.warnings:
+        consistency = dataclasses.replace(
+            consistency, warnings=[*consistency.warnings, *result.warnings]
         )
-    ]
-    if extra:
-        consistency = dataclasses.replace(consistency, warnings=[*consistency.warnings, *extra])
     parts = {f.name: getattr(result, f.name) for f in dataclasses.fields(AnalysisResult)}
     return RunResult(**{**parts, "consistency": consistency}, fits=dict(fits))
 

@@ -12,7 +12,7 @@ from fastapi.testclient import TestClient
 from service_checks import ok, problem
 
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
-from core.fitting.report import ComponentFit
+from core.fitting.report import ComponentFitReport
 from service.app import create_app
 from service.schemas import GROUPS
 from service.settings import Settings
@@ -387,4 +387,4 @@ def test_samples_and_fit_are_documented_with_their_limits(client: TestClient) ->
     assert "extrapolated" in schemas["AnalysisRequest"]["properties"]["time"]["description"]
     assert schemas["AnalysisResponse"]["properties"]["fit"]["$ref"] == "#/components/schemas/Fits"
     documented = set(schemas["ComponentFit"]["properties"])
-    assert documented == set(ComponentFit.__dataclass_fields__)
+    assert documented == set(ComponentFitReport.__dataclass_fields__)

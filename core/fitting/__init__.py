@@ -19,14 +19,14 @@ The names below are re-exported for convenience; new code imports from the submo
 
 from core.fitting.noise import estimate_noise
 from core.fitting.polynomial import fit_polynomial
-from core.fitting.report import ComponentFit, DegreeSelection, FitReport
+from core.fitting.report import ComponentFitReport, DegreeSelection, FitReport
 from core.fitting.spline import fit_spline
 from core.fitting.trajectory import FittedTrajectory
 from core.fitting.warnings import NEEDED_ORDER, derivative_warnings, quality_warnings
 
 __all__ = [
     "NEEDED_ORDER",
-    "ComponentFit",
+    "ComponentFitReport",
     "DegreeSelection",
     "FitReport",
     "FittedTrajectory",

@@ -21,7 +21,7 @@ from core.columnar import Samples
 from core.errors import DataError
 from core.fitting.arguments import non_negative_int, require_points
 from core.fitting.noise import EXACT_RESIDUAL_RTOL, estimate_noise
-from core.fitting.report import ComponentFit, DegreeSelection, FitReport, residual_quality
+from core.fitting.report import ComponentFitReport, DegreeSelection, FitReport, residual_quality
 from core.fitting.trajectory import FittedTrajectory, Model
 from core.trajectory import FloatArray
 
@@ -122,7 +122,7 @@ def fit_polynomial(
 
 def _fit_polynomial(samples: Samples, specs: list[DegreeSpec], max_degree: int) -> FittedTrajectory:
     models: list[Model] = []
-    fits: list[ComponentFit] = []
+    fits: list[ComponentFitReport] = []
     for j, spec in enumerate(specs):
         y = samples.position[:, j]
         selection = None
@@ -214,9 +214,9 @@ def _select_degree(
 
 def _polynomial_report(
     j: int, polynomial: Polynomial, samples: Samples, selection: DegreeSelection | None
-) -> ComponentFit:
+) -> ComponentFitReport:
     y = samples.position[:, j]
-    return ComponentFit(
+    return ComponentFitReport(
         component=j,
         method="polynomial",
         degree=int(polynomial.degree()),

@@ -1,11 +1,11 @@
 """What a fit reports: the fitted functions and how well they follow the data.
 
-:class:`FitReport` holds one :class:`ComponentFit` per component; an
+:class:`FitReport` holds one :class:`ComponentFitReport` per component; an
 automatic polynomial degree adds its :class:`DegreeSelection`.  All are
 frozen dataclasses with a JSON-ready ``to_dict``.
 
 Components are numbered 1 to 3 in messages (like the columns x1, x2, x3 of a
-file) and 0 to 2 in :attr:`ComponentFit.component` (like array indices).
+file) and 0 to 2 in :attr:`ComponentFitReport.component` (like array indices).
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ class DegreeSelection:
 
 
 @dataclass(frozen=True)
-class ComponentFit:
+class ComponentFitReport:
     """What was fitted to one component and how well it fits.
 
     To rebuild the fitted function: for a polynomial,
@@ -152,14 +152,14 @@ class FitReport:
 
     Attributes
     ----------
-    components : tuple of ComponentFit
+    components : tuple of ComponentFitReport
         One per component, in order 0, 1, 2.
     """
 
-    components: tuple[ComponentFit, ...]
+    components: tuple[ComponentFitReport, ...]
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-ready form: ``{"components": [ComponentFit.to_dict(), ...]}``."""
+        """JSON-ready form: ``{"components": [ComponentFitReport.to_dict(), ...]}``."""
         return {"components": [c.to_dict() for c in self.components]}
 
 

@@ -21,7 +21,7 @@ from core.errors import DataError
 from core.fitting.arguments import non_negative_int, require_points
 from core.fitting.noise import EXACT_RESIDUAL_RTOL, estimate_noise
 from core.fitting.penalized_spline import penalized_spline
-from core.fitting.report import ComponentFit, FitReport, residual_quality
+from core.fitting.report import ComponentFitReport, FitReport, residual_quality
 from core.fitting.trajectory import FittedTrajectory, Model
 from core.trajectory import FloatArray
 
@@ -118,7 +118,7 @@ def fit_spline(
     covariance is approximated by the least-squares one at FITPACK's knots
     with sigma from :func:`estimate_noise` (an overestimate: FITPACK's
     smoothing only narrows it).  Warnings of FITPACK (an s it cannot meet)
-    go to ``ComponentFit.notes``, not to the caller.
+    go to ``ComponentFitReport.notes``, not to the caller.
 
     Parameters
     ----------
@@ -146,7 +146,7 @@ def fit_spline(
         if isinstance(smoothing, bool | str) or not math.isfinite(smoothing) or smoothing < 0:
             raise DataError(f"expected smoothing to be a number >= 0 or 'auto', got {smoothing!r}")
     models: list[Model] = []
-    fits: list[ComponentFit] = []
+    fits: list[ComponentFitReport] = []
     for j in range(3):
         require_points(samples.n, degree + 1, f"a spline of degree {degree}", j)
         y = samples.position[:, j]
@@ -214,10 +214,10 @@ def _spline_report(
     *,
     penalty: float | None = None,
     effective_parameters: float | None = None,
-) -> ComponentFit:
+) -> ComponentFitReport:
     y = samples.position[:, j]
     knots = tuple(float(x) for x in spline.t)
-    return ComponentFit(
+    return ComponentFitReport(
         component=j,
         method="spline",
         degree=int(spline.k),

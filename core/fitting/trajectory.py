@@ -19,13 +19,12 @@ from collections.abc import Sequence
 from typing import Protocol
 
 import numpy as np
+from numpy.typing import NDArray
 
 from core.columnar import Samples
 from core.fitting.report import FitReport
+from core.time_range import outside
 from core.trajectory import FloatArray
-
-EXTRAPOLATION_RTOL = 1e-9
-"""A time counts as inside the data's range if within this fraction of the range's length."""
 
 
 class Model(Protocol):
@@ -116,7 +115,7 @@ class FittedTrajectory:
 
         The fit is linear in the data, so the coefficients have a covariance
         (least squares for a polynomial, the penalised spline's posterior for
-        a spline; :class:`ComponentFit` ``noise_sigma`` scales it) and each
+        a spline; :class:`ComponentFitReport` ``noise_sigma`` scales it) and each
         derivative is a linear function of them.  Components are fitted
         independently, so they are uncorrelated.
 
@@ -136,8 +135,8 @@ class FittedTrajectory:
         t = np.asarray(t, dtype=np.float64)
         return np.stack([m.derivative_covariance(t, order) for m in self._models], axis=1)
 
-    def extrapolated(self, t: FloatArray) -> np.ndarray:
-        """Which times lie outside the data's time range.
+    def extrapolated(self, t: FloatArray) -> NDArray[np.bool_]:
+        """Flag the times that lie outside the data's time range.
 
         Parameters
         ----------
@@ -147,11 +146,8 @@ class FittedTrajectory:
         Returns
         -------
         ndarray of bool, shape (N,)
-            True where t is below t_min or above t_max by more than
-            ``EXTRAPOLATION_RTOL * (t_max - t_min)``.
+            True where t is below t_min or above t_max by more than the
+            rounding-level slack of :func:`core.time_range.outside` (the rule
+            the analysis flags ``extrapolated`` samples with).
         """
-        assert self.time_range is not None
-        lo, hi = self.time_range
-        tol = EXTRAPOLATION_RTOL * (hi - lo)
-        t = np.asarray(t, dtype=np.float64)
-        return np.asarray((t < lo - tol) | (t > hi + tol))
+        return outside(self.time_range, t)

@@ -10,7 +10,7 @@ from __future__ import annotations
 
 from collections.abc import Sequence
 
-from core.fitting.report import ComponentFit, FitReport
+from core.fitting.report import ComponentFitReport, FitReport
 
 NEEDED_ORDER: dict[str, int] = {"mothership": 4, "mav": 2}
 """Highest derivative each body's trajectory must supply (math.md section 5)."""
@@ -31,6 +31,29 @@ _CONSEQUENCES: dict[str, dict[int, tuple[str, ...]]] = {
     "mav": {1: ("the relative velocity",), 2: ("the relative acceleration",)},
 }
 """What each derivative of a body's trajectory feeds, for the warnings."""
+
+
+def body_warnings(report: FitReport, body: str) -> list[str]:
+    """Warn about one fitted body: poor fits first, then derivatives it cannot supply.
+
+    Parameters
+    ----------
+    report : FitReport
+        The body's fit.
+    body : {"mothership", "mav"}
+        The body as messages name it: ``"mav"`` for the MAV's rbar (the
+        request field that describes the MAV); it also chooses
+        ``NEEDED_ORDER[body]``.
+
+    Returns
+    -------
+    list of str
+        :func:`quality_warnings`, then :func:`derivative_warnings`.
+    """
+    return [
+        *quality_warnings(report, body),
+        *derivative_warnings(report, NEEDED_ORDER[body], body),
+    ]
 
 
 def derivative_warnings(
@@ -136,7 +159,7 @@ def quality_warnings(
     return messages
 
 
-def _exact_automatic_polynomial(fit: ComponentFit) -> bool:
+def _exact_automatic_polynomial(fit: ComponentFitReport) -> bool:
     """True for a degree chosen by AICc that reproduces the data to rounding.
 
     Such a component (``z = t`` sampled without noise, a constant) really has

@@ -19,7 +19,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from core.fitting.report import ComponentFit
+from core.fitting.report import ComponentFitReport
 from core.fitting.trajectory import FittedTrajectory
 from core.uncertainty import derivative_bands
 from service.figures import style
@@ -75,7 +75,7 @@ def as_inputs(fit: FitInput | FittedTrajectory | Sequence[FitInput]) -> list[Fit
     return list(fit)
 
 
-def _describe(report: ComponentFit) -> str:
+def _describe(report: ComponentFitReport) -> str:
     r_squared = "n/a (constant data)" if report.r_squared is None else f"{report.r_squared:.5f}"
     return f"{report.method} deg. {report.degree}, R² = {r_squared}"
 
