@@ -24,7 +24,8 @@ def test_analyze_on_the_reports_fit_returns_its_quality_then_derivative_warnings
     result = analyze(compile_trajectory(REPORT_MOTHERSHIP), mav, GRID)
     heads = [w.split(":")[0] for w in result.warnings]
     assert heads[:3] == ["mav component N", "mav component B", "mav component N"]
-    assert "explains" in result.warnings[0] and "R^2 = 0.0757" in result.warnings[1]
+    assert "explains" in result.warnings[0]
+    assert "R^2 = 0.0757" in result.warnings[1]
     assert result.warnings[2] == (
         "mav component N: polynomial degree 1 makes the 2nd derivative identically zero;"
         " the relative acceleration will miss it"
@@ -40,7 +41,8 @@ def test_warnings_come_body_by_body_and_chunking_changes_nothing() -> None:
     mav = fit_polynomial(DATA, [4, 7, 2])
     whole = analyze(mothership, mav, GRID)
     ours = [w for w in whole.warnings if w.startswith("mothership")]
-    assert ours and whole.warnings[: len(ours)] == ours  # the mothership's first
+    assert ours
+    assert whole.warnings[: len(ours)] == ours  # the mothership's first
     assert ours[0] == (
         "mothership component x: polynomial degree 3 makes the 4th derivative identically zero;"
         " the angular acceleration will miss it"

@@ -111,7 +111,7 @@ def _real_abs(x: sympy.Expr) -> sympy.Expr:
     return sympy.Abs(x) if x.is_extended_real else sympy.sqrt(x**2)
 
 
-class RealCbrt(sympy.Function):
+class RealCbrt(sympy.Function):  # type: ignore[misc]  # sympy is untyped
     """The real cube root, negative for negative x; ``numpy.cbrt`` once compiled.
 
     SymPy's ``cbrt(x)`` is ``x**(1/3)``, complex for x < 0.  Written with
@@ -124,10 +124,12 @@ class RealCbrt(sympy.Function):
     nargs = 1
 
     def fdiff(self, argindex: int = 1) -> sympy.Expr:
+        """Differentiate: d cbrt(x)/dx = 1 / (3 cbrt(x)**2)."""
         return 1 / (3 * self**2)
 
     def _eval_is_extended_real(self) -> bool | None:
-        return self.args[0].is_extended_real
+        real: bool | None = self.args[0].is_extended_real
+        return real
 
     def _numpycode(self, printer: Any) -> str:
         return f"{printer._module_format('numpy.cbrt')}({printer._print(self.args[0])})"
@@ -135,6 +137,8 @@ class RealCbrt(sympy.Function):
 
 @dataclass(frozen=True)
 class AllowedFunction:
+    """A function the grammar accepts: its numbers of arguments and its SymPy builder."""
+
     arities: tuple[int, ...]
     build: Callable[..., sympy.Expr]
 

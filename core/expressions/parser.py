@@ -143,7 +143,7 @@ def parse_expression(
 
 
 def _number(value: int | float) -> sympy.Expr:
-    """A SymPy number: ints exact, floats with enough digits to print back."""
+    """Make a SymPy number: ints exact, floats with enough digits to print back."""
     if isinstance(value, int):
         return sympy.Integer(value)
     return sympy.Float(value, _FLOAT_DIGITS)
@@ -195,15 +195,16 @@ class _Source:
 
     def end(self, node: ast.expr) -> int:
         """Index into ``code`` just after ``node``."""
-        assert node.end_lineno is not None and node.end_col_offset is not None
+        assert node.end_lineno is not None
+        assert node.end_col_offset is not None
         return self.index(node.end_lineno, node.end_col_offset)
 
     def offset(self, index: int) -> int:
-        """The user's offset of code index ``index``."""
+        """Map code index ``index`` back to the user's offset."""
         return self.origin[min(max(index, 0), len(self.code))]
 
     def segment(self, node: ast.expr) -> str:
-        """The user's text of ``node``."""
+        """Return the user's text of ``node``."""
         return self.text[self.offset(self.start(node)) : self.offset(self.end(node))]
 
     def next_token(self, index: int) -> int:
@@ -213,7 +214,7 @@ class _Source:
         return index
 
     def previous_char(self, index: int) -> str:
-        """The last character before ``index`` that is not whitespace ('' if none)."""
+        """Return the last character before ``index`` that is not whitespace ('' if none)."""
         return self.code[:index].rstrip()[-1:]
 
     def is_caret(self, index: int) -> bool:
@@ -237,7 +238,7 @@ def _parse_tree(source: _Source) -> ast.Expression:
 
 
 def _syntax_error(source: _Source, error: SyntaxError) -> ExpressionError:
-    """The ExpressionError for a SyntaxError, at the column Python reports."""
+    """Translate a SyntaxError into an ExpressionError at the column Python reports."""
     if not error.offset or not error.lineno:  # Python points past the end
         return ExpressionError(
             "syntax error: the expression is incomplete", offset=len(source.text)
@@ -257,7 +258,7 @@ def _check_size(tree: ast.Expression, limits: ExpressionLimits) -> None:
 
 
 def _hint(name: str, candidates: list[str]) -> str:
-    """The "; did you mean 'sin'?" suffix when a candidate is close to ``name``, else ""."""
+    """Suggest a close candidate for ``name``: "; did you mean 'sin'?", else ""."""
     if name in ALIASES:
         return f"; did you mean '{ALIASES[name]}'?"
     close = difflib.get_close_matches(name, candidates, n=1)
@@ -272,7 +273,7 @@ def _log10_magnitude(number: sympy.Expr) -> float:
 
 
 def _is_finite_real(value: sympy.Expr) -> bool:
-    """False when SymPy already knows ``value`` is infinite, undefined or complex."""
+    """Return False when SymPy already knows ``value`` is infinite, undefined or complex."""
     if value.has(*_NON_FINITE):
         return False
     return not (value.is_number and value.is_extended_real is False)
@@ -300,7 +301,7 @@ class _Builder:
         return ExpressionError(message, offset=self.source.offset(index))
 
     def build(self, node: ast.expr, depth: int) -> sympy.Expr:
-        """The SymPy expression of ``node``, ``depth`` levels below the top (1)."""
+        """Build the SymPy expression of ``node``, ``depth`` levels below the top (1)."""
         if depth > self.limits.max_depth:
             raise self.error(
                 f"expression is nested too deeply (more than {self.limits.max_depth} levels)",
@@ -379,7 +380,9 @@ class _Builder:
     def _operator_index(self, node: ast.BinOp) -> int:
         return self.source.next_token(self.source.end(node.left))
 
-    def _chain(self, node: ast.BinOp, kinds: tuple[type, ...]) -> tuple[ast.expr, list]:
+    def _chain(
+        self, node: ast.BinOp, kinds: tuple[type, ...]
+    ) -> tuple[ast.expr, list[tuple[ast.BinOp, ast.expr]]]:
         """Unroll a left-nested chain ``a op b op c``: ``(a, [(op node, b), (op node, c)])``."""
         links: list[tuple[ast.BinOp, ast.expr]] = []
         current: ast.expr = node
@@ -466,7 +469,7 @@ class _Builder:
         return self._checked(function.build(*args), node)
 
     def _function_name(self, node: ast.Call) -> str:
-        """The name of the allowed function ``node`` calls, or an ExpressionError."""
+        """Return the name of the allowed function ``node`` calls, or raise an ExpressionError."""
         func = node.func
         if isinstance(func, ast.Attribute):
             raise self._attribute_error(func)

@@ -67,9 +67,11 @@ class ExpressionTrajectory:
 
     @property
     def max_order(self) -> int:
+        """Highest derivative order compiled."""
         return len(self._functions) - 1
 
     def __repr__(self) -> str:
+        """Show the texts and the parameters."""
         return f"ExpressionTrajectory({self.components!r}, parameters={self.parameters!r})"
 
     def derivatives(self, t: FloatArray, order: int) -> FloatArray:
@@ -285,7 +287,7 @@ def _trial(function: NumpyFunction) -> None:
 
 
 def _evaluation_error(numeric: list[sympy.Expr], error: Exception) -> ExpressionError:
-    """The ExpressionError for a failed trial, tagged with the failing component."""
+    """Translate a failed trial into an ExpressionError tagged with the failing component."""
     message = f"expression cannot be evaluated numerically ({error})"
     for index, expression in enumerate(numeric):
         try:
@@ -296,7 +298,7 @@ def _evaluation_error(numeric: list[sympy.Expr], error: Exception) -> Expression
 
 
 def _evaluate(function: NumpyFunction, times: FloatArray) -> FloatArray:
-    """The 3 components of one derivative order at ``times``, shape (N, 3).
+    """Evaluate the 3 components of one derivative order at ``times``, shape (N, 3).
 
     Constant components come back from numpy as scalars and are broadcast.
     """

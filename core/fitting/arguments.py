@@ -23,6 +23,7 @@ def non_negative_int(value: Any, name: str) -> int:
 
 
 def require_points(n: int, needed: int, what: str, component: int) -> None:
+    """Raise a DataError naming the component (1-based) if n < needed samples."""
     if n < needed:
         raise DataError(
             f"component {component + 1} needs at least {needed} points for {what}, got {n}",

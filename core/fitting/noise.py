@@ -15,7 +15,7 @@ _NOISE_DIFFERENCE_ORDER = 4
 
 
 def estimate_noise(y: FloatArray, order: int = _NOISE_DIFFERENCE_ORDER) -> float:
-    """Standard deviation of white noise on smooth data, from differences.
+    """Estimate the standard deviation of white noise on smooth data, from differences.
 
     The m-th differences of independent noise of variance sigma^2 have
     variance C(2m, m) sigma^2, while those of a smooth signal sampled at

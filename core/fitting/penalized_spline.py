@@ -90,7 +90,7 @@ def penalty_matrix(knots: FloatArray, k: int, m: int) -> FloatArray:
 
 
 def penalty_order(k: int) -> int:
-    """The derivative a degree-k spline's roughness penalty integrates: the k-th.
+    """Choose the derivative a degree-k spline's roughness penalty integrates: the k-th.
 
     The k-th derivative is piecewise constant, so the penalty weighs its
     steps, as FITPACK's criterion does, and its null space is the
@@ -125,7 +125,7 @@ Plain GCV (1.0) now and then picks a far too small penalty; 1.4 curbs that
 
 
 def penalized_spline(t: FloatArray, y: FloatArray, k: int) -> PenalizedSpline:
-    """The spline minimising RSS + lambda integral (s^(m))^2, lambda by (modified) GCV.
+    """Fit the spline minimising RSS + lambda integral (s^(m))^2, lambda by (modified) GCV.
 
     Knots from :func:`spline_knots`, m from :func:`penalty_order`.  With
     M = B^T B = L L^T and L^-1 P L^-T = U diag(d) U^T (Demmler-Reinsch),
@@ -168,7 +168,8 @@ def _penalized_spline(t: FloatArray, y: FloatArray, k: int) -> PenalizedSpline:
 
     def gcv(log_lambda: float) -> float:
         rss, edf, _ = parts(log_lambda)
-        return n * rss / max(n - GCV_GAMMA * edf, 1e-12) ** 2
+        score: float = n * rss / max(n - GCV_GAMMA * edf, 1e-12) ** 2
+        return score
 
     positive = d[d > d.max() * 1e-14] if d.max() > 0 else np.ones(1)
     lo, hi = math.log10(1e-6 / positive.max()), math.log10(1e6 / positive.min())

@@ -48,7 +48,8 @@ class _PolynomialModel:
     def derivative_covariance(self, t: FloatArray, order: int) -> FloatArray:
         """Covariance of (f, f', ..., f^(order)) at each t, shape (N, order + 1, order + 1)."""
         rows = polynomial_derivative_rows(self.polynomial, t, order, self.covariance.shape[0] - 1)
-        return np.einsum("ikp,pq,ilq->ikl", rows, self.covariance, rows)
+        covariance: FloatArray = np.einsum("ikp,pq,ilq->ikl", rows, self.covariance, rows)
+        return covariance
 
 
 def polynomial_derivative_rows(
@@ -191,7 +192,7 @@ def _degree_specs(degree: Sequence[DegreeSpec] | DegreeSpec) -> list[DegreeSpec]
 
 
 def _aicc(rss: float, n: int, degree: int) -> float:
-    """The corrected AIC of a least-squares polynomial fit (formula in fit_polynomial)."""
+    """Score a least-squares polynomial fit by the corrected AIC (formula in fit_polynomial)."""
     k = degree + 2
     return n * math.log(rss / n) + 2 * k + 2 * k * (k + 1) / (n - k - 1)
 

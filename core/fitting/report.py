@@ -164,7 +164,7 @@ class FitReport:
 
 
 def residual_quality(y: FloatArray, residual: FloatArray) -> dict[str, Any]:
-    """rms and max residual and R^2 of one component."""
+    """Summarise one component's residuals: rms, max, R^2 and the number of points."""
     tss = float(np.sum((y - y.mean()) ** 2))
     rss = float(np.sum(residual**2))
     return {

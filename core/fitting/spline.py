@@ -62,13 +62,14 @@ class _SplineModel:
         first, local = spline_local_basis(self.spline.t, k, t, order)
         window = first[:, None] + np.arange(k + 1)
         blocks = self.covariance[window[:, :, None], window[:, None, :]]
-        return np.einsum("ikw,iwv,ilv->ikl", local, blocks, local)
+        covariance: FloatArray = np.einsum("ikw,iwv,ilv->ikl", local, blocks, local)
+        return covariance
 
 
 def spline_local_basis(
     knots: FloatArray, k: int, t: FloatArray, order: int
 ) -> tuple[np.ndarray, FloatArray]:
-    """The nonzero B-spline basis functions at t and their derivatives.
+    """Evaluate the nonzero B-spline basis functions at t and their derivatives.
 
     Returns
     -------

@@ -30,11 +30,17 @@ from core.trajectory import FloatArray
 class Model(Protocol):
     """A fitted scalar function of time, with the covariance of its derivatives."""
 
-    def __call__(self, t: FloatArray) -> FloatArray: ...
+    def __call__(self, t: FloatArray) -> FloatArray:
+        """Evaluate at t, shape (N,) to (N,)."""
+        ...
 
-    def derivative(self, k: int) -> Model: ...
+    def derivative(self, k: int) -> Model:
+        """Return the k-th derivative, a model of its own (without covariance)."""
+        ...
 
-    def derivative_covariance(self, t: FloatArray, order: int) -> FloatArray: ...
+    def derivative_covariance(self, t: FloatArray, order: int) -> FloatArray:
+        """Covariance of (f, f', ..., f^(order)) at each t, shape (N, order + 1, order + 1)."""
+        ...
 
 
 class FittedTrajectory:
@@ -73,6 +79,7 @@ class FittedTrajectory:
         self.residuals.flags.writeable = False
 
     def __repr__(self) -> str:
+        """Show each component's method and degree, and the time range."""
         methods = ", ".join(f"{c.method} {c.degree}" for c in self.report.components)
         return f"FittedTrajectory({methods}; time_range={self.time_range})"
 

@@ -160,7 +160,7 @@ def quality_warnings(
 
 
 def _exact_automatic_polynomial(fit: ComponentFitReport) -> bool:
-    """True for a degree chosen by AICc that reproduces the data to rounding.
+    """Tell whether AICc chose the degree and the fit reproduces the data to rounding.
 
     Such a component (``z = t`` sampled without noise, a constant) really has
     zero higher derivatives, so a low degree is no reason for a warning.
@@ -183,7 +183,7 @@ def _orders(ks: list[int]) -> str:
 
 
 def _named(ks: list[int], feeds: dict[int, tuple[str, ...]]) -> str:
-    """What the derivatives ks feed: 'the torsion, the angular velocity and ...'."""
+    """Name what the derivatives ks feed: 'the torsion, the angular velocity and ...'."""
     named = [name for k in ks for name in feeds.get(k, ())]
     if not named:
         return f"everything built from the {_orders(ks)}"
