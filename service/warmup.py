@@ -16,7 +16,7 @@ from core.examples import REPORT_SAMPLES
 from core.expressions.grammar import ExpressionLimits
 from core.expressions.trajectory import compile_trajectory
 from core.kernels.warm import warm_up as warm_up_kernels
-from service.problems import logger
+from service.logger import logger
 from service.runner import BODIES, DERIVATIVE_ORDERS, run_analysis
 from service.schemas import REPORT_EXAMPLE, AnalysisRequest
 from service.settings import Settings
