@@ -210,6 +210,18 @@ def _numbers_differ(a: Any, b: Any, scale: float) -> float | None:
     return gap / max(abs(a), abs(b), scale)
 
 
+def _noise_location(path: str, values: dict[str, Any]) -> bool:
+    """Whether ``path`` is the time of a largest difference that is itself rounding.
+
+    A comparison of the report whose ``max_rel`` is below ``RTOL`` compares two
+    computations equal to rounding: where its largest difference falls is noise.
+    """
+    if not path.endswith(".at_time"):
+        return False
+    max_rel = values.get(path[: -len("at_time")] + "max_rel")
+    return isinstance(max_rel, float) and max_rel <= RTOL
+
+
 def _compare_json(old: Any, new: Any) -> tuple[float, list[str]]:
     """(largest relative difference within rounding, differences beyond it)."""
     first: list[tuple[str, Any, float]] = []
@@ -219,7 +231,10 @@ def _compare_json(old: Any, new: Any) -> tuple[float, list[str]]:
     if [p for p, _, _ in first] != [p for p, _, _ in second]:
         return 0.0, ["the structure differs"]
     largest, bad = 0.0, []
+    after = {path: value for path, value, _ in second}
     for (path, a, scale), (_, b, _) in zip(first, second, strict=True):
+        if _noise_location(path, after):
+            continue
         beyond = _numbers_differ(a, b, scale)
         if beyond is not None:
             bad.append(f"{path}: {a!r} -> {b!r}")
