@@ -7,7 +7,9 @@ the slow sympy ways, 4 by default).
 For each N it prints, in ms (best of a few repeats):
 - ``warm``: ``analyze`` with the compiled expressions cached;
 - ``cold``: compile the expressions (parse, differentiate, lambdify) and analyze;
-- ``eval``: the floor of evaluating the derivatives alone (R to R'''', rbar to rbar''');
+- ``eval``: the floor of evaluating the derivatives alone (R to R'''', rbar to rbar''')
+  with the lambdified numpy functions, and ``loops`` with the compiled loops
+  (:mod:`core.expressions.compiled`), which ``warm`` uses as the service does;
 - ``write``: the floor of writing 100 float64 series of N samples;
 - ``sympy``: compose r(t) = R + T rbar_T + N rbar_N + B rbar_B symbolically,
   differentiate twice, lambdify and evaluate r, v and a, sympy's cache cleared
@@ -24,6 +26,7 @@ import argparse
 import os
 import subprocess
 import sys
+import tempfile
 import time
 from collections.abc import Callable
 
@@ -35,7 +38,8 @@ from core.analysis import analyze, check_consistency
 from core.chunk import MAV_ORDER, MOTHERSHIP_ORDER
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
 from core.expressions import trajectory as expression_trajectory
-from core.expressions.trajectory import compile_trajectory
+from core.expressions.grammar import DEFAULT_LIMITS, ExpressionLimits
+from core.expressions.trajectory import ExpressionTrajectory, compile_trajectory
 
 SERIES = 100
 
@@ -55,16 +59,28 @@ def grid(n: int) -> np.ndarray:
     return np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, n)
 
 
-def bodies() -> tuple[expression_trajectory.ExpressionTrajectory, ...]:
+def bodies(limits: ExpressionLimits = DEFAULT_LIMITS) -> tuple[ExpressionTrajectory, ...]:
     """The report's trajectories, compiled to the orders the analysis consumes (cached)."""
     return (
-        compile_trajectory(REPORT_MOTHERSHIP, max_order=MOTHERSHIP_ORDER),
-        compile_trajectory(REPORT_MAV, max_order=MAV_ORDER),
+        compile_trajectory(REPORT_MOTHERSHIP, max_order=MOTHERSHIP_ORDER, limits=limits),
+        compile_trajectory(REPORT_MAV, max_order=MAV_ORDER, limits=limits),
     )
 
 
+NUMPY_ONLY = ExpressionLimits(max_length=DEFAULT_LIMITS.max_length + 1)
+"""Other limits, so other cached trajectories: those that never compile their loops."""
+
+
+def warm_bodies() -> tuple[ExpressionTrajectory, ...]:
+    """:func:`bodies` with their compiled expression loops, as the service's warm-up makes them."""
+    found = bodies()
+    for trajectory in found:
+        trajectory.compile_loop()
+    return found
+
+
 def core_warm(n: int) -> None:
-    ms, mav = bodies()
+    ms, mav = warm_bodies()
     analyze(ms, mav, grid(n))
 
 
@@ -80,7 +96,16 @@ def core_cold(n: int) -> None:
 
 
 def floor_evaluate(n: int) -> None:
-    ms, mav = bodies()
+    """Evaluating the derivatives alone with the lambdified numpy functions."""
+    ms, mav = bodies(NUMPY_ONLY)
+    t = grid(n)
+    ms.derivatives(t, MOTHERSHIP_ORDER)
+    mav.derivatives(t, MAV_ORDER)
+
+
+def floor_evaluate_compiled(n: int) -> None:
+    """Evaluating the derivatives alone with the compiled loops."""
+    ms, mav = warm_bodies()
     t = grid(n)
     ms.derivatives(t, MOTHERSHIP_ORDER)
     mav.derivatives(t, MAV_ORDER)
@@ -152,6 +177,41 @@ def peak_rss_mib(n: int, streamed: bool) -> tuple[float, float]:
     return float(elapsed), float(peak)
 
 
+def loop_break_even() -> None:
+    """The compiled expression loops against lambdified numpy: cost, gain, break-even."""
+    code = (
+        "import os, sys, tempfile, time\n"
+        "os.environ['NUMBA_CACHE_DIR'] = sys.argv[1]\n"
+        "from bench.bench_core import bodies\n"
+        "ms, mav = bodies()\n"
+        "start = time.perf_counter()\n"
+        "ms.compile_loop(); mav.compile_loop()\n"
+        "print(time.perf_counter() - start)\n"
+    )
+    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    with tempfile.TemporaryDirectory() as cache:
+        seconds = []
+        for _ in range(2):  # uncached, then from the disk cache, each in a fresh process
+            out = subprocess.run(
+                [sys.executable, "-c", code, cache],
+                capture_output=True,
+                text=True,
+                check=True,
+                cwd=root,
+            )
+            seconds.append(float(out.stdout.strip()))
+    n = 10**5
+    numpy_time = best_of(5, floor_evaluate, n)
+    loop_time = best_of(5, floor_evaluate_compiled, n)
+    gain = (numpy_time - loop_time) / n
+    print(
+        f"  expression loops (both bodies): compile {seconds[0]:.2f} s uncached, "
+        f"{seconds[1] * 1e3:.0f} ms from the disk cache; evaluation {numpy_time / n * 1e9:.0f} ns "
+        f"per sample with numpy, {loop_time / n * 1e9:.0f} ns compiled; break-even "
+        f"{seconds[0] / gain:.1e} samples uncached, {seconds[1] / gain:.1e} cached"
+    )
+
+
 def _verdict(value: float, limit: float) -> str:
     return "met" if value <= limit else "NOT met"
 
@@ -167,7 +227,7 @@ def main() -> None:
     print(f"kernels: {kernels.backend()}")
     core_warm(100)  # compile the expressions and load the kernels before timing
     header = (
-        f"{'N':>9} {'warm':>9} {'cold':>9} {'eval':>9} {'write':>9} {'sympy':>9} "
+        f"{'N':>9} {'warm':>9} {'cold':>9} {'eval':>9} {'loops':>9} {'write':>9} {'sympy':>9} "
         f"{'sympy cse':>10} {'warm/eval':>10} {'warm/write':>11} {'cse/warm':>9}"
     )
     print(header)
@@ -179,6 +239,7 @@ def main() -> None:
             "warm": best_of(repeats, core_warm, n),
             "cold": best_of(min(repeats, 3), core_cold, n),
             "eval": best_of(repeats, floor_evaluate, n),
+            "loops": best_of(repeats, floor_evaluate_compiled, n),
             "write": best_of(repeats, floor_write, n),
         }
         slow = exponent <= args.sympy_max_exponent
@@ -187,7 +248,8 @@ def main() -> None:
         rows[n] = row
         print(
             f"{n:>9} {row['warm'] * 1e3:>9.2f} {row['cold'] * 1e3:>9.2f} "
-            f"{row['eval'] * 1e3:>9.2f} {row['write'] * 1e3:>9.2f} {row['sympy'] * 1e3:>9.0f} "
+            f"{row['eval'] * 1e3:>9.2f} {row['loops'] * 1e3:>9.2f} {row['write'] * 1e3:>9.2f} "
+            f"{row['sympy'] * 1e3:>9.0f} "
             f"{row['cse'] * 1e3:>10.0f} {row['warm'] / row['eval']:>10.2f} "
             f"{row['warm'] / row['write']:>11.2f} {row['cse'] / row['warm']:>9.0f}"
         )
@@ -217,6 +279,7 @@ def main() -> None:
         f"{_verdict(compile_time, 25e-3)}), {compile_time / differentiate:.2f}x "
         f"differentiating with sympy alone ({differentiate * 1e3:.2f} ms)"
     )
+    loop_break_even()
     if args.max_exponent >= 7:
         n = 10**7
         ms, mav = bodies()

@@ -136,9 +136,9 @@ def _power_of_two(h: FloatArray) -> FloatArray:
 
 
 def _expression_evaluator(trajectory: Trajectory) -> ComplexEvaluator | None:
-    functions = getattr(trajectory, "_functions", None)
+    all_orders = getattr(trajectory, "all_orders", None)
     expressions = getattr(trajectory, "expressions", None)
-    if functions is None or expressions is None:
+    if all_orders is None or expressions is None:
         return None
     for expression in expressions:
         if not isinstance(expression, sympy.Basic) or expression.has(*_NOT_ANALYTIC):
@@ -146,9 +146,8 @@ def _expression_evaluator(trajectory: Trajectory) -> ComplexEvaluator | None:
 
     def evaluate(t: np.ndarray, order: int) -> np.ndarray:
         out = np.empty((order + 1, t.shape[0], 3), dtype=np.complex128)
-        for k in range(order + 1):
-            for j, value in enumerate(functions[k](t)):
-                out[k, :, j] = value
+        for j, value in enumerate(all_orders(t)[: 3 * (order + 1)]):
+            out[j // 3, :, j % 3] = value
         return out
 
     return evaluate

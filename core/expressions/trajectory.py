@@ -17,6 +17,7 @@ from typing import Any
 
 import numpy as np
 import sympy
+from sympy.printing.numpy import NumPyPrinter
 
 from core import kernels
 from core.errors import ExpressionError, ExpressionTooComplexError
@@ -31,7 +32,7 @@ _TRIAL_TIMES = np.array([0.5, 1.5])
 """Times of the evaluation run at compile time (any times would do: see _trial)."""
 
 NumpyFunction = Callable[[FloatArray], list[Any]]
-"""A lambdified derivative order: t of shape (N,) to 3 arrays (N,) or scalars."""
+"""Every derivative order lambdified: t of shape (N,) to 3 (K + 1) arrays (N,) or scalars."""
 
 
 class ExpressionTrajectory:
@@ -61,14 +62,14 @@ class ExpressionTrajectory:
         components: tuple[str, str, str],
         parameters: dict[str, int | float],
         expressions: tuple[sympy.Expr, ...],
-        functions: tuple[NumpyFunction, ...],
-        numeric: tuple[tuple[sympy.Expr, ...], ...] = (),
+        function: NumpyFunction,
+        numeric: tuple[tuple[sympy.Expr, ...], ...],
     ) -> None:
         self.components = components
         self.parameters = parameters
         self.expressions = expressions
-        self._functions = functions
-        self._numeric = numeric  # numeric[k][c]: what the numpy functions compute
+        self._function = function  # every order: 3 (K + 1) values, order-major
+        self._numeric = numeric  # numeric[k][c]: what the function computes
         self._evaluated = 0
         self._loop: compiled.CompiledDerivatives | None = None
         self._loop_source: str | None = None
@@ -78,7 +79,7 @@ class ExpressionTrajectory:
     @property
     def max_order(self) -> int:
         """Highest derivative order compiled."""
-        return len(self._functions) - 1
+        return len(self._numeric) - 1
 
     def __repr__(self) -> str:
         """Show the texts and the parameters."""
@@ -117,10 +118,15 @@ class ExpressionTrajectory:
             out = np.empty((self.max_order + 1, times.shape[0], 3))
             loop(times, out)
             return out[: order + 1]
-        out = np.empty((order + 1, times.shape[0], 3))
-        for k in range(order + 1):
-            out[k] = _evaluate(self._functions[k], times)
-        return out
+        return _evaluate(self._function, times, self.max_order)[: order + 1]
+
+    def all_orders(self, t: np.ndarray) -> list[Any]:
+        """X, X', ... X^(K) at ``t`` (real or complex, shape (N,)): 3 (K + 1) arrays or scalars.
+
+        Order-major (``[x, y, z, x', y', z', ...]``), straight from the numpy
+        function (for the complex-step checks of :mod:`core.stencils`).
+        """
+        return self._function(t)
 
     def _loop_if_it_pays(self, samples: int) -> compiled.CompiledDerivatives | None:
         """The compiled loop once this trajectory has evaluated enough samples to pay for it.
@@ -163,7 +169,7 @@ class ExpressionTrajectory:
                 loop(_TRIAL_TIMES, trial)
         except Exception:  # an expression numba cannot compile: numpy it stays
             return None
-        reference = np.stack([_evaluate(f, _TRIAL_TIMES) for f in self._functions])
+        reference = _evaluate(self._function, _TRIAL_TIMES, self.max_order)
         if not np.allclose(trial, reference, rtol=1e-12, atol=0.0, equal_nan=True):
             return None
         return loop
@@ -245,12 +251,11 @@ def _compile(
         _derivative_chain(index, expression, max_order, limits.max_derivative_ops)
         for index, expression in enumerate(expressions)
     ]
-    compiled_orders = [
-        _compile_order(order, [chain[order] for chain in chains]) for order in range(max_order + 1)
-    ]
-    functions = tuple(function for function, _ in compiled_orders)
-    numeric = tuple(forms for _, forms in compiled_orders)
-    return ExpressionTrajectory(texts, parameters, expressions, functions, numeric)
+    numeric = tuple(
+        tuple(_numeric_form(index, order, chain[order]) for index, chain in enumerate(chains))
+        for order in range(max_order + 1)
+    )
+    return ExpressionTrajectory(texts, parameters, expressions, _compile_all(numeric), numeric)
 
 
 def _parse_component(
@@ -316,17 +321,17 @@ def _numeric_form(index: int, order: int, expression: sympy.Expr) -> sympy.Expr:
     return numeric
 
 
-def _compile_order(
-    order: int, expressions: list[sympy.Expr]
-) -> tuple[NumpyFunction, tuple[sympy.Expr, ...]]:
-    """One numpy function returning the 3 components of derivative ``order``; their forms."""
-    numeric = [_numeric_form(index, order, e) for index, e in enumerate(expressions)]
-    function = _lambdify(numeric)
+def _compile_all(numeric: tuple[tuple[sympy.Expr, ...], ...]) -> NumpyFunction:
+    """One numpy function of every order and component (one common-subexpression pass).
+
+    Sin t, cos 2t and the like are then computed once for all orders.
+    """
+    function = _lambdify([expression for order in numeric for expression in order])
     try:
-        _trial(function)
+        _trial(function, len(numeric) - 1)
     except (ArithmeticError, TypeError, NameError, ValueError) as error:
         raise _evaluation_error(numeric, error) from None
-    return function, tuple(numeric)
+    return function
 
 
 def _lambdify(expressions: list[sympy.Expr]) -> NumpyFunction:
@@ -336,41 +341,67 @@ def _lambdify(expressions: list[sympy.Expr]) -> NumpyFunction:
     and never removes it: a slow leak in a service compiling many distinct
     expressions.  The entry is dropped; the function does not need it.
     """
-    function: NumpyFunction = sympy.lambdify(T_SYMBOL, expressions, modules="numpy", cse=True)
+    function: NumpyFunction = sympy.lambdify(
+        T_SYMBOL, expressions, modules="numpy", printer=_printer(), cse=True
+    )
     linecache.cache.pop(function.__code__.co_filename, None)
     return function
 
 
-def _trial(function: NumpyFunction) -> None:
+def _printer() -> NumPyPrinter:
+    """lambdify's numpy printer, printing the terms of a sum in SymPy's own order.
+
+    lambdify's default sorts the terms of every sum for display, a third of
+    the cost of compiling the report's example; the order of the terms
+    changes nothing but the rounding.
+    """
+    return NumPyPrinter(
+        {
+            "fully_qualified_modules": False,
+            "inline": True,
+            "allow_unknown_functions": True,
+            "user_functions": {},
+            "order": "none",
+        }
+    )
+
+
+def _trial(function: NumpyFunction, max_order: int) -> None:
     """Run ``function`` once, so that what fails at evaluation fails at compile time.
 
     Python-level failures (an unknown name, a constant too large for a
     float, a complex constant) do not depend on t: numpy operations on
     arrays never raise under ``np.errstate(all="ignore")``.
     """
-    _evaluate(function, _TRIAL_TIMES)
+    _evaluate(function, _TRIAL_TIMES, max_order)
 
 
-def _evaluation_error(numeric: list[sympy.Expr], error: Exception) -> ExpressionError:
+def _evaluation_error(
+    numeric: tuple[tuple[sympy.Expr, ...], ...], error: Exception
+) -> ExpressionError:
     """Translate a failed trial into an ExpressionError tagged with the failing component."""
     message = f"expression cannot be evaluated numerically ({error})"
-    for index, expression in enumerate(numeric):
+    for index in range(3):
+        component = [order[index] for order in numeric]
         try:
-            _trial(_lambdify([expression]))
+            _evaluate(_lambdify(component), _TRIAL_TIMES, len(numeric) - 1, columns=1)
         except (ArithmeticError, TypeError, NameError, ValueError):
             return ExpressionError(message, offset=0, component=index)
     return ExpressionError(message, offset=0)
 
 
-def _evaluate(function: NumpyFunction, times: FloatArray) -> FloatArray:
-    """Evaluate the 3 components of one derivative order at ``times``, shape (N, 3).
+def _evaluate(
+    function: NumpyFunction, times: FloatArray, max_order: int, columns: int = 3
+) -> FloatArray:
+    """Evaluate every order at ``times``: shape (max_order + 1, N, columns).
 
-    Constant components come back from numpy as scalars and are broadcast.
+    ``function`` returns the values order-major; constant components come
+    back from numpy as scalars and are broadcast.
     """
-    out = np.empty((times.shape[0], 3))
+    out = np.empty((max_order + 1, times.shape[0], columns))
     with np.errstate(all="ignore"):
-        for column, value in enumerate(function(times)):
+        for j, value in enumerate(function(times)):
             if np.iscomplexobj(value):
                 raise TypeError("the expression has complex values")
-            out[:, column] = value
+            out[j // columns, :, j % columns] = value
     return out
