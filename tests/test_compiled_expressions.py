@@ -35,8 +35,9 @@ def test_loop_derivatives_equal_numpy_to_rounding(components: tuple[str, str, st
 
 def test_loop_is_compiled_only_past_the_break_even(monkeypatch: pytest.MonkeyPatch) -> None:
     """Below the break-even a trajectory evaluates with numpy; past it, with the loop."""
-    monkeypatch.setattr(compiled, "BREAK_EVEN_CACHED_SAMPLES", 500)
-    monkeypatch.setattr(compiled, "BREAK_EVEN_SAMPLES", 1000)
+    monkeypatch.setattr(compiled, "LOAD_SECONDS", 500 * compiled.SAMPLE_SAVING_SECONDS)
+    monkeypatch.setattr(compiled, "COMPILE_SECONDS", 1000 * compiled.SAMPLE_SAVING_SECONDS)
+    monkeypatch.setattr(compiled, "CALL_SAVING_SECONDS", 0.0)
     trajectory = compile_trajectory(["cos(t/7)", "sin(t/7)", "t/7"], max_order=3)
     assert trajectory._loop is None  # the cold path compiles nothing
     trajectory.derivatives(TIMES, 3)

@@ -8,14 +8,14 @@ source is written to numba's cache folder under the SHA-256 of its text and
 imported from there, so numba's disk cache holds its machine code across
 processes (the container image warms the report's example at build time).
 
-Measured on the report's example (``bench/bench_core.py`` and
-docs/benchmarks.md): the loop evaluates 5 to 18 times faster than the
-lambdified numpy functions, about 0.2 us per sample less, but compiling it
-costs about 1.5 to 4 s (uncached) or some 30 ms (from the disk cache).  So
-:class:`core.expressions.trajectory.ExpressionTrajectory` switches to it only
-after a trajectory has evaluated :data:`BREAK_EVEN_SAMPLES` samples in total,
-or :data:`BREAK_EVEN_CACHED_SAMPLES` when the code is on disk already; the
-cold path (parse, differentiate, lambdify) never compiles.
+Measured on the report's example (``bench/bench_core.py``, docs/benchmarks.md):
+the loop saves about 0.1 ms per evaluation (numpy's per-call overhead) plus
+some 40 ns per sample (numpy's own SIMD sin and cos are fast), and compiling
+it costs about 2 s uncached, or 0.1 s from the disk cache in a warm worker.
+So :class:`core.expressions.trajectory.ExpressionTrajectory` switches to it
+only once what it would have saved (:func:`saving`) covers that cost; the
+cold path (parse, differentiate, lambdify) never compiles.  The service's
+warm-up compiles the report example's loops, the common first request.
 """
 
 from __future__ import annotations
@@ -33,10 +33,20 @@ from sympy.printing.pycode import PythonCodePrinter
 from core.expressions.grammar import T_SYMBOL
 from core.trajectory import FloatArray
 
-BREAK_EVEN_SAMPLES = 20_000_000
-"""Samples after which an uncached compilation (some 4 s) has paid for itself."""
-BREAK_EVEN_CACHED_SAMPLES = 200_000
-"""Samples after which loading the compiled code from the disk cache (some 40 ms) pays."""
+CALL_SAVING_SECONDS = 1e-4
+"""Time the loop saves per evaluation, whatever its size (numpy's per-call overhead)."""
+SAMPLE_SAVING_SECONDS = 4e-8
+"""Time the loop saves per sample (numpy's SIMD sin and cos are fast: a modest gain)."""
+COMPILE_SECONDS = 2.0
+"""Cost of compiling a trajectory's loop with numba, uncached."""
+LOAD_SECONDS = 0.1
+"""Cost of loading it from numba's disk cache in a process whose kernels are loaded."""
+
+
+def saving(calls: int, samples: int) -> float:
+    """Seconds the loop would have saved over ``calls`` evaluations of ``samples`` in all."""
+    return calls * CALL_SAVING_SECONDS + samples * SAMPLE_SAVING_SECONDS
+
 
 CompiledDerivatives = Callable[[FloatArray, FloatArray], None]
 """``f(t, out)``: t of shape (N,), out of shape (K + 1, N, 3), written in place."""

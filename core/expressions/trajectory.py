@@ -70,6 +70,7 @@ class ExpressionTrajectory:
         self.expressions = expressions
         self._function = function  # every order: 3 (K + 1) values, order-major
         self._numeric = numeric  # numeric[k][c]: what the function computes
+        self._calls = 0
         self._evaluated = 0
         self._loop: compiled.CompiledDerivatives | None = None
         self._loop_source: str | None = None
@@ -129,15 +130,20 @@ class ExpressionTrajectory:
         return self._function(t)
 
     def _loop_if_it_pays(self, samples: int) -> compiled.CompiledDerivatives | None:
-        """The compiled loop once this trajectory has evaluated enough samples to pay for it.
+        """The compiled loop, once what it would have saved pays for compiling it.
 
-        ``samples`` are counted first; see :mod:`core.expressions.compiled` for the
-        break-even.  None until then, and where numba is missing or fails.
+        This call and its ``samples`` are counted first; see
+        :mod:`core.expressions.compiled` for the break-even.  None until then,
+        and where numba is missing or fails.
         """
+        self._calls += 1
         self._evaluated += samples
-        if self._loop_failed or self._evaluated < compiled.BREAK_EVEN_CACHED_SAMPLES:
+        if self._loop_failed:
             return None
-        if self._evaluated < compiled.BREAK_EVEN_SAMPLES and not compiled.cached(self._source()):
+        saved = compiled.saving(self._calls, self._evaluated)
+        if saved < compiled.LOAD_SECONDS:
+            return None
+        if saved < compiled.COMPILE_SECONDS and not compiled.cached(self._source()):
             return None
         return self.compile_loop()
 
