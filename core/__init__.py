@@ -8,7 +8,7 @@ Pure numpy, scipy and sympy; usable from a script::
     mothership = compile_trajectory(["t*cos(t)", "t*sin(2*t)", "t"])  # GS components
     mav = compile_trajectory(["cos(t)", "sin(2*t)", "cos(2*t)"])      # along T, N, B
     result = analyze(mothership, mav, np.linspace(0, 2 * np.pi, 100))
-    result.mav.velocity_direct_gs        # (100, 3), GS components
+    result.mav.velocity.direct        # (100, 3), GS components
     result.consistency.velocity.max_rel  # transport theorem vs direct differentiation
 
 The mathematics is specified in the project's design notes (math.md).

@@ -1,10 +1,12 @@
 """The core's entry point: two trajectories and a time grid in, one result out.
 
-``analyze`` runs every computation of math.md on a grid, chunk by chunk, and
-returns an :class:`~core.result.AnalysisResult`.  ``check_consistency``
-streams a long grid (N = 10^7 and more) and keeps only the report, so memory
-stays bounded by the chunk size.  ``iter_analysis`` yields the per-chunk
-results for callers that write them out as they come.
+``analyze`` runs the pipeline (:mod:`core.pipeline`) on a grid, chunk by
+chunk, writing every series into one :class:`~core.result.SeriesStore`
+allocated once for the grid, and returns an
+:class:`~core.result.AnalysisResult`.  ``check_consistency`` streams a long
+grid (N = 10^7 and more) through one chunk-sized store and keeps only the
+report, so memory stays bounded by the chunk size.  ``iter_analysis`` yields
+the per-chunk results for callers that write them out as they come.
 """
 
 from __future__ import annotations
@@ -12,14 +14,14 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Iterator
 from dataclasses import dataclass
-from typing import Any
 
 import numpy as np
 
 from core import degeneracy
-from core.chunk import ChunkOutput, analyze_chunk
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.errors import GridError, NoUsableSampleError
+from core.names import EXTRAPOLATED, MAV_RELATIVE, MOTHERSHIP, Flag
+from core.pipeline import ChunkOutput, run_chunk
 from core.result import (
     AnalysisResult,
     BodyDerivatives,
@@ -29,21 +31,25 @@ from core.result import (
     DerivativeChecks,
     Identities,
     Orthonormality,
+    SeriesStore,
+)
+from core.thresholds import (
+    DEFAULT_CHUNK_SIZE,
+    DEFAULT_TOLERANCE,
+    DERIVATIVE_TOLERANCE,
+    MOTION_TOLERANCE,
+    local_step,
 )
 from core.trajectory import FloatArray, Trajectory
 
-DEFAULT_TOLERANCE = 1e-9
-"""Relative tolerance of the exact comparisons (transport vs direct, Euler vs Darboux,
-position, identities)."""
-
-DERIVATIVE_TOLERANCE = 1e-9
-"""Floor of the input-derivative checks; their stencil's error bound (times 10) is added."""
-MOTION_TOLERANCE = 1e-7
-"""Floor of the central-difference checks of v and a; their error bound (times 10) is added."""
-
-DEFAULT_CHUNK_SIZE = 8_192
-"""Samples per chunk: (N, 3) work arrays of 200 kB stay in cache (at N = 10^5 twice as fast
-as 32 768, and the peak memory of ``analyze`` is the result plus one small chunk)."""
+__all__ = [
+    "DEFAULT_CHUNK_SIZE",
+    "DEFAULT_TOLERANCE",
+    "analyze",
+    "check_consistency",
+    "iter_analysis",
+    "validate_grid",
+]
 
 
 def validate_grid(times: FloatArray) -> FloatArray:
@@ -71,33 +77,39 @@ def validate_grid(times: FloatArray) -> FloatArray:
     return t
 
 
-def iter_chunks(
-    mothership: Trajectory,
-    mav: Trajectory,
-    times: FloatArray,
-    *,
-    chunk_size: int = DEFAULT_CHUNK_SIZE,
-) -> Iterator[ChunkOutput]:
-    """Per-chunk outputs (series plus combinable statistics) over the grid."""
-    return _chunks(mothership, mav, validate_grid(times), chunk_size)
-
-
 def _chunks(
-    mothership: Trajectory, mav: Trajectory, t: FloatArray, chunk_size: int
+    mothership: Trajectory,
+    mav_relative: Trajectory,
+    t: FloatArray,
+    chunk_size: int,
+    store: SeriesStore | None = None,
 ) -> Iterator[ChunkOutput]:
-    """:func:`iter_chunks` on a grid already validated.
+    """Run the pipeline chunk by chunk on a grid already validated.
 
-    Each chunk gets the local steps of the whole grid at its samples, so that
-    the degeneracy tests decide the same in chunks as on the whole grid.
+    Each chunk is written into ``store`` at its offset (None: one
+    chunk-sized store, reused, each chunk written at its start).  Each chunk
+    gets the local steps of the whole grid at its samples, so that the
+    degeneracy tests decide the same in chunks as on the whole grid.
     """
+    reused = SeriesStore(min(chunk_size, t.size)) if store is None else None
     for start in range(0, t.size, chunk_size):
         stop = min(start + chunk_size, t.size)
-        dt = degeneracy.local_step(
+        dt = local_step(
             t[start:stop],
             before=float(t[start - 1]) if start > 0 else None,
             after=float(t[stop]) if stop < t.size else None,
         )
-        yield analyze_chunk(mothership, mav, t[start:stop], dt, offset=start)
+        if reused is None:
+            assert store is not None
+            yield run_chunk(mothership, mav_relative, t[start:stop], dt, store, offset=start)
+        else:
+            window = reused.window(0, stop - start)
+            chunk = run_chunk(mothership, mav_relative, t[start:stop], dt, window)
+            yield dataclasses.replace(chunk, runs=[_shift(r, start) for r in chunk.runs])
+
+
+def _shift(run: degeneracy.Run, offset: int) -> degeneracy.Run:
+    return dataclasses.replace(run, first=run.first + offset, last=run.last + offset)
 
 
 def _new() -> ComparisonAccumulator:
@@ -110,7 +122,7 @@ class _ReportBuilder:
 
     time: FloatArray
     mothership: Trajectory
-    mav: Trajectory
+    mav_relative: Trajectory
     tolerance: float
     velocity: ComparisonAccumulator = dataclasses.field(default_factory=_new)
     acceleration: ComparisonAccumulator = dataclasses.field(default_factory=_new)
@@ -128,27 +140,29 @@ class _ReportBuilder:
     unsmooth: int = 0
 
     def add(self, chunk: ChunkOutput) -> None:
-        self.velocity.merge(chunk.velocity)
-        self.acceleration.merge(chunk.acceleration)
-        self.angular.merge(chunk.angular_velocity)
-        self.position.merge(chunk.position)
-        self.mav_velocity.merge(chunk.mav_velocity)
-        self.mav_acceleration.merge(chunk.mav_acceleration)
+        """Fold one chunk's statistics and runs in."""
+        found = chunk.checks
+        self.velocity.merge(found.velocity)
+        self.acceleration.merge(found.acceleration)
+        self.angular.merge(found.angular_velocity)
+        self.position.merge(found.position)
+        self.mav_velocity.merge(found.mav_velocity)
+        self.mav_acceleration.merge(found.mav_acceleration)
         for body, checks in (
-            ("mothership", chunk.mothership_derivatives),
-            ("mav_relative", chunk.mav_relative_derivatives),
+            (MOTHERSHIP, found.mothership_derivatives),
+            (MAV_RELATIVE, found.mav_relative_derivatives),
         ):
             _, orders = self.derivatives.setdefault(
                 body, (checks.method, [ComparisonAccumulator() for _ in checks.orders])
             )
             for total, part in zip(orders, checks.orders, strict=True):
                 total.merge(part)
-        for name, part in chunk.identities.items():
+        for name, part in found.identities.items():
             self.identities.setdefault(name, ComparisonAccumulator()).merge(part)
-        self.frames.merge(chunk.orthonormality)
+        self.frames.merge(found.orthonormality)
         self.runs.extend(chunk.runs)
         self.usable += chunk.usable_samples
-        self.unsmooth += chunk.unsmooth_samples
+        self.unsmooth += found.unsmooth_samples
 
     def _derivative_checks(self) -> DerivativeChecks:
         bodies = {
@@ -184,13 +198,21 @@ class _ReportBuilder:
         )
 
     def finish(self, *, require_usable: bool = True) -> ConsistencyReport:
+        """Return the report of every chunk added.
+
+        Raises
+        ------
+        NoUsableSampleError
+            No sample was usable (and ``require_usable``), with the (body, reason) flags.
+        """
         runs = degeneracy.merge_runs(self.runs)
         if self.usable == 0 and require_usable:
-            reasons = sorted({f"{r.body}: {r.reason}" for r in runs})
+            flags: list[Flag] = sorted({(r.body, r.reason) for r in runs})
+            described = "; ".join(f"{body}: {reason}" for body, reason in flags)
             raise NoUsableSampleError(
                 "No sample of the grid is usable: the mothership's frame or the MAV's "
-                f"position is undefined everywhere ({'; '.join(reasons)}).",
-                reasons,
+                f"position is undefined everywhere ({described}).",
+                flags,
             )
         intervals = [
             DegenerateInterval(
@@ -245,10 +267,10 @@ class _ReportBuilder:
                 "Euler-rate angular velocity not compared: the 3-1-3 angles are singular "
                 "(B parallel to k) at every usable sample."
             )
-        bodies = (("mothership", self.mothership), ("mav_relative", self.mav))
+        bodies = ((MOTHERSHIP, self.mothership), (MAV_RELATIVE, self.mav_relative))
         for name, trajectory in bodies:
             count = sum(
-                i.samples for i in intervals if (i.body, i.reason) == (name, "extrapolated")
+                i.samples for i in intervals if (i.body, i.reason) == (name, EXTRAPOLATED)
             )
             if count and trajectory.time_range is not None:
                 lo, hi = trajectory.time_range
@@ -261,44 +283,59 @@ class _ReportBuilder:
 
 def iter_analysis(
     mothership: Trajectory,
-    mav: Trajectory,
+    mav_relative: Trajectory,
     times: FloatArray,
     *,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
 ) -> Iterator[AnalysisResult]:
-    """Per-chunk results; each chunk's ``consistency`` covers that chunk only."""
-    for chunk in iter_chunks(mothership, mav, times, chunk_size=chunk_size):
-        builder = _ReportBuilder(chunk.time, mothership, mav, DEFAULT_TOLERANCE)
-        builder.add(dataclasses.replace(chunk, runs=[_local(r, chunk.offset) for r in chunk.runs]))
+    """Yield per-chunk results; each chunk's ``consistency`` covers that chunk only."""
+    t = validate_grid(times)
+    for start in range(0, t.size, chunk_size):
+        stop = min(start + chunk_size, t.size)
+        dt = local_step(
+            t[start:stop],
+            before=float(t[start - 1]) if start > 0 else None,
+            after=float(t[stop]) if stop < t.size else None,
+        )
+        store = SeriesStore(stop - start)
+        chunk = run_chunk(mothership, mav_relative, t[start:stop], dt, store)
+        builder = _ReportBuilder(chunk.time, mothership, mav_relative, DEFAULT_TOLERANCE)
+        builder.add(chunk)
         # One chunk may lie wholly in a degenerate stretch; only a grid with no
         # usable sample at all is an error, and iter_analysis cannot know that early.
-        yield chunk.result(builder.finish(require_usable=False))
-
-
-def _local(run: degeneracy.Run, offset: int) -> degeneracy.Run:
-    return dataclasses.replace(run, first=run.first - offset, last=run.last - offset)
+        yield AnalysisResult(chunk.time, store, builder.finish(require_usable=False))
 
 
 def analyze(
     mothership: Trajectory,
-    mav: Trajectory,
+    mav_relative: Trajectory,
     times: FloatArray,
     *,
     tolerance: float = DEFAULT_TOLERANCE,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
 ) -> AnalysisResult:
-    """Every series of math.md and the consistency report, on one grid.
+    """Compute every series of math.md and the consistency report, on one grid.
+
+    Every series is allocated once for the whole grid and written chunk by
+    chunk (no joining of chunks): the peak memory is the result plus one chunk's
+    work arrays.
 
     Parameters
     ----------
     mothership : Trajectory
-        R(t), GS components.
-    mav : Trajectory
-        rbar(t), components along the mothership's T, N, B.
+        R(t), GS components (L).
+    mav_relative : Trajectory
+        rbar(t), components along the mothership's T, N, B (L).
     times : array_like, shape (N,)
-        Strictly increasing sample times.
+        Strictly increasing sample times (T).
     tolerance : float
         Relative tolerance of the exact comparisons.
+    chunk_size : int
+        Samples per chunk.
+
+    Returns
+    -------
+    AnalysisResult
 
     Raises
     ------
@@ -308,94 +345,24 @@ def analyze(
         The mothership's frame or the MAV's position is undefined everywhere.
     """
     t = validate_grid(times)
-    builder = _ReportBuilder(t, mothership, mav, tolerance)
-    if t.size <= chunk_size:
-        [chunk] = _chunks(mothership, mav, t, chunk_size)
+    builder = _ReportBuilder(t, mothership, mav_relative, tolerance)
+    store = SeriesStore(t.size)
+    for chunk in _chunks(mothership, mav_relative, t, chunk_size, store):
         builder.add(chunk)
-        return chunk.result(builder.finish())
-    # Each chunk is copied into arrays for the whole grid as it comes and then
-    # dropped: the peak is the result plus one chunk (whose series may be views
-    # of larger work arrays), not every chunk at once and then their join.
-    buffers: dict[str, Any] = {}
-    for chunk in _chunks(mothership, mav, t, chunk_size):
-        builder.add(chunk)
-        for group in GROUPS:
-            if group not in buffers:
-                buffers[group] = _template(getattr(chunk, group), t.size)
-            _fill(buffers[group], getattr(chunk, group), chunk.offset)
-        del chunk
-    report = builder.finish()
-    return AnalysisResult(
-        time=t, **{group: _build(buffers[group]) for group in GROUPS}, consistency=report
-    )
+    return AnalysisResult(time=t, series=store, consistency=builder.finish())
 
 
 def check_consistency(
     mothership: Trajectory,
-    mav: Trajectory,
+    mav_relative: Trajectory,
     times: FloatArray,
     *,
     tolerance: float = DEFAULT_TOLERANCE,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
 ) -> ConsistencyReport:
-    """The consistency report alone, streamed: memory O(chunk_size) whatever N is."""
+    """Return the consistency report alone, streamed: memory O(chunk_size) whatever N is."""
     t = validate_grid(times)
-    builder = _ReportBuilder(t, mothership, mav, tolerance)
-    for chunk in _chunks(mothership, mav, t, chunk_size):
+    builder = _ReportBuilder(t, mothership, mav_relative, tolerance)
+    for chunk in _chunks(mothership, mav_relative, t, chunk_size):
         builder.add(chunk)
     return builder.finish()
-
-
-class _Leaf:
-    """One joined series: its data, and its mask once a chunk has masked samples."""
-
-    def __init__(self, part: np.ndarray, size: int) -> None:
-        self.masked = isinstance(part, np.ma.MaskedArray)
-        self.data = np.empty((size, *part.shape[1:]), dtype=np.ma.getdata(part).dtype)
-        self.mask: np.ndarray | None = None
-
-    def fill(self, part: np.ndarray, start: int) -> None:
-        stop = start + part.shape[0]
-        self.data[start:stop] = np.ma.getdata(part)
-        mask = np.ma.getmask(part) if self.masked else np.ma.nomask
-        if mask is not np.ma.nomask:
-            if self.mask is None:
-                self.mask = np.zeros(self.data.shape, dtype=bool)
-            self.mask[start:stop] = mask
-        elif self.mask is not None:
-            self.mask[start:stop] = False
-
-    def value(self) -> np.ndarray:
-        if not self.masked:
-            return self.data
-        if self.mask is None:
-            return self.data.view(np.ma.MaskedArray)
-        return np.ma.MaskedArray(self.data, mask=self.mask)
-
-
-def _template(part: Any, size: int) -> Any:
-    """Buffers shaped like ``part`` (a dataclass tree of per-sample arrays) for ``size`` samples."""
-    if dataclasses.is_dataclass(part):
-        return (
-            type(part),
-            {f.name: _template(getattr(part, f.name), size) for f in dataclasses.fields(part)},
-        )
-    return _Leaf(part, size)
-
-
-def _fill(buffers: Any, part: Any, start: int) -> None:
-    if isinstance(buffers, _Leaf):
-        buffers.fill(part, start)
-        return
-    for name, child in buffers[1].items():
-        _fill(child, getattr(part, name), start)
-
-
-def _build(buffers: Any) -> Any:
-    if isinstance(buffers, _Leaf):
-        return buffers.value()
-    kind, children = buffers
-    return kind(**{name: _build(child) for name, child in children.items()})
-
-
-GROUPS = ("mothership", "mav_relative", "mav", "frame_motion")

@@ -6,6 +6,8 @@ to a status code and a problem-details body.  Nothing here knows about HTTP.
 
 from __future__ import annotations
 
+from core.names import Flag
+
 
 class UnsteadyFramesError(Exception):
     """Base class of every error the core raises on purpose."""
@@ -84,9 +86,9 @@ class GridError(UnsteadyFramesError, ValueError):
 class NoUsableSampleError(UnsteadyFramesError):
     """Every sample of the grid is degenerate, so no frame can be built.
 
-    ``reasons`` lists the degeneracy reasons that covered the grid.
+    ``reasons`` lists the (body, reason) flags that covered the grid, sorted.
     """
 
-    def __init__(self, message: str, reasons: list[str]) -> None:
+    def __init__(self, message: str, reasons: list[Flag]) -> None:
         self.reasons = reasons
         super().__init__(message)

@@ -1,7 +1,7 @@
 """Identities between the returned fields (math.md section 11).
 
-Each check reads the series exactly as the result returns them (masked
-arrays of :mod:`core.result`, at the samples ``every``) and compares them with each other or with
+Each check reads the series exactly as the result returns them (the
+:class:`~core.result.SeriesStore` of a chunk, at the samples ``every``) and compares them with each other or with
 jets that neither approach returns, so that a single wrong returned number
 (one field off by 1e-6, a sign, a transpose) cannot pass:
 
@@ -26,151 +26,111 @@ import numpy as np
 
 from core import vec
 from core.consistency import ComparisonAccumulator
-from core.result import CurveKinematics, FrameMotion, MavKinematics, MotionKinematics
+from core.result import SeriesStore
+from core.thresholds import BoolArray
 from core.trajectory import FloatArray
 
 BODIES = ("mothership", "mav_relative", "mav_transport", "mav_direct")
 """The bodies of the speed and acceleration-components identities."""
 
-
 ALL = slice(None)
 
 
-def _data(x: np.ma.MaskedArray, every: slice) -> FloatArray:
-    """The samples ``every`` of a returned series, as plain floats (a view)."""
-    return np.ma.getdata(x)[every]
+class _Returned:
+    """The returned series of one store at the samples ``every``."""
+
+    def __init__(self, store: SeriesStore, every: slice) -> None:
+        self.store = store
+        self.every = every
+
+    def data(self, name: str) -> FloatArray:
+        """Return the series ``name`` at the samples (a view)."""
+        return self.store.data(name)[self.every]
+
+    def defined(self, *names: str) -> BoolArray:
+        """Return where every one of the series ``names`` is defined."""
+        valid = self.store.valid(names[0])[self.every]
+        for name in names[1:]:
+            valid = valid & self.store.valid(name)[self.every]
+        return valid
 
 
-def _defined(x: np.ma.MaskedArray, every: slice) -> np.ndarray:
-    """Samples ``every`` (axis 0) where no component of ``x`` is masked."""
-    mask = np.ma.getmask(x)
-    if mask is np.ma.nomask:
-        return np.ones(np.ma.getdata(x)[every].shape[0], dtype=bool)
-    rows = np.asarray(mask)[every]
-    return np.asarray(~rows.reshape(rows.shape[0], -1).any(axis=1))
+def _accumulate(
+    time: FloatArray, value: FloatArray, reference: FloatArray, valid: BoolArray
+) -> ComparisonAccumulator:
+    accumulator = ComparisonAccumulator()
+    accumulator.add(time, value, reference, valid)
+    return accumulator
 
 
 def frenet_serret(
-    time: FloatArray, curve: CurveKinematics, frame_rate: FloatArray, every: slice = ALL
+    time: FloatArray, returned: _Returned, body: str, frame_rate: FloatArray
 ) -> ComparisonAccumulator:
-    """T', N', B' of the frame's jets against the Frenet-Serret right-hand sides (N, 9).
+    """Check T', N', B' of the frame's jets against the Frenet-Serret right-hand sides (N, 9).
 
     ``frame_rate`` is Q' = [T' N' B'] from the jets (shape (N, 3, 3)) at the
-    samples ``every`` of the curve's series (``time`` too).
+    samples of ``returned`` (``time`` too); ``body`` is ``mothership`` or ``mav_relative``.
     """
-    derivatives = frame_rate
-    s, kappa, tau = (
-        _data(curve.speed, every),
-        _data(curve.curvature, every),
-        _data(curve.torsion, every),
-    )
+    s, kappa, tau = (returned.data(f"{body}.{n}") for n in ("speed", "curvature", "torsion"))
     tangent, normal, binormal = (
-        _data(curve.tangent, every),
-        _data(curve.normal, every),
-        _data(curve.binormal, every),
+        returned.data(f"{body}.frame.{n}") for n in ("tangent", "normal", "binormal")
     )
     s_kappa, s_tau = (s * kappa)[:, None], (s * tau)[:, None]
     right = np.concatenate(
         [s_kappa * normal, -s_kappa * tangent + s_tau * binormal, -s_tau * normal], axis=1
     )
-    left = np.concatenate(
-        [derivatives[:, :, 0], derivatives[:, :, 1], derivatives[:, :, 2]], axis=1
-    )
-    valid = (
-        _defined(curve.torsion, every)
-        & _defined(curve.normal, every)
-        & _defined(curve.speed, every)
-    )
-    accumulator = ComparisonAccumulator()
-    accumulator.add(time, right, left, valid)
-    return accumulator
+    left = np.concatenate([frame_rate[:, :, 0], frame_rate[:, :, 1], frame_rate[:, :, 2]], axis=1)
+    valid = returned.defined(f"{body}.torsion", f"{body}.frame.normal", f"{body}.speed")
+    return _accumulate(time, right, left, valid)
 
 
-def _speed(
-    time: FloatArray, speed: np.ma.MaskedArray, velocity: np.ma.MaskedArray, every: slice
-) -> ComparisonAccumulator:
-    accumulator = ComparisonAccumulator()
-    valid = _defined(speed, every) & _defined(velocity, every)
-    accumulator.add(time, _data(speed, every), vec.norm(_data(velocity, every)), valid)
-    return accumulator
-
-
-def _components(
-    time: FloatArray,
-    tangential: np.ma.MaskedArray,
-    normal: np.ma.MaskedArray,
-    acceleration: np.ma.MaskedArray,
-    every: slice,
-) -> ComparisonAccumulator:
-    accumulator = ComparisonAccumulator()
-    valid = _defined(tangential, every) & _defined(normal, every) & _defined(acceleration, every)
-    accumulator.add(
-        time,
-        np.hypot(_data(tangential, every), _data(normal, every)),
-        vec.norm(_data(acceleration, every)),
-        valid,
-    )
-    return accumulator
+_MOTIONS = {
+    "mothership": ("mothership.{}", "mothership.velocity", "mothership.acceleration"),
+    "mav_relative": ("mav_relative.{}", "mav_relative.velocity", "mav_relative.acceleration"),
+    "mav_transport": ("mav.{}.transport", "mav.velocity.transport", "mav.acceleration.transport"),
+    "mav_direct": ("mav.{}.direct", "mav.velocity.direct", "mav.acceleration.direct"),
+}
+"""Per body of :data:`BODIES`: the pattern of its intrinsic series, its v and its a."""
 
 
 def intrinsic(
-    time: FloatArray,
-    mothership: CurveKinematics,
-    mav_relative: CurveKinematics,
-    mav: MavKinematics,
-    every: slice = ALL,
+    time: FloatArray, returned: _Returned
 ) -> tuple[dict[str, ComparisonAccumulator], dict[str, ComparisonAccumulator]]:
-    """(speed, acceleration_components) identities for every body, keyed by :data:`BODIES`."""
-    motions: dict[
-        str, tuple[MotionKinematics | CurveKinematics, np.ma.MaskedArray, np.ma.MaskedArray]
-    ]
-    motions = {
-        "mothership": (mothership, mothership.velocity, mothership.acceleration),
-        "mav_relative": (mav_relative, mav_relative.velocity, mav_relative.acceleration),
-        "mav_transport": (
-            mav.intrinsic_transport,
-            mav.velocity_transport_gs,
-            mav.acceleration_transport_gs,
-        ),
-        "mav_direct": (mav.intrinsic_direct, mav.velocity_direct_gs, mav.acceleration_direct_gs),
-    }
+    """Check (speed, acceleration_components) for every body, keyed by :data:`BODIES`."""
     speed = {}
     components = {}
-    for body, (kinematics, velocity, acceleration) in motions.items():
-        speed[body] = _speed(time, kinematics.speed, velocity, every)
-        components[body] = _components(
+    for body, (pattern, velocity, acceleration) in _MOTIONS.items():
+        s = pattern.format("speed")
+        a_t = pattern.format("tangential_acceleration")
+        a_n = pattern.format("normal_acceleration")
+        speed[body] = _accumulate(
             time,
-            kinematics.tangential_acceleration,
-            kinematics.normal_acceleration,
-            acceleration,
-            every,
+            returned.data(s),
+            vec.norm(returned.data(velocity)),
+            returned.defined(s, velocity),
+        )
+        components[body] = _accumulate(
+            time,
+            np.hypot(returned.data(a_t), returned.data(a_n)),
+            vec.norm(returned.data(acceleration)),
+            returned.defined(a_t, a_n, acceleration),
         )
     return speed, components
 
 
-def relative_position(
-    time: FloatArray,
-    mav: MavKinematics,
-    mav_relative: CurveKinematics,
-    frame: FrameMotion,
-    every: slice = ALL,
-) -> ComparisonAccumulator:
-    """Returned rho against G^T rbar (returned G and rbar)."""
-    g = _data(frame.rotation_g, every)
-    rbar = _data(mav_relative.position, every)
+def relative_position(time: FloatArray, returned: _Returned) -> ComparisonAccumulator:
+    """Check the returned rho against G^T rbar (returned G and rbar)."""
+    g = returned.data("frame_motion.rotation")
+    rbar = returned.data("mav_relative.position")
     rho = g[:, 0, :] * rbar[:, 0:1] + g[:, 1, :] * rbar[:, 1:2] + g[:, 2, :] * rbar[:, 2:3]
-    valid = (
-        _defined(mav.relative_position_gs, every)
-        & _defined(frame.rotation_g, every)
-        & _defined(mav_relative.position, every)
+    valid = returned.defined(
+        "mav.relative_position", "frame_motion.rotation", "mav_relative.position"
     )
-    accumulator = ComparisonAccumulator()
-    accumulator.add(time, _data(mav.relative_position_gs, every), rho, valid)
-    return accumulator
+    return _accumulate(time, returned.data("mav.relative_position"), rho, valid)
 
 
 def rotation_313(phi: FloatArray, theta: FloatArray, psi: FloatArray) -> FloatArray:
-    """G = R3(psi) R1(theta) R3(phi), shape (N, 3, 3), written out entry by entry."""
+    """Return G = R3(psi) R1(theta) R3(phi), shape (N, 3, 3), written out entry by entry."""
     cf, sf = np.cos(phi), np.sin(phi)
     ct, st = np.cos(theta), np.sin(theta)
     cp, sp = np.cos(psi), np.sin(psi)
@@ -187,35 +147,23 @@ def rotation_313(phi: FloatArray, theta: FloatArray, psi: FloatArray) -> FloatAr
     return g
 
 
-def euler_rotation(
-    time: FloatArray, frame: FrameMotion, every: slice = ALL
-) -> ComparisonAccumulator:
-    """G from the returned angles against the returned G, where the angles are regular."""
-    phi, theta, psi = (
-        _data(frame.euler_phi, every),
-        _data(frame.euler_theta, every),
-        _data(frame.euler_psi, every),
-    )
-    valid = (
-        _defined(frame.euler_phi, every)
-        & _defined(frame.euler_psi, every)
-        & _defined(frame.rotation_g, every)
-    )
-    accumulator = ComparisonAccumulator()
-    accumulator.add(time, rotation_313(phi, theta, psi), _data(frame.rotation_g, every), valid)
-    return accumulator
+_ANGLES = "frame_motion.euler_angles."
+_RATES = "frame_motion.euler_rates."
 
 
-def euler_body_rates(
-    time: FloatArray, frame: FrameMotion, every: slice = ALL
-) -> ComparisonAccumulator:
-    """Body rates from the returned angles and rates, and the returned ones, against omega_F."""
-    phi_rate, theta_rate, psi_rate = (
-        _data(frame.euler_phi_rate, every),
-        _data(frame.euler_theta_rate, every),
-        _data(frame.euler_psi_rate, every),
+def euler_rotation(time: FloatArray, returned: _Returned) -> ComparisonAccumulator:
+    """Check G from the returned angles against the returned G, where the angles are regular."""
+    phi, theta, psi = (returned.data(_ANGLES + n) for n in ("phi", "theta", "psi"))
+    valid = returned.defined(_ANGLES + "phi", _ANGLES + "psi", "frame_motion.rotation")
+    return _accumulate(
+        time, rotation_313(phi, theta, psi), returned.data("frame_motion.rotation"), valid
     )
-    theta, psi = _data(frame.euler_theta, every), _data(frame.euler_psi, every)
+
+
+def euler_body_rates(time: FloatArray, returned: _Returned) -> ComparisonAccumulator:
+    """Check the body rates from the returned angles and rates, and the returned ones, vs omega_F."""
+    phi_rate, theta_rate, psi_rate = (returned.data(_RATES + n) for n in ("phi", "theta", "psi"))
+    theta, psi = returned.data(_ANGLES + "theta"), returned.data(_ANGLES + "psi")
     st, ct, sp, cp = np.sin(theta), np.cos(theta), np.sin(psi), np.cos(psi)
     body = np.stack(
         [
@@ -225,14 +173,40 @@ def euler_body_rates(
         ],
         axis=-1,
     )
-    omega_frenet = _data(frame.angular_velocity_frenet, every)
-    value = np.concatenate([body, _data(frame.angular_velocity_euler_frenet, every)], axis=1)
+    omega_frenet = returned.data("frame_motion.angular_velocity_frenet")
+    value = np.concatenate([body, returned.data("frame_motion.euler_body_rates")], axis=1)
     reference = np.concatenate([omega_frenet, omega_frenet], axis=1)
-    valid = (
-        _defined(frame.euler_phi_rate, every)
-        & _defined(frame.angular_velocity_euler_frenet, every)
-        & _defined(frame.angular_velocity_frenet, every)
+    valid = returned.defined(
+        _RATES + "phi", "frame_motion.euler_body_rates", "frame_motion.angular_velocity_frenet"
     )
-    accumulator = ComparisonAccumulator()
-    accumulator.add(time, value, reference, valid)
-    return accumulator
+    return _accumulate(time, value, reference, valid)
+
+
+def all_identities(
+    time: FloatArray,
+    every: slice,
+    store: SeriesStore,
+    mothership_frame_rate: FloatArray,
+    mav_relative_frame_rate: FloatArray,
+) -> dict[str, ComparisonAccumulator]:
+    """Check every identity on the returned series, flat by report name.
+
+    ``time`` are the times of the samples ``every`` of ``store``; the frame
+    rates Q' (each (n, 3, 3)) are given at those samples.
+    """
+    returned = _Returned(store, every)
+    out = {
+        "frenet_serret.mothership": frenet_serret(
+            time, returned, "mothership", mothership_frame_rate
+        ),
+        "frenet_serret.mav_relative": frenet_serret(
+            time, returned, "mav_relative", mav_relative_frame_rate
+        ),
+        "relative_position": relative_position(time, returned),
+        "euler_rotation": euler_rotation(time, returned),
+        "euler_body_rates": euler_body_rates(time, returned),
+    }
+    speed, components = intrinsic(time, returned)
+    out.update({f"speed.{body}": value for body, value in speed.items()})
+    out.update({f"acceleration_components.{body}": value for body, value in components.items()})
+    return out

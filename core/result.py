@@ -2,147 +2,34 @@
 
 Conventions
 -----------
-- Scalars have shape ``(N,)``, vectors ``(N, 3)``, matrices ``(N, 3, 3)``.
-- Series that can be undefined are ``numpy.ma.MaskedArray``; a masked entry
-  means "undefined at this sample" (``.tolist()`` gives ``None`` there).  The
-  underlying data at masked entries is 0, never NaN or inf.  A masked vector
-  is masked in all three components.
-- Units: lengths and times are the user's; velocities are length/time,
-  accelerations length/time^2, angles rad, angular rates rad/time.
-- Components: ``*_gs`` vectors are in ground-station (GS) components;
-  ``*_frenet`` in the mothership's Frenet frame (along T, N, B).  The
-  :class:`CurveKinematics` vectors are in the components of the space the
-  curve lives in (GS for the mothership, Frenet for ``mav_relative``).
+- Series are declared in :mod:`core.catalogue` and named by their JSON path
+  (``mav.velocity.direct``).  A :class:`SeriesStore` holds one plain float64
+  array per series, shape ``(N, *spec.shape)``, and one boolean validity mask
+  per mask group (:data:`core.catalogue.MASKS`), all allocated once for the
+  grid and written chunk by chunk.
+- Where a series is undefined its data is 0 (never NaN or inf) and its
+  mask is False; JSON writes null there, CSV an empty cell.
+- Units: lengths and times are the user's (L, T); the catalogue gives each
+  series' unit.
+- ``result.mav.velocity.direct`` (attribute access by path) gives a
+  ``numpy.ma.MaskedArray`` view for callers that want one; the hot path uses
+  :meth:`SeriesStore.data` and :meth:`SeriesStore.valid_rows`.
 """
 
 from __future__ import annotations
 
+from collections.abc import Iterator
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
+from core.catalogue import BY_NAME, CATALOGUE, GROUPS, MaskName, SeriesSpec, mask_names
+from core.names import Body, Reason
+from core.thresholds import BoolArray
 from core.trajectory import FloatArray
 
 Masked = np.ma.MaskedArray
-
-
-@dataclass(frozen=True)
-class CurveKinematics:
-    """Frenet frame and intrinsic kinematics of one curve X(t) (math.md section 2).
-
-    Attributes
-    ----------
-    position, velocity, acceleration : MaskedArray, shape (N, 3)
-        X, X', X'' in the curve's own components; masked only where the
-        trajectory is not finite (e.g. log(t) at t = 0).
-    speed : MaskedArray, shape (N,)
-        |X'|.
-    tangential_acceleration : MaskedArray, shape (N,)
-        a_T = (X' . X'') / |X'|; masked where the speed is zero.
-    normal_acceleration : MaskedArray, shape (N,)
-        a_N = |X' x X''| / |X'|; masked where the speed is zero.
-    curvature, torsion : MaskedArray, shape (N,)
-        kappa (1/length) and tau (1/length); masked where the frame is undefined.
-    tangent, normal, binormal : MaskedArray, shape (N, 3)
-        T, N, B unit vectors in the curve's own components.
-    """
-
-    position: Masked
-    velocity: Masked
-    acceleration: Masked
-    speed: Masked
-    tangential_acceleration: Masked
-    normal_acceleration: Masked
-    curvature: Masked
-    torsion: Masked
-    tangent: Masked
-    normal: Masked
-    binormal: Masked
-
-
-@dataclass(frozen=True)
-class MotionKinematics:
-    """Speed, tangential and normal acceleration of a motion given by v and a.
-
-    Attributes
-    ----------
-    speed, tangential_acceleration, normal_acceleration : MaskedArray, shape (N,)
-        |v|, (v . a)/|v| and |v x a|/|v|.
-    """
-
-    speed: Masked
-    tangential_acceleration: Masked
-    normal_acceleration: Masked
-
-
-@dataclass(frozen=True)
-class MavKinematics:
-    """The MAV seen from the ground station, all vectors in GS components.
-
-    Attributes
-    ----------
-    position_gs : MaskedArray, shape (N, 3)
-        r = R + Q rbar.
-    relative_position_gs : MaskedArray, shape (N, 3)
-        rho = Q rbar, the MAV relative to the mothership.
-    velocity_transport_gs, acceleration_transport_gs : MaskedArray, shape (N, 3)
-        v and a from the transport theorem (math.md section 4).
-    velocity_direct_gs, acceleration_direct_gs : MaskedArray, shape (N, 3)
-        v and a from differentiating r(t) directly (math.md section 5).
-    intrinsic_transport, intrinsic_direct : MotionKinematics
-        Speed, a_T and a_N of each pair (v, a).
-    """
-
-    position_gs: Masked
-    relative_position_gs: Masked
-    velocity_transport_gs: Masked
-    velocity_direct_gs: Masked
-    acceleration_transport_gs: Masked
-    acceleration_direct_gs: Masked
-    intrinsic_transport: MotionKinematics
-    intrinsic_direct: MotionKinematics
-
-
-@dataclass(frozen=True)
-class FrameMotion:
-    """Motion of the mothership's Frenet frame.
-
-    Attributes
-    ----------
-    rotation_g : MaskedArray, shape (N, 3, 3)
-        G = Q^T, rows T, N, B: maps GS components to Frenet components.
-    angular_velocity_darboux_gs : MaskedArray, shape (N, 3)
-        omega = s tau T + s kappa B, rad/time, GS components.
-    angular_velocity_euler_gs : MaskedArray, shape (N, 3)
-        Q omega_F with omega_F from the 3-1-3 Euler rates; masked where the
-        Euler angles are singular.
-    angular_velocity_frenet : MaskedArray, shape (N, 3)
-        omega_F = (s tau, 0, s kappa), Frenet components.
-    angular_acceleration_gs : MaskedArray, shape (N, 3)
-        alpha = (s tau)' T + (s kappa)' B, rad/time^2, GS components.
-    euler_phi, euler_theta, euler_psi : MaskedArray, shape (N,)
-        3-1-3 angles of G = R3(psi) R1(theta) R3(phi), rad; phi and psi are
-        masked where sin(theta) is zero, theta only where the frame is.
-    euler_phi_rate, euler_theta_rate, euler_psi_rate : MaskedArray, shape (N,)
-        Their time derivatives, rad/time, exact (from G'); masked where the
-        angles are singular.
-    angular_velocity_euler_frenet : MaskedArray, shape (N, 3)
-        omega_F from the Euler rates (the body rates), Frenet components; it
-        must equal ``angular_velocity_frenet``.
-    """
-
-    rotation_g: Masked
-    angular_velocity_darboux_gs: Masked
-    angular_velocity_euler_gs: Masked
-    angular_velocity_frenet: Masked
-    angular_acceleration_gs: Masked
-    euler_phi: Masked
-    euler_theta: Masked
-    euler_psi: Masked
-    euler_phi_rate: Masked
-    euler_theta_rate: Masked
-    euler_psi_rate: Masked
-    angular_velocity_euler_frenet: Masked
 
 
 @dataclass(frozen=True)
@@ -199,18 +86,18 @@ class DegenerateInterval:
     ----------
     start, stop : float
         Times of the first and last affected sample (inclusive).
-    reason : str
-        ``"zero_speed"``, ``"zero_curvature"`` or ``"euler_singularity"``.
-    body : str
-        The curve it concerns: ``"mothership"``, ``"mav_relative"`` or ``"mav"``.
+    reason : Reason
+        Why (:data:`core.names.Reason`).
+    body : Body
+        The body it concerns (:data:`core.names.Body`).
     samples : int
         Number of affected samples.
     """
 
     start: float
     stop: float
-    reason: str
-    body: str
+    reason: Reason
+    body: Body
     samples: int
 
 
@@ -228,7 +115,7 @@ class BodyDerivatives:
     """
 
     method: str
-    orders: tuple[Comparison, ...]
+    orders: tuple[Comparison, ...] = field(metadata={"number_as": "order"})
 
 
 @dataclass(frozen=True)
@@ -326,24 +213,188 @@ class ConsistencyReport:
 
 
 @dataclass(frozen=True)
+class NonFinite:
+    """Defined samples of one series that are not finite (the expressions overflow).
+
+    Attributes
+    ----------
+    first : int
+        Index of the first such sample.
+    count : int
+        How many there are.
+    """
+
+    first: int
+    count: int
+
+
+class SeriesStore:
+    """Every series of the catalogue on one grid: plain arrays, one mask per group.
+
+    Parameters
+    ----------
+    size : int
+        Samples N; every array is allocated once, zeroed, for all of them.
+    """
+
+    def __init__(self, size: int) -> None:
+        self.size = size
+        self.arrays: dict[str, FloatArray] = {
+            spec.name: np.zeros((size, *spec.shape)) for spec in CATALOGUE
+        }
+        self.masks: dict[MaskName, BoolArray] = {
+            name: np.zeros(size, dtype=bool) for name in mask_names()
+        }
+        self.non_finite: dict[str, NonFinite] = {}
+
+    def window(self, offset: int, size: int) -> SeriesStore:
+        """Return the samples ``offset`` to ``offset + size`` as a store of views (no copy)."""
+        view = SeriesStore.__new__(SeriesStore)
+        view.size = size
+        view.arrays = {name: a[offset : offset + size] for name, a in self.arrays.items()}
+        view.masks = {name: m[offset : offset + size] for name, m in self.masks.items()}
+        view.non_finite = {}
+        return view
+
+    def data(self, name: str) -> FloatArray:
+        """Return the series ``name``, shape (N, *shape), 0 where undefined."""
+        return self.arrays[name]
+
+    def valid(self, name: str) -> BoolArray:
+        """Return where the series ``name`` is defined, shape (N,)."""
+        return self.masks[BY_NAME[name].mask]
+
+    def valid_rows(self, name: str) -> BoolArray | None:
+        """Return the mask of undefined samples of ``name``, shape (N,); None if none is."""
+        undefined = ~self.valid(name)
+        return undefined if undefined.any() else None
+
+    def masked(self, name: str) -> np.ma.MaskedArray:
+        """Return the series as a MaskedArray view (masked where undefined), for old callers."""
+        data = self.arrays[name]
+        valid = self.valid(name)
+        if valid.all():
+            return data.view(np.ma.MaskedArray)
+        shape = valid.shape + (1,) * (data.ndim - 1)
+        mask = np.broadcast_to(~valid.reshape(shape), data.shape)
+        return np.ma.MaskedArray(data, mask=mask, copy=False)
+
+    def write(self, offset: int, arrays: dict[str, FloatArray], masks: dict[MaskName, BoolArray]) -> None:
+        """Write one chunk at ``offset``: every series and mask, 0 where undefined.
+
+        Records the defined samples that are not finite (:class:`NonFinite`).
+        """
+        for name, valid in masks.items():
+            self.masks[name][offset : offset + valid.shape[0]] = valid
+        for spec in CATALOGUE:
+            values = arrays[spec.name]
+            stop = offset + values.shape[0]
+            target = self.arrays[spec.name][offset:stop]
+            valid = masks[spec.mask]
+            if valid.all():
+                target[...] = values
+            else:
+                np.copyto(target, values, where=valid.reshape(valid.shape + (1,) * len(spec.shape)))
+            self._check_finite(spec, target, valid, offset)
+
+    def _check_finite(self, spec: SeriesSpec, values: FloatArray, valid: BoolArray, offset: int) -> None:
+        finite = np.isfinite(values)
+        if finite.all():
+            return
+        bad = ~finite.reshape(finite.shape[0], -1).all(axis=1) & valid
+        if not bad.any():
+            return
+        found = NonFinite(offset + int(np.flatnonzero(bad)[0]), int(bad.sum()))
+        before = self.non_finite.get(spec.name)
+        if before is not None:
+            found = NonFinite(before.first, before.count + found.count)
+        self.non_finite[spec.name] = found
+
+
+class SeriesView:
+    """The series under one path prefix, by attribute: ``result.mav.velocity.direct``.
+
+    A leaf is a ``numpy.ma.MaskedArray`` view of the store (masked where
+    undefined); an inner node is another :class:`SeriesView`.
+    """
+
+    def __init__(self, store: SeriesStore, prefix: tuple[str, ...]) -> None:
+        self._store = store
+        self._prefix = prefix
+
+    def __getattr__(self, name: str) -> Any:
+        """Return the series or subgroup ``name`` under this prefix."""
+        path = (*self._prefix, name)
+        key = ".".join(path)
+        if key in BY_NAME:
+            return self._store.masked(key)
+        if path in GROUPS:
+            return SeriesView(self._store, path)
+        raise AttributeError(f"No series or group {key!r} in the catalogue")
+
+    def approach(self, way: str) -> SeriesView:
+        """Return the leaves named ``way`` of each subgroup: ``mav.approach("direct").speed``.
+
+        ``way`` is ``transport`` or ``direct``; the view's attribute ``speed``
+        is ``mav.speed.direct``, and so on.
+        """
+        return _ApproachView(self._store, self._prefix, way)
+
+    def names(self) -> Iterator[str]:
+        """Yield the names of the series under this prefix, in catalogue order."""
+        for spec in CATALOGUE:
+            if spec.path[: len(self._prefix)] == self._prefix:
+                yield spec.name
+
+
+class _ApproachView(SeriesView):
+    """The series ``prefix.<name>.<way>`` by attribute ``<name>``."""
+
+    def __init__(self, store: SeriesStore, prefix: tuple[str, ...], way: str) -> None:
+        super().__init__(store, prefix)
+        self._way = way
+
+    def __getattr__(self, name: str) -> Any:
+        """Return the series ``prefix.name.way``."""
+        key = ".".join((*self._prefix, name, self._way))
+        if key in BY_NAME:
+            return self._store.masked(key)
+        raise AttributeError(f"No series {key!r} in the catalogue")
+
+
+@dataclass(frozen=True)
 class AnalysisResult:
     """Everything one analysis computes, on one time grid.
 
     Attributes
     ----------
     time : ndarray, shape (N,)
-    mothership : CurveKinematics
-        R(t), GS components.
-    mav_relative : CurveKinematics
-        rbar(t) as a curve in the mothership's frame, Frenet components.
-    mav : MavKinematics
-    frame_motion : FrameMotion
+        Sample times (T).
+    series : SeriesStore
+        Every series of :data:`core.catalogue.CATALOGUE` and its validity.
     consistency : ConsistencyReport
     """
 
     time: FloatArray
-    mothership: CurveKinematics
-    mav_relative: CurveKinematics
-    mav: MavKinematics
-    frame_motion: FrameMotion
+    series: SeriesStore
     consistency: ConsistencyReport
+
+    @property
+    def mothership(self) -> SeriesView:
+        """Return R(t)'s series (GS components), by attribute."""
+        return SeriesView(self.series, ("mothership",))
+
+    @property
+    def mav_relative(self) -> SeriesView:
+        """Return rbar(t)'s series as a curve (Frenet components), by attribute."""
+        return SeriesView(self.series, ("mav_relative",))
+
+    @property
+    def mav(self) -> SeriesView:
+        """Return the MAV's GS kinematics (r, v, a both ways), by attribute."""
+        return SeriesView(self.series, ("mav",))
+
+    @property
+    def frame_motion(self) -> SeriesView:
+        """Return the frame's motion (G, omega, alpha, Euler angles), by attribute."""
+        return SeriesView(self.series, ("frame_motion",))

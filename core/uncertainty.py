@@ -20,17 +20,15 @@ smoothing too strong).
 
 from __future__ import annotations
 
-import dataclasses
 import math
-from collections.abc import Mapping
 from typing import Any
 
 import numpy as np
 
 from core import degeneracy, vec
 from core.analysis import DEFAULT_CHUNK_SIZE, validate_grid
-from core.chunk import MAV_ORDER, MOTHERSHIP_ORDER, analyze_chunk
-from core.result import AnalysisResult
+from core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER, run_chunk
+from core.result import AnalysisResult, SeriesStore
 from core.trajectory import FloatArray, Trajectory
 
 STEP = 1e-3
@@ -39,7 +37,7 @@ STEP = 1e-3
 STEP_FLOOR = 1e-9
 """Smallest step, as a fraction of the direction's typical derivative magnitude (rounding)."""
 
-ANGLES = {("frame_motion", "euler_phi"), ("frame_motion", "euler_psi")}
+ANGLES = {"frame_motion.euler_angles.phi", "frame_motion.euler_angles.psi"}
 """Series that wrap at +-pi: their differences are wrapped before squaring."""
 
 BAND_WARNING_RATIO = 0.1
@@ -70,24 +68,13 @@ def _has_covariance(trajectory: Trajectory) -> bool:
     return callable(getattr(trajectory, "derivative_covariance", None))
 
 
-def _leaves(node: Any, path: tuple[str, ...] = ()) -> dict[tuple[str, ...], FloatArray]:
-    """Every array of a result subtree by its field path, as plain float data."""
-    if dataclasses.is_dataclass(node):
-        out: dict[tuple[str, ...], FloatArray] = {}
-        for f in dataclasses.fields(node):
-            out.update(_leaves(getattr(node, f.name), (*path, f.name)))
-        return out
-    return {path: np.asarray(np.ma.getdata(node), dtype=np.float64)}
-
-
-_GROUPS = ("mothership", "mav_relative", "mav", "frame_motion")
-
-
-def _series(chunk: Any) -> dict[tuple[str, ...], FloatArray]:
-    out: dict[tuple[str, ...], FloatArray] = {}
-    for group in _GROUPS:
-        out.update(_leaves(getattr(chunk, group), (group,)))
-    return out
+def _series(
+    mothership: Trajectory, mav_relative: Trajectory, t: FloatArray, dt: FloatArray
+) -> dict[str, FloatArray]:
+    """Every series of one pipeline run on the chunk ``t`` (no checks), by name."""
+    store = SeriesStore(t.size)
+    run_chunk(mothership, mav_relative, t, dt, store, with_checks=False)
+    return store.arrays
 
 
 def _directions(
@@ -118,15 +105,13 @@ def _directions(
 
 def _chunk_variance(
     mothership: Trajectory, mav: Trajectory, t: FloatArray, dt: FloatArray
-) -> dict[tuple[str, ...], FloatArray]:
-    """Variance of every series on the chunk ``t`` (shape (N,)), by field path."""
+) -> dict[str, FloatArray]:
+    """Variance of every series on the chunk ``t`` (shape (N,)), by series name."""
     with np.errstate(all="ignore"):
         ms = np.nan_to_num(np.asarray(mothership.derivatives(t, MOTHERSHIP_ORDER)))
-        rb = np.nan_to_num(np.asarray(mav.derivatives(t, MAV_ORDER)))
+        rb = np.nan_to_num(np.asarray(mav.derivatives(t, MAV_RELATIVE_ORDER)))
     ms_range, rb_range = mothership.time_range, mav.time_range
-    base = _series(
-        analyze_chunk(_Shifted(ms, ms_range), _Shifted(rb, rb_range), t, dt, checks=False)
-    )
+    base = _series(_Shifted(ms, ms_range), _Shifted(rb, rb_range), t, dt)
     variance = {path: np.zeros_like(value) for path, value in base.items()}
     bodies = ((0, mothership, ms), (1, mav, rb))
     for index, trajectory, derivatives in bodies:
@@ -140,7 +125,7 @@ def _chunk_variance(
             pair = [_Shifted(ms, ms_range), _Shifted(rb, rb_range)]
             pair[index] = _Shifted(shifted, trajectory.time_range)
             with np.errstate(all="ignore"):
-                run = _series(analyze_chunk(pair[0], pair[1], t, dt, checks=False))
+                run = _series(pair[0], pair[1], t, dt)
             for path, value in run.items():
                 difference = value - base[path]
                 if path in ANGLES:
@@ -178,7 +163,7 @@ def propagate(
     t = validate_grid(result.time)
     if not all(getattr(body, "covariance_known", True) for body in (mothership, mav)):
         return _unknown(result)
-    parts: dict[tuple[str, ...], list[FloatArray]] = {}
+    bands = SeriesStore(t.size)  # one allocation; each chunk written in place
     for start in range(0, t.size, chunk_size):
         stop = min(start + chunk_size, t.size)
         dt = degeneracy.local_step(
@@ -186,51 +171,17 @@ def propagate(
             before=float(t[start - 1]) if start > 0 else None,
             after=float(t[stop]) if stop < t.size else None,
         )
-        chunk = _chunk_variance(mothership, mav, t[start:stop], dt)
-        for path, value in chunk.items():
-            parts.setdefault(path, []).append(value)
-    sigma = {path: np.sqrt(np.concatenate(values)) for path, values in parts.items()}
-    groups = {group: _rebuild(getattr(result, group), (group,), sigma) for group in _GROUPS}
-    return AnalysisResult(time=result.time, consistency=result.consistency, **groups)
+        variance = _chunk_variance(mothership, mav, t[start:stop], dt)
+        sigma = {name: np.sqrt(value) for name, value in variance.items()}
+        masks = {name: mask[start:stop] for name, mask in result.series.masks.items()}
+        bands.write(start, sigma, masks)
+    return AnalysisResult(time=result.time, series=bands, consistency=result.consistency)
 
 
 def _unknown(result: AnalysisResult) -> AnalysisResult:
-    """Every band masked: a fitted body's covariance is unknown."""
-    sigma = {
-        path: np.zeros_like(v)
-        for g in _GROUPS
-        for path, v in _leaves(getattr(result, g), (g,)).items()
-    }
-    groups = {
-        group: _rebuild(getattr(result, group), (group,), sigma, hide=True) for group in _GROUPS
-    }
-    return AnalysisResult(time=result.time, consistency=result.consistency, **groups)
-
-
-def _rebuild(
-    node: Any,
-    path: tuple[str, ...],
-    sigma: Mapping[tuple[str, ...], FloatArray],
-    *,
-    hide: bool = False,
-) -> Any:
-    """``node``'s dataclass tree with each array replaced by its sigma, same mask.
-
-    ``hide`` masks everything (the sigma is unknown).
-    """
-    if dataclasses.is_dataclass(node):
-        fields = {
-            f.name: _rebuild(getattr(node, f.name), (*path, f.name), sigma, hide=hide)
-            for f in dataclasses.fields(node)
-        }
-        return type(node)(**fields)  # type: ignore[misc]
-    mask = np.ma.getmask(node)
-    values = sigma[path]
-    if hide:
-        return np.ma.MaskedArray(np.zeros_like(values), mask=np.ones(values.shape, dtype=bool))
-    if mask is np.ma.nomask:
-        return values.view(np.ma.MaskedArray)
-    return np.ma.MaskedArray(np.where(mask, 0.0, values), mask=mask.copy())
+    """Return every band undefined (zero data, False masks): a fitted body's covariance is unknown."""
+    bands = SeriesStore(result.time.shape[0])
+    return AnalysisResult(time=result.time, series=bands, consistency=result.consistency)
 
 
 def derivative_bands(fitted: Any, t: FloatArray, order: int) -> FloatArray:

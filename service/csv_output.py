@@ -1,6 +1,6 @@
 """The ``text/csv`` encoding: one row per sample, one column per scalar.
 
-Columns are ``time`` and then every series of :data:`service.serialize.SERIES`
+Columns are ``time`` and then every series of :data:`core.catalogue.CATALOGUE`
 in the wanted groups, one per component, named by the JSON path and the
 component: ``mav.velocity.direct.x`` (GS components x, y, z),
 ``mav_relative.position.T`` (components along the mothership's T, N, B),
@@ -23,10 +23,10 @@ CSV_CONTENT_TYPE = "text/csv; charset=utf-8; header=present"
 
 
 def column_names(series: Series) -> list[str]:
-    """The CSV columns of one series."""
-    if not series.components:
+    """Return the CSV columns of one series: its name, dotted with each component label."""
+    if not series.labels:
         return [series.name]
-    return [f"{series.name}.{component}" for component in series.components]
+    return [f"{series.name}.{label}" for label in series.labels]
 
 
 def table_blocks(

@@ -47,6 +47,7 @@ from core.fitting import (
     fit_spline,
     quality_warnings,
 )
+from core.names import NOT_FINITE, Body, Flag
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
 from core.uncertainty import band_warnings, propagate
@@ -66,7 +67,7 @@ from service.problems import (
 from service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange, TimeValues
 from service.settings import Settings
 
-_BODY_FIELDS = {"mothership": "mothership", "mav_relative": "mav", "mav": "mav"}
+_BODY_FIELDS: dict[Body, str] = {"mothership": "mothership", "mav_relative": "mav", "mav": "mav"}
 """Core body names (``DegenerateInterval.body``) -> request fields."""
 
 BODIES = ("mothership", "mav")
@@ -363,9 +364,7 @@ def _no_usable_problem(error: NoUsableSampleError, request: AnalysisRequest) -> 
     issues = [_reason_issue(reason, request) for reason in error.reasons] or [
         FieldError(_source_field(request, "mothership"), str(error))
     ]
-    overflow = bool(error.reasons) and all(
-        reason.endswith(": not_finite") for reason in error.reasons
-    )
+    overflow = bool(error.reasons) and all(reason == NOT_FINITE for _, reason in error.reasons)
     if not overflow:
         return ApiProblem(NO_USABLE_SAMPLE, str(error), issues)
     fields = ", ".join(dict.fromkeys(issue.field for issue in issues))
@@ -379,7 +378,7 @@ def _no_usable_problem(error: NoUsableSampleError, request: AnalysisRequest) -> 
     return ApiProblem(NON_FINITE_RESULT, detail, issues)
 
 
-def _reason_issue(reason: str, request: AnalysisRequest) -> FieldError:
-    body, _, what = reason.partition(": ")
+def _reason_issue(flag: Flag, request: AnalysisRequest) -> FieldError:
+    body, reason = flag
     name = _BODY_FIELDS.get(body, "mothership")
-    return FieldError(_source_field(request, name), f"undefined: {what or reason}")
+    return FieldError(_source_field(request, name), f"undefined: {reason}")

@@ -2,60 +2,39 @@
 
 No pydantic model is built for a response: the series go to orjson as numpy
 arrays (``OPT_SERIALIZE_NUMPY``), and only a series with masked samples is
-turned into a list, with ``None`` (JSON ``null``) at the masked samples.  A
-masked vector or matrix is ``null`` as a whole.  The layout is the catalogue
-:data:`SERIES`, shared with the CSV encoder; :mod:`service.responses`
-documents it for the OpenAPI document.
+turned into a list, with ``None`` (JSON ``null``) at the undefined samples.
+An undefined vector or matrix is ``null`` as a whole.  The layout is the
+catalogue (:data:`core.catalogue.CATALOGUE`), shared with the CSV and Arrow
+encoders; :mod:`service.responses` documents it for the OpenAPI document.
 
-Non-finite numbers never reach the encoder: a non-finite value in a defined
-sample answers 422 ``non-finite-result`` (the expressions overflow), and a
+Non-finite numbers never reach the encoder: the core records a non-finite
+value in a defined sample (:attr:`core.result.SeriesStore.non_finite`), which
+answers 422 ``non-finite-result`` here (the expressions overflow), and a
 non-finite consistency statistic (``max_rel`` against a zero reference) is
-written as ``null``.
+written as ``null`` (:func:`core.plain.to_plain`).
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable, Collection, Iterator, Mapping
-from dataclasses import dataclass
 from typing import Any, NamedTuple
 
 import numpy as np
 import orjson
 from starlette.responses import JSONResponse
 
+from core.catalogue import CATALOGUE, SERIES_GROUPS, SeriesSpec
 from core.fitting import FittedTrajectory
-from core.result import (
-    AnalysisResult,
-    BodyDerivatives,
-    Comparison,
-    ConsistencyReport,
-    DerivativeChecks,
-    Identities,
-)
+from core.plain import to_plain
+from core.result import AnalysisResult, ConsistencyReport
 from core.trajectory import FloatArray
 from service.problems import NON_FINITE_RESULT, ApiProblem, FieldError
 
-GS = ("x", "y", "z")
-"""Component labels of a vector in ground-station components."""
-FRENET = ("T", "N", "B")
-"""Component labels of a vector in components along the mothership's T, N, B."""
-ROTATION = tuple(f"{row}.{col}" for row in FRENET for col in GS)
-"""Labels of G's entries, row by row: row T holds T's GS components."""
-SCALAR: tuple[str, ...] = ()
+Series = SeriesSpec
+"""A per-sample series of the response (:class:`core.catalogue.SeriesSpec`)."""
 
-
-@dataclass(frozen=True)
-class Series:
-    """One per-sample series of the response: where it goes and how to get it."""
-
-    path: tuple[str, ...]
-    get: Callable[[AnalysisResult], Any]
-    components: tuple[str, ...]
-
-    @property
-    def name(self) -> str:
-        return ".".join(self.path)
+SERIES: tuple[SeriesSpec, ...] = CATALOGUE
+"""Every per-sample series, in response order (:data:`core.catalogue.CATALOGUE`)."""
 
 
 class JSONBytesResponse(JSONResponse):
@@ -73,94 +52,6 @@ class JSONBytesResponse(JSONResponse):
         return orjson.dumps(content)
 
 
-def _curve(group: str, attribute: str, labels: tuple[str, ...]) -> list[Series]:
-    def part(name: str) -> Callable[[AnalysisResult], Any]:
-        return lambda result: getattr(getattr(result, attribute), name)
-
-    vectors = [
-        Series((group, n), part(n), labels) for n in ("position", "velocity", "acceleration")
-    ]
-    scalars = [
-        Series((group, n), part(n), SCALAR)
-        for n in ("speed", "tangential_acceleration", "normal_acceleration", "curvature", "torsion")
-    ]
-    frame = [
-        Series((group, "frame", n), part(n), labels) for n in ("tangent", "normal", "binormal")
-    ]
-    return vectors + scalars + frame
-
-
-SERIES: tuple[Series, ...] = (
-    *_curve("mothership", "mothership", GS),
-    *_curve("mav_relative", "mav_relative", FRENET),
-    Series(("mav", "position"), lambda r: r.mav.position_gs, GS),
-    Series(("mav", "relative_position"), lambda r: r.mav.relative_position_gs, GS),
-    Series(("mav", "velocity", "transport"), lambda r: r.mav.velocity_transport_gs, GS),
-    Series(("mav", "velocity", "direct"), lambda r: r.mav.velocity_direct_gs, GS),
-    Series(("mav", "acceleration", "transport"), lambda r: r.mav.acceleration_transport_gs, GS),
-    Series(("mav", "acceleration", "direct"), lambda r: r.mav.acceleration_direct_gs, GS),
-    Series(("mav", "speed", "transport"), lambda r: r.mav.intrinsic_transport.speed, SCALAR),
-    Series(("mav", "speed", "direct"), lambda r: r.mav.intrinsic_direct.speed, SCALAR),
-    Series(
-        ("mav", "tangential_acceleration", "transport"),
-        lambda r: r.mav.intrinsic_transport.tangential_acceleration,
-        SCALAR,
-    ),
-    Series(
-        ("mav", "tangential_acceleration", "direct"),
-        lambda r: r.mav.intrinsic_direct.tangential_acceleration,
-        SCALAR,
-    ),
-    Series(
-        ("mav", "normal_acceleration", "transport"),
-        lambda r: r.mav.intrinsic_transport.normal_acceleration,
-        SCALAR,
-    ),
-    Series(
-        ("mav", "normal_acceleration", "direct"),
-        lambda r: r.mav.intrinsic_direct.normal_acceleration,
-        SCALAR,
-    ),
-    Series(("frame_motion", "rotation"), lambda r: r.frame_motion.rotation_g, ROTATION),
-    Series(
-        ("frame_motion", "angular_velocity", "darboux"),
-        lambda r: r.frame_motion.angular_velocity_darboux_gs,
-        GS,
-    ),
-    Series(
-        ("frame_motion", "angular_velocity", "euler"),
-        lambda r: r.frame_motion.angular_velocity_euler_gs,
-        GS,
-    ),
-    Series(
-        ("frame_motion", "angular_velocity_frenet"),
-        lambda r: r.frame_motion.angular_velocity_frenet,
-        FRENET,
-    ),
-    Series(
-        ("frame_motion", "angular_acceleration"),
-        lambda r: r.frame_motion.angular_acceleration_gs,
-        GS,
-    ),
-    Series(("frame_motion", "euler_angles", "phi"), lambda r: r.frame_motion.euler_phi, SCALAR),
-    Series(("frame_motion", "euler_angles", "theta"), lambda r: r.frame_motion.euler_theta, SCALAR),
-    Series(("frame_motion", "euler_angles", "psi"), lambda r: r.frame_motion.euler_psi, SCALAR),
-    Series(("frame_motion", "euler_rates", "phi"), lambda r: r.frame_motion.euler_phi_rate, SCALAR),
-    Series(
-        ("frame_motion", "euler_rates", "theta"),
-        lambda r: r.frame_motion.euler_theta_rate,
-        SCALAR,
-    ),
-    Series(("frame_motion", "euler_rates", "psi"), lambda r: r.frame_motion.euler_psi_rate, SCALAR),
-    Series(
-        ("frame_motion", "euler_body_rates"),
-        lambda r: r.frame_motion.angular_velocity_euler_frenet,
-        FRENET,
-    ),
-)
-"""Every per-sample series, in response order; ``path[0]`` is its group."""
-
-
 ON_REQUEST = frozenset({"uncertainty"})
 """Groups only ``include`` asks for: left out, the answer has every group but these."""
 
@@ -175,43 +66,30 @@ def selected(include: Collection[str] | None) -> Callable[[str], bool]:
 
 def uncertainty_groups(include: Collection[str] | None) -> set[str]:
     """The series groups the ``uncertainty`` group mirrors: those returned, or all of them."""
-    groups = {series.path[0] for series in SERIES}
+    groups = set(SERIES_GROUPS)
     named = groups & set(include or ())
     return named or groups
 
 
-def series_data(series: Series, result: AnalysisResult) -> tuple[FloatArray, Any]:
-    """The series' float64 data and its per-sample mask (``None`` when nothing is masked).
+def series_data(series: SeriesSpec, result: AnalysisResult) -> tuple[FloatArray, Any]:
+    """Return the series' float64 data and its undefined samples (``None`` when none is).
 
     Raises
     ------
     ApiProblem
-        422 ``non-finite-result`` when a defined sample is not finite.
+        422 ``non-finite-result`` when the core found a defined sample not finite.
     """
-    value = series.get(result)
-    data = np.ascontiguousarray(np.ma.getdata(value), dtype=np.float64)
-    mask = np.ma.getmask(value)
-    rows = None
-    if mask is not np.ma.nomask and mask.any():
-        rows = mask.reshape(mask.shape[0], -1).any(axis=1)
-    defined = data if rows is None else data[~rows]
-    if not np.isfinite(defined).all():
-        _non_finite(series, data, rows, result.time)
-    return data, rows
-
-
-def _non_finite(series: Series, data: FloatArray, rows: Any, time: FloatArray) -> None:
-    bad = ~np.isfinite(data.reshape(data.shape[0], -1)).all(axis=1)
-    if rows is not None:
-        bad &= ~rows
-    first = int(np.flatnonzero(bad)[0])
-    message = (
-        f"Not finite at t={time[first]:.17g} (sample {first}, {int(bad.sum())} samples in all): "
-        "the trajectories overflow or divide by zero there."
-    )
-    raise ApiProblem(
-        NON_FINITE_RESULT, f"{series.name}: {message}", [FieldError(series.name, message)]
-    )
+    found = result.series.non_finite.get(series.name)
+    if found is not None:
+        time = result.time
+        message = (
+            f"Not finite at t={time[found.first]:.17g} (sample {found.first}, "
+            f"{found.count} samples in all): the trajectories overflow or divide by zero there."
+        )
+        raise ApiProblem(
+            NON_FINITE_RESULT, f"{series.name}: {message}", [FieldError(series.name, message)]
+        )
+    return result.series.data(series.name), result.series.valid_rows(series.name)
 
 
 def _json_series(series: Series, result: AnalysisResult) -> Any:
@@ -247,87 +125,10 @@ def _series_pieces(series: Series, result: AnalysisResult) -> Iterator[bytes]:
     yield b"]"
 
 
-def _number(value: float | None) -> float | None:
-    return value if value is not None and math.isfinite(value) else None
-
-
-def _comparison(comparison: Comparison | None) -> dict[str, Any] | None:
-    if comparison is None:
-        return None
-    return {
-        "max_abs": _number(comparison.max_abs),
-        "max_rel": _number(comparison.max_rel),
-        "rms": _number(comparison.rms),
-        "at_time": _number(comparison.at_time),
-        "tolerance": _number(comparison.tolerance),
-        "passed": comparison.passed,
-        "samples": comparison.samples,
-    }
-
-
-def _body_derivatives(body: BodyDerivatives) -> dict[str, Any]:
-    return {
-        "method": body.method,
-        "orders": [
-            {"order": k, **(_comparison(c) or {})} for k, c in enumerate(body.orders, start=1)
-        ],
-    }
-
-
-def _derivatives(checks: DerivativeChecks) -> dict[str, Any]:
-    return {
-        "mothership": _body_derivatives(checks.mothership),
-        "mav_relative": _body_derivatives(checks.mav_relative),
-        "mav_velocity": _comparison(checks.mav_velocity),
-        "mav_acceleration": _comparison(checks.mav_acceleration),
-    }
-
-
-def _identities(identities: Identities) -> dict[str, Any]:
-    def group(comparisons: Mapping[str, Comparison]) -> dict[str, Any]:
-        return {name: _comparison(c) for name, c in comparisons.items()}
-
-    return {
-        "frenet_serret": group(identities.frenet_serret),
-        "speed": group(identities.speed),
-        "acceleration_components": group(identities.acceleration_components),
-        "relative_position": _comparison(identities.relative_position),
-        "euler_rotation": _comparison(identities.euler_rotation),
-        "euler_body_rates": _comparison(identities.euler_body_rates),
-    }
-
-
 def consistency_json(report: ConsistencyReport) -> dict[str, Any]:
-    """The consistency report as plain JSON values."""
-    ortho = report.orthonormality
-    return {
-        "velocity": _comparison(report.velocity),
-        "acceleration": _comparison(report.acceleration),
-        "angular_velocity": _comparison(report.angular_velocity),
-        "position": _comparison(report.position),
-        "derivatives": _derivatives(report.derivatives),
-        "identities": _identities(report.identities),
-        "orthonormality": {
-            "max_deviation": _number(ortho.max_deviation),
-            "det_min": _number(ortho.det_min),
-            "det_max": _number(ortho.det_max),
-            "tolerance": _number(ortho.tolerance),
-            "passed": ortho.passed,
-        },
-        "tolerance": _number(report.tolerance),
-        "consistent": report.consistent,
-        "degenerate": [
-            {
-                "start": _number(interval.start),
-                "stop": _number(interval.stop),
-                "reason": interval.reason,
-                "body": interval.body,
-                "samples": interval.samples,
-            }
-            for interval in report.degenerate
-        ],
-        "warnings": list(report.warnings),
-    }
+    """Return the consistency report as plain JSON values (:func:`core.plain.to_plain`)."""
+    plain: dict[str, Any] = to_plain(report)
+    return plain
 
 
 def fit_json(fits: Mapping[str, FittedTrajectory]) -> dict[str, Any]:

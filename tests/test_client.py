@@ -65,10 +65,10 @@ def test_series_are_the_cores_numbers_under_the_jsons_names(report: Any) -> None
     times = np.linspace(0.0, REPORT_TIME_STOP, REPORT_SAMPLES)
     core = analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)
     np.testing.assert_array_equal(report.time, times)
-    np.testing.assert_array_equal(report.mav.position, core.mav.position_gs)
-    np.testing.assert_array_equal(report["mav.velocity.direct"], core.mav.velocity_direct_gs)
+    np.testing.assert_array_equal(report.mav.position, core.mav.position)
+    np.testing.assert_array_equal(report["mav.velocity.direct"], core.mav.velocity.direct)
     np.testing.assert_array_equal(
-        report.mav.acceleration.transport, core.mav.acceleration_transport_gs
+        report.mav.acceleration.transport, core.mav.acceleration.transport
     )
     np.testing.assert_array_equal(report.mothership.curvature, core.mothership.curvature)
     assert report.frame_motion.rotation.shape == (REPORT_SAMPLES, 3, 3)

@@ -35,9 +35,9 @@ def test_helix_curvature_torsion_and_frame_rotation_match_closed_forms(a, b):
     assert np.allclose(ms.tangential_acceleration, 0.0, atol=1e-13 * a)
     assert np.allclose(ms.normal_acceleration, a, rtol=1e-12)
     # The helix frame turns about k at unit rate: omega = (0, 0, 1), alpha = 0.
-    omega = result.frame_motion.angular_velocity_darboux_gs
+    omega = result.frame_motion.angular_velocity.darboux
     assert np.allclose(omega, [0.0, 0.0, 1.0], atol=1e-12)
-    assert np.allclose(result.frame_motion.angular_acceleration_gs, 0.0, atol=1e-12)
+    assert np.allclose(result.frame_motion.angular_acceleration, 0.0, atol=1e-12)
     expected_frenet = [b / np.hypot(a, b), 0.0, a / np.hypot(a, b)]
     assert np.allclose(result.frame_motion.angular_velocity_frenet, expected_frenet, atol=1e-13)
     # rbar = (1, 0, 0) sits one unit ahead along T: r = R + T.
@@ -45,7 +45,7 @@ def test_helix_curvature_torsion_and_frame_rotation_match_closed_forms(a, b):
         a, b
     )
     helix_r = np.stack([a * np.cos(t), a * np.sin(t), b * t], axis=-1)
-    assert relative_error(result.mav.position_gs.data, helix_r + tangent) < 1e-13
+    assert relative_error(result.mav.position.data, helix_r + tangent) < 1e-13
 
 
 def test_helix_normal_points_to_the_axis():
@@ -53,7 +53,7 @@ def test_helix_normal_points_to_the_axis():
     t = np.linspace(0.0, 6.0, 31)
     result = analyze(helix, SympyTrajectory([sp.Integer(0)] * 3), t)
     inward = -np.stack([np.cos(t), np.sin(t), np.zeros_like(t)], axis=-1)
-    assert np.allclose(result.mothership.normal, inward, atol=1e-14)
+    assert np.allclose(result.mothership.frame.normal, inward, atol=1e-14)
 
 
 def test_report_example_transport_and_direct_match_a_sympy_derivation(report_result):
@@ -62,11 +62,11 @@ def test_report_example_transport_and_direct_match_a_sympy_derivation(report_res
     r_ref, v_ref, a_ref = reference.evaluate(REPORT_GRID[index])
     mav = report_result.mav
     # Both approaches are exact; float64 rounding through ~100 flops: 1e-10 is generous.
-    assert relative_error(mav.position_gs.data[index], r_ref) < 1e-12
-    assert relative_error(mav.velocity_transport_gs.data[index], v_ref) < 1e-10
-    assert relative_error(mav.velocity_direct_gs.data[index], v_ref) < 1e-10
-    assert relative_error(mav.acceleration_transport_gs.data[index], a_ref) < 1e-10
-    assert relative_error(mav.acceleration_direct_gs.data[index], a_ref) < 1e-10
+    assert relative_error(mav.position.data[index], r_ref) < 1e-12
+    assert relative_error(mav.velocity.transport.data[index], v_ref) < 1e-10
+    assert relative_error(mav.velocity.direct.data[index], v_ref) < 1e-10
+    assert relative_error(mav.acceleration.transport.data[index], a_ref) < 1e-10
+    assert relative_error(mav.acceleration.direct.data[index], a_ref) < 1e-10
 
 
 def test_report_example_consistency_report_is_clean(report_result):
@@ -107,8 +107,8 @@ def test_report_example_has_no_undefined_value(report_result):
 
 
 def test_report_example_intrinsic_mav_kinematics_agree_between_approaches(report_result):
-    transport = report_result.mav.intrinsic_transport
-    direct = report_result.mav.intrinsic_direct
+    transport = report_result.mav.approach("transport")
+    direct = report_result.mav.approach("direct")
     for name in ("speed", "tangential_acceleration", "normal_acceleration"):
         x, y = getattr(transport, name), getattr(direct, name)
         assert np.abs(x - y).max() <= 1e-10 * np.abs(y).max(), name

@@ -9,6 +9,7 @@ import pytest
 import sympy as sp
 from sympy_reference import SympyTrajectory, T
 
+from core.catalogue import CATALOGUE
 from core.analysis import analyze, iter_analysis
 from core.errors import GridError, NoUsableSampleError
 
@@ -17,17 +18,9 @@ RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]
 
 
 def _all_series(result):
-    """Every array of the result with its dotted name."""
-    for group in ("mothership", "mav_relative", "mav", "frame_motion"):
-        stack = [(group, getattr(result, group))]
-        while stack:
-            name, value = stack.pop()
-            if dataclasses.is_dataclass(value):
-                stack.extend(
-                    (f"{name}.{f.name}", getattr(value, f.name)) for f in dataclasses.fields(value)
-                )
-            else:
-                yield name, value
+    """Every series of the result with its catalogue name (a masked view)."""
+    for spec in CATALOGUE:
+        yield spec.name, result.series.masked(spec.name)
 
 
 def _assert_no_nan(result):
@@ -61,12 +54,12 @@ def test_inflection_point_is_reported_and_masked():
     t = np.linspace(-1.0, 1.0, 21)
     result = analyze(curve, SympyTrajectory(RBAR), t)
     assert _intervals(result, "mothership") == [("zero_curvature", 0.0, 0.0, 1)]
-    assert np.ma.getmaskarray(result.mothership.binormal)[10].all()
-    assert not np.ma.getmaskarray(result.mothership.binormal)[9].any()
-    assert np.ma.getmaskarray(result.mav.velocity_direct_gs)[10].all()
+    assert np.ma.getmaskarray(result.mothership.frame.binormal)[10].all()
+    assert not np.ma.getmaskarray(result.mothership.frame.binormal)[9].any()
+    assert np.ma.getmaskarray(result.mav.velocity.direct)[10].all()
     assert result.mothership.curvature[10] == 0.0  # kappa itself is defined: zero
     assert np.ma.is_masked(result.mothership.torsion[10])
-    assert result.mothership.binormal[9, 2] * result.mothership.binormal[11, 2] < 0
+    assert result.mothership.frame.binormal[9, 2] * result.mothership.frame.binormal[11, 2] < 0
     assert result.consistency.consistent
     assert result.consistency.velocity.samples == 20
     _assert_no_nan(result)
@@ -87,8 +80,8 @@ def test_straight_relative_motion_masks_only_the_relative_frame():
         SympyTrajectory(HELIX), SympyTrajectory([T, 0 * T, 0 * T]), np.linspace(0, 3, 31)
     )
     assert _intervals(result, "mav_relative") == [("zero_curvature", 0.0, 3.0, 31)]
-    assert np.ma.count_masked(result.mav_relative.binormal) == 31 * 3
-    assert np.ma.count_masked(result.mav.velocity_transport_gs) == 0
+    assert np.ma.count_masked(result.mav_relative.frame.binormal) == 31 * 3
+    assert np.ma.count_masked(result.mav.velocity.transport) == 0
     assert np.ma.count_masked(result.mav_relative.normal_acceleration) == 0
     assert result.consistency.consistent
     _assert_no_nan(result)
@@ -100,9 +93,9 @@ def test_planar_mothership_makes_the_euler_angles_singular():
     result = analyze(circle, SympyTrajectory(RBAR), np.linspace(0, 3, 31))
     assert _intervals(result, "mothership") == [("euler_singularity", 0.0, 3.0, 31)]
     fm = result.frame_motion
-    assert np.ma.count_masked(fm.euler_phi) == 31 and np.ma.count_masked(fm.euler_psi) == 31
-    assert np.allclose(fm.euler_theta, 0.0) and np.ma.count_masked(fm.euler_theta) == 0
-    assert np.ma.count_masked(fm.angular_velocity_euler_gs) == 31 * 3
+    assert np.ma.count_masked(fm.euler_angles.phi) == 31 and np.ma.count_masked(fm.euler_angles.psi) == 31
+    assert np.allclose(fm.euler_angles.theta, 0.0) and np.ma.count_masked(fm.euler_angles.theta) == 0
+    assert np.ma.count_masked(fm.angular_velocity.euler) == 31 * 3
     assert result.consistency.angular_velocity.samples == 0
     assert any("Euler" in w for w in result.consistency.warnings)
     assert result.consistency.velocity.max_rel < 1e-12
@@ -113,8 +106,8 @@ def test_non_finite_expression_values_are_reported_and_masked():
     rbar = SympyTrajectory([sp.log(T), sp.Integer(0), sp.Integer(1)])
     result = analyze(SympyTrajectory(HELIX), rbar, np.linspace(0, 2, 21))
     assert ("not_finite", 0.0, 0.0, 1) in _intervals(result, "mav_relative")
-    assert np.ma.getmaskarray(result.mav.position_gs)[0].all()
-    assert not np.ma.getmaskarray(result.mav.position_gs)[1:].any()
+    assert np.ma.getmaskarray(result.mav.position)[0].all()
+    assert not np.ma.getmaskarray(result.mav.position)[1:].any()
     assert result.consistency.consistent
     _assert_no_nan(result)
 
@@ -169,7 +162,7 @@ def test_a_chunk_wholly_inside_a_degenerate_stretch_is_not_an_error():
     chunks = list(iter_analysis(SympyTrajectory(HELIX), rbar, t, chunk_size=10))
     assert chunks[0].consistency.velocity.samples == 0
     assert chunks[-1].consistency.velocity.samples == 10
-    assert np.ma.count_masked(chunks[0].mav.position_gs) == 30
+    assert np.ma.count_masked(chunks[0].mav.position) == 30
 
 
 SPIRAL = ["exp(t)*cos(t)", "exp(t)*sin(t)", "t"]
@@ -189,7 +182,7 @@ def test_exponential_spiral_is_judged_sample_by_sample(stop):
     reasons = {(i.body, i.reason) for i in report.degenerate}
     assert reasons <= {("mothership", "euler_singularity")}
     assert report.velocity.samples == 50 and report.position.samples == 50
-    assert np.ma.count_masked(result.mothership.binormal) == 0
+    assert np.ma.count_masked(result.mothership.frame.binormal) == 0
     _assert_no_nan(result)
     speed = result.mothership.speed
     # |R'(0)| = sqrt(3), |R'(t)| -> e^t sqrt(2)

@@ -9,6 +9,7 @@ import pytest
 import sympy as sp
 from sympy_reference import SympyTrajectory, T
 
+from core.catalogue import CATALOGUE
 from core.analysis import analyze, check_consistency, iter_analysis
 from core.direct import frame_jet
 
@@ -33,7 +34,7 @@ def test_frenet_serret_formulas_hold_against_exact_frame_derivatives(trajectorie
     dq = frame_jet(trajectories[0].derivatives(GRID, 4), order=1).derivatives_q()[1]
     s_kappa = (ms.speed * ms.curvature).data[:, None]
     s_tau = (ms.speed * ms.torsion).data[:, None]
-    tangent, normal, binormal = ms.tangent.data, ms.normal.data, ms.binormal.data
+    tangent, normal, binormal = ms.frame.tangent.data, ms.frame.normal.data, ms.frame.binormal.data
     scale = np.abs(dq).max()
     assert np.abs(dq[..., 0] - s_kappa * normal).max() < 1e-13 * scale
     assert np.abs(dq[..., 1] - (-s_kappa * tangent + s_tau * binormal)).max() < 1e-13 * scale
@@ -41,38 +42,38 @@ def test_frenet_serret_formulas_hold_against_exact_frame_derivatives(trajectorie
 
 
 def test_rotation_is_orthonormal_and_proper(result):
-    g = result.frame_motion.rotation_g.data
+    g = result.frame_motion.rotation.data
     assert np.abs(np.einsum("nik,njk->nij", g, g) - np.eye(3)).max() < 1e-15 * 8
     assert np.abs(np.linalg.det(g) - 1.0).max() < 1e-14
 
 
 def test_rotation_rows_are_the_frame(result):
-    g = result.frame_motion.rotation_g.data
+    g = result.frame_motion.rotation.data
     ms = result.mothership
-    assert np.array_equal(g[:, 0], ms.tangent.data)
-    assert np.array_equal(g[:, 1], ms.normal.data)
-    assert np.array_equal(g[:, 2], ms.binormal.data)
+    assert np.array_equal(g[:, 0], ms.frame.tangent.data)
+    assert np.array_equal(g[:, 1], ms.frame.normal.data)
+    assert np.array_equal(g[:, 2], ms.frame.binormal.data)
 
 
 def test_darboux_vector_has_no_normal_component(result):
     omega_frenet = result.frame_motion.angular_velocity_frenet
     assert np.all(omega_frenet[:, 1] == 0.0)
     # And G omega_gs reproduces the Frenet components.
-    g = result.frame_motion.rotation_g.data
-    mapped = np.einsum("nij,nj->ni", g, result.frame_motion.angular_velocity_darboux_gs.data)
+    g = result.frame_motion.rotation.data
+    mapped = np.einsum("nij,nj->ni", g, result.frame_motion.angular_velocity.darboux.data)
     assert np.abs(mapped - omega_frenet.data).max() < 1e-13 * np.abs(omega_frenet).max()
 
 
 def test_euler_rate_angular_velocity_equals_darboux(result):
     fm = result.frame_motion
-    delta = np.linalg.norm(fm.angular_velocity_euler_gs - fm.angular_velocity_darboux_gs, axis=-1)
+    delta = np.linalg.norm(fm.angular_velocity.euler - fm.angular_velocity.darboux, axis=-1)
     # sin(theta) >= 0.089 on this grid: at most ~11x rounding amplification.
-    assert delta.max() < 1e-12 * np.linalg.norm(fm.angular_velocity_darboux_gs, axis=-1).max()
+    assert delta.max() < 1e-12 * np.linalg.norm(fm.angular_velocity.darboux, axis=-1).max()
 
 
 def test_euler_angles_rebuild_g(result):
     fm = result.frame_motion
-    phi, theta, psi = fm.euler_phi.data, fm.euler_theta.data, fm.euler_psi.data
+    phi, theta, psi = fm.euler_angles.phi.data, fm.euler_angles.theta.data, fm.euler_angles.psi.data
 
     def r3(a):
         c, s, z, o = np.cos(a), np.sin(a), np.zeros_like(a), np.ones_like(a)
@@ -87,7 +88,7 @@ def test_euler_angles_rebuild_g(result):
         )
 
     rebuilt = r3(psi) @ r1(theta) @ r3(phi)
-    assert np.abs(rebuilt - fm.rotation_g.data).max() < 1e-14
+    assert np.abs(rebuilt - fm.rotation.data).max() < 1e-14
     assert (theta >= 0).all() and (theta <= np.pi).all()
     # math.md section 7: the smallest sin(theta) on the report grid is 0.089, at t = 2 pi.
     assert np.sin(theta).min() == pytest.approx(0.089, abs=5e-4)
@@ -108,13 +109,10 @@ def test_minimum_sine_between_velocity_and_acceleration_matches_math_md(trajecto
 
 def test_chunked_analysis_equals_whole_grid_analysis(trajectories, result):
     chunked = analyze(*trajectories, GRID, chunk_size=7)
-    for group in ("mothership", "mav_relative", "mav", "frame_motion"):
-        whole, parts = getattr(result, group), getattr(chunked, group)
-        for f in dataclasses.fields(whole):
-            a, b = getattr(whole, f.name), getattr(parts, f.name)
-            if dataclasses.is_dataclass(a):
-                a, b = a.speed, b.speed
-            assert np.array_equal(np.ma.getdata(a), np.ma.getdata(b)), f.name
+    for spec in CATALOGUE:
+        a, b = result.series.data(spec.name), chunked.series.data(spec.name)
+        assert np.array_equal(a, b), spec.name
+        assert np.array_equal(result.series.valid(spec.name), chunked.series.valid(spec.name))
     for name in ("velocity", "acceleration", "position"):
         _assert_same_comparison(
             getattr(chunked.consistency, name), getattr(result.consistency, name)
@@ -152,10 +150,10 @@ def test_euler_body_rates_equal_the_darboux_frenet_components(result):
     fm = result.frame_motion
     scale = np.abs(fm.angular_velocity_frenet).max()
     assert (
-        np.abs(fm.angular_velocity_euler_frenet - fm.angular_velocity_frenet).max() < 1e-12 * scale
+        np.abs(fm.euler_body_rates - fm.angular_velocity_frenet).max() < 1e-12 * scale
     )
-    mapped = np.einsum("nji,nj->ni", fm.rotation_g.data, fm.angular_velocity_euler_frenet.data)
-    assert np.abs(mapped - fm.angular_velocity_euler_gs.data).max() < 1e-13 * scale
+    mapped = np.einsum("nji,nj->ni", fm.rotation.data, fm.euler_body_rates.data)
+    assert np.abs(mapped - fm.angular_velocity.euler.data).max() < 1e-13 * scale
 
 
 def test_euler_rates_match_finite_differences_of_the_unwrapped_angles(trajectories):
@@ -164,9 +162,9 @@ def test_euler_rates_match_finite_differences_of_the_unwrapped_angles(trajectori
     fm = analyze(*trajectories, t).frame_motion
     h = t[1] - t[0]
     for angle, rate in (
-        (fm.euler_phi, fm.euler_phi_rate),
-        (fm.euler_theta, fm.euler_theta_rate),
-        (fm.euler_psi, fm.euler_psi_rate),
+        (fm.euler_angles.phi, fm.euler_rates.phi),
+        (fm.euler_angles.theta, fm.euler_rates.theta),
+        (fm.euler_angles.psi, fm.euler_rates.psi),
     ):
         numeric = np.gradient(np.unwrap(angle.data), h)
         # O(h^2) with h = 2.5e-4: the error is below 1e-4 of the largest rate.

@@ -48,13 +48,13 @@ def test_transport_and_direct_agree_wherever_the_frame_is_defined(mothership, rb
         assert type(error).__name__ == "NoUsableSampleError"
         return
     report = result.consistency
-    usable = ~np.ma.getmaskarray(result.mav.velocity_direct_gs)[:, 0]
+    usable = ~np.ma.getmaskarray(result.mav.velocity.direct)[:, 0]
     assert report.velocity.samples == usable.sum()
     # Exact approaches; at the 1 mrad degeneracy threshold rounding grows ~1e3-1e6x.
     assert report.velocity.max_rel < 1e-9
     assert report.acceleration.max_rel < 1e-9
     assert report.orthonormality.passed
-    for value in (result.mav.velocity_transport_gs, result.mav.acceleration_direct_gs):
+    for value in (result.mav.velocity.transport, result.mav.acceleration.direct):
         assert np.isfinite(np.ma.getdata(value)).all()
 
 

@@ -213,8 +213,8 @@ def test_all_fixed_long_way_equals_the_corrected_core() -> None:
     mav = compile_trajectory(REPORT_MAV)
     t = _grid()
     k = published_kinematics(mothership.derivatives(t, 4), mav.derivatives(t, 2), [])
-    omega = np.ma.getdata(corrected.frame_motion.angular_velocity_darboux_gs)
-    alpha = np.ma.getdata(corrected.frame_motion.angular_acceleration_gs)
+    omega = np.ma.getdata(corrected.frame_motion.angular_velocity.darboux)
+    alpha = np.ma.getdata(corrected.frame_motion.angular_acceleration)
     assert np.abs(k.angular_velocity - omega).max() <= 1e-12 * np.abs(omega).max()
     assert np.abs(k.angular_acceleration - alpha).max() <= 1e-12 * np.abs(alpha).max()
 
@@ -230,7 +230,7 @@ def test_unknown_error_name_is_rejected() -> None:
 CORRECTED_MODULES = [
     "core",
     "core.analysis",
-    "core.chunk",
+    "core.pipeline",
     "core.direct",
     "core.rotating",
     "core.euler",

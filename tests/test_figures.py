@@ -215,7 +215,7 @@ def test_fit_without_data_is_rejected(report: AnalysisResult) -> None:
 def test_undefined_samples_are_gaps_not_zeros(degenerate: AnalysisResult) -> None:
     fig = Figure()
     comparison.draw(fig, degenerate)
-    speed = degenerate.mav.intrinsic_transport.speed
+    speed = degenerate.mav.speed.transport
     undefined = np.ma.getmaskarray(speed)
     assert undefined.sum() == 1  # the inflection at t = 0
     speed_panel = fig.axes[0]

@@ -30,15 +30,15 @@ def test_the_dense_grid_finds_the_speed_peak_the_report_grid_misses() -> None:
     assert dense is not None
     assert dense.time.shape == (DENSE_SAMPLES,)
     assert dense.time[0] == result.time[0] and dense.time[-1] == result.time[-1]
-    sampled_peak = float(result.mav.intrinsic_direct.speed.max())
-    dense_peak = float(dense.mav.intrinsic_direct.speed.max())
+    sampled_peak = float(result.mav.speed.direct.max())
+    dense_peak = float(dense.mav.speed.direct.max())
     # The true peak, from the core on 200 001 samples: 32.55 near t = 4.721.
     fine = analyze(
         compile_trajectory(REPORT_MOTHERSHIP),
         compile_trajectory(REPORT_MAV),
         np.linspace(0.0, REPORT_TIME_STOP, 200_001),
     )
-    true_peak = float(fine.mav.intrinsic_direct.speed.max())
+    true_peak = float(fine.mav.speed.direct.max())
     assert true_peak == pytest.approx(32.55, abs=0.005)
     assert dense_peak == pytest.approx(true_peak, rel=1e-4)
     assert sampled_peak == pytest.approx(21.09, abs=0.005)  # the report's grid misses it

@@ -142,20 +142,8 @@ def test_chunked_analysis_is_the_whole_grid_analysis_field_by_field() -> None:
     whole = analyze(mothership, mav, t, chunk_size=2000)
     chunked = analyze(mothership, mav, t, chunk_size=64)
 
-    def leaves(node: object, path: str) -> Iterator[tuple[str, object]]:
-        if dataclasses.is_dataclass(node):
-            for f in dataclasses.fields(node):
-                yield from leaves(getattr(node, f.name), f"{path}.{f.name}")
-        else:
-            yield path, node
-
-    for group in ("mothership", "mav_relative", "mav", "frame_motion"):
-        pairs = zip(
-            leaves(getattr(whole, group), group),
-            leaves(getattr(chunked, group), group),
-            strict=True,
-        )
-        for (name, a), (_, b) in pairs:
-            assert type(a) is type(b), name
-            np.testing.assert_allclose(np.ma.getdata(a), np.ma.getdata(b), rtol=1e-12, err_msg=name)
+    assert whole.series.arrays.keys() == chunked.series.arrays.keys()
+    for name, a in whole.series.arrays.items():
+        np.testing.assert_allclose(a, chunked.series.data(name), rtol=1e-12, err_msg=name)
+        assert np.array_equal(whole.series.valid(name), chunked.series.valid(name)), name
             np.testing.assert_array_equal(np.ma.getmaskarray(a), np.ma.getmaskarray(b), name)

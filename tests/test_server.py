@@ -96,13 +96,13 @@ def test_console_script_serves_the_report_example_over_a_socket() -> None:
     times = np.linspace(0.0, REPORT_TIME_STOP, REPORT_SAMPLES)
     core = analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)
     np.testing.assert_array_equal(data["time"], times)
-    np.testing.assert_array_equal(data["mav"]["position"], core.mav.position_gs)
-    np.testing.assert_array_equal(data["mav"]["velocity"]["direct"], core.mav.velocity_direct_gs)
+    np.testing.assert_array_equal(data["mav"]["position"], core.mav.position)
+    np.testing.assert_array_equal(data["mav"]["velocity"]["direct"], core.mav.velocity.direct)
     np.testing.assert_array_equal(
-        data["mav"]["acceleration"]["transport"], core.mav.acceleration_transport_gs
+        data["mav"]["acceleration"]["transport"], core.mav.acceleration.transport
     )
     np.testing.assert_array_equal(data["mothership"]["curvature"], core.mothership.curvature)
-    np.testing.assert_array_equal(data["frame_motion"]["rotation"], core.frame_motion.rotation_g)
+    np.testing.assert_array_equal(data["frame_motion"]["rotation"], core.frame_motion.rotation)
     assert data["consistency"]["consistent"] is True
     assert data["consistency"]["velocity"]["max_rel"] == core.consistency.velocity.max_rel
     assert process.returncode is not None

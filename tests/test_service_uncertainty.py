@@ -56,7 +56,7 @@ def test_uncertainty_mirrors_the_groups_returned(client: TestClient) -> None:
     sigma = propagate(mothership, fitted, analyze(mothership, fitted, t))
     np.testing.assert_allclose(
         np.array(bands["acceleration"]["direct"]),
-        np.ma.getdata(sigma.mav.acceleration_direct_gs),
+        np.ma.getdata(sigma.mav.acceleration.direct),
         rtol=1e-9,
     )
     assert np.all(np.array(bands["acceleration"]["direct"]) > 0)

@@ -102,7 +102,7 @@ def _helix() -> AnalysisResult:
 
 def test_a_non_finite_value_never_reaches_the_encoder() -> None:
     result = _helix()
-    velocity = result.mav.velocity_direct_gs.copy()
+    velocity = result.mav.velocity.direct.copy()
     velocity[2, 1] = np.inf
     broken = dataclasses.replace(
         result, mav=dataclasses.replace(result.mav, velocity_direct_gs=velocity)

@@ -154,14 +154,14 @@ def _get(result: AnalysisResult, path: tuple[str, ...]) -> np.ndarray:
 
 PROPAGATED = (
     ("mav_relative", "acceleration"),
-    ("mav", "position_gs"),
-    ("mav", "velocity_transport_gs"),
-    ("mav", "velocity_direct_gs"),
-    ("mav", "acceleration_transport_gs"),
-    ("mav", "acceleration_direct_gs"),
-    ("mav", "intrinsic_direct", "speed"),
-    ("mav", "intrinsic_transport", "tangential_acceleration"),
-    ("mav", "intrinsic_direct", "normal_acceleration"),
+    ("mav", "position"),
+    ("mav", "velocity", "transport"),
+    ("mav", "velocity", "direct"),
+    ("mav", "acceleration", "transport"),
+    ("mav", "acceleration", "direct"),
+    ("mav", "speed", "direct"),
+    ("mav", "tangential_acceleration", "transport"),
+    ("mav", "normal_acceleration", "direct"),
     ("mav_relative", "curvature"),
 )
 
@@ -196,10 +196,10 @@ def test_a_fitted_mothership_gives_bands_for_the_frame_and_rotation() -> None:
     bands = propagate(fitted, mav, result)
     draws = [analyze(_draw(fitted, rng), mav, t) for _ in range(100)]
     for path in (
-        ("mothership", "tangent"),
-        ("frame_motion", "angular_velocity_darboux_gs"),
-        ("frame_motion", "angular_acceleration_gs"),
-        ("mav", "acceleration_direct_gs"),
+        ("mothership", "frame", "tangent"),
+        ("frame_motion", "angular_velocity", "darboux"),
+        ("frame_motion", "angular_acceleration"),
+        ("mav", "acceleration", "direct"),
     ):
         ratio = np.std([_get(d, path) for d in draws], axis=0) / _get(bands, path)
         assert 0.85 < float(np.median(ratio)) < 1.15, path
@@ -248,8 +248,8 @@ def coverage(
             result = analyze(mothership, fitted, t)
             sigma_result = propagate(mothership, fitted, result)
             for name, path in (
-                ("mav.v", ("mav", "velocity_direct_gs")),
-                ("mav.a", ("mav", "acceleration_direct_gs")),
+                ("mav.v", ("mav", "velocity", "direct")),
+                ("mav.a", ("mav", "acceleration", "direct")),
             ):
                 error = np.abs(_get(result, path) - _get(truth, path))
                 inside = error <= 2 * _get(sigma_result, path)
@@ -365,7 +365,7 @@ def test_a_given_smoothing_on_many_rows_has_unknown_bands_not_a_dense_matrix() -
     mothership = compile_trajectory(MOTHERSHIP)
     result = analyze(mothership, fitted, t)
     bands = propagate(mothership, fitted, result)
-    assert np.ma.getmaskarray(bands.mav.acceleration_direct_gs).all()
+    assert np.ma.getmaskarray(bands.mav.acceleration.direct).all()
     assert np.ma.getmaskarray(bands.mothership.position).all()
     assert band_warnings(fitted, t, "mav", 2) == []
     # A given smoothing on few rows: the least-squares covariance at FITPACK's knots.

@@ -224,7 +224,7 @@ def _grid(
     if truth is None:
         truth = analyze(mothership, mav, t)
     usable: degeneracy.BoolArray = np.asarray(
-        ~np.ma.getmaskarray(truth.mav.velocity_direct_gs).any(axis=-1)
+        ~np.ma.getmaskarray(truth.mav.velocity.direct).any(axis=-1)
     )
     ms = substitute_benign(_derivatives(mothership, t, MOTHERSHIP_ORDER), ~usable)
     rbar = {False: _derivatives(mav, t, MAV_ORDER)}
@@ -316,8 +316,8 @@ def _measure(
     )
     valid = grid.usable & kinematics.defined
     truth = grid.truth.mav
-    v_truth = np.ma.getdata(truth.velocity_direct_gs)
-    a_truth = np.ma.getdata(truth.acceleration_direct_gs)
+    v_truth = np.ma.getdata(truth.velocity.direct)
+    a_truth = np.ma.getdata(truth.acceleration.direct)
     order = [e.name for e in (*FORMULA_ERRORS, DATA_ERROR) if e.name in errors_in]
     return AblationRow(
         kind=kind,

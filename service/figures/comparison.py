@@ -71,7 +71,7 @@ def zero_floor(differences: list[Masked], scale: float) -> float:
 
 
 def _intrinsic(result: AnalysisResult, approach: str) -> tuple[Masked, Masked, Masked]:
-    curve = getattr(result.mav, f"intrinsic_{approach}")
+    curve = result.mav.approach(approach)
     return curve.speed, curve.tangential_acceleration, curve.normal_acceleration
 
 
@@ -79,7 +79,7 @@ def _intrinsic_panels(
     axes: list[Axes], result: AnalysisResult, samples: AnalysisResult | None = None
 ) -> None:
     uncertainty = style.uncertainty_of(result)
-    sigma = None if uncertainty is None else uncertainty.mav.intrinsic_transport
+    sigma = None if uncertainty is None else uncertainty.mav.approach("transport")
     sigmas = (
         (None, None, None)
         if sigma is None
@@ -153,8 +153,8 @@ def _component_panel(
 
 def _difference_panel(ax: Axes, result: AnalysisResult) -> None:
     mav = result.mav
-    dv, v_scale = difference_norms(mav.velocity_transport_gs, mav.velocity_direct_gs)
-    da, a_scale = difference_norms(mav.acceleration_transport_gs, mav.acceleration_direct_gs)
+    dv, v_scale = difference_norms(mav.velocity.transport, mav.velocity.direct)
+    da, a_scale = difference_norms(mav.acceleration.transport, mav.acceleration.direct)
     floor = zero_floor([dv, da], max(v_scale, a_scale))
     style.time_axes(
         ax,
@@ -224,24 +224,24 @@ def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = N
     _component_panel(
         axes[1][0],
         result.time,
-        mav.velocity_transport_gs,
-        mav.velocity_direct_gs,
+        mav.velocity.transport,
+        mav.velocity.direct,
         symbol="v",
         unit=style.VELOCITY,
         title=f"MAV velocity, {style.GS_FRAME}",
-        marks=(samples.time, marked.velocity_transport_gs) if samples and marked else None,
-        sigma=None if sigma is None else sigma.velocity_transport_gs,
+        marks=(samples.time, marked.velocity.transport) if samples and marked else None,
+        sigma=None if sigma is None else sigma.velocity.transport,
     )
     _component_panel(
         axes[1][1],
         result.time,
-        mav.acceleration_transport_gs,
-        mav.acceleration_direct_gs,
+        mav.acceleration.transport,
+        mav.acceleration.direct,
         symbol="a",
         unit=style.ACCELERATION,
         title=f"MAV acceleration, {style.GS_FRAME}",
-        marks=(samples.time, marked.acceleration_transport_gs) if samples and marked else None,
-        sigma=None if sigma is None else sigma.acceleration_transport_gs,
+        marks=(samples.time, marked.acceleration.transport) if samples and marked else None,
+        sigma=None if sigma is None else sigma.acceleration.transport,
     )
     # The difference is rounding noise: drawn at the requested samples, which the
     # consistency report measures, not on the dense grid.

@@ -19,7 +19,7 @@ from matplotlib.figure import Figure
 
 from core.published import AblationRow, ErrataResult
 from core.published.ablation import PublishedMotion
-from core.result import MotionKinematics
+from core.result import SeriesView
 from service.figures import style
 
 REPORT_SECTION_V: dict[str, Any] = {"color": "tab:red", "linestyle": "-", "linewidth": 1.8}
@@ -46,8 +46,8 @@ _PANELS = (
 def _fig5_row(
     axes: list[Axes],
     time: np.ndarray,
-    transport: PublishedMotion | MotionKinematics,
-    direct: PublishedMotion | MotionKinematics,
+    transport: PublishedMotion | SeriesView,
+    direct: PublishedMotion | SeriesView,
     *,
     published: bool,
 ) -> None:
@@ -116,8 +116,8 @@ def draw(fig: Figure, errata: ErrataResult) -> None:
     _fig5_row(
         [axes["cs"], axes["ct"], axes["cn"]],
         errata.time,
-        corrected.intrinsic_transport,
-        corrected.intrinsic_direct,
+        corrected.approach("transport"),
+        corrected.approach("direct"),
         published=False,
     )
     _ablation_bars(axes["bars"], errata.rows)

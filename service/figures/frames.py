@@ -14,7 +14,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from mpl_toolkits.mplot3d import Axes3D
 
-from core.result import AnalysisResult, CurveKinematics
+from core.result import AnalysisResult, SeriesView
 from service.figures import style
 
 ARROWS = 12
@@ -26,20 +26,20 @@ ARROW_FRACTION = 0.12
 
 def draw_frenet_curve(
     ax: Axes3D,
-    curve: CurveKinematics,
+    curve: SeriesView,
     *,
     curve_label: str,
     axis_labels: tuple[str, str, str],
     title: str,
     arrows: int = ARROWS,
-    marks: CurveKinematics | None = None,
+    marks: SeriesView | None = None,
 ) -> None:
     """Draw one curve with its T, N, B arrows, equal aspect and a legend.
 
     Parameters
     ----------
     ax : Axes3D
-    curve : CurveKinematics
+    curve : SeriesView
         The curve and its frame, both in the components the axes show.
     curve_label : str
         Legend entry of the curve.
@@ -49,7 +49,7 @@ def draw_frenet_curve(
     arrows : int
         Approximate number of samples with a triad; samples where the frame
         is undefined (masked) get none.
-    marks : CurveKinematics, optional
+    marks : SeriesView, optional
         The same curve at the requested samples, drawn as dots.
     """
     position = np.asarray(curve.position, dtype=float)
@@ -61,11 +61,11 @@ def draw_frenet_curve(
 
     extent = float(np.ptp(position, axis=0).max()) if position.size else 1.0
     length = ARROW_FRACTION * (extent if extent > 0 else 1.0)
-    valid = style.valid_rows(curve.tangent, curve.normal, curve.binormal)
+    valid = style.valid_rows(curve.frame.tangent, curve.frame.normal, curve.frame.binormal)
     picks = style.arrow_samples(len(position), valid, arrows)
     tips = [position]
     base = position[picks]
-    for name, vectors in (("T", curve.tangent), ("N", curve.normal), ("B", curve.binormal)):
+    for name, vectors in (("T", curve.frame.tangent), ("N", curve.frame.normal), ("B", curve.frame.binormal)):
         direction = np.ma.getdata(vectors)[picks] * length
         ax.quiver(
             base[:, 0],

@@ -13,7 +13,7 @@ from dataclasses import dataclass
 
 from matplotlib.figure import Figure
 
-from core.result import AnalysisResult, CurveKinematics
+from core.result import AnalysisResult, SeriesView
 from service.figures import style
 
 
@@ -25,16 +25,16 @@ class CurveRow:
     ``body`` in the analysis's degenerate intervals (``"mothership"``).
     """
 
-    curve: CurveKinematics
+    curve: SeriesView
     symbol: str
     title: str
     colour: str
     body: str
-    marks: CurveKinematics | None = None
-    sigma: CurveKinematics | None = None
+    marks: SeriesView | None = None
+    sigma: SeriesView | None = None
 
 
-def _intrinsic(curve: CurveKinematics) -> tuple[object, object, object]:
+def _intrinsic(curve: SeriesView) -> tuple[object, object, object]:
     return curve.speed, curve.tangential_acceleration, curve.normal_acceleration
 
 
@@ -88,7 +88,7 @@ def draw_rows(
 _SIGMA_FIELDS = ("speed", "tangential_acceleration", "normal_acceleration")
 
 
-def _sigma_of(sigma: CurveKinematics | None, column: int) -> object:
+def _sigma_of(sigma: SeriesView | None, column: int) -> object:
     return None if sigma is None else getattr(sigma, _SIGMA_FIELDS[column])
 
 

@@ -24,7 +24,7 @@ LINKS = 12
 
 def _positions(result: AnalysisResult) -> tuple[np.ndarray, np.ndarray]:
     """R and r (NaN where r is undefined) as float arrays, shape (N, 3), GS components."""
-    mav = result.mav.position_gs
+    mav = result.mav.position
     mav_plot = np.where(np.ma.getmaskarray(mav), np.nan, np.ma.getdata(mav).astype(float))
     return np.asarray(result.mothership.position, dtype=float), mav_plot
 
@@ -34,7 +34,7 @@ def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = N
     grid = fig.add_gridspec(2, 2, width_ratios=(1.75, 1.0))
     ax: Axes3D = fig.add_subplot(grid[:, 0], projection="3d")
     ms = np.asarray(result.mothership.position, dtype=float)
-    mav = result.mav.position_gs
+    mav = result.mav.position
     mav_data = np.ma.getdata(mav).astype(float)
     defined = style.valid_rows(mav)
     mav_plot = np.where(np.ma.getmaskarray(mav), np.nan, mav_data)
