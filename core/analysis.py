@@ -23,12 +23,12 @@ from core.errors import GridError, NoUsableSampleError
 from core.names import EXTRAPOLATED, MAV_RELATIVE, MOTHERSHIP, Flag
 from core.pipeline import ChunkOutput, run_chunk
 from core.result import (
+    Agreement,
     AnalysisResult,
     BodyDerivatives,
-    Comparison,
     ConsistencyReport,
-    DegenerateInterval,
     DerivativeChecks,
+    FlaggedInterval,
     Identities,
     Orthonormality,
     SeriesStore,
@@ -53,7 +53,7 @@ __all__ = [
 
 
 def validate_grid(times: FloatArray) -> FloatArray:
-    """The grid as a float64 array, checked: 1-D, nonempty, finite, strictly increasing.
+    """Return the grid as a float64 array, checked: 1-D, nonempty, finite, strictly increasing.
 
     Raises
     ------
@@ -181,7 +181,7 @@ class _ReportBuilder:
     def _identities(self) -> Identities:
         done = {name: a.finish(self.tolerance) for name, a in self.identities.items()}
 
-        def group(prefix: str) -> dict[str, Comparison]:
+        def group(prefix: str) -> dict[str, Agreement]:
             return {
                 name.split(".", 1)[1]: value
                 for name, value in done.items()
@@ -215,7 +215,7 @@ class _ReportBuilder:
                 flags,
             )
         intervals = [
-            DegenerateInterval(
+            FlaggedInterval(
                 start=float(self.time[r.first]),
                 stop=float(self.time[r.last]),
                 reason=r.reason,
@@ -232,7 +232,7 @@ class _ReportBuilder:
         derivatives = self._derivative_checks()
         identities = self._identities()
         orthonormality = self.frames.finish()
-        checks: list[Comparison | Orthonormality] = [
+        checks: list[Agreement | Orthonormality] = [
             velocity,
             acceleration,
             angular,
@@ -255,7 +255,7 @@ class _ReportBuilder:
             warnings=warnings,
         )
 
-    def _warnings(self, intervals: list[DegenerateInterval]) -> list[str]:
+    def _warnings(self, intervals: list[FlaggedInterval]) -> list[str]:
         warnings = []
         if self.unsmooth:
             warnings.append(
@@ -269,9 +269,7 @@ class _ReportBuilder:
             )
         bodies = ((MOTHERSHIP, self.mothership), (MAV_RELATIVE, self.mav_relative))
         for name, trajectory in bodies:
-            count = sum(
-                i.samples for i in intervals if (i.body, i.reason) == (name, EXTRAPOLATED)
-            )
+            count = sum(i.samples for i in intervals if (i.body, i.reason) == (name, EXTRAPOLATED))
             if count and trajectory.time_range is not None:
                 lo, hi = trajectory.time_range
                 warnings.append(

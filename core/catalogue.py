@@ -129,7 +129,9 @@ class SeriesSpec:
         return COMPONENT_LABELS[self.components]
 
 
-def _curve(body: Body, components: Components, frame_meanings: tuple[str, str, str]) -> list[SeriesSpec]:
+def _curve(
+    body: Body, components: Components, frame_meanings: tuple[str, str, str]
+) -> list[SeriesSpec]:
     """Declare the series of one curve X(t) (math.md section 2): R or rbar."""
     where = "GS components x, y, z" if components == "gs" else "Frenet (T, N, B) components"
     symbol = "R" if body == "mothership" else "rbar"
@@ -190,7 +192,11 @@ def _curve(body: Body, components: Components, frame_meanings: tuple[str, str, s
 
 
 def _two_way(
-    subpath: str, components: Components, unit: str, masks: tuple[MaskName, MaskName], approach: tuple[str, str]
+    subpath: str,
+    components: Components,
+    unit: str,
+    masks: tuple[MaskName, MaskName],
+    approach: tuple[str, str],
 ) -> list[SeriesSpec]:
     """Declare one MAV quantity computed both ways (transport theorem, direct)."""
     return [
@@ -304,15 +310,24 @@ CATALOGUE: Final[tuple[SeriesSpec, ...]] = (
         f"atan2(G13, G23), rad; {_SINGULAR}",
     ),
     SeriesSpec(
-        ("frame_motion", "euler_rates", "phi"), "scalar", "rad/T", "euler.regular",
+        ("frame_motion", "euler_rates", "phi"),
+        "scalar",
+        "rad/T",
+        "euler.regular",
         f"phi', rad/time; {_SINGULAR}",
     ),
     SeriesSpec(
-        ("frame_motion", "euler_rates", "theta"), "scalar", "rad/T", "euler.regular",
+        ("frame_motion", "euler_rates", "theta"),
+        "scalar",
+        "rad/T",
+        "euler.regular",
         f"theta', rad/time; {_SINGULAR}",
     ),
     SeriesSpec(
-        ("frame_motion", "euler_rates", "psi"), "scalar", "rad/T", "euler.regular",
+        ("frame_motion", "euler_rates", "psi"),
+        "scalar",
+        "rad/T",
+        "euler.regular",
         f"psi', rad/time; {_SINGULAR}",
     ),
     SeriesSpec(
@@ -351,13 +366,11 @@ GROUPS: Final[dict[tuple[str, ...], str]] = {
     ("mav", "speed"): "|v| (length/time).",
     ("mav", "tangential_acceleration"): "(v . a)/|v| (length/time^2); null where the MAV is "
     "at rest.",
-    ("mav", "normal_acceleration"): "|v x a|/|v| (length/time^2); null where the MAV is at "
-    "rest.",
+    ("mav", "normal_acceleration"): "|v x a|/|v| (length/time^2); null where the MAV is at rest.",
     ("frame_motion",): "How the mothership's Frenet frame turns.",
     ("frame_motion", "angular_velocity"): "The frame's angular velocity two ways, GS "
     "components (rad/time).",
-    ("frame_motion", "euler_angles"): "3-1-3 (z-x-z) angles of G = R3(psi) R1(theta) "
-    "R3(phi), rad.",
+    ("frame_motion", "euler_angles"): "3-1-3 (z-x-z) angles of G = R3(psi) R1(theta) R3(phi), rad.",
     ("frame_motion", "euler_rates"): "Time derivatives of the 3-1-3 angles, exact (from G'), "
     "rad/time.",
 }

@@ -14,7 +14,7 @@ import numpy as np
 
 from core import vec
 from core.degeneracy import BoolArray
-from core.result import Comparison, Orthonormality
+from core.result import Agreement, Orthonormality
 from core.trajectory import FloatArray
 
 ORTHONORMALITY_TOLERANCE = 1e-12
@@ -116,15 +116,15 @@ class ComparisonAccumulator:
             return 0.0
         return self.max_abs / self.reference_max if self.reference_max > 0 else float("inf")
 
-    def finish(self, tolerance: float) -> Comparison:
-        """The :class:`Comparison`, with the verdict ``max_rel <= tolerance``."""
+    def finish(self, tolerance: float) -> Agreement:
+        """The :class:`Agreement`, with the verdict ``max_rel <= tolerance``."""
         max_rel = self.max_rel()
         rms = (
             self.max_abs * float(np.sqrt(self.scaled_sum_squares / self.count))
             if self.count
             else 0.0
         )
-        return Comparison(
+        return Agreement(
             max_abs=self.max_abs,
             max_rel=max_rel,
             rms=rms,
@@ -134,7 +134,7 @@ class ComparisonAccumulator:
             samples=self.count,
         )
 
-    def finish_with_bound(self, floor: float) -> Comparison:
+    def finish_with_bound(self, floor: float) -> Agreement:
         """As :meth:`finish`, the tolerance being ``floor`` plus the error bound times a safety."""
         tolerance = floor
         if self.reference_max > 0:

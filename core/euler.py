@@ -25,7 +25,7 @@ _SQUARE_SAFE = 1e-150
 
 
 @dataclass(frozen=True)
-class EulerAngles:
+class EulerAngles313:
     """3-1-3 angles of G and their rates, each shape (N,), rad and rad/time.
 
     ``sin_theta`` is hypot(G31, G32) >= 0; angles and rates are only
@@ -46,7 +46,7 @@ def _atan2_rate(y: FloatArray, x: FloatArray, y_rate: FloatArray, x_rate: FloatA
     return (x * y_rate - y * x_rate) / (x**2 + y**2)
 
 
-def euler_angles_313(rotation_g: FloatArray, rotation_g_rate: FloatArray) -> EulerAngles:
+def euler_angles_313(rotation_g: FloatArray, rotation_g_rate: FloatArray) -> EulerAngles313:
     """Angles and rates of ``G = R3(psi) R1(theta) R3(phi)``.
 
     Parameters
@@ -71,7 +71,7 @@ def euler_angles_313(rotation_g: FloatArray, rotation_g_rate: FloatArray) -> Eul
     phi_rate = (-g32 * dg[:, 2, 0] + g31 * dg[:, 2, 1]) / safe_sin**2
     psi_denominator = np.where(regular & (np.hypot(g13, g23) > _SQUARE_SAFE), g13**2 + g23**2, 1.0)
     psi_rate = (g23 * dg[:, 0, 2] - g13 * dg[:, 1, 2]) / psi_denominator
-    return EulerAngles(
+    return EulerAngles313(
         phi=np.arctan2(g31, -g32),
         theta=np.arctan2(sin_theta, g33),
         psi=np.arctan2(g13, g23),
@@ -82,7 +82,7 @@ def euler_angles_313(rotation_g: FloatArray, rotation_g_rate: FloatArray) -> Eul
     )
 
 
-def body_rates_313(angles: EulerAngles) -> FloatArray:
+def body_rates_313(angles: EulerAngles313) -> FloatArray:
     """Frenet-component angular velocity from the 3-1-3 rates, shape (N, 3).
 
     omega_F = (phi' sin(theta) sin(psi) + theta' cos(psi),

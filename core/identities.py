@@ -1,7 +1,8 @@
 """Identities between the returned fields (math.md section 11).
 
 Each check reads the series exactly as the result returns them (the
-:class:`~core.result.SeriesStore` of a chunk, at the samples ``every``) and compares them with each other or with
+:class:`~core.result.SeriesStore` of a chunk, at the samples ``every``) and
+compares them with each other or with
 jets that neither approach returns, so that a single wrong returned number
 (one field off by 1e-6, a sign, a transpose) cannot pass:
 
@@ -134,7 +135,7 @@ def rotation_313(phi: FloatArray, theta: FloatArray, psi: FloatArray) -> FloatAr
     cf, sf = np.cos(phi), np.sin(phi)
     ct, st = np.cos(theta), np.sin(theta)
     cp, sp = np.cos(psi), np.sin(psi)
-    g = np.empty(phi.shape + (3, 3))
+    g = np.empty((*phi.shape, 3, 3))
     g[:, 0, 0] = cp * cf - sp * ct * sf
     g[:, 0, 1] = cp * sf + sp * ct * cf
     g[:, 0, 2] = sp * st
@@ -161,7 +162,7 @@ def euler_rotation(time: FloatArray, returned: _Returned) -> ComparisonAccumulat
 
 
 def euler_body_rates(time: FloatArray, returned: _Returned) -> ComparisonAccumulator:
-    """Check the body rates from the returned angles and rates, and the returned ones, vs omega_F."""
+    """Check the body rates from the returned angles and rates, and the returned ones."""
     phi_rate, theta_rate, psi_rate = (returned.data(_RATES + n) for n in ("phi", "theta", "psi"))
     theta, psi = returned.data(_ANGLES + "theta"), returned.data(_ANGLES + "psi")
     st, ct, sp, cp = np.sin(theta), np.cos(theta), np.sin(psi), np.cos(psi)

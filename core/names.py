@@ -1,7 +1,7 @@
 """The shared vocabulary: the bodies and the reasons a sample is flagged.
 
 These Literals are the values every layer uses (core, service, JSON, docs):
-``DegenerateInterval.body`` and ``.reason``, ``NoUsableSampleError.reasons``
+``FlaggedInterval.body`` and ``.reason``, ``NoUsableSampleError.reasons``
 and the response's ``consistency.degenerate``.  A reason is a value, never a
 formatted string: a caller that needs ``"mothership: zero_speed"`` for a
 person writes it where it talks to that person.

@@ -27,13 +27,27 @@ from core import degeneracy, identities, stencils, thresholds, vec
 from core.catalogue import MaskName
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.direct import DirectKinematics, direct_kinematics, frame_jet
-from core.euler import EulerAngles, body_rates_313, euler_angles_313
+from core.euler import EulerAngles313, body_rates_313, euler_angles_313
 from core.frenet import frenet_state, substitute_benign
 from core.moving_frame import CurveState, FrameKind, FrameOutput, frenet
-from core.names import EULER_SINGULARITY, EXTRAPOLATED, MAV, MAV_RELATIVE, MOTHERSHIP, Body
-from core.names import NOT_FINITE, ZERO_CURVATURE, ZERO_SPEED
+from core.names import (
+    EULER_SINGULARITY,
+    EXTRAPOLATED,
+    MAV,
+    MAV_RELATIVE,
+    MOTHERSHIP,
+    NOT_FINITE,
+    ZERO_CURVATURE,
+    ZERO_SPEED,
+    Body,
+)
 from core.result import SeriesStore
-from core.rotating import TransportKinematics, frenet_to_gs, transport_kinematics
+from core.rotating import (
+    FrameRotation,
+    TransportKinematics,
+    frenet_to_gs,
+    transport_kinematics,
+)
 from core.thresholds import BoolArray
 from core.trajectory import FloatArray, Trajectory
 
@@ -103,10 +117,13 @@ def transport(
     frame : FrameOutput
         Q, omega and alpha (GS).
     """
-    return transport_kinematics(mothership[:3], frame.q, mav_relative[:3], frame)
+    rotation = FrameRotation(frame.omega_gs, frame.omega_frame, frame.alpha_gs)
+    return transport_kinematics(mothership[:3], frame.q, mav_relative[:3], rotation)
 
 
-def direct(mothership: FloatArray, mav_relative: FloatArray, frame: FrameOutput) -> DirectKinematics:
+def direct(
+    mothership: FloatArray, mav_relative: FloatArray, frame: FrameOutput
+) -> DirectKinematics:
     """Compute r, v, a by differentiating r = R + Q rbar (math.md section 5).
 
     Uses only the jets of Q's columns, never omega or alpha.
@@ -128,7 +145,7 @@ class EulerOutput:
 
     Attributes
     ----------
-    angles : EulerAngles
+    angles : EulerAngles313
         phi, theta, psi (rad) and their rates (rad/T), each (N,).
     body_rates_frame : ndarray, shape (N, 3)
         omega from the Euler rates, frame components (rad/T).
@@ -140,7 +157,7 @@ class EulerOutput:
         Q', exact, from the frame's jets.
     """
 
-    angles: EulerAngles
+    angles: EulerAngles313
     body_rates_frame: FloatArray
     omega_gs: FloatArray
     regular: BoolArray
@@ -166,7 +183,9 @@ class Motion:
     moving: BoolArray
 
 
-def motion(velocity: FloatArray, acceleration: FloatArray, valid: BoolArray, dt: FloatArray) -> Motion:
+def motion(
+    velocity: FloatArray, acceleration: FloatArray, valid: BoolArray, dt: FloatArray
+) -> Motion:
     """Compute speed, a_T and a_N of (v, a), each (N, 3), GS (math.md section 2)."""
     speed = vec.norm(velocity)
     magnitude = vec.norm(acceleration)
@@ -300,7 +319,9 @@ def stencil_checks(
     )
     with np.errstate(divide="ignore"):
         rotation_scale = 1.0 / frame.rotation_rate[every]
-    r_scale = stencils.with_fallback(np.minimum(np.minimum(ms_scale, rb_scale), rotation_scale), dts)
+    r_scale = stencils.with_fallback(
+        np.minimum(np.minimum(ms_scale, rb_scale), rotation_scale), dts
+    )
     reference = stencils.motion_reference(
         mothership,
         mav_relative,

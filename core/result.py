@@ -33,7 +33,7 @@ Masked = np.ma.MaskedArray
 
 
 @dataclass(frozen=True)
-class Comparison:
+class Agreement:
     """Agreement of two series over the samples where both are defined.
 
     Attributes
@@ -79,7 +79,7 @@ class Orthonormality:
 
 
 @dataclass(frozen=True)
-class DegenerateInterval:
+class FlaggedInterval:
     """A run of consecutive samples where something is undefined.
 
     Attributes
@@ -110,12 +110,12 @@ class BodyDerivatives:
     method : str
         How the references were computed: ``complex_step`` (exact to
         rounding), ``central_difference`` or ``one_sided_difference``.
-    orders : tuple of Comparison
+    orders : tuple of Agreement
         ``orders[k - 1]`` compares X^(k) with the reference from X^(k-1).
     """
 
     method: str
-    orders: tuple[Comparison, ...] = field(metadata={"number_as": "order"})
+    orders: tuple[Agreement, ...] = field(metadata={"number_as": "order"})
 
 
 @dataclass(frozen=True)
@@ -128,17 +128,17 @@ class DerivativeChecks:
         R' to R'''' (GS components).
     mav_relative : BodyDerivatives
         rbar' to rbar''' (Frenet components).
-    mav_velocity, mav_acceleration : Comparison
+    mav_velocity, mav_acceleration : Agreement
         Direct v and a against central differences of r(t +- h), t +- 2h,
         r composed from R, R', R'' and rbar at those times.
     """
 
     mothership: BodyDerivatives
     mav_relative: BodyDerivatives
-    mav_velocity: Comparison
-    mav_acceleration: Comparison
+    mav_velocity: Agreement
+    mav_acceleration: Agreement
 
-    def comparisons(self) -> list[Comparison]:
+    def comparisons(self) -> list[Agreement]:
         """Every comparison of the group."""
         return [
             *self.mothership.orders,
@@ -157,14 +157,14 @@ class Identities:
     ``mav_relative``, ``mav_transport`` and ``mav_direct``.
     """
 
-    frenet_serret: dict[str, Comparison]
-    speed: dict[str, Comparison]
-    acceleration_components: dict[str, Comparison]
-    relative_position: Comparison
-    euler_rotation: Comparison
-    euler_body_rates: Comparison
+    frenet_serret: dict[str, Agreement]
+    speed: dict[str, Agreement]
+    acceleration_components: dict[str, Agreement]
+    relative_position: Agreement
+    euler_rotation: Agreement
+    euler_body_rates: Agreement
 
-    def comparisons(self) -> list[Comparison]:
+    def comparisons(self) -> list[Agreement]:
         """Every comparison of the group."""
         return [
             *self.frenet_serret.values(),
@@ -180,11 +180,11 @@ class Identities:
 class ConsistencyReport:
     """The evidence that the numbers are right.
 
-    velocity, acceleration : Comparison
+    velocity, acceleration : Agreement
         Transport theorem vs direct differentiation (reference).
-    angular_velocity : Comparison
+    angular_velocity : Agreement
         Euler-rate omega vs Darboux omega (reference).
-    position : Comparison
+    position : Agreement
         Returned r vs the position of the direct path's own jet (reference).
     derivatives : DerivativeChecks
         Consumed input derivatives and the MAV's v and a vs the trajectories.
@@ -195,20 +195,20 @@ class ConsistencyReport:
         Relative tolerance of the exact comparisons.
     consistent : bool
         Every comparison passed.
-    degenerate : list of DegenerateInterval
+    degenerate : list of FlaggedInterval
     warnings : list of str
     """
 
-    velocity: Comparison
-    acceleration: Comparison
-    angular_velocity: Comparison
-    position: Comparison
+    velocity: Agreement
+    acceleration: Agreement
+    angular_velocity: Agreement
+    position: Agreement
     derivatives: DerivativeChecks
     identities: Identities
     orthonormality: Orthonormality
     tolerance: float
     consistent: bool
-    degenerate: list[DegenerateInterval] = field(default_factory=list)
+    degenerate: list[FlaggedInterval] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
 
 
@@ -279,7 +279,9 @@ class SeriesStore:
         mask = np.broadcast_to(~valid.reshape(shape), data.shape)
         return np.ma.MaskedArray(data, mask=mask, copy=False)
 
-    def write(self, offset: int, arrays: dict[str, FloatArray], masks: dict[MaskName, BoolArray]) -> None:
+    def write(
+        self, offset: int, arrays: dict[str, FloatArray], masks: dict[MaskName, BoolArray]
+    ) -> None:
         """Write one chunk at ``offset``: every series and mask, 0 where undefined.
 
         Records the defined samples that are not finite (:class:`NonFinite`).
@@ -297,7 +299,9 @@ class SeriesStore:
                 np.copyto(target, values, where=valid.reshape(valid.shape + (1,) * len(spec.shape)))
             self._check_finite(spec, target, valid, offset)
 
-    def _check_finite(self, spec: SeriesSpec, values: FloatArray, valid: BoolArray, offset: int) -> None:
+    def _check_finite(
+        self, spec: SeriesSpec, values: FloatArray, valid: BoolArray, offset: int
+    ) -> None:
         finite = np.isfinite(values)
         if finite.all():
             return

@@ -179,7 +179,7 @@ def propagate(
 
 
 def _unknown(result: AnalysisResult) -> AnalysisResult:
-    """Return every band undefined (zero data, False masks): a fitted body's covariance is unknown."""
+    """Return every band undefined: a fitted body's covariance is unknown."""
     bands = SeriesStore(result.time.shape[0])
     return AnalysisResult(time=result.time, series=bands, consistency=result.consistency)
 

@@ -32,10 +32,10 @@ def column_names(series: Series) -> list[str]:
 def table_blocks(
     result: AnalysisResult, include: Collection[str] | None = None
 ) -> tuple[list[str], list[FloatArray]]:
-    """Column names and the table's column blocks, each (samples, k) float64; NaN where
-    undefined.
+    """Return the column names and the column blocks, each (samples, k) float64.
 
-    Shared by the CSV and the Arrow encodings, so that both have the same columns.
+    NaN where undefined.  Shared by the CSV and the Arrow encodings, so that both
+    have the same columns.
     """
     wanted = selected(include)
     count = result.time.shape[0]
@@ -63,7 +63,7 @@ def analysis_table(
 
 
 def analysis_csv(result: AnalysisResult, include: Collection[str] | None = None) -> bytes:
-    """The wanted series as CSV (RFC 4180, CRLF line ends, a header row)."""
+    """Return the wanted series as CSV (RFC 4180, CRLF line ends, a header row)."""
     return b"".join(iter_analysis_csv(result, include, block_rows=None))
 
 
@@ -72,7 +72,7 @@ def iter_analysis_csv(
     include: Collection[str] | None = None,
     block_rows: int | None = 8192,
 ) -> Iterator[bytes]:
-    """The bytes of :func:`analysis_csv` in pieces: the header, then blocks of rows.
+    """Yield the bytes of :func:`analysis_csv` in pieces: the header, then blocks of rows.
 
     ``block_rows`` rows are encoded at a time (None: all at once), so a long
     grid is written out without holding the whole table as text.

@@ -1,7 +1,10 @@
 """Response models, for the OpenAPI document only.
 
-The routes never build these: :mod:`service.serialize` writes the JSON
-straight from numpy.  The tests validate real responses against these models
+The series models are generated from the catalogue (:mod:`core.catalogue`):
+each series is a field with the series' meaning as its description, each
+group and subgroup a model named in :data:`_MODEL_NAMES`.  The routes never
+build these: :mod:`service.serialize` writes the JSON straight from numpy.
+The tests validate real responses against these models
 (``extra="forbid"``), so the documentation cannot drift from the output.
 
 Units are the user's: lengths and times as the expressions use them,
@@ -12,10 +15,12 @@ is ``null`` as a whole).
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import TYPE_CHECKING, Annotated, Any, Literal, TypeAlias
 
-from pydantic import BaseModel, ConfigDict, Field
+from pydantic import BaseModel, ConfigDict, Field, create_model
 from pydantic.json_schema import SkipJsonSchema
+
+from core.catalogue import CATALOGUE, GROUPS, SERIES_GROUPS, SeriesSpec
 
 Vector = Annotated[list[float], Field(min_length=3, max_length=3)]
 Vectors = list[Vector | None]
@@ -27,165 +32,98 @@ class _Doc(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
 
-class MothershipFrame(_Doc):
-    """The mothership's Frenet frame per sample, unit vectors in GS components."""
+_TWO_WAY_DOCS = {
+    "TwoWayVectors": (
+        "One vector computed both ways, GS components; the two must agree to rounding."
+    ),
+    "TwoWayScalars": "One scalar from each approach's v and a.",
+}
+"""Models shared by several subgroups of the same layout (their meaning is the field's)."""
 
-    tangent: Vectors = Field(description="T = R'/|R'|, GS components; null where undefined.")
-    normal: Vectors = Field(description="N = B x T, GS components; null where undefined.")
-    binormal: Vectors = Field(
-        description="B = (R' x R'')/|R' x R''|, GS components; null where undefined."
-    )
+_MODEL_NAMES: dict[tuple[str, ...], str] = {
+    ("mothership",): "MothershipKinematics",
+    ("mothership", "frame"): "MothershipFrame",
+    ("mav_relative",): "RelativeKinematics",
+    ("mav_relative", "frame"): "RelativeFrame",
+    ("mav",): "MavKinematics",
+    ("frame_motion",): "FrameMotion",
+    ("frame_motion", "angular_velocity"): "AngularVelocity",
+    ("frame_motion", "euler_angles"): "EulerAngles",
+    ("frame_motion", "euler_rates"): "EulerRates",
+}
+"""The OpenAPI schema name of each group and subgroup of :data:`core.catalogue.GROUPS`."""
+
+_SERIES_TYPES: dict[str, Any] = {
+    "gs": Vectors,
+    "frenet": Vectors,
+    "rotation_g": list[Matrix | None],
+    "scalar": Scalars,
+}
+"""The JSON type of a series by the frame of its components (null: undefined there)."""
 
 
-class RelativeFrame(_Doc):
-    """Frenet frame of rbar as a curve, in components along the mothership's T, N, B."""
-
-    tangent: Vectors = Field(description="Unit tangent of rbar, Frenet (T, N, B) components.")
-    normal: Vectors = Field(description="Unit normal of rbar, Frenet (T, N, B) components.")
-    binormal: Vectors = Field(description="Unit binormal of rbar, Frenet (T, N, B) components.")
-
-
-class _Intrinsic(_Doc):
-    speed: Scalars = Field(description="|X'| (length/time).")
-    tangential_acceleration: Scalars = Field(
-        description="a_T = (X' . X'')/|X'| (length/time^2); null where the speed is zero."
-    )
-    normal_acceleration: Scalars = Field(
-        description="a_N = |X' x X''|/|X'| = kappa s^2 (length/time^2); null at zero speed."
-    )
-    curvature: Scalars = Field(
-        description="kappa = |X' x X''|/|X'|^3 (1/length); null where the frame is undefined."
-    )
-    torsion: Scalars = Field(
-        description=(
-            "tau = (X' x X'') . X'''/|X' x X''|^2 (1/length); null where the frame is undefined."
+def _children(prefix: tuple[str, ...]) -> list[tuple[str, SeriesSpec | tuple[str, ...]]]:
+    """Return the direct children of ``prefix`` in catalogue order: a series or a subgroup path."""
+    children: dict[str, SeriesSpec | tuple[str, ...]] = {}
+    for spec in CATALOGUE:
+        if spec.path[: len(prefix)] != prefix:
+            continue
+        key = spec.path[len(prefix)]
+        children.setdefault(
+            key, spec if len(spec.path) == len(prefix) + 1 else spec.path[: len(prefix) + 1]
         )
+    return list(children.items())
+
+
+def _model(prefix: tuple[str, ...]) -> type[BaseModel]:
+    """Build the response model of one group or subgroup from the catalogue."""
+    fields: dict[str, Any] = {}
+    for key, child in _children(prefix):
+        if isinstance(child, SeriesSpec):
+            fields[key] = (_SERIES_TYPES[child.components], Field(description=child.meaning))
+        elif child in _MODEL_NAMES:
+            fields[key] = (_MODELS[child], ...)
+        else:  # a two-way subgroup: a shared model, the subgroup's meaning on the field
+            leaf = next(spec for spec in CATALOGUE if spec.path[:-1] == child)
+            shared = "TwoWayScalars" if leaf.components == "scalar" else "TwoWayVectors"
+            fields[key] = (_shared(shared, child), Field(description=GROUPS[child]))
+    return create_model(
+        _MODEL_NAMES[prefix], __base__=_Doc, __doc__=GROUPS[prefix], __module__=__name__, **fields
     )
 
 
-class MothershipKinematics(_Intrinsic):
-    """R(t), the mothership seen from the ground station (X = R below): GS components."""
-
-    position: Vectors = Field(description="R, GS components x, y, z (length).")
-    velocity: Vectors = Field(description="R', GS components (length/time).")
-    acceleration: Vectors = Field(description="R'', GS components (length/time^2).")
-    frame: MothershipFrame
-
-
-class RelativeKinematics(_Intrinsic):
-    """rbar(t), the MAV as a curve in the mothership's frame (X = rbar below).
-
-    Components along the mothership's T, N, B; the derivatives are those of
-    the components, i.e. as seen by an observer rotating with the frame.
-    """
-
-    position: Vectors = Field(description="rbar, Frenet (T, N, B) components (length).")
-    velocity: Vectors = Field(
-        description="rbar', Frenet components (length/time): velocity seen in the rotating frame."
-    )
-    acceleration: Vectors = Field(
-        description="rbar'', Frenet components (length/time^2), seen in the rotating frame."
-    )
-    frame: RelativeFrame
-
-
-class TwoWayVectors(_Doc):
-    """One vector computed both ways, GS components; the two must agree to rounding."""
-
-    transport: Vectors = Field(
-        description="From the transport theorem with the Darboux omega and alpha (GS)."
-    )
-    direct: Vectors = Field(description="From differentiating r(t) = R + Q rbar directly (GS).")
-
-
-class TwoWayScalars(_Doc):
-    """One scalar from each approach's v and a."""
-
-    transport: Scalars = Field(description="From the transport-theorem v and a.")
-    direct: Scalars = Field(description="From the directly differentiated v and a.")
-
-
-class MavKinematics(_Doc):
-    """The MAV seen from the ground station: every vector in GS components."""
-
-    position: Vectors = Field(description="r = R + Q rbar, GS components (length).")
-    relative_position: Vectors = Field(
-        description="rho = Q rbar, the MAV relative to the mothership, GS components (length)."
-    )
-    velocity: TwoWayVectors = Field(
-        description=("v (length/time). transport: R' + Q rbar' + omega x rho; direct: dr/dt.")
-    )
-    acceleration: TwoWayVectors = Field(
-        description=(
-            "a (length/time^2). transport: R'' + Q rbar'' + alpha x rho + 2 omega x (Q rbar')"
-            " + omega x (omega x rho); direct: d^2r/dt^2."
+def _shared(name: str, example: tuple[str, ...]) -> type[BaseModel]:
+    """Return the shared two-way model ``name``, built from the first subgroup that uses it."""
+    if name not in _MODELS_BY_NAME:
+        fields: dict[str, Any] = {
+            spec.path[-1]: (_SERIES_TYPES[spec.components], Field(description=spec.meaning))
+            for spec in CATALOGUE
+            if spec.path[:-1] == example
+        }
+        _MODELS_BY_NAME[name] = create_model(
+            name, __base__=_Doc, __doc__=_TWO_WAY_DOCS[name], __module__=__name__, **fields
         )
-    )
-    speed: TwoWayScalars = Field(description="|v| (length/time).")
-    tangential_acceleration: TwoWayScalars = Field(
-        description="(v . a)/|v| (length/time^2); null where the MAV is at rest."
-    )
-    normal_acceleration: TwoWayScalars = Field(
-        description="|v x a|/|v| (length/time^2); null where the MAV is at rest."
-    )
+    return _MODELS_BY_NAME[name]
 
 
-class AngularVelocity(_Doc):
-    """The frame's angular velocity two ways, GS components (rad/time)."""
+_MODELS: dict[tuple[str, ...], type[BaseModel]] = {}
+_MODELS_BY_NAME: dict[str, type[BaseModel]] = {}
+for _prefix in sorted(_MODEL_NAMES, key=len, reverse=True):  # subgroups before their groups
+    _MODELS[_prefix] = _model(_prefix)
 
-    darboux: Vectors = Field(description="omega = s tau T + s kappa B, GS components.")
-    euler: Vectors = Field(
-        description=(
-            "Q omega_F with omega_F from the 3-1-3 Euler angle rates, GS components; "
-            "null where the Euler angles are singular (B parallel to k)."
-        )
-    )
+SERIES_MODELS: dict[str, type[BaseModel]] = {group: _MODELS[(group,)] for group in SERIES_GROUPS}
+"""The response model of each series group, generated from :data:`core.catalogue.CATALOGUE`."""
 
-
-class EulerAngles(_Doc):
-    """3-1-3 (z-x-z) angles of G = R3(psi) R1(theta) R3(phi), rad."""
-
-    phi: Scalars = Field(description="atan2(G31, -G32), rad; null where sin(theta) = 0.")
-    theta: Scalars = Field(
-        description="atan2(hypot(G31, G32), G33) = arccos(G33), rad, in [0, pi]."
-    )
-    psi: Scalars = Field(description="atan2(G13, G23), rad; null where sin(theta) = 0.")
-
-
-class EulerRates(_Doc):
-    """Time derivatives of the 3-1-3 angles, exact (from G'), rad/time."""
-
-    phi: Scalars = Field(description="phi', rad/time; null where sin(theta) = 0.")
-    theta: Scalars = Field(description="theta', rad/time; null where sin(theta) = 0.")
-    psi: Scalars = Field(description="psi', rad/time; null where sin(theta) = 0.")
-
-
-class FrameMotion(_Doc):
-    """How the mothership's Frenet frame turns."""
-
-    rotation: list[Matrix | None] = Field(
-        description=(
-            "G = Q^T per sample, 3x3, rows T, N, B: row i is the frame's i-th unit "
-            "vector in GS components x, y, z. G maps GS components to Frenet ones."
-        )
-    )
-    angular_velocity: AngularVelocity
-    angular_velocity_frenet: Vectors = Field(
-        description="omega_F = (s tau, 0, s kappa), Frenet (T, N, B) components (rad/time)."
-    )
-    angular_acceleration: Vectors = Field(
-        description="alpha = (s tau)' T + (s kappa)' B, GS components (rad/time^2)."
-    )
-    euler_angles: EulerAngles
-    euler_rates: EulerRates
-    euler_body_rates: Vectors = Field(
-        description=(
-            "omega_F from the Euler rates: (phi' sin(theta) sin(psi) + theta' cos(psi), "
-            "phi' sin(theta) cos(psi) - theta' sin(psi), phi' cos(theta) + psi'), Frenet "
-            "(T, N, B) components (rad/time); equals angular_velocity_frenet. Null where "
-            "the Euler angles are singular."
-        )
-    )
+if TYPE_CHECKING:  # to a type checker the generated models are plain response models
+    MothershipKinematics: TypeAlias = _Doc
+    RelativeKinematics: TypeAlias = _Doc
+    MavKinematics: TypeAlias = _Doc
+    FrameMotion: TypeAlias = _Doc
+else:
+    MothershipKinematics = SERIES_MODELS["mothership"]
+    RelativeKinematics = SERIES_MODELS["mav_relative"]
+    MavKinematics = SERIES_MODELS["mav"]
+    FrameMotion = SERIES_MODELS["frame_motion"]
 
 
 class Comparison(_Doc):

@@ -68,7 +68,7 @@ from service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange, T
 from service.settings import Settings
 
 _BODY_FIELDS: dict[Body, str] = {"mothership": "mothership", "mav_relative": "mav", "mav": "mav"}
-"""Core body names (``DegenerateInterval.body``) -> request fields."""
+"""Core body names (``FlaggedInterval.body``) -> request fields."""
 
 BODIES = ("mothership", "mav")
 """The request's bodies, in request (and response) order."""

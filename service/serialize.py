@@ -47,6 +47,7 @@ class JSONBytesResponse(JSONResponse):
     media_type = "application/json"
 
     def render(self, content: Any) -> bytes:
+        """Return ``content`` as JSON bytes (bytes are already JSON)."""
         if isinstance(content, bytes):
             return content
         return orjson.dumps(content)
@@ -65,7 +66,7 @@ def selected(include: Collection[str] | None) -> Callable[[str], bool]:
 
 
 def uncertainty_groups(include: Collection[str] | None) -> set[str]:
-    """The series groups the ``uncertainty`` group mirrors: those returned, or all of them."""
+    """Return the series groups the ``uncertainty`` group mirrors: those returned, or all."""
     groups = set(SERIES_GROUPS)
     named = groups & set(include or ())
     return named or groups
@@ -132,7 +133,7 @@ def consistency_json(report: ConsistencyReport) -> dict[str, Any]:
 
 
 def fit_json(fits: Mapping[str, FittedTrajectory]) -> dict[str, Any]:
-    """The fit report of each fitted body: ``{"mav": FitReport.to_dict(), ...}``."""
+    """Return the fit report of each fitted body: ``{"mav": FitReport.to_dict(), ...}``."""
     return {name: fitted.report.to_dict() for name, fitted in fits.items()}
 
 
@@ -186,7 +187,7 @@ def analysis_document(
     fits: Mapping[str, FittedTrajectory] | None = None,
     uncertainty: AnalysisResult | None = None,
 ) -> dict[str, Any]:
-    """The response as nested dicts of numpy arrays, lists and plain values.
+    """Return the response as nested dicts of numpy arrays, lists and plain values.
 
     ``fits`` (the bodies given as samples) adds the ``fit`` group; it is
     left out when there are none.  ``uncertainty`` (the 1-sigma of every
@@ -203,7 +204,7 @@ def iter_analysis_json(
     fits: Mapping[str, FittedTrajectory] | None = None,
     uncertainty: AnalysisResult | None = None,
 ) -> Iterator[bytes]:
-    """The bytes of :func:`analysis_json` in pieces, one series at a time.
+    """Yield the bytes of :func:`analysis_json` in pieces, one series at a time.
 
     Joined, the pieces equal ``analysis_json(result, include, fits, uncertainty)``;
     only a block of one series is encoded at a time, so a long grid is written
@@ -233,6 +234,6 @@ def analysis_json(
     fits: Mapping[str, FittedTrajectory] | None = None,
     uncertainty: AnalysisResult | None = None,
 ) -> bytes:
-    """The response body, ``application/json``."""
+    """Return the response body, ``application/json``."""
     document = analysis_document(result, include, fits, uncertainty)
     return orjson.dumps(document, option=orjson.OPT_SERIALIZE_NUMPY)

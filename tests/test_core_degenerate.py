@@ -2,15 +2,13 @@
 
 from __future__ import annotations
 
-import dataclasses
-
 import numpy as np
 import pytest
 import sympy as sp
 from sympy_reference import SympyTrajectory, T
 
-from core.catalogue import CATALOGUE
 from core.analysis import analyze, iter_analysis
+from core.catalogue import CATALOGUE
 from core.errors import GridError, NoUsableSampleError
 
 HELIX = [3 * sp.cos(T), 3 * sp.sin(T), 4 * T]
@@ -93,8 +91,13 @@ def test_planar_mothership_makes_the_euler_angles_singular():
     result = analyze(circle, SympyTrajectory(RBAR), np.linspace(0, 3, 31))
     assert _intervals(result, "mothership") == [("euler_singularity", 0.0, 3.0, 31)]
     fm = result.frame_motion
-    assert np.ma.count_masked(fm.euler_angles.phi) == 31 and np.ma.count_masked(fm.euler_angles.psi) == 31
-    assert np.allclose(fm.euler_angles.theta, 0.0) and np.ma.count_masked(fm.euler_angles.theta) == 0
+    assert (
+        np.ma.count_masked(fm.euler_angles.phi) == 31
+        and np.ma.count_masked(fm.euler_angles.psi) == 31
+    )
+    assert (
+        np.allclose(fm.euler_angles.theta, 0.0) and np.ma.count_masked(fm.euler_angles.theta) == 0
+    )
     assert np.ma.count_masked(fm.angular_velocity.euler) == 31 * 3
     assert result.consistency.angular_velocity.samples == 0
     assert any("Euler" in w for w in result.consistency.warnings)

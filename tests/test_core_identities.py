@@ -9,8 +9,8 @@ import pytest
 import sympy as sp
 from sympy_reference import SympyTrajectory, T
 
-from core.catalogue import CATALOGUE
 from core.analysis import analyze, check_consistency, iter_analysis
+from core.catalogue import CATALOGUE
 from core.direct import frame_jet
 
 R_EXPR = [T * sp.cos(T), T * sp.sin(2 * T), T]
@@ -149,9 +149,7 @@ def test_iter_analysis_yields_chunks_covering_the_grid(trajectories):
 def test_euler_body_rates_equal_the_darboux_frenet_components(result):
     fm = result.frame_motion
     scale = np.abs(fm.angular_velocity_frenet).max()
-    assert (
-        np.abs(fm.euler_body_rates - fm.angular_velocity_frenet).max() < 1e-12 * scale
-    )
+    assert np.abs(fm.euler_body_rates - fm.angular_velocity_frenet).max() < 1e-12 * scale
     mapped = np.einsum("nji,nj->ni", fm.rotation.data, fm.euler_body_rates.data)
     assert np.abs(mapped - fm.angular_velocity.euler.data).max() < 1e-13 * scale
 

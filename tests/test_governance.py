@@ -6,7 +6,6 @@ The real-server cases (budgets, disconnects, memory, SIGTERM) are in
 
 from __future__ import annotations
 
-import dataclasses
 import io
 from collections.abc import Iterator
 
@@ -146,4 +145,3 @@ def test_chunked_analysis_is_the_whole_grid_analysis_field_by_field() -> None:
     for name, a in whole.series.arrays.items():
         np.testing.assert_allclose(a, chunked.series.data(name), rtol=1e-12, err_msg=name)
         assert np.array_equal(whole.series.valid(name), chunked.series.valid(name)), name
-            np.testing.assert_array_equal(np.ma.getmaskarray(a), np.ma.getmaskarray(b), name)

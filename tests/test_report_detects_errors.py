@@ -17,7 +17,8 @@ from typing import Any
 import numpy as np
 import pytest
 
-import core.chunk
+import core.moving_frame
+import core.pipeline
 from core import vec
 from core.analysis import analyze
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
@@ -112,14 +113,14 @@ def _faulty_transport(
 
 def _patch_transport(**fault: Any) -> Patch:
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.chunk, "transport_kinematics", _faulty_transport(**fault))
+        monkeypatch.setattr(core.pipeline, "transport_kinematics", _faulty_transport(**fault))
 
     return patch
 
 
 def _returned_g_instead_of_q(field: str) -> Patch:
     """The returned r (``position_gs``) or rho (``relative_position_gs``) built with G."""
-    original = core.chunk.transport_kinematics
+    original = core.pipeline.transport_kinematics
 
     def transport(mothership, frame_q, rbar, rotation):  # type: ignore[no-untyped-def]
         right = original(mothership, frame_q, rbar, rotation)
@@ -128,7 +129,7 @@ def _returned_g_instead_of_q(field: str) -> Patch:
         return dataclasses.replace(right, **{field: wrong})
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.chunk, "transport_kinematics", transport)
+        monkeypatch.setattr(core.pipeline, "transport_kinematics", transport)
 
     return patch
 
@@ -137,67 +138,48 @@ def _returned_g_instead_of_q(field: str) -> Patch:
 # returned fields
 
 
-def _wrap_constructor(name: str, change: Callable[[dict[str, Any]], None]) -> Patch:
-    """Replace ``core.chunk.<name>`` (a result dataclass) by one that edits its fields."""
-    original = getattr(core.chunk, name)
+def _wrap_assemble(change: Callable[[dict[str, Any]], None]) -> Patch:
+    """Replace ``core.pipeline.assemble`` by one that edits the returned series (by name)."""
+    original = core.pipeline.assemble
 
-    def build(**fields: Any) -> Any:
-        change(fields)
-        return original(**fields)
+    def build(*args: Any, **kwargs: Any) -> Any:
+        series, masks = original(*args, **kwargs)
+        change(series)
+        return series, masks
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.chunk, name, build)
+        monkeypatch.setattr(core.pipeline, "assemble", build)
 
     return patch
 
 
-def _frame_field(field: str) -> Patch:
+def _frame_field(name: str) -> Patch:
     """An angle 1e-6 relative off; a rate off by 1e-6 of the frame's angular speed."""
 
-    def change(fields: dict[str, Any]) -> None:
-        if field.endswith("_rate") or field.startswith("angular"):
-            scale = np.abs(fields["angular_velocity_frenet"]).max()
-            fields[field] = fields[field] + 1e-6 * scale
+    def change(series: dict[str, Any]) -> None:
+        if "rates" in name:
+            scale = np.abs(series["frame_motion.angular_velocity_frenet"]).max()
+            series[name] = series[name] + 1e-6 * scale
         else:
-            fields[field] = fields[field] * (1.0 + 1e-6)
+            series[name] = series[name] * (1.0 + 1e-6)
 
-    return _wrap_constructor("FrameMotion", change)
+    return _wrap_assemble(change)
 
 
 def _transposed_rotation() -> Patch:
-    def change(fields: dict[str, Any]) -> None:
-        fields["rotation_g"] = np.ma.swapaxes(fields["rotation_g"], -1, -2)
+    def change(series: dict[str, Any]) -> None:
+        series["frame_motion.rotation"] = np.swapaxes(series["frame_motion.rotation"], -1, -2)
 
-    return _wrap_constructor("FrameMotion", change)
-
-
-def _mav_motion_field(which: str, field: str) -> Patch:
-    def change(fields: dict[str, Any]) -> None:
-        motion = fields[which]
-        fields[which] = dataclasses.replace(
-            motion, **{field: getattr(motion, field) * (1.0 + 1e-6)}
-        )
-
-    return _wrap_constructor("MavKinematics", change)
+    return _wrap_assemble(change)
 
 
-def _curve_field(body: int, field: str, factor: float = 1.0 + 1e-6) -> Patch:
-    """Scale one returned field of the ``body``-th curve (0: mothership, 1: mav_relative)."""
-    original = core.chunk._curve
+def _scaled_series(name: str, factor: float = 1.0 + 1e-6) -> Patch:
+    """Scale one returned series, e.g. ``mav.speed.direct`` or ``mothership.torsion``."""
 
-    def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        calls = [0]
+    def change(series: dict[str, Any]) -> None:
+        series[name] = series[name] * factor
 
-        def curve(*args: Any, **kwargs: Any) -> Any:
-            kinematics = original(*args, **kwargs)
-            index, calls[0] = calls[0], calls[0] + 1
-            if index % 2 != body:
-                return kinematics
-            return dataclasses.replace(kinematics, **{field: getattr(kinematics, field) * factor})
-
-        monkeypatch.setattr(core.chunk, "_curve", curve)
-
-    return patch
+    return _wrap_assemble(change)
 
 
 # ----------------------------------------------------------------------------
@@ -205,13 +187,13 @@ def _curve_field(body: int, field: str, factor: float = 1.0 + 1e-6) -> Patch:
 
 
 def _torsion_sign_in_use() -> Patch:
-    original = core.chunk.darboux_rotation
+    original = core.moving_frame.darboux_rotation
 
     def rotation(frame, *derivatives, **options):  # type: ignore[no-untyped-def]
         return original(dataclasses.replace(frame, torsion=-frame.torsion), *derivatives, **options)
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.chunk, "darboux_rotation", rotation)
+        monkeypatch.setattr(core.moving_frame, "darboux_rotation", rotation)
 
     return patch
 
@@ -223,7 +205,7 @@ def _wrong_alpha(kind: str) -> Patch:
     B' terms cancel (T' = s kappa N, B' = -s tau N); the sign error leaves
     2 s^2 kappa tau N.
     """
-    original = core.chunk.darboux_rotation
+    original = core.moving_frame.darboux_rotation
 
     def rotation(frame, *derivatives, **options):  # type: ignore[no-untyped-def]
         right = original(frame, *derivatives, **options)
@@ -236,13 +218,13 @@ def _wrong_alpha(kind: str) -> Patch:
         return dataclasses.replace(right, alpha_gs=alpha)
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.chunk, "darboux_rotation", rotation)
+        monkeypatch.setattr(core.moving_frame, "darboux_rotation", rotation)
 
     return patch
 
 
 def _swapped_euler_angles() -> Patch:
-    original = core.chunk.euler_angles_313
+    original = core.pipeline.euler_angles_313
 
     def angles(g, dg):  # type: ignore[no-untyped-def]
         right = original(g, dg)
@@ -251,20 +233,20 @@ def _swapped_euler_angles() -> Patch:
         )
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.chunk, "euler_angles_313", angles)
+        monkeypatch.setattr(core.pipeline, "euler_angles_313", angles)
 
     return patch
 
 
 def _swapped_body_rate_formula() -> Patch:
     """omega_F with sin(psi) and cos(psi) exchanged in its first two components."""
-    original = core.chunk.body_rates_313
+    original = core.pipeline.body_rates_313
 
     def rates(angles):  # type: ignore[no-untyped-def]
         return original(dataclasses.replace(angles, psi=np.pi / 2 - angles.psi))
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.chunk, "body_rates_313", rates)
+        monkeypatch.setattr(core.pipeline, "body_rates_313", rates)
 
     return patch
 
@@ -296,26 +278,27 @@ ERRORS: dict[str, Patch] = {
     "r in place of rho": _patch_transport(fault="r_for_rho"),
     "Frenet components of omega used as GS components": _patch_transport(fault="omega_frenet"),
     "sign of torsion in use": _torsion_sign_in_use(),
-    "sign of the mothership's torsion in the output": _curve_field(0, "torsion", -1.0),
-    "sign of rbar's torsion in the output": _curve_field(1, "torsion", -1.0),
+    "sign of the mothership's torsion in the output": _scaled_series("mothership.torsion", -1.0),
+    "sign of rbar's torsion in the output": _scaled_series("mav_relative.torsion", -1.0),
     "swapped Euler angle formulas (phi and psi)": _swapped_euler_angles(),
     "swapped Euler body-rate formula": _swapped_body_rate_formula(),
     "alpha without its (s kappa)' B term": _wrong_alpha("binormal term dropped"),
     "alpha with s kappa B' of the wrong sign": _wrong_alpha("sign"),
-    "curvature 1e-6 off": _curve_field(0, "curvature"),
-    "rbar's curvature 1e-6 off": _curve_field(1, "curvature"),
-    "mothership speed 1e-6 off": _curve_field(0, "speed"),
-    "rbar speed 1e-6 off": _curve_field(1, "speed"),
-    "mothership a_N 1e-6 off": _curve_field(0, "normal_acceleration"),
-    "mav speed (direct) 1e-6 off": _mav_motion_field("intrinsic_direct", "speed"),
-    "mav speed (transport) 1e-6 off": _mav_motion_field("intrinsic_transport", "speed"),
-    "mav a_N (direct) 1e-6 off": _mav_motion_field("intrinsic_direct", "normal_acceleration"),
-    "mav a_N (transport) 1e-6 off": _mav_motion_field("intrinsic_transport", "normal_acceleration"),
+    "curvature 1e-6 off": _scaled_series("mothership.curvature"),
+    "rbar's curvature 1e-6 off": _scaled_series("mav_relative.curvature"),
+    "mothership speed 1e-6 off": _scaled_series("mothership.speed"),
+    "rbar speed 1e-6 off": _scaled_series("mav_relative.speed"),
+    "mothership a_N 1e-6 off": _scaled_series("mothership.normal_acceleration"),
+    "mav speed (direct) 1e-6 off": _scaled_series("mav.speed.direct"),
+    "mav speed (transport) 1e-6 off": _scaled_series("mav.speed.transport"),
+    "mav a_N (direct) 1e-6 off": _scaled_series("mav.normal_acceleration.direct"),
+    "mav a_N (transport) 1e-6 off": _scaled_series("mav.normal_acceleration.transport"),
     **{
-        f"Euler {name} 1e-6 off": _frame_field(f"euler_{name}")
-        for name in ("phi", "theta", "psi", "phi_rate", "theta_rate", "psi_rate")
+        f"Euler {group} {name} 1e-6 off": _frame_field(f"frame_motion.{group}.{name}")
+        for group in ("euler_angles", "euler_rates")
+        for name in ("phi", "theta", "psi")
     },
-    "Euler body rates 1e-6 off": _frame_field("angular_velocity_euler_frenet"),
+    "Euler body rates 1e-6 off": _frame_field("frame_motion.euler_body_rates"),
     **{
         f"transport term {term} {'dropped' if sign == 0 else 'sign flipped'}": _patch_transport(
             term=term, sign=sign

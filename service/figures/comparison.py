@@ -23,7 +23,7 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from core.result import AnalysisResult, Comparison, Masked
+from core.result import Agreement, AnalysisResult, Masked
 from service.figures import style
 
 FLOOR_RELATIVE = 1e-17
@@ -205,7 +205,7 @@ def _difference_panel(ax: Axes, result: AnalysisResult) -> None:
     style.legend(ax, handles, loc="upper left", fontsize=style.font_size("legend.fontsize") - 0.5)
 
 
-def _verdict(symbol: str, comparison: Comparison) -> str:
+def _verdict(symbol: str, comparison: Agreement) -> str:
     relation = "≤" if comparison.passed else "> (DISAGREE)"
     return (
         f"{symbol}: max rel. diff. {comparison.max_rel:.1e} "

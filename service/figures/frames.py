@@ -65,7 +65,11 @@ def draw_frenet_curve(
     picks = style.arrow_samples(len(position), valid, arrows)
     tips = [position]
     base = position[picks]
-    for name, vectors in (("T", curve.frame.tangent), ("N", curve.frame.normal), ("B", curve.frame.binormal)):
+    for name, vectors in (
+        ("T", curve.frame.tangent),
+        ("N", curve.frame.normal),
+        ("B", curve.frame.binormal),
+    ):
         direction = np.ma.getdata(vectors)[picks] * length
         ax.quiver(
             base[:, 0],

@@ -184,7 +184,7 @@ def shade_degenerate(
 ) -> bool:
     """Shade the time intervals where the Frenet frame of ``bodies`` is undefined.
 
-    Each reported :class:`~core.result.DegenerateInterval` of one of
+    Each reported :class:`~core.result.FlaggedInterval` of one of
     ``bodies`` for one of ``reasons`` becomes a grey band, half a time step
     wider on each side so that a single sample shows.  Returns whether
     anything was shaded, so the caller can add :data:`UNDEFINED_HANDLE_STYLE`
