@@ -66,7 +66,7 @@ def test_every_series_equals_the_core_result_exactly(
     report: dict[str, Any], core_report: AnalysisResult, series: Any
 ) -> None:
     # JSON floats round-trip exactly, so the service adds no error at all.
-    expected = np.ma.asarray(series.get(core_report))
+    expected = core_report.series.masked(series.name)
     got = as_masked(lookup(report, series.path), expected.shape[1:])
     np.testing.assert_array_equal(np.ma.getmaskarray(got), np.ma.getmaskarray(expected))
     np.testing.assert_array_equal(got.filled(0.0), expected.filled(0.0))

@@ -38,7 +38,7 @@ def json_columns(document: dict[str, Any]) -> dict[str, np.ndarray]:
             node = node.get(key) if isinstance(node, dict) else None
         if node is None:
             continue
-        width = max(len(series.components), 1)
+        width = max(len(series.labels), 1)
         table = np.full((count, width), np.nan)
         for row, value in enumerate(node):
             if value is not None:

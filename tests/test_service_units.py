@@ -11,7 +11,7 @@ import pytest
 
 from core.analysis import analyze
 from core.expression_trajectory import compile_trajectory
-from core.result import AnalysisResult
+from core.result import AnalysisResult, NonFinite, SeriesStore
 from service.cli import log_config, parse_args, server_options
 from service.negotiation import choose_media_type
 from service.problems import ApiProblem, field_path
@@ -102,11 +102,12 @@ def _helix() -> AnalysisResult:
 
 def test_a_non_finite_value_never_reaches_the_encoder() -> None:
     result = _helix()
-    velocity = result.mav.velocity.direct.copy()
-    velocity[2, 1] = np.inf
-    broken = dataclasses.replace(
-        result, mav=dataclasses.replace(result.mav, velocity_direct_gs=velocity)
-    )
+    arrays = {name: values.copy() for name, values in result.series.arrays.items()}
+    arrays["mav.velocity.direct"][2, 1] = np.inf
+    store = SeriesStore(result.series.size)
+    store.write(0, arrays, result.series.masks)  # the core records the non-finite sample
+    assert store.non_finite["mav.velocity.direct"] == NonFinite(first=2, count=1)
+    broken = dataclasses.replace(result, series=store)
     with pytest.raises(ApiProblem) as raised:
         analysis_json(broken)
     assert raised.value.kind.slug == "non-finite-result"
@@ -115,11 +116,9 @@ def test_a_non_finite_value_never_reaches_the_encoder() -> None:
 
 
 def test_masked_samples_are_null_whatever_their_data() -> None:
-    result = _helix()
-    speed = np.ma.MaskedArray(result.mothership.speed.data.copy(), mask=[False, True, False, False])
-    patched = dataclasses.replace(
-        result, mothership=dataclasses.replace(result.mothership, speed=speed)
-    )
+    patched = _helix()
+    assert patched.series.data("mothership.speed")[1] != 0.0
+    patched.series.masks["mothership.finite"][1] = False  # the mask decides, not the data
     document = orjson.loads(analysis_json(patched, ["mothership"]))
     assert document["mothership"]["speed"][1] is None
     assert document["mothership"]["speed"][0] == pytest.approx(5.0, rel=1e-13)
