@@ -24,7 +24,7 @@ import orjson
 from starlette.responses import JSONResponse
 
 from core.catalogue import CATALOGUE, SERIES_GROUPS, SeriesSpec
-from core.fitting import FittedTrajectory
+from core.fitting.trajectory import FittedTrajectory
 from core.plain import to_plain
 from core.result import AnalysisResult, ConsistencyReport
 from core.trajectory import FloatArray
