@@ -6,9 +6,9 @@ Pure numpy, scipy and sympy; usable from a script::
     from core import analyze, compile_trajectory
 
     mothership = compile_trajectory(["t*cos(t)", "t*sin(2*t)", "t"])  # GS components
-    mav = compile_trajectory(["cos(t)", "sin(2*t)", "cos(2*t)"])      # along T, N, B
-    result = analyze(mothership, mav, np.linspace(0, 2 * np.pi, 100))
-    result.mav.velocity.direct        # (100, 3), GS components
+    mav_relative = compile_trajectory(["cos(t)", "sin(2*t)", "cos(2*t)"])  # along T, N, B
+    result = analyze(mothership, mav_relative, np.linspace(0, 2 * np.pi, 100))
+    result.series.data("mav.velocity.direct")  # (100, 3), GS components
     result.consistency.velocity.max_rel  # transport theorem vs direct differentiation
 
 The mathematics is specified in the project's design notes (math.md).

@@ -367,7 +367,7 @@ class MotionReference:
 
 def motion_reference(
     mothership: Trajectory,
-    mav: Trajectory,
+    mav_relative: Trajectory,
     t: FloatArray,
     position: FloatArray,
     scale: FloatArray,
@@ -379,20 +379,24 @@ def motion_reference(
 
     Parameters
     ----------
-    mothership, mav : Trajectory
+    mothership, mav_relative : Trajectory
     t : ndarray, shape (N,)
     position : ndarray, shape (N, 3)
         r(t) from :func:`position_from_inputs` on the consumed derivatives.
     scale : ndarray, shape (N,)
         Time scale of r at each sample; ``h = eps^(1/6) scale``.
     """
-    knots = [k for k in (spline_knots(mothership), spline_knots(mav)) if k is not None]
+    knots = [k for k in (spline_knots(mothership), spline_knots(mav_relative)) if k is not None]
     h = SECOND_DERIVATIVE_STEP * scale
     if knots:
-        return _one_sided_motion(mothership, mav, t, position, h, np.unique(np.concatenate(knots)))
+        return _one_sided_motion(
+            mothership, mav_relative, t, position, h, np.unique(np.concatenate(knots))
+        )
     h = _power_of_two(h)
     offsets = np.array([-2.0, -1.0, 1.0, 2.0])
-    m2, m1, p1, p2 = _positions(mothership, mav, t[None, :] + offsets[:, None] * h[None, :])
+    m2, m1, p1, p2 = _positions(
+        mothership, mav_relative, t[None, :] + offsets[:, None] * h[None, :]
+    )
     h1 = h[:, None]
     with np.errstate(all="ignore"):
         v3 = (p1 - m1) / (2.0 * h1)
@@ -411,10 +415,10 @@ def motion_reference(
     return _motion(np.stack([m2, m1, p1, p2]), v5, a5, velocity_bound, acceleration_bound, rough)
 
 
-def _positions(mothership: Trajectory, mav: Trajectory, times: FloatArray) -> FloatArray:
+def _positions(mothership: Trajectory, mav_relative: Trajectory, times: FloatArray) -> FloatArray:
     """r at the stencil times (J, N): shape (J, N, 3)."""
     ms = _stencil_values(mothership, times, 2)  # (J, 3, N, 3)
-    rb = _stencil_values(mav, times, 0)[:, 0]  # (J, N, 3)
+    rb = _stencil_values(mav_relative, times, 0)[:, 0]  # (J, N, 3)
     return position_from_inputs(np.moveaxis(ms, 1, 0), rb)
 
 
@@ -445,7 +449,7 @@ _FORWARD_SECOND = np.array([45.0, -154.0, 214.0, -156.0, 61.0, -10.0]) / 12.0
 
 def _one_sided_motion(
     mothership: Trajectory,
-    mav: Trajectory,
+    mav_relative: Trajectory,
     t: FloatArray,
     position: FloatArray,
     h: FloatArray,
@@ -454,7 +458,10 @@ def _one_sided_motion(
     step = _piece_step(t, h, knots)
     offsets = np.arange(1.0, 6.0)
     values = np.concatenate(
-        [position[None], _positions(mothership, mav, t[None, :] + offsets[:, None] * step[None, :])]
+        [
+            position[None],
+            _positions(mothership, mav_relative, t[None, :] + offsets[:, None] * step[None, :]),
+        ]
     )
     hh = np.abs(step)
     with np.errstate(all="ignore"):

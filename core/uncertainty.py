@@ -105,16 +105,16 @@ def _directions(
 
 
 def _chunk_variance(
-    mothership: Trajectory, mav: Trajectory, t: FloatArray, dt: FloatArray
+    mothership: Trajectory, mav_relative: Trajectory, t: FloatArray, dt: FloatArray
 ) -> dict[str, FloatArray]:
     """Variance of every series on the chunk ``t`` (shape (N,)), by series name."""
     with np.errstate(all="ignore"):
         ms = np.nan_to_num(np.asarray(mothership.derivatives(t, MOTHERSHIP_ORDER)))
-        rb = np.nan_to_num(np.asarray(mav.derivatives(t, MAV_RELATIVE_ORDER)))
-    ms_range, rb_range = mothership.time_range, mav.time_range
+        rb = np.nan_to_num(np.asarray(mav_relative.derivatives(t, MAV_RELATIVE_ORDER)))
+    ms_range, rb_range = mothership.time_range, mav_relative.time_range
     base = _series(_Shifted(ms, ms_range), _Shifted(rb, rb_range), t, dt)
     variance = {path: np.zeros_like(value) for path, value in base.items()}
-    bodies = ((0, mothership, ms), (1, mav, rb))
+    bodies = ((0, mothership, ms), (1, mav_relative, rb))
     for index, trajectory, derivatives in bodies:
         if not _has_covariance(trajectory):
             continue
@@ -138,7 +138,7 @@ def _chunk_variance(
 
 def propagate(
     mothership: Trajectory,
-    mav: Trajectory,
+    mav_relative: Trajectory,
     result: AnalysisResult,
     *,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
@@ -147,11 +147,11 @@ def propagate(
 
     Parameters
     ----------
-    mothership, mav : Trajectory
+    mothership, mav_relative : Trajectory
         The trajectories ``result`` was computed from.  A fitted one (with
         ``derivative_covariance``) contributes its noise; an expression none.
     result : AnalysisResult
-        ``analyze(mothership, mav, result.time)``.
+        ``analyze(mothership, mav_relative, result.time)``.
 
     Returns
     -------
@@ -162,7 +162,7 @@ def propagate(
         ``result.consistency``.
     """
     t = validate_grid(result.time)
-    if not all(getattr(body, "covariance_known", True) for body in (mothership, mav)):
+    if not all(getattr(body, "covariance_known", True) for body in (mothership, mav_relative)):
         return _unknown(result)
     bands = SeriesStore(t.size)  # one allocation; each chunk written in place
     for start in range(0, t.size, chunk_size):
@@ -172,7 +172,7 @@ def propagate(
             before=float(t[start - 1]) if start > 0 else None,
             after=float(t[stop]) if stop < t.size else None,
         )
-        variance = _chunk_variance(mothership, mav, t[start:stop], dt)
+        variance = _chunk_variance(mothership, mav_relative, t[start:stop], dt)
         sigma = {name: np.sqrt(value) for name, value in variance.items()}
         masks = {name: mask[start:stop] for name, mask in result.series.masks.items()}
         bands.write(start, sigma, masks)

@@ -215,19 +215,17 @@ def _derivatives(trajectory: Trajectory, t: FloatArray, order: int) -> FloatArra
 
 def _grid(
     mothership: Trajectory,
-    mav: Trajectory,
+    mav_relative: Trajectory,
     mav_as_published: Trajectory | None,
     t: FloatArray,
     truth: AnalysisResult | None = None,
 ) -> _Grid:
     """The truth and the inputs on one grid, for the variants that reproduce errors on purpose."""
     if truth is None:
-        truth = analyze(mothership, mav, t)
-    usable: degeneracy.BoolArray = np.asarray(
-        ~np.ma.getmaskarray(truth.mav.velocity.direct).any(axis=-1)
-    )
+        truth = analyze(mothership, mav_relative, t)
+    usable: degeneracy.BoolArray = truth.series.valid("mav.velocity.direct")
     ms = substitute_benign(_derivatives(mothership, t, MOTHERSHIP_ORDER), ~usable)
-    rbar = {False: _derivatives(mav, t, MAV_ORDER)}
+    rbar = {False: _derivatives(mav_relative, t, MAV_ORDER)}
     if mav_as_published is not None:
         rbar[True] = _derivatives(mav_as_published, t, MAV_ORDER)
     with np.errstate(all="ignore"):  # overflow is caught where the series are answered
@@ -315,9 +313,8 @@ def _measure(
         grid.mothership, grid.rbar[data_error], formula_errors, parts=grid.parts
     )
     valid = grid.usable & kinematics.defined
-    truth = grid.truth.mav
-    v_truth = np.ma.getdata(truth.velocity.direct)
-    a_truth = np.ma.getdata(truth.acceleration.direct)
+    v_truth = grid.truth.series.data("mav.velocity.direct")
+    a_truth = grid.truth.series.data("mav.acceleration.direct")
     order = [e.name for e in (*FORMULA_ERRORS, DATA_ERROR) if e.name in errors_in]
     return AblationRow(
         kind=kind,
@@ -340,7 +337,7 @@ def _measure(
 
 def errata_analysis(
     mothership: Trajectory,
-    mav: Trajectory,
+    mav_relative: Trajectory,
     times: FloatArray | Collection[float],
     *,
     mav_as_published: Trajectory | None = None,
@@ -352,7 +349,7 @@ def errata_analysis(
     ----------
     mothership : Trajectory
         R(t), GS components.
-    mav : Trajectory
+    mav_relative : Trajectory
         rbar(t) as it should be read, components along T, N, B: the truth's input.
     times : array_like, shape (N,)
         Strictly increasing sample times.
@@ -361,7 +358,7 @@ def errata_analysis(
         time column).  Given, the data-code error joins the four formula
         errors in the table and in the published series.
     corrected : AnalysisResult, optional
-        ``analyze(mothership, mav, times)``, when the caller has it already.
+        ``analyze(mothership, mav_relative, times)``, when the caller has it already.
 
     Raises
     ------
@@ -369,13 +366,13 @@ def errata_analysis(
         As :func:`core.analysis.analyze`.
     """
     t = validate_grid(np.asarray(times, dtype=np.float64))
-    grids = {False: _grid(mothership, mav, mav_as_published, t, corrected)}
+    grids = {False: _grid(mothership, mav_relative, mav_as_published, t, corrected)}
     grids[True] = grids[False]
     moved_t = published_grid(t)
     moved = bool(moved_t[0] != t[0])
     if moved:
         try:
-            grids[True] = _grid(mothership, mav, mav_as_published, moved_t)
+            grids[True] = _grid(mothership, mav_relative, mav_as_published, moved_t)
         except NoUsableSampleError:  # nothing defined at 1e-4 and after: do not move
             moved, moved_t = False, t
 
