@@ -20,6 +20,7 @@ import numpy as np
 from core import degeneracy
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.errors import GridError, NoUsableSampleError
+from core.moving_frame import FrameKind, frenet
 from core.names import EXTRAPOLATED, MAV_RELATIVE, MOTHERSHIP, Flag
 from core.pipeline import ChunkOutput, run_chunk
 from core.result import (
@@ -83,6 +84,7 @@ def _chunks(
     t: FloatArray,
     chunk_size: int,
     store: SeriesStore | None = None,
+    frame_kind: FrameKind = frenet,
 ) -> Iterator[ChunkOutput]:
     """Run the pipeline chunk by chunk on a grid already validated.
 
@@ -101,10 +103,20 @@ def _chunks(
         )
         if reused is None:
             assert store is not None
-            yield run_chunk(mothership, mav_relative, t[start:stop], dt, store, offset=start)
+            yield run_chunk(
+                mothership,
+                mav_relative,
+                t[start:stop],
+                dt,
+                store,
+                offset=start,
+                frame_kind=frame_kind,
+            )
         else:
             window = reused.window(0, stop - start)
-            chunk = run_chunk(mothership, mav_relative, t[start:stop], dt, window)
+            chunk = run_chunk(
+                mothership, mav_relative, t[start:stop], dt, window, frame_kind=frame_kind
+            )
             yield dataclasses.replace(chunk, runs=[_shift(r, start) for r in chunk.runs])
 
 
@@ -311,6 +323,7 @@ def analyze(
     *,
     tolerance: float = DEFAULT_TOLERANCE,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
+    frame_kind: FrameKind = frenet,
 ) -> AnalysisResult:
     """Compute every series of math.md and the consistency report, on one grid.
 
@@ -330,6 +343,8 @@ def analyze(
         Relative tolerance of the exact comparisons.
     chunk_size : int
         Samples per chunk.
+    frame_kind : FrameKind
+        The mothership's moving frame (:data:`core.moving_frame.FRAME_KINDS`).
 
     Returns
     -------
@@ -345,7 +360,7 @@ def analyze(
     t = validate_grid(times)
     builder = _ReportBuilder(t, mothership, mav_relative, tolerance)
     store = SeriesStore(t.size)
-    for chunk in _chunks(mothership, mav_relative, t, chunk_size, store):
+    for chunk in _chunks(mothership, mav_relative, t, chunk_size, store, frame_kind):
         builder.add(chunk)
     return AnalysisResult(time=t, series=store, consistency=builder.finish())
 
@@ -357,10 +372,11 @@ def check_consistency(
     *,
     tolerance: float = DEFAULT_TOLERANCE,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
+    frame_kind: FrameKind = frenet,
 ) -> ConsistencyReport:
     """Return the consistency report alone, streamed: memory O(chunk_size) whatever N is."""
     t = validate_grid(times)
     builder = _ReportBuilder(t, mothership, mav_relative, tolerance)
-    for chunk in _chunks(mothership, mav_relative, t, chunk_size):
+    for chunk in _chunks(mothership, mav_relative, t, chunk_size, frame_kind=frame_kind):
         builder.add(chunk)
     return builder.finish()

@@ -286,17 +286,21 @@ class SeriesStore:
 
         Records the defined samples that are not finite (:class:`NonFinite`).
         """
+        everywhere = {}
         for name, valid in masks.items():
             self.masks[name][offset : offset + valid.shape[0]] = valid
+            everywhere[name] = bool(valid.all())
         for spec in CATALOGUE:
             values = arrays[spec.name]
             stop = offset + values.shape[0]
             target = self.arrays[spec.name][offset:stop]
             valid = masks[spec.mask]
-            if valid.all():
+            if everywhere[spec.mask]:
                 target[...] = values
-            else:
-                np.copyto(target, values, where=valid.reshape(valid.shape + (1,) * len(spec.shape)))
+            else:  # 0 where undefined, also in a store reused chunk after chunk
+                rows = valid.reshape(valid.shape + (1,) * len(spec.shape))
+                np.copyto(target, values, where=rows)
+                np.copyto(target, 0.0, where=~rows)
             self._check_finite(spec, target, valid, offset)
 
     def _check_finite(
