@@ -313,6 +313,7 @@ def iter_analysis(
         builder.add(chunk)
         # One chunk may lie wholly in a degenerate stretch; only a grid with no
         # usable sample at all is an error, and iter_analysis cannot know that early.
+        store.find_non_finite()
         yield AnalysisResult(chunk.time, store, builder.finish(require_usable=False))
 
 
@@ -362,6 +363,7 @@ def analyze(
     store = SeriesStore(t.size)
     for chunk in _chunks(mothership, mav_relative, t, chunk_size, store, frame_kind):
         builder.add(chunk)
+    store.find_non_finite()  # never a silent non-finite number: the service refuses them
     return AnalysisResult(time=t, series=store, consistency=builder.finish())
 
 

@@ -24,7 +24,7 @@ from typing import Any
 
 import numpy as np
 
-from core.catalogue import BY_NAME, CATALOGUE, GROUPS, MaskName, SeriesSpec, mask_names
+from core.catalogue import BY_NAME, CATALOGUE, GROUPS, MaskName, mask_names
 from core.names import Body, Reason
 from core.thresholds import BoolArray
 from core.trajectory import FloatArray
@@ -228,6 +228,23 @@ class NonFinite:
     count: int
 
 
+def _layout() -> tuple[list[tuple[str, tuple[int, ...], int, int]], int]:
+    """Return each series' place in the store's buffer, in numbers per sample, and the total."""
+    layout = []
+    start = 0
+    for spec in CATALOGUE:
+        width = 1
+        for extent in spec.shape:
+            width *= extent
+        layout.append((spec.name, spec.shape, start, start + width))
+        start += width
+    return layout, start
+
+
+_LAYOUT, _WIDTH = _layout()
+_MASK_NAMES = mask_names()
+
+
 class SeriesStore:
     """Every series of the catalogue on one grid: plain arrays, one mask per group.
 
@@ -239,11 +256,15 @@ class SeriesStore:
 
     def __init__(self, size: int) -> None:
         self.size = size
+        self.buffer: FloatArray = np.zeros(size * _WIDTH)
+        """Every series, one after the other (one allocation; each series C-contiguous)."""
         self.arrays: dict[str, FloatArray] = {
-            spec.name: np.zeros((size, *spec.shape)) for spec in CATALOGUE
+            name: self.buffer[size * start : size * stop].reshape(size, *shape)
+            for name, shape, start, stop in _LAYOUT
         }
+        block = np.zeros((len(_MASK_NAMES), size), dtype=bool)
         self.masks: dict[MaskName, BoolArray] = {
-            name: np.zeros(size, dtype=bool) for name in mask_names()
+            name: block[i] for i, name in enumerate(_MASK_NAMES)
         }
         self.non_finite: dict[str, NonFinite] = {}
 
@@ -253,6 +274,7 @@ class SeriesStore:
         view.size = size
         view.arrays = {name: a[offset : offset + size] for name, a in self.arrays.items()}
         view.masks = {name: m[offset : offset + size] for name, m in self.masks.items()}
+        view.buffer = np.zeros(0)  # a window has no buffer of its own
         view.non_finite = {}
         return view
 
@@ -284,7 +306,7 @@ class SeriesStore:
     ) -> None:
         """Write one chunk at ``offset``: every series and mask, 0 where undefined.
 
-        Records the defined samples that are not finite (:class:`NonFinite`).
+        Call :meth:`find_non_finite` once every chunk is written.
         """
         everywhere = {}
         for name, valid in masks.items():
@@ -301,22 +323,24 @@ class SeriesStore:
                 rows = valid.reshape(valid.shape + (1,) * len(spec.shape))
                 np.copyto(target, values, where=rows)
                 np.copyto(target, 0.0, where=~rows)
-            self._check_finite(spec, target, valid, offset)
 
-    def _check_finite(
-        self, spec: SeriesSpec, values: FloatArray, valid: BoolArray, offset: int
-    ) -> None:
-        finite = np.isfinite(values)
-        if finite.all():
-            return
-        bad = ~finite.reshape(finite.shape[0], -1).all(axis=1) & valid
-        if not bad.any():
-            return
-        found = NonFinite(offset + int(np.flatnonzero(bad)[0]), int(bad.sum()))
-        before = self.non_finite.get(spec.name)
-        if before is not None:
-            found = NonFinite(before.first, before.count + found.count)
-        self.non_finite[spec.name] = found
+    def find_non_finite(self, block: int = 1 << 20) -> dict[str, NonFinite]:
+        """Record the defined samples that are not finite, per series (:class:`NonFinite`).
+
+        Undefined samples hold 0, so any non-finite number in the buffer is a
+        defined one: the buffer is scanned a ``block`` of numbers at a time, and
+        only a block with one is searched series by series.
+        """
+        flat = self.buffer
+        if all(np.isfinite(flat[i : i + block]).all() for i in range(0, flat.size, block)):
+            return self.non_finite
+        for spec in CATALOGUE:
+            data = self.arrays[spec.name]
+            finite = np.isfinite(data.reshape(self.size, -1)).all(axis=1)
+            if not finite.all():
+                bad = np.flatnonzero(~finite)
+                self.non_finite[spec.name] = NonFinite(int(bad[0]), int(bad.size))
+        return self.non_finite
 
 
 class SeriesView:

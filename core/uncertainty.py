@@ -176,6 +176,7 @@ def propagate(
         sigma = {name: np.sqrt(value) for name, value in variance.items()}
         masks = {name: mask[start:stop] for name, mask in result.series.masks.items()}
         bands.write(start, sigma, masks)
+    bands.find_non_finite()
     return AnalysisResult(time=result.time, series=bands, consistency=result.consistency)
 
 

@@ -42,7 +42,8 @@ def test_each_series_is_one_owned_array_for_the_whole_grid() -> None:
         data = result.series.data(spec.name)
         assert data.shape == (GRID.size, *spec.shape), spec.name
         assert data.dtype == np.float64
-        assert data.base is None, spec.name  # allocated by the store, not a join of chunks
+        assert data.flags.c_contiguous, spec.name
+        assert data.base is result.series.buffer, spec.name  # one allocation, not joined chunks
         assert result.series.valid(spec.name).shape == (GRID.size,)
     assert not result.series.non_finite
 

@@ -105,8 +105,9 @@ def test_a_non_finite_value_never_reaches_the_encoder() -> None:
     arrays = {name: values.copy() for name, values in result.series.arrays.items()}
     arrays["mav.velocity.direct"][2, 1] = np.inf
     store = SeriesStore(result.series.size)
-    store.write(0, arrays, result.series.masks)  # the core records the non-finite sample
-    assert store.non_finite["mav.velocity.direct"] == NonFinite(first=2, count=1)
+    store.write(0, arrays, result.series.masks)
+    found = store.find_non_finite()  # the core records the non-finite sample
+    assert found == {"mav.velocity.direct": NonFinite(first=2, count=1)}
     broken = dataclasses.replace(result, series=store)
     with pytest.raises(ApiProblem) as raised:
         analysis_json(broken)
