@@ -63,7 +63,11 @@ _SERIES_TYPES: dict[str, Any] = {
 
 
 def _children(prefix: tuple[str, ...]) -> list[tuple[str, SeriesSpec | tuple[str, ...]]]:
-    """Return the direct children of ``prefix`` in catalogue order: a series or a subgroup path."""
+    """Return the direct children of ``prefix``: a series or a subgroup path.
+
+    Scalar series come first, then the others in catalogue (response) order:
+    the order the documentation has always listed a curve's fields in.
+    """
     children: dict[str, SeriesSpec | tuple[str, ...]] = {}
     for spec in CATALOGUE:
         if spec.path[: len(prefix)] != prefix:
@@ -72,7 +76,12 @@ def _children(prefix: tuple[str, ...]) -> list[tuple[str, SeriesSpec | tuple[str
         children.setdefault(
             key, spec if len(spec.path) == len(prefix) + 1 else spec.path[: len(prefix) + 1]
         )
-    return list(children.items())
+    items = list(children.items())
+    return sorted(items, key=lambda item: not _is_scalar(item[1]))  # a stable sort
+
+
+def _is_scalar(child: SeriesSpec | tuple[str, ...]) -> bool:
+    return isinstance(child, SeriesSpec) and child.components == "scalar"
 
 
 def _model(prefix: tuple[str, ...]) -> type[BaseModel]:
