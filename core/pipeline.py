@@ -363,7 +363,10 @@ def assemble(
     angles: EulerOutput,
     dt: FloatArray,
 ) -> tuple[dict[str, FloatArray], dict[MaskName, BoolArray]]:
-    """Name every catalogue series and mask of the chunk (data not yet masked).
+    """Name every catalogue series and mask of the chunk (math.md sections 2 to 6).
+
+    The data is not yet masked: every key is a :data:`core.catalogue.CATALOGUE`
+    name or a :data:`core.catalogue.MASKS` name, exactly once.
 
     :meth:`core.result.SeriesStore.write` then zeroes the undefined samples and
     records any defined sample that is not finite.

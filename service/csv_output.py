@@ -15,14 +15,15 @@ from collections.abc import Collection, Iterator
 import numpy as np
 import orjson
 
+from core.catalogue import SeriesSpec
 from core.result import AnalysisResult
 from core.trajectory import FloatArray
-from service.serialize import SERIES, Series, selected, series_data
+from service.serialize import SERIES, selected, series_data
 
 CSV_CONTENT_TYPE = "text/csv; charset=utf-8; header=present"
 
 
-def column_names(series: Series) -> list[str]:
+def column_names(series: SeriesSpec) -> list[str]:
     """Return the CSV columns of one series: its name, dotted with each component label."""
     if not series.labels:
         return [series.name]

@@ -30,9 +30,6 @@ from core.result import AnalysisResult, ConsistencyReport
 from core.trajectory import FloatArray
 from service.problems import NON_FINITE_RESULT, ApiProblem, FieldError
 
-Series = SeriesSpec
-"""A per-sample series of the response (:class:`core.catalogue.SeriesSpec`)."""
-
 SERIES: tuple[SeriesSpec, ...] = CATALOGUE
 """Every per-sample series, in response order (:data:`core.catalogue.CATALOGUE`)."""
 
@@ -93,7 +90,7 @@ def series_data(series: SeriesSpec, result: AnalysisResult) -> tuple[FloatArray,
     return result.series.data(series.name), result.series.valid_rows(series.name)
 
 
-def _json_series(series: Series, result: AnalysisResult) -> Any:
+def _json_series(series: SeriesSpec, result: AnalysisResult) -> Any:
     data, rows = series_data(series, result)
     if rows is None:
         return data
@@ -109,7 +106,7 @@ STREAM_BLOCK_ROWS = 8_192
 through Python lists, about 40 bytes a number)."""
 
 
-def _series_pieces(series: Series, result: AnalysisResult) -> Iterator[bytes]:
+def _series_pieces(series: SeriesSpec, result: AnalysisResult) -> Iterator[bytes]:
     """One series' JSON, a block of rows at a time (the same bytes as at once)."""
     data, rows = series_data(series, result)
     yield b"["
@@ -133,14 +130,14 @@ def consistency_json(report: ConsistencyReport) -> dict[str, Any]:
 
 
 def fit_json(fits: Mapping[str, FittedTrajectory]) -> dict[str, Any]:
-    """Return the fit report of each fitted body: ``{"mav": FitReport.to_dict(), ...}``."""
-    return {name: fitted.report.to_dict() for name, fitted in fits.items()}
+    """Return the fit report of each fitted body as plain JSON values (core.plain)."""
+    return {name: to_plain(fitted.report) for name, fitted in fits.items()}
 
 
 class _Deferred(NamedTuple):
     """A series of ``result`` to encode when the streamed answer reaches it."""
 
-    series: Series
+    series: SeriesSpec
     result: AnalysisResult
 
 
