@@ -20,6 +20,8 @@ import numpy as np
 from core import degeneracy
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.errors import GridError, NoUsableSampleError
+from core.fitting.trajectory import FittedTrajectory
+from core.fitting.warnings import NEEDED_ORDER, body_warnings
 from core.moving_frame import FrameKind, frenet
 from core.names import EXTRAPOLATED, MAV_RELATIVE, MOTHERSHIP, Flag
 from core.pipeline import ChunkOutput, run_chunk
@@ -364,7 +366,44 @@ def analyze(
     for chunk in _chunks(mothership, mav_relative, t, chunk_size, store, frame_kind):
         builder.add(chunk)
     store.find_non_finite()  # never a silent non-finite number: the service refuses them
-    return AnalysisResult(time=t, series=store, consistency=builder.finish())
+    return AnalysisResult(
+        time=t,
+        series=store,
+        consistency=builder.finish(),
+        warnings=fit_warnings(mothership, mav_relative, t),
+    )
+
+
+def fit_warnings(mothership: Trajectory, mav: Trajectory, times: FloatArray) -> list[str]:
+    """Warn about the fitted bodies, as :func:`analyze` reports them in ``warnings``.
+
+    For each body that is a :class:`~core.fitting.trajectory.FittedTrajectory`
+    (mothership first): its :func:`core.fitting.warnings.body_warnings` (poor
+    fits, derivatives its degree cannot supply), then its
+    :func:`core.uncertainty.band_warnings` over the grid.  Messages name the
+    MAV's rbar ``"mav"``.
+
+    Parameters
+    ----------
+    mothership, mav : Trajectory
+        R(t) and rbar(t), as given to :func:`analyze`.
+    times : ndarray, shape (N,)
+        The grid, validated.
+
+    Returns
+    -------
+    list of str
+        Empty when neither body is fitted.
+    """
+    # core.uncertainty builds on this module (validate_grid), so it is imported here.
+    from core.uncertainty import band_warnings
+
+    messages: list[str] = []
+    for body, trajectory in (("mothership", mothership), ("mav", mav)):
+        if isinstance(trajectory, FittedTrajectory):
+            messages += body_warnings(trajectory.report, body)
+            messages += band_warnings(trajectory, times, body, NEEDED_ORDER[body])
+    return messages
 
 
 def check_consistency(

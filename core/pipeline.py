@@ -23,7 +23,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from core import degeneracy, identities, stencils, thresholds, vec
+from core import degeneracy, identities, stencils, thresholds, time_range, vec
 from core.catalogue import MaskName
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.direct import DirectKinematics, direct_kinematics, frame_jet
@@ -461,10 +461,10 @@ def flagged_runs(
         + degeneracy.runs(usable & ~mav_moving, ZERO_SPEED, MAV, offset)
         + degeneracy.runs(frame.valid & ~angles.regular, EULER_SINGULARITY, MOTHERSHIP, offset)
         + degeneracy.runs(
-            thresholds.outside_range(mothership.time_range, t), EXTRAPOLATED, MOTHERSHIP, offset
+            time_range.outside(mothership.time_range, t), EXTRAPOLATED, MOTHERSHIP, offset
         )
         + degeneracy.runs(
-            thresholds.outside_range(mav_relative.time_range, t), EXTRAPOLATED, MAV_RELATIVE, offset
+            time_range.outside(mav_relative.time_range, t), EXTRAPOLATED, MAV_RELATIVE, offset
         )
     )
 

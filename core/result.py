@@ -405,11 +405,18 @@ class AnalysisResult:
     series : SeriesStore
         Every series of :data:`core.catalogue.CATALOGUE` and its validity.
     consistency : ConsistencyReport
+    warnings : list of str
+        About the fitted inputs, one message each: a fit that explains
+        too little of its data, a degree too low for the derivatives a body
+        feeds, a derivative whose 1-sigma band is wide
+        (:func:`core.analysis.fit_warnings`); empty when both bodies are
+        expressions.  The checks' own caveats are in ``consistency.warnings``.
     """
 
     time: FloatArray
     series: SeriesStore
     consistency: ConsistencyReport
+    warnings: list[str] = field(default_factory=list)
 
     @property
     def mothership(self) -> SeriesView:

@@ -37,6 +37,9 @@ Consistency report (math.md section 11)
 ``DEFAULT_TOLERANCE`` bounds the exact comparisons; the stencil checks pass
 within their floor (``DERIVATIVE_TOLERANCE``, ``MOTION_TOLERANCE``) plus
 ``BOUND_SAFETY`` times their own error estimate.
+
+The extrapolation rule (which samples lie outside a fitted body's data) is
+:mod:`core.time_range`, shared with the fits.
 """
 
 from __future__ import annotations
@@ -60,8 +63,6 @@ TINY_SPEED = 1e-300
 """A speed whose largest component is below this counts as zero (length/time)."""
 PRODUCT_SAFE = 1e300
 """Products |v| |a| below this need no scaling before a_T and a_N are formed."""
-EXTRAPOLATION_SLACK = 1e-9
-"""A sample is outside a body's data range beyond this fraction of the range's scale."""
 
 DEFAULT_TOLERANCE = 1e-9
 """Relative tolerance of the exact comparisons (transport vs direct, Euler vs Darboux,
@@ -177,17 +178,3 @@ def collinear(
     ndarray of bool, shape (N,)
     """
     return np.asarray(cross_norm <= SINE_TOL * d1_norm * np.maximum(d2_norm, d2_floor))
-
-
-def outside_range(time_range: tuple[float, float] | None, t: FloatArray) -> BoolArray:
-    """Flag the samples ``t`` (shape (N,), time) outside a body's data ``time_range``.
-
-    ``None`` (a body given as expressions): nothing is outside.  The range is
-    widened by ``EXTRAPOLATION_SLACK`` of its scale, so a grid ending on the
-    data's last time is inside.
-    """
-    if time_range is None:
-        return np.zeros(t.shape, dtype=bool)
-    lo, hi = time_range
-    slack = EXTRAPOLATION_SLACK * max(hi - lo, abs(lo), abs(hi), 1e-300)
-    return np.asarray((t < lo - slack) | (t > hi + slack))

@@ -21,7 +21,7 @@ from core.columnar import Samples
 from core.errors import DataError
 from core.fitting.arguments import non_negative_int, require_points
 from core.fitting.noise import EXACT_RESIDUAL_RTOL, estimate_noise
-from core.fitting.report import ComponentFit, DegreeSelection, FitReport, residual_quality
+from core.fitting.report import ComponentFitReport, DegreeSelection, FitReport, residual_quality
 from core.fitting.trajectory import FittedTrajectory, Model
 from core.trajectory import FloatArray
 
@@ -48,7 +48,8 @@ class _PolynomialModel:
     def derivative_covariance(self, t: FloatArray, order: int) -> FloatArray:
         """Covariance of (f, f', ..., f^(order)) at each t, shape (N, order + 1, order + 1)."""
         rows = polynomial_derivative_rows(self.polynomial, t, order, self.covariance.shape[0] - 1)
-        return np.einsum("ikp,pq,ilq->ikl", rows, self.covariance, rows)
+        covariance: FloatArray = np.einsum("ikp,pq,ilq->ikl", rows, self.covariance, rows)
+        return covariance
 
 
 def polynomial_derivative_rows(
@@ -122,7 +123,7 @@ def fit_polynomial(
 
 def _fit_polynomial(samples: Samples, specs: list[DegreeSpec], max_degree: int) -> FittedTrajectory:
     models: list[Model] = []
-    fits: list[ComponentFit] = []
+    fits: list[ComponentFitReport] = []
     for j, spec in enumerate(specs):
         y = samples.position[:, j]
         selection = None
@@ -191,7 +192,7 @@ def _degree_specs(degree: Sequence[DegreeSpec] | DegreeSpec) -> list[DegreeSpec]
 
 
 def _aicc(rss: float, n: int, degree: int) -> float:
-    """The corrected AIC of a least-squares polynomial fit (formula in fit_polynomial)."""
+    """Score a least-squares polynomial fit by the corrected AIC (formula in fit_polynomial)."""
     k = degree + 2
     return n * math.log(rss / n) + 2 * k + 2 * k * (k + 1) / (n - k - 1)
 
@@ -214,9 +215,9 @@ def _select_degree(
 
 def _polynomial_report(
     j: int, polynomial: Polynomial, samples: Samples, selection: DegreeSelection | None
-) -> ComponentFit:
+) -> ComponentFitReport:
     y = samples.position[:, j]
-    return ComponentFit(
+    return ComponentFitReport(
         component=j,
         method="polynomial",
         degree=int(polynomial.degree()),
