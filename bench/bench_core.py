@@ -35,11 +35,11 @@ import sympy as sp
 
 from core import kernels
 from core.analysis import analyze, check_consistency
-from core.chunk import MAV_ORDER, MOTHERSHIP_ORDER
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
 from core.expressions import trajectory as expression_trajectory
 from core.expressions.grammar import DEFAULT_LIMITS, ExpressionLimits
 from core.expressions.trajectory import ExpressionTrajectory, compile_trajectory
+from core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER
 
 SERIES = 100
 
@@ -63,7 +63,7 @@ def bodies(limits: ExpressionLimits = DEFAULT_LIMITS) -> tuple[ExpressionTraject
     """The report's trajectories, compiled to the orders the analysis consumes (cached)."""
     return (
         compile_trajectory(REPORT_MOTHERSHIP, max_order=MOTHERSHIP_ORDER, limits=limits),
-        compile_trajectory(REPORT_MAV, max_order=MAV_ORDER, limits=limits),
+        compile_trajectory(REPORT_MAV, max_order=MAV_RELATIVE_ORDER, limits=limits),
     )
 
 
@@ -100,7 +100,7 @@ def floor_evaluate(n: int) -> None:
     ms, mav = bodies(NUMPY_ONLY)
     t = grid(n)
     ms.derivatives(t, MOTHERSHIP_ORDER)
-    mav.derivatives(t, MAV_ORDER)
+    mav.derivatives(t, MAV_RELATIVE_ORDER)
 
 
 def floor_evaluate_compiled(n: int) -> None:
@@ -108,7 +108,7 @@ def floor_evaluate_compiled(n: int) -> None:
     ms, mav = warm_bodies()
     t = grid(n)
     ms.derivatives(t, MOTHERSHIP_ORDER)
-    mav.derivatives(t, MAV_ORDER)
+    mav.derivatives(t, MAV_RELATIVE_ORDER)
 
 
 def floor_write(n: int) -> None:
@@ -119,7 +119,7 @@ def floor_write(n: int) -> None:
 def floor_differentiate(_: int = 0) -> None:
     """Differentiating the six components with sympy alone, to the orders compiled."""
     t = sp.Symbol("t", real=True)
-    for texts, order in ((REPORT_MOTHERSHIP, MOTHERSHIP_ORDER), (REPORT_MAV, MAV_ORDER)):
+    for texts, order in ((REPORT_MOTHERSHIP, MOTHERSHIP_ORDER), (REPORT_MAV, MAV_RELATIVE_ORDER)):
         for text in texts:
             expression = sp.sympify(text, locals={"t": t})
             for _ in range(order):

@@ -12,7 +12,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from core import vec
+from core import kernels, vec
 from core.degeneracy import BoolArray
 from core.result import Agreement, Orthonormality
 from core.trajectory import FloatArray
@@ -71,6 +71,20 @@ class ComparisonAccumulator:
             Expected error per sample.
         """
         if not valid.any():
+            return
+        if kernels.backend() == "numba":  # one compiled pass over the samples
+            from core.kernels.compare import compare
+
+            count, peak, at_time, sum_squares, reference_max = compare(
+                time, value, reference, valid
+            )
+            self._merge_squares(peak, sum_squares)
+            if self.at_time is None or peak > self.max_abs:
+                self.max_abs, self.at_time = peak, at_time
+            self.count += count
+            self.reference_max = max(self.reference_max, reference_max)
+            if bound is not None:
+                self.bound_max = max(self.bound_max, float(bound[valid].max()))
             return
         reference = vec.select(reference, valid)
         delta = row_norms(vec.select(value, valid) - reference)
@@ -153,6 +167,14 @@ class OrthonormalityAccumulator:
     def add(self, frame_q: FloatArray, valid: BoolArray) -> None:
         """Add the frames ``frame_q`` (shape (N, 3, 3)) where ``valid``."""
         if not valid.any():
+            return
+        if kernels.backend() == "numba":
+            from core.kernels.compare import orthonormality
+
+            _, deviation, det_min, det_max = orthonormality(frame_q, valid)
+            self.max_deviation = max(self.max_deviation, deviation)
+            self.det_min = min(self.det_min, det_min)
+            self.det_max = max(self.det_max, det_max)
             return
         q = vec.select(frame_q, valid)
         columns = [q[:, :, k] for k in range(3)]

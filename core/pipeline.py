@@ -20,10 +20,11 @@ never call each other.
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
-from core import degeneracy, identities, stencils, thresholds, time_range, vec
+from core import degeneracy, identities, kernels, stencils, thresholds, time_range, vec
 from core.catalogue import MaskName
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.direct import DirectKinematics, direct_kinematics, frame_jet
@@ -50,6 +51,48 @@ from core.rotating import (
 )
 from core.thresholds import BoolArray
 from core.trajectory import FloatArray, Trajectory
+
+
+class Classified(Protocol):
+    """What the checks read of a classified curve (:class:`core.moving_frame.CurveState`)."""
+
+    @property
+    def derivatives(self) -> FloatArray: ...
+    @property
+    def finite(self) -> BoolArray: ...
+    @property
+    def moving(self) -> BoolArray: ...
+    @property
+    def curved(self) -> BoolArray: ...
+    @property
+    def scaled(self) -> bool: ...
+
+
+class FrameOnGrid(Protocol):
+    """What the checks read of the frame (:class:`core.moving_frame.FrameOutput`)."""
+
+    @property
+    def q(self) -> FloatArray: ...
+    @property
+    def omega_gs(self) -> FloatArray: ...
+    @property
+    def valid(self) -> BoolArray: ...
+    @property
+    def rotation_rate(self) -> FloatArray: ...
+    @property
+    def mothership(self) -> FloatArray: ...
+
+
+class EulerOnGrid(Protocol):
+    """What the checks read of the Euler step (:class:`EulerOutput`)."""
+
+    @property
+    def omega_gs(self) -> FloatArray: ...
+    @property
+    def regular(self) -> BoolArray: ...
+    @property
+    def frame_rate(self) -> FloatArray: ...
+
 
 MOTHERSHIP_ORDER = 4
 """Derivatives of R consumed: alpha needs tau', hence R''''."""
@@ -269,12 +312,12 @@ def _compare(
 
 def checks(
     t: FloatArray,
-    ms: CurveState,
-    rb: CurveState,
-    frame: FrameOutput,
+    ms: Classified,
+    rb: Classified,
+    frame: FrameOnGrid,
     moved: TransportKinematics,
     differentiated: DirectKinematics,
-    angles: EulerOutput,
+    angles: EulerOnGrid,
 ) -> ChunkChecks:
     """Compute the exact comparisons of the report on one chunk (math.md section 11)."""
     usable = frame.valid & rb.finite
@@ -294,11 +337,11 @@ def stencil_checks(
     trajectories: tuple[Trajectory, Trajectory],
     t: FloatArray,
     dt: FloatArray,
-    ms: CurveState,
-    rb: CurveState,
-    frame: FrameOutput,
+    ms: Classified,
+    rb: Classified,
+    frame: FrameOnGrid,
     differentiated: DirectKinematics,
-    angles: EulerOutput,
+    angles: EulerOnGrid,
     store: SeriesStore,
 ) -> None:
     """Add the checks that evaluate the trajectories again, and the identities (section 11).
@@ -434,7 +477,7 @@ def assemble(
     return series, masks
 
 
-def _curve_runs(body: Body, curve: CurveState, offset: int) -> list[degeneracy.Run]:
+def _curve_runs(body: Body, curve: Classified, offset: int) -> list[degeneracy.Run]:
     return (
         degeneracy.runs(~curve.finite, NOT_FINITE, body, offset)
         + degeneracy.runs(curve.finite & ~curve.moving, ZERO_SPEED, body, offset)
@@ -445,10 +488,10 @@ def _curve_runs(body: Body, curve: CurveState, offset: int) -> list[degeneracy.R
 def flagged_runs(
     trajectories: tuple[Trajectory, Trajectory],
     t: FloatArray,
-    ms: CurveState,
-    rb: CurveState,
-    frame: FrameOutput,
-    angles: EulerOutput,
+    ms: Classified,
+    rb: Classified,
+    frame: FrameOnGrid,
+    angles: EulerOnGrid,
     mav_moving: BoolArray,
     offset: int,
 ) -> list[degeneracy.Run]:
@@ -496,6 +539,12 @@ def run_chunk(
     frame_kind : FrameKind
         The moving frame (:data:`core.moving_frame.FRAME_KINDS`).
     """
+    if frame_kind is frenet and kernels.backend() == "numba":
+        from core.kernels.chunk import run_chunk as run_compiled
+
+        return run_compiled(
+            mothership, mav_relative, t, dt, store, offset=offset, with_checks=with_checks
+        )
     ms_values, ms_finite = evaluate(mothership, t, MOTHERSHIP_ORDER)
     rb_values, rb_finite = evaluate(mav_relative, t, MAV_RELATIVE_ORDER)
     ms = classify(ms_values, ms_finite, dt)

@@ -30,7 +30,6 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from core.analysis import analyze
-from core.chunk import MAV_ORDER, MOTHERSHIP_ORDER
 from core.errors import DataError, ExpressionError, GridError, NoUsableSampleError
 from core.examples import REPORT_SAMPLES, REPORT_TIME_START, REPORT_TIME_STOP
 from core.expressions.grammar import ExpressionLimits
@@ -40,6 +39,7 @@ from core.fitting.polynomial import fit_polynomial
 from core.fitting.spline import fit_spline
 from core.fitting.trajectory import FittedTrajectory
 from core.names import Body, Flag
+from core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
 from core.uncertainty import propagate
@@ -55,7 +55,7 @@ _BODY_FIELDS: dict[Body, str] = {"mothership": "mothership", "mav_relative": "ma
 BODIES = ("mothership", "mav")
 """The request's bodies, in request (and response) order."""
 
-DERIVATIVE_ORDERS = {"mothership": MOTHERSHIP_ORDER, "mav": MAV_ORDER}
+DERIVATIVE_ORDERS = {"mothership": MOTHERSHIP_ORDER, "mav": MAV_RELATIVE_ORDER}
 """Highest derivative compiled for each body's expressions: what the analysis consumes
 (the MAV's 4th derivative is never used)."""
 

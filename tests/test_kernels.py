@@ -1,6 +1,6 @@
 """The compiled kernels agree with their numpy reference to rounding, degenerate samples included.
 
-Inputs are derivative stacks like those :func:`core.chunk._evaluate` makes:
+Inputs are derivative stacks like those :func:`core.pipeline.evaluate` makes:
 random samples mixed with straight legs, stops, near stops, inflections,
 near-collinear derivatives at the threshold, Euler singularities and
 non-finite samples, at scales from 1e-200 to 1e200.  The kernels take stacks
@@ -226,10 +226,10 @@ def test_kernel_outputs_are_zero_where_undefined(x: Inputs) -> None:
 
 def test_report_example_kernels_equal_reference_closely() -> None:
     """On the report's example every output agrees to 1e-14 of its scale."""
-    from core.chunk import _evaluate
-    from core.degeneracy import local_step
     from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
     from core.expressions.trajectory import compile_trajectory
+    from core.pipeline import evaluate as _evaluate
+    from core.thresholds import local_step
 
     t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, 100)
     ms, ms_finite = _evaluate(compile_trajectory(REPORT_MOTHERSHIP), t, 4)
@@ -285,3 +285,66 @@ def test_without_numba_the_reference_runs() -> None:
         "assert out.curved.all() and out.curvature[0] == 2.0, out\n"
     )
     subprocess.run([sys.executable, "-c", code], check=True)
+
+
+def test_compiled_chunk_writes_every_series_and_mask() -> None:
+    """The kernel path of the pipeline fills every catalogue series and mask it is given.
+
+    A store reused across chunks keeps nothing of the last one; a series added to
+    the catalogue but not to :mod:`core.kernels.chunk` fails here.
+    """
+    from core.examples import REPORT_MAV
+    from core.expressions.trajectory import compile_trajectory
+    from core.kernels.chunk import run_chunk
+    from core.result import SeriesStore
+    from core.thresholds import local_step
+
+    t = np.linspace(-1.0, 1.0, 65)
+    store = SeriesStore(t.size)
+    for array in store.arrays.values():
+        array.fill(np.nan)
+    for mask in store.masks.values():
+        mask.fill(True)
+    mothership = compile_trajectory(["t", "t**3", "0"])  # an inflection at t = 0
+    run_chunk(mothership, compile_trajectory(REPORT_MAV), t, local_step(t), store)
+    for name, array in store.arrays.items():
+        assert np.isfinite(array).all(), name
+    assert not store.masks["mothership.curved"].all()
+    assert not store.non_finite
+
+
+def _with_error(monkeypatch: pytest.MonkeyPatch, step: str, field: str, scale: float) -> None:
+    """Make the compiled ``step`` write ``field`` times ``1 + scale`` (an injected error)."""
+    original = getattr(steps, step)
+
+    def faulty(*args: Any) -> None:
+        original(*args)
+        values = getattr(args[-1], field)
+        values *= 1.0 + scale
+
+    monkeypatch.setattr(steps, step, faulty)
+
+
+@pytest.mark.parametrize(
+    ("step", "field"),
+    [
+        ("transport", "velocity_gs"),
+        ("transport", "omega_gs"),
+        ("direct", "acceleration_gs"),
+        ("direct", "frame_q_rate"),
+        ("euler", "psi_rate"),
+    ],
+)
+def test_report_of_the_compiled_path_detects_a_wrong_kernel(
+    monkeypatch: pytest.MonkeyPatch, step: str, field: str
+) -> None:
+    """An error of 1e-6 in one kernel's output makes the report inconsistent."""
+    from core.analysis import analyze
+    from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
+    from core.expressions.trajectory import compile_trajectory
+
+    t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, 100)
+    bodies = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)
+    assert analyze(*bodies, t).consistency.consistent
+    _with_error(monkeypatch, step, field, 1e-6)
+    assert not analyze(*bodies, t).consistency.consistent

@@ -19,7 +19,7 @@ import pytest
 
 import core.moving_frame
 import core.pipeline
-from core import vec
+from core import kernels, vec
 from core.analysis import analyze
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
 from core.expressions.trajectory import compile_trajectory
@@ -32,6 +32,16 @@ CASES = {
 }
 
 Patch = Callable[[pytest.MonkeyPatch], None]
+
+
+@pytest.fixture(autouse=True)
+def _numpy_kernels(monkeypatch: pytest.MonkeyPatch) -> None:
+    """The errors are injected into the numpy reference of the pipeline's steps.
+
+    The compiled kernels agree with it to rounding (tests/test_kernels.py), and
+    errors in their outputs are detected too (``test_kernels``, injected errors).
+    """
+    monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")
 
 
 def _report(case: str) -> ConsistencyReport:

@@ -13,7 +13,7 @@ from typing import Self
 
 import numpy as np
 
-from core.degeneracy import BoolArray
+from core.thresholds import BoolArray
 from core.trajectory import FloatArray
 
 _SHAPES: dict[str, tuple[type, tuple[int, ...]]] = {

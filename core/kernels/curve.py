@@ -1,9 +1,9 @@
 """Kernel: Frenet frame, intrinsic kinematics and degeneracy masks of one curve.
 
 The per-sample twin of :func:`core.frenet.frenet_state` followed by the
-classification of :mod:`core.degeneracy` (zero speed, zero curvature), in
+classification of :mod:`core.thresholds` (zero speed, zero curvature), in
 the same order of operations.  The thresholds are read from
-:mod:`core.degeneracy` (numba freezes module constants at compile time).
+:mod:`core.thresholds` (numba freezes module constants at compile time).
 """
 
 from __future__ import annotations
@@ -12,15 +12,15 @@ import math
 
 import numpy as np
 
-from core import degeneracy, vec
+from core import thresholds, vec
 from core.kernels import vec3
 from core.kernels._jit import jit
 from core.trajectory import FloatArray
 
-SPEED_RTOL = degeneracy.SPEED_RTOL
-SINE_TOL = degeneracy.SINE_TOL
-ACCELERATION_RTOL = degeneracy.ACCELERATION_RTOL
-TINY_SPEED = degeneracy.TINY_SPEED
+SPEED_RTOL = thresholds.SPEED_RTOL
+SINE_TOL = thresholds.SINE_TOL
+ACCELERATION_RTOL = thresholds.ACCELERATION_RTOL
+TINY_SPEED = thresholds.TINY_SPEED
 SAFE_MIN, SAFE_MAX = vec.SAFE_MIN, vec.SAFE_MAX
 
 FrenetSample = tuple[float, ...]
@@ -120,7 +120,7 @@ def frenet_sample(
 def classify_sample(
     state: FrenetSample, d2_norm: float, d3_norm: float, dt: float, finite: bool, scaled: bool
 ) -> tuple[bool, bool]:
-    """(moving, curved) of one sample, as ``core.chunk._classify``.
+    """(moving, curved) of one sample, as :func:`core.pipeline.classify`.
 
     ``d2_norm``, ``d3_norm`` are |X''| and |X'''| (unscaled); ``dt`` the local step.
     """
@@ -159,7 +159,7 @@ def curve_kernel(
     d : ndarray, shape (K + 1, N, 3), K >= 3
         X, X', X'', X''' (, ...), finite (non-finite samples zeroed).
     dt : ndarray, shape (N,)
-        Local time step (:func:`core.degeneracy.local_step`).
+        Local time step (:func:`core.thresholds.local_step`).
     finite : ndarray of bool, shape (N,)
         Where the derivatives were finite.
     scaled : bool

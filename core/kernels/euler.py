@@ -3,7 +3,7 @@
 The per-sample twin of :func:`core.euler.euler_angles_313` and
 :func:`core.euler.body_rates_313` on G = Q^T and G' = Q'^T, then
 omega = Q omega_F; every angle from atan2.  The singularity threshold is
-:data:`core.degeneracy.EULER_SINE_TOL`.
+:data:`core.thresholds.EULER_SINE_TOL`.
 """
 
 from __future__ import annotations
@@ -12,11 +12,11 @@ import math
 
 import numpy as np
 
-from core import degeneracy
+from core import thresholds
 from core.kernels._jit import jit
 from core.trajectory import FloatArray
 
-EULER_SINE_TOL = degeneracy.EULER_SINE_TOL
+EULER_SINE_TOL = thresholds.EULER_SINE_TOL
 _SQUARE_SAFE = 1e-150
 """Below this sin(theta) is treated as 0 (as in :mod:`core.euler`)."""
 

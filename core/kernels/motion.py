@@ -1,6 +1,6 @@
 """Kernel: speed, tangential and normal acceleration of a motion given by v and a.
 
-The per-sample twin of ``core.chunk._motion``: applied to the transport
+The per-sample twin of :func:`core.pipeline.motion`: applied to the transport
 path's and the direct path's (v, a) alike, after both are computed.
 """
 
@@ -8,14 +8,13 @@ from __future__ import annotations
 
 import numpy as np
 
-from core import degeneracy
+from core import thresholds
 from core.kernels import vec3
 from core.kernels._jit import jit
 from core.trajectory import FloatArray
 
-SPEED_RTOL = degeneracy.SPEED_RTOL
-_PRODUCT_SAFE = 1e300
-"""Products |v| |a| below this need no scaling (as in the reference)."""
+SPEED_RTOL = thresholds.SPEED_RTOL
+PRODUCT_SAFE = thresholds.PRODUCT_SAFE
 
 
 @jit
@@ -58,7 +57,7 @@ def motion_kernel(
         normal_acceleration[i] = m  # |a| for now, overwritten below
         largest_speed = max(largest_speed, s)
         largest_acceleration = max(largest_acceleration, m)
-    unscaled = largest_speed * largest_acceleration < _PRODUCT_SAFE
+    unscaled = largest_speed * largest_acceleration < PRODUCT_SAFE
     for i in range(n):
         s = speed[i]
         is_moving = valid[i] and not s <= SPEED_RTOL * (normal_acceleration[i] * dt[i])

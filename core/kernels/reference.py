@@ -1,7 +1,7 @@
 """The kernels' numpy reference: the same functions as :mod:`core.kernels.steps`, readable.
 
 Each function runs the vectorised numpy code of :mod:`core.frenet`,
-:mod:`core.degeneracy`, :mod:`core.rotating`, :mod:`core.direct` and
+:mod:`core.thresholds`, :mod:`core.rotating`, :mod:`core.direct` and
 :mod:`core.euler` on a whole chunk and writes the result into the given
 arrays, 0 where a mask is False.  It is what the compiled kernels are tested
 against, and the fallback where numba is missing.
@@ -11,8 +11,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from core import degeneracy, vec
-from core.degeneracy import BoolArray
+from core import thresholds, vec
 from core.direct import direct_kinematics, frame_jet
 from core.euler import body_rates_313, euler_angles_313
 from core.frenet import frenet_state, substitute_benign
@@ -24,10 +23,8 @@ from core.kernels.arrays import (
     TransportArrays,
 )
 from core.rotating import darboux_rotation, frenet_to_gs, transport_kinematics
+from core.thresholds import BoolArray
 from core.trajectory import FloatArray
-
-_PRODUCT_SAFE = 1e300
-"""Products |v| |a| below this need no scaling."""
 
 
 def _put(out: FloatArray, values: FloatArray, valid: BoolArray) -> None:
@@ -42,15 +39,13 @@ def needs_scaling(d: FloatArray, first: int, last: int) -> bool:
 
 
 def curve(d: FloatArray, dt: FloatArray, finite: BoolArray, scaled: bool, out: CurveArrays) -> None:
-    """Frenet state and (moving, curved) of a curve from its derivatives (K + 1, N, 3), K >= 3."""
-    state = frenet_state(d[1], d[2], d[3], scale=scaled)
-    m1, m2 = state.scales
-    speed_change = degeneracy.change_over_step([vec.norm(d[2])], dt)  # |X''| dt
-    moving = finite & ~degeneracy.zero_speed(state.speed, speed_change, m1)
-    floor = degeneracy.ACCELERATION_RTOL * degeneracy.change_over_step([vec.norm(d[3])], dt) / m2
-    curved = moving & ~degeneracy.collinear(
-        state.scaled_cross_norm, state.scaled_speed, state.scaled_acceleration_norm, floor
-    )
+    """Frenet state and (moving, curved) of a curve: :func:`core.pipeline.classify`."""
+    from core.pipeline import classify
+
+    classified = classify(d, finite, dt)
+    assert classified.scaled == scaled
+    state = classified.frenet
+    moving, curved = classified.moving, classified.curved
     _put(out.speed, state.speed, finite)
     _put(out.tangential_acceleration, state.tangential_acceleration, moving)
     _put(out.normal_acceleration, state.normal_acceleration, moving)
@@ -114,7 +109,7 @@ def euler(
     with np.errstate(invalid="ignore", divide="ignore", over="ignore"):  # Q = 0 where masked
         angles = euler_angles_313(np.swapaxes(frame_q, -1, -2), np.swapaxes(frame_q_rate, -1, -2))
         omega_frenet = body_rates_313(angles)
-        regular = frame_valid & (angles.sin_theta > degeneracy.EULER_SINE_TOL)
+        regular = frame_valid & (angles.sin_theta > thresholds.EULER_SINE_TOL)
         _put(out.phi, angles.phi, regular)
         _put(out.theta, angles.theta, frame_valid)
         _put(out.psi, angles.psi, regular)
@@ -133,20 +128,11 @@ def motion(
     dt: FloatArray,
     out: MotionArrays,
 ) -> None:
-    """Speed, a_T and a_N of (v, a), each shape (N,), and where the speed is nonzero."""
-    speed = vec.norm(velocity)
-    magnitude = vec.norm(acceleration)
-    moving = valid & ~degeneracy.zero_speed(speed, magnitude * dt)
-    if float(speed.max(initial=0.0)) * float(magnitude.max(initial=0.0)) < _PRODUCT_SAFE:
-        safe = np.where(moving, speed, 1.0)
-        a_t = vec.dot(velocity, acceleration) / safe
-        a_n = vec.norm(vec.cross(velocity, acceleration)) / safe
-    else:  # products beyond the float range: from the unit-scaled velocity
-        unit_velocity, scale = vec.scaled(velocity)
-        safe = np.where(moving, speed / scale, 1.0)
-        a_t = vec.dot(unit_velocity, acceleration) / safe
-        a_n = vec.norm(vec.cross(unit_velocity, acceleration)) / safe
-    _put(out.speed, speed, valid)
-    _put(out.tangential_acceleration, a_t, moving)
-    _put(out.normal_acceleration, a_n, moving)
-    out.moving[:] = moving
+    """Speed, a_T and a_N of (v, a) and where the speed is nonzero: :func:`core.pipeline.motion`."""
+    from core.pipeline import motion as pipeline_motion
+
+    found = pipeline_motion(velocity, acceleration, valid, dt)
+    _put(out.speed, found.speed, valid)
+    _put(out.tangential_acceleration, found.tangential_acceleration, found.moving)
+    _put(out.normal_acceleration, found.normal_acceleration, found.moving)
+    out.moving[:] = found.moving

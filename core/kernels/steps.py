@@ -11,7 +11,6 @@ from __future__ import annotations
 
 from types import ModuleType
 
-from core.degeneracy import BoolArray
 from core.kernels import backend, reference
 from core.kernels.arrays import (
     CurveArrays,
@@ -20,6 +19,7 @@ from core.kernels.arrays import (
     MotionArrays,
     TransportArrays,
 )
+from core.thresholds import BoolArray
 from core.trajectory import FloatArray
 
 _compiled: dict[str, ModuleType] = {}

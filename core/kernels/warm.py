@@ -43,6 +43,11 @@ def warm_up() -> float:
     steps.euler(direct.frame_q, direct.frame_q_rate, curve.curved, EulerArrays.allocate(2))
     motion = MotionArrays.allocate(2)
     steps.motion(transport.velocity_gs, transport.acceleration_gs, finite, dt, motion)
+    if backend() == "numba":
+        from core.kernels.compare import compare, orthonormality
+
+        compare(t, transport.velocity_gs, direct.velocity_gs, finite)
+        orthonormality(direct.frame_q, finite)
     return time.perf_counter() - start
 
 
@@ -53,13 +58,13 @@ def warm_report_example() -> float:
     texts generate the same code and load it from numba's disk cache.
     Returns the seconds it took.
     """
-    from core.chunk import MAV_ORDER, MOTHERSHIP_ORDER
     from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
     from core.expressions.trajectory import compile_trajectory
+    from core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER
 
     start = time.perf_counter()
     compile_trajectory(REPORT_MOTHERSHIP, max_order=MOTHERSHIP_ORDER).compile_loop()
-    compile_trajectory(REPORT_MAV, max_order=MAV_ORDER).compile_loop()
+    compile_trajectory(REPORT_MAV, max_order=MAV_RELATIVE_ORDER).compile_loop()
     return time.perf_counter() - start
 
 

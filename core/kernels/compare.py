@@ -1,0 +1,122 @@
+"""Kernels: the consistency report's per-chunk statistics in one pass over the samples.
+
+The per-sample twins of :meth:`core.consistency.ComparisonAccumulator.add`
+(norms of the differences, their maximum and where, their sum of squares
+relative to it, the largest reference) and of
+:meth:`core.consistency.OrthonormalityAccumulator.add` (max |Q^T Q - I|, the
+range of det Q).  Sums are taken in sample order, so ``rms`` may differ from
+numpy's pairwise sum in the last bits.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from core.kernels import vec3
+from core.kernels._jit import jit
+from core.trajectory import FloatArray
+
+
+@jit
+def _row_norm(x: FloatArray, i: int) -> float:
+    """|x[i]| as ``core.consistency.row_norms``: abs, the 3-vector norm, or scaled for more."""
+    columns = x.shape[1]
+    if columns == 1:
+        return abs(x[i, 0])
+    if columns == 3:
+        return vec3.norm(x[i, 0], x[i, 1], x[i, 2])
+    m = 0.0
+    for c in range(columns):
+        m = max(m, abs(x[i, c]))
+    safe = m if m > 0.0 else 1.0
+    total = 0.0
+    for c in range(columns):
+        u = x[i, c] / safe
+        total += u * u
+    return math.sqrt(total) * safe
+
+
+@jit
+def comparison_kernel(
+    time: FloatArray, value: FloatArray, reference: FloatArray, valid: np.ndarray
+) -> tuple[int, float, float, float, float]:
+    """(count, max |delta|, its time, sum (|delta| / max)^2, max |reference|) where ``valid``.
+
+    ``value`` and ``reference`` have shape (N, C): C = 1 (scalars), 3 (vectors)
+    or more (matrices, flattened).  The first sample of the largest |delta| wins.
+    """
+    n, columns = value.shape
+    delta = np.empty((1, columns))
+    count = 0
+    peak = -1.0
+    at_time = 0.0
+    reference_max = 0.0
+    for i in range(n):
+        if not valid[i]:
+            continue
+        count += 1
+        for c in range(columns):
+            delta[0, c] = value[i, c] - reference[i, c]
+        d = _row_norm(delta, 0)
+        if d > peak or (d != d and peak == peak):  # the first NaN wins, as np.argmax
+            peak, at_time = d, time[i]
+        reference_max = max(reference_max, _row_norm(reference, i))
+    sum_squares = 0.0
+    if peak > 0.0:
+        for i in range(n):
+            if valid[i]:
+                for c in range(columns):
+                    delta[0, c] = value[i, c] - reference[i, c]
+                r = _row_norm(delta, 0) / peak
+                sum_squares += r * r
+    return count, peak if count else 0.0, at_time, sum_squares, reference_max
+
+
+@jit
+def orthonormality_kernel(
+    frame_q: FloatArray, valid: np.ndarray
+) -> tuple[int, float, float, float]:
+    """(count, max |Q^T Q - I|, min det Q, max det Q) over the frames (N, 3, 3) where ``valid``."""
+    count = 0
+    deviation = 0.0
+    det_min = math.inf
+    det_max = -math.inf
+    for n in range(frame_q.shape[0]):
+        if not valid[n]:
+            continue
+        count += 1
+        q = frame_q[n]
+        for i in range(3):
+            for j in range(i, 3):
+                dot = q[0, i] * q[0, j] + q[1, i] * q[1, j] + q[2, i] * q[2, j]
+                deviation = max(deviation, abs(dot - (1.0 if i == j else 0.0)))
+        nx, ny, nz = vec3.cross(q[0, 1], q[1, 1], q[2, 1], q[0, 2], q[1, 2], q[2, 2])
+        det = q[0, 0] * nx + q[1, 0] * ny + q[2, 0] * nz  # T . (N x B)
+        det_min = min(det_min, det)
+        det_max = max(det_max, det)
+    return count, deviation, det_min, det_max
+
+
+def _plain(x: np.ndarray, columns: int | None = None) -> np.ndarray:
+    """``x`` as a C-contiguous, writeable array of rows (one compiled type per kernel)."""
+    rows = x.reshape(x.shape[0], -1) if columns is not None else x
+    return np.require(rows, requirements=["C", "W"])
+
+
+def compare(
+    time: FloatArray, value: FloatArray, reference: FloatArray, valid: np.ndarray
+) -> tuple[int, float, float, float, float]:
+    """:func:`comparison_kernel` on any layout of the inputs (strided views are copied)."""
+    return comparison_kernel(  # type: ignore[no-any-return]
+        _plain(time.astype(np.float64, copy=False)),
+        _plain(value.astype(np.float64, copy=False), 1),
+        _plain(reference.astype(np.float64, copy=False), 1),
+        _plain(valid),
+    )
+
+
+def orthonormality(frame_q: FloatArray, valid: np.ndarray) -> tuple[int, float, float, float]:
+    """:func:`orthonormality_kernel` on any layout of the inputs."""
+    return orthonormality_kernel(_plain(frame_q), _plain(valid))  # type: ignore[no-any-return]
