@@ -24,6 +24,7 @@ from typing import Any
 
 import numpy as np
 
+from core import kernels
 from core.catalogue import BY_NAME, CATALOGUE, GROUPS, MaskName, mask_names
 from core.names import Body, Reason
 from core.thresholds import BoolArray
@@ -332,7 +333,12 @@ class SeriesStore:
         only a block with one is searched series by series.
         """
         flat = self.buffer
-        if all(np.isfinite(flat[i : i + block]).all() for i in range(0, flat.size, block)):
+        if kernels.backend() == "numba":  # one compiled pass, no temporaries
+            from core.kernels.compare import all_finite
+
+            if all_finite(flat):
+                return self.non_finite
+        elif all(np.isfinite(flat[i : i + block]).all() for i in range(0, flat.size, block)):
             return self.non_finite
         for spec in CATALOGUE:
             data = self.arrays[spec.name]

@@ -99,21 +99,33 @@ def orthonormality_kernel(
     return count, deviation, det_min, det_max
 
 
-def _plain(x: np.ndarray, columns: int | None = None) -> np.ndarray:
-    """``x`` as a C-contiguous, writeable array of rows (one compiled type per kernel)."""
-    rows = x.reshape(x.shape[0], -1) if columns is not None else x
-    return np.require(rows, requirements=["C", "W"])
+@jit
+def all_finite(values: FloatArray) -> bool:
+    """Whether every number of the 1-D array ``values`` is finite."""
+    for x in values:
+        if not math.isfinite(x):
+            return False
+    return True
+
+
+def _plain(x: np.ndarray, rows: bool = False) -> np.ndarray:
+    """``x`` as a C-contiguous, writeable array (of rows: 2-D), one compiled type per kernel.
+
+    Strided or read-only views are copied; contiguous arrays pass as they are.
+    """
+    if rows:
+        x = x.reshape(x.shape[0], -1)
+    if x.flags.c_contiguous and x.flags.writeable:
+        return x
+    return np.array(x, order="C")
 
 
 def compare(
     time: FloatArray, value: FloatArray, reference: FloatArray, valid: np.ndarray
 ) -> tuple[int, float, float, float, float]:
-    """:func:`comparison_kernel` on any layout of the inputs (strided views are copied)."""
+    """:func:`comparison_kernel` on any layout of the inputs (float64 and bool)."""
     return comparison_kernel(  # type: ignore[no-any-return]
-        _plain(time.astype(np.float64, copy=False)),
-        _plain(value.astype(np.float64, copy=False), 1),
-        _plain(reference.astype(np.float64, copy=False), 1),
-        _plain(valid),
+        _plain(time), _plain(value, rows=True), _plain(reference, rows=True), _plain(valid)
     )
 
 

@@ -44,10 +44,11 @@ def warm_up() -> float:
     motion = MotionArrays.allocate(2)
     steps.motion(transport.velocity_gs, transport.acceleration_gs, finite, dt, motion)
     if backend() == "numba":
-        from core.kernels.compare import compare, orthonormality
+        from core.kernels.compare import all_finite, compare, orthonormality
 
         compare(t, transport.velocity_gs, direct.velocity_gs, finite)
         orthonormality(direct.frame_q, finite)
+        all_finite(direct.frame_q.reshape(-1))
     return time.perf_counter() - start
 
 
