@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import core.pipeline
+from core import kernels
 from core.analysis import analyze
 from core.catalogue import BY_NAME, CATALOGUE, MASKS
 from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
@@ -26,6 +27,8 @@ def test_the_assemble_step_names_exactly_the_catalogue(monkeypatch: pytest.Monke
         return series, masks
 
     monkeypatch.setattr(core.pipeline, "assemble", spy)
+    # The numpy steps' assemble; the compiled path's writes: tests/test_kernels.py.
+    monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")
     analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), GRID)
     assert seen
     for series, masks in seen:
