@@ -49,8 +49,8 @@ def test_every_core_error_class_has_its_own_row() -> None:
         (ExpressionError("unknown function 'sinn'", component=1, offset=0), INVALID_EXPRESSION),
         (GridError("times must be strictly increasing"), INVALID_TIME_GRID),
         (DataError("expected a number, got 'abc'", line=7, column=3), INVALID_DATA),
-        (NoUsableSampleError("no usable sample", ["mothership: zero_speed"]), NO_USABLE_SAMPLE),
-        (NoUsableSampleError("no usable sample", ["mav: not_finite"]), NON_FINITE_RESULT),
+        (NoUsableSampleError("no usable sample", [("mothership", "zero_speed")]), NO_USABLE_SAMPLE),
+        (NoUsableSampleError("no usable sample", [("mav", "not_finite")]), NON_FINITE_RESULT),
         (UnsteadyFramesError("something else"), UNPROCESSABLE),
     ],
 )
@@ -74,7 +74,7 @@ def test_an_expression_problem_names_the_component_and_column() -> None:
 
 def test_a_grid_never_finite_names_every_field_once() -> None:
     """Every reason ``not_finite``: non-finite-result, each field named once."""
-    error = NoUsableSampleError("no usable sample", ["mothership: not_finite", "mav: not_finite"])
+    error = NoUsableSampleError("no usable sample", [("mothership", "not_finite"), ("mav", "not_finite")])
     fields = [FieldError("mothership.position", "a"), FieldError("mav.position", "b")]
     problem = core_problem(error, fields)
     assert problem.detail.startswith("mothership.position, mav.position: not finite at any")
