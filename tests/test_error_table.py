@@ -74,7 +74,9 @@ def test_an_expression_problem_names_the_component_and_column() -> None:
 
 def test_a_grid_never_finite_names_every_field_once() -> None:
     """Every reason ``not_finite``: non-finite-result, each field named once."""
-    error = NoUsableSampleError("no usable sample", [("mothership", "not_finite"), ("mav", "not_finite")])
+    error = NoUsableSampleError(
+        "no usable sample", [("mothership", "not_finite"), ("mav", "not_finite")]
+    )
     fields = [FieldError("mothership.position", "a"), FieldError("mav.position", "b")]
     problem = core_problem(error, fields)
     assert problem.detail.startswith("mothership.position, mav.position: not finite at any")
