@@ -1,6 +1,6 @@
 """The ``text/csv`` encoding: one row per sample, one column per scalar.
 
-Columns are ``time`` and then every series of :data:`service.serialize.SERIES`
+Columns are ``time`` and then every series of :data:`core.catalogue.CATALOGUE`
 in the wanted groups, one per component, named by the JSON path and the
 component: ``mav.velocity.direct.x`` (GS components x, y, z),
 ``mav_relative.position.T`` (components along the mothership's T, N, B),
@@ -15,27 +15,28 @@ from collections.abc import Collection, Iterator
 import numpy as np
 import orjson
 
+from core.catalogue import SeriesSpec
 from core.result import AnalysisResult
 from core.trajectory import FloatArray
-from service.serialize import SERIES, Series, selected, series_data
+from service.serialize import SERIES, selected, series_data
 
 CSV_CONTENT_TYPE = "text/csv; charset=utf-8; header=present"
 
 
-def column_names(series: Series) -> list[str]:
-    """The CSV columns of one series."""
-    if not series.components:
+def column_names(series: SeriesSpec) -> list[str]:
+    """Return the CSV columns of one series: its name, dotted with each component label."""
+    if not series.labels:
         return [series.name]
-    return [f"{series.name}.{component}" for component in series.components]
+    return [f"{series.name}.{label}" for label in series.labels]
 
 
 def table_blocks(
     result: AnalysisResult, include: Collection[str] | None = None
 ) -> tuple[list[str], list[FloatArray]]:
-    """Column names and the table's column blocks, each (samples, k) float64; NaN where
-    undefined.
+    """Return the column names and the column blocks, each (samples, k) float64.
 
-    Shared by the CSV and the Arrow encodings, so that both have the same columns.
+    NaN where undefined.  Shared by the CSV and the Arrow encodings, so that both
+    have the same columns.
     """
     wanted = selected(include)
     count = result.time.shape[0]
@@ -63,7 +64,7 @@ def analysis_table(
 
 
 def analysis_csv(result: AnalysisResult, include: Collection[str] | None = None) -> bytes:
-    """The wanted series as CSV (RFC 4180, CRLF line ends, a header row)."""
+    """Return the wanted series as CSV (RFC 4180, CRLF line ends, a header row)."""
     return b"".join(iter_analysis_csv(result, include, block_rows=None))
 
 
@@ -72,7 +73,7 @@ def iter_analysis_csv(
     include: Collection[str] | None = None,
     block_rows: int | None = 8192,
 ) -> Iterator[bytes]:
-    """The bytes of :func:`analysis_csv` in pieces: the header, then blocks of rows.
+    """Yield the bytes of :func:`analysis_csv` in pieces: the header, then blocks of rows.
 
     ``block_rows`` rows are encoded at a time (None: all at once), so a long
     grid is written out without holding the whole table as text.
