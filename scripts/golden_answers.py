@@ -223,7 +223,10 @@ def _noise_location(path: str, values: dict[str, Any]) -> bool:
 
 
 def _compare_json(old: Any, new: Any) -> tuple[float, list[str]]:
-    """(largest relative difference within rounding, differences beyond it)."""
+    """(largest relative difference within rounding, differences beyond it).
+
+    The largest difference leaves out numbers that differ by less than ``ATOL``.
+    """
     first: list[tuple[str, Any, float]] = []
     second: list[tuple[str, Any, float]] = []
     _leaves(old, "", first, 0.0)
@@ -238,8 +241,8 @@ def _compare_json(old: Any, new: Any) -> tuple[float, list[str]]:
         beyond = _numbers_differ(a, b, scale)
         if beyond is not None:
             bad.append(f"{path}: {a!r} -> {b!r}")
-        elif isinstance(a, float) and isinstance(b, float) and a != b:
-            largest = max(largest, abs(a - b) / max(abs(a), abs(b), scale, ATOL))
+        elif isinstance(a, float) and isinstance(b, float) and abs(a - b) > ATOL:
+            largest = max(largest, abs(a - b) / max(abs(a), abs(b), scale))
     return largest, bad
 
 
