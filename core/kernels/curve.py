@@ -117,6 +117,23 @@ def frenet_sample(
 
 
 @jit
+def frenet_at(d: FloatArray, i: int, scaled: bool) -> FrenetSample:
+    """:func:`frenet_sample` of sample ``i`` of the derivatives ``d`` (K + 1, N, 3)."""
+    return frenet_sample(
+        d[1, i, 0],
+        d[1, i, 1],
+        d[1, i, 2],
+        d[2, i, 0],
+        d[2, i, 1],
+        d[2, i, 2],
+        d[3, i, 0],
+        d[3, i, 1],
+        d[3, i, 2],
+        scaled,
+    )
+
+
+@jit
 def classify_sample(
     state: FrenetSample, d2_norm: float, d3_norm: float, dt: float, finite: bool, scaled: bool
 ) -> tuple[bool, bool]:
@@ -180,18 +197,7 @@ def curve_kernel(
     Every output is 0 where its mask is False.
     """
     for i in range(d.shape[1]):
-        s = frenet_sample(
-            d[1, i, 0],
-            d[1, i, 1],
-            d[1, i, 2],
-            d[2, i, 0],
-            d[2, i, 1],
-            d[2, i, 2],
-            d[3, i, 0],
-            d[3, i, 1],
-            d[3, i, 2],
-            scaled,
-        )
+        s = frenet_at(d, i, scaled)
         d2_norm = vec3.norm(d[2, i, 0], d[2, i, 1], d[2, i, 2])
         d3_norm = vec3.norm(d[3, i, 0], d[3, i, 1], d[3, i, 2])
         is_moving, is_curved = classify_sample(s, d2_norm, d3_norm, dt[i], finite[i], scaled)

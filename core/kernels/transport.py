@@ -1,6 +1,6 @@
 """Kernel: the rotating-frame approach (math.md section 4), one loop over the samples.
 
-Per sample: the mothership's Frenet state (:func:`core.kernels.curve.frenet_sample`),
+Per sample: the mothership's Frenet state (:func:`core.kernels.curve.frenet_at`),
 the Darboux omega and alpha in closed form (as :func:`core.rotating.darboux_rotation`)
 and the transport theorem on rho = Q rbar (as
 :func:`core.rotating.transport_kinematics`), in the same order of operations.
@@ -13,7 +13,7 @@ import numpy as np
 
 from core.kernels import vec3
 from core.kernels._jit import jit
-from core.kernels.curve import FrenetSample, frenet_sample
+from core.kernels.curve import FrenetSample, frenet_at
 from core.trajectory import FloatArray
 
 
@@ -118,18 +118,7 @@ def transport_kernel(
             acceleration_gs[i, j] = 0.0
         if not frame_valid[i]:
             continue
-        f = frenet_sample(
-            mothership[1, i, 0],
-            mothership[1, i, 1],
-            mothership[1, i, 2],
-            mothership[2, i, 0],
-            mothership[2, i, 1],
-            mothership[2, i, 2],
-            mothership[3, i, 0],
-            mothership[3, i, 1],
-            mothership[3, i, 2],
-            scaled,
-        )
+        f = frenet_at(mothership, i, scaled)
         ox, oy, oz, ax, ay, az, s_tau, s_kappa = _rotation_sample(f, mothership, i, scaled)
         omega_gs[i, 0], omega_gs[i, 1], omega_gs[i, 2] = ox, oy, oz
         alpha_gs[i, 0], alpha_gs[i, 1], alpha_gs[i, 2] = ax, ay, az
