@@ -45,7 +45,7 @@ SERIES = 100
 
 
 def best_of(repeats: int, function: Callable[[int], object], n: int) -> float:
-    """Best wall time of ``repeats`` calls ``function(n)``, in seconds."""
+    """Return the best wall time of ``repeats`` calls ``function(n)``, in seconds."""
     best = float("inf")
     for _ in range(repeats):
         start = time.perf_counter()
@@ -55,12 +55,12 @@ def best_of(repeats: int, function: Callable[[int], object], n: int) -> float:
 
 
 def grid(n: int) -> np.ndarray:
-    """The report's time range on ``n`` samples."""
+    """Return the report's time range on ``n`` samples."""
     return np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, n)
 
 
 def bodies(limits: ExpressionLimits = DEFAULT_LIMITS) -> tuple[ExpressionTrajectory, ...]:
-    """The report's trajectories, compiled to the orders the analysis consumes (cached)."""
+    """Return the report's trajectories, compiled to the orders the analysis consumes (cached)."""
     return (
         compile_trajectory(REPORT_MOTHERSHIP, max_order=MOTHERSHIP_ORDER, limits=limits),
         compile_trajectory(REPORT_MAV, max_order=MAV_RELATIVE_ORDER, limits=limits),
@@ -72,7 +72,7 @@ NUMPY_ONLY = ExpressionLimits(max_length=DEFAULT_LIMITS.max_length + 1)
 
 
 def warm_bodies() -> tuple[ExpressionTrajectory, ...]:
-    """:func:`bodies` with their compiled expression loops, as the service's warm-up makes them."""
+    """Return :func:`bodies` with their compiled loops, as the service's warm-up makes them."""
     found = bodies()
     for trajectory in found:
         trajectory.compile_loop()
@@ -80,6 +80,7 @@ def warm_bodies() -> tuple[ExpressionTrajectory, ...]:
 
 
 def core_warm(n: int) -> None:
+    """Analyse ``n`` samples with the compiled expressions cached."""
     ms, mav = warm_bodies()
     analyze(ms, mav, grid(n))
 
@@ -91,12 +92,13 @@ def compile_cold(_: int = 0) -> None:
 
 
 def core_cold(n: int) -> None:
+    """Compile the expressions afresh and analyse ``n`` samples."""
     compile_cold()
     core_warm(n)
 
 
 def floor_evaluate(n: int) -> None:
-    """Evaluating the derivatives alone with the lambdified numpy functions."""
+    """Evaluate the derivatives alone with the lambdified numpy functions (a floor)."""
     ms, mav = bodies(NUMPY_ONLY)
     t = grid(n)
     ms.derivatives(t, MOTHERSHIP_ORDER)
@@ -104,7 +106,7 @@ def floor_evaluate(n: int) -> None:
 
 
 def floor_evaluate_compiled(n: int) -> None:
-    """Evaluating the derivatives alone with the compiled loops."""
+    """Evaluate the derivatives alone with the compiled loops (a floor)."""
     ms, mav = warm_bodies()
     t = grid(n)
     ms.derivatives(t, MOTHERSHIP_ORDER)
@@ -112,12 +114,13 @@ def floor_evaluate_compiled(n: int) -> None:
 
 
 def floor_write(n: int) -> None:
+    """Write 100 float64 series of ``n`` samples (a floor)."""
     out = np.empty((SERIES, n))
     out.fill(1.0)
 
 
 def floor_differentiate(_: int = 0) -> None:
-    """Differentiating the six components with sympy alone, to the orders compiled."""
+    """Differentiate the six components with sympy alone, to the orders compiled (a floor)."""
     t = sp.Symbol("t", real=True)
     for texts, order in ((REPORT_MOTHERSHIP, MOTHERSHIP_ORDER), (REPORT_MAV, MAV_RELATIVE_ORDER)):
         for text in texts:
@@ -144,15 +147,17 @@ def _sympy_way(n: int, cse: bool) -> None:
 
 
 def sympy_way(n: int) -> None:
+    """Run the sympy way on ``n`` samples."""
     _sympy_way(n, cse=False)
 
 
 def sympy_way_cse(n: int) -> None:
+    """Run the sympy way with ``cse=True`` on ``n`` samples."""
     _sympy_way(n, cse=True)
 
 
 def peak_rss_mib(n: int, streamed: bool) -> tuple[float, float]:
-    """(seconds, peak resident MiB) of a fresh process analysing N samples once."""
+    """Return (seconds, peak resident MiB) of a fresh process analysing N samples once."""
     call = "check_consistency" if streamed else "analyze"
     code = (
         "import time\n"
@@ -178,7 +183,7 @@ def peak_rss_mib(n: int, streamed: bool) -> tuple[float, float]:
 
 
 def loop_break_even() -> None:
-    """The compiled expression loops against lambdified numpy: cost, gain, break-even."""
+    """Print the compiled expression loops' cost, gain and break-even against numpy."""
     code = (
         "import os, sys, tempfile, time\n"
         "os.environ['NUMBA_CACHE_DIR'] = sys.argv[1]\n"
@@ -217,6 +222,7 @@ def _verdict(value: float, limit: float) -> str:
 
 
 def main() -> None:
+    """Print the table and the targets."""
     parser = argparse.ArgumentParser(description=(__doc__ or "").splitlines()[0])
     parser.add_argument("--max-exponent", type=int, default=6)
     parser.add_argument("--sympy-max-exponent", type=int, default=4)

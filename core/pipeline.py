@@ -57,41 +57,77 @@ class Classified(Protocol):
     """What the checks read of a classified curve (:class:`core.moving_frame.CurveState`)."""
 
     @property
-    def derivatives(self) -> FloatArray: ...
+    def derivatives(self) -> FloatArray:
+        """X, X', ..., X^(K), shape (K + 1, N, 3)."""
+        ...
+
     @property
-    def finite(self) -> BoolArray: ...
+    def finite(self) -> BoolArray:
+        """Where every derivative is finite, shape (N,)."""
+        ...
+
     @property
-    def moving(self) -> BoolArray: ...
+    def moving(self) -> BoolArray:
+        """Where T is defined, shape (N,)."""
+        ...
+
     @property
-    def curved(self) -> BoolArray: ...
+    def curved(self) -> BoolArray:
+        """Where N and B are defined too, shape (N,)."""
+        ...
+
     @property
-    def scaled(self) -> bool: ...
+    def scaled(self) -> bool:
+        """Whether vectors are unit-scaled before squaring."""
+        ...
 
 
 class FrameOnGrid(Protocol):
     """What the checks read of the frame (:class:`core.moving_frame.FrameOutput`)."""
 
     @property
-    def q(self) -> FloatArray: ...
+    def q(self) -> FloatArray:
+        """Q = [e1 e2 e3] as columns, shape (N, 3, 3)."""
+        ...
+
     @property
-    def omega_gs(self) -> FloatArray: ...
+    def omega_gs(self) -> FloatArray:
+        """Angular velocity, GS components (rad/T), shape (N, 3)."""
+        ...
+
     @property
-    def valid(self) -> BoolArray: ...
+    def valid(self) -> BoolArray:
+        """Where the frame is defined, shape (N,)."""
+        ...
+
     @property
-    def rotation_rate(self) -> FloatArray: ...
+    def rotation_rate(self) -> FloatArray:
+        """|omega| (rad/T), shape (N,)."""
+        ...
+
     @property
-    def mothership(self) -> FloatArray: ...
+    def mothership(self) -> FloatArray:
+        """R to R'''' with a regular stand-in where the frame is undefined."""
+        ...
 
 
 class EulerOnGrid(Protocol):
     """What the checks read of the Euler step (:class:`EulerOutput`)."""
 
     @property
-    def omega_gs(self) -> FloatArray: ...
+    def omega_gs(self) -> FloatArray:
+        """Angular velocity from the Euler rates, GS components (rad/T), shape (N, 3)."""
+        ...
+
     @property
-    def regular(self) -> BoolArray: ...
+    def regular(self) -> BoolArray:
+        """Where the Euler angles are regular, shape (N,)."""
+        ...
+
     @property
-    def frame_rate(self) -> FloatArray: ...
+    def frame_rate(self) -> FloatArray:
+        """Q', exact, shape (N, 3, 3)."""
+        ...
 
 
 MOTHERSHIP_ORDER = 4

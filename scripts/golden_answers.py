@@ -199,7 +199,7 @@ def _leaves(value: Any, path: str, out: list[tuple[str, Any, float]], scale: flo
 
 
 def _numbers_differ(a: Any, b: Any, scale: float) -> float | None:
-    """The relative difference of two numbers beyond rounding, else None (also for equal)."""
+    """Return the relative difference of two numbers beyond rounding, else None."""
     if isinstance(a, bool) or isinstance(b, bool) or not isinstance(a, int | float):
         return None if a == b else float("inf")
     if not isinstance(b, int | float):
@@ -247,7 +247,7 @@ def _compare_json(old: Any, new: Any) -> tuple[float, list[str]]:
 
 
 def _parsed(content: bytes, content_type: str) -> Any:
-    """The body as a JSON-like value for the numeric comparison."""
+    """Parse a body into a JSON-like value for the numeric comparison."""
     if "json" in content_type:
         return json.loads(content)
     if content_type.startswith("text/csv"):

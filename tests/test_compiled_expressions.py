@@ -24,6 +24,7 @@ TIMES = np.linspace(0.05, 6.0, 257)
     ],
 )
 def test_loop_derivatives_equal_numpy_to_rounding(components: tuple[str, str, str]) -> None:
+    """Check that the loop gives numpy's derivatives to rounding."""
     trajectory = compile_trajectory(list(components), {"a": 3.0, "b": 4.0}, max_order=4)
     expected = trajectory.derivatives(TIMES, 4)
     assert trajectory.compile_loop() is not None
@@ -48,6 +49,7 @@ def test_loop_is_compiled_only_past_the_break_even(monkeypatch: pytest.MonkeyPat
 
 
 def test_numpy_backend_keeps_the_lambdified_functions(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Check that no loop is compiled with the numpy backend."""
     monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")
     trajectory = compile_trajectory(["cos(t/11)", "sin(t/11)", "t/11"], max_order=2)
     assert trajectory.compile_loop() is None

@@ -73,6 +73,8 @@ def _sample(rng: np.random.Generator, kind: str, orders: int) -> FloatArray:
 
 @dataclasses.dataclass
 class Inputs:
+    """One draw of kernel inputs: both bodies' derivative stacks, masks and steps."""
+
     mothership: FloatArray
     mothership_finite: np.ndarray
     mav_relative: FloatArray
@@ -83,7 +85,7 @@ class Inputs:
 def _stack(
     rng: np.random.Generator, kinds: list[str], orders: int, length: float, time: float
 ) -> tuple[FloatArray, np.ndarray]:
-    """Derivatives (orders, N, 3) with X^(k) of magnitude ``length / time**k``."""
+    """Draw derivatives (orders, N, 3) with X^(k) of magnitude ``length / time**k``."""
     d = np.stack([_sample(rng, kind, orders) for kind in kinds], axis=1)
     d *= np.array([length / time**k for k in range(orders)])[:, None, None]
     finite = np.array([kind != "not_finite" for kind in kinds])
@@ -93,6 +95,7 @@ def _stack(
 
 @st.composite
 def inputs(draw: st.DrawFn) -> Inputs:
+    """Draw kernel inputs: up to 40 samples of mixed kinds at one length and time scale."""
     n = draw(st.integers(1, 40))
     seed = draw(st.integers(0, 2**32 - 1))
     ms_kinds = draw(st.lists(st.sampled_from(KINDS), min_size=n, max_size=n))
@@ -123,6 +126,7 @@ class Outputs:
     motion_direct: MotionArrays
 
     def groups(self) -> dict[str, Any]:
+        """Return the output groups by name."""
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)[2:]}
 
 
@@ -187,6 +191,7 @@ def _compare(kernel: Outputs, ref: Outputs) -> None:
 @settings(max_examples=80, deadline=None)
 @given(inputs())
 def test_kernels_agree_with_the_numpy_reference(x: Inputs) -> None:
+    """Check masks equal and values to rounding, every output finite."""
     _compare(_run(steps, x), _run(reference, x))
 
 
@@ -199,6 +204,7 @@ def _zero_where_masked(out: Any, masks: dict[str, np.ndarray]) -> None:
 @settings(max_examples=30, deadline=None)
 @given(inputs())
 def test_kernel_outputs_are_zero_where_undefined(x: Inputs) -> None:
+    """Check that nothing is left but 0 where a mask is False."""
     out = _run(steps, x)
     ms = out.mothership
     _zero_where_masked(

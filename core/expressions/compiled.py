@@ -105,7 +105,8 @@ def compile_derivatives(text: str) -> CompiledDerivatives:
     module = sys.modules.get(name)
     if module is None:
         spec = importlib.util.spec_from_file_location(name, path)
-        assert spec is not None and spec.loader is not None
+        assert spec is not None
+        assert spec.loader is not None
         module = importlib.util.module_from_spec(spec)
         # Registered first: numba's cached code finds its module again by this name.
         sys.modules[name] = module

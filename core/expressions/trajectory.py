@@ -130,7 +130,7 @@ class ExpressionTrajectory:
         return self._function(t)
 
     def _loop_if_it_pays(self, samples: int) -> compiled.CompiledDerivatives | None:
-        """The compiled loop, once what it would have saved pays for compiling it.
+        """Return the compiled loop, once what it would have saved pays for compiling it.
 
         This call and its ``samples`` are counted first; see
         :mod:`core.expressions.compiled` for the break-even.  None until then,
@@ -355,7 +355,7 @@ def _lambdify(expressions: list[sympy.Expr]) -> NumpyFunction:
 
 
 def _printer() -> NumPyPrinter:
-    """lambdify's numpy printer, printing the terms of a sum in SymPy's own order.
+    """Make lambdify's numpy printer, printing the terms of a sum in SymPy's own order.
 
     lambdify's default sorts the terms of every sum for display, a third of
     the cost of compiling the report's example; the order of the terms

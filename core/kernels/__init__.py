@@ -87,7 +87,7 @@ NUMBA_AVAILABLE = _numba_importable()
 
 
 def backend() -> Backend:
-    """The kernels in use: ``numba`` unless numba is missing or ``numpy`` is asked for."""
+    """Return the kernels in use: ``numba`` unless numba is missing or ``numpy`` is asked."""
     wanted = os.environ.get(BACKEND_VARIABLE, "numba").strip().lower()
     if wanted == "numpy" or not NUMBA_AVAILABLE:
         return "numpy"

@@ -68,7 +68,7 @@ class Euler:
 
 
 def _mask(window: SeriesStore, name: str) -> BoolArray:
-    """The mask ``name`` of the window (a :data:`core.catalogue.MaskName`)."""
+    """Return the mask ``name`` of the window (a :data:`core.catalogue.MaskName`)."""
     return window.masks[cast(MaskName, name)]
 
 

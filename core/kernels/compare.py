@@ -24,7 +24,7 @@ def _row_norm(x: FloatArray, i: int) -> float:
     """|x[i]| as ``core.consistency.row_norms``: abs, the 3-vector norm, or scaled for more."""
     columns = x.shape[1]
     if columns == 1:
-        return abs(x[i, 0])
+        return float(abs(x[i, 0]))
     if columns == 3:
         return vec3.norm(x[i, 0], x[i, 1], x[i, 2])
     m = 0.0
@@ -124,11 +124,11 @@ def compare(
     time: FloatArray, value: FloatArray, reference: FloatArray, valid: np.ndarray
 ) -> tuple[int, float, float, float, float]:
     """:func:`comparison_kernel` on any layout of the inputs (float64 and bool)."""
-    return comparison_kernel(  # type: ignore[no-any-return]
+    return comparison_kernel(
         _plain(time), _plain(value, rows=True), _plain(reference, rows=True), _plain(valid)
     )
 
 
 def orthonormality(frame_q: FloatArray, valid: np.ndarray) -> tuple[int, float, float, float]:
     """:func:`orthonormality_kernel` on any layout of the inputs."""
-    return orthonormality_kernel(_plain(frame_q), _plain(valid))  # type: ignore[no-any-return]
+    return orthonormality_kernel(_plain(frame_q), _plain(valid))

@@ -137,7 +137,7 @@ def frenet_at(d: FloatArray, i: int, scaled: bool) -> FrenetSample:
 def classify_sample(
     state: FrenetSample, d2_norm: float, d3_norm: float, dt: float, finite: bool, scaled: bool
 ) -> tuple[bool, bool]:
-    """(moving, curved) of one sample, as :func:`core.pipeline.classify`.
+    """Classify one sample: (moving, curved), as :func:`core.pipeline.classify`.
 
     ``d2_norm``, ``d3_norm`` are |X''| and |X'''| (unscaled); ``dt`` the local step.
     """

@@ -121,7 +121,7 @@ def direct_kernel(
     frame_q: FloatArray,
     frame_q_rate: FloatArray,
 ) -> None:
-    """The MAV's r, v, a by differentiating r = R + Q rbar, and Q, Q', into the given arrays.
+    """Differentiate r = R + Q rbar: the MAV's r, v, a, and Q, Q', into the given arrays.
 
     Parameters
     ----------

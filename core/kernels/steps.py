@@ -26,7 +26,7 @@ _compiled: dict[str, ModuleType] = {}
 
 
 def _kernel(name: str) -> ModuleType | None:
-    """The compiled kernel module ``name``, or None when the numpy reference is in use."""
+    """Return the compiled kernel module ``name``, or None when the numpy reference runs."""
     if backend() != "numba":
         return None
     if not _compiled:

@@ -20,7 +20,7 @@ _SQUARES_MIN = 1e-290
 
 @jit
 def dot(ax: float, ay: float, az: float, bx: float, by: float, bz: float) -> float:
-    """``a . b``."""
+    """Return ``a . b``."""
     return ax * bx + ay * by + az * bz
 
 
@@ -28,26 +28,26 @@ def dot(ax: float, ay: float, az: float, bx: float, by: float, bz: float) -> flo
 def cross(
     ax: float, ay: float, az: float, bx: float, by: float, bz: float
 ) -> tuple[float, float, float]:
-    """``a x b``, unscaled."""
+    """Return ``a x b``, unscaled."""
     return ay * bz - az * by, az * bx - ax * bz, ax * by - ay * bx
 
 
 @jit
 def max_abs(x: float, y: float, z: float) -> float:
-    """Largest |component|."""
+    """Return the largest |component|."""
     return max(max(abs(x), abs(y)), abs(z))
 
 
 @jit
 def scale_of(x: float, y: float, z: float) -> float:
-    """The unit scale of :func:`core.vec.scaled`: the largest |component|, 1 where all are 0."""
+    """Return the unit scale of :func:`core.vec.scaled`: the largest |component|, or 1."""
     m = max_abs(x, y, z)
     return m if m > 0.0 else 1.0
 
 
 @jit
 def norm(x: float, y: float, z: float) -> float:
-    """``|a|`` as :func:`core.vec.norm`: plain where the squares are safe, else scaled."""
+    """Return ``|a|`` as :func:`core.vec.norm`: plain where the squares are safe, else scaled."""
     squares = x * x + y * y + z * z
     if squares < _SQUARES_MAX and squares > _SQUARES_MIN:
         return math.sqrt(squares)
