@@ -175,7 +175,7 @@ def start_server(workers: int, scratch: str) -> tuple[subprocess.Popen[bytes], s
     env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
     env.update({"UNSTEADY_FRAMES_ACCESS_LOG": "false", "UNSTEADY_FRAMES_LOG_LEVEL": "warning"})
     env.update({k: v for k, v in os.environ.items() if k.startswith("UNSTEADY_FRAMES_")})
-    log = open(Path(scratch) / f"server-{workers}.log", "wb")  # noqa: SIM115
+    log = open(Path(scratch) / f"server-{workers}.log", "wb")
     process = subprocess.Popen(
         [SCRIPT, "--host", HOST, "--port", str(port), "--workers", str(workers)],
         env=env,

@@ -34,13 +34,13 @@ def from_derivatives(derivatives: FloatArray) -> FloatArray:
     ndarray, same shape
         Normalised Taylor coefficients ``derivatives[k] / k!``.
     """
-    scale = np.array([1.0 / factorial(k) for k in range(derivatives.shape[0])])
+    scale = np.array([1.0 / factorial(k) for k in range(derivatives.shape[0])], dtype=np.float64)
     return derivatives * scale.reshape((-1,) + (1,) * (derivatives.ndim - 1))
 
 
 def to_derivatives(jet: FloatArray) -> FloatArray:
     """Stacked derivatives ``k! * jet[k]`` (inverse of :func:`from_derivatives`)."""
-    scale = np.array([float(factorial(k)) for k in range(jet.shape[0])])
+    scale = np.array([float(factorial(k)) for k in range(jet.shape[0])], dtype=np.float64)
     return jet * scale.reshape((-1,) + (1,) * (jet.ndim - 1))
 
 

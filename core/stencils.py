@@ -332,7 +332,7 @@ def _one_sided(
 
 
 def position_from_inputs(mothership: FloatArray, rbar: FloatArray) -> FloatArray:
-    """r = R + T rbar_T + N rbar_N + B rbar_B from R, R', R'' and rbar.
+    """R = R + T rbar_T + N rbar_N + B rbar_B from R, R', R'' and rbar.
 
     A third composition, sharing neither the transport theorem's nor the
     direct path's code.  Shapes: mothership (3, ..., 3), rbar (..., 3).
@@ -345,7 +345,7 @@ def position_from_inputs(mothership: FloatArray, rbar: FloatArray) -> FloatArray
         binormal = c / vec.norm(c)[..., None]
         normal = vec.cross(binormal, tangent)
         return (
-            mothership[0]
+            mothership[0, ...]
             + rbar[..., 0:1] * tangent
             + rbar[..., 1:2] * normal
             + rbar[..., 2:3] * binormal
@@ -372,7 +372,7 @@ def motion_reference(
     position: FloatArray,
     scale: FloatArray,
 ) -> MotionReference:
-    """v and a of the MAV from r evaluated at t +- h, t +- 2h.
+    """V and a of the MAV from r evaluated at t +- h, t +- 2h.
 
     Where a body is a spline (whose higher derivatives jump at its knots),
     one-sided stencils on t, t +- h, ..., t +- 5h inside one piece instead.
@@ -412,7 +412,7 @@ def motion_reference(
 
 
 def _positions(mothership: Trajectory, mav: Trajectory, times: FloatArray) -> FloatArray:
-    """r at the stencil times (J, N): shape (J, N, 3)."""
+    """R at the stencil times (J, N): shape (J, N, 3)."""
     ms = _stencil_values(mothership, times, 2)  # (J, 3, N, 3)
     rb = _stencil_values(mav, times, 0)[:, 0]  # (J, N, 3)
     return position_from_inputs(np.moveaxis(ms, 1, 0), rb)

@@ -32,7 +32,7 @@ def fetch(url: str, body: bytes | None = None, timeout: float = 30.0) -> tuple[i
     headers = {"content-type": "application/json"} if body is not None else {}
     request = urllib.request.Request(url, data=body, headers=headers)
     try:
-        with urllib.request.urlopen(request, timeout=timeout) as answer:  # noqa: S310
+        with urllib.request.urlopen(request, timeout=timeout) as answer:
             return answer.status, answer.headers.get("content-type", ""), answer.read()
     except urllib.error.HTTPError as error:
         return error.code, error.headers.get("content-type", ""), error.read()
@@ -102,7 +102,8 @@ class _References(HTMLParser):
 
 def check_docs(base: str) -> list[str]:
     """/docs answers a Swagger UI page that loads every asset from the server itself
-    (offline), and each of them answers 200."""
+    (offline), and each of them answers 200.
+    """
     status, content_type, raw = fetch(f"{base}/docs")
     page = raw.decode("utf-8", "replace")
     if status != 200 or "text/html" not in content_type or "swagger" not in page.lower():

@@ -41,7 +41,8 @@ def analysis_bytes(request: AnalysisRequest, settings: Settings, media_type: str
 
 def encode_analysis(result: RunResult, request: AnalysisRequest, media_type: str) -> bytes:
     """:func:`analysis_bytes` of a result already computed (``unsteady-frames batch``
-    reads the consistency report from the result as well)."""
+    reads the consistency report from the result as well).
+    """
     if media_type == ARROW_MEDIA_TYPE:
         from service.arrow_output import analysis_arrow  # pyarrow: loaded where it is used
 
@@ -55,7 +56,8 @@ def write_analysis(
     request: AnalysisRequest, settings: Settings, media_type: str, out: BinaryIO
 ) -> None:
     """The same body as :func:`analysis_bytes`, written to ``out`` one series (or row block)
-    at a time: memory for the result, not for the whole text of a long grid."""
+    at a time: memory for the result, not for the whole text of a long grid.
+    """
     result = run_analysis(request, settings)
     if media_type == ARROW_MEDIA_TYPE:
         from service.arrow_output import analysis_arrow
@@ -120,7 +122,8 @@ def dense_analysis(
     """The analysis of ``request`` on :data:`DENSE_SAMPLES` equally spaced times over its
     grid's span, for drawing; ``None`` when the grid is dense already or the dense one
     cannot be analysed (say a pole between two requested samples): then the request's
-    own samples are drawn, as for data input."""
+    own samples are drawn, as for data input.
+    """
     times = result.time
     count = min(DENSE_SAMPLES, settings.max_samples)
     if times.shape[0] >= count or times.shape[0] < 2:

@@ -156,7 +156,7 @@ class Executor:
             except TimeoutError:
                 if not result.done():  # the pool's own timeout did not fire: stop it here
                     self._timeout("computing")
-            except Exception:  # noqa: S110 - the job's own error, read from the future below
+            except Exception:  # the job's own error, read from the future below
                 pass
             finally:
                 if not result.done():
@@ -204,7 +204,8 @@ async def run_governed(
     http_request: Request, cost: Cost, function: Callable[..., Any], *args: Any
 ) -> Any:
     """``function(*args)`` under the budget, lane and cancellation of ``http_request``;
-    its grid's samples are counted in the metrics once it succeeded."""
+    its grid's samples are counted in the metrics once it succeeded.
+    """
     value = await executor_of(http_request).run(http_request, cost, function, *args)
     record_samples(cost.samples)
     return value
@@ -212,7 +213,7 @@ async def run_governed(
 
 def spooled_response(path: str, media_type: str, headers: Mapping[str, str]) -> Response:
     """Stream the file ``path`` (then gone: it is unlinked once opened) as the body."""
-    handle = open(path, "rb")  # noqa: SIM115 - closed by the generator or the GC
+    handle = open(path, "rb")  # closed by the generator or the GC
     os.unlink(path)
     size = os.fstat(handle.fileno()).st_size
 

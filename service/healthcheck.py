@@ -55,7 +55,7 @@ def health_url(host: str, port: int) -> str:
 def check(url: str, timeout: float = TIMEOUT_S) -> str | None:
     """None if ``url`` answers 200 within ``timeout`` seconds, else why not."""
     try:
-        with urllib.request.urlopen(url, timeout=timeout) as answer:  # noqa: S310 (http only)
+        with urllib.request.urlopen(url, timeout=timeout) as answer:  # http only
             return None if answer.status == 200 else f"{url} answered {answer.status}"
     except (urllib.error.URLError, OSError) as error:
         return f"{url}: {error}"

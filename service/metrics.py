@@ -185,5 +185,6 @@ router = APIRouter(tags=["health"])
 )
 async def metrics() -> Response:
     """Requests by route and status, latency, samples analysed, compile-cache hits and
-    misses, problem responses by type and status, and the process's resources."""
+    misses, problem responses by type and status, and the process's resources.
+    """
     return Response(generate_latest(REGISTRY), media_type=CONTENT_TYPE_LATEST)

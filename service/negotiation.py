@@ -30,7 +30,7 @@ def _ranges(accept: str) -> list[tuple[str, float]]:
 
 
 def _quality(offer: str, ranges: list[tuple[str, float]]) -> float:
-    """q of the most specific range matching ``offer`` (0 when none does)."""
+    """Q of the most specific range matching ``offer`` (0 when none does)."""
     kind = offer.split("/")[0]
     best_specificity, best_quality = -1, 0.0
     for media, quality in ranges:

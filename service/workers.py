@@ -55,7 +55,8 @@ def _safe_path() -> Iterator[None]:
 def _init_worker(settings: Settings, nice: int) -> None:
     """In each new worker: lower its priority by ``nice``; a worker of normal priority
     (the light lane's, where the report's example runs) compiles that example, so its
-    first request is warm."""
+    first request is warm.
+    """
     _fixed_mmap_threshold()
     if nice:
         os.nice(nice)
@@ -74,7 +75,7 @@ def _init_worker(settings: Settings, nice: int) -> None:
 def _libc_function(name: str) -> Callable[..., int] | None:
     library = ctypes.util.find_library("c")
     try:
-        return getattr(ctypes.CDLL(library), name) if library else None  # type: ignore[no-any-return]
+        return getattr(ctypes.CDLL(library), name) if library else None
     except (OSError, AttributeError):  # not glibc
         return None
 

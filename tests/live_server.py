@@ -121,7 +121,8 @@ class LiveServer:
 
     def rss_bytes(self) -> int:
         """Resident memory summed over the server's process tree (shared pages counted
-        in each process, so an upper bound)."""
+        in each process, so an upper bound).
+        """
         total = 0
         for proc in _tree(self.pid):
             try:
@@ -142,7 +143,8 @@ class LiveServer:
 
     def cpu_growth(self, settle_s: float = 1.0, window_s: float = 2.0) -> float:
         """CPU seconds the tree used in ``window_s`` after ``settle_s`` (a replaced worker
-        starts in the settle time); near 0 when the work has stopped."""
+        starts in the settle time); near 0 when the work has stopped.
+        """
         time.sleep(settle_s)
         before = self.cpu_seconds()
         time.sleep(window_s)
@@ -151,7 +153,8 @@ class LiveServer:
 
 class PeakMemory:
     """Samples a server's tree memory every ``interval_s`` in a thread: ``peak`` (summed
-    RSS, an upper bound) and ``peak_pss`` (shared pages counted once), in bytes."""
+    RSS, an upper bound) and ``peak_pss`` (shared pages counted once), in bytes.
+    """
 
     def __init__(self, server: LiveServer, interval_s: float = 0.05) -> None:
         self.server = server

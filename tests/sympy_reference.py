@@ -74,7 +74,7 @@ class SympyMav:
 
 
 def relative_error(x: np.ndarray, reference: np.ndarray) -> float:
-    """max |x - reference| / max |reference| (Euclidean norms per row)."""
+    """Max |x - reference| / max |reference| (Euclidean norms per row)."""
     return float(
         np.linalg.norm(x - reference, axis=-1).max() / np.linalg.norm(reference, axis=-1).max()
     )

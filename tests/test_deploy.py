@@ -48,7 +48,7 @@ def mebibytes(quantity: str) -> float:
 
 
 def manifests() -> dict[str, dict[str, Any]]:
-    """kind -> the one document of that kind under deploy/kubernetes/."""
+    """Kind -> the one document of that kind under deploy/kubernetes/."""
     documents = [d for path in KUBERNETES for d in yaml.safe_load_all(path.read_text()) if d]
     kinds = {d["kind"]: d for d in documents}
     assert len(kinds) == len(documents), "one document per kind expected"

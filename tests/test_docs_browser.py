@@ -71,7 +71,7 @@ def browser(base_url: str) -> Iterator[Browser]:
             launched.close()
 
 
-@pytest.fixture()
+@pytest.fixture
 def offline_page(browser: Browser, base_url: str) -> Iterator[tuple[Page, list[str]]]:
     """A page that may reach only ``base_url``; the list collects every blocked URL."""
     blocked: list[str] = []
@@ -159,7 +159,7 @@ CALL_API = """async (api) => {
 
 
 class _AppPage(BaseHTTPRequestHandler):
-    def do_GET(self) -> None:  # noqa: N802 - the name http.server calls
+    def do_GET(self) -> None:  # the name http.server calls
         body = APP_PAGE.encode()
         self.send_response(200)
         self.send_header("Content-Type", "text/html")
@@ -167,7 +167,7 @@ class _AppPage(BaseHTTPRequestHandler):
         self.end_headers()
         self.wfile.write(body)
 
-    def log_message(self, format: str, *args: Any) -> None:  # noqa: A002 - quiet
+    def log_message(self, format: str, *args: Any) -> None:  # quiet
         pass
 
 

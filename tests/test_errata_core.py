@@ -185,7 +185,7 @@ def test_a_grid_not_starting_at_zero_is_not_moved() -> None:
 
 
 def test_a_move_onto_an_undefined_sample_is_not_made() -> None:
-    """rbar blows up at t = 1e-4: the report's move would leave no usable sample."""
+    """Rbar blows up at t = 1e-4: the report's move would leave no usable sample."""
     mav = compile_trajectory(["1/(t - 0.0001)", "0", "0"])
     result = errata_analysis(compile_trajectory(REPORT_MOTHERSHIP), mav, np.array([0.0]))
     assert result.published_time.tolist() == [0.0]

@@ -56,7 +56,7 @@ def test_report_example_answers_published_corrected_and_ten_rows(
 
 
 def test_published_series_are_the_reports(report: dict[str, Any]) -> None:
-    """r = R + G rbar at the moved times, and w used as GS: check r against numpy directly."""
+    """R = R + G rbar at the moved times, and w used as GS: check r against numpy directly."""
     published = report["published"]
     t = np.array(published["time"])
     big_r = np.column_stack([t * np.cos(t), t * np.sin(2 * t), t])

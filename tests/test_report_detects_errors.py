@@ -217,7 +217,7 @@ def _torsion_sign_in_use() -> Patch:
 
 
 def _wrong_alpha(kind: str) -> Patch:
-    """alpha with its (s kappa)' B term dropped, or with s kappa B' added, not subtracted.
+    """Alpha with its (s kappa)' B term dropped, or with s kappa B' added, not subtracted.
 
     omega' = (s tau)' T + s tau T' + (s kappa)' B + s kappa B', where the T' and
     B' terms cancel (T' = s kappa N, B' = -s tau N); the sign error leaves

@@ -268,7 +268,7 @@ def test_bands_are_calibrated_fast(method: str) -> None:
         assert 0.90 <= fraction <= 0.99, (name, fraction)
 
 
-@pytest.fixture()
+@pytest.fixture
 def slow_requested(request: pytest.FixtureRequest) -> None:
     """Skip unless the slow tests are asked for: ``python -m pytest -m slow``."""
     expression = request.config.getoption("markexpr") or ""

@@ -81,7 +81,8 @@ def request_files(folder: Path) -> list[Path]:
 
 def _worker_context() -> multiprocessing.context.BaseContext:
     """Workers forked from a clean server process with this module loaded (never from
-    a parent that runs threads); spawned where there is no fork server."""
+    a parent that runs threads); spawned where there is no fork server.
+    """
     if "forkserver" not in multiprocessing.get_all_start_methods():
         return multiprocessing.get_context("spawn")
     context = multiprocessing.get_context("forkserver")

@@ -63,7 +63,7 @@ def _format(args: argparse.Namespace) -> FigureFormat:
     if args.format is not None:
         return cast(FigureFormat, args.format)
     suffix = Path(args.output).suffix.lstrip(".").lower() if args.output else ""
-    return cast(FigureFormat, suffix if suffix in FORMATS else "png")
+    return suffix if suffix in FORMATS else "png"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
