@@ -88,7 +88,8 @@ def upload(client: Client, data: Path) -> None:
         )
         result = create_analysis_upload.sync(client=client, body=form)
     check(isinstance(result, AnalysisResponse), "an upload answers a typed AnalysisResponse")
-    assert isinstance(result, AnalysisResponse) and result.fit is not None
+    assert isinstance(result, AnalysisResponse)
+    assert result.fit is not None
     assert result.fit.mav is not None
     degrees = [component.degree for component in result.fit.mav.components]
     check(degrees == [4, 7, 2], "the upload was fitted with the degrees asked for")

@@ -105,7 +105,8 @@ def _read_as_published(request: AnalysisRequest, settings: Settings) -> Trajecto
     Reproduces the report's ``bread = Pos_read(:,1)`` on purpose.
     """
     samples_input = request.mav.samples
-    assert samples_input is not None and samples_input.source is not None
+    assert samples_input is not None
+    assert samples_input.source is not None
     samples = samples_input.to_samples(settings.max_data_rows)
     position = np.array(samples.position)
     position[:, 2] = samples.t

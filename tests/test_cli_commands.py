@@ -142,7 +142,8 @@ def test_figure_refuses_a_bad_name_size_or_a_fit_without_data(
     assert run(["figure", "nope", str(request), "-o", out], capsys)[0] == 2
     assert run(["figure", "frames", str(request), "-o", out, "--width", "5"], capsys)[0] == 2
     code, err = run(["figure", "fit", str(request), "-o", out], capsys)
-    assert code == 1 and json.loads(err)["type"].endswith("/figure-needs-data")
+    assert code == 1
+    assert json.loads(err)["type"].endswith("/figure-needs-data")
     assert not Path(out).exists()
 
 
@@ -169,7 +170,8 @@ def test_bad_input_exits_non_zero_with_the_http_problem_on_stderr(
     request = tmp_path / "request.json"
     request.write_bytes(BAD_BODIES[name])
     code, err = run(["analyze", str(request), "-o", str(tmp_path / "out.json")], capsys)
-    assert code == 1 and not (tmp_path / "out.json").exists()
+    assert code == 1
+    assert not (tmp_path / "out.json").exists()
     printed = json.loads(err)
     headers = {"content-type": "application/json"}
     same_problem(printed, http.post("/v1/analyses", content=BAD_BODIES[name], headers=headers))
@@ -182,14 +184,16 @@ def test_the_console_script_reads_stdin_and_exits_1_on_a_problem(http: httpx.Cli
     command = [str(SCRIPT), "analyze", "-"]
     text = BAD_BODIES["expression"]
     finished = subprocess.run(command, input=text, capture_output=True, env=env, timeout=60)
-    assert finished.returncode == 1 and finished.stdout == b""
+    assert finished.returncode == 1
+    assert finished.stdout == b""
     headers = {"content-type": "application/json"}
     same_problem(
         json.loads(finished.stderr), http.post("/v1/analyses", content=text, headers=headers)
     )
     good = json.dumps(REPORT_EXAMPLE).encode()
     finished = subprocess.run(command, input=good, capture_output=True, env=env, timeout=60)
-    assert finished.returncode == 0 and finished.stderr == b""
+    assert finished.returncode == 0
+    assert finished.stderr == b""
     assert finished.stdout == http.post("/v1/analyses", content=good, headers=headers).content
 
 
@@ -197,10 +201,13 @@ def test_unreadable_files_are_usage_errors(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
     code, err = run(["analyze", str(tmp_path / "missing.json")], capsys)
-    assert code == 2 and "cannot read" in err and "missing.json" in err
+    assert code == 2
+    assert "cannot read" in err
+    assert "missing.json" in err
     request = write(tmp_path, "request.json", {"mothership": REPORT_EXAMPLE["mothership"]})
     code, err = run(["analyze", str(request), "--mav-file", str(tmp_path / "none.txt")], capsys)
-    assert code == 2 and "none.txt" in err
+    assert code == 2
+    assert "none.txt" in err
 
 
 def test_a_bad_data_file_names_its_line_and_column(
@@ -211,7 +218,8 @@ def test_a_bad_data_file_names_its_line_and_column(
     request = write(tmp_path, "request.json", {"mothership": REPORT_EXAMPLE["mothership"]})
     code, err = run(["analyze", str(request), "--mav-file", str(data)], capsys)
     problem = json.loads(err)
-    assert code == 1 and problem["type"].endswith("/invalid-data")
+    assert code == 1
+    assert problem["type"].endswith("/invalid-data")
     assert problem["errors"][0] == {**problem["errors"][0], "field": "mav_file", "line": 2}
     assert problem["errors"][0]["column"] == 3
 
@@ -236,7 +244,8 @@ def test_batch_analyses_a_folder_in_parallel_with_a_summary(
                                 "time", "(s)"]  # fmt: skip
     report_row = table[1].split()
     assert report_row[:3] == ["a_report.json", "100", "yes"]
-    assert float(report_row[3]) < 1e-12 and float(report_row[4]) < 1e-12
+    assert float(report_row[3]) < 1e-12
+    assert float(report_row[4]) < 1e-12
     assert table[2].split()[:3] == ["b_sampled.json", "40", "yes"]
     assert table[3].split()[:3] == ["c_broken.json", "-", "refused"]
     assert any(line.startswith("c_broken.json: malformed-json:") for line in table)
@@ -245,7 +254,8 @@ def test_batch_analyses_a_folder_in_parallel_with_a_summary(
     # Each answer is the one `analyze` writes (and so the HTTP answer).
     single = tmp_path / "single.json"
     code, _ = run(["analyze", str(folder / "b_sampled.json"), "-o", str(single)], capsys)
-    assert code == 0 and (out / "b_sampled.json").read_bytes() == single.read_bytes()
+    assert code == 0
+    assert (out / "b_sampled.json").read_bytes() == single.read_bytes()
 
 
 def test_batch_shows_a_progress_bar_on_a_terminal(tmp_path: Path) -> None:
@@ -268,8 +278,10 @@ def test_batch_shows_a_progress_bar_on_a_terminal(tmp_path: Path) -> None:
     os.close(fd)
     assert os.waitstatus_to_exitcode(status) == 0
     text = output.decode()
-    assert "100%|" in text and "1/1" in text
-    assert "helix.json" in text and "1 file, 0 refused" in text
+    assert "100%|" in text
+    assert "1/1" in text
+    assert "helix.json" in text
+    assert "1 file, 0 refused" in text
 
 
 def test_batch_of_the_examples_folder_is_all_consistent(capsys: pytest.CaptureFixture[str]) -> None:
@@ -296,4 +308,5 @@ def test_serve_stays_the_default_and_lists_the_subcommands(
             main(argv)
         assert finished.value.code == 0
         text = capsys.readouterr().out
-        assert "--port" in text and "analyze | figure | batch" in text
+        assert "--port" in text
+        assert "analyze | figure | batch" in text

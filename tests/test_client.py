@@ -90,12 +90,15 @@ def test_null_is_masked_with_nan_underneath(api: Client) -> None:
     analysis = api.analyze(**INFLECTION)
     middle = 2  # t = 0
     normal = analysis.mothership.frame.normal
-    assert normal.mask[middle].all() and not normal.mask[np.arange(5) != middle].any()
+    assert normal.mask[middle].all()
+    assert not normal.mask[np.arange(5) != middle].any()
     assert np.isnan(normal.data[middle]).all()
     torsion = analysis.mothership.torsion
-    assert np.ma.is_masked(torsion[middle]) and np.isnan(np.asarray(torsion)[middle])
+    assert np.ma.is_masked(torsion[middle])
+    assert np.isnan(np.asarray(torsion)[middle])
     rotation = analysis.frame_motion.rotation
-    assert rotation.mask[middle].all() and rotation.shape == (5, 3, 3)
+    assert rotation.mask[middle].all()
+    assert rotation.shape == (5, 3, 3)
     assert analysis.raw["mothership"]["torsion"][middle] is None
     assert {"reason": "zero_curvature", "body": "mothership", "samples": 1}.items() <= next(
         item for item in analysis.degenerate if item["reason"] == "zero_curvature"
@@ -108,7 +111,8 @@ def test_series_array_shapes_and_all_null() -> None:
     assert series_array([None], "mav.speed.direct").shape == (1,)
     assert series_array([None], "frame_motion.rotation").shape == (1, 3, 3)
     vectors = series_array([[1, 2, 3], None])
-    assert vectors.shape == (2, 3) and vectors.mask.tolist() == [[False] * 3, [True] * 3]
+    assert vectors.shape == (2, 3)
+    assert vectors.mask.tolist() == [[False] * 3, [True] * 3]
 
 
 def test_to_pandas_wide_is_the_csv_answer_and_tidy_has_one_row_per_value(api: Client) -> None:
@@ -122,7 +126,8 @@ def test_to_pandas_wide_is_the_csv_answer_and_tidy_has_one_row_per_value(api: Cl
     assert list(tidy.columns) == ["time", "series", "component", "value"]
     assert len(tidy) == 5 * (len(rows[0]) - 1)
     torsion = tidy[(tidy.series == "mothership.torsion")]
-    assert torsion.component.tolist() == [""] * 5 and np.isnan(torsion.value.iloc[2])
+    assert torsion.component.tolist() == [""] * 5
+    assert np.isnan(torsion.value.iloc[2])
     entry = tidy[(tidy.series == "frame_motion.rotation") & (tidy.component == "B.z")]
     np.testing.assert_array_equal(entry.value, wide["frame_motion.rotation.B.z"])
     relative = set(tidy[tidy.series == "mav_relative.position"].component)
@@ -134,13 +139,16 @@ def test_a_problem_is_one_exception_with_type_status_detail_and_errors(api: Clie
         api.analyze(mothership=["t*cos(t)", "sinn(t)", "t"], mav=["1", "0", "0"])
     problem = caught.value
     assert problem.type == "https://unsteady-frames.dev/problems/invalid-expression"
-    assert problem.slug == "invalid-expression" and problem.status == 422
-    assert "sinn" in problem.detail and problem.request_id
+    assert problem.slug == "invalid-expression"
+    assert problem.status == 422
+    assert "sinn" in problem.detail
+    assert problem.request_id
     assert problem.errors[0].field == "mothership.position[1]"
     assert problem.errors[0].column == 1
     with pytest.raises(ProblemError) as unknown:
         api.figure("nope", **INFLECTION)
-    assert unknown.value.status == 422 and unknown.value.errors[0].field.startswith("path")
+    assert unknown.value.status == 422
+    assert unknown.value.errors[0].field.startswith("path")
 
 
 def test_upload_gives_the_fit_and_its_warnings(api: Client) -> None:
@@ -231,7 +239,8 @@ def test_retries_are_bounded() -> None:
         with Client(url, retry=RetryPolicy(retries=2, backoff=0.01)) as api:
             with pytest.raises(ProblemError) as caught:
                 api.health()
-            assert caught.value.status == 503 and caught.value.headers["retry-after"] == "0"
+            assert caught.value.status == 503
+            assert caught.value.headers["retry-after"] == "0"
     assert len(front.seen) == 3
     # A wait longer than max_wait is not waited for.
     front = Refusing(refuse=1, retry_after="3600")
@@ -245,7 +254,8 @@ def test_retry_after_as_seconds_or_http_date() -> None:
     assert retry_after_seconds("7") == 7.0
     assert retry_after_seconds("Wed, 21 Oct 2015 07:28:10 GMT", now=1445412480.0) == 10.0
     assert retry_after_seconds("Wed, 21 Oct 2015 07:28:00 GMT", now=1445412490.0) == 0.0
-    assert retry_after_seconds("soon") is None and retry_after_seconds(None) is None
+    assert retry_after_seconds("soon") is None
+    assert retry_after_seconds(None) is None
 
 
 def test_async_client_runs_calls_concurrently(base_url: str, report: Any) -> None:
@@ -264,7 +274,8 @@ def test_async_client_runs_calls_concurrently(base_url: str, report: Any) -> Non
 
     analysis, upload, svg = asyncio.run(run())
     np.testing.assert_array_equal(analysis.mav.velocity.direct, report.mav.velocity.direct)
-    assert upload.fit is not None and b"<svg" in svg[:500]
+    assert upload.fit is not None
+    assert b"<svg" in svg[:500]
 
 
 def test_connection_errors_are_httpx_transport_errors() -> None:

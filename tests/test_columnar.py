@@ -306,7 +306,8 @@ def test_array_samples_errors_carry_the_entry_they_name() -> None:
     position[2, 1] = np.nan
     with pytest.raises(DataError) as bad_cell:
         validate_samples(np.arange(4.0), position)
-    assert bad_cell.value.entry == "position[2][1]" and bad_cell.value.line is None
+    assert bad_cell.value.entry == "position[2][1]"
+    assert bad_cell.value.line is None
     with pytest.raises(DataError) as bad_time:
         validate_samples(np.array([0.0, 1.0, 1.0, 2.0]), np.zeros((4, 3)))
     assert bad_time.value.entry == "t[2]"

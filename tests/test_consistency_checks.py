@@ -38,7 +38,8 @@ def test_fitted_bodies_pass_their_derivative_checks(kind, grid):
         assert body.method == METHOD[kind]
         assert all(c.samples == grid.size for c in body.orders)
     motion = report.derivatives
-    assert motion.mav_velocity.max_rel < 1e-7 and motion.mav_acceleration.max_rel < 1e-6
+    assert motion.mav_velocity.max_rel < 1e-7
+    assert motion.mav_acceleration.max_rel < 1e-6
 
 
 @pytest.mark.parametrize("kind", METHOD)

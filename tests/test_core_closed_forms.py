@@ -82,7 +82,9 @@ def test_report_example_consistency_report_is_clean(report_result):
     assert report.position.max_rel < 1e-15
     # Central differences of r at t +- h, t +- 2h, h ~ 1e-3: near 1e-10, within 1e-7.
     for check in (report.derivatives.mav_velocity, report.derivatives.mav_acceleration):
-        assert check.passed and check.max_rel < 1e-9 and check.tolerance < 3e-7
+        assert check.passed
+        assert check.max_rel < 1e-9
+        assert check.tolerance < 3e-7
     # sympy_reference trajectories have no complex evaluation: the real 5-point stencil.
     for body in (report.derivatives.mothership, report.derivatives.mav_relative):
         assert body.method == "central_difference"

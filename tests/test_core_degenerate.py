@@ -100,8 +100,10 @@ def test_planar_mothership_makes_the_euler_angles_singular():
     result = analyze(circle, SympyTrajectory(RBAR), np.linspace(0, 3, 31))
     assert _intervals(result, "mothership") == [("euler_singularity", 0.0, 3.0, 31)]
     fm = result.frame_motion
-    assert np.ma.count_masked(fm.euler_phi) == 31 and np.ma.count_masked(fm.euler_psi) == 31
-    assert np.allclose(fm.euler_theta, 0.0) and np.ma.count_masked(fm.euler_theta) == 0
+    assert np.ma.count_masked(fm.euler_phi) == 31
+    assert np.ma.count_masked(fm.euler_psi) == 31
+    assert np.allclose(fm.euler_theta, 0.0)
+    assert np.ma.count_masked(fm.euler_theta) == 0
     assert np.ma.count_masked(fm.angular_velocity_euler_gs) == 31 * 3
     assert result.consistency.angular_velocity.samples == 0
     assert any("Euler" in w for w in result.consistency.warnings)
@@ -156,7 +158,8 @@ def test_short_grids_keep_every_check(n):
     # The stencils are taken at t +- h from the trajectory, not from the grid.
     result = analyze(SympyTrajectory(HELIX), SympyTrajectory(RBAR), np.linspace(0.0, 2.0, n))
     report = result.consistency
-    assert report.consistent and report.degenerate == []
+    assert report.consistent
+    assert report.degenerate == []
     assert report.derivatives.mav_acceleration.samples == n
     assert report.derivatives.mothership.method == "central_difference"
     assert all(c.samples == n for c in report.derivatives.mothership.orders)
@@ -188,7 +191,8 @@ def test_exponential_spiral_is_judged_sample_by_sample(stop):
     assert report.consistent
     reasons = {(i.body, i.reason) for i in report.degenerate}
     assert reasons <= {("mothership", "euler_singularity")}
-    assert report.velocity.samples == 50 and report.position.samples == 50
+    assert report.velocity.samples == 50
+    assert report.position.samples == 50
     assert np.ma.count_masked(result.mothership.binormal) == 0
     _assert_no_nan(result)
     speed = result.mothership.speed
@@ -213,7 +217,8 @@ def test_degeneracy_is_invariant_to_units_on_a_spiral_and_an_inflection():
         assert [(i.body, i.reason, i.samples) for i in scaled.consistency.degenerate] == [
             (i.body, i.reason, i.samples) for i in base.consistency.degenerate
         ]
-        assert scaled.consistency.consistent and base.consistency.consistent
+        assert scaled.consistency.consistent
+        assert base.consistency.consistent
 
 
 def test_a_near_stop_is_judged_against_the_local_step():

@@ -88,7 +88,8 @@ def test_euler_angles_rebuild_g(result):
 
     rebuilt = r3(psi) @ r1(theta) @ r3(phi)
     assert np.abs(rebuilt - fm.rotation_g.data).max() < 1e-14
-    assert (theta >= 0).all() and (theta <= np.pi).all()
+    assert (theta >= 0).all()
+    assert (theta <= np.pi).all()
     # math.md section 7: the smallest sin(theta) on the report grid is 0.089, at t = 2 pi.
     assert np.sin(theta).min() == pytest.approx(0.089, abs=5e-4)
     assert np.argmin(np.sin(theta)) == 99
@@ -125,7 +126,9 @@ def test_chunked_analysis_equals_whole_grid_analysis(trajectories, result):
         strict=True,
     )
     for part, whole in derivatives:
-        assert part.samples == whole.samples and part.passed and whole.passed
+        assert part.samples == whole.samples
+        assert part.passed
+        assert whole.passed
 
 
 def _assert_same_comparison(part, whole):

@@ -71,7 +71,8 @@ def compose_service() -> dict[str, Any]:
 def seconds(duration: str) -> float:
     """Compose's ``15s`` / ``1m30s`` in seconds."""
     parts = re.fullmatch(r"(?:(\d+)m)?(?:(\d+)s)?", duration)
-    assert parts and any(parts.groups()), duration
+    assert parts, duration
+    assert any(parts.groups()), duration
     return 60 * int(parts[1] or 0) + int(parts[2] or 0)
 
 
@@ -150,4 +151,5 @@ def test_resources_match_the_memory_budget() -> None:
     assert "medium" not in tmp["emptyDir"], "spooled answers in /tmp would count as memory"
     security = manifests()["Deployment"]["spec"]["template"]["spec"]["securityContext"]
     user = re.search(r"^USER (\d+)", (ROOT / "Dockerfile").read_text(), re.MULTILINE)
-    assert user and security["runAsUser"] == int(user[1])
+    assert user
+    assert security["runAsUser"] == int(user[1])

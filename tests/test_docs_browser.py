@@ -115,7 +115,8 @@ def test_swagger_ui_lists_every_operation_and_executes_the_report_example(
     for block in page.query_selector_all(".opblock"):
         method = block.query_selector(".opblock-summary-method")
         path = block.query_selector(".opblock-summary-path")
-        assert method is not None and path is not None
+        assert method is not None
+        assert path is not None
         shown.add((method.inner_text().strip(), str(path.get_attribute("data-path"))))
     assert shown == operations(base_url)
 

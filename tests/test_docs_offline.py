@@ -18,9 +18,11 @@ def test_pages_load_only_local_assets(client: TestClient, page: str) -> None:
     assert response.status_code == 200
     html = response.text
     assert not EXTERNAL.search(html), html
-    assert "fonts.googleapis" not in html and "cdn." not in html
+    assert "fonts.googleapis" not in html
+    assert "cdn." not in html
     csp = response.headers["content-security-policy"]
-    assert "default-src 'self'" in csp and "https:" not in csp
+    assert "default-src 'self'" in csp
+    assert "https:" not in csp
     for asset in re.findall(rf"{ASSETS_URL}/[\w.-]+", html):
         served = client.get(asset)
         assert served.status_code == 200, asset

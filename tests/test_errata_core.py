@@ -93,7 +93,8 @@ def _assert_row_matches_reference(row: AblationRow) -> None:
 def test_published_row_matches_the_matlab_transcription_to_1e12() -> None:
     row = _row("published")
     assert row.errors_in == tuple(NAMES)
-    assert row.first_sample_moved and row.samples == REPORT_SAMPLES
+    assert row.first_sample_moved
+    assert row.samples == REPORT_SAMPLES
     _assert_row_matches_reference(row)
     # The figures themselves, pinned (report example, 100 samples): see docs/errata.md.
     assert row.velocity.approaches.max_rel == pytest.approx(0.8195, abs=1e-4)

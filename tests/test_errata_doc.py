@@ -12,7 +12,8 @@ SCRIPT = ROOT / "scripts" / "make_errata.py"
 
 def _script():  # type: ignore[no-untyped-def]
     spec = importlib.util.spec_from_file_location("make_errata", SCRIPT)
-    assert spec is not None and spec.loader is not None
+    assert spec is not None
+    assert spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     sys.modules["make_errata"] = module
     spec.loader.exec_module(module)

@@ -44,7 +44,8 @@ def test_report_example_answers_published_corrected_and_ten_rows(
 ) -> None:
     published = report["published"]
     assert len(report["time"]) == len(published["time"]) == REPORT_SAMPLES
-    assert report["time"][0] == 0.0 and published["time"][0] == 1e-4
+    assert report["time"][0] == 0.0
+    assert published["time"][0] == 1e-4
     assert published["first_sample_moved"] is True
     assert published["errors"] == ["transpose", "full_position", "euler_atan", "omega_components"]
     assert published["undefined"] == []
@@ -143,10 +144,8 @@ def test_bad_input_gets_the_problems_of_analyses(
     )
     assert field in [e["field"] for e in errors]
     same = client.post("/v1/analyses", json=body)
-    assert (
-        same.status_code == status
-        and same.json()["type"] == service_checks.PROBLEM_TYPE_BASE + slug
-    )
+    assert same.status_code == status
+    assert same.json()["type"] == service_checks.PROBLEM_TYPE_BASE + slug
 
 
 def test_malformed_json_and_wrong_media_type(client: TestClient) -> None:
@@ -191,7 +190,8 @@ def test_upload_read_as_published_adds_the_data_column_error(client: TestClient)
         fixed["velocity"]["approaches"]["max_rel"] != published["velocity"]["approaches"]["max_rel"]
     )
     # The data's own grid: 60 samples from 0, so the first one is moved.
-    assert data["published"]["time"][0] == 1e-4 and len(data["time"]) == 60
+    assert data["published"]["time"][0] == 1e-4
+    assert len(data["time"]) == 60
 
 
 def test_upload_read_right_has_the_four_formula_errors(client: TestClient) -> None:
@@ -215,7 +215,8 @@ def test_upload_bad_file_names_its_line(client: TestClient) -> None:
         files={"mav_file": ("bad.txt", b"0 1 2 3\n1 2 abc 4\n", "text/plain")},
     )
     errors = service_checks.problem(response, 422, "invalid-data")
-    assert errors[0]["field"] == "mav_file" and errors[0]["line"] == 2
+    assert errors[0]["field"] == "mav_file"
+    assert errors[0]["line"] == 2
 
 
 def test_errata_figure_is_a_png_of_the_asked_size(client: TestClient) -> None:
@@ -229,7 +230,8 @@ def test_errata_figure_is_a_png_of_the_asked_size(client: TestClient) -> None:
 
 def test_errata_figure_svg_and_upload(client: TestClient) -> None:
     svg = client.post("/v1/figures/errata", json=REPORT, params={"format": "svg"})
-    assert svg.status_code == 200 and svg.headers["content-type"].startswith("image/svg+xml")
+    assert svg.status_code == 200
+    assert svg.headers["content-type"].startswith("image/svg+xml")
     assert b"fixed: transpose" in svg.content
     upload = _upload(client, "/v1/figures/errata/upload", "published", format="svg")
     assert upload.status_code == 200, upload.text

@@ -253,7 +253,8 @@ def test_any_text_gives_an_expression_or_a_positioned_error(text: str) -> None:
     try:
         expression = parse_expression(text)
     except ExpressionError as error:
-        assert error.offset is not None and 0 <= error.offset <= len(text)
+        assert error.offset is not None
+        assert 0 <= error.offset <= len(text)
     else:
         assert expression.free_symbols <= {t}
 

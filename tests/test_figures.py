@@ -86,7 +86,8 @@ def png_size(data: bytes) -> tuple[int, int]:
     """Width and height from the IHDR chunk, after checking signature and CRC."""
     assert data[:8] == PNG_SIGNATURE
     length, kind = struct.unpack(">I4s", data[8:16])
-    assert kind == b"IHDR" and length == 13
+    assert kind == b"IHDR"
+    assert length == 13
     body = data[16 : 16 + length]
     (crc,) = struct.unpack(">I", data[16 + length : 20 + length])
     assert zlib.crc32(kind + body) == crc
@@ -107,7 +108,8 @@ def assert_svg(data: bytes, width: int, height: int) -> None:
     assert root.get("width") == f"{width}px"
     assert root.get("height") == f"{height}px"
     view_box = [float(v) for v in (root.get("viewBox") or "").split()]
-    assert len(view_box) == 4 and view_box[2] / view_box[3] == pytest.approx(width / height, 1e-3)
+    assert len(view_box) == 4
+    assert view_box[2] / view_box[3] == pytest.approx(width / height, 1e-3)
 
 
 # ----------------------------------------------------------------------------
@@ -364,7 +366,8 @@ def test_upload_variant_reports_bad_data_with_its_line(client: TestClient) -> No
     assert response.status_code == 422, response.text
     assert response.headers["content-type"] == PROBLEM
     errors = response.json()["errors"]
-    assert errors[0]["field"] == "mav_file" and errors[0]["line"] == 2, errors
+    assert errors[0]["field"] == "mav_file", errors
+    assert errors[0]["line"] == 2, errors
 
 
 def test_fit_figure_of_inline_samples_is_drawn(client: TestClient) -> None:

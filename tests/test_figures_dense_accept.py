@@ -30,7 +30,8 @@ def test_the_dense_grid_finds_the_speed_peak_the_report_grid_misses() -> None:
     dense = dense_analysis(request, result, settings)
     assert dense is not None
     assert dense.time.shape == (DENSE_SAMPLES,)
-    assert dense.time[0] == result.time[0] and dense.time[-1] == result.time[-1]
+    assert dense.time[0] == result.time[0]
+    assert dense.time[-1] == result.time[-1]
     sampled_peak = float(result.mav.intrinsic_direct.speed.max())
     dense_peak = float(dense.mav.intrinsic_direct.speed.max())
     # The true peak, from the core on 200 001 samples: 32.55 near t = 4.721.
@@ -71,7 +72,8 @@ def test_svg_marks_the_requested_samples_and_keeps_text_as_text(client: TestClie
     response = client.post(f"/v1/figures/kinematics?format=svg&{SMALL}", json=REPORT_EXAMPLE)
     assert response.status_code == 200
     svg = response.text
-    assert "<text" in svg and "requested samples" in svg
+    assert "<text" in svg
+    assert "requested samples" in svg
     assert re.search(r"<text[^>]*>[^<]*speed", svg)
     # 100 dots per panel, one <use> each, on 6 panels (plus the legend's).
     assert svg.count("<use ") >= 6 * 100

@@ -69,7 +69,8 @@ def polynomial_samples() -> Samples:
 def test_noiseless_polynomial_coefficients_are_recovered_in_raw_t() -> None:
     fit = fit_polynomial(polynomial_samples(), [3, 5, 0])
     for component, raw in zip(fit.report.components, RAW_COEFFICIENTS, strict=True):
-        assert component.domain is not None and component.window is not None
+        assert component.domain is not None
+        assert component.window is not None
         rebuilt = Polynomial(component.coefficients, component.domain, component.window)
         # Converting a well-conditioned scaled fit back to t on [0.5, 3] loses a few digits
         # at most (|coefficients| <= 4, t^5 <= 243): 1e-9 absolute is far from rounding.
@@ -114,7 +115,8 @@ def test_spline_can_be_rebuilt_from_its_report() -> None:
     fit = fit_spline(noisy_rbar(0))
     t = np.linspace(0.0, 2 * math.pi, 23)
     for c in fit.report.components:
-        assert c.knots is not None and c.n_knots == len(c.knots)
+        assert c.knots is not None
+        assert c.n_knots == len(c.knots)
         rebuilt = BSpline(np.array(c.knots), np.array(c.coefficients), c.degree)
         # Same knots, coefficients and evaluation routine: identical to rounding.
         np.testing.assert_allclose(rebuilt(t), fit.derivatives(t, 0)[0, :, c.component], atol=1e-14)
@@ -132,7 +134,8 @@ def polynomial_noise_sd(t: np.ndarray, fit: FittedTrajectory, j: int, k: int) ->
     at x_n is D_k[n] . c with D_k[n, i] = scl^k i!/(i-k)! x_n^(i-k).
     """
     c = fit.report.components[j]
-    assert c.domain is not None and c.window is not None
+    assert c.domain is not None
+    assert c.window is not None
     off, scl = Polynomial([0.0], c.domain, c.window).mapparms()
     x = off + scl * t
     d = c.degree
@@ -225,16 +228,19 @@ def test_report_degrees_4_7_2_are_reproduced() -> None:
     assert all(c.selection is None for c in components)
     # The report's poly2 for the binormal fitted its time column (math.md 8.5); fitted to the
     # real cos 2t, a parabola cannot follow two periods: R^2 is near 0 (0.08 measured).
-    assert components[2].r_squared is not None and components[2].r_squared < 0.2
+    assert components[2].r_squared is not None
+    assert components[2].r_squared < 0.2
     # Degrees 4 and 7 follow cos t and sin 2t to a few percent of their unit amplitude.
-    assert components[0].rms_residual < 0.05 and components[1].rms_residual < 0.1
+    assert components[0].rms_residual < 0.05
+    assert components[1].rms_residual < 0.1
 
 
 def test_aicc_scores_follow_the_documented_formula() -> None:
     samples = noisy_rbar(1)
     fit = fit_polynomial(samples)
     selection = fit.report.components[1].selection
-    assert selection is not None and selection.criterion == "AICc"
+    assert selection is not None
+    assert selection.criterion == "AICc"
     n = samples.n
     assert sorted(selection.scores) == list(range(13))  # 0 .. min(12, n - 4)
     for d in (0, 5, 12):
@@ -258,7 +264,8 @@ def test_aicc_scores_follow_the_documented_formula() -> None:
 def test_auto_candidates_stop_at_n_minus_4() -> None:
     samples = Samples(np.arange(7.0), np.column_stack([np.arange(7.0) ** 2] * 3))
     selection = fit_polynomial(samples).report.components[0].selection
-    assert selection is not None and sorted(selection.scores) == [0, 1, 2, 3]
+    assert selection is not None
+    assert sorted(selection.scores) == [0, 1, 2, 3]
 
 
 # ----------------------------------------------------------------------------
@@ -328,7 +335,8 @@ def test_bad_degrees_are_rejected(degree: object) -> None:
 def test_mixed_auto_and_fixed_degrees_are_accepted() -> None:
     fit = fit_polynomial(noisy_rbar(0), [4, "auto", 2])
     components = fit.report.components
-    assert components[0].selection is None and components[1].selection is not None
+    assert components[0].selection is None
+    assert components[1].selection is not None
     assert components[1].degree == components[1].selection.chosen
 
 
@@ -358,7 +366,8 @@ def test_report_is_json_ready() -> None:
     poly = fit_polynomial(polynomial_samples()).report.to_dict()["components"]
     # The constant component: R^2 is undefined (TSS = 0) and reported as null.
     assert poly[2]["r_squared"] is None
-    assert poly[0]["selection"]["chosen"] == 3 and "3" in poly[0]["selection"]["scores"]
+    assert poly[0]["selection"]["chosen"] == 3
+    assert "3" in poly[0]["selection"]["scores"]
 
 
 def test_cubic_mothership_fit_warns_about_the_angular_acceleration() -> None:
@@ -413,7 +422,8 @@ def load_generator() -> object:
     spec = importlib.util.spec_from_file_location(
         "make_mav_data", ROOT / "scripts" / "make_mav_data.py"
     )
-    assert spec is not None and spec.loader is not None
+    assert spec is not None
+    assert spec.loader is not None
     module = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(module)
     return module
@@ -427,9 +437,11 @@ def test_example_file_is_what_the_script_makes() -> None:
 
 def test_example_file_reads_and_fits() -> None:
     samples = read_columnar((ROOT / "examples" / "mav_data.txt").read_bytes())
-    assert samples.n == 60 and samples.header == ("t", "T", "N", "B")
+    assert samples.n == 60
+    assert samples.header == ("t", "T", "N", "B")
     # Times are written with 6 significant digits: 2 pi becomes 6.28319.
-    assert samples.t[0] == 0.0 and samples.t[-1] == pytest.approx(2 * math.pi, abs=5e-6)
+    assert samples.t[0] == 0.0
+    assert samples.t[-1] == pytest.approx(2 * math.pi, abs=5e-6)
     exact = rbar_exact(samples.t)[0]
     for fit in (fit_polynomial(samples), fit_spline(samples)):
         for c in fit.report.components:
@@ -472,7 +484,8 @@ def test_the_reports_quadratic_for_rbar_b_is_flagged_as_a_poor_fit() -> None:
         read_columnar((ROOT / "examples" / "mav_data.txt").read_bytes()), [4, 7, 2]
     ).report
     warnings = quality_warnings(report, "mav")
-    assert len(warnings) == 1 and warnings[0].startswith("mav component B: the polynomial of")
+    assert len(warnings) == 1
+    assert warnings[0].startswith("mav component B: the polynomial of")
     assert "R^2 = 0.0757" in warnings[0]
     assert (
         quality_warnings(

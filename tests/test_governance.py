@@ -59,8 +59,10 @@ def test_memory_estimate_grows_with_the_samples_and_spools_long_grids() -> None:
         analysis_cost(report_request(100), settings),
         analysis_cost(report_request(100_000), settings),
     )
-    assert not short.heavy and not short.spool
-    assert long.heavy and long.spool
+    assert not short.heavy
+    assert not short.spool
+    assert long.heavy
+    assert long.spool
     assert 50e6 < long.memory_bytes < settings.max_request_memory_mb * 1e6
 
 

@@ -197,7 +197,9 @@ def test_four_concurrent_max_size_requests_stay_under_a_gigabyte(
             thread.join()
     assert [status for status, *_ in answers] == [200] * 4, answers
     for _, size, head, tail in answers:
-        assert size > 150_000_000 and head.startswith(b'{"time":[') and tail.endswith(b"}")
+        assert size > 150_000_000
+        assert head.startswith(b'{"time":[')
+        assert tail.endswith(b"}")
     # Summed RSS counts the pages the forkserver shares with every worker once per
     # process (about 100 MB each); PSS counts them once.  bench/bench_load.py
     # records both (docs/benchmarks.md).

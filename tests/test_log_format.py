@@ -47,7 +47,8 @@ def test_json_lines_carry_the_request_id_access_log_included() -> None:
     assert access["trace-0"]["path"] == "/v1/analyses"
     assert access["trace-1"]["status"] == 422
     startup = [r for r in records if r["logger"] == "uvicorn.error"]
-    assert startup and all(r["request_id"] is None for r in startup)
+    assert startup
+    assert all(r["request_id"] is None for r in startup)
     assert not any("color_message" in r for r in records)
 
 
@@ -94,5 +95,6 @@ def test_the_traceback_line_of_a_crash_names_the_request() -> None:
     finally:
         logger.removeHandler(handler)
     assert response.status_code == 500
-    assert records and all(r.request_id == "crash-7" for r in records)  # type: ignore[attr-defined]
+    assert records
+    assert all(r.request_id == "crash-7" for r in records)
     assert any(r.exc_info is not None for r in records)

@@ -15,7 +15,8 @@ def test_the_notebook_is_committed_without_outputs_and_its_code_parses() -> None
     code = [cell for cell in notebook["cells"] if cell["cell_type"] == "code"]
     assert len(code) >= 5
     for cell in code:
-        assert cell["outputs"] == [] and cell["execution_count"] is None
+        assert cell["outputs"] == []
+        assert cell["execution_count"] is None
         ast.parse("".join(cell["source"]))
     text = "".join("".join(cell["source"]) for cell in code)
     for call in ("api.analyze(", "api.analyze_upload(", "mav_data.txt", "fitted.warnings"):

@@ -91,7 +91,8 @@ def test_console_script_serves_the_report_example_over_a_socket() -> None:
     assert response.headers["x-request-id"]
     assert "server" not in response.headers
     data = response.json()
-    assert csv.status_code == 200 and len(csv.text.splitlines()) == 1 + REPORT_SAMPLES
+    assert csv.status_code == 200
+    assert len(csv.text.splitlines()) == 1 + REPORT_SAMPLES
 
     times = np.linspace(0.0, REPORT_TIME_STOP, REPORT_SAMPLES)
     core = analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)

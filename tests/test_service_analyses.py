@@ -170,7 +170,8 @@ def test_undefined_values_are_null_and_never_nan(client: TestClient) -> None:
     }
     response = client.post("/v1/analyses", json=body)
     assert response.status_code == 200, response.text
-    assert b"NaN" not in response.content and b"Infinity" not in response.content
+    assert b"NaN" not in response.content
+    assert b"Infinity" not in response.content
     data = response.json()
     AnalysisResponse.model_validate(data)
     middle = 2  # t = 0

@@ -145,7 +145,8 @@ def test_fitted_mothership_agrees_with_the_expression_within_the_fit_error(
     components = fitted["fit"]["mothership"]["components"]
     e = max(c["max_residual"] for c in components)  # the fit's error at the samples (length)
     d = max(c["degree"] for c in components)
-    assert 0 < e < 1e-7 and d >= 15  # smooth noiseless data: a close, high-degree fit
+    assert 0 < e < 1e-7
+    assert d >= 15
     # r = R + Q rbar.  R's error is e; Q comes from the directions of R' and R''.  A
     # degree-d error polynomial bounded by e on an interval of length L has a
     # derivative at most M e, M = 2 d^2 / L (Markov's inequality), and |rbar| <= sqrt 2,
@@ -316,7 +317,8 @@ def test_bad_samples_are_rejected_naming_the_entry(
     [error] = problem(response, 422, "invalid-data")
     assert error["field"] == field
     assert fragment in error["message"]
-    assert "line" not in error and "column" not in error  # JSON entries have no lines
+    assert "line" not in error
+    assert "column" not in error
 
 
 @pytest.mark.parametrize("token", ["NaN", "Infinity", "-Infinity"])

@@ -21,7 +21,8 @@ def problem(response: httpx.Response, status: int, slug: str | None) -> dict[str
     Problem.model_validate(body)
     assert body["status"] == status
     assert body["type"] == ("about:blank" if slug is None else PROBLEM_TYPE_BASE + slug)
-    assert body["title"] and body["detail"]
+    assert body["title"]
+    assert body["detail"]
     assert body["request_id"] == response.headers["x-request-id"]
     return body
 
@@ -194,7 +195,8 @@ def test_unexpected_exception_is_a_500_problem_hiding_internals(
     with caplog.at_level("ERROR", logger="unsteady_frames"):
         response = client.post("/v1/analyses", json=REPORT_EXAMPLE)
     error = problem(response, 500, None)
-    assert "secret" not in response.text and "RuntimeError" not in response.text
+    assert "secret" not in response.text
+    assert "RuntimeError" not in response.text
     assert error["request_id"] in error["detail"]
     assert error["errors"] == []
     [record] = [r for r in caplog.records if r.name == "unsteady_frames"]

@@ -40,7 +40,8 @@ def body(include: list[str] | None = None, **fit: Any) -> dict[str, Any]:
 
 def test_uncertainty_is_off_by_default(client: TestClient) -> None:
     data = ok(client.post("/v1/analyses", json=body()))
-    assert "uncertainty" not in data and "fit" in data
+    assert "uncertainty" not in data
+    assert "fit" in data
 
 
 def test_uncertainty_mirrors_the_groups_returned(client: TestClient) -> None:
@@ -116,4 +117,5 @@ def test_uncertainty_on_a_large_grid_is_refused_before_any_work(client: TestClie
     request = body(["uncertainty"])
     request["time"] = {"start": 0.0, "stop": 6.0, "samples": 20_000}
     errors = problem(client.post("/v1/analyses", json=request), 422, "validation-error")
-    assert errors[0]["field"] == "include" and "10000 samples" in errors[0]["message"]
+    assert errors[0]["field"] == "include"
+    assert "10000 samples" in errors[0]["message"]

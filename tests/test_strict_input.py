@@ -60,7 +60,8 @@ def test_unparsable_body_is_malformed_json(client: TestClient, path: str, case: 
     [error] = problem(client.post(path, content=content, headers=JSON), 400, "malformed-json")
     assert error["field"] == "body"
     assert fragment in error["message"]
-    assert error["line"] == 1 and error["column"] >= 1
+    assert error["line"] == 1
+    assert error["column"] >= 1
 
 
 def test_deep_nesting_names_the_level_where_it_stops(client: TestClient) -> None:
@@ -242,7 +243,8 @@ def test_data_files_accept_ascii_digits_only(text: str, line: int, column: int, 
     with pytest.raises(DataError) as raised:
         read_columnar(text.encode())
     assert (raised.value.line, raised.value.column) == (line, column)
-    assert "ASCII digits" in raised.value.message and digit in raised.value.message
+    assert "ASCII digits" in raised.value.message
+    assert digit in raised.value.message
 
 
 def test_uploaded_file_with_fullwidth_digits_names_line_and_column(client: TestClient) -> None:

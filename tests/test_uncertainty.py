@@ -182,7 +182,8 @@ def test_propagation_matches_brute_force(method: str) -> None:
         band = _get(bands, path)
         ratio = empirical / band
         assert 0.9 < float(np.median(ratio)) < 1.1, path
-        assert np.percentile(ratio, 2) > 0.75 and np.percentile(ratio, 98) < 1.25, path
+        assert np.percentile(ratio, 2) > 0.75, path
+        assert np.percentile(ratio, 98) < 1.25, path
 
 
 def test_a_fitted_mothership_gives_bands_for_the_frame_and_rotation() -> None:
@@ -340,7 +341,8 @@ def test_automatic_spline_of_hard_data_is_bounded() -> None:
     for component in fitted.report.components[:2]:
         assert component.n_knots is not None
         assert component.n_knots <= MAX_SPLINE_INTERVALS + 2 * 5 + 1
-        assert component.penalty is not None and component.effective_parameters is not None
+        assert component.penalty is not None
+        assert component.effective_parameters is not None
     assert elapsed < 5.0
 
 

@@ -116,7 +116,8 @@ def test_example_with_the_reports_degrees(client: TestClient, mav_data: bytes) -
     samples = read_columnar(mav_data)
     assert [c["degree"] for c in components] == [4, 7, 2]
     for j, component in enumerate(components):
-        assert component["method"] == "polynomial" and component["selection"] is None
+        assert component["method"] == "polynomial"
+        assert component["selection"] is None
         rms = _residual_rms(samples.t, samples.position[:, j], component["degree"])
         assert component["rms_residual"] == pytest.approx(rms, rel=1e-12)
         assert 0 <= component["r_squared"] <= 1
@@ -236,7 +237,8 @@ def test_file_without_usable_rows_is_named(
 ) -> None:
     response = upload(client, {"mothership": MOTHERSHIP}, mav_file=content)
     [error] = problem(response, 422, "invalid-data")
-    assert error["field"] == "mav_file" and "line" not in error
+    assert error["field"] == "mav_file"
+    assert "line" not in error
     assert fragment in error["message"]
 
 
