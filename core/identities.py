@@ -174,7 +174,7 @@ def rotation_313(phi: FloatArray, theta: FloatArray, psi: FloatArray) -> FloatAr
     cf, sf = np.cos(phi), np.sin(phi)
     ct, st = np.cos(theta), np.sin(theta)
     cp, sp = np.cos(psi), np.sin(psi)
-    g = np.empty(phi.shape + (3, 3))
+    g = np.empty((*phi.shape, 3, 3))
     g[:, 0, 0] = cp * cf - sp * ct * sf
     g[:, 0, 1] = cp * sf + sp * ct * cf
     g[:, 0, 2] = sp * st

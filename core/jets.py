@@ -49,7 +49,7 @@ def _convolve(
 ) -> FloatArray:
     """Cauchy product ``c_k = sum_(i+j=k) product(a_i, b_j)`` of two jets."""
     first = product(a[0], b[0])
-    out = np.empty((a.shape[0],) + first.shape)
+    out = np.empty((a.shape[0], *first.shape))
     out[0] = first
     for k in range(1, a.shape[0]):
         out[k] = product(a[0], b[k])

@@ -125,7 +125,7 @@ def matlab_series(
         return [mp.atan2(g31, -g32), mp.atan2(mp.sqrt(g31**2 + g32**2), g33), mp.atan2(g13, g23)]
 
     def w(s: mp.mpf) -> Vec:
-        phi, theta, psi = angles(s)
+        _, theta, psi = angles(s)
         phid, thetad, psid = _rate(angles, s, RATE_STEP)
         wbf = [
             phid * mp.sin(theta) * mp.sin(psi) + thetad * mp.cos(psi),

@@ -12,6 +12,7 @@ from hypothesis import strategies as st
 from sympy_reference import SympyTrajectory, T
 
 from core.analysis import analyze
+from core.errors import NoUsableSampleError
 
 coefficient = st.floats(-3.0, 3.0, allow_nan=False, allow_infinity=False)
 frequency = st.floats(0.2, 3.0, allow_nan=False, allow_infinity=False)
@@ -44,8 +45,7 @@ def test_transport_and_direct_agree_wherever_the_frame_is_defined(mothership, rb
     t = np.linspace(-2.0, 2.0, 41)
     try:
         result = analyze(SympyTrajectory(mothership), SympyTrajectory(rbar), t)
-    except Exception as error:  # only "no usable sample" is an acceptable refusal
-        assert type(error).__name__ == "NoUsableSampleError"
+    except NoUsableSampleError:  # the only acceptable refusal; any other error fails
         return
     report = result.consistency
     usable = ~np.ma.getmaskarray(result.mav.velocity_direct_gs)[:, 0]

@@ -126,7 +126,7 @@ def test_include_applies_to_the_corrected_block(client: TestClient) -> None:
             422,
             "validation-error",
             "time.samples",
-        ),  # fmt: skip
+        ),
         ({**REPORT, "colour": "red"}, 422, "validation-error", "colour"),
         (
             {"mothership": {"position": ["t", "2*t", "0"]}, "mav": {"position": ["1", "0", "0"]}},

@@ -253,10 +253,12 @@ def test_any_text_gives_an_expression_or_a_positioned_error(text: str) -> None:
     try:
         expression = parse_expression(text)
     except ExpressionError as error:
-        assert error.offset is not None
-        assert 0 <= error.offset <= len(text)
+        offset = error.offset
     else:
         assert expression.free_symbols <= {t}
+        return
+    assert offset is not None
+    assert 0 <= offset <= len(text)
 
 
 @pytest.mark.parametrize(

@@ -315,7 +315,7 @@ def test_derivatives_reject_a_negative_order() -> None:
 def test_too_few_points_for_the_degree_are_rejected() -> None:
     samples = Samples(np.arange(5.0), np.zeros((5, 3)))
     with pytest.raises(
-        DataError, match="^component 2 needs at least 8 points for degree 7, got 5$"
+        DataError, match=r"^component 2 needs at least 8 points for degree 7, got 5$"
     ):
         fit_polynomial(samples, [4, 7, 2])
 

@@ -22,7 +22,7 @@ from service import refusals
 from service.app import create_app
 from service.compute import analysis_bytes, write_analysis
 from service.cost import MAX_FIT_WORK, analysis_cost, fit_work
-from service.problems import PROBLEM_TYPE_BASE, ProblemKind
+from service.problems import PROBLEM_TYPE_BASE, ApiProblem, ProblemKind
 from service.schemas import REPORT_EXAMPLE, AnalysisRequest, FitOptions
 from service.settings import Settings
 
@@ -90,11 +90,11 @@ def test_fit_work_counts_the_candidates_and_refuses_beyond_the_bound() -> None:
     # As many rows as the bound needs, without building them.
     big = request.mav.samples.model_copy(update={"t": range(rows)})  # type: ignore[union-attr]
     request = request.model_copy(update={"mav": request.mav.model_copy(update={"samples": big})})
-    with pytest.raises(Exception) as info:
+    with pytest.raises(ApiProblem) as info:
         analysis_cost(request, settings)
     problem = info.value
-    assert problem.kind.slug == "computation-too-large"  # type: ignore[attr-defined]
-    assert problem.errors[0].field == "mav.fit"  # type: ignore[attr-defined]
+    assert problem.kind.slug == "computation-too-large"
+    assert problem.errors[0].field == "mav.fit"
 
 
 def test_a_derivative_blow_up_is_computation_too_large_naming_the_component(

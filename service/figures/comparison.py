@@ -4,7 +4,7 @@ Top row: the MAV's speed, a_T and a_N seen from the ground station, from the
 transport theorem (solid) and from direct differentiation (dashed, drawn on
 top).  Bottom row: the velocity and acceleration components in GS
 components from both approaches, and the size of their difference,
-|v_transport − v_direct| and |a_transport − a_direct|, on a log axis.
+|v_transport - v_direct| and |a_transport - a_direct|, on a log axis.
 
 Exact zeros cannot be drawn on a log axis.  They are drawn as triangles on
 a dotted "exact zero" line at a floor below every nonzero difference (a
@@ -37,7 +37,7 @@ def _norms(vectors: Masked) -> Masked:
 
 
 def difference_norms(first: Masked, second: Masked) -> tuple[Masked, float]:
-    """``|first − second|`` per sample, and the largest ``|second|``.
+    """``|first - second|`` per sample, and the largest ``|second|``.
 
     Parameters
     ----------
@@ -159,15 +159,15 @@ def _difference_panel(ax: Axes, result: AnalysisResult) -> None:
     style.time_axes(
         ax,
         result.time,
-        ylabel="|transport − direct|",
+        ylabel=f"|transport {style.MINUS} direct|",
         title="Difference of the two approaches",
     )
     style.log_axis(ax)
     ax.axhline(floor, color="0.5", linestyle=":", linewidth=1.0)
     handles = []
     for values, colour, label in (
-        (dv, "tab:blue", f"|v_transport − v_direct| [{style.VELOCITY}]"),
-        (da, "tab:orange", f"|a_transport − a_direct| [{style.ACCELERATION}]"),
+        (dv, "tab:blue", f"|v_transport {style.MINUS} v_direct| [{style.VELOCITY}]"),
+        (da, "tab:orange", f"|a_transport {style.MINUS} a_direct| [{style.ACCELERATION}]"),
     ):
         zero = np.ma.filled(values == 0, False)
         (line,) = ax.plot(

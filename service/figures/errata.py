@@ -93,7 +93,9 @@ def _ablation_bars(ax: Axes, rows: list[AblationRow]) -> None:
     ax.set_ylim(FLOOR / 3, highest * 1e5)  # room above the bars for the legend
     ax.set_xticks(centres)
     ax.set_xticklabels([row.label for row in rows], rotation=20, ha="right")
-    ax.set_ylabel("max |x − y| / max |truth|", fontsize=style.font_size("axes.labelsize"))
+    ax.set_ylabel(
+        f"max |x {style.MINUS} y| / max |truth|", fontsize=style.font_size("axes.labelsize")
+    )
     handles, _ = ax.get_legend_handles_labels()
     handles.append(style.line_handle("1 = as large as the truth", color="0.3", linestyle=":"))
     style.legend(ax, handles, loc="upper center", ncols=5)

@@ -3,7 +3,7 @@
 For each fitted body, two rows of three panels, one column per component:
 the samples as points with the fitted function drawn densely over the data's
 time range (never beyond it: a fit is not evaluated outside its data), and
-below them the residuals y − fit(t) with the rms band.  The fitted
+below them the residuals y - fit(t) with the rms band.  The fitted
 function carries its 2-sigma band (the fit's own noise, linear), drawn
 again about zero in the residual panels, where it is visible.  The panel titles
 carry the fit's method, degree and R².
@@ -134,7 +134,7 @@ def _draw_body(axes: np.ndarray, fit: FitInput, *, last: bool) -> None:
         style.time_axes(
             bottom,
             t,
-            ylabel=style.axis_label(f"{symbol} − fit", style.LENGTH),
+            ylabel=style.axis_label(f"{symbol} {style.MINUS} fit", style.LENGTH),
             title=f"residuals: rms {report.rms_residual:.3g} (band ± rms)",
             xlabel=last,
         )
@@ -165,10 +165,12 @@ def draw(fig: Figure, fit: FitInput | FittedTrajectory | Sequence[FitInput]) -> 
         handles=[
             style.line_handle(data_label, linestyle="none", **DATA_STYLE),
             style.line_handle("fitted function (one colour per component)", color="0.4", lw=1.8),
-            style.line_handle("residual y − fit", color="0.4", marker="o", markersize=3, lw=0.8),
+            style.line_handle(
+                f"residual y {style.MINUS} fit", color="0.4", marker="o", markersize=3, lw=0.8
+            ),
             style.line_handle("± rms of the residuals", color="0.4", alpha=0.25, lw=8),
             style.line_handle(
-                f"fit ± {style.BAND_SIGMAS:g}σ (noise, linear; about 0 below)",
+                f"fit ± {style.BAND_SIGMAS:g}{style.SIGMA} (noise, linear; about 0 below)",
                 color="0.2",
                 alpha=0.3,
                 lw=8,

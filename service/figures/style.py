@@ -55,6 +55,11 @@ TRANSPORT_STYLE: dict[str, Any] = {"color": "tab:red", "linestyle": "-", "linewi
 DIRECT_STYLE: dict[str, Any] = {"color": "black", "linestyle": "--", "linewidth": 1.4}
 """Transport theorem solid, direct differentiation dashed on top of it."""
 
+MINUS = "\u2212"
+"""The minus sign of labels: U+2212, as matplotlib draws its own tick labels, not the hyphen."""
+SIGMA = "\u03c3"
+"""Greek small sigma (U+03C3), the standard deviation in labels."""
+
 LENGTH = "length"
 VELOCITY = "length/time"
 ACCELERATION = "length/time²"
@@ -218,7 +223,7 @@ def _decade_label(value: float, _position: float) -> str:
     exponent = np.log10(value)
     if abs(exponent - round(exponent)) > 1e-9:
         return ""
-    return "10" + str(int(round(exponent))).translate(_SUPERSCRIPT)
+    return "10" + str(round(exponent)).translate(_SUPERSCRIPT)
 
 
 def log_axis(ax: Axes) -> None:
@@ -365,5 +370,5 @@ def band(ax: Axes, time: np.ndarray, values: Any, sigma: Any, colour: str) -> bo
 def band_handle() -> Line2D:
     """Legend entry of the bands."""
     return line_handle(
-        f"± {BAND_SIGMAS:g}σ band (data noise, linear)", color="0.4", alpha=0.3, lw=8
+        f"± {BAND_SIGMAS:g}{SIGMA} band (data noise, linear)", color="0.4", alpha=0.3, lw=8
     )

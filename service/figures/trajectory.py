@@ -71,7 +71,9 @@ def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = N
         [
             style.line_handle("mothership R(t)", color=style.MOTHERSHIP_COLOUR, linewidth=2.2),
             style.line_handle("MAV r(t) = R + Q rbar", color=style.MAV_COLOUR, linewidth=1.6),
-            style.line_handle("rho = r − R at sample times", color="0.5", linewidth=0.9),
+            style.line_handle(
+                f"rho = r {style.MINUS} R at sample times", color="0.5", linewidth=0.9
+            ),
             style.line_handle(
                 "start (t = t₀)", color="0.3", marker="o", linestyle="none", markersize=5
             ),
