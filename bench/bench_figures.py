@@ -1,6 +1,8 @@
-"""Cost of drawing expressions on the dense grid: each figure of the report's example
-with the curves on 2000 times and the 100 samples marked, against the same figure on
-the 100 samples only, in process (TestClient), best of ``--repeat``.
+"""Cost of drawing expressions on the dense grid.
+
+Each figure of the report's example with the curves on 2000 times and the 100 samples
+marked, against the same figure on the 100 samples only, in process (TestClient), best
+of ``--repeat``.
 
     python bench/bench_figures.py [--repeat 5]
 """

@@ -37,7 +37,7 @@ STARTUP_TIMEOUT = 60.0
 
 
 def serve(port: int) -> None:
-    """The server process: the service's app plus ``/hello``, as the console script runs it."""
+    """Run the server process: the service's app plus ``/hello``, as the console script runs it."""
     sys.path.insert(0, str(ROOT))
     import uvicorn
 
@@ -100,7 +100,7 @@ class Measurement:
 
 
 async def measure(base: str, endpoint: Endpoint, clients: int, requests: int) -> Measurement:
-    """``requests`` requests from ``clients`` concurrent keep-alive connections.
+    """Time ``requests`` requests from ``clients`` concurrent keep-alive connections.
 
     Each simulated client has its own ``httpx.AsyncClient`` with one
     connection: one shared pool of many connections costs the client more CPU

@@ -62,7 +62,7 @@ def tree(pid: int) -> list[psutil.Process]:
 
 
 def tree_memory(pid: int) -> tuple[int, int]:
-    """(summed RSS, summed PSS) of the process tree, in bytes."""
+    """Return (summed RSS, summed PSS) of the process tree, in bytes."""
     rss = pss = 0
     for process in tree(pid):
         try:

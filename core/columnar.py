@@ -1,4 +1,4 @@
-"""Reading columnar trajectory data (math.md section 9, the report's section VII).
+r"""Reading columnar trajectory data (math.md section 9, the report's section VII).
 
 The text format
 ---------------
@@ -12,7 +12,7 @@ the mothership the GS x, y, z).  The rules, in the order they are applied:
   feed and vertical tab.
 - **Encoding**: UTF-8, with or without a byte-order mark.  A byte that is not
   UTF-8 (a Latin-1 ``é``, say) is reported with its line and byte offset.
-- **Lines** end with ``\\n``, ``\\r\\n`` or ``\\r``.  Lines are numbered from 1
+- **Lines** end with ``\n``, ``\r\n`` or ``\r``.  Lines are numbered from 1
   and every line counts, blank and comment lines too, so the numbers in the
   errors are the ones an editor shows.
 - **Comments** start with ``#`` and run to the end of the line, whether the
@@ -291,12 +291,12 @@ def _split(content: str, separator: str | None) -> list[str]:
 
 
 def _looks_numeric(cell: str) -> bool:
-    """True for a cell that is a number, finite or not (used by the header rule)."""
+    """Return True for a cell that is a number, finite or not (used by the header rule)."""
     return bool(_ANY_DIGITS_NUMBER.fullmatch(cell) or _NON_FINITE.fullmatch(cell))
 
 
 def _parse_row(content: str, separator: str | None, line: int, first_line: int) -> list[float]:
-    """The four numbers of a data row, or a DataError at the first bad cell.
+    """Parse the four numbers of a data row, or raise a DataError at the first bad cell.
 
     ``first_line`` is the line of the file's first data row, which fixed the
     separator; the column-count message names it.
@@ -344,7 +344,7 @@ def _parse_cell(cell: str, line: int, column: int) -> float:
 
 
 def _quote(cell: str, limit: int = 24) -> str:
-    """A cell for a message: quoted, escaped, shortened."""
+    """Format a cell for a message: quoted, escaped, shortened."""
     shown = cell if len(cell) <= limit else cell[: limit - 3] + "..."
     return repr(shown)
 

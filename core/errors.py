@@ -37,7 +37,7 @@ class ExpressionError(UnsteadyFramesError, ValueError):
         super().__init__(f"{message}{where}")
 
     def with_component(self, component: int) -> ExpressionError:
-        """The same error, tagged with the component index it belongs to."""
+        """Return the same error, tagged with the component index it belongs to."""
         return type(self)(self.message, component=component, offset=self.offset)
 
 

@@ -37,12 +37,12 @@ ALL = slice(None)
 
 
 def _data(x: np.ma.MaskedArray, every: slice) -> FloatArray:
-    """The samples ``every`` of a returned series, as plain floats (a view)."""
+    """Return the samples ``every`` of a returned series, as plain floats (a view)."""
     return np.ma.getdata(x)[every]
 
 
 def _defined(x: np.ma.MaskedArray, every: slice) -> np.ndarray:
-    """Samples ``every`` (axis 0) where no component of ``x`` is masked."""
+    """Mark the samples ``every`` (axis 0) where no component of ``x`` is masked."""
     mask = np.ma.getmask(x)
     if mask is np.ma.nomask:
         return np.ones(np.ma.getdata(x)[every].shape[0], dtype=bool)
@@ -155,7 +155,7 @@ def relative_position(
     frame: FrameMotion,
     every: slice = ALL,
 ) -> ComparisonAccumulator:
-    """Returned rho against G^T rbar (returned G and rbar)."""
+    """Compare the returned rho against G^T rbar (returned G and rbar)."""
     g = _data(frame.rotation_g, every)
     rbar = _data(mav_relative.position, every)
     rho = g[:, 0, :] * rbar[:, 0:1] + g[:, 1, :] * rbar[:, 1:2] + g[:, 2, :] * rbar[:, 2:3]

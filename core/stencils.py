@@ -127,7 +127,7 @@ def with_fallback(scale: FloatArray, dt: FloatArray) -> FloatArray:
 
 
 def _power_of_two(h: FloatArray) -> FloatArray:
-    """The largest power of 2 not above h: t + j h is then exact for most t."""
+    """Return the largest power of 2 not above h: t + j h is then exact for most t."""
     return np.exp2(np.floor(np.log2(h)))
 
 
@@ -172,7 +172,7 @@ def _polynomial_evaluator(trajectory: Trajectory) -> ComplexEvaluator | None:
 
 
 def complex_evaluator(trajectory: Trajectory) -> ComplexEvaluator | None:
-    """A function evaluating X .. X^(K) at complex times, or None where X is not analytic.
+    """Return a function evaluating X .. X^(K) at complex times, or None where X is not analytic.
 
     Expressions (:class:`core.expression_trajectory.ExpressionTrajectory`) free
     of non-analytic functions, and polynomial fits, qualify; splines and other
@@ -182,7 +182,7 @@ def complex_evaluator(trajectory: Trajectory) -> ComplexEvaluator | None:
 
 
 def spline_knots(trajectory: Trajectory) -> FloatArray | None:
-    """The distinct knots of a spline fit, sorted; None for anything else."""
+    """Return the distinct knots of a spline fit, sorted; None for anything else."""
     chains = getattr(trajectory, "_derivatives", None)
     if chains is None or not all(hasattr(chain[0], "spline") for chain in chains):
         return None
@@ -201,7 +201,7 @@ def _finite_rows(values: np.ndarray) -> np.ndarray:
 def derivative_reference(
     trajectory: Trajectory, t: FloatArray, consumed: FloatArray, dt: FloatArray
 ) -> Reference:
-    """References for X' .. X^(K) of ``trajectory`` at the times ``t``.
+    """Compute references for X' .. X^(K) of ``trajectory`` at the times ``t``.
 
     Parameters
     ----------

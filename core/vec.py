@@ -47,7 +47,7 @@ def max_abs(a: FloatArray) -> FloatArray:
 
 
 def scaled(a: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """``(a / m, m)`` with ``m`` the row-wise largest |component| (1 where a row is 0).
+    """Return ``(a / m, m)`` with ``m`` the row-wise largest |component| (1 where a row is 0).
 
     The scaled rows have components in [-1, 1] and a norm in [1, sqrt(3)]
     (or 0), so their products and squares stay inside the float range.

@@ -64,7 +64,7 @@ def largest_relative_gap(first: list[Any], second: list[Any]) -> float:
 
 
 def check_report(base: str) -> list[str]:
-    """The report's example, POSTed as a user would; failures as sentences."""
+    """POST the report's example as a user would; return the failures as sentences."""
     status, _, example = fetch(f"{base}/v1/examples/report")
     if status != 200:
         return [f"GET /v1/examples/report: {status}"]
@@ -101,8 +101,9 @@ class _References(HTMLParser):
 
 
 def check_docs(base: str) -> list[str]:
-    """/docs answers a Swagger UI page that loads every asset from the server itself
-    (offline), and each of them answers 200.
+    """Check that /docs answers a Swagger UI page whose assets all come from the server.
+
+    Every asset is loaded from the server itself (offline), and each answers 200.
     """
     status, content_type, raw = fetch(f"{base}/docs")
     page = raw.decode("utf-8", "replace")

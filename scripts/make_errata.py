@@ -41,7 +41,7 @@ COLUMNS = (
 
 
 def answers(figure: bool = False) -> tuple[dict[str, Any], dict[str, Any], bytes | None]:
-    """The endpoint's answers: the report's example, the report's data file as published.
+    """Ask the endpoint: the report's example, the report's data file as published.
 
     With ``figure``, also the PNG of ``POST /v1/figures/errata`` for the report's example.
     """
@@ -172,7 +172,7 @@ def _pointwise(answer: dict[str, Any]) -> dict[str, float]:
 
 
 def render(report: dict[str, Any], upload: dict[str, Any]) -> str:
-    """The page's Markdown from the two answers."""
+    """Write the page's Markdown from the two answers."""
     errors = {e["name"]: e for e in upload["ablation"]["errors"]}
     low, t_low, high, t_high = _ratio(report)
     signs = _omega_signs(report)

@@ -24,7 +24,7 @@ DEFAULT_OUTPUT = Path(__file__).resolve().parent.parent / "examples" / "mav_data
 
 
 def mav_samples() -> tuple[np.ndarray, np.ndarray]:
-    """Times, shape (60,), and noisy rbar, shape (60, 3), T N B components."""
+    """Return times, shape (60,), and noisy rbar, shape (60, 3), T N B components."""
     t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, SAMPLES)
     rbar = np.column_stack([np.cos(t), np.sin(2 * t), np.cos(2 * t)])
     noise = np.random.default_rng(SEED).normal(0.0, NOISE_SIGMA, size=rbar.shape)
@@ -32,7 +32,7 @@ def mav_samples() -> tuple[np.ndarray, np.ndarray]:
 
 
 def render(t: np.ndarray, rbar: np.ndarray) -> str:
-    """The file's text: a comment block, a header row and one row per sample."""
+    """Return the file's text: a comment block, a header row and one row per sample."""
     comment = [
         "# MAV position relative to the mothership, along its Frenet frame (T, N, B).",
         f"# rbar(t) = ({', '.join(REPORT_MAV)}) sampled at {SAMPLES} equally spaced",

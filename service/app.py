@@ -47,7 +47,7 @@ with a consistency report. Start with `GET /v1/examples/report` and POST it to
 
 
 def operation_id(route: APIRoute) -> str:
-    """The id of a route that names none: its function's name in camelCase.
+    """Name a route that names none: its function's name in camelCase.
 
     Every route of the service gives its own (``operation_id="createAnalysis"``,
     verb then resource), which generated clients use as method names; this
@@ -75,7 +75,7 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
-    """The service, configured by ``settings`` (default: from the environment)."""
+    """Build the service, configured by ``settings`` (default: from the environment)."""
     settings = settings or get_settings()
     app = UnsteadyFramesApp(
         title="Unsteady Frames",

@@ -35,13 +35,14 @@ the grid); the requested samples are marked on the curves."""
 
 
 def analysis_bytes(request: AnalysisRequest, settings: Settings, media_type: str) -> bytes:
-    """The body of ``POST /v1/analyses``: JSON, CSV or Arrow, as ``media_type`` says."""
+    """Encode the body of ``POST /v1/analyses``: JSON, CSV or Arrow, as ``media_type`` says."""
     return encode_analysis(run_analysis(request, settings), request, media_type)
 
 
 def encode_analysis(result: RunResult, request: AnalysisRequest, media_type: str) -> bytes:
-    """:func:`analysis_bytes` of a result already computed (``unsteady-frames batch``
-    reads the consistency report from the result as well).
+    """Encode a result already computed as :func:`analysis_bytes` does.
+
+    ``unsteady-frames batch`` reads the consistency report from the result as well.
     """
     if media_type == ARROW_MEDIA_TYPE:
         from service.arrow_output import analysis_arrow  # pyarrow: loaded where it is used
@@ -55,8 +56,9 @@ def encode_analysis(result: RunResult, request: AnalysisRequest, media_type: str
 def write_analysis(
     request: AnalysisRequest, settings: Settings, media_type: str, out: BinaryIO
 ) -> None:
-    """The same body as :func:`analysis_bytes`, written to ``out`` one series (or row block)
-    at a time: memory for the result, not for the whole text of a long grid.
+    """Write the body of :func:`analysis_bytes` to ``out``, one series (or row block) at a time.
+
+    Memory for the result, not for the whole text of a long grid.
     """
     result = run_analysis(request, settings)
     if media_type == ARROW_MEDIA_TYPE:
@@ -93,7 +95,7 @@ def needs_data_problem(name: str) -> ApiProblem:
 def figure_image(
     name: str, request: AnalysisRequest, settings: Settings, fmt: str, width: int, height: int
 ) -> bytes:
-    """The figure ``name`` of the analysis of ``request``, encoded as ``fmt`` (png or svg)."""
+    """Draw the figure ``name`` of the analysis of ``request``, encoded as ``fmt`` (png or svg)."""
     from service.figures import render_figure  # matplotlib: loaded where figures are drawn
     from service.figures.fit import FitInput
 
@@ -119,10 +121,11 @@ def figure_image(
 def dense_analysis(
     request: AnalysisRequest, result: RunResult, settings: Settings
 ) -> RunResult | None:
-    """The analysis of ``request`` on :data:`DENSE_SAMPLES` equally spaced times over its
-    grid's span, for drawing; ``None`` when the grid is dense already or the dense one
-    cannot be analysed (say a pole between two requested samples): then the request's
-    own samples are drawn, as for data input.
+    """Analyse ``request`` on :data:`DENSE_SAMPLES` equally spaced times, for drawing.
+
+    The dense grid spans the request's grid.  ``None`` when the grid is dense already
+    or the dense one cannot be analysed (say a pole between two requested samples):
+    then the request's own samples are drawn, as for data input.
     """
     times = result.time
     count = min(DENSE_SAMPLES, settings.max_samples)
@@ -138,7 +141,7 @@ def dense_analysis(
 def errata_bytes(
     request: AnalysisRequest, settings: Settings, data_reading: DataReading | None = None
 ) -> bytes:
-    """The body of ``POST /v1/errata``: the published method beside the corrected one."""
+    """Encode the body of ``POST /v1/errata``: the published method beside the corrected one."""
     from service.errata_output import errata_json
     from service.errata_runner import run_errata
 
@@ -153,7 +156,7 @@ def errata_image(
     width: int,
     height: int,
 ) -> bytes:
-    """The errata figure (the report's Fig. 5 as published and corrected, the ablation)."""
+    """Draw the errata figure (the report's Fig. 5 as published and corrected, the ablation)."""
     from service.errata_runner import run_errata
     from service.figures.errata import render_errata  # matplotlib: loaded where figures are drawn
 

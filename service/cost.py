@@ -70,7 +70,7 @@ class Cost:
 
 
 def grid_samples(request: AnalysisRequest) -> tuple[int, str]:
-    """The grid's sample count and the field that sets it."""
+    """Return the grid's sample count and the field that sets it."""
     grid = request.time
     if isinstance(grid, TimeRange):
         return grid.samples, "time.samples"
@@ -110,7 +110,7 @@ def fit_work(rows: int, fit: FitOptions | None) -> int:
 
 
 def analysis_cost(request: AnalysisRequest, settings: Settings, *, figure_pixels: int = 0) -> Cost:
-    """The cost of analysing ``request`` (and drawing a figure of ``figure_pixels``).
+    """Estimate the cost of analysing ``request`` (and drawing a figure of ``figure_pixels``).
 
     Raises
     ------
@@ -166,7 +166,7 @@ def analysis_cost(request: AnalysisRequest, settings: Settings, *, figure_pixels
 
 
 def upload_cost(sizes: list[int]) -> Cost:
-    """The cost of reading uploaded files of ``sizes`` bytes (about 20 bytes a row)."""
+    """Estimate the cost of reading uploaded files of ``sizes`` bytes (about 20 bytes a row)."""
     total = sum(sizes)
     rows = total // 20
     return Cost(0, rows, total * 20, rows > HEAVY_SAMPLES, False)

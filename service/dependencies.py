@@ -10,7 +10,7 @@ from service.settings import Settings
 
 
 async def app_settings(request: Request) -> Settings:
-    """The settings the app was built with."""
+    """Return the settings the app was built with."""
     settings = request.app.state.settings
     assert isinstance(settings, Settings)
     return settings

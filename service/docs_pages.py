@@ -51,7 +51,7 @@ def _same_origin_only(page: HTMLResponse) -> HTMLResponse:
 
 
 def assets_directory() -> str:
-    """The directory of the packaged assets (swagger-ui-bundle.js, swagger-ui.css, ...)."""
+    """Return the directory of the packaged assets (swagger-ui-bundle.js, swagger-ui.css, ...)."""
     return str(files("fastapi_offline") / "static")
 
 

@@ -68,7 +68,7 @@ def _two_way(
 
 
 def published_document(run: ErrataRun) -> dict[str, Any]:
-    """The ``published`` group: the report's series, its errors reproduced on purpose."""
+    """Build the ``published`` group: the report's series, its errors reproduced on purpose."""
     errata = run.errata
     k, valid, t = errata.published, errata.published_defined, errata.published_time
 
@@ -147,7 +147,7 @@ def _row(row: AblationRow) -> dict[str, Any]:
 
 
 def ablation_document(errata: ErrataResult) -> dict[str, Any]:
-    """The ``ablation`` group: the errors in play and one row per variant."""
+    """Build the ``ablation`` group: the errors in play and one row per variant."""
     return {
         "metric": METRIC,
         "errors": [
@@ -166,7 +166,7 @@ def ablation_document(errata: ErrataResult) -> dict[str, Any]:
 
 
 def errata_document(run: ErrataRun, include: Collection[str] | None = None) -> dict[str, Any]:
-    """The whole answer; ``include`` selects the groups of ``corrected``, as in /v1/analyses."""
+    """Build the whole answer; ``include`` picks the groups of ``corrected``, as in /v1/analyses."""
     return {
         "time": np.ascontiguousarray(run.errata.time),
         "published": published_document(run),
@@ -176,5 +176,5 @@ def errata_document(run: ErrataRun, include: Collection[str] | None = None) -> d
 
 
 def errata_json(run: ErrataRun, include: Collection[str] | None = None) -> bytes:
-    """The response body, ``application/json``."""
+    """Encode the response body, ``application/json``."""
     return orjson.dumps(errata_document(run, include), option=orjson.OPT_SERIALIZE_NUMPY)

@@ -55,7 +55,7 @@ class ErrataRun:
 def run_errata(
     request: AnalysisRequest, settings: Settings, data_reading: DataReading | None = None
 ) -> ErrataRun:
-    """The report's method and the corrected one on ``request``.
+    """Run the report's method and the corrected one on ``request``.
 
     Parameters
     ----------
@@ -91,7 +91,7 @@ def run_errata(
 def _trajectory(
     request: AnalysisRequest, name: str, corrected: RunResult, limits: ExpressionLimits
 ) -> Trajectory:
-    """The body's trajectory as the corrected analysis used it (compiles are cached)."""
+    """Return the body's trajectory as the corrected analysis used it (compiles are cached)."""
     if name in corrected.fits:
         return corrected.fits[name]
     body: BodyInput = getattr(request, name)
@@ -100,7 +100,7 @@ def _trajectory(
 
 
 def _read_as_published(request: AnalysisRequest, settings: Settings) -> Trajectory:
-    """The MAV file read as the report's code reads it, rbar_B := time, and fitted the same way.
+    """Read the MAV file as the report's code reads it, rbar_B := time, and fit it the same way.
 
     Reproduces the report's ``bread = Pos_read(:,1)`` on purpose.
     """

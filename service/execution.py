@@ -115,7 +115,7 @@ class Executor:
             self._spool_dir = None
 
     def spool_path(self, suffix: str) -> str:
-        """A fresh file name in this app's spool directory."""
+        """Return a fresh file name in this app's spool directory."""
         if self._spool_dir is None:
             self._spool_dir = tempfile.mkdtemp(prefix="unsteady-frames-spool-")
         return os.path.join(self._spool_dir, f"{uuid.uuid4().hex}{suffix}")
@@ -203,8 +203,9 @@ def executor_of(http_request: Request) -> Executor:
 async def run_governed(
     http_request: Request, cost: Cost, function: Callable[..., Any], *args: Any
 ) -> Any:
-    """``function(*args)`` under the budget, lane and cancellation of ``http_request``;
-    its grid's samples are counted in the metrics once it succeeded.
+    """Run ``function(*args)`` under the budget, lane and cancellation of ``http_request``.
+
+    Its grid's samples are counted in the metrics once it succeeded.
     """
     value = await executor_of(http_request).run(http_request, cost, function, *args)
     record_samples(cost.samples)

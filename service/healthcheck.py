@@ -38,7 +38,7 @@ def record_address(path: Path | None, host: str, port: int) -> None:
 
 
 def served_address(settings: Settings) -> tuple[str, int]:
-    """The (host, port) the server recorded, else the settings' ones."""
+    """Return the (host, port) the server recorded, else the settings' ones."""
     path = settings.port_file
     if path is not None and path.is_file():
         recorded = json.loads(path.read_text(encoding="utf-8"))

@@ -26,7 +26,7 @@ from service.problems import MALFORMED_JSON, ApiProblem, FieldError, summarize
 
 
 def loads_strict(raw: bytes | str) -> Any:
-    """The JSON value of ``raw``.
+    """Parse the JSON value of ``raw``.
 
     Raises
     ------

@@ -124,7 +124,7 @@ def record_samples(count: int) -> None:
 
 
 def route_label(scope: Scope) -> str:
-    """The template of the route that served ``scope`` (``unmatched`` if none did)."""
+    """Return the template of the route that served ``scope`` (``unmatched`` if none did)."""
     route = scope.get("route")
     if isinstance(route, BaseRoute):
         path = getattr(route, "path", None)
@@ -175,6 +175,10 @@ router = APIRouter(tags=["health"])
 @router.get(
     "/metrics",
     summary="Prometheus metrics (text exposition format)",
+    description=(
+        "Requests by route and status, latency, samples analysed, compile-cache hits and\n"
+        "misses, problem responses by type and status, and the process's resources."
+    ),
     response_class=Response,
     responses={
         200: {
@@ -184,7 +188,5 @@ router = APIRouter(tags=["health"])
     },
 )
 async def metrics() -> Response:
-    """Requests by route and status, latency, samples analysed, compile-cache hits and
-    misses, problem responses by type and status, and the process's resources.
-    """
+    """Serve this process's metrics in the Prometheus text format."""
     return Response(generate_latest(REGISTRY), media_type=CONTENT_TYPE_LATEST)

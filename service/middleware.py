@@ -40,8 +40,10 @@ def _header(scope: Scope, name: bytes) -> str | None:
 
 
 class RequestContextMiddleware:
-    """Give each request an id and its start time, echo the id in ``X-Request-ID``, set
-    ``X-Content-Type-Options: nosniff`` on every answer, answer crashes.
+    """Give each request an id and its start time, and answer crashes.
+
+    The id is echoed in ``X-Request-ID``; every answer gets
+    ``X-Content-Type-Options: nosniff``.
 
     A client-sent ``X-Request-ID`` (up to 128 characters of ``[A-Za-z0-9._:-]``)
     is kept, so ids can be traced across services; otherwise a random one is

@@ -48,7 +48,7 @@ def _quality(offer: str, ranges: list[tuple[str, float]]) -> float:
 
 
 def choose_media_type(accept: str | None, offered: Sequence[str] = OFFERED) -> str | None:
-    """The ``offered`` media type the ``Accept`` header prefers; ``None`` if it allows none.
+    """Choose the ``offered`` media type the ``Accept`` header prefers; ``None`` if it allows none.
 
     No header, or an empty one, means the first offer (JSON).  Ties go to the
     earlier offer.

@@ -20,7 +20,7 @@ from service.uploads import UPLOAD_FORM_SCHEMA
 
 
 def build_openapi(app: FastAPI) -> dict[str, Any]:
-    """The app's OpenAPI document (computed once, then cached on the app)."""
+    """Return the app's OpenAPI document (computed once, then cached on the app)."""
     if app.openapi_schema is not None:
         return app.openapi_schema
     document = get_openapi(
@@ -67,5 +67,5 @@ def _drop_unreferenced(schemas: dict[str, Any], document: dict[str, Any], prefix
 
 
 def openapi_text(app: FastAPI) -> str:
-    """The document as committed in ``openapi/openapi.json``: sorted keys, indent 2."""
+    """Format the document as committed in ``openapi/openapi.json``: sorted keys, indent 2."""
     return json.dumps(build_openapi(app), indent=2, sort_keys=True, ensure_ascii=False) + "\n"

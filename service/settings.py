@@ -148,5 +148,5 @@ MULTIPART_OVERHEAD_BYTES = 65_536
 
 @lru_cache(maxsize=1)
 def get_settings() -> Settings:
-    """The settings of this process, read from the environment once."""
+    """Return the settings of this process, read from the environment once."""
     return Settings()

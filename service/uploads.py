@@ -155,7 +155,7 @@ def _check_sizes(
 
 
 def _request_object(field: str | bytes | None) -> dict[str, Any]:
-    """The ``request`` field as a dict; 400 with line and column when it is not JSON."""
+    """Parse the ``request`` field as a dict; 400 with line and column when it is not JSON."""
     text = _decode_request(field) if isinstance(field, bytes) else field
     if text is None or not text.strip():
         return {}
@@ -169,7 +169,7 @@ def _request_object(field: str | bytes | None) -> dict[str, Any]:
 
 
 def _decode_request(raw: bytes) -> str:
-    """A ``request`` sent as a file part, decoded (UTF-8, a BOM allowed)."""
+    """Decode a ``request`` sent as a file part (UTF-8, a BOM allowed)."""
     try:
         return raw.decode("utf-8-sig")
     except UnicodeDecodeError as exc:
@@ -188,7 +188,7 @@ def _json_kind(value: Any) -> str:
 
 
 def _conflicts(payload: dict[str, Any], files: dict[str, bytes]) -> list[FieldError]:
-    """What the ``request`` field and the files disagree on, as field errors."""
+    """List what the ``request`` field and the files disagree on, as field errors."""
     if not files:
         fields = " or ".join(UPLOAD_FIELDS.values())
         return [
@@ -251,7 +251,7 @@ async def _read(upload: UploadFile | None, limit: int) -> bytes | None:
 
 
 async def _read_field(value: str | UploadFile | None, limit: int) -> str | bytes | None:
-    """A text field as it is; a file part's first ``limit + 1`` bytes."""
+    """Read a text field as it is; a file part's first ``limit + 1`` bytes."""
     if value is None or isinstance(value, str):
         return value
     return await _read(value, limit)
@@ -265,8 +265,9 @@ async def upload_request(
     mothership_file: Annotated[UploadFile | None, File()] = None,
     request: Annotated[str | UploadFile | None, Form()] = None,
 ) -> AnalysisRequest:
-    """The dependency of an upload route: read the parts, then parse them in a worker process
-    under the request's budget.
+    """Read an upload's parts, then parse them in a worker process under the request's budget.
+
+    This is the dependency of an upload route.
 
     The parts are documented by :data:`UPLOAD_FORM_SCHEMA` (the route's
     ``openapi_extra={"requestBody": UPLOAD_REQUEST_BODY}``), not by these parameters.
@@ -284,7 +285,7 @@ async def upload_request(
 
 
 def _example_rows(body: str, count: int = 16) -> str:
-    """The report's trajectories as a data file, on [0, 2 pi], 6 digits.
+    """Format the report's trajectories as a data file, on [0, 2 pi], 6 digits.
 
     ``body`` ``"mav"``: rbar = (cos t, sin 2t, cos 2t) along T, N, B;
     ``"mothership"``: R = (t cos t, t sin 2t, t) in GS x, y, z.

@@ -32,7 +32,7 @@ class WarmUp:
     stopping: threading.Event = field(default_factory=threading.Event)
 
     def stop(self) -> None:
-        """The app is shutting down: a warm-up cut short by it is not a failure."""
+        """Mark the app as shutting down: a warm-up cut short by it is not a failure."""
         self.stopping.set()
 
     def start(self, settings: Settings) -> threading.Thread:

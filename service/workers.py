@@ -53,9 +53,10 @@ def _safe_path() -> Iterator[None]:
 
 
 def _init_worker(settings: Settings, nice: int) -> None:
-    """In each new worker: lower its priority by ``nice``; a worker of normal priority
-    (the light lane's, where the report's example runs) compiles that example, so its
-    first request is warm.
+    """Prepare each new worker: lower its priority by ``nice``, warm the light lane.
+
+    A worker of normal priority (the light lane's, where the report's example runs)
+    compiles that example, so its first request is warm.
     """
     _fixed_mmap_threshold()
     if nice:

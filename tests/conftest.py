@@ -23,7 +23,7 @@ def _wait_ready(client: TestClient, timeout: float = 30.0) -> None:
 
 @pytest.fixture(scope="module")
 def client() -> Iterator[TestClient]:
-    """The app with default settings, lifespan run (one per test module)."""
+    """Yield the app with default settings, lifespan run (one per test module)."""
     with TestClient(create_app(), raise_server_exceptions=False) as test_client:
         yield test_client
 

@@ -41,7 +41,10 @@ def _tree(pid: int) -> list[psutil.Process]:
 
 
 class LiveServer:
-    """``with LiveServer({"UNSTEADY_FRAMES_REQUEST_TIMEOUT_S": "2"}) as server: ...``"""
+    """Run the console script on a free loopback port, for a ``with`` block.
+
+    ``with LiveServer({"UNSTEADY_FRAMES_REQUEST_TIMEOUT_S": "2"}) as server: ...``
+    """
 
     def __init__(self, env: dict[str, str] | None = None, workers: int = 1) -> None:
         self.port = free_port()
@@ -120,8 +123,9 @@ class LiveServer:
         return total
 
     def rss_bytes(self) -> int:
-        """Resident memory summed over the server's process tree (shared pages counted
-        in each process, so an upper bound).
+        """Return the resident memory summed over the server's process tree, in bytes.
+
+        Shared pages are counted in each process, so this is an upper bound.
         """
         total = 0
         for proc in _tree(self.pid):
@@ -142,8 +146,9 @@ class LiveServer:
         return total
 
     def cpu_growth(self, settle_s: float = 1.0, window_s: float = 2.0) -> float:
-        """CPU seconds the tree used in ``window_s`` after ``settle_s`` (a replaced worker
-        starts in the settle time); near 0 when the work has stopped.
+        """Return the CPU seconds the tree used in ``window_s`` after ``settle_s``.
+
+        A replaced worker starts in the settle time; near 0 when the work has stopped.
         """
         time.sleep(settle_s)
         before = self.cpu_seconds()
@@ -152,8 +157,10 @@ class LiveServer:
 
 
 class PeakMemory:
-    """Samples a server's tree memory every ``interval_s`` in a thread: ``peak`` (summed
-    RSS, an upper bound) and ``peak_pss`` (shared pages counted once), in bytes.
+    """Sample a server's tree memory every ``interval_s`` in a thread.
+
+    ``peak`` (summed RSS, an upper bound) and ``peak_pss`` (shared pages counted once),
+    in bytes.
     """
 
     def __init__(self, server: LiveServer, interval_s: float = 0.05) -> None:

@@ -96,7 +96,7 @@ class MatlabSeries:
 def matlab_series(
     mothership: Sequence[str], mav: Sequence[str], times: Sequence[float], errors: Collection[str]
 ) -> MatlabSeries:
-    """The MATLAB's v and a (sections V and VI) with ``errors`` left in, at ``times``."""
+    """Compute the MATLAB's v and a (sections V and VI) with ``errors`` left in, at ``times``."""
     R = _compile(mothership)
     rbar = _compile(mav)
     errors = set(errors)

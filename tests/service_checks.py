@@ -11,7 +11,7 @@ from service.responses import AnalysisResponse, Problem
 
 
 def ok(response: httpx.Response) -> dict[str, Any]:
-    """A 200 whose body the documented response schema describes; return the body."""
+    """Check a 200 whose body the documented response schema describes; return the body."""
     assert response.status_code == 200, response.text
     data = response.json()
     AnalysisResponse.model_validate(data)

@@ -20,7 +20,7 @@ frequency = st.floats(0.2, 3.0, allow_nan=False, allow_infinity=False)
 
 @st.composite
 def smooth_component(draw):
-    """A random sum of sines and a cubic polynomial in t."""
+    """Draw a random sum of sines and a cubic polynomial in t."""
     expr = sum(draw(coefficient) * T**k for k in range(4))
     for _ in range(draw(st.integers(0, 2))):
         expr += draw(coefficient) * sp.sin(draw(frequency) * T + draw(coefficient))

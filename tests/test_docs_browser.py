@@ -73,7 +73,7 @@ def browser(base_url: str) -> Iterator[Browser]:
 
 @pytest.fixture
 def offline_page(browser: Browser, base_url: str) -> Iterator[tuple[Page, list[str]]]:
-    """A page that may reach only ``base_url``; the list collects every blocked URL."""
+    """Open a page that may reach only ``base_url``; the list collects every blocked URL."""
     blocked: list[str] = []
     context = browser.new_context(service_workers="block")
     own = urlsplit(base_url).netloc

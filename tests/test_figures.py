@@ -68,7 +68,7 @@ def fitted() -> FittedTrajectory:
 
 @pytest.fixture(scope="module")
 def degenerate() -> AnalysisResult:
-    """A planar mothership with an inflection at t = 0: its frame is undefined there."""
+    """Analyse a planar mothership with an inflection at t = 0: its frame is undefined there."""
     times = np.linspace(-2.0, 2.0, 41)
     return analyze(
         compile_trajectory(("t", "t**3", "0")),

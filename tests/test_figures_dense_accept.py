@@ -1,5 +1,6 @@
-"""Figures of expressions show the curve (a dense grid), not the request's grid; Accept
-chooses PNG or SVG; SVG text is text.
+"""Figures of expressions show the curve (a dense grid), not the request's grid.
+
+Accept chooses PNG or SVG; SVG text is text.
 """
 
 from __future__ import annotations

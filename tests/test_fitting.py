@@ -34,7 +34,7 @@ T_REPORT = np.linspace(0.0, 2.0 * math.pi, N_REPORT)
 
 
 def rbar_exact(t: np.ndarray) -> np.ndarray:
-    """The report's rbar = (cos t, sin 2t, cos 2t) and its first two derivatives, (3, N, 3)."""
+    """Return the report's rbar = (cos t, sin 2t, cos 2t) and two derivatives, (3, N, 3)."""
     return np.stack(
         [
             np.column_stack([np.cos(t), np.sin(2 * t), np.cos(2 * t)]),
@@ -127,7 +127,7 @@ def test_spline_can_be_rebuilt_from_its_report() -> None:
 
 
 def polynomial_noise_sd(t: np.ndarray, fit: FittedTrajectory, j: int, k: int) -> np.ndarray:
-    """Standard deviation of the k-th derivative of the fit caused by noise SIGMA, shape (N,).
+    """Compute the standard deviation of the fit's k-th derivative from noise SIGMA, shape (N,).
 
     For a least-squares fit of degree d in x = off + scl t, the coefficients c have
     covariance SIGMA^2 (V^T V)^-1 with V = polyvander(x, d), and the k-th t-derivative

@@ -31,12 +31,12 @@ GB = 1_000_000_000
 
 
 def expensive(offset: int) -> str:
-    """The issue's expression: a sum of 22 terms sin(k t) exp(k t) tan(t + k), ~630 chars."""
+    """Build the issue's expression: 22 terms sin(k t) exp(k t) tan(t + k), ~630 chars."""
     return "+".join(f"sin({k}*t)*exp({k}*t)*tan(t+{k})" for k in range(1 + offset, 23 + offset))
 
 
 def hard_rows(count: int) -> bytes:
-    """The issue's hard spline data: rows ``i, i%7, i%5, 1``."""
+    """Build the issue's hard spline data: rows ``i, i%7, i%5, 1``."""
     return "".join(f"{i}, {i % 7}, {i % 5}, 1\n" for i in range(count)).encode()
 
 
@@ -55,7 +55,7 @@ def assert_problem(response: httpx.Response, status: int, slug: str) -> dict[str
 
 
 def assert_timeout_or_ok(response: httpx.Response) -> None:
-    """A 503 computation-timeout with Retry-After, or (a fit made fast) a 200; never a 500."""
+    """Assert a 503 computation-timeout with Retry-After, or (a fit made fast) a 200, not a 500."""
     if response.status_code == 200:
         return
     assert_problem(response, 503, "computation-timeout")
@@ -264,7 +264,7 @@ def test_sigterm_stops_work_past_the_shutdown_timeout_and_exits_0() -> None:
 
 
 def _alive(pids: list[int]) -> list[str]:
-    """The processes of ``pids`` still running (zombies, already stopped, do not count)."""
+    """List the processes of ``pids`` still running (zombies, already stopped, do not count)."""
     alive = []
     for pid in pids:
         try:

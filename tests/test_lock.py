@@ -48,7 +48,7 @@ def locked_versions() -> dict[str, str]:
 
 
 def extra_requirements(requirement: Requirement) -> list[Requirement]:
-    """What the extras of ``requirement`` (``uvicorn[standard]``) add, per installed metadata."""
+    """List what the extras of ``requirement`` (``uvicorn[standard]``) add, per the metadata."""
     if not requirement.extras:
         return []
     declared = [Requirement(text) for text in metadata.requires(requirement.name) or []]

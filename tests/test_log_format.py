@@ -1,5 +1,6 @@
-"""UNSTEADY_FRAMES_LOG_FORMAT=json: one JSON object per line, the request id on each,
-checked on the console script's real output.
+"""UNSTEADY_FRAMES_LOG_FORMAT=json: one JSON object per line, the request id on each.
+
+Checked on the console script's real output.
 """
 
 from __future__ import annotations

@@ -45,7 +45,7 @@ def document() -> dict[str, Any]:
 
 
 def validator(document: dict[str, Any], component: str) -> Draft202012Validator:
-    """A JSON Schema validator of ``#/components/schemas/<component>`` of the document."""
+    """Build a JSON Schema validator of ``#/components/schemas/<component>`` of the document."""
     root = {"$ref": f"#/components/schemas/{component}", "components": document["components"]}
     return Draft202012Validator(root)
 

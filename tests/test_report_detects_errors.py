@@ -118,7 +118,7 @@ def _patch_transport(**fault: Any) -> Patch:
 
 
 def _returned_g_instead_of_q(field: str) -> Patch:
-    """The returned r (``position_gs``) or rho (``relative_position_gs``) built with G."""
+    """Patch the returned r (``position_gs``) or rho (``relative_position_gs``) to use G."""
     original = core.chunk.transport_kinematics
 
     def transport(mothership, frame_q, rbar, rotation):  # type: ignore[no-untyped-def]
@@ -152,7 +152,7 @@ def _wrap_constructor(name: str, change: Callable[[dict[str, Any]], None]) -> Pa
 
 
 def _frame_field(field: str) -> Patch:
-    """An angle 1e-6 relative off; a rate off by 1e-6 of the frame's angular speed."""
+    """Patch an angle 1e-6 relative off; a rate off by 1e-6 of the frame's angular speed."""
 
     def change(fields: dict[str, Any]) -> None:
         if field.endswith("_rate") or field.startswith("angular"):
@@ -270,7 +270,7 @@ def _swapped_body_rate_formula() -> Patch:
 
 
 def _input_derivative(body: int, order: int) -> Patch:
-    """Derivative ``order`` of the mothership (0) or the MAV (1) 1 % off, in every evaluation."""
+    """Patch derivative ``order`` of the mothership (0) or the MAV (1) 1 % off, in every call."""
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
         for case in CASES.values():

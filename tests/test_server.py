@@ -48,7 +48,7 @@ def serve(
     env_overrides: dict[str, str] | None = None,
     log_path: Path | None = None,
 ) -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
-    """The console script on a free loopback port until the block ends: (base URL, process).
+    """Run the console script on a free loopback port until the block ends: (base URL, process).
 
     The environment is the caller's without ``UNSTEADY_FRAMES_*`` (plus
     ``env_overrides``); the server is up (``/healthz``) when the block starts

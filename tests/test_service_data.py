@@ -114,7 +114,7 @@ def test_samples_answer_csv_too(client: TestClient) -> None:
 
 @pytest.fixture(scope="module")
 def fitted_and_exact(client: TestClient) -> tuple[dict[str, Any], dict[str, Any]]:
-    """The report's example with R from 200 noiseless samples, and with R's expression."""
+    """Analyse the report's example with R from 200 noiseless samples, and with R's expression."""
     t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, 200)
     fitted_body = {
         "mothership": {
@@ -343,7 +343,7 @@ def test_non_finite_sample_is_rejected_naming_the_entry(client: TestClient, toke
 
 @pytest.fixture(scope="module")
 def small(wait_ready: Callable[[TestClient], None]) -> Iterator[TestClient]:
-    """An app whose data-row limit (10) is set in code, below the schema's."""
+    """Yield an app whose data-row limit (10) is set in code, below the schema's."""
     with TestClient(create_app(Settings(max_data_rows=10, max_samples=12))) as test_client:
         wait_ready(test_client)
         yield test_client

@@ -27,7 +27,7 @@ def no_work(monkeypatch: pytest.MonkeyPatch) -> None:
 
 @pytest.fixture(scope="module")
 def small(wait_ready: Callable[[TestClient], None]) -> Iterator[TestClient]:
-    """An app with small limits set in code (checked by the runner, not the schema)."""
+    """Yield an app with small limits set in code (checked by the runner, not the schema)."""
     settings = Settings(max_samples=50, max_expression_length=20, max_body_bytes=4000)
     with TestClient(create_app(settings)) as test_client:
         wait_ready(test_client)  # the warm-up is not bound by the app's limits

@@ -38,7 +38,7 @@ def cpu_seconds(pid: int) -> float:
 
 @pytest.fixture(scope="module")
 def server() -> Iterator[tuple[httpx.Client, int]]:
-    """The console script over a socket, ready (warm-up done): (client, server pid)."""
+    """Run the console script over a socket, ready (warm-up done): (client, server pid)."""
     with serve() as (base, process), httpx.Client(base_url=base, timeout=30.0) as client:
         deadline = time.monotonic() + 30
         while client.get("/readyz").status_code != 200 and time.monotonic() < deadline:

@@ -53,7 +53,7 @@ def noisy(n: int, sigma: float, rng: np.random.Generator) -> tuple[np.ndarray, S
 
 
 def interior(n: int) -> slice:
-    """The interior 90 % of n samples."""
+    """Return the interior 90 % of n samples."""
     return slice(int(0.05 * n), n - int(0.05 * n))
 
 
@@ -114,7 +114,7 @@ _FACTORS: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
 
 def _draw(fitted: FittedTrajectory, rng: np.random.Generator) -> FittedTrajectory:
-    """The fit with coefficients drawn from their covariance (same class, same samples)."""
+    """Draw the fit with coefficients from their covariance (same class, same samples)."""
     models = []
     for model in fitted._models:
         covariance = model.covariance  # type: ignore[attr-defined]

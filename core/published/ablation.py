@@ -166,7 +166,7 @@ class ErrataResult:
 
 
 def published_grid(times: FloatArray) -> FloatArray:
-    """The report's grid, reproducing its ``time(1,:) = .0001`` on purpose.
+    """Return the report's grid, reproducing its ``time(1,:) = .0001`` on purpose.
 
     A first sample of exactly 0 becomes 1e-4 when the grid stays strictly
     increasing; any other grid is returned as it is (a copy).
@@ -178,7 +178,7 @@ def published_grid(times: FloatArray) -> FloatArray:
 
 
 def variants(errors: Sequence[str]) -> list[tuple[str, str | None, frozenset[str]]]:
-    """The ablation's variants, ``(kind, error, errors left in)``, of the errors in play.
+    """List the ablation's variants, ``(kind, error, errors left in)``, of the errors in play.
 
     Published (all in), each fixed alone, each left in alone, corrected (none in):
     the table of reproductions of the report's errors, made on purpose.
@@ -204,7 +204,7 @@ class _Grid:
 
 
 def _derivatives(trajectory: Trajectory, t: FloatArray, order: int) -> FloatArray:
-    """Derivatives (order + 1, N, 3), non-finite entries 0 (masked by the truth's usable samples).
+    """Return derivatives (order + 1, N, 3), non-finite ones 0 (masked by the truth's usable rows).
 
     The inputs of the variants that reproduce the report's errors on purpose.
     """
@@ -220,7 +220,7 @@ def _grid(
     t: FloatArray,
     truth: AnalysisResult | None = None,
 ) -> _Grid:
-    """The truth and the inputs on one grid, for the variants that reproduce errors on purpose."""
+    """Evaluate the truth and the inputs on one grid, for the variants reproducing errors."""
     if truth is None:
         truth = analyze(mothership, mav, t)
     usable: degeneracy.BoolArray = np.asarray(
@@ -264,7 +264,7 @@ def _quantity(
     truth: FloatArray,
     valid: np.ndarray,
 ) -> QuantityDiscrepancies:
-    """A variant's approaches against each other and the truth (its errors in on purpose)."""
+    """Compare a variant's approaches with each other and the truth (its errors in on purpose)."""
     return QuantityDiscrepancies(
         approaches=_discrepancy(time, transport, direct, truth, valid),
         transport_vs_truth=_discrepancy(time, transport, truth, truth, valid),
@@ -346,7 +346,7 @@ def errata_analysis(
     mav_as_published: Trajectory | None = None,
     corrected: AnalysisResult | None = None,
 ) -> ErrataResult:
-    """The report's series (its errors reproduced on purpose), the corrected ones, the table.
+    """Compute the report's series (its errors reproduced), the corrected ones, the table.
 
     Parameters
     ----------

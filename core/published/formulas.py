@@ -239,7 +239,7 @@ class FrameParts:
         return self._euler[published]
 
     def body_rates(self, published: bool) -> FloatArray:
-        """The ``wbf`` jet (2, N, 3) of :meth:`euler`'s angles, 0 where undefined (on purpose)."""
+        """Return the jet ``wbf`` (2, N, 3) of :meth:`euler`'s angles, 0 where undefined."""
         if published not in self._rates:
             (phi, theta, psi), defined = self.euler(published)
             with np.errstate(all="ignore"):
@@ -272,7 +272,7 @@ def published_kinematics(
     *,
     parts: FrameParts | None = None,
 ) -> PublishedKinematics:
-    """The report's r, v and a with the named errors left in, reproduced on purpose.
+    """Compute the report's r, v and a with the named errors left in, reproduced on purpose.
 
     Parameters
     ----------

@@ -75,13 +75,15 @@ def analyse_file(path: Path, output_dir: Path | None, fmt: str) -> Outcome:
 
 
 def request_files(folder: Path) -> list[Path]:
-    """The ``*.json`` files directly in ``folder``, sorted by name."""
+    """List the ``*.json`` files directly in ``folder``, sorted by name."""
     return sorted(path for path in folder.glob("*.json") if path.is_file())
 
 
 def _worker_context() -> multiprocessing.context.BaseContext:
-    """Workers forked from a clean server process with this module loaded (never from
-    a parent that runs threads); spawned where there is no fork server.
+    """Return the multiprocessing context of the batch's workers.
+
+    Workers are forked from a clean server process with this module loaded (never
+    from a parent that runs threads); spawned where there is no fork server.
     """
     if "forkserver" not in multiprocessing.get_all_start_methods():
         return multiprocessing.get_context("spawn")
@@ -108,7 +110,7 @@ def _number(value: float | None) -> str:
 
 
 def summary_table(outcomes: Iterable[Outcome]) -> str:
-    """The summary, one row per file (in file order), aligned columns, then the problems."""
+    """Format the summary, one row per file (in file order), aligned columns, then the problems."""
     rows = [("file", "samples", "consistent", "v max_rel", "a max_rel", "time (s)")]
     problems = []
     for outcome in sorted(outcomes, key=lambda item: item.file):

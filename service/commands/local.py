@@ -53,7 +53,7 @@ def read_limited(source: str | Path, limit: int) -> bytes:
 
 
 def parse_request(text: bytes, settings: Settings) -> AnalysisRequest:
-    """A request body (JSON bytes) parsed and validated as ``POST /v1/analyses`` does it."""
+    """Parse and validate a request body (JSON bytes) as ``POST /v1/analyses`` does."""
     if len(text) > settings.max_body_bytes:
         issue = FieldError(
             "body",
@@ -75,7 +75,7 @@ def load_request(
     mav_file: str | Path | None = None,
     mothership_file: str | Path | None = None,
 ) -> AnalysisRequest:
-    """The request of a file (``-``: stdin), with the data files as an upload would give them."""
+    """Read the request of a file (``-``: stdin), with the data files as an upload gives them."""
     text = read_limited(source, settings.max_body_bytes)
     if mav_file is None and mothership_file is None:
         return parse_request(text, settings)
@@ -89,7 +89,7 @@ def load_request(
 
 
 def problem_document(problem: ApiProblem, instance: str | None = None) -> dict[str, Any]:
-    """The problem details an HTTP answer would carry (``instance``: the request file)."""
+    """Return the problem details an HTTP answer would carry (``instance``: the request file)."""
     return {
         "type": problem.kind.type,
         "title": problem.kind.title,
@@ -102,13 +102,13 @@ def problem_document(problem: ApiProblem, instance: str | None = None) -> dict[s
 
 
 def print_problem(problem: ApiProblem, instance: str | None, stream: IO[str] | None = None) -> None:
-    """The problem as indented JSON on stderr."""
+    """Print the problem as indented JSON on stderr."""
     out = sys.stderr if stream is None else stream
     out.write(json.dumps(problem_document(problem, instance), indent=2) + "\n")
 
 
 def write_output(data: bytes, output: str | None) -> None:
-    """``data`` to the file ``output``, or to stdout when it is None or ``-``."""
+    """Write ``data`` to the file ``output``, or to stdout when it is None or ``-``."""
     if output is None or output == STDIN:
         sys.stdout.buffer.write(data)
         sys.stdout.buffer.flush()

@@ -131,7 +131,7 @@ def draw(fig: Figure, errata: ErrataResult) -> None:
 
 
 def render_errata(errata: ErrataResult, *, fmt: str = "png", width: int, height: int) -> bytes:
-    """The ``errata`` figure encoded as PNG or SVG (sizes as :func:`render_figure` takes)."""
+    """Draw the ``errata`` figure, encoded as PNG or SVG (sizes as :func:`render_figure` takes)."""
     fig = style.new_figure(width, height)
     draw(fig, errata)
     return style.save(fig, fmt, width, height)

@@ -66,7 +66,7 @@ class FitInput:
 
 
 def as_inputs(fit: FitInput | FittedTrajectory | Sequence[FitInput]) -> list[FitInput]:
-    """The fits to draw, as a list (a bare FittedTrajectory is the MAV's)."""
+    """Return the fits to draw, as a list (a bare FittedTrajectory is the MAV's)."""
     if isinstance(fit, FitInput):
         return [fit]
     if isinstance(fit, FittedTrajectory):
@@ -110,7 +110,7 @@ def _residual_panel(
 
 
 def _draw_body(axes: np.ndarray, fit: FitInput, *, last: bool) -> None:
-    """The two rows of panels of one body; ``axes`` has shape (2, 3)."""
+    """Draw the two rows of panels of one body; ``axes`` has shape (2, 3)."""
     symbols = _COMPONENTS[fit.body][0]
     fitted = fit.fitted
     samples = fitted.samples

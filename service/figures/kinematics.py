@@ -93,8 +93,9 @@ def _sigma_of(sigma: CurveKinematics | None, column: int) -> object:
 
 
 def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = None) -> None:
-    """Fill ``fig`` with the 2 x 3 panels of ``result``, dots at ``samples``; bands when it
-    carries ``uncertainty``.
+    """Fill ``fig`` with the 2 x 3 panels of ``result``, dots at ``samples``.
+
+    Bands are drawn when ``result`` carries ``uncertainty``.
     """
     sigma = style.uncertainty_of(result)
     draw_rows(

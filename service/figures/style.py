@@ -92,7 +92,7 @@ def figure_dpi(width: int, height: int) -> float:
 
 
 def new_figure(width: int, height: int) -> Figure:
-    """A blank figure of ``width`` x ``height`` pixels with constrained layout.
+    """Create a blank figure of ``width`` x ``height`` pixels with constrained layout.
 
     The half pixel added to the size keeps Agg's truncation to whole pixels
     from losing one (``201 / 100 * 100`` is ``200.99999999999997``).
@@ -105,7 +105,7 @@ def new_figure(width: int, height: int) -> Figure:
 
 
 def font_size(key: str) -> float:
-    """The font size (points) this package uses for ``key`` (an rcParams name)."""
+    """Return the font size (points) this package uses for ``key`` (an rcParams name)."""
     return _FONT_SIZES[key]
 
 
@@ -126,7 +126,7 @@ def style_axes(ax: Axes, *, title: str | None = None) -> None:
 def time_axes(
     ax: Axes, time: np.ndarray, *, ylabel: str, title: str | None = None, xlabel: bool = True
 ) -> None:
-    """A plot against time: x from the first to the last sample, labelled axes.
+    """Set up a plot against time: x from the first to the last sample, labelled axes.
 
     ``xlabel=False`` leaves the time label to the panel below (shared axes).
     """
@@ -138,7 +138,7 @@ def time_axes(
 
 
 def legend(ax: Axes, handles: Sequence[Any] | None = None, **kwargs: Any) -> None:
-    """A legend inside ``ax`` in the shared style (framed, slightly transparent)."""
+    """Draw a legend inside ``ax`` in the shared style (framed, slightly transparent)."""
     kwargs.setdefault("fontsize", _FONT_SIZES["legend.fontsize"])
     kwargs.setdefault("framealpha", 0.85)
     if handles is None:
@@ -151,7 +151,7 @@ def legend(ax: Axes, handles: Sequence[Any] | None = None, **kwargs: Any) -> Non
 
 
 def line_handle(label: str, **style: Any) -> Line2D:
-    """A legend entry that is not drawn anywhere (for arrows and line styles)."""
+    """Make a legend entry that is not drawn anywhere (for arrows and line styles)."""
     return Line2D([], [], label=label, **style)
 
 
@@ -173,7 +173,7 @@ def mark_samples(ax: Axes, time: np.ndarray, values: Any, colour: str) -> None:
 
 
 def samples_handle(colour: str = "0.25") -> Line2D:
-    """The legend entry of :func:`mark_samples`."""
+    """Make the legend entry of :func:`mark_samples`."""
     return line_handle(SAMPLES_LABEL, color=colour, **SAMPLE_MARK_STYLE)
 
 
@@ -227,7 +227,7 @@ def _decade_label(value: float, _position: float) -> str:
 
 
 def log_axis(ax: Axes) -> None:
-    """A logarithmic y axis labelled 10⁻¹⁵, 10⁻¹⁴, ... without mathtext."""
+    """Make the y axis logarithmic, labelled 10⁻¹⁵, 10⁻¹⁴, ... without mathtext."""
     ax.set_yscale("log")
     ax.yaxis.set_major_locator(LogLocator(base=10.0, numticks=12))
     ax.yaxis.set_major_formatter(FuncFormatter(_decade_label))
@@ -235,7 +235,7 @@ def log_axis(ax: Axes) -> None:
 
 
 def valid_rows(*arrays: np.ndarray) -> np.ndarray:
-    """Indices of the samples where every (masked) array is defined and finite."""
+    """Return the indices of the samples where every (masked) array is defined and finite."""
     keep: np.ndarray | None = None
     for array in arrays:
         data = np.ma.getdata(array)
@@ -349,7 +349,7 @@ BAND_ALPHA = 0.22
 
 
 def uncertainty_of(result: Any) -> Any:
-    """The 1-sigma result tree drawn as bands (``RunResult.uncertainty``), or None."""
+    """Return the 1-sigma result tree drawn as bands (``RunResult.uncertainty``), or None."""
     return getattr(result, "uncertainty", None)
 
 
