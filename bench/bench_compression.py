@@ -45,12 +45,14 @@ MEDIA = {
 
 
 def free_port() -> int:
+    """Return a free TCP port on the loopback interface."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
         probe.bind((HOST, 0))
         return int(probe.getsockname()[1])
 
 
 def body(samples: int) -> dict[str, Any]:
+    """Return the report's example on ``samples`` equally spaced times over [0, 2 pi]."""
     return {**REPORT_EXAMPLE, "time": {"start": 0, "stop": 6.283185307179586, "samples": samples}}
 
 
@@ -71,6 +73,7 @@ def fetch(
 
 
 def http_table(base: str, repeat: int) -> None:
+    """Print bytes and time of each media type and encoding over HTTP, relative to JSON."""
     print("| samples | media type | encoding | bytes | ms | bytes / JSON | time / JSON |")
     print("|---:|---|---|---:|---:|---:|---:|")
     with httpx.Client(base_url=base, timeout=600.0) as client:
@@ -94,6 +97,7 @@ def http_table(base: str, repeat: int) -> None:
 
 
 def in_process_table() -> None:
+    """Print the JSON of 100 000 samples, encoded in process, and each codec's size and time."""
     from service.runner import run_analysis
     from service.schemas import AnalysisRequest
     from service.serialize import analysis_json
@@ -136,6 +140,7 @@ def in_process_table() -> None:
 
 
 def main() -> None:
+    """Start the server, print both tables, stop the server."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5, help="runs per row at 100 samples")
     args = parser.parse_args()

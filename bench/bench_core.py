@@ -39,20 +39,24 @@ def best_of(repeats: int, function, n: int) -> float:  # type: ignore[no-untyped
 
 
 def grid(n: int) -> np.ndarray:
+    """Return ``n`` equally spaced times over the report's interval."""
     return np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, n)
 
 
 def core_warm(n: int) -> None:
+    """Analyse the report's example on ``n`` times, compiled expressions cached."""
     ms, mav = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)
     analyze(ms, mav, grid(n))
 
 
 def core_cold(n: int) -> None:
+    """Analyse the report's example on ``n`` times after clearing the compile cache."""
     expression_trajectory._compile.cache_clear()
     core_warm(n)
 
 
 def sympy_way(n: int) -> None:
+    """Compute r, v, a on ``n`` times the sympy way: differentiate symbolically, lambdify."""
     t = sp.Symbol("t", real=True)
     big_r = sp.Matrix([t * sp.cos(t), t * sp.sin(2 * t), t])
     rbar = sp.Matrix([sp.cos(t), sp.sin(2 * t), sp.cos(2 * t)])
@@ -88,6 +92,7 @@ def peak_rss_mib_of_streamed_run(n: int) -> float:
 
 
 def main() -> None:
+    """Print the three ways' times (ms) for N = 10^2 .. 10^max_exponent, and their ratios."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--max-exponent", type=int, default=6)
     parser.add_argument(

@@ -37,6 +37,7 @@ def best(client: TestClient, name: str, fmt: str, repeat: int) -> tuple[float, i
 
 
 def main() -> None:
+    """Print the table: each figure and format, samples only against the dense grid."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--repeat", type=int, default=5)
     args = parser.parse_args()

@@ -55,12 +55,14 @@ def serve(port: int) -> None:
 
 
 def free_port() -> int:
+    """Return a free TCP port on the loopback interface."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
         probe.bind((HOST, 0))
         return int(probe.getsockname()[1])
 
 
 def wait_ready(base: str, process: subprocess.Popen[bytes]) -> None:
+    """Wait until the server at ``base`` is ready; exit if it dies or takes too long."""
     deadline = time.monotonic() + STARTUP_TIMEOUT
     while time.monotonic() < deadline:
         if process.poll() is not None:
@@ -76,6 +78,8 @@ def wait_ready(base: str, process: subprocess.Popen[bytes]) -> None:
 
 @dataclass(frozen=True)
 class Endpoint:
+    """One endpoint to load: a label, the method and path, the body (None for a GET)."""
+
     label: str
     method: str
     path: str
@@ -84,6 +88,8 @@ class Endpoint:
 
 @dataclass(frozen=True)
 class Measurement:
+    """The requests of one endpoint at one client count: duration and latencies in seconds."""
+
     endpoint: str
     clients: int
     requests: int
@@ -92,9 +98,11 @@ class Measurement:
 
     @property
     def rate(self) -> float:
+        """Return the requests per second."""
         return self.requests / self.seconds
 
     def percentile(self, q: float) -> float:
+        """Return the latency (seconds) at quantile ``q`` in [0, 1], nearest rank."""
         ordered = sorted(self.latencies)
         return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))]
 
@@ -141,6 +149,7 @@ async def measure(base: str, endpoint: Endpoint, clients: int, requests: int) ->
 
 
 def main() -> None:
+    """Start the server, measure each endpoint at each client count, print the ratios."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--requests", type=int, default=300, help="requests per level")
     parser.add_argument("--clients", type=int, nargs="+", default=[1, 8, 32])

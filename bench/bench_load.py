@@ -48,12 +48,14 @@ SCRIPT = shutil.which("unsteady-frames") or str(Path(sys.executable).parent / "u
 
 
 def free_port() -> int:
+    """Return a free TCP port on the loopback interface."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
         probe.bind((HOST, 0))
         return int(probe.getsockname()[1])
 
 
 def tree(pid: int) -> list[psutil.Process]:
+    """Return the process ``pid`` and its descendants (empty if it is gone)."""
     try:
         root = psutil.Process(pid)
         return [root, *root.children(recursive=True)]
@@ -92,10 +94,12 @@ class MemorySampler:
             self._stop.wait(self.interval)
 
     def __enter__(self) -> MemorySampler:
+        """Start sampling."""
         self._thread.start()
         return self
 
     def __exit__(self, *exc: object) -> None:
+        """Stop sampling and wait for the thread."""
         self._stop.set()
         self._thread.join()
 
@@ -109,6 +113,7 @@ class MemorySampler:
 
     @property
     def peak(self) -> tuple[int, int]:
+        """Return the largest (summed RSS, summed PSS) sampled, in bytes."""
         return (
             max((rss for _, rss, _ in self.samples), default=0),
             max((pss for *_, pss in self.samples), default=0),
@@ -117,10 +122,13 @@ class MemorySampler:
 
 @dataclass
 class Tally:
+    """Latencies (seconds) of the answered requests, and the errors by kind."""
+
     latencies: list[float] = field(default_factory=list)
     errors: Counter[str] = field(default_factory=Counter)
 
     def percentile(self, q: float) -> float:
+        """Return the latency (seconds) at quantile ``q`` in [0, 1], nearest rank; NaN if none."""
         ordered = sorted(self.latencies)
         if not ordered:
             return float("nan")
@@ -128,6 +136,7 @@ class Tally:
 
 
 async def client_loop(base: str, body: bytes, until: float, tally: Tally, stream: bool) -> None:
+    """Send ``body`` again and again on one connection until ``until``, tallying answers."""
     headers = {"content-type": "application/json"}
     async with httpx.AsyncClient(
         base_url=base, limits=httpx.Limits(max_connections=1), timeout=120.0
@@ -171,6 +180,7 @@ async def phase(base: str, duration: float, groups: dict[str, tuple[int, bytes, 
 
 
 def start_server(workers: int, scratch: str) -> tuple[subprocess.Popen[bytes], str]:
+    """Start the console script with ``workers`` workers; return the process and its base URL."""
     port = free_port()
     env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
     env.update({"UNSTEADY_FRAMES_ACCESS_LOG": "false", "UNSTEADY_FRAMES_LOG_LEVEL": "warning"})
@@ -200,6 +210,7 @@ def start_server(workers: int, scratch: str) -> tuple[subprocess.Popen[bytes], s
 
 
 def stop_server(process: subprocess.Popen[bytes]) -> int:
+    """Stop the server with SIGTERM (killing its tree after 60 s); return its exit status."""
     process.send_signal(signal.SIGTERM)
     try:
         return process.wait(timeout=60)
@@ -210,6 +221,7 @@ def stop_server(process: subprocess.Popen[bytes]) -> int:
 
 
 def report(title: str, tallies: dict[str, Tally], duration: float, memory: MemorySampler) -> None:
+    """Print one phase's requests, errors, rates and latency percentiles, and its memory."""
     print(f"\n## {title}")
     print(
         f"{'kind':<8}{'requests':>9}{'errors':>8}{'req/s':>8}"
@@ -229,6 +241,7 @@ def report(title: str, tallies: dict[str, Tally], duration: float, memory: Memor
 
 
 def main() -> None:
+    """Run the load phases for each worker count and print their reports."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--duration", type=float, default=60.0, help="seconds per phase")
     parser.add_argument("--clients", type=int, default=32, help="clients of phase 1")

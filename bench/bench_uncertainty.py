@@ -42,17 +42,20 @@ def best_of(repeats: int, function: Callable[[], object]) -> float:
 
 
 def hard_rows(n: int) -> Samples:
+    """Return ``n`` rows ``i, i % 7, i % 5, 1``: data a spline fits badly."""
     i = np.arange(n, dtype=np.float64)
     return Samples(i, np.column_stack([i % 7, i % 5, np.ones(n)]))
 
 
 def noisy_rbar(n: int) -> Samples:
+    """Return ``n`` noisy samples of a smooth rbar over [0, 2 pi] (noise sd 1e-3)."""
     t = np.linspace(0.0, 2.0 * math.pi, n)
     exact = np.column_stack([0.6 + 0.2 * np.sin(0.8 * t), 0.3 * np.cos(0.6 * t), 0.1 * t - 0.3])
     return Samples(t, exact + 1e-3 * np.random.default_rng(0).standard_normal(exact.shape))
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Print the fit times per row count, then the bands' cost against the analysis's."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true")
     args = parser.parse_args(argv)

@@ -105,6 +105,7 @@ class Samples:
     header: tuple[str, ...] | None = None
 
     def __post_init__(self) -> None:
+        """Check the samples (finite, times increasing) and store them as float64 arrays."""
         t, position = _as_arrays(self.t, self.position)
         _check_finite(t, position)
         _check_increasing(

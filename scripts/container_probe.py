@@ -126,6 +126,7 @@ def check_docs(base: str) -> list[str]:
 
 
 def main(argv: list[str]) -> int:
+    """Wait for the container at ``argv[1]``, check it; return 0 if every check passed."""
     base = argv[1].rstrip("/") if len(argv) > 1 else "http://127.0.0.1:8000"
     deadline = time.monotonic() + STARTUP_TIMEOUT_S
     wait_for(f"{base}/healthz", deadline)

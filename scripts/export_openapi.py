@@ -22,6 +22,7 @@ COMMAND = "python scripts/export_openapi.py"
 
 
 def main() -> int:
+    """Write (or, with ``--check``, compare) ``openapi/openapi.json``; return the exit status."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="compare instead of writing")
     args = parser.parse_args()

@@ -40,17 +40,20 @@ REPORT_MOTHERSHIP = ["t*cos(t)", "t*sin(2*t)", "t"]
 
 
 def check(condition: bool, what: str) -> None:
+    """Exit with ``what`` unless ``condition`` holds; print it when it does."""
     if not condition:
         raise SystemExit(f"generated client check failed: {what}")
     print(f"ok: {what}")
 
 
 def close(a: list[float], b: list[float], tolerance: float = 1e-9) -> bool:
+    """Tell whether ``a`` and ``b`` agree element-wise within ``tolerance``."""
     pairs = zip(a, b, strict=True)
     return all(math.isclose(x, y, rel_tol=tolerance, abs_tol=tolerance) for x, y in pairs)
 
 
 def json_analysis(client: Client) -> AnalysisRequest:
+    """Check readiness and a typed JSON analysis; return the report's example."""
     ready = get_readiness.sync(client=client)
     check(ready is not None and ready.status == "ready", "GET /readyz is typed Readiness")
     report = get_report_example.sync(client=client)
@@ -80,6 +83,7 @@ def json_analysis(client: Client) -> AnalysisRequest:
 
 
 def upload(client: Client, data: Path) -> None:
+    """Check an upload of the data file ``data`` through the generated client."""
     request = {"mothership": {"position": REPORT_MOTHERSHIP}, "mav": {"fit": {"degree": [4, 7, 2]}}}
     with data.open("rb") as handle:
         form = UploadForm(
@@ -96,6 +100,7 @@ def upload(client: Client, data: Path) -> None:
 
 
 def typed_problem(client: Client, report: AnalysisRequest) -> None:
+    """Check that a bad expression answers a typed Problem."""
     body = report.to_dict()
     body["mav"] = {"position": ["cos(t)", "sinn(2*t)", "cos(2*t)"]}
     answer = create_analysis.sync_detailed(client=client, body=AnalysisRequest.from_dict(body))
@@ -108,6 +113,7 @@ def typed_problem(client: Client, report: AnalysisRequest) -> None:
 
 
 def csv_and_figures(client: Client, report: AnalysisRequest) -> None:
+    """Check the CSV answer and the figures through the client's httpx client."""
     raw = client.get_httpx_client().post(
         "/v1/analyses", json=report.to_dict(), headers={"Accept": "text/csv"}
     )
@@ -133,6 +139,7 @@ def csv_and_figures(client: Client, report: AnalysisRequest) -> None:
 
 
 def main() -> None:
+    """Run every check against the server at ``argv[1]`` with the data file ``argv[2]``."""
     base, data = sys.argv[1], Path(sys.argv[2])
     client = Client(base_url=base, timeout=60.0)
     report = json_analysis(client)

@@ -73,6 +73,7 @@ def answers(figure: bool = False) -> tuple[dict[str, Any], dict[str, Any], bytes
 
 
 def number(value: float | None) -> str:
+    """Format a discrepancy for the page: 3 significant digits, "< 1e-13" at rounding level."""
     if value is None:
         return "n/a"
     if value < ROUNDING:
@@ -304,6 +305,7 @@ def render(report: dict[str, Any], upload: dict[str, Any]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Write (or, with ``--check``, compare) docs/errata.md and its figure."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="compare instead of writing")
     args = parser.parse_args(argv)

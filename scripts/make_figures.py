@@ -70,6 +70,7 @@ def noisy_example() -> RunResult:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Draw every figure of the examples into ``--out``."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--out", type=Path, default=ROOT / "docs" / "figures")
     parser.add_argument("--width", type=int, default=1200)

@@ -47,6 +47,7 @@ def render(t: np.ndarray, rbar: np.ndarray) -> str:
 
 
 def main(argv: list[str]) -> None:
+    """Write the data file to ``argv[1]`` (default: the example's path)."""
     output = Path(argv[1]) if len(argv) > 1 else DEFAULT_OUTPUT
     output.write_text(render(*mav_samples()), encoding="utf-8")
     print(f"wrote {output}")

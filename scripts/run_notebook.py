@@ -20,6 +20,7 @@ CELL_TIMEOUT_S = 300
 
 
 def main() -> None:
+    """Execute the notebook; exit nonzero if a cell fails."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("notebook", type=Path)
     parser.add_argument("--output", type=Path, help="write the executed notebook here")

@@ -59,7 +59,10 @@ def operation_id(route: APIRoute) -> str:
 
 
 class UnsteadyFramesApp(FastAPI):
+    """The FastAPI app whose OpenAPI document is :func:`build_openapi`'s."""
+
     def openapi(self) -> dict[str, Any]:
+        """Return the OpenAPI document (built once, then cached)."""
         return build_openapi(self)
 
 

@@ -51,6 +51,7 @@ def server_options(settings: Settings, host: str, port: int, workers: int) -> di
 
 
 def parse_args(argv: Sequence[str] | None, settings: Settings) -> argparse.Namespace:
+    """Parse the server's command line; defaults come from ``settings``."""
     parser = argparse.ArgumentParser(
         prog="unsteady-frames",
         description="Serve the Unsteady Frames API (open /docs once it runs).",

@@ -99,6 +99,7 @@ class Executor:
         self._spool_dir: str | None = None
 
     def start(self) -> None:
+        """Start both worker pools."""
         self.light_pool.start()
         self.heavy_pool.start()
 
@@ -108,6 +109,7 @@ class Executor:
             pool.submit(os.getpid, (), timeout=60.0).result(timeout=60.0)
 
     def close(self) -> None:
+        """Stop both worker pools and remove the spool directory."""
         self.light_pool.close()
         self.heavy_pool.close()
         if self._spool_dir is not None:
@@ -195,6 +197,7 @@ class Executor:
 
 
 def executor_of(http_request: Request) -> Executor:
+    """Return the executor of the app serving ``http_request``."""
     executor = http_request.app.state.executor
     assert isinstance(executor, Executor)
     return executor

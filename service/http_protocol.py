@@ -51,14 +51,17 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
             self.transport.close()
 
     def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
+        """Start the header timer of the connection's first request."""
         super().connection_made(transport)
         self._arm()
 
     def connection_lost(self, exc: Exception | None) -> None:
+        """Stop the header timer."""
         self._disarm()
         super().connection_lost(exc)
 
     def on_message_begin(self) -> None:
+        """Start counting header bytes and the header timer of a new request."""
         super().on_message_begin()
         self._header_bytes = 0
         self._arm()
@@ -70,18 +73,22 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
             raise ValueError("request headers too large")  # the parser stops: a 400, sent as 431
 
     def on_url(self, url: bytes) -> None:
+        """Count the URL's bytes against the header limit."""
         self._count(len(url))
         super().on_url(url)
 
     def on_header(self, name: bytes, value: bytes) -> None:
+        """Count a header's bytes against the header limit."""
         self._count(len(name) + len(value) + 4)
         super().on_header(name, value)
 
     def on_headers_complete(self) -> None:
+        """Stop the header timer: the headers came in time."""
         self._disarm()
         super().on_headers_complete()
 
     def send_400_response(self, msg: str) -> None:
+        """Answer 431 when the headers were too large, else uvicorn's 400."""
         if not self._too_large:
             super().send_400_response(msg)
             return

@@ -70,6 +70,7 @@ class StrictJsonRequest(Request):
     """A request whose :meth:`json` is :func:`loads_strict` (FastAPI reads bodies with it)."""
 
     async def json(self) -> Any:
+        """Return the body parsed by :func:`loads_strict` (cached)."""
         if not hasattr(self, "_json"):
             self._json = loads_strict(await self.body())
         return self._json
@@ -84,6 +85,7 @@ class StrictJsonRoute(APIRoute):
     """
 
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
+        """Return the route's handler, reading bodies through :class:`StrictJsonRequest`."""
         handler = super().get_route_handler()
 
         async def strict_handler(request: Request) -> Response:

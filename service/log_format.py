@@ -40,6 +40,7 @@ class RequestIdFilter(logging.Filter):
     """Adds ``request_id`` to each record, and an access line's parts as fields."""
 
     def filter(self, record: logging.LogRecord) -> bool:
+        """Add the request id and an access line's fields to ``record``; keep it."""
         if not hasattr(record, "request_id"):
             record.request_id = REQUEST_ID.get()
         if record.name == "uvicorn.access" and isinstance(record.args, tuple):

@@ -96,6 +96,7 @@ class CompileCacheCollector(Collector):
     """Hits and misses of the compiled-trajectory cache, read at scrape time."""
 
     def collect(self) -> Iterable[CounterMetricFamily]:
+        """Yield the compile cache's hit and miss counters (this process and its workers)."""
         hits, misses = compile_cache_info()
         hits += _WORKER_CACHE[0]
         misses += _WORKER_CACHE[1]
@@ -144,6 +145,7 @@ class MetricsMiddleware:
         self.app = app
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Serve the request, then count it by route and status and time it."""
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return

@@ -55,6 +55,7 @@ class RequestContextMiddleware:
         self.app = app
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Serve the request with its id and start time, and answer a crash with a 500 problem."""
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
@@ -121,6 +122,7 @@ class BodySizeLimitMiddleware:
         self.max_multipart_bytes = max_multipart_bytes or max_body_bytes
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Serve the request if its body fits the limit, else answer 413."""
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return

@@ -27,6 +27,7 @@ STARTUP_TIMEOUT = 60.0
 
 
 def free_port() -> int:
+    """Return a free TCP port on the loopback interface."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
         probe.bind(("127.0.0.1", 0))
         return int(probe.getsockname()[1])
@@ -57,6 +58,7 @@ class LiveServer:
         self.process: subprocess.Popen[bytes] | None = None
 
     def __enter__(self) -> LiveServer:
+        """Start the server and wait until it is ready."""
         with self.log.open("wb") as sink:
             self.process = subprocess.Popen(
                 [
@@ -88,18 +90,22 @@ class LiveServer:
         value: BaseException | None,
         traceback: TracebackType | None,
     ) -> None:
+        """Stop the server and remove its scratch directory."""
         self.stop()
         self._scratch.cleanup()
 
     def text(self) -> str:
+        """Return the server's log so far."""
         return self.log.read_text(errors="replace")
 
     @property
     def pid(self) -> int:
+        """Return the server's process id."""
         assert self.process is not None
         return self.process.pid
 
     def stop(self) -> None:
+        """Stop the server with SIGTERM (its process tree killed after 30 s)."""
         process = self.process
         if process is None or process.poll() is not None:
             return
@@ -178,9 +184,11 @@ class PeakMemory:
             self._stop.wait(self.interval_s)
 
     def __enter__(self) -> PeakMemory:
+        """Start sampling."""
         self._thread.start()
         return self
 
     def __exit__(self, *exc: object) -> None:
+        """Stop sampling and wait for the thread."""
         self._stop.set()
         self._thread.join()

@@ -28,6 +28,7 @@ class SympyTrajectory:
         ]
 
     def derivatives(self, t: np.ndarray, order: int) -> np.ndarray:
+        """Return X .. X^(order) at ``t``, shape (order + 1, N, 3), from sympy's derivatives."""
         out = np.empty((order + 1, t.size, 3))
         for k in range(order + 1):
             for i, value in enumerate(self._functions[k](t)):
@@ -48,6 +49,7 @@ class SympyMav:
 
     @cached_property
     def frame(self) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix]:
+        """Return the Frenet frame (T, N, B) of R, as sympy column vectors."""
         d1, d2 = self.R.diff(T), self.R.diff(T, 2)
         tangent = _unit(d1)
         binormal = _unit(d1.cross(d2))
@@ -55,6 +57,7 @@ class SympyMav:
 
     @cached_property
     def position(self) -> sp.Matrix:
+        """Return r = R + Q rbar as a sympy column vector."""
         tangent, normal, binormal = self.frame
         return self.R + self.rbar[0] * tangent + self.rbar[1] * normal + self.rbar[2] * binormal
 

@@ -46,6 +46,7 @@ def add_data_options(parser: argparse.ArgumentParser) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """Build the parser of ``unsteady-frames analyze``."""
     parser = argparse.ArgumentParser(
         prog="unsteady-frames analyze",
         description=(

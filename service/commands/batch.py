@@ -149,6 +149,7 @@ def default_jobs() -> int:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """Build the parser of ``unsteady-frames batch``."""
     parser = argparse.ArgumentParser(
         prog="unsteady-frames batch",
         description="Analyse every *.json request file in DIR locally, in parallel.",

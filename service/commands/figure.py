@@ -29,6 +29,7 @@ from service.settings import get_settings
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """Build the parser of ``unsteady-frames figure``."""
     parser = argparse.ArgumentParser(
         prog="unsteady-frames figure",
         description="Draw one figure of a request locally (no server), as POST /v1/figures/NAME.",
