@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
+from importlib import metadata
 from typing import Any
 
 from fastapi import APIRouter, FastAPI
@@ -30,6 +31,9 @@ ROUTERS: list[APIRouter] = [
     metrics.router,
 ]
 """Every router the app serves; a new resource module appends its router here."""
+
+DISTRIBUTION = "unsteady-frames"
+"""The service's distribution, whose installed metadata gives the app's (and OpenAPI's) version."""
 
 GZIP_MINIMUM_BYTES = 1400
 """Smallest body worth compressing: about one TCP segment (problems, /healthz go as they are)."""
@@ -82,7 +86,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     settings = settings or get_settings()
     app = UnsteadyFramesApp(
         title="Unsteady Frames",
-        version="0.1.0",
+        version=metadata.version(DISTRIBUTION),  # written once: unsteady_frames_client/_version.py
         description=DESCRIPTION,
         generate_unique_id_function=operation_id,
         lifespan=_lifespan,

@@ -11,6 +11,7 @@ errors are :class:`ProblemError`.  The package needs httpx and numpy only
 (pandas for ``Analysis.to_pandas``) and never imports the service.
 """
 
+from unsteady_frames_client._version import __version__
 from unsteady_frames_client.client import AsyncClient, Client
 from unsteady_frames_client.errors import ProblemError, ProblemField
 from unsteady_frames_client.results import Analysis, SeriesGroup
@@ -24,4 +25,5 @@ __all__ = [
     "ProblemField",
     "RetryPolicy",
     "SeriesGroup",
+    "__version__",
 ]
