@@ -220,7 +220,7 @@ def _grid(
     t: FloatArray,
     truth: AnalysisResult | None = None,
 ) -> _Grid:
-    """Evaluate the truth and the inputs on one grid, for the variants reproducing errors."""
+    """Evaluate the truth and the inputs on one grid, for variants with errors in on purpose."""
     if truth is None:
         truth = analyze(mothership, mav, t)
     usable: degeneracy.BoolArray = np.asarray(
@@ -346,7 +346,7 @@ def errata_analysis(
     mav_as_published: Trajectory | None = None,
     corrected: AnalysisResult | None = None,
 ) -> ErrataResult:
-    """Compute the report's series (its errors reproduced), the corrected ones, the table.
+    """Compute the report's series (its errors in on purpose), the corrected ones, the table.
 
     Parameters
     ----------

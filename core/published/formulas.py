@@ -239,7 +239,7 @@ class FrameParts:
         return self._euler[published]
 
     def body_rates(self, published: bool) -> FloatArray:
-        """Return the jet ``wbf`` (2, N, 3) of :meth:`euler`'s angles, 0 where undefined."""
+        """Return the ``wbf`` jet (2, N, 3) of the angles, 0 where undefined (on purpose)."""
         if published not in self._rates:
             (phi, theta, psi), defined = self.euler(published)
             with np.errstate(all="ignore"):
