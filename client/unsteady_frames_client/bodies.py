@@ -36,7 +36,7 @@ def dumps(document: Any) -> bytes:
 
 
 def body_object(body: BodySpec) -> dict[str, Any]:
-    """A body's JSON object; three expressions become ``{"position": [...]}``."""
+    """Return a body's JSON object; three expressions become ``{"position": [...]}``."""
     if isinstance(body, Mapping):
         return dict(body)
     if isinstance(body, str | bytes):
@@ -45,14 +45,13 @@ def body_object(body: BodySpec) -> dict[str, Any]:
 
 
 def time_object(time: TimeSpec) -> dict[str, Any]:
-    """A time grid's JSON object; a sequence of times becomes ``{"values": [...]}``."""
+    """Return a time grid's JSON object; a sequence of times becomes ``{"values": [...]}``."""
     if isinstance(time, Mapping):
         return dict(time)
     return {"values": np.asarray(time, dtype=np.float64).tolist()}
 
 
 def analysis_body(
-    *,
     mothership: BodySpec | None,
     mav: BodySpec | None,
     parameters: Mapping[str, float] | None = None,
@@ -60,10 +59,11 @@ def analysis_body(
     include: Sequence[str] | None = None,
     frame: Any = None,
 ) -> dict[str, Any]:
-    """The JSON body of ``POST /v1/analyses``; a field left as None is not sent.
+    """Return the JSON body of ``POST /v1/analyses``; a field left as None is not sent.
 
-    ``mothership`` and ``mav`` may be None only for an upload (the file gives
-    them); ``frame`` is sent only when given.
+    The arguments are the body's fields, in the order of the operations'
+    keywords.  ``mothership`` and ``mav`` may be None only for an upload (the
+    file gives them); ``frame`` is sent only when given.
     """
     document: dict[str, Any] = {}
     if mothership is not None:
@@ -100,7 +100,7 @@ def upload_parts(
     mav_file: DataFile | None,
     mothership_file: DataFile | None,
 ) -> tuple[dict[str, str], dict[str, tuple[str, bytes, str]]]:
-    """The form fields (``request``: the JSON rest of the body) and files of an upload."""
+    """Return the form fields (``request``: the JSON rest of the body) and files of an upload."""
     files = {}
     if mav_file is not None:
         files["mav_file"] = file_part("mav_file", mav_file)

@@ -8,14 +8,8 @@ from service.figures.render import (
     FORMATS,
     HEIGHT_RANGE,
     WIDTH_RANGE,
-    FigureError,
     FigureFormat,
-    FigureInputError,
     FigureName,
-    FigureOptionError,
-    UnknownFigureError,
-    check_figure_request,
-    media_type,
     render_figure,
 )
 
@@ -24,13 +18,7 @@ __all__ = [
     "FORMATS",
     "HEIGHT_RANGE",
     "WIDTH_RANGE",
-    "FigureError",
     "FigureFormat",
-    "FigureInputError",
     "FigureName",
-    "FigureOptionError",
-    "UnknownFigureError",
-    "check_figure_request",
-    "media_type",
     "render_figure",
 ]
