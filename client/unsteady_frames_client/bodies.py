@@ -22,7 +22,7 @@ DataFile = str | os.PathLike[str] | bytes | IO[bytes]
 
 
 def _plain(value: Any) -> Any:
-    """numpy arrays and scalars as JSON values (lists, floats)."""
+    """Turn numpy arrays and scalars into JSON values (lists, floats)."""
     if isinstance(value, np.ndarray):
         return value.tolist()
     if isinstance(value, np.generic):

@@ -109,9 +109,11 @@ class Client(_Pooled[httpx.BaseTransport]):
         self._http = httpx.Client(**client, transport=transport or httpx.HTTPTransport(**pool))
 
     def __enter__(self) -> Client:
+        """Return the client, for a ``with`` block."""
         return self
 
     def __exit__(self, *exc: object) -> None:
+        """Close the client at the end of the ``with`` block."""
         self.close()
 
     def close(self) -> None:
@@ -176,9 +178,11 @@ class AsyncClient(_Pooled[httpx.AsyncBaseTransport]):
         )
 
     async def __aenter__(self) -> AsyncClient:
+        """Return the client, for an ``async with`` block."""
         return self
 
     async def __aexit__(self, *exc: object) -> None:
+        """Close the client at the end of the ``async with`` block."""
         await self.aclose()
 
     async def aclose(self) -> None:

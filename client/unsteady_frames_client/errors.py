@@ -28,6 +28,7 @@ class ProblemField:
 
     @classmethod
     def from_json(cls, item: Mapping[str, Any]) -> ProblemField:
+        """Read one item of a problem's ``errors`` list; missing parts are empty or None."""
         line, column = item.get("line"), item.get("column")
         return cls(
             field=str(item.get("field", "")),
@@ -91,7 +92,7 @@ class ProblemError(Exception):
 
     @classmethod
     def from_response(cls, response: httpx.Response) -> ProblemError:
-        """The problem an error answer carries (read body: call after ``read()``)."""
+        """Read the problem an error answer carries (the body read: call after ``read()``)."""
         document: Any = None
         try:
             document = json.loads(response.content)

@@ -44,6 +44,7 @@ class Call:
     headers: dict[str, str] = field(default_factory=dict)
 
     def build(self, client: httpx.Client | httpx.AsyncClient) -> httpx.Request:
+        """Build the httpx request of this call on ``client``."""
         return client.build_request(
             self.method,
             self.path,

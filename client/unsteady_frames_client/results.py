@@ -41,7 +41,7 @@ SCALAR_PARTS = frozenset(
 
 
 def row_shape_of(name: str) -> tuple[int, ...]:
-    """A series' per-sample shape by its name: () scalar, (3, 3) the rotation, else (3,)."""
+    """Return a series' per-sample shape by its name: () scalar, (3, 3) the rotation, else (3,)."""
     parts = set(name.split("."))
     if parts & SCALAR_PARTS:
         return ()
@@ -63,7 +63,7 @@ def component_labels(name: str, width: int) -> tuple[str, ...]:
 
 
 def series_array(values: list[Any], name: str = "") -> np.ma.MaskedArray:
-    """A JSON list of numbers, vectors or matrices (any may be null) as a masked float array.
+    """Read a JSON list of numbers, vectors or matrices (any may be null) as a masked float array.
 
     Shape (N,), (N, 3) or (N, 3, 3): the shape of the first non-null entry,
     or, when every entry is null, the shape the series ``name`` has.
@@ -98,6 +98,7 @@ class SeriesGroup(Mapping[str, Any]):
         self._series = series
 
     def __getitem__(self, key: str) -> Any:
+        """Return the series (masked array), subgroup or plain value ``key`` of this group."""
         value = self._node[key]
         name = f"{self._path}.{key}"
         if name in self._series:
@@ -107,6 +108,7 @@ class SeriesGroup(Mapping[str, Any]):
         return value
 
     def __getattr__(self, key: str) -> Any:
+        """Return ``self[key]``, as an attribute."""
         if key.startswith("_"):
             raise AttributeError(key)
         try:
@@ -116,12 +118,15 @@ class SeriesGroup(Mapping[str, Any]):
             raise AttributeError(f"{self._path!r} has no {key!r}; it has {known}") from None
 
     def __iter__(self) -> Iterator[str]:
+        """Iterate over the names in this group."""
         return iter(self._node)
 
     def __len__(self) -> int:
+        """Return the number of names in this group."""
         return len(self._node)
 
     def __repr__(self) -> str:
+        """Show the group's path and names."""
         return f"SeriesGroup({self._path!r}, keys={list(self._node)})"
 
 
@@ -163,9 +168,11 @@ class Analysis:
         self.series = series
 
     def __getitem__(self, name: str) -> np.ma.MaskedArray:
+        """Return the series at the JSON path ``name`` (dots), a masked array."""
         return self.series[name]
 
     def __getattr__(self, group: str) -> SeriesGroup:
+        """Return the group ``group`` of the answer (``analysis.mav``, ...)."""
         if group.startswith("_") or group in NOT_SERIES or group not in self.raw:
             raise AttributeError(f"no group {group!r} in this analysis (see include)")
         node = self.raw[group]
@@ -174,6 +181,7 @@ class Analysis:
         return SeriesGroup(group, node, self.series)
 
     def __repr__(self) -> str:
+        """Show the number of samples and of series."""
         return f"Analysis(samples={self.time.shape[0]}, series={len(self.series)})"
 
     @property
@@ -223,7 +231,7 @@ class Analysis:
         return table
 
     def to_pandas(self, *, wide: bool = False) -> pandas.DataFrame:
-        """The series as a pandas DataFrame (needs pandas), NaN where undefined.
+        """Return the series as a pandas DataFrame (needs pandas), NaN where undefined.
 
         Tidy (default): one row per sample, series and component, columns
         ``time``, ``series`` (the JSON path), ``component`` (``x``, ``T``,

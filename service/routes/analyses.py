@@ -171,6 +171,16 @@ async def answer_analysis(
     "/analyses",
     operation_id="createAnalysis",
     summary="Analyse a MAV trajectory through the mothership's moving frame",
+    description=(
+        "Transform the MAV's trajectory into GS components and compute its kinematics\n"
+        "two independent ways (transport theorem; direct differentiation), with the\n"
+        "mothership's Frenet frame, its motion and a consistency report.\n"
+        "\n"
+        "The mothership's position is given in GS components x, y, z, the MAV's along\n"
+        "the mothership's T, N, B, either as expressions (`position`) or as sampled\n"
+        "data (`samples`, fitted as `fit` says; the response then has `fit`, the fit\n"
+        "report).  `include` limits the response to named groups."
+    ),
     response_class=JSONBytesResponse,
     responses=RESPONSES,
     dependencies=[Depends(require_json_body)],
@@ -181,15 +191,7 @@ async def create_analysis(
     media_type: Annotated[str, Depends(response_media_type)],
     settings: AppSettings,
 ) -> Response:
-    """Transform the MAV's trajectory into GS components and compute its kinematics
-    two independent ways (transport theorem; direct differentiation), with the
-    mothership's Frenet frame, its motion and a consistency report.
-
-    The mothership's position is given in GS components x, y, z, the MAV's along
-    the mothership's T, N, B, either as expressions (`position`) or as sampled
-    data (`samples`, fitted as `fit` says; the response then has `fit`, the fit
-    report).  `include` limits the response to named groups.
-    """
+    """Answer ``POST /v1/analyses``: analyse the body, in the media type ``Accept`` asks for."""
     return await answer_analysis(http_request, request, settings, media_type)
 
 
@@ -197,6 +199,19 @@ async def create_analysis(
     "/analyses/upload",
     operation_id="createAnalysisUpload",
     summary="Analyse uploaded data files (multipart/form-data)",
+    description=(
+        "The analysis of `POST /v1/analyses` with a body's trajectory from a data file.\n"
+        "\n"
+        "Parts: `mav_file` and/or `mothership_file`, columnar text (a time column,\n"
+        "then the three components; whitespace, comma, semicolon or tab separated;\n"
+        "an optional header row; `#` comments; times strictly increasing, never\n"
+        "sorted), and `request`, the rest of the JSON body: expressions for a body\n"
+        'not uploaded, `time`, `parameters`, `include`, and `{"mav": {"fit": ...}}`\n'
+        "for an uploaded body (no fit: polynomial, degree `auto`).  Left out,\n"
+        "`time` is the data's own times (the MAV's when it is uploaded); times\n"
+        "outside the data's range are flagged `extrapolated`.  Bad data answers a\n"
+        "problem naming the file with the line and column."
+    ),
     response_class=JSONBytesResponse,
     responses=UPLOAD_RESPONSES,
     openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
@@ -207,16 +222,5 @@ async def create_analysis_upload(
     media_type: Annotated[str, Depends(response_media_type)],
     settings: AppSettings,
 ) -> Response:
-    """The analysis of `POST /v1/analyses` with a body's trajectory from a data file.
-
-    Parts: `mav_file` and/or `mothership_file`, columnar text (a time column,
-    then the three components; whitespace, comma, semicolon or tab separated;
-    an optional header row; `#` comments; times strictly increasing, never
-    sorted), and `request`, the rest of the JSON body: expressions for a body
-    not uploaded, `time`, `parameters`, `include`, and `{"mav": {"fit": ...}}`
-    for an uploaded body (no fit: polynomial, degree `auto`).  Left out,
-    `time` is the data's own times (the MAV's when it is uploaded); times
-    outside the data's range are flagged `extrapolated`.  Bad data answers a
-    problem naming the file with the line and column.
-    """
+    """Answer ``POST /v1/analyses/upload``: analyse a request whose trajectories are files."""
     return await answer_analysis(http_request, request, settings, media_type)

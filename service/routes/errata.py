@@ -65,6 +65,16 @@ ReadingQuery = Annotated[
     "/errata",
     operation_id="createErrata",
     summary="The report's method as published, beside the corrected one",
+    description=(
+        "The series as the course report computes them (r = R + G rbar; omega from its\n"
+        "`atan` Euler angles, body components used as GS ones; alpha x r and\n"
+        "omega x (omega x r); its first sample moved from 0 to 1e-4 as its code does),\n"
+        "the corrected series (the answer of `POST /v1/analyses`, `include` applying to\n"
+        "it), and the ablation table: for the report as published, each error fixed\n"
+        "alone, each left in alone, and all fixed, the largest relative difference of\n"
+        "v and a between the two approaches and against the corrected truth, with\n"
+        "the time and sample index of the peak."
+    ),
     response_class=JSONBytesResponse,
     responses=RESPONSES,
     dependencies=[Depends(require_json_body)],
@@ -74,15 +84,7 @@ async def create_errata(
     request: AnalysisBody,
     settings: AppSettings,
 ) -> Response:
-    """The series as the course report computes them (r = R + G rbar; omega from its
-    `atan` Euler angles, body components used as GS ones; alpha x r and
-    omega x (omega x r); its first sample moved from 0 to 1e-4 as its code does),
-    the corrected series (the answer of `POST /v1/analyses`, `include` applying to
-    it), and the ablation table: for the report as published, each error fixed
-    alone, each left in alone, and all fixed, the largest relative difference of
-    v and a between the two approaches and against the corrected truth, with
-    the time and sample index of the peak.
-    """
+    """Answer ``POST /v1/errata``: the report's method as published beside the corrected one."""
     return JSONBytesResponse(await _errata(http_request, request, settings, None))
 
 
@@ -102,6 +104,10 @@ async def _errata(
     "/errata/upload",
     operation_id="createErrataUpload",
     summary="The errata for uploaded data files (multipart/form-data)",
+    description=(
+        "`POST /v1/errata` for the form of `POST /v1/analyses/upload`.  Only here\n"
+        "can the MAV's file be read as the report's code reads it (`data_reading`)."
+    ),
     response_class=JSONBytesResponse,
     responses=UPLOAD_RESPONSES,
     openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
@@ -112,8 +118,7 @@ async def create_errata_upload(
     settings: AppSettings,
     data_reading: ReadingQuery = "published",
 ) -> Response:
-    """`POST /v1/errata` for the form of `POST /v1/analyses/upload`.  Only here
-    can the MAV's file be read as the report's code reads it (`data_reading`)."""
+    """Answer ``POST /v1/errata/upload``: the errata of an upload, its file read as asked."""
     return JSONBytesResponse(await _errata(http_request, request, settings, data_reading))
 
 
@@ -138,6 +143,11 @@ async def _draw(
     "/figures/errata",
     operation_id="createErrataFigure",
     summary="The report's Fig. 5 as published beside the corrected one, and the ablation",
+    description=(
+        "Top row: the MAV's speed, a_T and a_N from the report's two approaches as\n"
+        "it computes them (its Fig. 5).  Middle row: the same, corrected (they agree).\n"
+        "Bottom: the ablation table of `POST /v1/errata` as bars on a log axis."
+    ),
     response_class=Response,
     responses=FIGURE_RESPONSES,
     dependencies=[Depends(require_json_body)],
@@ -150,9 +160,7 @@ async def create_errata_figure(
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
-    """Top row: the MAV's speed, a_T and a_N from the report's two approaches as
-    it computes them (its Fig. 5).  Middle row: the same, corrected (they agree).
-    Bottom: the ablation table of `POST /v1/errata` as bars on a log axis."""
+    """Answer ``POST /v1/figures/errata``: draw the errata figure of the body."""
     return await _draw(http_request, request, settings, None, fmt, width, height)
 
 
@@ -160,6 +168,7 @@ async def create_errata_figure(
     "/figures/errata/upload",
     operation_id="createErrataFigureUpload",
     summary="The errata figure for uploaded data files (multipart/form-data)",
+    description=("`POST /v1/figures/errata` for the upload form, with `data_reading`."),
     response_class=Response,
     responses=FIGURE_UPLOAD_RESPONSES,
     openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
@@ -173,5 +182,5 @@ async def create_errata_figure_upload(
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
-    """`POST /v1/figures/errata` for the upload form, with `data_reading`."""
+    """Answer ``POST /v1/figures/errata/upload``: draw the errata figure of an upload."""
     return await _draw(http_request, request, settings, data_reading, fmt, width, height)

@@ -18,10 +18,13 @@ _REPORT_BODY = orjson.dumps(REPORT_EXAMPLE)
     "/report",
     operation_id="getReportExample",
     summary="The report's example as a request body",
+    description=(
+        "R = (t cos t, t sin 2t, t) in GS components, rbar = (cos t, sin 2t, cos 2t)\n"
+        "along the mothership's T, N, B, 100 samples from 0 to 2 pi."
+    ),
     response_class=JSONBytesResponse,
     responses={200: {"model": AnalysisRequest, "description": "POST it to /v1/analyses."}},
 )
 async def report_example() -> Response:
-    """R = (t cos t, t sin 2t, t) in GS components, rbar = (cos t, sin 2t, cos 2t)
-    along the mothership's T, N, B, 100 samples from 0 to 2 pi."""
+    """Answer ``GET /v1/examples/report``: the report's example request body."""
     return JSONBytesResponse(_REPORT_BODY)

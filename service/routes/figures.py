@@ -176,6 +176,15 @@ def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
     "/{name}",
     operation_id="createFigure",
     summary="Draw one figure of an analysis (PNG or SVG)",
+    description=(
+        "Analyse the body as `POST /v1/analyses` does and draw one figure of it:\n"
+        "the report's Figs. 2-6 (corrected) from `frames`, `kinematics`,\n"
+        "`trajectory`, `comparison` and `fit`.  Axes carry quantity, units and\n"
+        "frame; undefined samples are gaps.  `fit` needs a body given as `samples`\n"
+        "(422 otherwise).  Expressions are drawn on 2000 equally spaced times over the\n"
+        "request's span (the curve, not the grid), the requested samples as dots;\n"
+        "data input is drawn at the requested times."
+    ),
     response_class=Response,
     responses=RESPONSES,
     dependencies=[Depends(require_json_body)],
@@ -189,14 +198,7 @@ async def create_figure(
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
-    """Analyse the body as `POST /v1/analyses` does and draw one figure of it:
-    the report's Figs. 2-6 (corrected) from `frames`, `kinematics`,
-    `trajectory`, `comparison` and `fit`.  Axes carry quantity, units and
-    frame; undefined samples are gaps.  `fit` needs a body given as `samples`
-    (422 otherwise).  Expressions are drawn on 2000 equally spaced times over the
-    request's span (the curve, not the grid), the requested samples as dots;
-    data input is drawn at the requested times.
-    """
+    """Answer ``POST /v1/figures/{name}``: analyse the body and draw the figure ``name``."""
     pixels, job = width * height, (name, request, settings, fmt, width, height)
     image = await governed(
         http_request, request, settings, figure_image, *job, figure_pixels=pixels
@@ -208,6 +210,12 @@ async def create_figure(
     "/{name}/upload",
     operation_id="createFigureUpload",
     summary="Draw one figure of an analysis of uploaded data files (multipart/form-data)",
+    description=(
+        "The figures of `POST /v1/figures/{name}` for the form of\n"
+        "`POST /v1/analyses/upload`: files `mav_file` and/or `mothership_file` and\n"
+        "the field `request`.  `fit` shows the data points, the fitted curves and\n"
+        "the residuals per component (the report's Fig. 6)."
+    ),
     response_class=Response,
     responses=UPLOAD_RESPONSES,
     openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
@@ -221,11 +229,7 @@ async def create_figure_upload(
     width: WidthQuery = DEFAULT_WIDTH,
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
-    """The figures of `POST /v1/figures/{name}` for the form of
-    `POST /v1/analyses/upload`: files `mav_file` and/or `mothership_file` and
-    the field `request`.  `fit` shows the data points, the fitted curves and
-    the residuals per component (the report's Fig. 6).
-    """
+    """Answer ``POST /v1/figures/{name}/upload``: draw the figure ``name`` of an upload."""
     pixels, job = width * height, (name, request, settings, fmt, width, height)
     image = await governed(
         http_request, request, settings, figure_image, *job, figure_pixels=pixels

@@ -24,10 +24,11 @@ async def _warm_up(request: Request) -> WarmUp:
     "/healthz",
     operation_id="getHealth",
     summary="Liveness: the process answers",
+    description=("200 whenever the server runs; it does no work."),
     response_model=Health,
 )
 async def healthz() -> Health:
-    """200 whenever the server runs; it does no work."""
+    """Answer ``GET /healthz``: 200 while the server runs."""
     return Health(status="ok")
 
 
@@ -35,14 +36,17 @@ async def healthz() -> Health:
     "/readyz",
     operation_id="getReadiness",
     summary="Readiness: the warm-up analysis has run",
+    description=(
+        "200 once the report's example has been analysed at start-up (expressions\n"
+        "compiled, numerics working); 503 before that or if it failed."
+    ),
     response_model=Readiness,
     responses={
         503: problem_responses("Warm-up still running, or failed.", (NOT_READY,), "/readyz")
     },
 )
 async def readyz(warm_up: Annotated[WarmUp, Depends(_warm_up)]) -> Readiness:
-    """200 once the report's example has been analysed at start-up (expressions
-    compiled, numerics working); 503 before that or if it failed."""
+    """Answer ``GET /readyz``: 200 once the warm-up analysis has run, else 503."""
     if not warm_up.done.is_set():
         raise ApiProblem(NOT_READY, "The warm-up analysis is still running.")
     if warm_up.error is not None:
