@@ -21,6 +21,7 @@ from core.errors import (
     NoUsableSampleError,
     UnsteadyFramesError,
 )
+from core.names import NOT_FINITE
 from service.errors.catalogue import (
     COMPUTATION_TOO_LARGE,
     INVALID_DATA,
@@ -114,4 +115,4 @@ def _default_issues(error: UnsteadyFramesError) -> list[FieldError]:
 
 def _never_finite(error: NoUsableSampleError) -> bool:
     """Tell whether every reason the grid is unusable is a value that is not finite."""
-    return bool(error.reasons) and all(reason.endswith(": not_finite") for reason in error.reasons)
+    return bool(error.reasons) and all(reason == NOT_FINITE for _, reason in error.reasons)
