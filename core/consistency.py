@@ -33,7 +33,8 @@ def row_norms(x: FloatArray) -> FloatArray:
         return vec.norm(flat)
     m = np.abs(flat).max(axis=1)
     safe = np.where(m > 0.0, m, 1.0)
-    return np.sqrt(((flat / safe[:, None]) ** 2).sum(axis=1)) * safe
+    norms: FloatArray = np.sqrt(((flat / safe[:, None]) ** 2).sum(axis=1)) * safe
+    return norms
 
 
 @dataclass
@@ -111,13 +112,13 @@ class ComparisonAccumulator:
         self.bound_max = max(self.bound_max, other.bound_max)
 
     def max_rel(self) -> float:
-        """max |delta| / max |reference| (0 when both are 0)."""
+        """Return max |delta| / max |reference| (0 when both are 0)."""
         if self.max_abs == 0.0:
             return 0.0
         return self.max_abs / self.reference_max if self.reference_max > 0 else float("inf")
 
     def finish(self, tolerance: float) -> Agreement:
-        """The :class:`Agreement`, with the verdict ``max_rel <= tolerance``."""
+        """Return the :class:`Agreement`, with the verdict ``max_rel <= tolerance``."""
         max_rel = self.max_rel()
         rms = (
             self.max_abs * float(np.sqrt(self.scaled_sum_squares / self.count))
@@ -173,7 +174,7 @@ class OrthonormalityAccumulator:
         self.det_max = max(self.det_max, other.det_max)
 
     def finish(self) -> Orthonormality:
-        """The :class:`Orthonormality` with its verdict."""
+        """Return the :class:`Orthonormality` with its verdict."""
         det_error = max(abs(self.det_min - 1.0), abs(self.det_max - 1.0))
         passed = max(self.max_deviation, det_error) <= ORTHONORMALITY_TOLERANCE
         return Orthonormality(

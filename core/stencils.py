@@ -416,7 +416,7 @@ def motion_reference(
 
 
 def _positions(mothership: Trajectory, mav_relative: Trajectory, times: FloatArray) -> FloatArray:
-    """r at the stencil times (J, N): shape (J, N, 3)."""
+    """Compose r at the stencil times (J, N): shape (J, N, 3)."""
     ms = _stencil_values(mothership, times, 2)  # (J, 3, N, 3)
     rb = _stencil_values(mav_relative, times, 0)[:, 0]  # (J, N, 3)
     return position_from_inputs(np.moveaxis(ms, 1, 0), rb)

@@ -61,7 +61,8 @@ class _Shifted:
         self.time_range = time_range
 
     def derivatives(self, t: FloatArray, order: int) -> FloatArray:
-        assert t.shape[0] == self._derivatives.shape[1] and order < self._derivatives.shape[0]
+        assert t.shape[0] == self._derivatives.shape[1]
+        assert order < self._derivatives.shape[0]
         return self._derivatives[: order + 1]
 
 
@@ -143,7 +144,7 @@ def propagate(
     *,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
 ) -> AnalysisResult:
-    """The 1-sigma of every series of ``result``, in a result of the same shape.
+    """Propagate the fits' noise: the 1-sigma of every series of ``result``, in a like result.
 
     Parameters
     ----------
@@ -190,7 +191,7 @@ def derivative_bands(fitted: Any, t: FloatArray, order: int) -> FloatArray:
     """1-sigma of a fitted body's derivatives, shape (order + 1, N, 3), from its covariance."""
     covariance = fitted.derivative_covariance(t, order)  # (N, 3, K + 1, K + 1)
     diagonal = np.diagonal(covariance, axis1=2, axis2=3)  # (N, 3, K + 1)
-    return np.sqrt(np.clip(np.moveaxis(diagonal, 2, 0), 0.0, None))
+    return np.asarray(np.sqrt(np.clip(np.moveaxis(diagonal, 2, 0), 0.0, None)))
 
 
 def band_warnings(fitted: Any, t: FloatArray, body: str, order: int) -> list[str]:

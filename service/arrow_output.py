@@ -21,7 +21,7 @@ BATCH_ROWS = 65_536
 
 
 def analysis_arrow(result: AnalysisResult, include: Collection[str] | None = None) -> bytes:
-    """The wanted series as an Arrow IPC stream (float64 columns, nulls where undefined)."""
+    """Encode the wanted series as an Arrow IPC stream (float64 columns, nulls where undefined)."""
     names, table = analysis_table(result, include)
     columns = np.asfortranarray(table)  # each column contiguous
     del table  # at 100 000 samples each copy is 80 MB
@@ -35,4 +35,5 @@ def analysis_arrow(result: AnalysisResult, include: Collection[str] | None = Non
     sink = pa.BufferOutputStream()
     with pa.ipc.new_stream(sink, arrow_table.schema) as writer:
         writer.write_table(arrow_table, max_chunksize=BATCH_ROWS)
-    return sink.getvalue().to_pybytes()
+    stream: bytes = sink.getvalue().to_pybytes()  # pyarrow is untyped
+    return stream

@@ -186,7 +186,7 @@ def _fit(body: BodyInput, name: str, settings: Settings) -> FittedTrajectory:
 
 
 def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> RunResult:
-    """The result with ``fits``, and the core's fit warnings after ``consistency.warnings``.
+    """Attach ``fits`` to the result, the core's fit warnings after ``consistency.warnings``.
 
     The response has one list of warnings (``consistency.warnings``); the
     core decides them (:func:`core.analysis.fit_warnings`), this only lays them out.

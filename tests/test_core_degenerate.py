@@ -91,13 +91,10 @@ def test_planar_mothership_makes_the_euler_angles_singular():
     result = analyze(circle, SympyTrajectory(RBAR), np.linspace(0, 3, 31))
     assert _intervals(result, "mothership") == [("euler_singularity", 0.0, 3.0, 31)]
     fm = result.frame_motion
-    assert (
-        np.ma.count_masked(fm.euler_angles.phi) == 31
-        and np.ma.count_masked(fm.euler_angles.psi) == 31
-    )
-    assert (
-        np.allclose(fm.euler_angles.theta, 0.0) and np.ma.count_masked(fm.euler_angles.theta) == 0
-    )
+    assert np.ma.count_masked(fm.euler_angles.phi) == 31
+    assert np.ma.count_masked(fm.euler_angles.psi) == 31
+    assert np.allclose(fm.euler_angles.theta, 0.0)
+    assert np.ma.count_masked(fm.euler_angles.theta) == 0
     assert np.ma.count_masked(fm.angular_velocity.euler) == 31 * 3
     assert result.consistency.angular_velocity.samples == 0
     assert any("Euler" in w for w in result.consistency.warnings)
@@ -185,7 +182,8 @@ def test_exponential_spiral_is_judged_sample_by_sample(stop):
     assert report.consistent
     reasons = {(i.body, i.reason) for i in report.degenerate}
     assert reasons <= {("mothership", "euler_singularity")}
-    assert report.velocity.samples == 50 and report.position.samples == 50
+    assert report.velocity.samples == 50
+    assert report.position.samples == 50
     assert np.ma.count_masked(result.mothership.frame.binormal) == 0
     _assert_no_nan(result)
     speed = result.mothership.speed

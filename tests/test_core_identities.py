@@ -89,7 +89,8 @@ def test_euler_angles_rebuild_g(result):
 
     rebuilt = r3(psi) @ r1(theta) @ r3(phi)
     assert np.abs(rebuilt - fm.rotation.data).max() < 1e-14
-    assert (theta >= 0).all() and (theta <= np.pi).all()
+    assert (theta >= 0).all()
+    assert (theta <= np.pi).all()
     # math.md section 7: the smallest sin(theta) on the report grid is 0.089, at t = 2 pi.
     assert np.sin(theta).min() == pytest.approx(0.089, abs=5e-4)
     assert np.argmin(np.sin(theta)) == 99

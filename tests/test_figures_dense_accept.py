@@ -31,7 +31,8 @@ def test_the_dense_grid_finds_the_speed_peak_the_report_grid_misses() -> None:
     dense = dense_analysis(request, result, settings)
     assert dense is not None
     assert dense.time.shape == (DENSE_SAMPLES,)
-    assert dense.time[0] == result.time[0] and dense.time[-1] == result.time[-1]
+    assert dense.time[0] == result.time[0]
+    assert dense.time[-1] == result.time[-1]
     sampled_peak = float(result.mav.speed.direct.max())
     dense_peak = float(dense.mav.speed.direct.max())
     # The true peak, from the core on 200 001 samples: 32.55 near t = 4.721.

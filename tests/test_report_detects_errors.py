@@ -119,7 +119,7 @@ def _patch_transport(**fault: Any) -> Patch:
 
 
 def _returned_g_instead_of_q(field: str) -> Patch:
-    """The returned r (``position_gs``) or rho (``relative_position_gs``) built with G."""
+    """Patch the returned r (``position_gs``) or rho (``relative_position_gs``) to use G."""
     original = core.pipeline.transport_kinematics
 
     def transport(mothership, frame_q, rbar, rotation):  # type: ignore[no-untyped-def]
@@ -154,7 +154,7 @@ def _wrap_assemble(change: Callable[[dict[str, Any]], None]) -> Patch:
 
 
 def _frame_field(name: str) -> Patch:
-    """An angle 1e-6 relative off; a rate off by 1e-6 of the frame's angular speed."""
+    """Patch an angle 1e-6 relative off; a rate off by 1e-6 of the frame's angular speed."""
 
     def change(series: dict[str, Any]) -> None:
         if "rates" in name:
