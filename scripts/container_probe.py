@@ -32,7 +32,7 @@ def fetch(url: str, body: bytes | None = None, timeout: float = 30.0) -> tuple[i
     headers = {"content-type": "application/json"} if body is not None else {}
     request = urllib.request.Request(url, data=body, headers=headers)
     try:
-        with urllib.request.urlopen(request, timeout=timeout) as answer:  # noqa: S310
+        with urllib.request.urlopen(request, timeout=timeout) as answer:
             return answer.status, answer.headers.get("content-type", ""), answer.read()
     except urllib.error.HTTPError as error:
         return error.code, error.headers.get("content-type", ""), error.read()
@@ -64,7 +64,7 @@ def largest_relative_gap(first: list[Any], second: list[Any]) -> float:
 
 
 def check_report(base: str) -> list[str]:
-    """The report's example, POSTed as a user would; failures as sentences."""
+    """POST the report's example as a user would; return the failures as sentences."""
     status, _, example = fetch(f"{base}/v1/examples/report")
     if status != 200:
         return [f"GET /v1/examples/report: {status}"]
@@ -101,8 +101,10 @@ class _References(HTMLParser):
 
 
 def check_docs(base: str) -> list[str]:
-    """/docs answers a Swagger UI page that loads every asset from the server itself
-    (offline), and each of them answers 200."""
+    """Check that /docs answers a Swagger UI page whose assets all come from the server.
+
+    Every asset is loaded from the server itself (offline), and each answers 200.
+    """
     status, content_type, raw = fetch(f"{base}/docs")
     page = raw.decode("utf-8", "replace")
     if status != 200 or "text/html" not in content_type or "swagger" not in page.lower():
@@ -124,6 +126,7 @@ def check_docs(base: str) -> list[str]:
 
 
 def main(argv: list[str]) -> int:
+    """Wait for the container at ``argv[1]``, check it; return 0 if every check passed."""
     base = argv[1].rstrip("/") if len(argv) > 1 else "http://127.0.0.1:8000"
     deadline = time.monotonic() + STARTUP_TIMEOUT_S
     wait_for(f"{base}/healthz", deadline)

@@ -99,6 +99,7 @@ class Executor:
         self._spool_dir: str | None = None
 
     def start(self) -> None:
+        """Start both worker pools."""
         self.light_pool.start()
         self.heavy_pool.start()
 
@@ -108,6 +109,7 @@ class Executor:
             pool.submit(os.getpid, (), timeout=60.0).result(timeout=60.0)
 
     def close(self) -> None:
+        """Stop both worker pools and remove the spool directory."""
         self.light_pool.close()
         self.heavy_pool.close()
         if self._spool_dir is not None:
@@ -115,7 +117,7 @@ class Executor:
             self._spool_dir = None
 
     def spool_path(self, suffix: str) -> str:
-        """A fresh file name in this app's spool directory."""
+        """Return a fresh file name in this app's spool directory."""
         if self._spool_dir is None:
             self._spool_dir = tempfile.mkdtemp(prefix="unsteady-frames-spool-")
         return os.path.join(self._spool_dir, f"{uuid.uuid4().hex}{suffix}")
@@ -156,7 +158,7 @@ class Executor:
             except TimeoutError:
                 if not result.done():  # the pool's own timeout did not fire: stop it here
                     self._timeout("computing")
-            except Exception:  # noqa: S110 - the job's own error, read from the future below
+            except Exception:  # the job's own error, read from the future below
                 pass
             finally:
                 if not result.done():
@@ -195,6 +197,7 @@ class Executor:
 
 
 def executor_of(http_request: Request) -> Executor:
+    """Return the executor of the app serving ``http_request``."""
     executor = http_request.app.state.executor
     assert isinstance(executor, Executor)
     return executor
@@ -203,8 +206,10 @@ def executor_of(http_request: Request) -> Executor:
 async def run_governed(
     http_request: Request, cost: Cost, function: Callable[..., Any], *args: Any
 ) -> Any:
-    """``function(*args)`` under the budget, lane and cancellation of ``http_request``;
-    its grid's samples are counted in the metrics once it succeeded."""
+    """Run ``function(*args)`` under the budget, lane and cancellation of ``http_request``.
+
+    Its grid's samples are counted in the metrics once it succeeded.
+    """
     value = await executor_of(http_request).run(http_request, cost, function, *args)
     record_samples(cost.samples)
     return value
@@ -212,7 +217,7 @@ async def run_governed(
 
 def spooled_response(path: str, media_type: str, headers: Mapping[str, str]) -> Response:
     """Stream the file ``path`` (then gone: it is unlinked once opened) as the body."""
-    handle = open(path, "rb")  # noqa: SIM115 - closed by the generator or the GC
+    handle = open(path, "rb")  # closed by the generator or the GC
     os.unlink(path)
     size = os.fstat(handle.fileno()).st_size
 

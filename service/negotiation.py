@@ -30,7 +30,7 @@ def _ranges(accept: str) -> list[tuple[str, float]]:
 
 
 def _quality(offer: str, ranges: list[tuple[str, float]]) -> float:
-    """q of the most specific range matching ``offer`` (0 when none does)."""
+    """Q of the most specific range matching ``offer`` (0 when none does)."""
     kind = offer.split("/")[0]
     best_specificity, best_quality = -1, 0.0
     for media, quality in ranges:
@@ -48,7 +48,7 @@ def _quality(offer: str, ranges: list[tuple[str, float]]) -> float:
 
 
 def choose_media_type(accept: str | None, offered: Sequence[str] = OFFERED) -> str | None:
-    """The ``offered`` media type the ``Accept`` header prefers; ``None`` if it allows none.
+    """Choose the ``offered`` media type the ``Accept`` header prefers; ``None`` if it allows none.
 
     No header, or an empty one, means the first offer (JSON).  Ties go to the
     earlier offer.

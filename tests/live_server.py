@@ -27,6 +27,7 @@ STARTUP_TIMEOUT = 60.0
 
 
 def free_port() -> int:
+    """Return a free TCP port on the loopback interface."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
         probe.bind(("127.0.0.1", 0))
         return int(probe.getsockname()[1])
@@ -41,7 +42,10 @@ def _tree(pid: int) -> list[psutil.Process]:
 
 
 class LiveServer:
-    """``with LiveServer({"UNSTEADY_FRAMES_REQUEST_TIMEOUT_S": "2"}) as server: ...``"""
+    """Run the console script on a free loopback port, for a ``with`` block.
+
+    ``with LiveServer({"UNSTEADY_FRAMES_REQUEST_TIMEOUT_S": "2"}) as server: ...``
+    """
 
     def __init__(self, env: dict[str, str] | None = None, workers: int = 1) -> None:
         self.port = free_port()
@@ -54,6 +58,7 @@ class LiveServer:
         self.process: subprocess.Popen[bytes] | None = None
 
     def __enter__(self) -> LiveServer:
+        """Start the server and wait until it is ready."""
         with self.log.open("wb") as sink:
             self.process = subprocess.Popen(
                 [
@@ -85,18 +90,22 @@ class LiveServer:
         value: BaseException | None,
         traceback: TracebackType | None,
     ) -> None:
+        """Stop the server and remove its scratch directory."""
         self.stop()
         self._scratch.cleanup()
 
     def text(self) -> str:
+        """Return the server's log so far."""
         return self.log.read_text(errors="replace")
 
     @property
     def pid(self) -> int:
+        """Return the server's process id."""
         assert self.process is not None
         return self.process.pid
 
     def stop(self) -> None:
+        """Stop the server with SIGTERM (its process tree killed after 30 s)."""
         process = self.process
         if process is None or process.poll() is not None:
             return
@@ -120,8 +129,10 @@ class LiveServer:
         return total
 
     def rss_bytes(self) -> int:
-        """Resident memory summed over the server's process tree (shared pages counted
-        in each process, so an upper bound)."""
+        """Return the resident memory summed over the server's process tree, in bytes.
+
+        Shared pages are counted in each process, so this is an upper bound.
+        """
         total = 0
         for proc in _tree(self.pid):
             try:
@@ -141,8 +152,10 @@ class LiveServer:
         return total
 
     def cpu_growth(self, settle_s: float = 1.0, window_s: float = 2.0) -> float:
-        """CPU seconds the tree used in ``window_s`` after ``settle_s`` (a replaced worker
-        starts in the settle time); near 0 when the work has stopped."""
+        """Return the CPU seconds the tree used in ``window_s`` after ``settle_s``.
+
+        A replaced worker starts in the settle time; near 0 when the work has stopped.
+        """
         time.sleep(settle_s)
         before = self.cpu_seconds()
         time.sleep(window_s)
@@ -150,8 +163,11 @@ class LiveServer:
 
 
 class PeakMemory:
-    """Samples a server's tree memory every ``interval_s`` in a thread: ``peak`` (summed
-    RSS, an upper bound) and ``peak_pss`` (shared pages counted once), in bytes."""
+    """Sample a server's tree memory every ``interval_s`` in a thread.
+
+    ``peak`` (summed RSS, an upper bound) and ``peak_pss`` (shared pages counted once),
+    in bytes.
+    """
 
     def __init__(self, server: LiveServer, interval_s: float = 0.05) -> None:
         self.server = server
@@ -168,9 +184,11 @@ class PeakMemory:
             self._stop.wait(self.interval_s)
 
     def __enter__(self) -> PeakMemory:
+        """Start sampling."""
         self._thread.start()
         return self
 
     def __exit__(self, *exc: object) -> None:
+        """Stop sampling and wait for the thread."""
         self._stop.set()
         self._thread.join()

@@ -51,7 +51,7 @@ def noisy(n: int, sigma: float, rng: np.random.Generator) -> tuple[np.ndarray, S
 
 
 def interior(n: int) -> slice:
-    """The interior 90 % of n samples."""
+    """Return the interior 90 % of n samples."""
     return slice(int(0.05 * n), n - int(0.05 * n))
 
 
@@ -112,7 +112,7 @@ _FACTORS: dict[int, tuple[np.ndarray, np.ndarray]] = {}
 
 
 def _draw(fitted: FittedTrajectory, rng: np.random.Generator) -> FittedTrajectory:
-    """The fit with coefficients drawn from their covariance (same class, same samples)."""
+    """Draw the fit with coefficients from their covariance (same class, same samples)."""
     models = []
     for model in fitted._models:
         covariance = model.covariance  # type: ignore[attr-defined]
@@ -180,7 +180,8 @@ def test_propagation_matches_brute_force(method: str) -> None:
         band = _get(bands, path)
         ratio = empirical / band
         assert 0.9 < float(np.median(ratio)) < 1.1, path
-        assert np.percentile(ratio, 2) > 0.75 and np.percentile(ratio, 98) < 1.25, path
+        assert np.percentile(ratio, 2) > 0.75, path
+        assert np.percentile(ratio, 98) < 1.25, path
 
 
 def test_a_fitted_mothership_gives_bands_for_the_frame_and_rotation() -> None:
@@ -266,7 +267,7 @@ def test_bands_are_calibrated_fast(method: str) -> None:
         assert 0.90 <= fraction <= 0.99, (name, fraction)
 
 
-@pytest.fixture()
+@pytest.fixture
 def slow_requested(request: pytest.FixtureRequest) -> None:
     """Skip unless the slow tests are asked for: ``python -m pytest -m slow``."""
     expression = request.config.getoption("markexpr") or ""
@@ -338,7 +339,8 @@ def test_automatic_spline_of_hard_data_is_bounded() -> None:
     for component in fitted.report.components[:2]:
         assert component.n_knots is not None
         assert component.n_knots <= MAX_SPLINE_INTERVALS + 2 * 5 + 1
-        assert component.penalty is not None and component.effective_parameters is not None
+        assert component.penalty is not None
+        assert component.effective_parameters is not None
     assert elapsed < 5.0
 
 
