@@ -127,7 +127,7 @@ def with_fallback(scale: FloatArray, dt: FloatArray) -> FloatArray:
 
 
 def _power_of_two(h: FloatArray) -> FloatArray:
-    """The largest power of 2 not above h: t + j h is then exact for most t."""
+    """Return the largest power of 2 not above h: t + j h is then exact for most t."""
     return np.exp2(np.floor(np.log2(h)))
 
 
@@ -171,7 +171,7 @@ def _polynomial_evaluator(trajectory: Trajectory) -> ComplexEvaluator | None:
 
 
 def complex_evaluator(trajectory: Trajectory) -> ComplexEvaluator | None:
-    """A function evaluating X .. X^(K) at complex times, or None where X is not analytic.
+    """Return a function evaluating X .. X^(K) at complex times, or None where X is not analytic.
 
     Expressions (:class:`core.expressions.trajectory.ExpressionTrajectory`) free
     of non-analytic functions, and polynomial fits, qualify; splines and other
@@ -181,7 +181,7 @@ def complex_evaluator(trajectory: Trajectory) -> ComplexEvaluator | None:
 
 
 def spline_knots(trajectory: Trajectory) -> FloatArray | None:
-    """The distinct knots of a spline fit, sorted; None for anything else."""
+    """Return the distinct knots of a spline fit, sorted; None for anything else."""
     chains = getattr(trajectory, "_derivatives", None)
     if chains is None or not all(hasattr(chain[0], "spline") for chain in chains):
         return None
@@ -200,7 +200,7 @@ def _finite_rows(values: np.ndarray) -> np.ndarray:
 def derivative_reference(
     trajectory: Trajectory, t: FloatArray, consumed: FloatArray, dt: FloatArray
 ) -> Reference:
-    """References for X' .. X^(K) of ``trajectory`` at the times ``t``.
+    """Compute references for X' .. X^(K) of ``trajectory`` at the times ``t``.
 
     Parameters
     ----------
@@ -331,7 +331,7 @@ def _one_sided(
 
 
 def position_from_inputs(mothership: FloatArray, rbar: FloatArray) -> FloatArray:
-    """r = R + T rbar_T + N rbar_N + B rbar_B from R, R', R'' and rbar.
+    """R = R + T rbar_T + N rbar_N + B rbar_B from R, R', R'' and rbar.
 
     A third composition, sharing neither the transport theorem's nor the
     direct path's code.  Shapes: mothership (3, ..., 3), rbar (..., 3).
@@ -344,7 +344,7 @@ def position_from_inputs(mothership: FloatArray, rbar: FloatArray) -> FloatArray
         binormal = c / vec.norm(c)[..., None]
         normal = vec.cross(binormal, tangent)
         return (
-            mothership[0]
+            mothership[0, ...]
             + rbar[..., 0:1] * tangent
             + rbar[..., 1:2] * normal
             + rbar[..., 2:3] * binormal
@@ -371,7 +371,7 @@ def motion_reference(
     position: FloatArray,
     scale: FloatArray,
 ) -> MotionReference:
-    """v and a of the MAV from r evaluated at t +- h, t +- 2h.
+    """V and a of the MAV from r evaluated at t +- h, t +- 2h.
 
     Where a body is a spline (whose higher derivatives jump at its knots),
     one-sided stencils on t, t +- h, ..., t +- 5h inside one piece instead.
@@ -415,7 +415,7 @@ def motion_reference(
 
 
 def _positions(mothership: Trajectory, mav_relative: Trajectory, times: FloatArray) -> FloatArray:
-    """r at the stencil times (J, N): shape (J, N, 3)."""
+    """Compose r at the stencil times (J, N): shape (J, N, 3)."""
     ms = _stencil_values(mothership, times, 2)  # (J, 3, N, 3)
     rb = _stencil_values(mav_relative, times, 0)[:, 0]  # (J, N, 3)
     return position_from_inputs(np.moveaxis(ms, 1, 0), rb)

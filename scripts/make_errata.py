@@ -41,7 +41,7 @@ COLUMNS = (
 
 
 def answers(figure: bool = False) -> tuple[dict[str, Any], dict[str, Any], bytes | None]:
-    """The endpoint's answers: the report's example, the report's data file as published.
+    """Ask the endpoint: the report's example, the report's data file as published.
 
     With ``figure``, also the PNG of ``POST /v1/figures/errata`` for the report's example.
     """
@@ -73,6 +73,7 @@ def answers(figure: bool = False) -> tuple[dict[str, Any], dict[str, Any], bytes
 
 
 def number(value: float | None) -> str:
+    """Format a discrepancy for the page: 3 significant digits, "< 1e-13" at rounding level."""
     if value is None:
         return "n/a"
     if value < ROUNDING:
@@ -172,7 +173,7 @@ def _pointwise(answer: dict[str, Any]) -> dict[str, float]:
 
 
 def render(report: dict[str, Any], upload: dict[str, Any]) -> str:
-    """The page's Markdown from the two answers."""
+    """Write the page's Markdown from the two answers."""
     errors = {e["name"]: e for e in upload["ablation"]["errors"]}
     low, t_low, high, t_high = _ratio(report)
     signs = _omega_signs(report)
@@ -304,6 +305,7 @@ def render(report: dict[str, Any], upload: dict[str, Any]) -> str:
 
 
 def main(argv: list[str] | None = None) -> int:
+    """Write (or, with ``--check``, compare) docs/errata.md and its figure."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--check", action="store_true", help="compare instead of writing")
     args = parser.parse_args(argv)

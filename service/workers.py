@@ -55,9 +55,11 @@ def _safe_path() -> Iterator[None]:
 
 
 def _init_worker(settings: Settings, nice: int) -> None:
-    """In each new worker: lower its priority by ``nice``; a worker of normal priority
-    (the light lane's, where the report's example runs) compiles that example, so its
-    first request is warm."""
+    """Prepare each new worker: lower its priority by ``nice``, warm the light lane.
+
+    A worker of normal priority (the light lane's, where the report's example runs)
+    compiles that example, so its first request is warm.
+    """
     _fixed_mmap_threshold()
     try:
         warm_up_kernels()  # every worker: the JIT's code, from numba's disk cache
@@ -82,7 +84,7 @@ def _init_worker(settings: Settings, nice: int) -> None:
 def _libc_function(name: str) -> Callable[..., int] | None:
     library = ctypes.util.find_library("c")
     try:
-        return getattr(ctypes.CDLL(library), name) if library else None  # type: ignore[no-any-return]
+        return getattr(ctypes.CDLL(library), name) if library else None
     except (OSError, AttributeError):  # not glibc
         return None
 

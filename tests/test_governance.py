@@ -21,7 +21,7 @@ from service import refusals
 from service.app import create_app
 from service.compute import analysis_bytes, write_analysis
 from service.cost import MAX_FIT_WORK, analysis_cost, fit_work
-from service.problems import PROBLEM_TYPE_BASE, ProblemKind
+from service.problems import PROBLEM_TYPE_BASE, ApiProblem, ProblemKind
 from service.schemas import REPORT_EXAMPLE, AnalysisRequest, FitOptions
 from service.settings import Settings
 
@@ -58,8 +58,10 @@ def test_memory_estimate_grows_with_the_samples_and_spools_long_grids() -> None:
         analysis_cost(report_request(100), settings),
         analysis_cost(report_request(100_000), settings),
     )
-    assert not short.heavy and not short.spool
-    assert long.heavy and long.spool
+    assert not short.heavy
+    assert not short.spool
+    assert long.heavy
+    assert long.spool
     assert 50e6 < long.memory_bytes < settings.max_request_memory_mb * 1e6
 
 
@@ -87,11 +89,11 @@ def test_fit_work_counts_the_candidates_and_refuses_beyond_the_bound() -> None:
     # As many rows as the bound needs, without building them.
     big = request.mav.samples.model_copy(update={"t": range(rows)})  # type: ignore[union-attr]
     request = request.model_copy(update={"mav": request.mav.model_copy(update={"samples": big})})
-    with pytest.raises(Exception) as info:
+    with pytest.raises(ApiProblem) as info:
         analysis_cost(request, settings)
     problem = info.value
-    assert problem.kind.slug == "computation-too-large"  # type: ignore[attr-defined]
-    assert problem.errors[0].field == "mav.fit"  # type: ignore[attr-defined]
+    assert problem.kind.slug == "computation-too-large"
+    assert problem.errors[0].field == "mav.fit"
 
 
 def test_a_derivative_blow_up_is_computation_too_large_naming_the_component(
