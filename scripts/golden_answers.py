@@ -225,7 +225,7 @@ def _noise_location(path: str, values: dict[str, Any]) -> bool:
 def _compare_json(old: Any, new: Any) -> tuple[float, list[str]]:
     """(largest relative difference within rounding, differences beyond it).
 
-    The largest difference leaves out numbers that differ by less than ``ATOL``.
+    The largest difference leaves out numbers (and lists) of magnitude below ``ATOL``.
     """
     first: list[tuple[str, Any, float]] = []
     second: list[tuple[str, Any, float]] = []
@@ -241,7 +241,7 @@ def _compare_json(old: Any, new: Any) -> tuple[float, list[str]]:
         beyond = _numbers_differ(a, b, scale)
         if beyond is not None:
             bad.append(f"{path}: {a!r} -> {b!r}")
-        elif isinstance(a, float) and isinstance(b, float) and abs(a - b) > ATOL:
+        elif isinstance(a, float) and isinstance(b, float) and max(abs(a), abs(b), scale) > ATOL:
             largest = max(largest, abs(a - b) / max(abs(a), abs(b), scale))
     return largest, bad
 
