@@ -9,9 +9,9 @@ from typing import Any
 from fastapi import APIRouter, FastAPI
 from fastapi.routing import APIRoute
 from starlette.middleware.cors import CORSMiddleware
-from starlette.middleware.gzip import GZipMiddleware
 
 from service import metrics
+from service.compression import GZIP_LEVEL, GZIP_MINIMUM_BYTES, GZipMiddleware
 from service.docs_pages import install_docs
 from service.execution import install_executor
 from service.middleware import BodySizeLimitMiddleware, RequestContextMiddleware
@@ -31,11 +31,7 @@ ROUTERS: list[APIRouter] = [
 ]
 """Every router the app serves; a new resource module appends its router here."""
 
-GZIP_MINIMUM_BYTES = 1400
-"""Smallest body worth compressing: about one TCP segment (problems, /healthz go as they are)."""
-GZIP_LEVEL = 1
-"""zlib level: 6% larger than level 6 on a 100 000-sample answer at an eighth of
-the time; level 9, Starlette's default, would take a minute (docs/benchmarks.md)."""
+__all__ = ["GZIP_LEVEL", "GZIP_MINIMUM_BYTES", "ROUTERS", "create_app"]
 
 DESCRIPTION = """\
 Transforms a micro air vehicle's trajectory, given relative to a mothership's
@@ -100,7 +96,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         max_body_bytes=settings.max_body_bytes,
         max_multipart_bytes=settings.max_multipart_bytes,
     )
-    app.add_middleware(GZipMiddleware, minimum_size=GZIP_MINIMUM_BYTES, compresslevel=GZIP_LEVEL)
+    app.add_middleware(GZipMiddleware, minimum_size=GZIP_MINIMUM_BYTES)
     if settings.cors_origin_list:
         app.add_middleware(
             CORSMiddleware,

@@ -25,7 +25,7 @@ import shutil
 import tempfile
 import time
 import uuid
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Awaitable, Callable, Iterator, Mapping
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -34,6 +34,7 @@ from starlette.responses import Response, StreamingResponse
 from starlette.types import Receive, Scope
 
 from service.admission import Lane
+from service.compression import EncodedBody, accepts_gzip, gzip_job
 from service.cost import Cost
 from service.metrics import record_samples, record_worker_cache
 from service.middleware import STARTED_KEY
@@ -46,7 +47,8 @@ from service.problems import (
 )
 from service.refusals import refuse
 from service.settings import Settings
-from service.workers import WorkerPool
+from service.socket_workers import SocketWorkerPool, WorkerDied
+from service.workers import WorkerAnswer, WorkerPool
 
 LIGHT_WORKERS = 1
 """Workers of the light lane: small requests never wait for a heavy one to finish."""
@@ -84,15 +86,17 @@ async def _disconnected(receive: Receive) -> None:
 class Executor:
     """The two admission lanes, each with its own worker pool, and the spool directory.
 
-    Heavy lane: ``UNSTEADY_FRAMES_MAX_CONCURRENT`` slots and as many workers,
-    at a lower CPU priority.  Light lane: :data:`LIGHT_WORKERS` workers.
+    Heavy lane: ``UNSTEADY_FRAMES_MAX_CONCURRENT`` slots and as many pebble
+    workers, at a lower CPU priority.  Light lane: :data:`LIGHT_WORKERS`
+    workers of a :class:`~service.socket_workers.SocketWorkerPool`, whose
+    per-job cost is a fraction of pebble's (short jobs are dominated by it).
     """
 
     def __init__(self, settings: Settings) -> None:
         self.settings = settings
         slots = settings.concurrency
         self.heavy_pool = WorkerPool(slots, settings, nice=HEAVY_NICE)
-        self.light_pool = WorkerPool(LIGHT_WORKERS, settings)
+        self.light_pool = SocketWorkerPool(LIGHT_WORKERS, settings)
         retry = max(1.0, settings.request_timeout_s / 2)
         self.heavy = Lane("heavy", slots, settings.queue_size, retry)
         self.light = Lane("light", LIGHT_WORKERS, LIGHT_QUEUE_FACTOR * settings.queue_size, retry)
@@ -104,8 +108,8 @@ class Executor:
 
     def check(self) -> None:
         """Run one trivial job: the workers are up (the warm-up calls it)."""
-        for pool in (self.light_pool, self.heavy_pool):
-            pool.submit(os.getpid, (), timeout=60.0).result(timeout=60.0)
+        self.light_pool.check(timeout=60.0)
+        self.heavy_pool.submit(os.getpid, (), timeout=60.0).result(timeout=60.0)
 
     def close(self) -> None:
         self.light_pool.close()
@@ -144,12 +148,14 @@ class Executor:
         self, http_request: Request, cost: Cost, function: Callable[..., Any], args: tuple[Any, ...]
     ) -> Any:
         deadline = started_at(http_request.scope) + self.settings.request_timeout_s
-        lane, pool = (self.heavy, self.heavy_pool) if cost.heavy else (self.light, self.light_pool)
+        lane = self.heavy if cost.heavy else self.light
         async with lane.slot(deadline - time.monotonic()):
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 self._timeout("waiting for a computation slot")
-            future = pool.submit(function, args, remaining)
+            if not cost.heavy:
+                return await self._outcome(self.light_pool.run(function, args, remaining))
+            future = self.heavy_pool.submit(function, args, remaining)
             result = asyncio.wrap_future(future)
             try:
                 await asyncio.wait_for(asyncio.shield(result), timeout=remaining + GRACE_S)
@@ -161,11 +167,12 @@ class Executor:
             finally:
                 if not result.done():
                     result.cancel()
-            return self._outcome(result)
+            return await self._outcome(result)
 
-    def _outcome(self, result: asyncio.Future[Any]) -> Any:
+    async def _outcome(self, job: Awaitable[WorkerAnswer]) -> Any:
+        """The job's value; its timeout, refusal or death as the problem it answers."""
         try:
-            answer = result.result()
+            answer = await job
             record_worker_cache(answer.cache_hits, answer.cache_misses)
             return answer.value
         except TimeoutError:
@@ -174,7 +181,7 @@ class Executor:
             if problem.kind == COMPUTATION_TOO_LARGE:  # a copy, unpickled
                 refuse(COMPUTATION_TOO_LARGE, problem.detail, problem.errors)
             raise
-        except ProcessExpired as exc:
+        except (ProcessExpired, WorkerDied) as exc:
             logger.error("worker process died (%s) while computing a request", exc)
             refuse(
                 SERVER_BUSY,
@@ -208,6 +215,18 @@ async def run_governed(
     value = await executor_of(http_request).run(http_request, cost, function, *args)
     record_samples(cost.samples)
     return value
+
+
+async def run_governed_body(
+    http_request: Request, cost: Cost, function: Callable[..., bytes], *args: Any
+) -> EncodedBody:
+    """:func:`run_governed` for a job whose value is the answer's bytes: compressed in
+    the worker when the client accepts gzip, so the event loop only sends them."""
+    if accepts_gzip(http_request.headers):
+        body = await run_governed(http_request, cost, gzip_job, function, *args)
+        assert isinstance(body, EncodedBody)
+        return body
+    return EncodedBody(await run_governed(http_request, cost, function, *args))
 
 
 def spooled_response(path: str, media_type: str, headers: Mapping[str, str]) -> Response:

@@ -15,7 +15,13 @@ from service.compute import analysis_bytes, analysis_to_file
 from service.cost import analysis_cost
 from service.csv_output import CSV_CONTENT_TYPE
 from service.dependencies import app_settings, require_json_body, response_media_type
-from service.execution import discard, executor_of, run_governed, spooled_response
+from service.execution import (
+    discard,
+    executor_of,
+    run_governed,
+    run_governed_body,
+    spooled_response,
+)
 from service.json_body import StrictJsonRoute
 from service.negotiation import ARROW_MEDIA_TYPE, CSV_MEDIA_TYPE, JSON_MEDIA_TYPE
 from service.problem_examples import (
@@ -180,10 +186,13 @@ async def answer_analysis(
         except BaseException:
             discard(path)
             raise
-    body = await run_governed(http_request, cost, analysis_bytes, request, settings, media_type)
+    body = await run_governed_body(
+        http_request, cost, analysis_bytes, request, settings, media_type
+    )
+    headers = body.merged_headers(headers)
     if media_type != JSON_MEDIA_TYPE:
-        return Response(body, media_type=content_type, headers=headers)
-    return JSONBytesResponse(body, headers=headers)
+        return Response(body.content, media_type=content_type, headers=headers)
+    return JSONBytesResponse(body.content, headers=headers)
 
 
 @router.post(
