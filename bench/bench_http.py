@@ -1,18 +1,29 @@
-"""HTTP throughput and latency of the report example against a hello-world endpoint.
+"""HTTP throughput and latency of the report example against ``/healthz``.
 
 Starts the real server (``create_app()`` plus a ``GET /hello`` route that exists
 only here, served by uvicorn with the console script's options) in a
-subprocess on a free loopback port, then drives it with httpx from this
-process: for 1, 8 and 32 concurrent clients, a fixed number of requests to
-each endpoint, after a short warm-up.  Prints requests/s, p50 and p99 latency,
-and the analysis/hello-world ratio of requests/s.
+subprocess on a free loopback port, then drives it: for 1, 8 and 32 concurrent
+clients, a fixed number of requests to each endpoint, after a short warm-up.
+Prints requests/s, p50 and p99 latency, the server's CPU time per request
+(its whole process tree: uvicorn and the workers), and the ratio of the
+report example's requests/s to ``/healthz``'s (issue 12's target: at least
+0.5 at 1 and 8 clients).
 
-    python bench/bench_http.py                  # 300 requests per level
+    python bench/bench_http.py                  # 300 requests per level, httpx
     python bench/bench_http.py --requests 1000 --clients 1 8 32 64
+    python bench/bench_http.py --client ab      # ApacheBench (apt: apache2-utils)
+
+Clients: ``httpx`` (default) is one ``httpx.AsyncClient`` per simulated
+client in this process, accepting gzip as httpx does; it costs more CPU per
+request than ``/healthz`` costs the server, so on a small machine it is the
+bottleneck of the healthz rate.  ``ab`` is ApacheBench, a C client of a few
+microseconds per request (keep-alive, no gzip unless ``--gzip``): its rates are
+the server's.  The server-CPU ratio (healthz's CPU per request over the
+report's) is what the rate ratio tends to when the server, on one core, is
+the only limit.
 
 Server settings come from the environment as for ``unsteady-frames``
-(``UNSTEADY_FRAMES_ACCESS_LOG=false`` to bench without access logging).  The
-client shares the machine: on a small one its own CPU use lowers both rates.
+(``UNSTEADY_FRAMES_ACCESS_LOG=false`` to bench without access logging).
 """
 
 from __future__ import annotations
@@ -21,15 +32,19 @@ import argparse
 import asyncio
 import os
 import platform
+import re
+import shutil
 import socket
 import statistics
 import subprocess
 import sys
+import tempfile
 import time
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import httpx
+import psutil
 
 ROOT = Path(__file__).resolve().parents[1]
 HOST = "127.0.0.1"
@@ -89,17 +104,51 @@ class Measurement:
     requests: int
     seconds: float
     latencies: list[float]
+    server_cpu_s: float = 0.0
+    percentiles: dict[float, float] = field(default_factory=dict)
+    """Latency percentiles (s) when the client reports them instead of ``latencies``."""
 
     @property
     def rate(self) -> float:
         return self.requests / self.seconds
 
+    @property
+    def cpu_per_request_ms(self) -> float:
+        return 1e3 * self.server_cpu_s / self.requests
+
     def percentile(self, q: float) -> float:
+        if not self.latencies:
+            return self.percentiles.get(q, float("nan"))
         ordered = sorted(self.latencies)
         return ordered[min(len(ordered) - 1, round(q * (len(ordered) - 1)))]
 
+    @property
+    def mean_ms(self) -> float:
+        if not self.latencies:
+            return 1e3 * self.seconds * self.clients / self.requests
+        return statistics.fmean(self.latencies) * 1e3
 
-async def measure(base: str, endpoint: Endpoint, clients: int, requests: int) -> Measurement:
+
+def tree_cpu_seconds(pid: int) -> float:
+    """User plus system CPU of the server's live processes (uvicorn, forkserver, workers)."""
+    total = 0.0
+    try:
+        root = psutil.Process(pid)
+        processes = [root, *root.children(recursive=True)]
+    except psutil.NoSuchProcess:
+        return total
+    for process in processes:
+        try:
+            times = process.cpu_times()
+        except psutil.NoSuchProcess:
+            continue
+        total += times.user + times.system
+    return total
+
+
+async def measure_httpx(
+    base: str, endpoint: Endpoint, clients: int, requests: int, server_pid: int
+) -> Measurement:
     """``requests`` requests from ``clients`` concurrent keep-alive connections.
 
     Each simulated client has its own ``httpx.AsyncClient`` with one
@@ -132,20 +181,65 @@ async def measure(base: str, endpoint: Endpoint, clients: int, requests: int) ->
 
     try:
         await asyncio.gather(*(one(client) for client in pool for _ in range(2)))  # warm-up
+        cpu = tree_cpu_seconds(server_pid)
         started = time.perf_counter()
         await asyncio.gather(*(worker(client) for client in pool))
         seconds = time.perf_counter() - started
+        cpu = tree_cpu_seconds(server_pid) - cpu
     finally:
         await asyncio.gather(*(client.aclose() for client in pool))
-    return Measurement(endpoint.label, clients, len(latencies), seconds, latencies)
+    return Measurement(endpoint.label, clients, len(latencies), seconds, latencies, cpu)
+
+
+def _ab(base: str, endpoint: Endpoint, clients: int, requests: int, gzip: bool) -> str:
+    command = ["ab", "-k", "-q", "-c", str(clients), "-n", str(requests)]
+    if gzip:
+        command += ["-H", "Accept-Encoding: gzip"]
+    with tempfile.NamedTemporaryFile(suffix=".json") as body:
+        if endpoint.body is not None:
+            body.write(endpoint.body)
+            body.flush()
+            command += ["-p", body.name, "-T", "application/json"]
+        done = subprocess.run(
+            [*command, base + endpoint.path], capture_output=True, text=True, check=False
+        )
+    if done.returncode != 0:
+        raise SystemExit(f"ab failed: {done.stderr.strip() or done.stdout[-500:]}")
+    return done.stdout
+
+
+def measure_ab(
+    base: str, endpoint: Endpoint, clients: int, requests: int, server_pid: int, gzip: bool
+) -> Measurement:
+    """``requests`` requests from ApacheBench with ``clients`` keep-alive connections."""
+    _ab(base, endpoint, clients, max(2 * clients, 20), gzip)  # warm-up
+    cpu = tree_cpu_seconds(server_pid)
+    out = _ab(base, endpoint, clients, requests, gzip)
+    cpu = tree_cpu_seconds(server_pid) - cpu
+    failed = re.search(r"Failed requests:\s+(\d+)", out)
+    non_2xx = re.search(r"Non-2xx responses:\s+(\d+)", out)
+    if (failed and int(failed.group(1))) or non_2xx:
+        raise SystemExit(f"{endpoint.path}: ab saw failures\n{out}")
+    seconds = float(re.search(r"Time taken for tests:\s+([\d.]+)", out).group(1))  # type: ignore[union-attr]
+    percentiles = {
+        int(q) / 100: float(ms) / 1e3
+        for q, ms in re.findall(r"^\s+(50|99)%\s+(\d+)", out, flags=re.MULTILINE)
+    }
+    return Measurement(endpoint.label, clients, requests, seconds, [], cpu, percentiles)
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--requests", type=int, default=300, help="requests per level")
     parser.add_argument("--clients", type=int, nargs="+", default=[1, 8, 32])
+    parser.add_argument("--client", choices=("httpx", "ab"), default="httpx")
+    parser.add_argument(
+        "--gzip", action="store_true", help="ab: send Accept-Encoding: gzip (httpx always does)"
+    )
     parser.add_argument("--serve", type=int, metavar="PORT", help=argparse.SUPPRESS)
     args = parser.parse_args()
+    if args.client == "ab" and shutil.which("ab") is None:
+        raise SystemExit("--client ab needs ApacheBench (apt-get install apache2-utils)")
     if args.serve is not None:
         serve(args.serve)
         return
@@ -165,6 +259,7 @@ def main() -> None:
         stderr=subprocess.DEVNULL,
     )
     endpoints = [
+        Endpoint("healthz", "GET", "/healthz"),
         Endpoint("hello-world", "GET", "/hello"),
         Endpoint("report example", "POST", "/v1/analyses", orjson.dumps(REPORT_EXAMPLE)),
         # The same analysis answering only its report: the computation without the
@@ -178,8 +273,14 @@ def main() -> None:
     ]
     try:
         wait_ready(base, process)
+
+        def measure(endpoint: Endpoint, clients: int) -> Measurement:
+            if args.client == "ab":
+                return measure_ab(base, endpoint, clients, args.requests, process.pid, args.gzip)
+            return asyncio.run(measure_httpx(base, endpoint, clients, args.requests, process.pid))
+
         results = {
-            (endpoint.label, clients): asyncio.run(measure(base, endpoint, clients, args.requests))
+            (endpoint.label, clients): measure(endpoint, clients)
             for clients in args.clients
             for endpoint in endpoints
         }
@@ -190,26 +291,32 @@ def main() -> None:
         except subprocess.TimeoutExpired:
             process.kill()
 
+    gzip = "gzip" if args.client == "httpx" or args.gzip else "no gzip"
     print(
         f"# {platform.processor() or platform.machine()}, {os.cpu_count()} CPUs, "
         f"Python {platform.python_version()}, 1 uvicorn worker, "
-        f"access log {os.environ.get('UNSTEADY_FRAMES_ACCESS_LOG', 'true')}"
+        f"access log {os.environ.get('UNSTEADY_FRAMES_ACCESS_LOG', 'true')}, "
+        f"client {args.client} ({gzip}), load average {os.getloadavg()[0]:.1f}"
     )
-    print(f"{'endpoint':<22}{'clients':>8}{'requests':>10}{'req/s':>10}{'p50 ms':>9}{'p99 ms':>9}")
+    print(
+        f"{'endpoint':<22}{'clients':>8}{'requests':>10}{'req/s':>10}{'p50 ms':>9}{'p99 ms':>9}"
+        f"{'server CPU ms/req':>19}"
+    )
     for (label, clients), m in results.items():
         print(
             f"{label:<22}{clients:>8}{m.requests:>10}{m.rate:>10.0f}"
             f"{1e3 * m.percentile(0.5):>9.2f}{1e3 * m.percentile(0.99):>9.2f}"
+            f"{m.cpu_per_request_ms:>19.3f}"
         )
     print()
     for clients in args.clients:
-        hello = results[("hello-world", clients)]
+        health = results[("healthz", clients)]
         for label in ("report example", "report, report only"):
             report = results[(label, clients)]
-            mean = statistics.fmean(report.latencies) * 1e3
             print(
-                f"clients={clients:<3} {label} / hello-world = {report.rate / hello.rate:.2f} "
-                f"({report.rate:.0f} vs {hello.rate:.0f} req/s; mean {mean:.2f} ms)"
+                f"clients={clients:<3} {label} / healthz = {report.rate / health.rate:.2f} "
+                f"({report.rate:.0f} vs {health.rate:.0f} req/s; mean {report.mean_ms:.2f} ms); "
+                f"server CPU ratio {health.cpu_per_request_ms / report.cpu_per_request_ms:.2f}"
             )
 
 
