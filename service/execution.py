@@ -36,6 +36,7 @@ from starlette.types import Receive, Scope
 from service.admission import Lane
 from service.compression import EncodedBody, accepts_gzip, gzip_job
 from service.cost import Cost
+from service.logger import logger
 from service.metrics import record_samples, record_worker_cache
 from service.middleware import STARTED_KEY
 from service.problems import (
@@ -43,7 +44,6 @@ from service.problems import (
     COMPUTATION_TOO_LARGE,
     SERVER_BUSY,
     ApiProblem,
-    logger,
 )
 from service.refusals import refuse
 from service.settings import Settings

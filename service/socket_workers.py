@@ -30,7 +30,7 @@ from multiprocessing import forkserver
 from multiprocessing.process import BaseProcess
 from typing import Any
 
-from service.problems import logger
+from service.logger import logger
 from service.settings import Settings
 from service.workers import PRELOAD, WorkerAnswer, _init_worker, _safe_path, call
 
