@@ -38,6 +38,7 @@ from core.expressions.trajectory import compile_trajectory
 from core.fitting.polynomial import fit_polynomial
 from core.fitting.spline import fit_spline
 from core.fitting.trajectory import FittedTrajectory
+from core.names import Body, Flag
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
 from core.uncertainty import propagate
@@ -47,8 +48,8 @@ from service.limits import MAX_UNCERTAINTY_SAMPLES, check_limits
 from service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange
 from service.settings import Settings
 
-_BODY_FIELDS = {"mothership": "mothership", "mav_relative": "mav", "mav": "mav"}
-"""Core body names (``DegenerateInterval.body``) -> request fields."""
+_BODY_FIELDS: dict[Body, str] = {"mothership": "mothership", "mav_relative": "mav", "mav": "mav"}
+"""Core body names (``FlaggedInterval.body``) -> request fields."""
 
 BODIES = ("mothership", "mav")
 """The request's bodies, in request (and response) order."""
@@ -252,7 +253,7 @@ def _no_usable_problem(error: NoUsableSampleError, request: AnalysisRequest) -> 
     return core_problem(error, issues)
 
 
-def _reason_issue(reason: str, request: AnalysisRequest) -> FieldError:
-    body, _, what = reason.partition(": ")
+def _reason_issue(flag: Flag, request: AnalysisRequest) -> FieldError:
+    body, reason = flag
     name = _BODY_FIELDS.get(body, "mothership")
-    return FieldError(_source_field(request, name), f"undefined: {what or reason}")
+    return FieldError(_source_field(request, name), f"undefined: {reason}")
