@@ -52,7 +52,7 @@ STARTUP_TIMEOUT = 60.0
 
 
 def serve(port: int) -> None:
-    """The server process: the service's app plus ``/hello``, as the console script runs it."""
+    """Run the server process: the service's app plus ``/hello``, as the console script runs it."""
     sys.path.insert(0, str(ROOT))
     import uvicorn
 
@@ -70,12 +70,14 @@ def serve(port: int) -> None:
 
 
 def free_port() -> int:
+    """Return a free TCP port on the loopback interface."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
         probe.bind((HOST, 0))
         return int(probe.getsockname()[1])
 
 
 def wait_ready(base: str, process: subprocess.Popen[bytes]) -> None:
+    """Wait until the server at ``base`` is ready; exit if it dies or takes too long."""
     deadline = time.monotonic() + STARTUP_TIMEOUT
     while time.monotonic() < deadline:
         if process.poll() is not None:
@@ -91,6 +93,8 @@ def wait_ready(base: str, process: subprocess.Popen[bytes]) -> None:
 
 @dataclass(frozen=True)
 class Endpoint:
+    """One endpoint to load: a label, the method and path, the body (None for a GET)."""
+
     label: str
     method: str
     path: str
@@ -99,6 +103,8 @@ class Endpoint:
 
 @dataclass(frozen=True)
 class Measurement:
+    """The requests of one endpoint at one client count: duration and latencies in seconds."""
+
     endpoint: str
     clients: int
     requests: int
@@ -110,13 +116,16 @@ class Measurement:
 
     @property
     def rate(self) -> float:
+        """Return the requests per second."""
         return self.requests / self.seconds
 
     @property
     def cpu_per_request_ms(self) -> float:
+        """Return the server's CPU time per request (ms), its whole process tree."""
         return 1e3 * self.server_cpu_s / self.requests
 
     def percentile(self, q: float) -> float:
+        """Return the latency (seconds) at quantile ``q`` in [0, 1], nearest rank."""
         if not self.latencies:
             return self.percentiles.get(q, float("nan"))
         ordered = sorted(self.latencies)
@@ -124,6 +133,7 @@ class Measurement:
 
     @property
     def mean_ms(self) -> float:
+        """Return the mean latency (ms); from the rate when the client gave no latencies."""
         if not self.latencies:
             return 1e3 * self.seconds * self.clients / self.requests
         return statistics.fmean(self.latencies) * 1e3
@@ -149,7 +159,7 @@ def tree_cpu_seconds(pid: int) -> float:
 async def measure_httpx(
     base: str, endpoint: Endpoint, clients: int, requests: int, server_pid: int
 ) -> Measurement:
-    """``requests`` requests from ``clients`` concurrent keep-alive connections.
+    """Time ``requests`` requests from ``clients`` concurrent keep-alive connections.
 
     Each simulated client has its own ``httpx.AsyncClient`` with one
     connection: one shared pool of many connections costs the client more CPU
@@ -211,7 +221,7 @@ def _ab(base: str, endpoint: Endpoint, clients: int, requests: int, gzip: bool) 
 def measure_ab(
     base: str, endpoint: Endpoint, clients: int, requests: int, server_pid: int, gzip: bool
 ) -> Measurement:
-    """``requests`` requests from ApacheBench with ``clients`` keep-alive connections."""
+    """Time ``requests`` requests from ApacheBench with ``clients`` keep-alive connections."""
     _ab(base, endpoint, clients, max(2 * clients, 20), gzip)  # warm-up
     cpu = tree_cpu_seconds(server_pid)
     out = _ab(base, endpoint, clients, requests, gzip)
@@ -229,6 +239,7 @@ def measure_ab(
 
 
 def main() -> None:
+    """Start the server, measure each endpoint at each client count, print the ratios."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--requests", type=int, default=300, help="requests per level")
     parser.add_argument("--clients", type=int, nargs="+", default=[1, 8, 32])

@@ -96,13 +96,17 @@ class _IsalGZipResponder(starlette_gzip.GZipResponder):
 
 
 class GZipMiddleware(starlette_gzip.GZipMiddleware):
-    """Starlette's gzip middleware (same rules: size, excluded types, an answer that has
-    a ``Content-Encoding`` already passes untouched) with ISA-L's deflate."""
+    """Compress answers as Starlette's gzip middleware does, with ISA-L's deflate.
+
+    The same rules: the size, the excluded types, and an answer that has a
+    ``Content-Encoding`` already passes untouched.
+    """
 
     def __init__(self, app: ASGIApp, minimum_size: int = GZIP_MINIMUM_BYTES) -> None:
         super().__init__(app, minimum_size=minimum_size, compresslevel=GZIP_LEVEL)
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Answer ``scope`` through ISA-L's responder when the client accepts gzip."""
         if scope["type"] != "http" or not accepts_gzip(Headers(scope=scope)):
             await super().__call__(scope, receive, send)
             return

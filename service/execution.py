@@ -103,6 +103,7 @@ class Executor:
         self._spool_dir: str | None = None
 
     def start(self) -> None:
+        """Start both worker pools."""
         self.light_pool.start()
         self.heavy_pool.start()
 
@@ -112,6 +113,7 @@ class Executor:
         self.heavy_pool.submit(os.getpid, (), timeout=60.0).result(timeout=60.0)
 
     def close(self) -> None:
+        """Stop both worker pools and remove the spool directory."""
         self.light_pool.close()
         self.heavy_pool.close()
         if self._spool_dir is not None:
@@ -119,7 +121,7 @@ class Executor:
             self._spool_dir = None
 
     def spool_path(self, suffix: str) -> str:
-        """A fresh file name in this app's spool directory."""
+        """Return a fresh file name in this app's spool directory."""
         if self._spool_dir is None:
             self._spool_dir = tempfile.mkdtemp(prefix="unsteady-frames-spool-")
         return os.path.join(self._spool_dir, f"{uuid.uuid4().hex}{suffix}")
@@ -162,7 +164,7 @@ class Executor:
             except TimeoutError:
                 if not result.done():  # the pool's own timeout did not fire: stop it here
                     self._timeout("computing")
-            except Exception:  # noqa: S110 - the job's own error, read from the future below
+            except Exception:  # the job's own error, read from the future below
                 pass
             finally:
                 if not result.done():
@@ -170,7 +172,7 @@ class Executor:
             return await self._outcome(result)
 
     async def _outcome(self, job: Awaitable[WorkerAnswer]) -> Any:
-        """The job's value; its timeout, refusal or death as the problem it answers."""
+        """Return the job's value; answer its timeout, refusal or death as a problem."""
         try:
             answer = await job
             record_worker_cache(answer.cache_hits, answer.cache_misses)
@@ -202,6 +204,7 @@ class Executor:
 
 
 def executor_of(http_request: Request) -> Executor:
+    """Return the executor of the app serving ``http_request``."""
     executor = http_request.app.state.executor
     assert isinstance(executor, Executor)
     return executor
@@ -210,8 +213,10 @@ def executor_of(http_request: Request) -> Executor:
 async def run_governed(
     http_request: Request, cost: Cost, function: Callable[..., Any], *args: Any
 ) -> Any:
-    """``function(*args)`` under the budget, lane and cancellation of ``http_request``;
-    its grid's samples are counted in the metrics once it succeeded."""
+    """Run ``function(*args)`` under the budget, lane and cancellation of ``http_request``.
+
+    Its grid's samples are counted in the metrics once it succeeded.
+    """
     value = await executor_of(http_request).run(http_request, cost, function, *args)
     record_samples(cost.samples)
     return value
@@ -220,8 +225,11 @@ async def run_governed(
 async def run_governed_body(
     http_request: Request, cost: Cost, function: Callable[..., bytes], *args: Any
 ) -> EncodedBody:
-    """:func:`run_governed` for a job whose value is the answer's bytes: compressed in
-    the worker when the client accepts gzip, so the event loop only sends them."""
+    """Run a job whose value is the answer's bytes, as :func:`run_governed` does.
+
+    The bytes are gzip-compressed in the worker when the client accepts gzip,
+    so the event loop only sends them.
+    """
     if accepts_gzip(http_request.headers):
         body = await run_governed(http_request, cost, gzip_job, function, *args)
         assert isinstance(body, EncodedBody)
@@ -231,7 +239,7 @@ async def run_governed_body(
 
 def spooled_response(path: str, media_type: str, headers: Mapping[str, str]) -> Response:
     """Stream the file ``path`` (then gone: it is unlinked once opened) as the body."""
-    handle = open(path, "rb")  # noqa: SIM115 - closed by the generator or the GC
+    handle = open(path, "rb")  # closed by the generator or the GC
     os.unlink(path)
     size = os.fstat(handle.fileno()).st_size
 

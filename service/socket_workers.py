@@ -65,12 +65,12 @@ def _answer_frame(ok: bool, answer: object) -> bytes:
 
 
 def serve(sock: socket.socket, settings: Settings, nice: int) -> None:
-    """A worker's life: initialise like a pebble worker, then answer jobs until end of file."""
+    """Live as a worker: initialise like a pebble worker, then answer jobs until end of file."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the terminal's Ctrl-C is the server's
     _init_worker(settings, nice)
     with sock:
         while (frame := _receive_frame(sock)) is not None:
-            function, args = pickle.loads(frame)  # noqa: S301 - from our own server process
+            function, args = pickle.loads(frame)
             try:
                 payload = _answer_frame(True, call(function, args))
             except Exception as exc:
@@ -142,8 +142,10 @@ class SocketWorkerPool:
         return _Worker(process, ours)
 
     def start(self) -> None:
-        """Start the workers now (otherwise at the first job); call it from the event loop
-        that will run the jobs, or from none."""
+        """Start the workers now (otherwise at the first job).
+
+        Call it from the event loop that will run the jobs, or from none.
+        """
         if self._started:
             return
         with contextlib.suppress(RuntimeError):
@@ -158,8 +160,9 @@ class SocketWorkerPool:
     async def run(
         self, function: Callable[..., Any], args: tuple[Any, ...], timeout: float
     ) -> WorkerAnswer:
-        """``function(*args)`` in a worker, stopped after ``timeout`` seconds (waiting
-        for a free worker included).
+        """Run ``function(*args)`` in a worker, stopped after ``timeout`` seconds.
+
+        The timeout counts the wait for a free worker too.
 
         Raises
         ------
@@ -196,7 +199,7 @@ class SocketWorkerPool:
             payload = await self._read(loop, worker.sock, _HEADER.unpack(head)[0])
         except OSError as exc:  # a worker killed while idle: broken pipe, reset
             raise WorkerDied(f"the worker process is gone ({exc})") from exc
-        ok, answer = pickle.loads(payload)  # noqa: S301 - from our own worker process
+        ok, answer = pickle.loads(payload)
         return bool(ok), answer
 
     @staticmethod

@@ -93,7 +93,8 @@ def _assert_row_matches_reference(row: AblationRow) -> None:
 def test_published_row_matches_the_matlab_transcription_to_1e12() -> None:
     row = _row("published")
     assert row.errors_in == tuple(NAMES)
-    assert row.first_sample_moved and row.samples == REPORT_SAMPLES
+    assert row.first_sample_moved
+    assert row.samples == REPORT_SAMPLES
     _assert_row_matches_reference(row)
     # The figures themselves, pinned (report example, 100 samples): see docs/errata.md.
     assert row.velocity.approaches.max_rel == pytest.approx(0.8195, abs=1e-4)
@@ -185,7 +186,7 @@ def test_a_grid_not_starting_at_zero_is_not_moved() -> None:
 
 
 def test_a_move_onto_an_undefined_sample_is_not_made() -> None:
-    """rbar blows up at t = 1e-4: the report's move would leave no usable sample."""
+    """Rbar blows up at t = 1e-4: the report's move would leave no usable sample."""
     mav = compile_trajectory(["1/(t - 0.0001)", "0", "0"])
     result = errata_analysis(compile_trajectory(REPORT_MOTHERSHIP), mav, np.array([0.0]))
     assert result.published_time.tolist() == [0.0]

@@ -1,5 +1,7 @@
-"""Figures of expressions show the curve (a dense grid), not the request's grid; Accept
-chooses PNG or SVG; SVG text is text."""
+"""Figures of expressions show the curve (a dense grid), not the request's grid.
+
+Accept chooses PNG or SVG; SVG text is text.
+"""
 
 from __future__ import annotations
 
@@ -29,7 +31,8 @@ def test_the_dense_grid_finds_the_speed_peak_the_report_grid_misses() -> None:
     dense = dense_analysis(request, result, settings)
     assert dense is not None
     assert dense.time.shape == (DENSE_SAMPLES,)
-    assert dense.time[0] == result.time[0] and dense.time[-1] == result.time[-1]
+    assert dense.time[0] == result.time[0]
+    assert dense.time[-1] == result.time[-1]
     sampled_peak = float(result.mav.speed.direct.max())
     dense_peak = float(dense.mav.speed.direct.max())
     # The true peak, from the core on 200 001 samples: 32.55 near t = 4.721.
@@ -70,7 +73,8 @@ def test_svg_marks_the_requested_samples_and_keeps_text_as_text(client: TestClie
     response = client.post(f"/v1/figures/kinematics?format=svg&{SMALL}", json=REPORT_EXAMPLE)
     assert response.status_code == 200
     svg = response.text
-    assert "<text" in svg and "requested samples" in svg
+    assert "<text" in svg
+    assert "requested samples" in svg
     assert re.search(r"<text[^>]*>[^<]*speed", svg)
     # 100 dots per panel, one <use> each, on 6 panels (plus the legend's).
     assert svg.count("<use ") >= 6 * 100

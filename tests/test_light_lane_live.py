@@ -1,5 +1,7 @@
-"""The light lane over a real socket: small requests keep their budget and stop when
-the client leaves; computed answers are gzip-compressed in the worker.
+"""Drive the light lane over a real socket: budgets, a client leaving, gzip.
+
+Small requests keep their budget and stop when the client leaves; computed
+answers are gzip-compressed in the worker.
 
 The light lane runs requests of a short grid (the report's 100 samples) in a
 :class:`service.socket_workers.SocketWorkerPool`; these cases drive it from a

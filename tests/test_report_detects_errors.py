@@ -119,7 +119,7 @@ def _patch_transport(**fault: Any) -> Patch:
 
 
 def _returned_g_instead_of_q(field: str) -> Patch:
-    """The returned r (``position_gs``) or rho (``relative_position_gs``) built with G."""
+    """Patch the returned r (``position_gs``) or rho (``relative_position_gs``) to use G."""
     original = core.pipeline.transport_kinematics
 
     def transport(mothership, frame_q, rbar, rotation):  # type: ignore[no-untyped-def]
@@ -154,7 +154,7 @@ def _wrap_assemble(change: Callable[[dict[str, Any]], None]) -> Patch:
 
 
 def _frame_field(name: str) -> Patch:
-    """An angle 1e-6 relative off; a rate off by 1e-6 of the frame's angular speed."""
+    """Patch an angle 1e-6 relative off; a rate off by 1e-6 of the frame's angular speed."""
 
     def change(series: dict[str, Any]) -> None:
         if "rates" in name:
@@ -199,7 +199,7 @@ def _torsion_sign_in_use() -> Patch:
 
 
 def _wrong_alpha(kind: str) -> Patch:
-    """alpha with its (s kappa)' B term dropped, or with s kappa B' added, not subtracted.
+    """Alpha with its (s kappa)' B term dropped, or with s kappa B' added, not subtracted.
 
     omega' = (s tau)' T + s tau T' + (s kappa)' B + s kappa B', where the T' and
     B' terms cancel (T' = s kappa N, B' = -s tau N); the sign error leaves
@@ -252,7 +252,7 @@ def _swapped_body_rate_formula() -> Patch:
 
 
 def _input_derivative(body: int, order: int) -> Patch:
-    """Derivative ``order`` of the mothership (0) or the MAV (1) 1 % off, in every evaluation."""
+    """Patch derivative ``order`` of the mothership (0) or the MAV (1) 1 % off, in every call."""
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
         for case in CASES.values():
