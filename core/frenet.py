@@ -126,9 +126,13 @@ def frenet_state(
     tangent = u / safe_u[:, None]
     binormal = c / safe_c[:, None]
     normal = vec.cross(binormal, tangent)
-    with np.errstate(over="ignore"):  # near a stop: masked by the caller
+    with np.errstate(over="ignore", invalid="ignore", divide="ignore"):  # masked by the caller
         curvature = (m2 / m1) / m1 * (c_norm / safe_u**3)
         torsion = vec.dot(c, d3) / m1 / m2 / safe_c**2  # c is O(1): c . X''' cannot overflow
+        # A speed so small that m2 / m1^2 overflows, times X' x X'' = 0, is inf * 0:
+        # kappa is 0 there.  Where |c|^2 underflows (0 / 0): tau from the unit binormal.
+        curvature = np.where(c_norm > 0.0, curvature, 0.0)
+        torsion = np.where(np.isfinite(torsion), torsion, vec.dot(binormal, d3) / safe_c / m1 / m2)
     return FrenetState(
         speed=m1 * u_norm,
         tangential_acceleration=m2 * (vec.dot(u, w) / safe_u),

@@ -10,6 +10,7 @@ from sympy_reference import SympyTrajectory, T
 from core.analysis import analyze, iter_analysis
 from core.catalogue import CATALOGUE
 from core.errors import GridError, NoUsableSampleError
+from core.frenet import frenet_state
 
 HELIX = [3 * sp.cos(T), 3 * sp.sin(T), 4 * T]
 RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]
@@ -219,3 +220,19 @@ def test_a_near_stop_is_judged_against_the_local_step():
     result = analyze(curve, SympyTrajectory(RBAR), np.linspace(-1.0, 1.0, 21))
     assert _intervals(result, "mothership") == [("zero_speed", 0.0, 0.0, 1)]
     assert result.consistency.consistent
+
+
+def test_frenet_state_of_a_speed_far_below_the_float_range_is_finite_without_warnings() -> None:
+    """Kappa and tau stay finite where m2 / m1^2 overflows or |c|^2 underflows."""
+    d1 = np.zeros((3, 3))
+    d1[:, 2] = -5.364e-184  # scaled: m1 = 5.4e-184, X'' = 0, so m2 / m1^2 = inf
+    zero = np.zeros((3, 3))
+    tiny_speed = frenet_state(d1, zero, zero, scale=True)
+    np.testing.assert_array_equal(tiny_speed.curvature, 0.0)
+    np.testing.assert_array_equal(tiny_speed.torsion, 0.0)
+    along = np.tile([1.0, 0.0, 0.0], (3, 1))
+    nearly_along = np.tile([1.0, 1e-170, 0.0], (3, 1))  # |c| = 1e-170: |c|^2 underflows
+    jerk = np.tile([0.0, 0.0, 1.0], (3, 1))
+    collinear = frenet_state(along, nearly_along, jerk, scale=True)
+    np.testing.assert_allclose(collinear.curvature, 1e-170, rtol=1e-15)
+    np.testing.assert_allclose(collinear.torsion, 1e170, rtol=1e-15)

@@ -41,6 +41,7 @@ TINY = 6.37701540013412e-134  # found by hypothesis: curvature far below float64
 @given(mothership=smooth_curve, rbar=smooth_curve)
 @example(mothership=[T**3, T, TINY * T**2 + 0.75 * T], rbar=[sp.Integer(1), 0 * T, 0 * T])
 @example(mothership=[0 * T, TINY * T**3, T], rbar=[0 * T, 0 * T, 0 * T])
+@example(mothership=[T**3, T, 0.75 * T], rbar=[0 * T, 0 * T, -5.364e-184 * T])
 def test_transport_and_direct_agree_wherever_the_frame_is_defined(mothership, rbar):
     t = np.linspace(-2.0, 2.0, 41)
     try:
