@@ -17,11 +17,19 @@ import numpy as np
 import pytest
 from numpy.polynomial import Polynomial
 from scipy.interpolate import BSpline
+from scipy.optimize import brentq
 
 from core.analysis import analyze
 from core.columnar import Samples
 from core.expressions.trajectory import compile_trajectory
-from core.fitting.penalized_spline import MAX_SPLINE_INTERVALS
+from core.fitting.penalized_spline import (
+    BAND_EXTRA_PARAMETERS,
+    MAX_SPLINE_INTERVALS,
+    band_shrink,
+    penalized_spline,
+    penalty_matrix,
+    penalty_order,
+)
 from core.fitting.polynomial import fit_polynomial
 from core.fitting.spline import fit_spline
 from core.fitting.trajectory import FittedTrajectory
@@ -95,6 +103,45 @@ def test_polynomial_derivative_covariance_is_least_squares() -> None:
         want = np.einsum("ikp,pq,ilq->ikl", rows, cov, rows)
         # The raw-t Vandermonde matrix of degree 6 on [0, 2 pi] has condition ~1e8.
         np.testing.assert_allclose(got[:, j], want, rtol=1e-5)
+
+
+def test_spline_covariance_is_that_of_the_smoother_one_parameter_rougher() -> None:
+    # Dense and direct: S = (B^T B + lambda_b P)^-1 B^T maps the data to coefficients, its
+    # sampling covariance is sigma^2 S S^T, and lambda_b is where tr(B S) = tr A(lambda) + 1.
+    t, samples = noisy(50, 1e-2, np.random.default_rng(4))
+    y = samples.position[:, 1]
+    fit = penalized_spline(t, y, 5)
+    knots, k = fit.spline.t, fit.spline.k
+    basis = BSpline.design_matrix(t, knots, k).toarray()
+    penalty = penalty_matrix(knots, k, penalty_order(k))
+
+    def smoother(lam: float) -> np.ndarray:
+        return np.linalg.solve(basis.T @ basis + lam * penalty, basis.T)
+
+    assert np.trace(basis @ smoother(fit.penalty)) == pytest.approx(fit.effective_parameters)
+    target = fit.effective_parameters + BAND_EXTRA_PARAMETERS
+    log_b = brentq(
+        lambda x: np.trace(basis @ smoother(10.0**x)) - target, -12, math.log10(fit.penalty)
+    )
+    s = smoother(10.0**log_b)
+    want = fit.sigma**2 * s @ s.T
+    np.testing.assert_allclose(fit.covariance, want, rtol=0, atol=1e-6 * np.max(np.abs(want)))
+    # Wider than the estimate's own sampling covariance, which leaves out the smoothing's bias.
+    own = smoother(fit.penalty)
+    rows = BSpline(knots, np.eye(knots.size - k - 1), k).derivative(2)(t)
+    assert np.all(
+        np.einsum("ip,pq,iq->i", rows, want, rows)
+        > np.einsum("ip,pq,iq->i", rows, fit.sigma**2 * own @ own.T, rows)
+    )
+
+
+def test_band_shrink_reaches_its_trace_and_stops_at_least_squares() -> None:
+    d = np.concatenate([np.zeros(5), np.logspace(-2, 6, 30)])
+    for target in (5.0, 6.5, 20.0):
+        shrink = band_shrink(d, 3.0, target)
+        assert float(np.sum(shrink)) == pytest.approx(max(target, float(np.sum(1 / (1 + 1e3 * d)))))
+    assert np.all(band_shrink(d, 3.0, 35.0) == 1.0)  # n_c: nothing left to lift
+    assert np.all(band_shrink(np.zeros(4), 3.0, 5.0) == 1.0)
 
 
 def test_exact_data_has_no_uncertainty() -> None:
@@ -259,10 +306,12 @@ _RBAR = ["0.6 + 0.2*sin(0.8*t)", "0.3*cos(0.6*t)", "0.1*t - 0.3"]
 
 
 @pytest.mark.parametrize("method", ["polynomial", "spline"])
-def test_bands_are_calibrated_fast(method: str) -> None:
-    # 30 draws of 200 samples, sigma 1e-3, seed 3: the 2-sigma band (95.4 % for a Gaussian
-    # error) holds the truth at 90 % to 99 % of the interior samples.
-    for name, fraction in coverage(method, 200, 1e-3, 30, 3, mav=True).items():
+@pytest.mark.parametrize(("n", "sigma", "draws"), [(200, 1e-3, 30), (50, 1e-2, 100)])
+def test_bands_are_calibrated_fast(method: str, n: int, sigma: float, draws: int) -> None:
+    # The 2-sigma band (95.4 % for a Gaussian error) holds the truth at 90 % to 99 % of the
+    # interior samples: issue 15's case, and the corner where GCV often smooths the spline
+    # down to a quartic (its bands once held rbar'' at 81.8 %, see BAND_EXTRA_PARAMETERS).
+    for name, fraction in coverage(method, n, sigma, draws, 3, mav=True).items():
         assert 0.90 <= fraction <= 0.99, (name, fraction)
 
 
@@ -274,30 +323,20 @@ def slow_requested(request: pytest.FixtureRequest) -> None:
         pytest.skip("slow: run with -m slow")
 
 
-SPLINE_SMALL_NOISY_ACCELERATION = 0.80
-"""Measured shortfall: 50 samples at sigma 1e-2 leave the spline's derivatives biased (GCV's
-smoothing): over 200 draws (seed 17) the 2-sigma bands held the truth at 89.5 % of the
-interior samples for rbar', 81.8 % for rbar'' and 87.1 % for the MAV's a (rbar 92.6 %,
-the MAV's v 90.1 %)."""
+CALIBRATION_SAMPLES = (50, 200, 2000)
+CALIBRATION_NOISE = (1e-4, 1e-3, 1e-2)
 
 
 @pytest.mark.slow
 @pytest.mark.usefixtures("slow_requested")
 @pytest.mark.parametrize("method", ["polynomial", "spline"])
-@pytest.mark.parametrize(
-    ("n", "sigma"), [(50, 1e-4), (50, 1e-2), (200, 1e-3), (2000, 1e-4), (2000, 1e-2)]
-)
+@pytest.mark.parametrize("sigma", CALIBRATION_NOISE)
+@pytest.mark.parametrize("n", CALIBRATION_SAMPLES)
 def test_bands_are_calibrated(method: str, n: int, sigma: float) -> None:
-    # 200 draws each, the MAV's v and a through the whole analysis.
+    # Issue 15's grid, 200 draws each, the MAV's v and a through the whole analysis
+    # (scripts/calibration_table.py prints the same numbers as a table).
     for name, fraction in coverage(method, n, sigma, 200, 17, mav=True).items():
-        low = 0.90
-        if (method, n, sigma) == ("spline", 50, 1e-2) and name in (
-            "velocity",
-            "acceleration",
-            "mav.a",
-        ):
-            low = SPLINE_SMALL_NOISY_ACCELERATION
-        assert low <= fraction <= 0.99, (name, fraction)
+        assert 0.90 <= fraction <= 0.99, (name, fraction)
 
 
 # ----------------------------------------------------------------------------

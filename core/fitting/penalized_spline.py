@@ -14,7 +14,7 @@ from dataclasses import dataclass
 import numpy as np
 from scipy.interpolate import BSpline
 from scipy.linalg import cho_factor, eigh, solve_triangular
-from scipy.optimize import minimize_scalar
+from scipy.optimize import brentq, minimize_scalar
 from threadpoolctl import threadpool_limits
 
 from core.errors import DataError
@@ -38,10 +38,9 @@ class PenalizedSpline:
     ----------
     spline : BSpline
     covariance : ndarray, shape (n_c, n_c)
-        Of the coefficients: between the Bayesian posterior
-        sigma^2 (B^T B + lambda P)^-1 (Wahba 1983), which includes the
-        smoothing's average bias, and the frequentist covariance of the
-        estimate, which does not; see ``BAND_EXPONENT``.
+        Of the coefficients, for the bands: the sampling covariance of the
+        smoother with ``BAND_EXTRA_PARAMETERS`` more effective parameters
+        than GCV chose (see there), length^2.
     penalty : float
         lambda, in length^0 time^(2m) (P integrates the squared m-th derivative).
     effective_parameters : float
@@ -104,15 +103,27 @@ def penalty_order(k: int) -> int:
     return k
 
 
-BAND_EXPONENT = 1.3
-"""The automatic spline's covariance is sigma^2 L^-T U diag(shrink^p) U^T L^-1 with p this.
+BAND_EXTRA_PARAMETERS = 1.0
+"""The automatic spline's bands are those of a smoother this many effective parameters rougher.
 
-p = 1 is the Bayesian posterior sigma^2 (B^T B + lambda P)^-1 (Wahba 1983),
-which allows for the smoothing's average bias; p = 2 the frequentist
-covariance of the estimate, which ignores the bias.  Monte Carlo (200
-draws of issue 15's curve, 50 to 2 000 samples, noise 1e-4 to 1e-2) put the
-truth's 2nd derivative inside the 2-sigma band at 99.3 % to 99.4 % of the
-samples with p = 1 at 2 000 samples (too wide) and 86 % to 98 % with p = 1.3.
+The coefficients c = L^-T U diag(shrink) z (see :func:`penalized_spline`)
+have the sampling covariance sigma^2 L^-T U diag(shrink^2) U^T L^-1 at the
+penalty GCV chose; it ignores the bias the smoothing leaves, and where GCV
+smooths hard the bias dominates.  At 50 samples with noise 1e-2 GCV takes
+the quartic null space of the penalty (the largest penalty of its search)
+for 0.3 cos 0.6t in 38 % of 200 draws, and those fits held the truth's 2nd
+derivative inside their 2-sigma band at 0.5 of the interior samples (81.8 %
+over all draws, with the old exponent rule sigma^2 L^-T U diag(shrink^1.3)
+U^T L^-1).  GCV stops where one more effective parameter would add about
+as much variance as it removes squared bias, so the variance of the
+smoother with tr A one larger, at the penalty lambda_b where
+sum 1 / (1 + lambda_b d_i) = tr A(lambda) + 1, carries that bias's scale;
+the polynomial's ``BAND_EXTRA_DEGREES`` follows the same rule.  Monte Carlo
+(200 draws of issue 15's curve, seed 17, 50 to 2 000 samples, noise 1e-4
+to 1e-2): the truth's 2nd derivative inside the 2-sigma band at 94 % to
+98 % of the interior samples with 1, 95 % to 99.4 % with 2, 95 % to 96 %
+with 0.5 but 94 % at 50 samples and 1e-2; tests/test_uncertainty.py
+checks the nine corners.
 """
 
 GCV_GAMMA = 1.4
@@ -180,7 +191,8 @@ def _penalized_spline(t: FloatArray, y: FloatArray, k: int) -> PenalizedSpline:
     rss, edf, shrink = parts(log_lambda)
     sigma = math.sqrt(rss / max(n - edf, 1.0))
     coefficients = to_coefficients @ (shrink * z)
-    covariance = sigma**2 * (to_coefficients * shrink**BAND_EXPONENT) @ to_coefficients.T
+    rougher = band_shrink(d, log_lambda, edf + BAND_EXTRA_PARAMETERS)
+    covariance = sigma**2 * (to_coefficients * rougher**2) @ to_coefficients.T
     return PenalizedSpline(
         spline=BSpline(knots, coefficients, k),
         covariance=np.asarray(0.5 * (covariance + covariance.T)),
@@ -189,6 +201,37 @@ def _penalized_spline(t: FloatArray, y: FloatArray, k: int) -> PenalizedSpline:
         rss=rss,
         sigma=sigma,
     )
+
+
+def band_shrink(d: FloatArray, log_lambda: float, target: float) -> FloatArray:
+    """Shrink factors 1 / (1 + lambda_b d_i) of the smoother with tr A = ``target``, shape (n_c,).
+
+    lambda_b <= 10^log_lambda solves sum 1 / (1 + lambda_b d_i) = target
+    (the trace falls as lambda grows); a target of n_c or more (no penalty
+    left to lift) gives the least-squares fit's factors, all 1.
+
+    Parameters
+    ----------
+    d : ndarray, shape (n_c,)
+        The Demmler-Reinsch eigenvalues (>= 0), time^-(2m).
+    log_lambda : float
+        log10 of the chosen penalty; ``target`` is at least its trace.
+    target : float
+        The effective parameters wanted.
+    """
+    if target >= d.shape[0] or d.max(initial=0.0) == 0.0:
+        return np.ones_like(d)
+
+    def excess(x: float) -> float:
+        return float(np.sum(1.0 / (1.0 + 10.0**x * d))) - target
+
+    low = math.log10(1e-12 / float(d.max()))
+    if excess(log_lambda) >= 0.0:
+        return np.asarray(1.0 / (1.0 + 10.0**log_lambda * d))
+    if excess(low) <= 0.0:
+        return np.ones_like(d)
+    x = brentq(excess, low, log_lambda, xtol=1e-6)
+    return np.asarray(1.0 / (1.0 + 10.0**x * d))
 
 
 def _cholesky(gram: FloatArray) -> FloatArray:

@@ -1,0 +1,58 @@
+"""Print the calibration of the uncertainty bands as a table (issue 15's Monte Carlo).
+
+Run: ``python scripts/calibration_table.py`` (``--draws 200 --seed 17`` as
+the slow test; ``--samples 50 --noise 1e-2`` for one corner, ``--fit
+spline`` for one fit).
+
+For each fit, sample count n and noise sigma: over ``--draws`` noise draws
+of issue 15's rbar under a slow helix mothership, the percentage of the
+interior 90 % of the samples (and nonzero components) whose truth lies
+inside the 2-sigma band, for rbar, rbar', rbar'' and the MAV's v and a
+(direct).  It is ``coverage`` of tests/test_uncertainty.py, which
+``test_bands_are_calibrated`` (``python -m pytest -m slow``) asserts in
+90 % to 99 %.
+"""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+from pathlib import Path
+
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+
+from test_uncertainty import (  # noqa: E402  (the tests' own Monte Carlo)
+    CALIBRATION_NOISE,
+    CALIBRATION_SAMPLES,
+    coverage,
+)
+
+COLUMNS = ("position", "velocity", "acceleration", "mav.v", "mav.a")
+
+
+def main(argv: list[str] | None = None) -> int:
+    """Print one table row per (fit, n, noise); return 0."""
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--draws", type=int, default=200)
+    parser.add_argument("--seed", type=int, default=17)
+    parser.add_argument("--fit", choices=("polynomial", "spline"), action="append")
+    parser.add_argument("--samples", type=int, action="append")
+    parser.add_argument("--noise", type=float, action="append")
+    args = parser.parse_args(argv)
+    print(f"draws {args.draws}, seed {args.seed}; % of interior samples inside 2 sigma")
+    print("| fit | n | noise | rbar | rbar' | rbar'' | MAV v | MAV a | s |")
+    print("|---|---:|---:|---:|---:|---:|---:|---:|---:|")
+    for method in args.fit or ("polynomial", "spline"):
+        for n in args.samples or CALIBRATION_SAMPLES:
+            for sigma in args.noise or CALIBRATION_NOISE:
+                start = time.perf_counter()
+                fractions = coverage(method, n, sigma, args.draws, args.seed, mav=True)
+                cells = " | ".join(f"{100 * fractions[c]:.1f}" for c in COLUMNS)
+                elapsed = time.perf_counter() - start
+                print(f"| {method} | {n} | {sigma:g} | {cells} | {elapsed:.0f} |", flush=True)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
