@@ -238,7 +238,7 @@ def derivative_bands(fitted: Any, t: FloatArray, order: int) -> FloatArray:
     """1-sigma of a fitted body's derivatives, shape (order + 1, N, 3), from its covariance."""
     covariance = fitted.derivative_covariance(t, order)  # (N, 3, K + 1, K + 1)
     diagonal = np.diagonal(covariance, axis1=2, axis2=3)  # (N, 3, K + 1)
-    return np.sqrt(np.clip(np.moveaxis(diagonal, 2, 0), 0.0, None))
+    return np.asarray(np.sqrt(np.clip(np.moveaxis(diagonal, 2, 0), 0.0, None)))
 
 
 def band_warnings(fitted: Any, t: FloatArray, body: str, order: int) -> list[str]:

@@ -40,6 +40,8 @@ HEAVY_SAMPLES = 10_000
 """More grid samples or data rows than this make a request heavy."""
 MAX_FIT_WORK = 2_000_000_000
 """Largest fit work (rows x candidates x basis size x 3 components, ~1 ns each)."""
+MAX_UNCERTAINTY_SAMPLES = 10_000
+"""Largest grid for which ``include: ["uncertainty"]`` is computed (about 2 s of CPU)."""
 
 
 @dataclass(frozen=True)
@@ -107,6 +109,25 @@ def fit_work(rows: int, fit: FitOptions | None) -> int:
         else:
             work += rows * (int(degree) + 1) ** 2
     return work
+
+
+def refuse_large_bands(request: AnalysisRequest) -> None:
+    """422 ``computation-too-large`` naming ``include`` for bands on a grid over the limit.
+
+    The bands re-run the analysis once per direction of the fits' noise, so
+    they are computed on at most ``MAX_UNCERTAINTY_SAMPLES`` samples.
+    """
+    if "uncertainty" not in (request.include or ()):
+        return
+    samples, grid_field = grid_samples(request)
+    if samples <= MAX_UNCERTAINTY_SAMPLES:
+        return
+    message = (
+        f"uncertainty is limited to grids of {MAX_UNCERTAINTY_SAMPLES} samples (it re-runs "
+        f"the analysis once per direction of the fits' noise, 12 to 27 times); this grid "
+        f"({grid_field}) has {samples}"
+    )
+    refuse(COMPUTATION_TOO_LARGE, f"include: {message}", [FieldError("include", message)])
 
 
 def analysis_cost(request: AnalysisRequest, settings: Settings, *, figure_pixels: int = 0) -> Cost:

@@ -47,6 +47,7 @@ from core.fitting.warnings import NEEDED_ORDER, derivative_warnings, quality_war
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
 from core.uncertainty import band_warnings, propagate
+from service.cost import MAX_UNCERTAINTY_SAMPLES, refuse_large_bands
 from service.problems import (
     COMPUTATION_TOO_LARGE,
     INVALID_DATA,
@@ -270,32 +271,9 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
                             f"(the limit UNSTEADY_FRAMES_MAX_DATA_ROWS); got {rows}",
                         )
                     )
-    wants_bands = "uncertainty" in (request.include or ())
-    if wants_bands and grid_size(request, default_samples) > MAX_UNCERTAINTY_SAMPLES:
-        issues.append(
-            FieldError(
-                "include",
-                f"uncertainty is limited to grids of {MAX_UNCERTAINTY_SAMPLES} samples (it "
-                f"re-runs the analysis once per direction of the fits' noise, 12 to 27 times); "
-                f"this grid has {grid_size(request, default_samples)}",
-            )
-        )
     if issues:
         raise ApiProblem(VALIDATION, summarize(issues), issues)
-
-
-MAX_UNCERTAINTY_SAMPLES = 10_000
-"""Largest grid for which ``include: ["uncertainty"]`` is computed (about 2 s of CPU)."""
-
-
-def grid_size(request: AnalysisRequest, default_samples: int) -> int:
-    """Samples of the request's grid (``default_samples`` when ``time`` is left out)."""
-    grid = request.time
-    if isinstance(grid, TimeRange):
-        return grid.samples
-    if isinstance(grid, TimeValues):
-        return len(grid.values)
-    return default_samples
+    refuse_large_bands(request)
 
 
 def _default_grid_size(request: AnalysisRequest) -> tuple[int, str]:

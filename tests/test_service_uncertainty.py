@@ -15,6 +15,8 @@ from core.columnar import Samples
 from core.expressions.trajectory import compile_trajectory
 from core.fitting.spline import fit_spline
 from core.uncertainty import propagate
+from service import refusals
+from service.problems import ProblemKind
 
 MOTHERSHIP = {"position": ["10*cos(t/5)", "10*sin(t/5)", "t"]}
 
@@ -115,5 +117,15 @@ def test_figures_draw_bands_of_fitted_bodies(client: TestClient) -> None:
 def test_uncertainty_on_a_large_grid_is_refused_before_any_work(client: TestClient) -> None:
     request = body(["uncertainty"])
     request["time"] = {"start": 0.0, "stop": 6.0, "samples": 20_000}
-    errors = problem(client.post("/v1/analyses", json=request), 422, "validation-error")
+    seen: list[ProblemKind] = []
+    refusals.REFUSAL_HOOKS.append(seen.append)
+    try:
+        response = client.post("/v1/analyses", json=request)
+    finally:
+        refusals.REFUSAL_HOOKS.remove(seen.append)
+    errors = problem(response, 422, "computation-too-large")
     assert errors[0]["field"] == "include" and "10000 samples" in errors[0]["message"]
+    assert "time.samples" in errors[0]["message"] and "20000" in errors[0]["message"]
+    assert [kind.slug for kind in seen] == ["computation-too-large"]  # counted as a refusal
+    # The same grid without the bands is no refusal.
+    assert client.post("/v1/analyses", json={**request, "include": ["mav"]}).status_code == 200

@@ -179,7 +179,7 @@ def _penalized_spline(t: FloatArray, y: FloatArray, k: int) -> PenalizedSpline:
 
     def gcv(log_lambda: float) -> float:
         rss, edf, _ = parts(log_lambda)
-        return n * rss / max(n - GCV_GAMMA * edf, 1e-12) ** 2
+        return float(n * rss / max(n - GCV_GAMMA * edf, 1e-12) ** 2)
 
     positive = d[d > d.max() * 1e-14] if d.max() > 0 else np.ones(1)
     lo, hi = math.log10(1e-6 / positive.max()), math.log10(1e6 / positive.min())
