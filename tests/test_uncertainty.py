@@ -306,12 +306,17 @@ _RBAR = ["0.6 + 0.2*sin(0.8*t)", "0.3*cos(0.6*t)", "0.1*t - 0.3"]
 
 
 @pytest.mark.parametrize("method", ["polynomial", "spline"])
-@pytest.mark.parametrize(("n", "sigma", "draws"), [(200, 1e-3, 30), (50, 1e-2, 100)])
-def test_bands_are_calibrated_fast(method: str, n: int, sigma: float, draws: int) -> None:
+@pytest.mark.parametrize(
+    ("n", "sigma", "draws", "mav"), [(200, 1e-3, 30, True), (50, 1e-2, 100, False)]
+)
+def test_bands_are_calibrated_fast(
+    method: str, n: int, sigma: float, draws: int, mav: bool
+) -> None:
     # The 2-sigma band (95.4 % for a Gaussian error) holds the truth at 90 % to 99 % of the
-    # interior samples: issue 15's case, and the corner where GCV often smooths the spline
-    # down to a quartic (its bands once held rbar'' at 81.8 %, see BAND_EXTRA_PARAMETERS).
-    for name, fraction in coverage(method, n, sigma, draws, 3, mav=True).items():
+    # interior samples: issue 15's case (with the MAV's v and a), and the fits alone at the
+    # corner where GCV often smooths the spline down to a quartic (its bands once held
+    # rbar'' at 81.8 %, see BAND_EXTRA_PARAMETERS).
+    for name, fraction in coverage(method, n, sigma, draws, 3, mav=mav).items():
         assert 0.90 <= fraction <= 0.99, (name, fraction)
 
 

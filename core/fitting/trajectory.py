@@ -115,8 +115,9 @@ class FittedTrajectory:
         """Covariance of the fitted derivatives caused by the data's noise.
 
         The fit is linear in the data, so the coefficients have a covariance
-        (least squares for a polynomial, the penalised spline's posterior for
-        a spline; :class:`ComponentFit` ``noise_sigma`` scales it) and each
+        (least squares for a polynomial, for an automatic spline that of the
+        smoother one effective parameter rougher, ``BAND_EXTRA_PARAMETERS``;
+        :class:`ComponentFit` ``noise_sigma`` scales it) and each
         derivative is a linear function of them.  Components are fitted
         independently, so they are uncorrelated.
 
