@@ -14,6 +14,19 @@ over the samples, with the body's derivatives shifted along u_p by a small
 fraction ``STEP`` of sqrt(lambda_p) (a forward difference): one run per
 principal direction, (K + 1) x 3 for each fitted body, plus the base run.
 
+Why differences, not an exact Jacobian: the shifts are exact (the jets are
+linear in the fit's coefficients, so a shift of the coefficients is a
+shift of the derivatives); only the analysis's own nonlinearity is
+differenced.  An exact Jacobian would push the same (K + 1) x 3 tangent
+directions through every step of the analysis (forward-mode jets carrying
+a dual part): a differentiated twin of the pipeline, whose cost per
+direction is that of a re-run or more (forward mode costs one to three
+times the primal work per tangent), so it would buy accuracy, not time.  The differences are in their
+linear regime: from STEP to 10 STEP no band moves by more than 7e-4 of its
+series' largest band, and 7e-5 from STEP / 10 to STEP
+(``test_forward_differences_are_in_their_linear_regime``), far below the
+Monte Carlo's resolution of the calibration (about 1 %).
+
 The bands are 1-sigma and linear: they say how much the data's noise moves
 each number, not whether the fitted model is right (a degree too low, a
 smoothing too strong).

@@ -252,6 +252,43 @@ def test_a_fitted_mothership_gives_bands_for_the_frame_and_rotation() -> None:
     assert np.all(_get(bands, ("mav_relative", "acceleration")) == 0.0)
 
 
+def test_forward_differences_are_in_their_linear_regime(monkeypatch: pytest.MonkeyPatch) -> None:
+    # The Jacobian of the analysis along each principal direction is a forward difference of
+    # STEP = 1e-3 sigma; ten times that step moves no band by more than 0.5 % of its series'
+    # largest band (measured 7e-4, at the torsion of rbar; 7e-5 from 1e-4 to 1e-3: the
+    # truncation error is linear in the step), so the default's is below 0.05 %.
+    rng = np.random.default_rng(9)
+    t = np.linspace(0.0, 2.0 * math.pi, 150)
+    helix = np.column_stack([10 * np.cos(t / 5), 10 * np.sin(t / 5), t])
+    mothership = fit_spline(Samples(t, helix + 1e-4 * rng.standard_normal(helix.shape)))
+    mav = fit_spline(noisy(150, SIGMA, rng)[1])
+    result = analyze(mothership, mav, t)
+    bands = propagate(mothership, mav, result)
+    monkeypatch.setattr("core.uncertainty.STEP", 1e-2)
+    coarse = propagate(mothership, mav, result)
+    checked = 0
+    for group in ("mothership", "mav_relative", "mav", "frame_motion"):
+        for path, band in _leaf_bands(getattr(bands, group), (group,)).items():
+            other = _get(coarse, path)
+            valid = ~np.ma.getmaskarray(band)
+            if not valid.any() or np.max(np.ma.getdata(band)[valid]) == 0:
+                continue
+            scale = float(np.max(np.ma.getdata(band)[valid]))
+            difference = np.abs(np.ma.getdata(band) - other)[valid]
+            assert float(difference.max()) < 5e-3 * scale, path
+            checked += 1
+    assert checked > 30
+
+
+def _leaf_bands(node: object, path: tuple[str, ...]) -> dict[tuple[str, ...], np.ma.MaskedArray]:
+    if dataclasses.is_dataclass(node):
+        out: dict[tuple[str, ...], np.ma.MaskedArray] = {}
+        for f in dataclasses.fields(node):
+            out.update(_leaf_bands(getattr(node, f.name), (*path, f.name)))
+        return out
+    return {path: np.ma.asarray(node)}
+
+
 def test_bands_are_masked_where_the_series_is_undefined() -> None:
     # A MAV at rest relative to the mothership has no tangent: its a_T is null, so is its band.
     rng = np.random.default_rng(8)
