@@ -112,18 +112,25 @@ penalty GCV chose; it ignores the bias the smoothing leaves, and where GCV
 smooths hard the bias dominates.  At 50 samples with noise 1e-2 GCV takes
 the quartic null space of the penalty (the largest penalty of its search)
 for 0.3 cos 0.6t in 38 % of 200 draws, and those fits held the truth's 2nd
-derivative inside their 2-sigma band at 0.5 of the interior samples (81.8 %
-over all draws, with the old exponent rule sigma^2 L^-T U diag(shrink^1.3)
-U^T L^-1).  GCV stops where one more effective parameter would add about
-as much variance as it removes squared bias, so the variance of the
-smoother with tr A one larger, at the penalty lambda_b where
-sum 1 / (1 + lambda_b d_i) = tr A(lambda) + 1, carries that bias's scale;
-the polynomial's ``BAND_EXTRA_DEGREES`` follows the same rule.  Monte Carlo
-(200 draws of issue 15's curve, seed 17, 50 to 2 000 samples, noise 1e-4
-to 1e-2): the truth's 2nd derivative inside the 2-sigma band at 94 % to
-98 % of the interior samples with 1, 95 % to 99.4 % with 2, 95 % to 96 %
-with 0.5 but 94 % at 50 samples and 1e-2; tests/test_uncertainty.py
-checks the nine corners.
+derivative inside their 2-sigma band at about half the interior samples.
+GCV stops where one more effective parameter would add about as much
+variance as it removes squared bias, so the variance of the smoother with
+tr A one larger, at the penalty lambda_b where
+sum 1 / (1 + lambda_b d_i) = tr A(lambda) + 1 (:func:`band_shrink`),
+carries that bias's scale; the polynomial's ``BAND_EXTRA_DEGREES`` follows
+the same rule.
+
+Monte Carlo, 200 draws of issue 15's curve (seed 17), the truth's rbar''
+inside the 2-sigma band, over 50, 200, 2 000 samples and noise 1e-4, 1e-3,
+1e-2 (``python scripts/calibration_table.py``): 94.0 % to 98.0 % with 1;
+86.9 % at 50 samples and 1e-2 with 0.5; 98.1 % to 99.4 % with 2 (eight of
+the nine corners measured, three over 99 %).  Tried and measured worse
+at 50 samples and 1e-2: the previous rule (the hat matrix's eigenvalues
+to the power 1.3 at GCV's penalty) 81.8 %, the
+Bayesian posterior sigma^2 (B^T B + lambda P)^-1 83.6 %, either with the
+delta-method variance of GCV's penalty added 86.6 % to 88.4 %, and the
+penalty chosen by REML 88.4 % (91.5 % with Wood's correction for its
+uncertainty), but REML doubled the rbar'' error at 200 samples.
 """
 
 GCV_GAMMA = 1.4
