@@ -21,9 +21,10 @@ differenced.  An exact Jacobian would push the same (K + 1) x 3 tangent
 directions through every step of the analysis (forward-mode jets carrying
 a dual part): a differentiated twin of the pipeline, whose cost per
 direction is that of a re-run or more (forward mode costs one to three
-times the primal work per tangent), so it would buy accuracy, not time.  The differences are in their
-linear regime: from STEP to 10 STEP no band moves by more than 7e-4 of its
-series' largest band, and 7e-5 from STEP / 10 to STEP
+times the primal work per tangent), so it would buy accuracy, not time.
+The differences are in their linear regime: from STEP to 10 STEP no band
+moves by more than 7e-4 of its series' largest band, and 7e-5 from
+STEP / 10 to STEP
 (``test_forward_differences_are_in_their_linear_regime``), far below the
 Monte Carlo's resolution of the calibration (about 1 %).
 

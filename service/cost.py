@@ -15,10 +15,10 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from core.examples import REPORT_SAMPLES
+from service.limits import MAX_FIT_WORK, default_grid_size
 from service.problems import COMPUTATION_TOO_LARGE, FieldError
 from service.refusals import refuse
-from service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange, TimeValues
+from service.schemas import AnalysisRequest, BodyInput, FitOptions
 from service.settings import Settings
 
 MB = 1_000_000
@@ -38,10 +38,6 @@ SPOOL_BLOCK_BYTES = 10 * MB
 """Most a spooled answer holds at once (a block of rows of one series and its text)."""
 HEAVY_SAMPLES = 10_000
 """More grid samples or data rows than this make a request heavy."""
-MAX_FIT_WORK = 2_000_000_000
-"""Largest fit work (rows x candidates x basis size x 3 components, ~1 ns each)."""
-MAX_UNCERTAINTY_SAMPLES = 10_000
-"""Largest grid for which ``include: ["uncertainty"]`` is computed (about 2 s of CPU)."""
 
 
 @dataclass(frozen=True)
@@ -74,15 +70,9 @@ class Cost:
 def grid_samples(request: AnalysisRequest) -> tuple[int, str]:
     """The grid's sample count and the field that sets it."""
     grid = request.time
-    if isinstance(grid, TimeRange):
-        return grid.samples, "time.samples"
-    if isinstance(grid, TimeValues):
-        return len(grid.values), "time.values"
-    for name in ("mav", "mothership"):
-        samples = getattr(request, name).samples
-        if samples is not None:
-            return len(samples.t), "time"
-    return REPORT_SAMPLES, "time"
+    if grid is not None:
+        return grid.sample_count, f"time.{grid.count_field}"
+    return default_grid_size(request)[0], "time"
 
 
 def _rows(body: BodyInput) -> int:
@@ -109,25 +99,6 @@ def fit_work(rows: int, fit: FitOptions | None) -> int:
         else:
             work += rows * (int(degree) + 1) ** 2
     return work
-
-
-def refuse_large_bands(request: AnalysisRequest) -> None:
-    """422 ``computation-too-large`` naming ``include`` for bands on a grid over the limit.
-
-    The bands re-run the analysis once per direction of the fits' noise, so
-    they are computed on at most ``MAX_UNCERTAINTY_SAMPLES`` samples.
-    """
-    if "uncertainty" not in (request.include or ()):
-        return
-    samples, grid_field = grid_samples(request)
-    if samples <= MAX_UNCERTAINTY_SAMPLES:
-        return
-    message = (
-        f"uncertainty is limited to grids of {MAX_UNCERTAINTY_SAMPLES} samples (it re-runs "
-        f"the analysis once per direction of the fits' noise, 12 to 27 times); this grid "
-        f"({grid_field}) has {samples}"
-    )
-    refuse(COMPUTATION_TOO_LARGE, f"include: {message}", [FieldError("include", message)])
 
 
 def analysis_cost(request: AnalysisRequest, settings: Settings, *, figure_pixels: int = 0) -> Cost:

@@ -2,14 +2,16 @@
 
 The configurable limits (samples, expression length, data rows) come from the
 process's environment when this module is imported, so the OpenAPI document shows the
-limits in force; :func:`service.runner.run_analysis` checks them again against
-the app's own :class:`~service.settings.Settings`.  Response models, declared
+limits in force; :func:`service.limits.check_limits` checks them again against
+the app's own :class:`~service.settings.Settings`.  The union tags (``TimeRange``,
+``DegreeAuto``, ...) are left out of error paths by
+:data:`service.errors.validation.UNION_TAGS`.  Response models, declared
 for the docs only, are in :mod:`service.responses`.
 """
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, ClassVar, Literal
 
 from pydantic import (
     BaseModel,
@@ -27,17 +29,11 @@ from pydantic import (
 from pydantic_core import PydanticCustomError
 
 from core.columnar import Samples, validate_samples
-from core.examples import (
-    REPORT_MAV,
-    REPORT_MOTHERSHIP,
-    REPORT_SAMPLES,
-    REPORT_TIME_START,
-    REPORT_TIME_STOP,
-)
+from core.examples import REPORT_SAMPLES
+from service.limits import MAX_PARAMETERS, MAX_POLYNOMIAL_DEGREE
 from service.settings import get_settings
 
 _LIMITS = get_settings()
-MAX_PARAMETERS = 32
 
 FiniteFloat = Annotated[float, Strict(), Field(allow_inf_nan=False)]
 """A JSON number (an integer is fine), finite; never a boolean or a numeric string."""
@@ -73,9 +69,6 @@ DATA_GROUPS: tuple[Group, ...] = ("fit",)
 """Groups present only when a body is given as samples; they come after GROUPS."""
 ON_REQUEST_GROUPS: tuple[Group, ...] = ("uncertainty",)
 """Groups returned only when ``include`` names them (they cost more than the analysis)."""
-
-MAX_POLYNOMIAL_DEGREE = 20
-"""Highest polynomial degree a fit may ask for (``degree`` and ``max_degree``)."""
 
 PolynomialDegree = Annotated[int, Strict(), Field(ge=0, le=MAX_POLYNOMIAL_DEGREE)]
 
@@ -126,6 +119,13 @@ FIT_OPTIONS_SCHEMA: dict[str, Any] = {
 ``"method": "spline"``."""
 
 
+METHOD_OPTIONS: dict[str, tuple[str, str]] = {
+    "polynomial": ("degree", "max_degree"),
+    "spline": ("spline_degree", "smoothing"),
+}
+"""The options of each fitting method; one given with the other method is refused."""
+
+
 class FitOptions(BaseModel):
     """How one body's samples are fitted to a smooth trajectory (math.md section 9).
 
@@ -170,23 +170,17 @@ class FitOptions(BaseModel):
         description="Spline only: the degree k, 3 to 5 (a quintic has 4 continuous derivatives).",
     )
 
-    @field_validator("degree", "max_degree")
+    @field_validator("degree", "max_degree", "smoothing", "spline_degree")
     @classmethod
-    def _polynomial_only(cls, value: Any, info: ValidationInfo) -> Any:
-        if info.data.get("method") == "spline":
+    def _for_its_method(cls, value: Any, info: ValidationInfo) -> Any:
+        """Refuse an option of the other method (``degree`` beside ``"method": "spline"``)."""
+        own = next(method for method, names in METHOD_OPTIONS.items() if info.field_name in names)
+        other = next(method for method in METHOD_OPTIONS if method != own)
+        if info.data.get("method") == other:
             raise PydanticCustomError(
-                "polynomial_only",
-                "Applies to method 'polynomial' only; a spline takes spline_degree and smoothing",
-            )
-        return value
-
-    @field_validator("smoothing", "spline_degree")
-    @classmethod
-    def _spline_only(cls, value: Any, info: ValidationInfo) -> Any:
-        if info.data.get("method") == "polynomial":
-            raise PydanticCustomError(
-                "spline_only",
-                "Applies to method 'spline' only; a polynomial takes degree and max_degree",
+                f"{own}_only",
+                f"Applies to method '{own}' only; a {other} takes "
+                + " and ".join(METHOD_OPTIONS[other]),
             )
         return value
 
@@ -229,7 +223,7 @@ class SamplesInput(BaseModel):
 
     @classmethod
     def from_file(cls, samples: Samples, source: str) -> SamplesInput:
-        """Samples already read and checked (an uploaded file), named by ``source``.
+        """Wrap samples already read and checked (an uploaded file), named by ``source``.
 
         ``source`` is the form field the data came from (``mav_file``); the
         runner names it in data and fit errors.
@@ -245,7 +239,7 @@ class SamplesInput(BaseModel):
         return self._source
 
     def to_samples(self, max_rows: int) -> Samples:
-        """The checked core :class:`~core.columnar.Samples` (DataError if invalid)."""
+        """Return the checked core :class:`~core.columnar.Samples` (DataError if invalid)."""
         if self._validated is not None:
             return self._validated
         return validate_samples(self.t, self.position, max_rows=max_rows)
@@ -281,7 +275,7 @@ class BodyInput(BaseModel):
     @model_validator(mode="before")
     @classmethod
     def _no_nulls(cls, data: Any) -> Any:
-        """A field is given or left out, never ``null`` (as the schema says)."""
+        """Refuse ``null`` for a field: it is given or left out (as the schema says)."""
         if isinstance(data, dict):
             nulls = [name for name in ("position", "samples", "fit") if name in data
                      and data[name] is None]  # fmt: skip
@@ -342,6 +336,8 @@ class TimeRange(BaseModel):
     """``samples`` equally spaced times from ``start`` to ``stop``, both included."""
 
     model_config = ConfigDict(extra="forbid")
+    count_field: ClassVar[str] = "samples"
+    """The field that sets the number of times (error paths name it)."""
 
     start: FiniteFloat = Field(description="First time (time units).")
     stop: FiniteFloat = Field(description="Last time (time units); greater than start.")
@@ -363,11 +359,18 @@ class TimeRange(BaseModel):
             )
         return stop
 
+    @property
+    def sample_count(self) -> int:
+        """Return the number of times of the grid."""
+        return self.samples
+
 
 class TimeValues(BaseModel):
     """Explicit sample times, strictly increasing."""
 
     model_config = ConfigDict(extra="forbid")
+    count_field: ClassVar[str] = "values"
+    """The field that sets the number of times (error paths name it)."""
 
     values: list[FiniteFloat] = Field(
         min_length=1,
@@ -378,38 +381,17 @@ class TimeValues(BaseModel):
         ),
     )
 
+    @property
+    def sample_count(self) -> int:
+        """Return the number of times of the grid."""
+        return len(self.values)
+
 
 def _time_kind(value: Any) -> str:
     if isinstance(value, TimeValues) or (isinstance(value, dict) and "values" in value):
         return "TimeValues"
     return "TimeRange"
 
-
-UNION_TAGS = frozenset(
-    {
-        "TimeRange",
-        "TimeValues",
-        "DegreeList",
-        "DegreeNumber",
-        "DegreeAuto",
-        "SmoothingValue",
-        "SmoothingAuto",
-    }
-)
-"""Tags of the discriminated unions; left out of error field paths."""
-
-LIMIT_SETTINGS: dict[tuple[str, str], str] = {
-    ("samples", "less_than_equal"): "UNSTEADY_FRAMES_MAX_SAMPLES",
-    ("values", "too_long"): "UNSTEADY_FRAMES_MAX_SAMPLES",
-    ("position", "string_too_long"): "UNSTEADY_FRAMES_MAX_EXPRESSION_LENGTH",
-    ("samples.t", "too_long"): "UNSTEADY_FRAMES_MAX_DATA_ROWS",
-    ("samples.position", "too_long"): "UNSTEADY_FRAMES_MAX_DATA_ROWS",
-}
-"""(field name, pydantic error type) of a configurable limit -> its variable.
-
-The name is the field's own, or, for an error on the field itself (not on
-one of its items), its parent's and its own joined by a dot where the own
-name alone is ambiguous (``samples.position``)."""
 
 TimeGrid = Annotated[
     Annotated[TimeRange, Tag("TimeRange")] | Annotated[TimeValues, Tag("TimeValues")],
@@ -461,34 +443,3 @@ class AnalysisRequest(BaseModel):
             "none is named), propagated linearly from the fits' noise."
         ),
     )
-
-
-REPORT_EXAMPLE: dict[str, Any] = {
-    "mothership": {"position": list(REPORT_MOTHERSHIP)},
-    "mav": {"position": list(REPORT_MAV)},
-    "parameters": {},
-    "time": {"start": REPORT_TIME_START, "stop": REPORT_TIME_STOP, "samples": REPORT_SAMPLES},
-}
-"""The report's example as a request body (``GET /v1/examples/report``)."""
-
-HELIX_EXAMPLE: dict[str, Any] = {
-    "mothership": {"position": ["a*cos(t)", "a*sin(t)", "b*t"]},
-    "mav": {"position": ["0", "1", "0"]},
-    "parameters": {"a": 3.0, "b": 4.0},
-    "time": {"start": 0.0, "stop": 6.283185307179586, "samples": 9},
-    "include": ["mothership", "consistency"],
-}
-"""A helix (curvature a/(a^2+b^2), torsion b/(a^2+b^2), speed sqrt(a^2+b^2))."""
-
-ANALYSIS_EXAMPLES: dict[str, dict[str, Any]] = {
-    "report": {
-        "summary": "The report's example",
-        "description": "R = (t cos t, t sin 2t, t), rbar = (cos t, sin 2t, cos 2t), 100 samples.",
-        "value": REPORT_EXAMPLE,
-    },
-    "helix": {
-        "summary": "A helix with parameters",
-        "description": "Closed form: curvature 3/25, torsion 4/25, speed 5; two groups only.",
-        "value": HELIX_EXAMPLE,
-    },
-}
