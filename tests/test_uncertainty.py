@@ -267,26 +267,16 @@ def test_forward_differences_are_in_their_linear_regime(monkeypatch: pytest.Monk
     monkeypatch.setattr("core.uncertainty.STEP", 1e-2)
     coarse = propagate(mothership, mav, result)
     checked = 0
-    for group in ("mothership", "mav_relative", "mav", "frame_motion"):
-        for path, band in _leaf_bands(getattr(bands, group), (group,)).items():
-            other = _get(coarse, path)
-            valid = ~np.ma.getmaskarray(band)
-            if not valid.any() or np.max(np.ma.getdata(band)[valid]) == 0:
-                continue
-            scale = float(np.max(np.ma.getdata(band)[valid]))
-            difference = np.abs(np.ma.getdata(band) - other)[valid]
-            assert float(difference.max()) < 5e-3 * scale, path
-            checked += 1
+    for name in bands.series.arrays:
+        band = bands.series.masked(name)
+        valid = ~np.ma.getmaskarray(band)
+        values = np.ma.getdata(band)
+        if not valid.any() or np.max(values[valid]) == 0:
+            continue
+        difference = np.abs(values - np.ma.getdata(coarse.series.masked(name)))[valid]
+        assert float(difference.max()) < 5e-3 * float(np.max(values[valid])), name
+        checked += 1
     assert checked > 30
-
-
-def _leaf_bands(node: object, path: tuple[str, ...]) -> dict[tuple[str, ...], np.ma.MaskedArray]:
-    if dataclasses.is_dataclass(node):
-        out: dict[tuple[str, ...], np.ma.MaskedArray] = {}
-        for f in dataclasses.fields(node):
-            out.update(_leaf_bands(getattr(node, f.name), (*path, f.name)))
-        return out
-    return {path: np.ma.asarray(node)}
 
 
 def test_bands_are_masked_where_the_series_is_undefined() -> None:
