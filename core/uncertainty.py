@@ -75,7 +75,8 @@ class _Shifted:
         self.time_range = time_range
 
     def derivatives(self, t: FloatArray, order: int) -> FloatArray:
-        assert t.shape[0] == self._derivatives.shape[1] and order < self._derivatives.shape[0]
+        assert t.shape[0] == self._derivatives.shape[1]
+        assert order < self._derivatives.shape[0]
         return self._derivatives[: order + 1]
 
 
@@ -157,7 +158,7 @@ def propagate(
     *,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
 ) -> AnalysisResult:
-    """The 1-sigma of every series of ``result``, in a result of the same shape.
+    """Propagate the fits' noise: the 1-sigma of every series of ``result``, in a like result.
 
     Parameters
     ----------

@@ -24,7 +24,7 @@ import numpy as np
 
 sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
 
-from test_uncertainty import (  # noqa: E402  (the tests' own Monte Carlo)
+from test_uncertainty import (
     CALIBRATION_NOISE,
     CALIBRATION_SAMPLES,
     coverage,
@@ -33,8 +33,8 @@ from test_uncertainty import (  # noqa: E402  (the tests' own Monte Carlo)
     rbar_truth,
 )
 
-from core.fitting import fit_polynomial, fit_spline  # noqa: E402
-from core.uncertainty import derivative_bands  # noqa: E402
+from core.fitting import fit_polynomial, fit_spline
+from core.uncertainty import derivative_bands
 
 COLUMNS = ("position", "velocity", "acceleration", "mav.v", "mav.a")
 

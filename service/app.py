@@ -4,14 +4,15 @@ from __future__ import annotations
 
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
+from importlib import metadata
 from typing import Any
 
 from fastapi import APIRouter, FastAPI
 from fastapi.routing import APIRoute
 from starlette.middleware.cors import CORSMiddleware
-from starlette.middleware.gzip import GZipMiddleware
 
 from service import metrics
+from service.compression import GZIP_LEVEL, GZIP_MINIMUM_BYTES, GZipMiddleware
 from service.docs_pages import install_docs
 from service.execution import install_executor
 from service.middleware import BodySizeLimitMiddleware, RequestContextMiddleware
@@ -31,11 +32,10 @@ ROUTERS: list[APIRouter] = [
 ]
 """Every router the app serves; a new resource module appends its router here."""
 
-GZIP_MINIMUM_BYTES = 1400
-"""Smallest body worth compressing: about one TCP segment (problems, /healthz go as they are)."""
-GZIP_LEVEL = 1
-"""zlib level: 6% larger than level 6 on a 100 000-sample answer at an eighth of
-the time; level 9, Starlette's default, would take a minute (docs/benchmarks.md)."""
+__all__ = ["GZIP_LEVEL", "GZIP_MINIMUM_BYTES", "ROUTERS", "create_app"]
+
+DISTRIBUTION = "unsteady-frames"
+"""The service's distribution, whose installed metadata gives the app's (and OpenAPI's) version."""
 
 DESCRIPTION = """\
 Transforms a micro air vehicle's trajectory, given relative to a mothership's
@@ -47,7 +47,7 @@ with a consistency report. Start with `GET /v1/examples/report` and POST it to
 
 
 def operation_id(route: APIRoute) -> str:
-    """The id of a route that names none: its function's name in camelCase.
+    """Name a route that names none: its function's name in camelCase.
 
     Every route of the service gives its own (``operation_id="createAnalysis"``,
     verb then resource), which generated clients use as method names; this
@@ -59,7 +59,10 @@ def operation_id(route: APIRoute) -> str:
 
 
 class UnsteadyFramesApp(FastAPI):
+    """The FastAPI app whose OpenAPI document is :func:`build_openapi`'s."""
+
     def openapi(self) -> dict[str, Any]:
+        """Return the OpenAPI document (built once, then cached)."""
         return build_openapi(self)
 
 
@@ -75,11 +78,11 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
-    """The service, configured by ``settings`` (default: from the environment)."""
+    """Build the service, configured by ``settings`` (default: from the environment)."""
     settings = settings or get_settings()
     app = UnsteadyFramesApp(
         title="Unsteady Frames",
-        version="0.1.0",
+        version=metadata.version(DISTRIBUTION),  # written once: unsteady_frames_client/_version.py
         description=DESCRIPTION,
         generate_unique_id_function=operation_id,
         lifespan=_lifespan,
@@ -100,7 +103,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
         max_body_bytes=settings.max_body_bytes,
         max_multipart_bytes=settings.max_multipart_bytes,
     )
-    app.add_middleware(GZipMiddleware, minimum_size=GZIP_MINIMUM_BYTES, compresslevel=GZIP_LEVEL)
+    app.add_middleware(GZipMiddleware, minimum_size=GZIP_MINIMUM_BYTES)
     if settings.cors_origin_list:
         app.add_middleware(
             CORSMiddleware,

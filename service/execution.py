@@ -25,7 +25,7 @@ import shutil
 import tempfile
 import time
 import uuid
-from collections.abc import Callable, Iterator, Mapping
+from collections.abc import Awaitable, Callable, Iterator, Mapping
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -34,6 +34,7 @@ from starlette.responses import Response, StreamingResponse
 from starlette.types import Receive, Scope
 
 from service.admission import Lane
+from service.compression import EncodedBody, accepts_gzip, gzip_job
 from service.cost import Cost
 from service.logger import logger
 from service.metrics import record_samples, record_worker_cache
@@ -46,7 +47,8 @@ from service.problems import (
 )
 from service.refusals import refuse
 from service.settings import Settings
-from service.workers import WorkerPool
+from service.socket_workers import SocketWorkerPool, WorkerDied
+from service.workers import WorkerAnswer, WorkerPool
 
 LIGHT_WORKERS = 1
 """Workers of the light lane: small requests never wait for a heavy one to finish."""
@@ -84,30 +86,34 @@ async def _disconnected(receive: Receive) -> None:
 class Executor:
     """The two admission lanes, each with its own worker pool, and the spool directory.
 
-    Heavy lane: ``UNSTEADY_FRAMES_MAX_CONCURRENT`` slots and as many workers,
-    at a lower CPU priority.  Light lane: :data:`LIGHT_WORKERS` workers.
+    Heavy lane: ``UNSTEADY_FRAMES_MAX_CONCURRENT`` slots and as many pebble
+    workers, at a lower CPU priority.  Light lane: :data:`LIGHT_WORKERS`
+    workers of a :class:`~service.socket_workers.SocketWorkerPool`, whose
+    per-job cost is a fraction of pebble's (short jobs are dominated by it).
     """
 
     def __init__(self, settings: Settings) -> None:
         self.settings = settings
         slots = settings.concurrency
         self.heavy_pool = WorkerPool(slots, settings, nice=HEAVY_NICE)
-        self.light_pool = WorkerPool(LIGHT_WORKERS, settings)
+        self.light_pool = SocketWorkerPool(LIGHT_WORKERS, settings)
         retry = max(1.0, settings.request_timeout_s / 2)
         self.heavy = Lane("heavy", slots, settings.queue_size, retry)
         self.light = Lane("light", LIGHT_WORKERS, LIGHT_QUEUE_FACTOR * settings.queue_size, retry)
         self._spool_dir: str | None = None
 
     def start(self) -> None:
+        """Start both worker pools."""
         self.light_pool.start()
         self.heavy_pool.start()
 
     def check(self) -> None:
         """Run one trivial job: the workers are up (the warm-up calls it)."""
-        for pool in (self.light_pool, self.heavy_pool):
-            pool.submit(os.getpid, (), timeout=60.0).result(timeout=60.0)
+        self.light_pool.check(timeout=60.0)
+        self.heavy_pool.submit(os.getpid, (), timeout=60.0).result(timeout=60.0)
 
     def close(self) -> None:
+        """Stop both worker pools and remove the spool directory."""
         self.light_pool.close()
         self.heavy_pool.close()
         if self._spool_dir is not None:
@@ -115,7 +121,7 @@ class Executor:
             self._spool_dir = None
 
     def spool_path(self, suffix: str) -> str:
-        """A fresh file name in this app's spool directory."""
+        """Return a fresh file name in this app's spool directory."""
         if self._spool_dir is None:
             self._spool_dir = tempfile.mkdtemp(prefix="unsteady-frames-spool-")
         return os.path.join(self._spool_dir, f"{uuid.uuid4().hex}{suffix}")
@@ -144,28 +150,31 @@ class Executor:
         self, http_request: Request, cost: Cost, function: Callable[..., Any], args: tuple[Any, ...]
     ) -> Any:
         deadline = started_at(http_request.scope) + self.settings.request_timeout_s
-        lane, pool = (self.heavy, self.heavy_pool) if cost.heavy else (self.light, self.light_pool)
+        lane = self.heavy if cost.heavy else self.light
         async with lane.slot(deadline - time.monotonic()):
             remaining = deadline - time.monotonic()
             if remaining <= 0:
                 self._timeout("waiting for a computation slot")
-            future = pool.submit(function, args, remaining)
+            if not cost.heavy:
+                return await self._outcome(self.light_pool.run(function, args, remaining))
+            future = self.heavy_pool.submit(function, args, remaining)
             result = asyncio.wrap_future(future)
             try:
                 await asyncio.wait_for(asyncio.shield(result), timeout=remaining + GRACE_S)
             except TimeoutError:
                 if not result.done():  # the pool's own timeout did not fire: stop it here
                     self._timeout("computing")
-            except Exception:  # noqa: S110 - the job's own error, read from the future below
+            except Exception:  # the job's own error, read from the future below
                 pass
             finally:
                 if not result.done():
                     result.cancel()
-            return self._outcome(result)
+            return await self._outcome(result)
 
-    def _outcome(self, result: asyncio.Future[Any]) -> Any:
+    async def _outcome(self, job: Awaitable[WorkerAnswer]) -> Any:
+        """Return the job's value; answer its timeout, refusal or death as a problem."""
         try:
-            answer = result.result()
+            answer = await job
             record_worker_cache(answer.cache_hits, answer.cache_misses)
             return answer.value
         except TimeoutError:
@@ -174,7 +183,7 @@ class Executor:
             if problem.kind == COMPUTATION_TOO_LARGE:  # a copy, unpickled
                 refuse(COMPUTATION_TOO_LARGE, problem.detail, problem.errors)
             raise
-        except ProcessExpired as exc:
+        except (ProcessExpired, WorkerDied) as exc:
             logger.error("worker process died (%s) while computing a request", exc)
             refuse(
                 SERVER_BUSY,
@@ -195,6 +204,7 @@ class Executor:
 
 
 def executor_of(http_request: Request) -> Executor:
+    """Return the executor of the app serving ``http_request``."""
     executor = http_request.app.state.executor
     assert isinstance(executor, Executor)
     return executor
@@ -203,16 +213,33 @@ def executor_of(http_request: Request) -> Executor:
 async def run_governed(
     http_request: Request, cost: Cost, function: Callable[..., Any], *args: Any
 ) -> Any:
-    """``function(*args)`` under the budget, lane and cancellation of ``http_request``;
-    its grid's samples are counted in the metrics once it succeeded."""
+    """Run ``function(*args)`` under the budget, lane and cancellation of ``http_request``.
+
+    Its grid's samples are counted in the metrics once it succeeded.
+    """
     value = await executor_of(http_request).run(http_request, cost, function, *args)
     record_samples(cost.samples)
     return value
 
 
+async def run_governed_body(
+    http_request: Request, cost: Cost, function: Callable[..., bytes], *args: Any
+) -> EncodedBody:
+    """Run a job whose value is the answer's bytes, as :func:`run_governed` does.
+
+    The bytes are gzip-compressed in the worker when the client accepts gzip,
+    so the event loop only sends them.
+    """
+    if accepts_gzip(http_request.headers):
+        body = await run_governed(http_request, cost, gzip_job, function, *args)
+        assert isinstance(body, EncodedBody)
+        return body
+    return EncodedBody(await run_governed(http_request, cost, function, *args))
+
+
 def spooled_response(path: str, media_type: str, headers: Mapping[str, str]) -> Response:
     """Stream the file ``path`` (then gone: it is unlinked once opened) as the body."""
-    handle = open(path, "rb")  # noqa: SIM115 - closed by the generator or the GC
+    handle = open(path, "rb")  # closed by the generator or the GC
     os.unlink(path)
     size = os.fstat(handle.fileno()).st_size
 

@@ -38,7 +38,7 @@ def record_address(path: Path | None, host: str, port: int) -> None:
 
 
 def served_address(settings: Settings) -> tuple[str, int]:
-    """The (host, port) the server recorded, else the settings' ones."""
+    """Return the (host, port) the server recorded, else the settings' ones."""
     path = settings.port_file
     if path is not None and path.is_file():
         recorded = json.loads(path.read_text(encoding="utf-8"))
@@ -55,7 +55,7 @@ def health_url(host: str, port: int) -> str:
 def check(url: str, timeout: float = TIMEOUT_S) -> str | None:
     """None if ``url`` answers 200 within ``timeout`` seconds, else why not."""
     try:
-        with urllib.request.urlopen(url, timeout=timeout) as answer:  # noqa: S310 (http only)
+        with urllib.request.urlopen(url, timeout=timeout) as answer:  # http only
             return None if answer.status == 200 else f"{url} answered {answer.status}"
     except (urllib.error.URLError, OSError) as error:
         return f"{url}: {error}"

@@ -96,6 +96,7 @@ class CompileCacheCollector(Collector):
     """Hits and misses of the compiled-trajectory cache, read at scrape time."""
 
     def collect(self) -> Iterable[CounterMetricFamily]:
+        """Yield the compile cache's hit and miss counters (this process and its workers)."""
         hits, misses = compile_cache_info()
         hits += _WORKER_CACHE[0]
         misses += _WORKER_CACHE[1]
@@ -124,7 +125,7 @@ def record_samples(count: int) -> None:
 
 
 def route_label(scope: Scope) -> str:
-    """The template of the route that served ``scope`` (``unmatched`` if none did)."""
+    """Return the template of the route that served ``scope`` (``unmatched`` if none did)."""
     route = scope.get("route")
     if isinstance(route, BaseRoute):
         path = getattr(route, "path", None)
@@ -144,6 +145,7 @@ class MetricsMiddleware:
         self.app = app
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Serve the request, then count it by route and status and time it."""
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
@@ -175,6 +177,10 @@ router = APIRouter(tags=["health"])
 @router.get(
     "/metrics",
     summary="Prometheus metrics (text exposition format)",
+    description=(
+        "Requests by route and status, latency, samples analysed, compile-cache hits and\n"
+        "misses, problem responses by type and status, and the process's resources."
+    ),
     response_class=Response,
     responses={
         200: {
@@ -184,6 +190,5 @@ router = APIRouter(tags=["health"])
     },
 )
 async def metrics() -> Response:
-    """Requests by route and status, latency, samples analysed, compile-cache hits and
-    misses, problem responses by type and status, and the process's resources."""
+    """Serve this process's metrics in the Prometheus text format."""
     return Response(generate_latest(REGISTRY), media_type=CONTENT_TYPE_LATEST)

@@ -42,7 +42,8 @@ def body(include: list[str] | None = None, **fit: Any) -> dict[str, Any]:
 
 def test_uncertainty_is_off_by_default(client: TestClient) -> None:
     data = ok(client.post("/v1/analyses", json=body()))
-    assert "uncertainty" not in data and "fit" in data
+    assert "uncertainty" not in data
+    assert "fit" in data
 
 
 def test_uncertainty_mirrors_the_groups_returned(client: TestClient) -> None:
@@ -124,8 +125,10 @@ def test_uncertainty_on_a_large_grid_is_refused_before_any_work(client: TestClie
     finally:
         refusals.REFUSAL_HOOKS.remove(seen.append)
     errors = problem(response, 422, "computation-too-large")
-    assert errors[0]["field"] == "include" and "10000 samples" in errors[0]["message"]
-    assert "time.samples" in errors[0]["message"] and "20000" in errors[0]["message"]
+    assert errors[0]["field"] == "include"
+    assert "10000 samples" in errors[0]["message"]
+    assert "time.samples" in errors[0]["message"]
+    assert "20000" in errors[0]["message"]
     assert [kind.slug for kind in seen] == ["computation-too-large"]  # counted as a refusal
     # The same grid without the bands is no refusal.
     assert client.post("/v1/analyses", json={**request, "include": ["mav"]}).status_code == 200
