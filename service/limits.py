@@ -23,7 +23,12 @@ from __future__ import annotations
 from typing import TYPE_CHECKING
 
 from core.examples import REPORT_SAMPLES
-from service.errors.catalogue import BODY_TOO_LARGE, FILE_TOO_LARGE, VALIDATION
+from service.errors.catalogue import (
+    BODY_TOO_LARGE,
+    COMPUTATION_TOO_LARGE,
+    FILE_TOO_LARGE,
+    VALIDATION,
+)
 from service.errors.problem import FieldError, field_problem
 from service.settings import Settings
 
@@ -60,12 +65,14 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
 
     Checked before any allocation: the grid's samples (given, or those of the
     grid used when ``time`` is left out), each expression's length, the rows
-    of samples given inline, and the grid of an ``uncertainty`` request.
+    of samples given inline; then the grid of an ``uncertainty`` request
+    (:func:`refuse_large_bands`).
 
     Raises
     ------
     ApiProblem
-        Naming every field over its limit.
+        422 ``validation-error`` naming every field over its limit, or 422
+        ``computation-too-large`` naming ``include``.
     """
     issues: list[FieldError] = []
     grid = request.time
@@ -105,18 +112,41 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
                             f"(the limit UNSTEADY_FRAMES_MAX_DATA_ROWS); got {rows}",
                         )
                     )
-    samples = default_samples if grid is None else grid.sample_count
-    if "uncertainty" in (request.include or ()) and samples > MAX_UNCERTAINTY_SAMPLES:
-        issues.append(
-            FieldError(
-                "include",
-                f"uncertainty is limited to grids of {MAX_UNCERTAINTY_SAMPLES} samples (it "
-                f"re-runs the analysis once per direction of the fits' noise, 12 to 27 times); "
-                f"this grid has {samples}",
-            )
-        )
     if issues:
         raise field_problem(VALIDATION, issues)
+    if grid is None:
+        refuse_large_bands(request, default_samples, "time")
+    else:
+        refuse_large_bands(request, grid.sample_count, f"time.{grid.count_field}")
+
+
+def refuse_large_bands(request: AnalysisRequest, samples: int, grid_field: str) -> None:
+    """Refuse (422 ``computation-too-large`` naming ``include``) bands on too long a grid.
+
+    The bands re-run the analysis once per direction of the fits' noise (12
+    to 27 times), so they are computed on at most ``MAX_UNCERTAINTY_SAMPLES``
+    samples.  The refusal goes through :func:`service.refusals.refuse`, as
+    every refusal for cost does.
+
+    Parameters
+    ----------
+    request : AnalysisRequest
+    samples : int
+        The grid's sample count.
+    grid_field : str
+        The field that sets it (``time.samples``), named in the message.
+    """
+    if "uncertainty" not in (request.include or ()) or samples <= MAX_UNCERTAINTY_SAMPLES:
+        return
+    # Imported here: service.refusals imports the problem handlers, which import this module.
+    from service.refusals import refuse
+
+    message = (
+        f"uncertainty is limited to grids of {MAX_UNCERTAINTY_SAMPLES} samples (it re-runs "
+        f"the analysis once per direction of the fits' noise, 12 to 27 times); this grid "
+        f"({grid_field}) has {samples}"
+    )
+    refuse(COMPUTATION_TOO_LARGE, f"include: {message}", [FieldError("include", message)])
 
 
 def default_grid_size(request: AnalysisRequest) -> tuple[int, str]:
