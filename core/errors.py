@@ -90,3 +90,16 @@ class NoUsableSampleError(UnsteadyFramesError):
     def __init__(self, message: str, reasons: list[str]) -> None:
         self.reasons = reasons
         super().__init__(message)
+
+
+class FrameError(UnsteadyFramesError, ValueError):
+    """A frame specification was rejected (an up vector of zero, a bad attitude series).
+
+    ``field`` is the request field the problem concerns (``frame.up``,
+    ``frame.quaternions.q[3]``), when known.
+    """
+
+    def __init__(self, message: str, *, field: str | None = None) -> None:
+        self.message = message
+        self.field = field
+        super().__init__(message)
