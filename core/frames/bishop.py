@@ -167,14 +167,16 @@ class BishopFrame:
     def drift_rate(self) -> float:
         """Estimated bound of the rate (rad/time) at which the integration error turns the frame.
 
-        The local error bound of a step over its typical length, times 8 (the
-        dense output's degree) for the derivative of an interpolation error.
+        The local error bound of a step over its typical length, times 16: a
+        margin over the dense output's degree (7) for the derivative of an
+        interpolation error.  On the report's example the direct path's error
+        stays below 0.6 of the bound it implies at rtol 1e-10 to 1e-13.
         """
         knots = self.knots
         if knots.size < 2:
             return 0.0
         typical = float(np.median(np.diff(knots)))
-        return 8.0 * (RTOL + ATOL) * float(np.sqrt(3.0)) / typical
+        return 16.0 * (RTOL + ATOL) * float(np.sqrt(3.0)) / typical
 
     @property
     def integration_error(self) -> float:
@@ -381,7 +383,7 @@ def _first_moving(
         ts = t[lo : lo + _SCAN]
         with np.errstate(all="ignore"):
             d = np.asarray(mothership.derivatives(ts, 3), dtype=np.float64)
-        finite = np.isfinite(d).all(axis=(0, 2))
+        finite: BoolArray = np.asarray(np.isfinite(d).all(axis=(0, 2)))
         d = np.where(finite[None, :, None], d, 0.0)
         change = degeneracy.change_over_step([vec.norm(d[2])], dt[lo : lo + _SCAN])
         moving = finite & ~degeneracy.zero_speed(vec.norm(d[1]), change, vec.max_abs(d[1]))

@@ -60,7 +60,7 @@ def unit_up(up: FloatArray | None, *, field: str = "frame.up") -> FloatArray:
     if k.shape != (3,) or not np.isfinite(k).all():
         raise FrameError(f"Expected `up` to be three finite numbers; got {up!r}.", field=field)
     scaled, _ = vec.scaled(k)
-    norm = float(vec.norm(scaled))
+    norm = float(np.sqrt(scaled @ scaled))
     if not norm > 0.0:
         raise FrameError("Expected a nonzero `up` vector; got [0, 0, 0].", field=field)
     return np.asarray(scaled / norm)
