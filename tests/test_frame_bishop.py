@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import itertools
+
 import numpy as np
 import pytest
 import sympy as sp
@@ -44,7 +46,8 @@ def test_helix_bishop_frame_turns_against_frenet_at_the_rate_s_tau(a, b):
     # theta' = -s tau = -b / sqrt(a^2 + b^2), theta = 0 at the start (Frenet N there).
     t = np.linspace(-1.0, 12.0, 131)
     frame, solution, _ = _bishop([a * sp.cos(T), a * sp.sin(T), b * T], t)
-    assert frame.normal_source == "frenet_normal" and frame.start == t[0]
+    assert frame.normal_source == "frenet_normal"
+    assert frame.start == t[0]
     tangent, normal, binormal = _helix_frenet(a, b, t)
     theta = -(b / np.hypot(a, b)) * (t - t[0])
     e2 = np.cos(theta)[:, None] * normal + np.sin(theta)[:, None] * binormal
@@ -67,7 +70,8 @@ def _assert_orthonormal(q: np.ndarray, tolerance: float = 1e-15 * 4) -> None:
 def test_report_example_agrees_with_frenet_up_to_the_twist_integral():
     t = np.linspace(0.0, 2.0 * np.pi, 100)
     frame, solution, d = _bishop(REPORT_R, t)
-    assert solution.valid.all() and frame.normal_source == "frenet_normal"
+    assert solution.valid.all()
+    assert frame.normal_source == "frenet_normal"
     _assert_orthonormal(solution.frame_q)
     tangent = solution.frame_q[:, :, 0]
     # omega . T = 0 (no twist), and omega is T x T'.
@@ -77,7 +81,7 @@ def test_report_example_agrees_with_frenet_up_to_the_twist_integral():
     d1, d2, d3 = r.diff(T), r.diff(T, 2), r.diff(T, 3)
     c = d1.cross(d2)
     s_tau = sp.lambdify(T, sp.sqrt(d1.dot(d1)) * c.dot(d3) / c.dot(c), "math")
-    steps = [quad(s_tau, a, b, epsabs=1e-15, epsrel=1e-14)[0] for a, b in zip(t[:-1], t[1:])]
+    steps = [quad(s_tau, a, b, epsabs=1e-15, epsrel=1e-14)[0] for a, b in itertools.pairwise(t)]
     theta = -np.concatenate([[0.0], np.cumsum(steps)])
     state = frenet_state(d[1], d[2], d[3])
     e2 = np.cos(theta)[:, None] * state.normal + np.sin(theta)[:, None] * state.binormal
@@ -88,7 +92,7 @@ def test_report_example_agrees_with_frenet_up_to_the_twist_integral():
 def test_frame_is_continuous_through_an_inflection_where_frenet_flips():
     # R' x R'' = 0 at t = 0; Frenet's N and B flip sign there, the Bishop frame does not.
     t = np.linspace(-1.0, 1.0, 41)
-    frame, solution, d = _bishop([T, T**3, T**4 / 5], t)
+    _frame, solution, d = _bishop([T, T**3, T**4 / 5], t)
     assert solution.valid.all()
     state = frenet_state(d[1], d[2], d[3])
     jump = np.linalg.norm(state.normal[21] - state.normal[19])
@@ -104,7 +108,8 @@ def test_frame_is_continuous_through_an_inflection_where_frenet_flips():
 def test_straight_leg_keeps_its_start_and_defaults_to_gs_z_then_gs_x():
     t = np.linspace(0.0, 3.0, 7)
     frame, solution, _ = _bishop([T, 2 * T, T / 2], t)
-    assert frame.normal_source == "gs_z" and solution.valid.all()
+    assert frame.normal_source == "gs_z"
+    assert solution.valid.all()
     tangent = np.array([1.0, 2.0, 0.5]) / np.sqrt(5.25)
     z = np.array([0.0, 0.0, 1.0]) - 0.5 / np.sqrt(5.25) * tangent
     assert np.allclose(solution.frame_q[:, :, 1], z / np.linalg.norm(z), atol=1e-15)
@@ -124,7 +129,11 @@ def test_given_initial_normal_is_projected_onto_the_normal_plane():
 
 @pytest.mark.parametrize(
     ("normal", "message"),
-    [((2.0, 0.0, 1e-4), "within 1 mrad"), ((0.0, 0.0, 0.0), "not all zero"), ((np.inf, 0, 1), "finite")],
+    [
+        ((2.0, 0.0, 1e-4), "within 1 mrad"),
+        ((0.0, 0.0, 0.0), "not all zero"),
+        ((np.inf, 0, 1), "finite"),
+    ],
 )
 def test_unusable_initial_normals_are_refused(normal, message):
     with pytest.raises(FrameError, match=message) as caught:
@@ -156,7 +165,9 @@ def test_direct_stencil_agrees_with_the_transport_theorem_within_its_bound(units
     u = T / hour
     t = np.linspace(0.0, 2.0 * np.pi, 100) * hour
     mothership = SympyTrajectory([length * c.subs(T, u) for c in REPORT_R])
-    mav = compile_trajectory([f"{length!r}*({c.replace('t', f'(t/{hour!r})')})" for c in REPORT_MAV])
+    mav = compile_trajectory(
+        [f"{length!r}*({c.replace('t', f'(t/{hour!r})')})" for c in REPORT_MAV]
+    )
     dt = degeneracy.local_step(t)
     frame = BishopMovingFrame(bishop_frame(mothership, t, dt))
     d = mothership.derivatives(t, 4)
@@ -178,9 +189,10 @@ def test_direct_stencil_agrees_with_the_transport_theorem_within_its_bound(units
         # a measured 1e-10 (v) and 1.4e-8 (a) relative; the bounds stay within 1e-6.
         assert error.max() / vec.norm(reference).max() < 5e-8
         assert bound.max() / vec.norm(reference).max() < 1e-6
-    assert np.abs(direct.position_gs - transport.position_gs).max() < 1e-14 * np.abs(
-        transport.position_gs
-    ).max()
+    assert (
+        np.abs(direct.position_gs - transport.position_gs).max()
+        < 1e-14 * np.abs(transport.position_gs).max()
+    )
 
 
 def test_frame_is_invariant_to_units_of_length_and_time():
@@ -190,4 +202,6 @@ def test_frame_is_invariant_to_units_of_length_and_time():
     _, scaled, _ = _bishop([1e-3 * c.subs(T, u) for c in REPORT_R], t * 3600.0)
     assert scaled.valid.all()
     assert np.abs(scaled.frame_q - base.frame_q).max() < 1e-9
-    assert np.abs(scaled.omega_gs * 3600.0 - base.omega_gs).max() < 1e-12 * np.abs(base.omega_gs).max()
+    assert (
+        np.abs(scaled.omega_gs * 3600.0 - base.omega_gs).max() < 1e-12 * np.abs(base.omega_gs).max()
+    )

@@ -10,9 +10,8 @@ from sympy_reference import SympyTrajectory
 
 from core import degeneracy
 from core.errors import FrameError
-from core.frames.flight_path import flight_path_derivatives
+from core.frames.flight_path import flight_path_derivatives, unit_up
 from core.frames.flight_path import flight_path_frame as core_flight_path
-from core.frames.flight_path import unit_up
 from core.frames.kinds import FlightPathMovingFrame
 from core.rotating import FrameRotation, transport_kinematics
 
@@ -39,8 +38,9 @@ def _solve(mothership, t, up=None):
 )
 def test_frame_omega_alpha_match_a_30_digit_sympy_derivation(mothership, up):
     t = np.linspace(0.0, 2.0 * np.pi, 100)
-    d, frame = _solve(mothership, t, up)
-    assert frame.valid.all() and frame.reasons == ()
+    _d, frame = _solve(mothership, t, up)
+    assert frame.valid.all()
+    assert frame.reasons == ()
     picks = np.array([0, 17, 50, 74, 99])
     q_ref, omega_ref, alpha_ref = flight_path_frame(mothership, up or (0, 0, 1)).evaluate(t[picks])
     # Closed forms a few dozen flops deep: rounding only.
@@ -64,11 +64,16 @@ def test_transport_and_jets_give_the_sympy_motion(mothership, rbar):
     rb = SympyTrajectory(rbar).derivatives(t, 2)
     rotation = FrameRotation(frame.omega_gs, frame.omega_frame, frame.alpha_gs)
     transport = transport_kinematics(d[:3], frame.frame_q, rb, rotation)
-    direct = FlightPathMovingFrame().direct(t, d, rb, frame.valid, np.ones_like(t), np.zeros_like(t))
+    direct = FlightPathMovingFrame().direct(
+        t, d, rb, frame.valid, np.ones_like(t), np.zeros_like(t)
+    )
     picks = np.array([0, 17, 50, 74, 99])
-    reference = evaluate_motion(mav_motion(mothership, rbar, flight_path_frame(mothership)), t[picks])
+    reference = evaluate_motion(
+        mav_motion(mothership, rbar, flight_path_frame(mothership)), t[picks]
+    )
     r_ref, v_ref, a_ref = reference
-    assert direct.method == "jets" and direct.velocity_bound is None
+    assert direct.method == "jets"
+    assert direct.velocity_bound is None
     assert _relative(direct.position_gs[picks], r_ref) < 1e-14
     for path in (transport, direct):
         assert _relative(path.velocity_gs[picks], v_ref) < 1e-13
@@ -107,7 +112,8 @@ def test_vertical_track_and_stop_are_reported():
     reasons = dict(stop.reasons)
     assert list(reasons) == ["zero_speed"]
     assert np.flatnonzero(reasons["zero_speed"]).tolist() == [10]
-    assert np.isfinite(stop.frame_q).all() and np.isfinite(stop.alpha_gs).all()
+    assert np.isfinite(stop.frame_q).all()
+    assert np.isfinite(stop.alpha_gs).all()
     assert stop.valid.sum() == 20
 
 
@@ -116,7 +122,8 @@ def test_nearly_vertical_is_judged_by_the_sine_against_up():
     t = np.linspace(0.0, 1.0, 3)
     _, steep = _solve([5e-4 * T, sp.Integer(0), T], t)
     _, climb = _solve([2e-3 * T, sp.Integer(0), T], t)
-    assert not steep.valid.any() and climb.valid.all()
+    assert not steep.valid.any()
+    assert climb.valid.all()
 
 
 @pytest.mark.parametrize("up", [(0.0, 0.0, 0.0), (np.nan, 0.0, 1.0), (1.0, 2.0)])

@@ -18,7 +18,10 @@ The spline passes through the samples: its residual angles there (the angle
 of ``spline(t_i) R_i^-1``) are rounding, reported as for data fits, and so
 are the grid's runs outside the samples' time range (the spline is
 extrapolated there).  Between the samples its error is that of a cubic,
-O(dt^4) in angle; :attr:`AttitudeFrame.interpolation_error` estimates it from
+O(dt^4) in angle, O(dt^3) in omega and O(dt^2) in alpha, except in the first
+and last intervals: scipy's spline has zero angular acceleration at its
+ends, which costs O(dt^2) in angle there when the true alpha is not zero.
+:attr:`AttitudeFit.interpolation_error` estimates the largest angle error from
 a spline through every other sample.  Consecutive samples must be less than
 pi apart (a larger turn between two samples cannot be told from the shorter
 one the other way).
@@ -135,10 +138,11 @@ class AttitudeFrame:
         )
 
     def _interpolation_error(self) -> float:
-        """Largest angle of the every-other-sample spline at the left-out samples, over 16.
+        """Return the every-other-sample spline's largest angle error at the left-out samples, / 4.
 
-        A cubic's error scales as dt^4: the spline on twice the spacing errs about
-        16 times more than this one.
+        The largest error is in the end intervals, where it scales as dt^2: the
+        spline on twice the spacing errs about 4 times more than this one there
+        (16 times in the interior, where this estimate is then pessimistic).
         """
         if self.times.size < 5:
             return float("inf")
@@ -148,7 +152,7 @@ class AttitudeFrame:
         if not inside.any():
             return float("inf")
         error = (coarse(left_out[inside]) * self.rotations[1::2][inside].inv()).magnitude()
-        return float(error.max()) / 16.0
+        return float(error.max()) / 4.0
 
 
 def _checked_times(times: FloatArray, field: str) -> FloatArray:
