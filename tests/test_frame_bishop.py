@@ -13,7 +13,7 @@ from sympy_reference import SympyTrajectory, T
 from core import degeneracy, vec
 from core.errors import FrameError
 from core.examples import REPORT_MAV
-from core.expression_trajectory import compile_trajectory
+from core.expressions import compile_trajectory
 from core.frames import bishop
 from core.frames.bishop import bishop_frame
 from core.frames.kinds import BishopMovingFrame
