@@ -182,13 +182,63 @@ def read_columnar(
     DataError
         With the 1-based line and cell (column) number where one applies.
     """
+    table = read_table(data, layouts=(COLUMNS,), max_bytes=max_bytes, max_rows=max_rows)
+    return Samples(table.t, table.values, table.header)
+
+
+@dataclass(frozen=True, eq=False)
+class Table:
+    """Rows of a columnar file: the time column and the others.
+
+    Attributes
+    ----------
+    t : ndarray, shape (N,)
+        Times, strictly increasing, finite; N >= 2.
+    values : ndarray, shape (N, K - 1)
+        The other K - 1 columns, finite.
+    header : tuple of str, or None
+        The cells of the file's header row, when it had one.
+    layout : tuple of str
+        The column names of the layout the rows matched (K names, time first).
+    lines : tuple of int
+        The 1-based line of each row in the file.
+    """
+
+    t: FloatArray
+    values: FloatArray
+    header: tuple[str, ...] | None
+    layout: tuple[str, ...]
+    lines: tuple[int, ...] = ()
+
+
+def read_table(
+    data: bytes | str,
+    *,
+    layouts: tuple[tuple[str, ...], ...],
+    max_bytes: int = 2_000_000,
+    max_rows: int = 200_000,
+) -> Table:
+    """Read a columnar text file whose rows are one of ``layouts`` (time first).
+
+    The rules of the module docstring, with the column count of the first
+    data row choosing the layout (as it chooses the separator): every other
+    row must have as many cells.  :func:`read_columnar` is this with the one
+    layout ``t, x1, x2, x3``; attitude files have ``t`` and 3 angles or 4
+    quaternion components.
+
+    Raises
+    ------
+    DataError
+        With the 1-based line and cell (column) number where one applies.
+    """
     text = _decode(data, max_bytes)
     lines = text.replace("\r\n", "\n").replace("\r", "\n").split("\n")
     header: tuple[str, ...] | None = None
     separator: str | None = None
+    layout: tuple[str, ...] | None = None
     seen_content = False  # has a non-blank, non-comment line been read?
     times: list[float] = []
-    rows: list[tuple[float, float, float]] = []
+    rows: list[list[float]] = []
     line_numbers: list[int] = []
     for number, raw in enumerate(lines, start=1):
         content = raw.split("#", 1)[0].strip()
@@ -202,14 +252,16 @@ def read_columnar(
                 continue
         if not line_numbers:
             separator = _detect_separator(content)
+            layout = _choose_layout(len(_split(content, separator)), layouts, separator, number)
         if len(line_numbers) >= max_rows:
             raise DataError(f"expected at most {max_rows} data rows, got more", line=number)
-        values = _parse_row(content, separator, number, line_numbers[0] if line_numbers else number)
+        first = line_numbers[0] if line_numbers else number
+        values = _parse_row(content, separator, number, first, layout or layouts[0])
         times.append(values[0])
-        rows.append((values[1], values[2], values[3]))
+        rows.append(values[1:])
         line_numbers.append(number)
-    if len(line_numbers) < MIN_ROWS:
-        raise DataError(_too_few_rows_message(len(line_numbers), text, header))
+    if len(line_numbers) < MIN_ROWS or layout is None:
+        raise DataError(_too_few_rows_message(len(line_numbers), text, header, layouts))
     t = np.array(times, dtype=np.float64)
     _check_increasing(
         t,
@@ -217,7 +269,29 @@ def read_columnar(
         lambda i: line_numbers[i],
         previous=lambda i: f"{_show(t[i])} at line {line_numbers[i]}",
     )
-    return Samples(t, np.array(rows, dtype=np.float64), header)
+    return Table(t, np.array(rows, dtype=np.float64), header, layout, tuple(line_numbers))
+
+
+def _choose_layout(
+    count: int, layouts: tuple[tuple[str, ...], ...], separator: str | None, line: int
+) -> tuple[str, ...]:
+    """The layout with ``count`` columns; a DataError at ``line`` when none has.
+
+    With one layout the row's own check reports it (the message of
+    :func:`read_columnar`).
+    """
+    chosen = next((layout for layout in layouts if len(layout) == count), None)
+    if chosen is not None or len(layouts) == 1:
+        return chosen or layouts[0]
+    counts = " or ".join(str(len(layout)) for layout in layouts)
+    names = " or ".join(f"({', '.join(layout)})" for layout in layouts)
+    widest = max(len(layout) for layout in layouts)
+    raise DataError(
+        f"expected {counts} columns {names} separated by {_SEPARATOR_NAMES[separator]}, "
+        f"got {count}",
+        line=line,
+        column=min(count, widest) + 1,
+    )
 
 
 # ----------------------------------------------------------------------------
@@ -295,18 +369,24 @@ def _looks_numeric(cell: str) -> bool:
     return bool(_ANY_DIGITS_NUMBER.fullmatch(cell) or _NON_FINITE.fullmatch(cell))
 
 
-def _parse_row(content: str, separator: str | None, line: int, first_line: int) -> list[float]:
-    """The four numbers of a data row, or a DataError at the first bad cell.
+def _parse_row(
+    content: str,
+    separator: str | None,
+    line: int,
+    first_line: int,
+    columns: tuple[str, ...] = COLUMNS,
+) -> list[float]:
+    """The numbers of a data row, or a DataError at the first bad cell.
 
     ``first_line`` is the line of the file's first data row, which fixed the
-    separator; the column-count message names it.
+    separator (and the layout, ``columns``); the column-count message names it.
     """
     cells = _split(content, separator)
-    if len(cells) != len(COLUMNS):
-        column = len(cells) + 1 if len(cells) < len(COLUMNS) else len(COLUMNS) + 1
+    if len(cells) != len(columns):
+        column = len(cells) + 1 if len(cells) < len(columns) else len(columns) + 1
         like = "" if first_line == line else f" as in the first data row (line {first_line})"
         raise DataError(
-            f"expected {len(COLUMNS)} columns ({', '.join(COLUMNS)}) separated by "
+            f"expected {len(columns)} columns ({', '.join(columns)}) separated by "
             f"{_SEPARATOR_NAMES[separator]}{like}, got {len(cells)}",
             line=line,
             column=column,
@@ -349,9 +429,15 @@ def _quote(cell: str, limit: int = 24) -> str:
     return repr(shown)
 
 
-def _too_few_rows_message(rows: int, text: str, header: tuple[str, ...] | None) -> str:
+def _too_few_rows_message(
+    rows: int,
+    text: str,
+    header: tuple[str, ...] | None,
+    layouts: tuple[tuple[str, ...], ...] = (COLUMNS,),
+) -> str:
     """Why there is no usable data: an empty file, only comments, only a header, one row."""
-    expected = f"expected at least {MIN_ROWS} data rows ({', '.join(COLUMNS)})"
+    names = " or ".join(f"({', '.join(layout)})" for layout in layouts)
+    expected = f"expected at least {MIN_ROWS} data rows {names}"
     if not text.strip():
         return f"{expected}, got an empty file"
     if rows == 0 and header is None:

@@ -36,7 +36,7 @@ import numpy as np
 from scipy.spatial.transform import Rotation, RotationSpline
 
 from core import vec
-from core.columnar import MIN_ROWS
+from core.columnar import MIN_ROWS, Table
 from core.errors import DataError
 from core.frames.solution import FrameSolution
 from core.trajectory import FloatArray
@@ -196,6 +196,7 @@ def attitude_from_quaternions(
     *,
     scalar_first: bool = False,
     field: str = "quaternions",
+    lines: tuple[int, ...] = (),
 ) -> AttitudeFrame:
     """Build the attitude frame from unit quaternions (body to GS) at ``times``.
 
@@ -208,6 +209,8 @@ def attitude_from_quaternions(
         ``UNIT_TOLERANCE`` (then normalised).  q and -q are the same rotation.
     field : str
         Name for the messages (``entry`` of the errors: ``quaternions.q[3]``).
+    lines : tuple of int, optional
+        The file line of each sample (an uploaded file): errors then carry it.
 
     Raises
     ------
@@ -223,7 +226,9 @@ def attitude_from_quaternions(
         raise DataError(
             f"Expected a unit quaternion (norm within {UNIT_TOLERANCE:g} of 1); its norm is "
             f"{norm[i]:.6g}.",
-            entry=f"{field}.q[{i}]",
+            entry=None if lines else f"{field}.q[{i}]",
+            line=lines[i] if lines else None,
+            column=2 if lines else None,
         )
     if scalar_first:
         q = q[:, [1, 2, 3, 0]]
@@ -245,3 +250,25 @@ def attitude_from_euler_321(
     t = _checked_times(times, field)
     a = _checked_values(angles, t.size, 3, field, "angles")
     return AttitudeFrame(t, Rotation.from_euler("ZYX", a))
+
+
+ATTITUDE_LAYOUTS: tuple[tuple[str, ...], ...] = (
+    ("t", "yaw", "pitch", "roll"),
+    ("t", "qx", "qy", "qz", "qw"),
+)
+"""The two layouts of an attitude file: 3-2-1 angles (rad) or quaternions (body to GS)."""
+
+
+def attitude_from_table(table: Table, *, scalar_first: bool = False) -> AttitudeFrame:
+    """Build the attitude frame from an attitude file read with :data:`ATTITUDE_LAYOUTS`.
+
+    Four columns are ``t, yaw, pitch, roll``; five are ``t`` and a quaternion
+    (``qx, qy, qz, qw``, or ``qw, qx, qy, qz`` with ``scalar_first``).  The
+    reader has checked the times and the cells; a non-unit quaternion is
+    reported at its line.
+    """
+    if table.values.shape[1] == 3:
+        return AttitudeFrame(table.t, Rotation.from_euler("ZYX", table.values))
+    return attitude_from_quaternions(
+        table.t, table.values, scalar_first=scalar_first, lines=table.lines
+    )
