@@ -10,7 +10,7 @@ checked (a zero up vector, a non-unit quaternion, times not increasing).
 
 from __future__ import annotations
 
-from typing import Annotated, Any, Literal
+from typing import Annotated, Any, Literal, get_args
 
 from pydantic import BaseModel, ConfigDict, Discriminator, Field, Strict, Tag, model_validator
 from pydantic_core import PydanticCustomError
@@ -197,7 +197,8 @@ FRAME_DESCRIPTION = (
     'sets its options, e.g. {"kind": "flight_path", "up": [0, 0, 1]}.'
 )
 
-assert set(FRAME_KINDS) == set(FrameName.__args__)  # one list of kinds  # noqa: S101
+if set(FRAME_KINDS) != set(get_args(FrameName)):  # one list of kinds
+    raise ImportError("service.frame_schemas.FrameName differs from core.frames.FRAME_KINDS")
 
 
 def frame_kind(value: FrameInput | None) -> FrameKind:
