@@ -27,7 +27,7 @@ REPORT_R = [T * sp.cos(T), T * sp.sin(2 * T), T]
 def _bishop(mothership, t, initial_normal=None):
     trajectory = SympyTrajectory(mothership)
     dt = degeneracy.local_step(t)
-    frame = bishop_frame(trajectory, t, dt, initial_normal)
+    frame = bishop_frame(trajectory, t, initial_normal)
     d = trajectory.derivatives(t, 4)
     return frame, frame.frame(t, d, dt), d
 
@@ -154,7 +154,7 @@ def test_integration_beyond_its_budget_is_refused(monkeypatch):
     monkeypatch.setattr(bishop, "MAX_EVALUATIONS", 500)
     spin = compile_trajectory(["cos(50*t)", "sin(50*t)", "t"])
     t = np.linspace(0.0, 10.0, 11)
-    frame = bishop_frame(spin, t, degeneracy.local_step(t))
+    frame = bishop_frame(spin, t)
     with pytest.raises(FrameError, match="more than 500 evaluations"):
         frame.orientation(t)
 
@@ -169,7 +169,7 @@ def test_direct_stencil_agrees_with_the_transport_theorem_within_its_bound(units
         [f"{length!r}*({c.replace('t', f'(t/{hour!r})')})" for c in REPORT_MAV]
     )
     dt = degeneracy.local_step(t)
-    frame = BishopMovingFrame(bishop_frame(mothership, t, dt))
+    frame = BishopMovingFrame(bishop_frame(mothership, t))
     d = mothership.derivatives(t, 4)
     rb = mav.derivatives(t, 2)
     solution = frame.solve(t, d, dt, np.ones(t.shape, dtype=bool))

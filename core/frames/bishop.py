@@ -315,7 +315,6 @@ def _projection(vector: FloatArray, tangent: FloatArray) -> FloatArray | None:
 def bishop_frame(
     mothership: Trajectory,
     t: FloatArray,
-    dt: FloatArray,
     initial_normal: FloatArray | None = None,
 ) -> BishopFrame:
     """Start the Bishop frame of ``mothership`` at the grid's first moving sample.
@@ -327,8 +326,6 @@ def bishop_frame(
     t : ndarray, shape (N,)
         The grid (strictly increasing); only its first samples are evaluated,
         to find the start.
-    dt : ndarray, shape (N,)
-        Its local steps (:func:`core.degeneracy.local_step`).
     initial_normal : ndarray, shape (3,), optional
         GS components of the starting normal before projection.
 
@@ -346,7 +343,7 @@ def bishop_frame(
                 f"got {initial_normal!r}.",
                 field="frame.initial_normal",
             )
-    start, d = _first_moving(mothership, t, dt)
+    start, d, dt_start = _first_moving(mothership, t)
     if d is None:  # the mothership never moves on the grid: every sample is flagged
         return BishopFrame(mothership, float(t[0]), GS_X.copy(), "gs_x")
     u, _ = vec.scaled(d[1][None])
@@ -360,7 +357,7 @@ def bishop_frame(
                 field="frame.initial_normal",
             )
         return BishopFrame(mothership, start, normal, "initial_normal")
-    frenet = _frenet_normal(d, dt_start=float(dt[np.searchsorted(t, start)]))
+    frenet = _frenet_normal(d, dt_start=dt_start)
     if frenet is not None:
         return BishopFrame(mothership, start, frenet, "frenet_normal")
     z = _projection(GS_Z, tangent)
@@ -376,21 +373,27 @@ _SCAN = 64
 
 
 def _first_moving(
-    mothership: Trajectory, t: FloatArray, dt: FloatArray
-) -> tuple[float, FloatArray | None]:
-    """Find the grid's first sample where R is finite and moving; R .. R''' there."""
+    mothership: Trajectory, t: FloatArray
+) -> tuple[float, FloatArray | None, float]:
+    """Find the grid's first sample where R is finite and moving; R's derivatives and dt there."""
     for lo in range(0, t.size, _SCAN):
-        ts = t[lo : lo + _SCAN]
+        hi = min(lo + _SCAN, t.size)
+        ts = t[lo:hi]
+        dt = degeneracy.local_step(
+            ts,
+            before=float(t[lo - 1]) if lo > 0 else None,
+            after=float(t[hi]) if hi < t.size else None,
+        )
         with np.errstate(all="ignore"):
             d = np.asarray(mothership.derivatives(ts, 3), dtype=np.float64)
         finite: BoolArray = np.asarray(np.isfinite(d).all(axis=(0, 2)))
         d = np.where(finite[None, :, None], d, 0.0)
-        change = degeneracy.change_over_step([vec.norm(d[2])], dt[lo : lo + _SCAN])
+        change = degeneracy.change_over_step([vec.norm(d[2])], dt)
         moving = finite & ~degeneracy.zero_speed(vec.norm(d[1]), change, vec.max_abs(d[1]))
         if moving.any():
             i = int(np.argmax(moving))
-            return float(ts[i]), d[:, i]
-    return float(t[0]), None
+            return float(ts[i]), d[:, i], float(dt[i])
+    return float(t[0]), None, 0.0
 
 
 def _frenet_normal(d: FloatArray, dt_start: float) -> FloatArray | None:

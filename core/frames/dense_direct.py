@@ -94,34 +94,50 @@ def _piece_steps(t: FloatArray, h: FloatArray, knots: FloatArray) -> FloatArray:
     return np.where(inside & (hi - t < t - lo), -step, step)
 
 
-def dense_direct_kinematics(
+@dataclass(frozen=True)
+class FrameDerivatives:
+    """Q and its stencil derivatives at N samples, with error bounds.
+
+    Attributes
+    ----------
+    q, first, second : ndarray, shape (N, 3, 3)
+        Q, Q' (1/time) and Q'' (1/time^2), columns e1 e2 e3 in GS components.
+    first_bound, second_bound : ndarray, shape (N,)
+        Bounds of the errors of Q' and Q'' (largest column norm), drift included.
+    method : str
+        ``central_stencil`` or ``one_sided_stencil``.
+    """
+
+    q: FloatArray
+    first: FloatArray
+    second: FloatArray
+    first_bound: FloatArray
+    second_bound: FloatArray
+    method: str
+
+
+def frame_derivatives(
     orientation: Orientation,
     t: FloatArray,
-    mothership: FloatArray,
-    rbar: FloatArray,
     time_scale: FloatArray,
     *,
-    frame_noise: float,
+    frame_noise: float = ROUNDING,
     drift_rate: float = 0.0,
     omega_norm: FloatArray | None = None,
     knots: FloatArray | None = None,
-) -> DenseDirectKinematics:
-    """r, v and a of the MAV, Q differentiated by stencils on ``orientation``.
+) -> FrameDerivatives:
+    """Differentiate Q by stencils on its dense representation (no omega used).
 
     Parameters
     ----------
     orientation : callable
         Q at any times (:data:`Orientation`).
     t : ndarray, shape (N,)
-    mothership : ndarray, shape (3, N, 3)
-        R, R', R'' at ``t``, GS components.
-    rbar : ndarray, shape (3, N, 3)
-        rbar, rbar', rbar'' at ``t``, frame components.
     time_scale : ndarray, shape (N,)
-        Time scale of the frame at each sample (e.g. 1 / |omega|, or the
-        mothership's own); h is ``frame_noise^(1/6)`` of it.
+        Time scale of the frame at each sample (e.g. the smaller of 1 / |omega|
+        and the mothership's own); h is ``STEP`` of it.
     frame_noise : float
-        Relative wander of the representation between nearby times (>= eps).
+        Relative wander of the representation between nearby times (>= rounding).
     drift_rate : float
         Bound of the rate (rad/time) of a smooth error rotation of the frame.
     omega_norm : ndarray, shape (N,), optional
@@ -146,9 +162,8 @@ def dense_direct_kinematics(
         second_h = (p1 - 2.0 * q0 + m1) / hq**2
         second = (-p2 + 16.0 * p1 - 30.0 * q0 + 16.0 * m1 - m2) / (12.0 * hq**2)
         step = h
-        truncation_first = _matrix_norm(first_h - first_2h) / 3.0 * STEP**2
-        truncation_second = _matrix_norm(second - second_h) * STEP**2
-        noise_first, noise_second = 1.5 * noise / h, (64.0 / 12.0) * noise / h**2
+        first_bound = _matrix_norm(first_h - first_2h) / 3.0 * STEP**2 + 1.5 * noise / h
+        second_bound = _matrix_norm(second - second_h) * STEP**2 + (64.0 / 12.0) * noise / h**2
         method = "central_stencil"
     else:
         signed = _piece_steps(t, h, knots)
@@ -158,34 +173,65 @@ def dense_direct_kinematics(
         step = np.abs(signed)
         first = np.tensordot(_FORWARD_FIRST, values, axes=1) / signed[:, None, None]
         second = np.tensordot(_FORWARD_SECOND, values, axes=1) / (step**2)[:, None, None]
-        truncation_first = np.zeros(n)  # exact for the piece's polynomial part; noise dominates
-        truncation_second = np.zeros(n)
-        noise_first, noise_second = (128.0 / 12.0) * noise / step, (640.0 / 12.0) * noise / step**2
+        # Exact for the piece's polynomial part: rounding dominates.
+        first_bound = (128.0 / 12.0) * noise / step
+        second_bound = (640.0 / 12.0) * noise / step**2
         method = "one_sided_stencil"
-
-    r0, r1, r2 = rbar[0], rbar[1], rbar[2]
-    q_first_rbar = _times(first, r0)
-    velocity = mothership[1] + _times(q0, r1) + q_first_rbar
-    acceleration = mothership[2] + _times(q0, r2) + 2.0 * _times(first, r1) + _times(second, r0)
-    size = vec.norm(r0)
-    rate = vec.norm(r1)
     w = np.zeros(n) if omega_norm is None else omega_norm
-    drift_second = drift_rate / np.maximum(step, 1e-300)
-    velocity_bound = (truncation_first + noise_first) * size + drift_rate * size
-    acceleration_bound = (
-        (truncation_second + noise_second) * size
-        + 2.0 * (truncation_first + noise_first) * rate
-        + (drift_second + 2.0 * w * drift_rate) * size
-        + 2.0 * drift_rate * rate
+    first_bound = first_bound + drift_rate
+    second_bound = second_bound + drift_rate / np.maximum(step, 1e-300) + 2.0 * w * drift_rate
+    return FrameDerivatives(q0, first, second, first_bound, second_bound, method)
+
+
+def dense_direct_kinematics(
+    orientation: Orientation,
+    t: FloatArray,
+    mothership: FloatArray,
+    rbar: FloatArray,
+    time_scale: FloatArray,
+    *,
+    frame_noise: float,
+    drift_rate: float = 0.0,
+    omega_norm: FloatArray | None = None,
+    knots: FloatArray | None = None,
+) -> DenseDirectKinematics:
+    """Compute r, v and a of the MAV, Q differentiated by stencils on ``orientation``.
+
+    Parameters
+    ----------
+    orientation : callable
+        Q at any times (:data:`Orientation`).
+    t : ndarray, shape (N,)
+    mothership : ndarray, shape (3, N, 3)
+        R, R', R'' at ``t``, GS components.
+    rbar : ndarray, shape (3, N, 3)
+        rbar, rbar', rbar'' at ``t``, frame components.
+    time_scale, frame_noise, drift_rate, omega_norm, knots
+        As for :func:`frame_derivatives`.
+    """
+    d = frame_derivatives(
+        orientation,
+        t,
+        time_scale,
+        frame_noise=frame_noise,
+        drift_rate=drift_rate,
+        omega_norm=omega_norm,
+        knots=knots,
     )
+    r0, r1, r2 = rbar[0], rbar[1], rbar[2]
+    velocity = mothership[1] + _times(d.q, r1) + _times(d.first, r0)
+    acceleration = (
+        mothership[2] + _times(d.q, r2) + 2.0 * _times(d.first, r1) + _times(d.second, r0)
+    )
+    size, rate = vec.norm(r0), vec.norm(r1)
     return DenseDirectKinematics(
-        position_gs=mothership[0] + _times(q0, r0),
+        position_gs=mothership[0] + _times(d.q, r0),
         velocity_gs=velocity,
         acceleration_gs=acceleration,
-        velocity_bound=velocity_bound,
-        acceleration_bound=acceleration_bound,
-        frame_rate=first,
-        method=method,
+        velocity_bound=d.first_bound * size,
+        acceleration_bound=d.second_bound * size + 2.0 * d.first_bound * rate,
+        frame_rate=d.first,
+        method=d.method,
     )
 
 

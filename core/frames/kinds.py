@@ -348,7 +348,7 @@ def moving_frame(
         return FlightPathMovingFrame(None if spec.up is None else np.asarray(spec.up))
     if isinstance(spec, BishopSpec):
         normal = None if spec.initial_normal is None else np.asarray(spec.initial_normal)
-        return BishopMovingFrame(bishop_frame(mothership, t, dt, normal))
+        return BishopMovingFrame(bishop_frame(mothership, t, normal))
     if isinstance(spec, AttitudeSpec):
         return AttitudeMovingFrame(spec.attitude)
     return FrenetMovingFrame()
