@@ -254,6 +254,7 @@ class BishopFrame:
         dt: FloatArray,
         *,
         finite: BoolArray | None = None,
+        moving: BoolArray | None = None,
     ) -> FrameSolution:
         """Return the frame, omega and alpha at the samples ``t`` and where they are defined.
 
@@ -266,6 +267,8 @@ class BishopFrame:
             Local grid step, for the zero-speed test.
         finite : ndarray of bool, shape (N,), optional
             Where the derivatives are finite.
+        moving : ndarray of bool, shape (N,), optional
+            Where the speed is nonzero, when the caller has decided it.
 
         Returns
         -------
@@ -275,7 +278,10 @@ class BishopFrame:
         ok = np.ones(t.shape, dtype=bool) if finite is None else finite
         d1, d2, d3 = mothership[1], mothership[2], mothership[3]
         change = degeneracy.change_over_step([vec.norm(d2)], dt)
-        stopped = ok & degeneracy.zero_speed(vec.norm(d1), change, vec.max_abs(d1))
+        if moving is None:
+            stopped = ok & degeneracy.zero_speed(vec.norm(d1), change, vec.max_abs(d1))
+        else:
+            stopped = ok & ~moving
         valid = ok & ~stopped
         q = self.orientation(t, d1)
         omega, alpha = bishop_rates(d1, d2, d3)

@@ -95,6 +95,7 @@ def flight_path_frame(
     *,
     up: FloatArray | None = None,
     finite: BoolArray | None = None,
+    moving: BoolArray | None = None,
 ) -> FrameSolution:
     """Compute the flight-path frame, its omega and alpha in closed form, and its validity.
 
@@ -109,6 +110,9 @@ def flight_path_frame(
         Unit up vector (:func:`unit_up`); GS z when left out.
     finite : ndarray of bool, shape (N,), optional
         Where the derivatives are finite (the others must be finite stand-ins).
+    moving : ndarray of bool, shape (N,), optional
+        Where the speed is nonzero, when the caller has decided it (as the
+        analysis does for the mothership's curve); else decided here.
 
     Returns
     -------
@@ -123,7 +127,10 @@ def flight_path_frame(
     a, m1 = vec.scaled(d1)
     a_norm = vec.norm(a)
     change = degeneracy.change_over_step([vec.norm(d2)], dt)
-    stopped = ok & degeneracy.zero_speed(m1 * a_norm, change, m1)
+    if moving is None:
+        stopped = ok & degeneracy.zero_speed(m1 * a_norm, change, m1)
+    else:
+        stopped = ok & ~moving
     moving = ok & ~stopped
     ks = np.broadcast_to(k, d1.shape)
     sine = vec.norm(vec.cross(ks, a)) / np.where(a_norm > 0.0, a_norm, 1.0)
