@@ -30,8 +30,10 @@ integrator's error control.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -39,6 +41,7 @@ from scipy.integrate import solve_ivp
 from core import degeneracy, vec
 from core.degeneracy import BoolArray
 from core.errors import FrameError
+from core.expressions.trajectory import ExpressionTrajectory
 from core.frames.solution import FrameSolution, disjoint_reasons
 from core.trajectory import FloatArray, Trajectory
 
@@ -75,8 +78,38 @@ def bishop_rates(d1: FloatArray, d2: FloatArray, d3: FloatArray) -> tuple[FloatA
     return omega, alpha
 
 
+Vector = tuple[float, float, float]
+
+
+def _scalar_evaluator(mothership: Trajectory) -> Callable[[float], tuple[Vector, Vector]]:
+    """R'(t) and R''(t) at one time as plain floats (the integrator asks one time at a time).
+
+    A compiled expression's own functions take a scalar directly (25x faster
+    than a one-sample array through ``derivatives``); any other trajectory is
+    asked through ``derivatives``.
+    """
+    functions = mothership._functions if isinstance(mothership, ExpressionTrajectory) else None
+    if functions is not None and len(functions) > 2:
+        first, second = functions[1], functions[2]
+
+        def expression(t: float) -> tuple[Vector, Vector]:
+            a, b = first(t), second(t)
+            return (float(a[0]), float(a[1]), float(a[2])), (float(b[0]), float(b[1]), float(b[2]))
+
+        return expression
+
+    def general(t: float) -> tuple[Vector, Vector]:
+        d = mothership.derivatives(np.array([t]), 2)
+        a, b = d[1, 0], d[2, 0]
+        return (float(a[0]), float(a[1]), float(a[2])), (float(b[0]), float(b[1]), float(b[2]))
+
+    return general
+
+
 def _rhs(mothership: Trajectory, budget: list[int]) -> Callable[[float, FloatArray], FloatArray]:
     """e2' = omega(t) x e2 with omega from R'(t), R''(t) of the trajectory itself."""
+
+    velocity_acceleration = _scalar_evaluator(mothership)
 
     def rhs(t: float, e2: FloatArray) -> FloatArray:
         budget[0] -= 1
@@ -89,16 +122,22 @@ def _rhs(mothership: Trajectory, budget: list[int]) -> Callable[[float, FloatArr
                 field="frame",
             )
         with np.errstate(all="ignore"):
-            d = np.asarray(mothership.derivatives(np.array([t]), 2), dtype=np.float64)
-        if not np.isfinite(d).all():
-            return np.zeros(3)  # R undefined here: the frame is held (those samples are flagged)
-        u, m1 = vec.scaled(d[1])
-        w, m2 = vec.scaled(d[2])
-        u2 = float(vec.dot(u, u)[0])
-        if u2 == 0.0:
-            return np.zeros(3)
-        omega = vec.cross(u, w)[0] * (float(m2[0]) / float(m1[0]) / u2)
-        return np.asarray(vec.cross(omega, e2))
+            (ux, uy, uz), (wx, wy, wz) = velocity_acceleration(t)
+        m1 = max(abs(ux), abs(uy), abs(uz))
+        m2 = max(abs(wx), abs(wy), abs(wz))
+        if not (math.isfinite(m1) and math.isfinite(m2)) or m1 == 0.0:
+            return np.zeros(3)  # R undefined or at rest here: held (those samples are flagged)
+        ux, uy, uz = ux / m1, uy / m1, uz / m1
+        if m2 > 0.0:
+            wx, wy, wz = wx / m2, wy / m2, wz / m2
+        scale = (m2 / m1) / (ux * ux + uy * uy + uz * uz)
+        ox, oy, oz = (
+            (uy * wz - uz * wy) * scale,
+            (uz * wx - ux * wz) * scale,
+            (ux * wy - uy * wx) * scale,
+        )
+        ex, ey, ez = float(e2[0]), float(e2[1]), float(e2[2])
+        return np.array([oy * ez - oz * ey, oz * ex - ox * ez, ox * ey - oy * ex])
 
     return rhs
 
@@ -378,9 +417,7 @@ _SCAN = 64
 """Grid samples evaluated at a time while looking for the first moving one."""
 
 
-def _first_moving(
-    mothership: Trajectory, t: FloatArray
-) -> tuple[float, FloatArray | None, float]:
+def _first_moving(mothership: Trajectory, t: FloatArray) -> tuple[float, FloatArray | None, float]:
     """Find the grid's first sample where R is finite and moving; R's derivatives and dt there."""
     for lo in range(0, t.size, _SCAN):
         hi = min(lo + _SCAN, t.size)
