@@ -82,13 +82,14 @@ Vector = tuple[float, float, float]
 
 
 def _scalar_evaluator(mothership: Trajectory) -> Callable[[float], tuple[Vector, Vector]]:
-    """R'(t) and R''(t) at one time as plain floats (the integrator asks one time at a time).
+    """Return R'(t) and R''(t) at one time as plain floats (the integrator asks one time at a time).
 
     A compiled expression's own functions take a scalar directly (25x faster
     than a one-sample array through ``derivatives``); any other trajectory is
     asked through ``derivatives``.
     """
-    functions = mothership._functions if isinstance(mothership, ExpressionTrajectory) else None
+    # numpy functions of t, which take a scalar t as well
+    functions: Any = mothership._functions if isinstance(mothership, ExpressionTrajectory) else None
     if functions is not None and len(functions) > 2:
         first, second = functions[1], functions[2]
 
