@@ -51,8 +51,8 @@ ATOL = 1e-12
 """Absolute tolerance of the integration of e2, per component."""
 MAX_EVALUATIONS = 100_000
 """Evaluations of the mothership's R', R'' the integration may spend before it is refused:
-about 8 000 steps, a path turning through some 250 rad (about 1 s of work; 20 rad/s for
-12 s, say)."""
+about 8 000 steps, a path turning through some 1 600 rad (20 rad/s for 80 s; about 2 s
+of work)."""
 NORMAL_SINE_TOL = degeneracy.SINE_TOL
 """A starting normal within this sine (1 mrad) of the track is refused (given) or replaced."""
 
