@@ -39,6 +39,7 @@ from core import vec
 from core.columnar import MIN_ROWS, Table
 from core.errors import DataError
 from core.frames.solution import FrameSolution
+from core.time_range import outside
 from core.trajectory import FloatArray
 
 UNIT_TOLERANCE = 1e-3
@@ -105,10 +106,8 @@ class AttitudeFrame:
         return np.asarray(self._spline(np.asarray(t, dtype=np.float64)).as_matrix())
 
     def outside(self, t: FloatArray) -> FloatArray:
-        """Where ``t`` (N,) lies outside the samples' time range (bool, (N,))."""
-        lo, hi = self.time_range
-        slack = 1e-9 * max(hi - lo, abs(lo), abs(hi), 1e-300)
-        return np.asarray((t < lo - slack) | (t > hi + slack))
+        """Flag where ``t`` (N,) lies outside the samples' time range (the data fits' rule)."""
+        return outside(self.time_range, t)
 
     def frame(self, t: FloatArray) -> FrameSolution:
         """Q, omega_gs and alpha_gs at ``t`` (N,); defined everywhere (extrapolated outside)."""
