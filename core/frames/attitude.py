@@ -37,6 +37,7 @@ from scipy.spatial.transform import Rotation, RotationSpline
 
 from core import vec
 from core.columnar import MIN_ROWS, Table
+from core.degeneracy import BoolArray
 from core.errors import DataError
 from core.frames.solution import FrameSolution
 from core.time_range import outside
@@ -105,7 +106,7 @@ class AttitudeFrame:
         """Q at times ``t`` (N,), shape (N, 3, 3): columns e1 e2 e3 in GS components."""
         return np.asarray(self._spline(np.asarray(t, dtype=np.float64)).as_matrix())
 
-    def outside(self, t: FloatArray) -> FloatArray:
+    def outside(self, t: FloatArray) -> BoolArray:
         """Flag where ``t`` (N,) lies outside the samples' time range (the data fits' rule)."""
         return outside(self.time_range, t)
 
