@@ -196,7 +196,7 @@ class FlightPathMovingFrame:
     def __init__(self, up: FloatArray | None = None) -> None:
         self.up = unit_up(up)
 
-    def _stand_in(self, mothership: FloatArray, valid: BoolArray) -> FloatArray:
+    def stand_in(self, mothership: FloatArray, valid: BoolArray) -> FloatArray:
         """R's derivatives with undefined samples replaced by a level track normal to ``up``."""
         if valid.all():
             return mothership
@@ -225,7 +225,7 @@ class FlightPathMovingFrame:
         omega_norm: FloatArray,
     ) -> DirectMotion:
         """Jets of e1 = T, e2 = k x T / |k x T|, e3 = e1 x e2."""
-        regular = self._stand_in(mothership, valid)
+        regular = self.stand_in(mothership, valid)
         q = flight_path_derivatives(regular, 2, up=self.up)
         r = _compose(regular, rbar, q)
         return DirectMotion(r[0], r[1], r[2], q[1], None, None, "jets")
