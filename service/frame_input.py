@@ -69,6 +69,8 @@ def frame_spec(
         or a line and column of ``attitude_file``).
     """
     kind = frame if isinstance(frame, str) else (frame.kind if frame is not None else "frenet")
+    if attitude_file is None and isinstance(frame, AttitudeFrameInput):
+        attitude_file = frame.file
     if attitude_file is not None and kind != "attitude":
         raise FrameError(
             f'An {ATTITUDE_FILE} part needs "frame": "attitude" (or {{"kind": "attitude"}}) '
@@ -103,8 +105,7 @@ def _attitude(
     inline = frame is not None and (frame.quaternions is not None or frame.euler_321 is not None)
     if inline and attitude_file is not None:
         raise FrameError(
-            f"Expected the attitude samples once: inline in frame or as {ATTITUDE_FILE}, "
-            "not both.",
+            f"Expected the attitude samples once: inline in frame or as {ATTITUDE_FILE}, not both.",
             field=ATTITUDE_FILE,
         )
     if attitude_file is not None:

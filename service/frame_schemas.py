@@ -12,7 +12,16 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal, get_args
 
-from pydantic import BaseModel, ConfigDict, Discriminator, Field, Strict, Tag, model_validator
+from pydantic import (
+    BaseModel,
+    ConfigDict,
+    Discriminator,
+    Field,
+    PrivateAttr,
+    Strict,
+    Tag,
+    model_validator,
+)
 from pydantic_core import PydanticCustomError
 
 from core.frames import FRAME_KINDS, FrameKind
@@ -138,6 +147,18 @@ class AttitudeFrameInput(BaseModel):
     scalar_first: Annotated[bool, Strict()] = Field(
         False, description="Quaternions are [w, x, y, z] (inline or in the uploaded file)."
     )
+    _file: bytes | None = PrivateAttr(None)
+
+    def with_file(self, data: bytes) -> AttitudeFrameInput:
+        """Return a copy holding the upload's ``attitude_file`` (read by the runner)."""
+        copy = self.model_copy()
+        copy._file = data
+        return copy
+
+    @property
+    def file(self) -> bytes | None:
+        """Return the uploaded ``attitude_file``'s content, None for samples given inline."""
+        return self._file
 
     @model_validator(mode="after")
     def _one_series(self) -> AttitudeFrameInput:

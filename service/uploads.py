@@ -6,7 +6,11 @@ An upload has up to three parts:
   then three components (the MAV's along the mothership's T, N, B; the
   mothership's GS x, y, z).  The format is :mod:`core.columnar`'s: whitespace,
   comma, semicolon or tab separated, an optional header row, ``#`` comments,
-  UTF-8, times strictly increasing (never sorted).  At least one file.
+  UTF-8, times strictly increasing (never sorted).  At least one file (this
+  one or ``attitude_file``).
+- ``attitude_file``: the mothership's measured attitude for ``"frame":
+  "attitude"``, the time then a quaternion (4 columns) or 3-2-1 angles (3),
+  with the same rules; read when the analysis runs.
 - ``request``: a text field (or a file part) holding the rest of the JSON body of
   ``POST /v1/analyses``: expressions for a body not uploaded, ``time``,
   ``parameters``, ``include``, and ``"mav": {"fit": {...}}`` for an uploaded
@@ -40,6 +44,8 @@ from core.errors import DataError
 from service.cost import upload_cost
 from service.dependencies import app_settings, require_multipart_body
 from service.execution import run_governed
+from service.frame_input import ATTITUDE_FILE
+from service.frame_schemas import AttitudeFrameInput, FrameInput
 from service.json_body import parse_json_field
 from service.limits import check_upload_sizes
 from service.problems import (
@@ -60,7 +66,7 @@ REQUEST_FIELD = "request"
 UPLOAD_FIELDS: dict[str, str] = {"mav": "mav_file", "mothership": "mothership_file"}
 """Body of the request -> the form field of its data file."""
 
-FORM_FIELDS = (REQUEST_FIELD, *UPLOAD_FIELDS.values())
+FORM_FIELDS = (REQUEST_FIELD, *UPLOAD_FIELDS.values(), ATTITUDE_FILE)
 """Every form field an upload may have; others are rejected."""
 
 _KINDS = {"mothership": "mothership's", "mav": "MAV's"}
@@ -71,6 +77,7 @@ def parse_upload(
     mav_file: bytes | None,
     mothership_file: bytes | None,
     settings: Settings,
+    attitude_file: bytes | None = None,
 ) -> AnalysisRequest:
     """Read the uploaded files and the ``request`` field into one request.
 
@@ -86,6 +93,10 @@ def parse_upload(
     settings : Settings
         ``max_upload_bytes``, ``max_data_rows`` and ``max_body_bytes`` (the
         ``request`` field's size).
+    attitude_file : bytes or None
+        The mothership's measured attitude (time plus 4 quaternion or 3 angle
+        columns), for ``"frame": "attitude"``; read with the data files' rules
+        when the analysis runs (:func:`service.frame_input.frame_spec`).
 
     Returns
     -------
@@ -107,10 +118,12 @@ def parse_upload(
         if data is not None
     }
     sized = {UPLOAD_FIELDS[body]: len(data) for body, data in files.items()}
+    if attitude_file is not None:
+        sized[ATTITUDE_FILE] = len(attitude_file)
     request_size = None if request_field is None else len(request_field)
     check_upload_sizes(sized, REQUEST_FIELD, request_size, settings)
     payload = _request_object(request_field)
-    issues = _conflicts(payload, files)
+    issues = _conflicts(payload, files, attitude=attitude_file is not None)
     if issues:
         raise ApiProblem(VALIDATION, summarize(issues), issues)
     merged = dict(payload)
@@ -129,10 +142,34 @@ def parse_upload(
     if bad:
         raise ApiProblem(INVALID_DATA, summarize(bad), bad)
     try:
-        return AnalysisRequest.model_validate(merged)
+        request = AnalysisRequest.model_validate(merged)
     except ValidationError as exc:
         issues = validation_errors(exc.errors(), prefix=(REQUEST_FIELD,))
         raise ApiProblem(VALIDATION, summarize(issues), issues) from None
+    if attitude_file is None:
+        return request
+    return request.model_copy(update={"frame": _with_attitude(request.frame, attitude_file)})
+
+
+def _with_attitude(frame: FrameInput | None, data: bytes) -> AttitudeFrameInput:
+    """The request's attitude frame holding the uploaded samples; 422 for another kind."""
+    if frame == "attitude":
+        return AttitudeFrameInput.model_validate({"kind": "attitude"}).with_file(data)
+    if isinstance(frame, AttitudeFrameInput):
+        if frame.quaternions is not None or frame.euler_321 is not None:
+            issue = FieldError(
+                f"{REQUEST_FIELD}.frame",
+                f"{ATTITUDE_FILE} gives the attitude samples; leave quaternions and "
+                f"euler_321 out of {REQUEST_FIELD} (or the file out of the upload)",
+            )
+            raise ApiProblem(VALIDATION, summarize([issue]), [issue])
+        return frame.with_file(data)
+    issue = FieldError(
+        f"{REQUEST_FIELD}.frame",
+        f'{ATTITUDE_FILE} needs "frame": "attitude" (or {{"kind": "attitude", ...}}) in '
+        f"{REQUEST_FIELD}",
+    )
+    raise ApiProblem(VALIDATION, summarize([issue]), [issue])
 
 
 def _request_object(field: str | bytes | None) -> dict[str, Any]:
@@ -168,9 +205,11 @@ def _json_kind(value: Any) -> str:
     return kinds.get(type(value), "a number")
 
 
-def _conflicts(payload: dict[str, Any], files: dict[str, bytes]) -> list[FieldError]:
+def _conflicts(
+    payload: dict[str, Any], files: dict[str, bytes], *, attitude: bool = False
+) -> list[FieldError]:
     """What the ``request`` field and the files disagree on, as field errors."""
-    if not files:
+    if not files and not attitude:
         fields = " or ".join(UPLOAD_FIELDS.values())
         return [
             FieldError(
@@ -245,6 +284,7 @@ async def upload_request(
     mav_file: Annotated[UploadFile | None, File()] = None,
     mothership_file: Annotated[UploadFile | None, File()] = None,
     request: Annotated[str | UploadFile | None, Form()] = None,
+    attitude_file: Annotated[UploadFile | None, File()] = None,
 ) -> AnalysisRequest:
     """The dependency of an upload route: read the parts, then parse them in a worker process
     under the request's budget.
@@ -257,10 +297,11 @@ async def upload_request(
     limit = settings.max_upload_bytes
     mav = await _read(mav_file, limit)
     mothership = await _read(mothership_file, limit)
+    attitude = await _read(attitude_file, limit)
     text = await _read_field(request, settings.max_body_bytes)
-    sizes = [len(data) for data in (mav, mothership, text) if data is not None]
+    sizes = [len(data) for data in (mav, mothership, attitude, text) if data is not None]
     return await run_governed(  # type: ignore[no-any-return]
-        http_request, upload_cost(sizes), parse_upload, text, mav, mothership, settings
+        http_request, upload_cost(sizes), parse_upload, text, mav, mothership, settings, attitude
     )
 
 
@@ -303,6 +344,16 @@ UPLOAD_FORM_SCHEMA: dict[str, Any] = {
             "format": "binary",
             "description": "The mothership's samples: a time column then GS x, y, z; same format.",
         },
+        ATTITUDE_FILE: {
+            "type": "string",
+            "format": "binary",
+            "description": (
+                'The mothership\'s measured attitude, with "frame": "attitude" in `request`: a '
+                "time column then a quaternion (x, y, z, w, body to GS; w first with "
+                '"scalar_first": true) or 3-2-1 angles (yaw, pitch, roll, rad); same format '
+                "as the data files."
+            ),
+        },
         REQUEST_FIELD: {
             "type": "string",
             "contentMediaType": "application/json",
@@ -331,6 +382,7 @@ UPLOAD_REQUEST_BODY: dict[str, Any] = {
             "encoding": {
                 "mav_file": {"contentType": "text/plain"},
                 "mothership_file": {"contentType": "text/plain"},
+                ATTITUDE_FILE: {"contentType": "text/plain"},
             },
             "examples": {
                 "report": {

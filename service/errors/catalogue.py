@@ -70,6 +70,13 @@ INVALID_DATA = ProblemKind(
     "Invalid trajectory data",
     "Sampled trajectory data could not be read or fitted; `line` and `column` point at it.",
 )
+INVALID_FRAME = ProblemKind(
+    "invalid-frame",
+    422,
+    "Unusable frame",
+    "The request's `frame` cannot be built: an up vector or initial normal of zero or "
+    "along the track, attitude samples missing or given twice, an integration over budget.",
+)
 NON_FINITE_RESULT = ProblemKind(
     "non-finite-result",
     422,
@@ -152,6 +159,7 @@ PROBLEM_KINDS: tuple[ProblemKind, ...] = (
     INVALID_TIME_GRID,
     NO_USABLE_SAMPLE,
     INVALID_DATA,
+    INVALID_FRAME,
     NON_FINITE_RESULT,
     UNPROCESSABLE,
     BODY_TOO_LARGE,

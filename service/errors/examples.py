@@ -18,6 +18,7 @@ from service.errors.catalogue import (
     INTERNAL,
     INVALID_DATA,
     INVALID_EXPRESSION,
+    INVALID_FRAME,
     INVALID_TIME_GRID,
     NO_USABLE_SAMPLE,
     NON_FINITE_RESULT,
@@ -51,6 +52,7 @@ _ERRORS: dict[str, list[FieldError]] = {
         )
     ],
     "invalid-data": [FieldError("mav_file", "expected a number, got 'abc'", column=3, line=7)],
+    "invalid-frame": [FieldError("frame.up", "Expected a nonzero `up` vector; got [0, 0, 0].")],
     "analysis-failed": [],
     "body-too-large": [
         FieldError(
@@ -142,6 +144,7 @@ ANALYSIS_422 = (
     INVALID_EXPRESSION,
     INVALID_TIME_GRID,
     INVALID_DATA,
+    INVALID_FRAME,
     NO_USABLE_SAMPLE,
     NON_FINITE_RESULT,
     UNPROCESSABLE,

@@ -17,6 +17,7 @@ from core.errors import (
     DataError,
     ExpressionError,
     ExpressionTooComplexError,
+    FrameError,
     GridError,
     NoUsableSampleError,
     UnsteadyFramesError,
@@ -25,6 +26,7 @@ from service.errors.catalogue import (
     COMPUTATION_TOO_LARGE,
     INVALID_DATA,
     INVALID_EXPRESSION,
+    INVALID_FRAME,
     INVALID_TIME_GRID,
     NO_USABLE_SAMPLE,
     NON_FINITE_RESULT,
@@ -38,6 +40,7 @@ CORE_ERROR_KINDS: tuple[tuple[type[UnsteadyFramesError], ProblemKind], ...] = (
     (ExpressionError, INVALID_EXPRESSION),
     (GridError, INVALID_TIME_GRID),
     (DataError, INVALID_DATA),
+    (FrameError, INVALID_FRAME),
     (NoUsableSampleError, NO_USABLE_SAMPLE),
     (UnsteadyFramesError, UNPROCESSABLE),
 )
@@ -109,6 +112,8 @@ def _default_issues(error: UnsteadyFramesError) -> list[FieldError]:
         return [FieldError("mothership.position", str(error))]
     if isinstance(error, DataError):
         return [FieldError("data", error.message, error.column, error.line)]
+    if isinstance(error, FrameError):
+        return [FieldError(error.field or "frame", error.message)]
     return []
 
 

@@ -12,6 +12,7 @@ from collections.abc import Iterable, Mapping, Sequence
 from typing import Any
 
 from service.errors.problem import FieldError
+from service.frame_schemas import FRAME_TAGS
 from service.limits import LIMIT_SETTINGS
 
 UNION_TAGS = frozenset(
@@ -23,6 +24,7 @@ UNION_TAGS = frozenset(
         "DegreeAuto",
         "SmoothingValue",
         "SmoothingAuto",
+        *FRAME_TAGS,
     }
 )
 """Tags of the discriminated unions of :mod:`service.schemas.requests`; left out of paths."""

@@ -30,6 +30,7 @@ from pydantic_core import PydanticCustomError
 
 from core.columnar import Samples, validate_samples
 from core.examples import REPORT_SAMPLES
+from service.frame_schemas import FRAME_DESCRIPTION, FrameInput
 from service.limits import MAX_PARAMETERS, MAX_POLYNOMIAL_DEGREE
 from service.settings import get_settings
 
@@ -412,7 +413,8 @@ class AnalysisRequest(BaseModel):
     mav: BodyInput = Field(
         description=(
             "The MAV relative to the mothership, rbar(t): position components (expressions "
-            "or samples) are along the mothership's Frenet frame T, N, B."
+            "or samples) are along the mothership's frame (`frame`; left out, its Frenet "
+            "frame T, N, B)."
         )
     )
     parameters: dict[ParameterName, FiniteFloat] = Field(
@@ -443,3 +445,4 @@ class AnalysisRequest(BaseModel):
             "none is named), propagated linearly from the fits' noise."
         ),
     )
+    frame: FrameInput | None = Field(None, description=FRAME_DESCRIPTION)
