@@ -25,6 +25,9 @@ from core.expressions.grammar import ExpressionLimits
 from core.expressions.trajectory import compile_trajectory
 from core.published import ErrataResult, errata_analysis
 from core.trajectory import Trajectory
+from service.errors.catalogue import INVALID_FRAME
+from service.errors.problem import ApiProblem, FieldError, summarize
+from service.frame_schemas import frame_kind
 from service.runner import RunResult, fit_bodies, run_analysis, time_grid
 from service.schemas import AnalysisRequest, BodyInput, SamplesInput
 from service.settings import Settings
@@ -71,6 +74,13 @@ def run_errata(
     ApiProblem
         Every problem of ``POST /v1/analyses`` (the corrected analysis runs first).
     """
+    if frame_kind(request.frame) != "frenet":
+        issue = FieldError(
+            "frame",
+            "The errata compare the report's method, which is the Frenet frame's; leave "
+            '`frame` out (or "frenet")',
+        )
+        raise ApiProblem(INVALID_FRAME, summarize([issue]), [issue])
     corrected = run_analysis(request, settings)
     limits = ExpressionLimits(max_length=settings.max_expression_length)
     mothership = _trajectory(request, "mothership", corrected, limits)
