@@ -15,6 +15,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from service.frame_schemas import frame_kind
 from service.limits import MAX_FIT_WORK, default_grid_size
 from service.problems import COMPUTATION_TOO_LARGE, FieldError
 from service.refusals import refuse
@@ -151,8 +152,16 @@ def analysis_cost(request: AnalysisRequest, settings: Settings, *, figure_pixels
     # Uncertainty bands re-run the analysis once per covariance direction (13x to 104x
     # its cost): never in the light lane that small requests rely on.
     bands = request.include is not None and "uncertainty" in request.include
+    # A Bishop frame is integrated step by step along the path (0.1 s to 2 s, by how
+    # much it turns, whatever the grid): never in the light lane either.
+    integrated = frame_kind(request.frame) == "bishop"
     heavy = (
-        bool(figure_pixels) or splines or bands or samples > HEAVY_SAMPLES or rows > HEAVY_SAMPLES
+        bool(figure_pixels)
+        or splines
+        or bands
+        or integrated
+        or samples > HEAVY_SAMPLES
+        or rows > HEAVY_SAMPLES
     )
     return Cost(samples, rows, memory, heavy, spool)
 
