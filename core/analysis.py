@@ -22,8 +22,9 @@ from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.errors import GridError, NoUsableSampleError
 from core.fitting.trajectory import FittedTrajectory
 from core.fitting.warnings import NEEDED_ORDER, body_warnings
-from core.moving_frame import FrameKind, frenet
-from core.names import EXTRAPOLATED, MAV_RELATIVE, MOTHERSHIP, Flag
+from core.frames.kinds import FrameSpec
+from core.frames.outputs import FrameStep, FrenetStep, frame_step
+from core.names import ATTITUDE_EXTRAPOLATED, EXTRAPOLATED, MAV_RELATIVE, MOTHERSHIP, Flag
 from core.pipeline import ChunkOutput, run_chunk
 from core.result import (
     Agreement,
@@ -86,7 +87,7 @@ def _chunks(
     t: FloatArray,
     chunk_size: int,
     store: SeriesStore | None = None,
-    frame_kind: FrameKind = frenet,
+    frame: FrameStep | None = None,
 ) -> Iterator[ChunkOutput]:
     """Run the pipeline chunk by chunk on a grid already validated.
 
@@ -96,6 +97,7 @@ def _chunks(
     degeneracy tests decide the same in chunks as on the whole grid.
     """
     reused = SeriesStore(min(chunk_size, t.size)) if store is None else None
+    step = frame or FrenetStep()
     for start in range(0, t.size, chunk_size):
         stop = min(start + chunk_size, t.size)
         dt = local_step(
@@ -106,19 +108,11 @@ def _chunks(
         if reused is None:
             assert store is not None
             yield run_chunk(
-                mothership,
-                mav_relative,
-                t[start:stop],
-                dt,
-                store,
-                offset=start,
-                frame_kind=frame_kind,
+                mothership, mav_relative, t[start:stop], dt, store, offset=start, frame_kind=step
             )
         else:
             window = reused.window(0, stop - start)
-            chunk = run_chunk(
-                mothership, mav_relative, t[start:stop], dt, window, frame_kind=frame_kind
-            )
+            chunk = run_chunk(mothership, mav_relative, t[start:stop], dt, window, frame_kind=step)
             yield dataclasses.replace(chunk, runs=[_shift(r, start) for r in chunk.runs])
 
 
@@ -152,6 +146,7 @@ class _ReportBuilder:
     runs: list[degeneracy.Run] = dataclasses.field(default_factory=list)
     usable: int = 0
     unsmooth: int = 0
+    frame: FrameStep | None = None
 
     def add(self, chunk: ChunkOutput) -> None:
         """Fold one chunk's statistics and runs in."""
@@ -193,7 +188,7 @@ class _ReportBuilder:
         )
 
     def _identities(self) -> Identities:
-        done = {name: a.finish(self.tolerance) for name, a in self.identities.items()}
+        done = {name: a.finish_with_bound(self.tolerance) for name, a in self.identities.items()}
 
         def group(prefix: str) -> dict[str, Agreement]:
             return {
@@ -239,9 +234,11 @@ class _ReportBuilder:
             for r in runs
         ]
         warnings = self._warnings(intervals)
-        velocity = self.velocity.finish(self.tolerance)
-        acceleration = self.acceleration.finish(self.tolerance)
-        angular = self.angular.finish(self.tolerance)
+        # Exact comparisons have no bound (their tolerance is ``tolerance``); a frame
+        # differentiated by stencils adds 10 times their error bound.
+        velocity = self.velocity.finish_with_bound(self.tolerance)
+        acceleration = self.acceleration.finish_with_bound(self.tolerance)
+        angular = self.angular.finish_with_bound(self.tolerance)
         position = self.position.finish(self.tolerance)
         derivatives = self._derivative_checks()
         identities = self._identities()
@@ -267,6 +264,7 @@ class _ReportBuilder:
             consistent=all(c.passed for c in checks),
             degenerate=intervals,
             warnings=warnings,
+            frame=None if self.frame is None else self.frame.report(),
         )
 
     def _warnings(self, intervals: list[FlaggedInterval]) -> list[str]:
@@ -280,6 +278,14 @@ class _ReportBuilder:
             warnings.append(
                 "Euler-rate angular velocity not compared: the 3-1-3 angles are singular "
                 "(B parallel to k) at every usable sample."
+            )
+        attitude = sum(i.samples for i in intervals if i.reason == ATTITUDE_EXTRAPOLATED)
+        report = None if self.frame is None or not attitude else self.frame.report()
+        if report is not None and report.attitude is not None:
+            lo, hi = report.attitude.time_range
+            warnings.append(
+                f"{attitude} samples lie outside the attitude data's time range "
+                f"[{lo:.6g}, {hi:.6g}]: its spline is extrapolated there."
             )
         bodies = ((MOTHERSHIP, self.mothership), (MAV_RELATIVE, self.mav_relative))
         for name, trajectory in bodies:
@@ -299,9 +305,11 @@ def iter_analysis(
     times: FloatArray,
     *,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
+    frame: FrameSpec | None = None,
 ) -> Iterator[AnalysisResult]:
     """Yield per-chunk results; each chunk's ``consistency`` covers that chunk only."""
     t = validate_grid(times)
+    step = frame_step(frame, mothership, t)
     for start in range(0, t.size, chunk_size):
         stop = min(start + chunk_size, t.size)
         dt = local_step(
@@ -310,8 +318,9 @@ def iter_analysis(
             after=float(t[stop]) if stop < t.size else None,
         )
         store = SeriesStore(stop - start)
-        chunk = run_chunk(mothership, mav_relative, t[start:stop], dt, store)
+        chunk = run_chunk(mothership, mav_relative, t[start:stop], dt, store, frame_kind=step)
         builder = _ReportBuilder(chunk.time, mothership, mav_relative, DEFAULT_TOLERANCE)
+        builder.frame = None if frame is None else step
         builder.add(chunk)
         # One chunk may lie wholly in a degenerate stretch; only a grid with no
         # usable sample at all is an error, and iter_analysis cannot know that early.
@@ -326,7 +335,7 @@ def analyze(
     *,
     tolerance: float = DEFAULT_TOLERANCE,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
-    frame_kind: FrameKind = frenet,
+    frame: FrameSpec | None = None,
 ) -> AnalysisResult:
     """Compute every series of math.md and the consistency report, on one grid.
 
@@ -362,8 +371,10 @@ def analyze(
     """
     t = validate_grid(times)
     builder = _ReportBuilder(t, mothership, mav_relative, tolerance)
+    step = frame_step(frame, mothership, t)
+    builder.frame = None if frame is None else step
     store = SeriesStore(t.size)
-    for chunk in _chunks(mothership, mav_relative, t, chunk_size, store, frame_kind):
+    for chunk in _chunks(mothership, mav_relative, t, chunk_size, store, step):
         builder.add(chunk)
     store.find_non_finite()  # never a silent non-finite number: the service refuses them
     return AnalysisResult(
@@ -413,11 +424,13 @@ def check_consistency(
     *,
     tolerance: float = DEFAULT_TOLERANCE,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
-    frame_kind: FrameKind = frenet,
+    frame: FrameSpec | None = None,
 ) -> ConsistencyReport:
     """Return the consistency report alone, streamed: memory O(chunk_size) whatever N is."""
     t = validate_grid(times)
     builder = _ReportBuilder(t, mothership, mav_relative, tolerance)
-    for chunk in _chunks(mothership, mav_relative, t, chunk_size, frame_kind=frame_kind):
+    step = frame_step(frame, mothership, t)
+    builder.frame = None if frame is None else step
+    for chunk in _chunks(mothership, mav_relative, t, chunk_size, frame=step):
         builder.add(chunk)
     return builder.finish()

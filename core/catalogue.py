@@ -63,6 +63,7 @@ MaskName = Literal[
     "mav_relative.finite",
     "mav_relative.moving",
     "mav_relative.curved",
+    "frame.defined",
     "mav.defined",
     "mav.moving_transport",
     "mav.moving_direct",
@@ -76,6 +77,7 @@ MASKS: Final[dict[MaskName, str]] = {
     "mav_relative.finite": "rbar and its derivatives are finite.",
     "mav_relative.moving": "... and |rbar'| is not zero: rbar's T is defined.",
     "mav_relative.curved": "... and rbar', rbar'' are not parallel: rbar's N, B are defined.",
+    "frame.defined": "The mothership's moving frame (Frenet: mothership.curved) is defined.",
     "mav.defined": "The mothership's frame is defined and rbar is finite: r, v, a are.",
     "mav.moving_transport": "... and the transport-theorem speed |v| is not zero.",
     "mav.moving_direct": "... and the direct speed |v| is not zero.",
@@ -255,16 +257,18 @@ CATALOGUE: Final[tuple[SeriesSpec, ...]] = (
         ("frame_motion", "rotation"),
         "rotation_g",
         "1",
-        "mothership.curved",
+        "frame.defined",
         "G = Q^T per sample, 3x3, rows T, N, B: row i is the frame's i-th unit "
-        "vector in GS components x, y, z. G maps GS components to Frenet ones.",
+        "vector in GS components x, y, z. G maps GS components to Frenet ones. "
+        "(With the request's frame: rows e1, e2, e3 of that frame.)",
     ),
     SeriesSpec(
         ("frame_motion", "angular_velocity", "darboux"),
         "gs",
         "rad/T",
-        "mothership.curved",
-        "omega = s tau T + s kappa B, GS components.",
+        "frame.defined",
+        "omega = s tau T + s kappa B, GS components. (With the request's frame: "
+        "that frame's omega, closed form, integrated or from its spline.)",
     ),
     SeriesSpec(
         ("frame_motion", "angular_velocity", "euler"),
@@ -278,15 +282,17 @@ CATALOGUE: Final[tuple[SeriesSpec, ...]] = (
         ("frame_motion", "angular_velocity_frenet"),
         "frenet",
         "rad/T",
-        "mothership.curved",
-        "omega_F = (s tau, 0, s kappa), Frenet (T, N, B) components (rad/time).",
+        "frame.defined",
+        "omega_F = (s tau, 0, s kappa), Frenet (T, N, B) components (rad/time). "
+        "(With the request's frame: omega in e1, e2, e3 components.)",
     ),
     SeriesSpec(
         ("frame_motion", "angular_acceleration"),
         "gs",
         "rad/T^2",
-        "mothership.curved",
-        "alpha = (s tau)' T + (s kappa)' B, GS components (rad/time^2).",
+        "frame.defined",
+        "alpha = (s tau)' T + (s kappa)' B, GS components (rad/time^2). "
+        "(With the request's frame: that frame's alpha.)",
     ),
     SeriesSpec(
         ("frame_motion", "euler_angles", "phi"),
@@ -299,7 +305,7 @@ CATALOGUE: Final[tuple[SeriesSpec, ...]] = (
         ("frame_motion", "euler_angles", "theta"),
         "scalar",
         "rad",
-        "mothership.curved",
+        "frame.defined",
         "atan2(hypot(G31, G32), G33) = arccos(G33), rad, in [0, pi].",
     ),
     SeriesSpec(
@@ -367,7 +373,7 @@ GROUPS: Final[dict[tuple[str, ...], str]] = {
     ("mav", "tangential_acceleration"): "(v . a)/|v| (length/time^2); null where the MAV is "
     "at rest.",
     ("mav", "normal_acceleration"): "|v x a|/|v| (length/time^2); null where the MAV is at rest.",
-    ("frame_motion",): "How the mothership's Frenet frame turns.",
+    ("frame_motion",): "How the mothership's frame turns (Frenet, or the request's `frame`).",
     ("frame_motion", "angular_velocity"): "The frame's angular velocity two ways, GS "
     "components (rad/time).",
     ("frame_motion", "euler_angles"): "3-1-3 (z-x-z) angles of G = R3(psi) R1(theta) R3(phi), rad.",

@@ -14,12 +14,13 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
-from typing import Final
+from typing import Final, Literal
 
 import numpy as np
 
 from core.direct import FrameJet, frame_jet
 from core.frenet import FrenetState, frenet_state, substitute_benign
+from core.names import Reason
 from core.rotating import darboux_rotation
 from core.thresholds import BoolArray
 from core.trajectory import FloatArray
@@ -49,6 +50,10 @@ class CurveState:
     scaled: bool
 
 
+DirectMethod = Literal["jets", "central_stencil", "one_sided_stencil"]
+"""How the direct approach differentiated Q."""
+
+
 @dataclass(frozen=True)
 class FrameOutput:
     """The moving frame on a chunk, as the transport, direct and Euler steps consume it.
@@ -70,6 +75,23 @@ class FrameOutput:
     mothership : ndarray, shape (5, N, 3)
         R to R'''' the later steps use: R itself where ``valid``, a regular
         stand-in elsewhere (masked in the result).
+    kind : str
+        The frame kind's name (``frenet``, ``flight_path``, ``bishop``, ``attitude``).
+    direct_method : str
+        How ``jet`` was obtained: ``jets`` (exact, from the jets of R) or
+        ``central_stencil`` / ``one_sided_stencil`` (on the frame's dense
+        representation, approximate within ``rate_bounds``).
+    rate_bounds : tuple of 2 ndarray of shape (N,), or None
+        Bounds of the errors of Q' (1/T) and Q'' (1/T^2) in ``jet``; None when exact.
+    reasons : tuple of (Reason, ndarray of bool, shape (N,))
+        Flags of the frame beyond the mothership's own: where it is undefined
+        (``vertical_track``), or where its data is extrapolated (``attitude_extrapolated``).
+    orientation : callable or None
+        Q (M, 3, 3) at any times (M,) given R, R', R'' there (3, M, 3), for the
+        finite-difference check of r; None for Frenet (composed from R', R'').
+    knots : ndarray or None
+        Times where ``orientation`` is only piecewise smooth (an attitude
+        spline's samples): the check's stencils stay inside one piece.
     """
 
     q: FloatArray
@@ -80,13 +102,20 @@ class FrameOutput:
     rotation_rate: FloatArray
     valid: BoolArray
     mothership: FloatArray
+    kind: str = "frenet"
+    direct_method: DirectMethod = "jets"
+    rate_bounds: tuple[FloatArray, FloatArray] | None = None
+    reasons: tuple[tuple[Reason, BoolArray], ...] = ()
+    orientation: Callable[[FloatArray, FloatArray], FloatArray] | None = None
+    knots: FloatArray | None = None
 
 
-FrameKind = Callable[[CurveState], FrameOutput]
-"""A frame kind: the mothership's :class:`CurveState` in, the frame out."""
+FrameKind = Callable[[CurveState, FloatArray], FrameOutput]
+"""A frame kind: the mothership's :class:`CurveState` and the chunk's times (N,) in,
+the frame out."""
 
 
-def frenet(mothership: CurveState) -> FrameOutput:
+def frenet(mothership: CurveState, t: FloatArray | None = None) -> FrameOutput:
     """Build the mothership's Frenet frame T, N, B (math.md sections 2 and 4).
 
     omega and alpha come from the Darboux closed forms (curvature, torsion
@@ -98,6 +127,8 @@ def frenet(mothership: CurveState) -> FrameOutput:
     ----------
     mothership : CurveState
         Of R, with derivatives of order 4 (shape (5, N, 3)).
+    t : ndarray, shape (N,), optional
+        The chunk's times (not needed).
     """
     ms, scaled = mothership.derivatives, mothership.scaled
     if mothership.curved.all():  # the usual case: nothing to replace

@@ -28,6 +28,8 @@ Reason = Literal[
     "euler_singularity",
     "extrapolated",
     "published_undefined",
+    "vertical_track",
+    "attitude_extrapolated",
 ]
 """Why a sample is flagged (math.md section 7).
 
@@ -36,7 +38,10 @@ Reason = Literal[
 are parallel, N and B are undefined; ``euler_singularity``: sin(theta) = 0,
 phi and psi are undefined; ``extrapolated``: the sample lies outside a fitted
 body's data (its values are computed, not null); ``published_undefined``: a
-published (erroneous) formula of the errata is undefined there.
+published (erroneous) formula of the errata is undefined there;
+``vertical_track``: the track is within 1 mrad of the up vector, the flight-path
+frame is undefined; ``attitude_extrapolated``: the sample lies outside the
+measured attitude's time range (its spline is extrapolated; values computed).
 """
 
 NOT_FINITE: Final = "not_finite"
@@ -45,12 +50,16 @@ ZERO_CURVATURE: Final = "zero_curvature"
 EULER_SINGULARITY: Final = "euler_singularity"
 EXTRAPOLATED: Final = "extrapolated"
 PUBLISHED_UNDEFINED: Final = "published_undefined"
+VERTICAL_TRACK: Final = "vertical_track"
+ATTITUDE_EXTRAPOLATED: Final = "attitude_extrapolated"
 REASONS: Final[tuple[Reason, ...]] = (
     NOT_FINITE,
     ZERO_SPEED,
     ZERO_CURVATURE,
     EULER_SINGULARITY,
     EXTRAPOLATED,
+    VERTICAL_TRACK,
+    ATTITUDE_EXTRAPOLATED,
 )
 
 Flag = tuple[Body, Reason]

@@ -260,10 +260,14 @@ def _derivative_check(
 
 
 def _compare(
-    t: FloatArray, value: FloatArray, reference: FloatArray, valid: BoolArray
+    t: FloatArray,
+    value: FloatArray,
+    reference: FloatArray,
+    valid: BoolArray,
+    bound: FloatArray | None = None,
 ) -> ComparisonAccumulator:
     accumulator = ComparisonAccumulator()
-    accumulator.add(t, value, reference, valid)
+    accumulator.add(t, value, reference, valid, bound=bound)
     return accumulator
 
 
@@ -280,13 +284,32 @@ def checks(
     usable = frame.valid & rb.finite
     orthonormality = OrthonormalityAccumulator()
     orthonormality.add(frame.q, frame.valid)
+    bounds = motion_bounds(frame, rb.derivatives)
     return ChunkChecks(
-        velocity=_compare(t, moved.velocity_gs, differentiated.velocity_gs, usable),
-        acceleration=_compare(t, moved.acceleration_gs, differentiated.acceleration_gs, usable),
-        angular_velocity=_compare(t, angles.omega_gs, frame.omega_gs, angles.regular),
+        velocity=_compare(t, moved.velocity_gs, differentiated.velocity_gs, usable, bounds[0]),
+        acceleration=_compare(
+            t, moved.acceleration_gs, differentiated.acceleration_gs, usable, bounds[1]
+        ),
+        angular_velocity=_compare(t, angles.omega_gs, frame.omega_gs, angles.regular, bounds[2]),
         position=_compare(t, moved.position_gs, differentiated.position_gs, usable),
         orthonormality=orthonormality,
     )
+
+
+def motion_bounds(
+    frame: FrameOutput, mav_relative: FloatArray
+) -> tuple[FloatArray | None, FloatArray | None, FloatArray | None]:
+    """Error bounds of the direct path's v and a and of the Euler-rate omega, each (N,).
+
+    None (exact comparisons) for a frame whose jets are exact; for a stencil
+    frame, from the bounds e1, e2 of Q' and Q'' (``frame.rate_bounds``):
+    |dv| <= e1 |rbar|, |da| <= e2 |rbar| + 2 e1 |rbar'|, |d omega| <= e1.
+    """
+    if frame.rate_bounds is None:
+        return None, None, None
+    first, second = frame.rate_bounds
+    size, rate = vec.norm(mav_relative[0]), vec.norm(mav_relative[1])
+    return first * size, second * size + 2.0 * first * rate, first
 
 
 def stencil_checks(
@@ -322,12 +345,22 @@ def stencil_checks(
     r_scale = stencils.with_fallback(
         np.minimum(np.minimum(ms_scale, rb_scale), rotation_scale), dts
     )
+    if frame.orientation is None:
+        position = stencils.position_from_inputs(
+            frame.mothership[:3, every], rb.derivatives[0, every]
+        )
+    else:
+        position = frame.mothership[0, every] + vec.columns_times(
+            frame.q[every], rb.derivatives[0, every]
+        )
     reference = stencils.motion_reference(
         mothership,
         mav_relative,
         ts,
-        stencils.position_from_inputs(frame.mothership[:3, every], rb.derivatives[0, every]),
+        position,
         r_scale,
+        orientation=frame.orientation,
+        frame_knots=frame.knots,
     )
     valid = usable[every] & reference.valid
     found.mav_velocity.add(
@@ -342,9 +375,16 @@ def stencil_checks(
     )
     rb_regular = substitute_benign(rb.derivatives[:, every], ~rb.curved[every])
     rb_frame_rate = frame_jet(rb_regular, order=1, scale=rb.scaled).derivatives_q()[1]
-    found.identities = identities.all_identities(
-        ts, every, store, angles.frame_rate[every], rb_frame_rate
-    )
+    if frame.kind == "frenet":
+        ms_frame_rate = angles.frame_rate[every]
+    else:  # the mothership's own Frenet frame (its curve kinematics), not the chosen frame
+        ms_regular = substitute_benign(ms.derivatives[:, every], ~ms.curved[every])
+        ms_frame_rate = frame_jet(ms_regular, order=1, scale=ms.scaled).derivatives_q()[1]
+    found.identities = identities.all_identities(ts, every, store, ms_frame_rate, rb_frame_rate)
+    if frame.rate_bounds is not None:  # body rates from a stencil Q': within its bound
+        found.identities["euler_body_rates"].bound_max = float(
+            frame.rate_bounds[0][every][angles.regular[every]].max(initial=0.0)
+        )
     found.mothership_derivatives = ms_derivatives
     found.mav_relative_derivatives = rb_derivatives
     found.unsmooth_samples = (
@@ -426,6 +466,7 @@ def assemble(
         "mav_relative.finite": rb.finite,
         "mav_relative.moving": rb.moving,
         "mav_relative.curved": rb.curved,
+        "frame.defined": frame.valid,
         "mav.defined": usable,
         "mav.moving_transport": moved_motion.moving,
         "mav.moving_direct": direct_motion.moving,
@@ -455,8 +496,14 @@ def flagged_runs(
     """List the runs of flagged samples of the chunk, by body and reason (math.md section 7)."""
     usable = frame.valid & rb.finite
     mothership, mav_relative = trajectories
+    frame_runs = [
+        run
+        for reason, flagged in frame.reasons
+        for run in degeneracy.runs(flagged, reason, MOTHERSHIP, offset)
+    ]
     return (
-        _curve_runs(MOTHERSHIP, ms, offset)
+        frame_runs
+        + _curve_runs(MOTHERSHIP, ms, offset)
         + _curve_runs(MAV_RELATIVE, rb, offset)
         + degeneracy.runs(usable & ~mav_moving, ZERO_SPEED, MAV, offset)
         + degeneracy.runs(frame.valid & ~angles.regular, EULER_SINGULARITY, MOTHERSHIP, offset)
@@ -500,7 +547,7 @@ def run_chunk(
     rb_values, rb_finite = evaluate(mav_relative, t, MAV_RELATIVE_ORDER)
     ms = classify(ms_values, ms_finite, dt)
     rb = classify(rb_values, rb_finite, dt)
-    frame = frame_kind(ms)
+    frame = frame_kind(ms, t)
     moved = transport(frame.mothership, rb.derivatives, frame)
     differentiated = direct(frame.mothership, rb.derivatives, frame)
     angles = euler(frame)

@@ -23,6 +23,8 @@ def to_plain(value: Any) -> Any:
         out: dict[str, Any] = {}
         for f in dataclasses.fields(value):
             item = getattr(value, f.name)
+            if item is None and f.metadata.get("omit_none"):
+                continue
             key = f.metadata.get("number_as")
             if key is None:
                 out[f.name] = to_plain(item)

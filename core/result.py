@@ -25,6 +25,7 @@ from typing import Any
 import numpy as np
 
 from core.catalogue import BY_NAME, CATALOGUE, GROUPS, MaskName, mask_names
+from core.frames.report import FrameReport
 from core.names import Body, Reason
 from core.thresholds import BoolArray
 from core.trajectory import FloatArray
@@ -197,6 +198,9 @@ class ConsistencyReport:
         Every comparison passed.
     degenerate : list of FlaggedInterval
     warnings : list of str
+    frame : FrameReport or None
+        The frame used and how its two derivative paths were compared, when it is
+        not Frenet (left out of the plain form when None).
     """
 
     velocity: Agreement
@@ -210,6 +214,7 @@ class ConsistencyReport:
     consistent: bool
     degenerate: list[FlaggedInterval] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    frame: FrameReport | None = field(default=None, metadata={"omit_none": True})
 
 
 @dataclass(frozen=True)

@@ -49,6 +49,9 @@ smooth functions give about (h / T)^2 = 5e-7."""
 SPLINE_PIECE_FRACTION = 0.09
 """h of a one-sided stencil in a spline piece: its 5 h span at most 0.45 of the piece."""
 
+Orientation = Callable[[FloatArray, FloatArray], FloatArray]
+"""Times (M,) and R, R', R'' there (3, M, 3) to a frame Q (M, 3, 3), GS components."""
+
 ComplexEvaluator = Callable[[np.ndarray, int], np.ndarray]
 """Complex times (N,) and an order K to values (K + 1, N, 3) of X .. X^(K)."""
 
@@ -371,6 +374,9 @@ def motion_reference(
     t: FloatArray,
     position: FloatArray,
     scale: FloatArray,
+    *,
+    orientation: Orientation | None = None,
+    frame_knots: FloatArray | None = None,
 ) -> MotionReference:
     """v and a of the MAV from r evaluated at t +- h, t +- 2h.
 
@@ -385,17 +391,26 @@ def motion_reference(
         r(t) from :func:`position_from_inputs` on the consumed derivatives.
     scale : ndarray, shape (N,)
         Time scale of r at each sample; ``h = eps^(1/6) scale``.
+    orientation : callable, optional
+        The mothership's frame Q (M, 3, 3) at times (M,) given R, R', R'' there
+        (3, M, 3); left out, the Frenet frame (:func:`position_from_inputs`).
+    frame_knots : ndarray, optional
+        Times where that frame is only piecewise smooth (an attitude spline's samples).
     """
-    knots = [k for k in (spline_knots(mothership), spline_knots(mav_relative)) if k is not None]
+    knots = [
+        k
+        for k in (spline_knots(mothership), spline_knots(mav_relative), frame_knots)
+        if k is not None
+    ]
     h = SECOND_DERIVATIVE_STEP * scale
     if knots:
         return _one_sided_motion(
-            mothership, mav_relative, t, position, h, np.unique(np.concatenate(knots))
+            mothership, mav_relative, t, position, h, np.unique(np.concatenate(knots)), orientation
         )
     h = _power_of_two(h)
     offsets = np.array([-2.0, -1.0, 1.0, 2.0])
     m2, m1, p1, p2 = _positions(
-        mothership, mav_relative, t[None, :] + offsets[:, None] * h[None, :]
+        mothership, mav_relative, t[None, :] + offsets[:, None] * h[None, :], orientation
     )
     h1 = h[:, None]
     with np.errstate(all="ignore"):
@@ -415,11 +430,24 @@ def motion_reference(
     return _motion(np.stack([m2, m1, p1, p2]), v5, a5, velocity_bound, acceleration_bound, rough)
 
 
-def _positions(mothership: Trajectory, mav_relative: Trajectory, times: FloatArray) -> FloatArray:
-    """r at the stencil times (J, N): shape (J, N, 3)."""
+def _positions(
+    mothership: Trajectory,
+    mav_relative: Trajectory,
+    times: FloatArray,
+    orientation: Orientation | None = None,
+) -> FloatArray:
+    """r at the stencil times (J, N): shape (J, N, 3), in the Frenet frame or ``orientation``'s."""
     ms = _stencil_values(mothership, times, 2)  # (J, 3, N, 3)
     rb = _stencil_values(mav_relative, times, 0)[:, 0]  # (J, N, 3)
-    return position_from_inputs(np.moveaxis(ms, 1, 0), rb)
+    if orientation is None:
+        return position_from_inputs(np.moveaxis(ms, 1, 0), rb)
+    j, n = times.shape
+    with np.errstate(all="ignore"):
+        stack = np.moveaxis(ms, 1, 0).reshape(3, j * n, 3)
+        finite = np.asarray(np.isfinite(stack).all(axis=(0, 2)), dtype=bool)
+        q = orientation(times.reshape(-1), np.where(finite[None, :, None], stack, 0.0))
+        r = stack[0] + vec.columns_times(q, rb.reshape(j * n, 3))
+    return np.where(finite[:, None], r, np.nan).reshape(j, n, 3)
 
 
 def _motion(
@@ -454,14 +482,13 @@ def _one_sided_motion(
     position: FloatArray,
     h: FloatArray,
     knots: FloatArray,
+    orientation: Orientation | None = None,
 ) -> MotionReference:
     step = _piece_step(t, h, knots)
     offsets = np.arange(1.0, 6.0)
+    times = t[None, :] + offsets[:, None] * step[None, :]
     values = np.concatenate(
-        [
-            position[None],
-            _positions(mothership, mav_relative, t[None, :] + offsets[:, None] * step[None, :]),
-        ]
+        [position[None], _positions(mothership, mav_relative, times, orientation)]
     )
     hh = np.abs(step)
     with np.errstate(all="ignore"):

@@ -28,6 +28,9 @@ import numpy as np
 
 from core import degeneracy, vec
 from core.analysis import DEFAULT_CHUNK_SIZE, validate_grid
+from core.frames.kinds import FrameSpec
+from core.frames.outputs import frame_step
+from core.moving_frame import FrameKind, frenet
 from core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER, run_chunk
 from core.result import AnalysisResult, SeriesStore
 from core.trajectory import FloatArray, Trajectory
@@ -70,11 +73,15 @@ def _has_covariance(trajectory: Trajectory) -> bool:
 
 
 def _series(
-    mothership: Trajectory, mav_relative: Trajectory, t: FloatArray, dt: FloatArray
+    mothership: Trajectory,
+    mav_relative: Trajectory,
+    t: FloatArray,
+    dt: FloatArray,
+    frame: FrameKind = frenet,
 ) -> dict[str, FloatArray]:
     """Every series of one pipeline run on the chunk ``t`` (no checks), by name."""
     store = SeriesStore(t.size)
-    run_chunk(mothership, mav_relative, t, dt, store, with_checks=False)
+    run_chunk(mothership, mav_relative, t, dt, store, with_checks=False, frame_kind=frame)
     return store.arrays
 
 
@@ -105,14 +112,18 @@ def _directions(
 
 
 def _chunk_variance(
-    mothership: Trajectory, mav_relative: Trajectory, t: FloatArray, dt: FloatArray
+    mothership: Trajectory,
+    mav_relative: Trajectory,
+    t: FloatArray,
+    dt: FloatArray,
+    frame: FrameKind = frenet,
 ) -> dict[str, FloatArray]:
     """Variance of every series on the chunk ``t`` (shape (N,)), by series name."""
     with np.errstate(all="ignore"):
         ms = np.nan_to_num(np.asarray(mothership.derivatives(t, MOTHERSHIP_ORDER)))
         rb = np.nan_to_num(np.asarray(mav_relative.derivatives(t, MAV_RELATIVE_ORDER)))
     ms_range, rb_range = mothership.time_range, mav_relative.time_range
-    base = _series(_Shifted(ms, ms_range), _Shifted(rb, rb_range), t, dt)
+    base = _series(_Shifted(ms, ms_range), _Shifted(rb, rb_range), t, dt, frame)
     variance = {path: np.zeros_like(value) for path, value in base.items()}
     bodies = ((0, mothership, ms), (1, mav_relative, rb))
     for index, trajectory, derivatives in bodies:
@@ -126,7 +137,7 @@ def _chunk_variance(
             pair = [_Shifted(ms, ms_range), _Shifted(rb, rb_range)]
             pair[index] = _Shifted(shifted, trajectory.time_range)
             with np.errstate(all="ignore"):
-                run = _series(pair[0], pair[1], t, dt)
+                run = _series(pair[0], pair[1], t, dt, frame)
             for path, value in run.items():
                 difference = value - base[path]
                 if path in ANGLES:
@@ -142,6 +153,7 @@ def propagate(
     result: AnalysisResult,
     *,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
+    frame: FrameSpec | None = None,
 ) -> AnalysisResult:
     """The 1-sigma of every series of ``result``, in a result of the same shape.
 
@@ -151,7 +163,10 @@ def propagate(
         The trajectories ``result`` was computed from.  A fitted one (with
         ``derivative_covariance``) contributes its noise; an expression none.
     result : AnalysisResult
-        ``analyze(mothership, mav_relative, result.time)``.
+        ``analyze(mothership, mav_relative, result.time, frame=frame)``.
+    frame : FrameSpec, optional
+        The mothership's frame (Frenet when left out).  A Bishop frame's
+        integrated normal is taken as given: the noise moves its T, not its start.
 
     Returns
     -------
@@ -164,6 +179,7 @@ def propagate(
     t = validate_grid(result.time)
     if not all(getattr(body, "covariance_known", True) for body in (mothership, mav_relative)):
         return _unknown(result)
+    step = frame_step(frame, mothership, t)
     bands = SeriesStore(t.size)  # one allocation; each chunk written in place
     for start in range(0, t.size, chunk_size):
         stop = min(start + chunk_size, t.size)
@@ -172,7 +188,7 @@ def propagate(
             before=float(t[start - 1]) if start > 0 else None,
             after=float(t[stop]) if stop < t.size else None,
         )
-        variance = _chunk_variance(mothership, mav_relative, t[start:stop], dt)
+        variance = _chunk_variance(mothership, mav_relative, t[start:stop], dt, step)
         sigma = {name: np.sqrt(value) for name, value in variance.items()}
         masks = {name: mask[start:stop] for name, mask in result.series.masks.items()}
         bands.write(start, sigma, masks)

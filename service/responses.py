@@ -166,9 +166,11 @@ class DegenerateInterval(_Doc):
     stop: float | None = Field(description="Time of the last affected sample (inclusive).")
     reason: str = Field(
         description=(
-            "zero_speed, zero_curvature, euler_singularity; or extrapolated: the samples lie "
+            "zero_speed, zero_curvature, euler_singularity, not_finite, vertical_track (the "
+            "flight-path frame's track along its up vector); or extrapolated: the samples lie "
             "outside a fitted body's data time range, so its fit is extrapolated there (the "
-            "values are computed, not null)."
+            "values are computed, not null); attitude_extrapolated: the same for the measured "
+            "attitude's spline."
         )
     )
     body: str = Field(description="mothership, mav_relative or mav.")
@@ -261,6 +263,64 @@ class Identities(_Doc):
     )
 
 
+class AttitudeFit(_Doc):
+    """How the attitude spline meets its samples (angles in rad)."""
+
+    samples: int = Field(description="Number of attitude samples.")
+    time_range: list[float] = Field(
+        description="First and last sample time; outside, the spline is extrapolated."
+    )
+    max_residual_angle: float = Field(
+        description="Largest angle between the spline and a sample at its time (rounding)."
+    )
+    rms_residual_angle: float = Field(description="Root mean square of those angles.")
+    interpolation_error: float | None = Field(
+        description=(
+            "Estimated largest angle error between samples (from a spline through every "
+            "other sample); null with fewer than 5 samples."
+        )
+    )
+    largest_step: float = Field(
+        description="Largest turn between consecutive samples (keep it well below pi)."
+    )
+
+
+class FrameReport(_Doc):
+    """The mothership's frame, when the request's `frame` is not Frenet."""
+
+    kind: Literal["flight_path", "bishop", "attitude"] = Field(description="The frame kind.")
+    direct_method: Literal["jets", "central_stencil", "one_sided_stencil"] = Field(
+        description=(
+            "How the direct path differentiated the frame: jets of its closed form (exact; "
+            "the comparisons use the exact tolerance) or 5-point stencils on its dense "
+            "representation (the tolerances of velocity, acceleration, angular_velocity and "
+            "euler_body_rates add 10 times the stencils' error bounds)."
+        )
+    )
+    comparison: str = Field(description="The same, for a person.")
+    start: float | SkipJsonSchema[None] = Field(
+        None, description="Bishop: the time the integration starts from."
+    )
+    initial_normal: list[float] | SkipJsonSchema[None] = Field(
+        None, description="Bishop: e2 at start, GS components."
+    )
+    normal_source: (
+        Literal["initial_normal", "frenet_normal", "gs_z", "gs_x"] | SkipJsonSchema[None]
+    ) = Field(None, description="Bishop: where e2 at start came from.")
+    integration_error: float | SkipJsonSchema[None] = Field(
+        None, description="Bishop: bound of the angle (rad) the integration may turn the frame by."
+    )
+    integration_steps: int | SkipJsonSchema[None] = Field(
+        None, description="Bishop: steps of the integrator (DOP853, rtol 1e-12)."
+    )
+    up: list[float] | SkipJsonSchema[None] = Field(
+        None, description="Flight path: the unit up vector, GS components."
+    )
+    attitude: AttitudeFit | SkipJsonSchema[None] = Field(
+        None, description="Attitude: the spline's fit to its samples."
+    )
+
+
 class Consistency(_Doc):
     """The evidence that the numbers are right."""
 
@@ -286,6 +346,13 @@ class Consistency(_Doc):
             "Checks skipped or caveats, for a person: extrapolated fits, fits whose degree "
             "is too low for the derivatives they feed."
         )
+    )
+    frame: FrameReport | SkipJsonSchema[None] = Field(
+        None,
+        description=(
+            "The frame used and how its two derivative paths were compared; present when "
+            "the request's `frame` is not Frenet."
+        ),
     )
 
 

@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 import numpy as np
 
 from core.analysis import analyze
-from core.errors import DataError, ExpressionError, GridError, NoUsableSampleError
+from core.errors import DataError, ExpressionError, FrameError, GridError, NoUsableSampleError
 from core.examples import REPORT_SAMPLES, REPORT_TIME_START, REPORT_TIME_STOP
 from core.expressions.grammar import ExpressionLimits
 from core.expressions.parser import check_parameters
@@ -38,12 +38,15 @@ from core.expressions.trajectory import compile_trajectory
 from core.fitting.polynomial import fit_polynomial
 from core.fitting.spline import fit_spline
 from core.fitting.trajectory import FittedTrajectory
+from core.frames import FrameSpec, FrenetSpec
 from core.names import Body, Flag
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
 from core.uncertainty import propagate
 from service.errors.problem import ApiProblem, FieldError
 from service.errors.table import core_problem, expression_issue
+from service.frame_input import ATTITUDE_FILE, frame_spec
+from service.frame_schemas import AttitudeFrameInput
 from service.limits import MAX_UNCERTAINTY_SAMPLES, check_limits
 from service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange
 from service.settings import Settings
@@ -123,17 +126,49 @@ def run_analysis(
         fits["mav"] if "mav" in fits else _trajectory(request.mav, "mav", request, limits)
     )
     times = time_grid(request, fits)
+    frame = frame_of(request, settings)
     try:
-        result = analyze(mothership, mav, times)
+        result = analyze(mothership, mav, times, frame=frame)
     except GridError as exc:
         raise core_problem(exc, [FieldError("time", str(exc))]) from exc
     except NoUsableSampleError as exc:
         raise _no_usable_problem(exc, request) from exc
+    except FrameError as exc:  # an initial normal along the track, an integration over budget
+        raise core_problem(exc, [FieldError(exc.field or "frame", exc.message)]) from exc
     run = _with_fits(result, fits)
     bands_for_figure = bands_if_fitted and fits and times.size <= MAX_UNCERTAINTY_SAMPLES
     if "uncertainty" in (request.include or ()) or bands_for_figure:
-        run = dataclasses.replace(run, uncertainty=propagate(mothership, mav, run))
+        bands = propagate(mothership, mav, run, frame=frame)
+        run = dataclasses.replace(run, uncertainty=bands)
     return run
+
+
+def frame_of(request: AnalysisRequest, settings: Settings) -> FrameSpec | None:
+    """Return the core's spec of the request's ``frame``; None for Frenet (today's analysis).
+
+    Raises
+    ------
+    ApiProblem
+        422 ``invalid-frame`` naming the option (``frame.up``); ``invalid-data``
+        naming the attitude samples' entry (``frame.quaternions.q[3]``) or the
+        uploaded ``attitude_file`` with the line and column.
+    """
+    if request.frame is None:
+        return None
+    try:
+        spec = frame_spec(
+            request.frame, max_bytes=settings.max_upload_bytes, max_rows=settings.max_data_rows
+        )
+    except FrameError as exc:
+        raise core_problem(exc, [FieldError(exc.field or "frame", exc.message)]) from exc
+    except DataError as exc:
+        uploaded = isinstance(request.frame, AttitudeFrameInput) and request.frame.file
+        if uploaded:
+            issue = FieldError(ATTITUDE_FILE, exc.message, exc.column, exc.line)
+        else:
+            issue = FieldError(exc.entry or "frame", exc.message)
+        raise core_problem(exc, [issue]) from exc
+    return None if isinstance(spec, FrenetSpec) else spec
 
 
 def fit_bodies(request: AnalysisRequest, settings: Settings) -> dict[str, FittedTrajectory]:
