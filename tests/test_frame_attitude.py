@@ -154,3 +154,11 @@ def test_direct_stencil_agrees_with_the_transport_theorem_within_its_bound(lengt
         assert (error <= bound).all()
         assert error.max() / vec.norm(reference).max() < 1e-8
         assert bound.max() / vec.norm(reference).max() < 1e-6
+
+
+@pytest.mark.parametrize("times", [[0.0, 1e-300, 2e-300], [0.0, 1e300, 2e300]])
+def test_times_beyond_floating_point_are_refused_not_crashed(times):
+    q = np.tile([0.0, 0.0, 0.0, 1.0], (3, 1))
+    with pytest.raises(DataError, match="cannot be interpolated") as caught:
+        attitude_from_quaternions(np.array(times), q)
+    assert caught.value.entry == "quaternions.t"

@@ -91,11 +91,26 @@ class AttitudeFrame:
         ``(times[0], times[-1])``.
     """
 
-    def __init__(self, times: FloatArray, rotations: Rotation) -> None:
+    def __init__(self, times: FloatArray, rotations: Rotation, *, field: str = "attitude") -> None:
         self.times = times
         self.rotations = rotations
         self.time_range = (float(times[0]), float(times[-1]))
-        self._spline = RotationSpline(times, rotations)
+        # Steps of 1e-300 or spans of 1e300 overflow the spline's coefficients: refused.
+        with np.errstate(all="ignore"):
+            try:
+                self._spline = RotationSpline(times, rotations)
+                check = self._spline(times, 2)
+            except ValueError as exc:
+                check = np.array([np.nan])
+                reason = str(exc)
+            else:
+                reason = "its coefficients overflow"
+        if not np.isfinite(check).all():
+            raise DataError(
+                f"The attitude samples cannot be interpolated ({reason}): their times are "
+                "too close together or too far apart for floating point.",
+                entry=f"{field}.t",
+            )
 
     @property
     def knots(self) -> FloatArray:
@@ -232,7 +247,7 @@ def attitude_from_quaternions(
         )
     if scalar_first:
         q = q[:, [1, 2, 3, 0]]
-    return AttitudeFrame(t, Rotation.from_quat(q / norm[:, None]))
+    return AttitudeFrame(t, Rotation.from_quat(q / norm[:, None]), field=field)
 
 
 def attitude_from_euler_321(
@@ -249,7 +264,7 @@ def attitude_from_euler_321(
     """
     t = _checked_times(times, field)
     a = _checked_values(angles, t.size, 3, field, "angles")
-    return AttitudeFrame(t, Rotation.from_euler("ZYX", a))
+    return AttitudeFrame(t, Rotation.from_euler("ZYX", a), field=field)
 
 
 ATTITUDE_LAYOUTS: tuple[tuple[str, ...], ...] = (
