@@ -275,9 +275,10 @@ class _ReportBuilder:
                 "trajectory is not smooth within t +- 2h there (a kink of abs or sign)."
             )
         if self.angular.count == 0:
+            axis = "B" if self.frame is None else "the frame's e3"
             warnings.append(
                 "Euler-rate angular velocity not compared: the 3-1-3 angles are singular "
-                "(B parallel to k) at every usable sample."
+                f"({axis} parallel to k) at every usable sample."
             )
         attitude = sum(i.samples for i in intervals if i.reason == ATTITUDE_EXTRAPOLATED)
         report = None if self.frame is None or not attitude else self.frame.report()
