@@ -38,6 +38,7 @@ from core.result import (
     SeriesStore,
 )
 from core.thresholds import (
+    ATTITUDE_LARGE_STEP,
     DEFAULT_CHUNK_SIZE,
     DEFAULT_TOLERANCE,
     DERIVATIVE_TOLERANCE,
@@ -280,14 +281,21 @@ class _ReportBuilder:
                 "Euler-rate angular velocity not compared: the 3-1-3 angles are singular "
                 f"({axis} parallel to k) at every usable sample."
             )
-        attitude = sum(i.samples for i in intervals if i.reason == ATTITUDE_EXTRAPOLATED)
-        report = None if self.frame is None or not attitude else self.frame.report()
-        if report is not None and report.attitude is not None:
-            lo, hi = report.attitude.time_range
-            warnings.append(
-                f"{attitude} samples lie outside the attitude data's time range "
-                f"[{lo:.6g}, {hi:.6g}]: its spline is extrapolated there."
-            )
+        fit = None if self.frame is None else getattr(self.frame.report(), "attitude", None)
+        if fit is not None:
+            outside = sum(i.samples for i in intervals if i.reason == ATTITUDE_EXTRAPOLATED)
+            lo, hi = fit.time_range
+            if outside:
+                warnings.append(
+                    f"{outside} samples lie outside the attitude data's time range "
+                    f"[{lo:.6g}, {hi:.6g}]: its spline is extrapolated there."
+                )
+            if fit.largest_step > ATTITUDE_LARGE_STEP:
+                warnings.append(
+                    f"The attitude turns by up to {fit.largest_step:.3g} rad between two "
+                    "samples: near pi the spline cannot tell the turn from the other way "
+                    "round; sample it more often."
+                )
         bodies = ((MOTHERSHIP, self.mothership), (MAV_RELATIVE, self.mav_relative))
         for name, trajectory in bodies:
             count = sum(i.samples for i in intervals if (i.body, i.reason) == (name, EXTRAPOLATED))

@@ -76,6 +76,27 @@ ORTHONORMALITY_TOLERANCE = 1e-12
 BOUND_SAFETY = 10.0
 """A stencil check passes within this multiple of its own error estimate (plus its floor)."""
 
+VERTICAL_SINE_TOL = SINE_TOL
+"""Flight-path frame: the track is vertical where |k x T| (the sine of its angle to the up
+vector k) is at most this (1 mrad)."""
+NORMAL_SINE_TOL = SINE_TOL
+"""Bishop frame: a starting normal within this sine (1 mrad) of the track is refused (given)
+or replaced by the next default."""
+BISHOP_RTOL = 1e-12
+"""Bishop frame: relative tolerance of the integration of e2 (a unit vector)."""
+BISHOP_ATOL = 1e-12
+"""Bishop frame: absolute tolerance of the integration of e2, per component."""
+BISHOP_MAX_EVALUATIONS = 100_000
+"""Bishop frame: evaluations of the mothership's R', R'' one integration may spend before it
+is refused: about 8 000 steps, a path turning through some 1 600 rad (20 rad/s for 80 s;
+about 2 s of work)."""
+QUATERNION_UNIT_TOL = 1e-3
+"""Attitude: a quaternion whose norm differs from 1 by more than this is refused (not
+silently normalised): it is more likely a wrong column than a rounded unit quaternion."""
+ATTITUDE_LARGE_STEP = 1.5
+"""Attitude: a turn between consecutive samples above this (rad) draws a warning: the
+spline cannot tell it from the turn the other way round once it nears pi."""
+
 CHECK_SAMPLES = 256
 """Samples per chunk of the derivative checks and the identities (a stride beyond)."""
 DEFAULT_CHUNK_SIZE = 8_192

@@ -35,21 +35,19 @@ from functools import cached_property
 import numpy as np
 from scipy.spatial.transform import Rotation, RotationSpline
 
-from core import vec
+from core import thresholds, vec
 from core.columnar import MIN_ROWS, Table
-from core.degeneracy import BoolArray
 from core.errors import DataError
 from core.frames.solution import FrameSolution
+from core.thresholds import BoolArray
 from core.time_range import outside
 from core.trajectory import FloatArray
 
-UNIT_TOLERANCE = 1e-3
-"""A quaternion whose norm differs from 1 by more than this is refused (not silently
-normalised): it is more likely a wrong column than a rounded unit quaternion."""
+UNIT_TOLERANCE = thresholds.QUATERNION_UNIT_TOL
+"""A quaternion's norm may differ from 1 by this (:data:`core.thresholds.QUATERNION_UNIT_TOL`)."""
 
-LARGE_STEP = 0.5 * np.pi
-"""A turn between consecutive samples above this (rad) draws a warning: the spline cannot
-tell it from the other way round once it nears pi."""
+LARGE_STEP = thresholds.ATTITUDE_LARGE_STEP
+"""A turn between consecutive samples above this (rad) draws a warning."""
 
 
 @dataclass(frozen=True)

@@ -38,22 +38,20 @@ from typing import Any
 import numpy as np
 from scipy.integrate import solve_ivp
 
-from core import degeneracy, vec
-from core.degeneracy import BoolArray
+from core import thresholds, vec
 from core.errors import FrameError
 from core.expressions.trajectory import ExpressionTrajectory
 from core.frames.solution import FrameSolution, disjoint_reasons
+from core.thresholds import BoolArray
 from core.trajectory import FloatArray, Trajectory
 
-RTOL = 1e-12
-"""Relative tolerance of the integration of e2 (a unit vector: also its absolute one)."""
-ATOL = 1e-12
+RTOL = thresholds.BISHOP_RTOL
+"""Relative tolerance of the integration of e2 (:data:`core.thresholds.BISHOP_RTOL`)."""
+ATOL = thresholds.BISHOP_ATOL
 """Absolute tolerance of the integration of e2, per component."""
-MAX_EVALUATIONS = 100_000
-"""Evaluations of the mothership's R', R'' the integration may spend before it is refused:
-about 8 000 steps, a path turning through some 1 600 rad (20 rad/s for 80 s; about 2 s
-of work)."""
-NORMAL_SINE_TOL = degeneracy.SINE_TOL
+MAX_EVALUATIONS = thresholds.BISHOP_MAX_EVALUATIONS
+"""Evaluations one integration may spend (:data:`core.thresholds.BISHOP_MAX_EVALUATIONS`)."""
+NORMAL_SINE_TOL = thresholds.NORMAL_SINE_TOL
 """A starting normal within this sine (1 mrad) of the track is refused (given) or replaced."""
 
 GS_X = np.array([1.0, 0.0, 0.0])
@@ -319,9 +317,9 @@ class BishopFrame:
         """
         ok = np.ones(t.shape, dtype=bool) if finite is None else finite
         d1, d2, d3 = mothership[1], mothership[2], mothership[3]
-        change = degeneracy.change_over_step([vec.norm(d2)], dt)
+        change = thresholds.change_over_step([vec.norm(d2)], dt)
         if moving is None:
-            stopped = ok & degeneracy.zero_speed(vec.norm(d1), change, vec.max_abs(d1))
+            stopped = ok & thresholds.zero_speed(vec.norm(d1), change, vec.max_abs(d1))
         else:
             stopped = ok & ~moving
         valid = ok & ~stopped
@@ -425,7 +423,7 @@ def _first_moving(mothership: Trajectory, t: FloatArray) -> tuple[float, FloatAr
     for lo in range(0, t.size, _SCAN):
         hi = min(lo + _SCAN, t.size)
         ts = t[lo:hi]
-        dt = degeneracy.local_step(
+        dt = thresholds.local_step(
             ts,
             before=float(t[lo - 1]) if lo > 0 else None,
             after=float(t[hi]) if hi < t.size else None,
@@ -434,8 +432,8 @@ def _first_moving(mothership: Trajectory, t: FloatArray) -> tuple[float, FloatAr
             d = np.asarray(mothership.derivatives(ts, 3), dtype=np.float64)
         finite: BoolArray = np.asarray(np.isfinite(d).all(axis=(0, 2)))
         d = np.where(finite[None, :, None], d, 0.0)
-        change = degeneracy.change_over_step([vec.norm(d[2])], dt)
-        moving = finite & ~degeneracy.zero_speed(vec.norm(d[1]), change, vec.max_abs(d[1]))
+        change = thresholds.change_over_step([vec.norm(d[2])], dt)
+        moving = finite & ~thresholds.zero_speed(vec.norm(d[1]), change, vec.max_abs(d[1]))
         if moving.any():
             i = int(np.argmax(moving))
             return float(ts[i]), d[:, i], float(dt[i])
@@ -448,11 +446,11 @@ def _frenet_normal(d: FloatArray, dt_start: float) -> FloatArray | None:
     w, m2 = vec.scaled(d[2][None])
     c = vec.cross(u, w)
     floor = (
-        degeneracy.ACCELERATION_RTOL
-        * degeneracy.change_over_step([vec.norm(d[3][None])], np.array([dt_start]))
+        thresholds.ACCELERATION_RTOL
+        * thresholds.change_over_step([vec.norm(d[3][None])], np.array([dt_start]))
         / m2
     )
-    if bool(np.asarray(degeneracy.collinear(vec.norm(c), vec.norm(u), vec.norm(w), floor))[0]):
+    if bool(np.asarray(thresholds.collinear(vec.norm(c), vec.norm(u), vec.norm(w), floor))[0]):
         return None
     tangent = u[0] / float(vec.norm(u)[0])
     binormal = c[0] / float(vec.norm(c)[0])

@@ -29,16 +29,16 @@ from __future__ import annotations
 
 import numpy as np
 
-from core import degeneracy, jets, vec
-from core.degeneracy import BoolArray
+from core import jets, thresholds, vec
 from core.errors import FrameError
 from core.frames.solution import FrameSolution, disjoint_reasons
+from core.thresholds import BoolArray
 from core.trajectory import FloatArray
 
 GS_UP = np.array([0.0, 0.0, 1.0])
 """The default up vector k: the GS z axis."""
 
-VERTICAL_SINE_TOL = degeneracy.SINE_TOL
+VERTICAL_SINE_TOL = thresholds.VERTICAL_SINE_TOL
 """The track is vertical where |k x T| (the sine of its angle to k) is at most this (1 mrad)."""
 
 # R', R'', R''' of a regular sample (the unit helix at t = 0: level track, not vertical):
@@ -105,7 +105,7 @@ def flight_path_frame(
         R, R', R'', R''' (more are ignored), GS components, length and time units
         of the caller.
     dt : ndarray, shape (N,)
-        Local grid step (:func:`core.degeneracy.local_step`), for the zero-speed test.
+        Local grid step (:func:`core.thresholds.local_step`), for the zero-speed test.
     up : ndarray, shape (3,), optional
         Unit up vector (:func:`unit_up`); GS z when left out.
     finite : ndarray of bool, shape (N,), optional
@@ -126,9 +126,9 @@ def flight_path_frame(
     ok = np.ones(d1.shape[0], dtype=bool) if finite is None else finite
     a, m1 = vec.scaled(d1)
     a_norm = vec.norm(a)
-    change = degeneracy.change_over_step([vec.norm(d2)], dt)
+    change = thresholds.change_over_step([vec.norm(d2)], dt)
     if moving is None:
-        stopped = ok & degeneracy.zero_speed(m1 * a_norm, change, m1)
+        stopped = ok & thresholds.zero_speed(m1 * a_norm, change, m1)
     else:
         stopped = ok & ~moving
     moving = ok & ~stopped

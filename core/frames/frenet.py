@@ -10,12 +10,12 @@ from __future__ import annotations
 
 import numpy as np
 
-from core import degeneracy, vec
-from core.degeneracy import BoolArray
+from core import thresholds, vec
 from core.direct import frame_jet
 from core.frames.solution import FrameSolution, disjoint_reasons
 from core.frenet import frenet_state, substitute_benign
 from core.rotating import darboux_rotation
+from core.thresholds import BoolArray
 from core.trajectory import FloatArray
 
 
@@ -29,7 +29,7 @@ def frenet_frame(
     mothership : ndarray, shape (5, N, 3)
         R .. R'''' at the samples, GS components (non-finite samples zeroed).
     dt : ndarray, shape (N,)
-        Local grid step (:func:`core.degeneracy.local_step`).
+        Local grid step (:func:`core.thresholds.local_step`).
     finite : ndarray of bool, shape (N,), optional
         Where the derivatives are finite.
 
@@ -37,17 +37,17 @@ def frenet_frame(
     -------
     FrameSolution
         Reasons ``not_finite``, ``zero_speed`` and ``zero_curvature``, decided
-        as in the analysis (:mod:`core.degeneracy`).
+        as in the analysis (:mod:`core.thresholds`).
     """
     ok = np.ones(mothership.shape[1], dtype=bool) if finite is None else finite
     norms = [vec.norm(x) for x in mothership[1:]]
     scaled = not vec.in_safe_range(*norms)
     state = frenet_state(mothership[1], mothership[2], mothership[3], scale=scaled)
     m1, m2 = state.scales
-    speed_change = degeneracy.change_over_step(norms[1:2], dt)
-    moving = ok & ~degeneracy.zero_speed(state.speed, speed_change, m1)
-    floor = degeneracy.ACCELERATION_RTOL * degeneracy.change_over_step(norms[2:3], dt) / m2
-    curved = moving & ~degeneracy.collinear(
+    speed_change = thresholds.change_over_step(norms[1:2], dt)
+    moving = ok & ~thresholds.zero_speed(state.speed, speed_change, m1)
+    floor = thresholds.ACCELERATION_RTOL * thresholds.change_over_step(norms[2:3], dt) / m2
+    curved = moving & ~thresholds.collinear(
         state.scaled_cross_norm, state.scaled_speed, state.scaled_acceleration_norm, floor
     )
     regular = mothership if curved.all() else substitute_benign(mothership, ~curved)

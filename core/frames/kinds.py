@@ -21,7 +21,6 @@ from typing import Literal, Protocol
 import numpy as np
 
 from core import jets, vec
-from core.degeneracy import BoolArray
 from core.direct import direct_kinematics, frame_jet
 from core.frames.attitude import AttitudeFrame
 from core.frames.bishop import BishopFrame, bishop_frame
@@ -35,6 +34,7 @@ from core.frames.flight_path import (
 from core.frames.frenet import frenet_frame, frenet_orientation
 from core.frames.solution import FrameSolution
 from core.frenet import substitute_benign
+from core.thresholds import BoolArray
 from core.trajectory import FloatArray, Trajectory
 
 FrameKind = Literal["frenet", "flight_path", "bishop", "attitude"]

@@ -15,7 +15,7 @@ from typing import Protocol
 
 import numpy as np
 
-from core import degeneracy, jets, stencils, vec
+from core import jets, stencils, thresholds, vec
 from core.direct import FrameJet
 from core.frames.attitude import AttitudeFrame
 from core.frames.bishop import BishopFrame, bishop_frame
@@ -72,7 +72,7 @@ def _time_scale(mothership: CurveState, omega: FloatArray, t: FloatArray) -> Flo
     with np.errstate(divide="ignore"):
         rotation = 1.0 / vec.norm(omega)
     own = stencils.time_scale(mothership.derivatives)
-    return stencils.with_fallback(np.minimum(own, rotation), degeneracy.local_step(t))
+    return stencils.with_fallback(np.minimum(own, rotation), thresholds.local_step(t))
 
 
 class FrenetStep:
@@ -99,7 +99,7 @@ class FlightPathStep:
         d = mothership.derivatives
         solution = flight_path_frame(
             d,
-            degeneracy.local_step(t),
+            thresholds.local_step(t),
             up=self.up,
             finite=mothership.finite,
             moving=mothership.moving,
@@ -139,7 +139,7 @@ class BishopStep:
         d = mothership.derivatives
         frame = self.frame
         solution = frame.frame(
-            t, d, degeneracy.local_step(t), finite=mothership.finite, moving=mothership.moving
+            t, d, thresholds.local_step(t), finite=mothership.finite, moving=mothership.moving
         )
         found = frame_derivatives(
             frame.orientation,

@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from core import vec
-from core.degeneracy import BoolArray
+from core.thresholds import BoolArray
 from core.trajectory import FloatArray
 
 
