@@ -371,7 +371,7 @@ def test_upload_is_documented(client: TestClient) -> None:
     assert media == "multipart/form-data"
     ref = operation["requestBody"]["content"][media]["schema"]["$ref"].split("/")[-1]
     assert set(document["components"]["schemas"][ref]["properties"]) == {
-        "request", "mav_file", "mothership_file"
+        "request", "mav_file", "mothership_file", "attitude_file"
     }  # fmt: skip
     for status in ("400", "413", "415", "422"):
         assert list(operation["responses"][status]["content"]) == ["application/problem+json"]
