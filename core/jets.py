@@ -34,13 +34,13 @@ def from_derivatives(derivatives: FloatArray) -> FloatArray:
     ndarray, same shape
         Normalised Taylor coefficients ``derivatives[k] / k!``.
     """
-    scale = np.array([1.0 / factorial(k) for k in range(derivatives.shape[0])])
+    scale = np.array([1.0 / factorial(k) for k in range(derivatives.shape[0])], dtype=np.float64)
     return derivatives * scale.reshape((-1,) + (1,) * (derivatives.ndim - 1))
 
 
 def to_derivatives(jet: FloatArray) -> FloatArray:
     """Stacked derivatives ``k! * jet[k]`` (inverse of :func:`from_derivatives`)."""
-    scale = np.array([float(factorial(k)) for k in range(jet.shape[0])])
+    scale = np.array([float(factorial(k)) for k in range(jet.shape[0])], dtype=np.float64)
     return jet * scale.reshape((-1,) + (1,) * (jet.ndim - 1))
 
 
@@ -49,7 +49,7 @@ def _convolve(
 ) -> FloatArray:
     """Cauchy product ``c_k = sum_(i+j=k) product(a_i, b_j)`` of two jets."""
     first = product(a[0], b[0])
-    out = np.empty((a.shape[0],) + first.shape)
+    out = np.empty((a.shape[0], *first.shape))
     out[0] = first
     for k in range(1, a.shape[0]):
         out[k] = product(a[0], b[k])

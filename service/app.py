@@ -4,6 +4,7 @@ from __future__ import annotations
 
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
+from importlib import metadata
 from typing import Any
 
 from fastapi import APIRouter, FastAPI
@@ -31,6 +32,9 @@ ROUTERS: list[APIRouter] = [
 ]
 """Every router the app serves; a new resource module appends its router here."""
 
+DISTRIBUTION = "unsteady-frames"
+"""The service's distribution, whose installed metadata gives the app's (and OpenAPI's) version."""
+
 GZIP_MINIMUM_BYTES = 1400
 """Smallest body worth compressing: about one TCP segment (problems, /healthz go as they are)."""
 GZIP_LEVEL = 1
@@ -47,7 +51,7 @@ with a consistency report. Start with `GET /v1/examples/report` and POST it to
 
 
 def operation_id(route: APIRoute) -> str:
-    """The id of a route that names none: its function's name in camelCase.
+    """Name a route that names none: its function's name in camelCase.
 
     Every route of the service gives its own (``operation_id="createAnalysis"``,
     verb then resource), which generated clients use as method names; this
@@ -59,7 +63,10 @@ def operation_id(route: APIRoute) -> str:
 
 
 class UnsteadyFramesApp(FastAPI):
+    """The FastAPI app whose OpenAPI document is :func:`build_openapi`'s."""
+
     def openapi(self) -> dict[str, Any]:
+        """Return the OpenAPI document (built once, then cached)."""
         return build_openapi(self)
 
 
@@ -75,11 +82,11 @@ async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
 
 
 def create_app(settings: Settings | None = None) -> FastAPI:
-    """The service, configured by ``settings`` (default: from the environment)."""
+    """Build the service, configured by ``settings`` (default: from the environment)."""
     settings = settings or get_settings()
     app = UnsteadyFramesApp(
         title="Unsteady Frames",
-        version="0.1.0",
+        version=metadata.version(DISTRIBUTION),  # written once: unsteady_frames_client/_version.py
         description=DESCRIPTION,
         generate_unique_id_function=operation_id,
         lifespan=_lifespan,

@@ -40,8 +40,10 @@ def _header(scope: Scope, name: bytes) -> str | None:
 
 
 class RequestContextMiddleware:
-    """Give each request an id and its start time, echo the id in ``X-Request-ID``, set
-    ``X-Content-Type-Options: nosniff`` on every answer, answer crashes.
+    """Give each request an id and its start time, and answer crashes.
+
+    The id is echoed in ``X-Request-ID``; every answer gets
+    ``X-Content-Type-Options: nosniff``.
 
     A client-sent ``X-Request-ID`` (up to 128 characters of ``[A-Za-z0-9._:-]``)
     is kept, so ids can be traced across services; otherwise a random one is
@@ -53,6 +55,7 @@ class RequestContextMiddleware:
         self.app = app
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Serve the request with its id and start time, and answer a crash with a 500 problem."""
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return
@@ -119,6 +122,7 @@ class BodySizeLimitMiddleware:
         self.max_multipart_bytes = max_multipart_bytes or max_body_bytes
 
     async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Serve the request if its body fits the limit, else answer 413."""
         if scope["type"] != "http":
             await self.app(scope, receive, send)
             return

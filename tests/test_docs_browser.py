@@ -71,9 +71,9 @@ def browser(base_url: str) -> Iterator[Browser]:
             launched.close()
 
 
-@pytest.fixture()
+@pytest.fixture
 def offline_page(browser: Browser, base_url: str) -> Iterator[tuple[Page, list[str]]]:
-    """A page that may reach only ``base_url``; the list collects every blocked URL."""
+    """Open a page that may reach only ``base_url``; the list collects every blocked URL."""
     blocked: list[str] = []
     context = browser.new_context(service_workers="block")
     own = urlsplit(base_url).netloc
@@ -115,7 +115,8 @@ def test_swagger_ui_lists_every_operation_and_executes_the_report_example(
     for block in page.query_selector_all(".opblock"):
         method = block.query_selector(".opblock-summary-method")
         path = block.query_selector(".opblock-summary-path")
-        assert method is not None and path is not None
+        assert method is not None
+        assert path is not None
         shown.add((method.inner_text().strip(), str(path.get_attribute("data-path"))))
     assert shown == operations(base_url)
 
@@ -159,7 +160,7 @@ CALL_API = """async (api) => {
 
 
 class _AppPage(BaseHTTPRequestHandler):
-    def do_GET(self) -> None:  # noqa: N802 - the name http.server calls
+    def do_GET(self) -> None:  # the name http.server calls
         body = APP_PAGE.encode()
         self.send_response(200)
         self.send_header("Content-Type", "text/html")
@@ -167,7 +168,7 @@ class _AppPage(BaseHTTPRequestHandler):
         self.end_headers()
         self.wfile.write(body)
 
-    def log_message(self, format: str, *args: Any) -> None:  # noqa: A002 - quiet
+    def log_message(self, format: str, *args: Any) -> None:  # quiet
         pass
 
 

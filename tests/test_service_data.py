@@ -114,7 +114,7 @@ def test_samples_answer_csv_too(client: TestClient) -> None:
 
 @pytest.fixture(scope="module")
 def fitted_and_exact(client: TestClient) -> tuple[dict[str, Any], dict[str, Any]]:
-    """The report's example with R from 200 noiseless samples, and with R's expression."""
+    """Analyse the report's example with R from 200 noiseless samples, and with R's expression."""
     t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, 200)
     fitted_body = {
         "mothership": {
@@ -145,7 +145,8 @@ def test_fitted_mothership_agrees_with_the_expression_within_the_fit_error(
     components = fitted["fit"]["mothership"]["components"]
     e = max(c["max_residual"] for c in components)  # the fit's error at the samples (length)
     d = max(c["degree"] for c in components)
-    assert 0 < e < 1e-7 and d >= 15  # smooth noiseless data: a close, high-degree fit
+    assert 0 < e < 1e-7
+    assert d >= 15
     # r = R + Q rbar.  R's error is e; Q comes from the directions of R' and R''.  A
     # degree-d error polynomial bounded by e on an interval of length L has a
     # derivative at most M e, M = 2 d^2 / L (Markov's inequality), and |rbar| <= sqrt 2,
@@ -316,7 +317,8 @@ def test_bad_samples_are_rejected_naming_the_entry(
     [error] = problem(response, 422, "invalid-data")
     assert error["field"] == field
     assert fragment in error["message"]
-    assert "line" not in error and "column" not in error  # JSON entries have no lines
+    assert "line" not in error
+    assert "column" not in error
 
 
 @pytest.mark.parametrize("token", ["NaN", "Infinity", "-Infinity"])
@@ -341,7 +343,7 @@ def test_non_finite_sample_is_rejected_naming_the_entry(client: TestClient, toke
 
 @pytest.fixture(scope="module")
 def small(wait_ready: Callable[[TestClient], None]) -> Iterator[TestClient]:
-    """An app whose data-row limit (10) is set in code, below the schema's."""
+    """Yield an app whose data-row limit (10) is set in code, below the schema's."""
     with TestClient(create_app(Settings(max_data_rows=10, max_samples=12))) as test_client:
         wait_ready(test_client)
         yield test_client

@@ -109,7 +109,6 @@ def _scalar_evaluator(mothership: Trajectory) -> Callable[[float], tuple[Vector,
 
 def _rhs(mothership: Trajectory, budget: list[int]) -> Callable[[float, FloatArray], FloatArray]:
     """e2' = omega(t) x e2 with omega from R'(t), R''(t) of the trajectory itself."""
-
     velocity_acceleration = _scalar_evaluator(mothership)
 
     def rhs(t: float, e2: FloatArray) -> FloatArray:

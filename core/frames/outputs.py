@@ -68,7 +68,7 @@ def _jet(q: FloatArray, first: FloatArray, second: FloatArray) -> FrameJet:
 
 
 def _time_scale(mothership: CurveState, omega: FloatArray, t: FloatArray) -> FloatArray:
-    """The frame's time scale per sample: the smaller of R's own and 1 / |omega| (T)."""
+    """Return the frame's time scale per sample: the smaller of R's own and 1 / |omega| (T)."""
     with np.errstate(divide="ignore"):
         rotation = 1.0 / vec.norm(omega)
     own = stencils.time_scale(mothership.derivatives)

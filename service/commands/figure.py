@@ -29,6 +29,7 @@ from service.settings import get_settings
 
 
 def build_parser() -> argparse.ArgumentParser:
+    """Build the parser of ``unsteady-frames figure``."""
     parser = argparse.ArgumentParser(
         prog="unsteady-frames figure",
         description="Draw one figure of a request locally (no server), as POST /v1/figures/NAME.",
@@ -63,7 +64,7 @@ def _format(args: argparse.Namespace) -> FigureFormat:
     if args.format is not None:
         return cast(FigureFormat, args.format)
     suffix = Path(args.output).suffix.lstrip(".").lower() if args.output else ""
-    return cast(FigureFormat, suffix if suffix in FORMATS else "png")
+    return suffix if suffix in FORMATS else "png"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
