@@ -26,6 +26,7 @@ import numpy as np
 
 from core import kernels
 from core.catalogue import BY_NAME, CATALOGUE, GROUPS, MaskName, mask_names
+from core.frames.report import FrameReport
 from core.names import Body, Reason
 from core.thresholds import BoolArray
 from core.trajectory import FloatArray
@@ -198,6 +199,9 @@ class ConsistencyReport:
         Every comparison passed.
     degenerate : list of FlaggedInterval
     warnings : list of str
+    frame : FrameReport or None
+        The frame used and how its two derivative paths were compared, when it is
+        not Frenet (left out of the plain form when None).
     """
 
     velocity: Agreement
@@ -211,6 +215,7 @@ class ConsistencyReport:
     consistent: bool
     degenerate: list[FlaggedInterval] = field(default_factory=list)
     warnings: list[str] = field(default_factory=list)
+    frame: FrameReport | None = field(default=None, metadata={"omit_none": True})
 
 
 @dataclass(frozen=True)

@@ -14,6 +14,20 @@ over the samples, with the body's derivatives shifted along u_p by a small
 fraction ``STEP`` of sqrt(lambda_p) (a forward difference): one run per
 principal direction, (K + 1) x 3 for each fitted body, plus the base run.
 
+Why differences, not an exact Jacobian: the shifts are exact (the jets are
+linear in the fit's coefficients, so a shift of the coefficients is a
+shift of the derivatives); only the analysis's own nonlinearity is
+differenced.  An exact Jacobian would push the same (K + 1) x 3 tangent
+directions through every step of the analysis (forward-mode jets carrying
+a dual part): a differentiated twin of the pipeline, whose cost per
+direction is that of a re-run or more (forward mode costs one to three
+times the primal work per tangent), so it would buy accuracy, not time.
+The differences are in their linear regime: from STEP to 10 STEP no band
+moves by more than 7e-4 of its series' largest band, and 7e-5 from
+STEP / 10 to STEP
+(``test_forward_differences_are_in_their_linear_regime``), far below the
+Monte Carlo's resolution of the calibration (about 1 %).
+
 The bands are 1-sigma and linear: they say how much the data's noise moves
 each number, not whether the fitted model is right (a degree too low, a
 smoothing too strong).
@@ -28,6 +42,9 @@ import numpy as np
 
 from core import degeneracy, vec
 from core.analysis import DEFAULT_CHUNK_SIZE, validate_grid
+from core.frames.kinds import FrameSpec
+from core.frames.outputs import frame_step
+from core.moving_frame import FrameKind, frenet
 from core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER, run_chunk
 from core.result import AnalysisResult, SeriesStore
 from core.trajectory import FloatArray, Trajectory
@@ -71,11 +88,15 @@ def _has_covariance(trajectory: Trajectory) -> bool:
 
 
 def _series(
-    mothership: Trajectory, mav_relative: Trajectory, t: FloatArray, dt: FloatArray
+    mothership: Trajectory,
+    mav_relative: Trajectory,
+    t: FloatArray,
+    dt: FloatArray,
+    frame: FrameKind = frenet,
 ) -> dict[str, FloatArray]:
     """Every series of one pipeline run on the chunk ``t`` (no checks), by name."""
     store = SeriesStore(t.size)
-    run_chunk(mothership, mav_relative, t, dt, store, with_checks=False)
+    run_chunk(mothership, mav_relative, t, dt, store, with_checks=False, frame_kind=frame)
     return store.arrays
 
 
@@ -106,14 +127,18 @@ def _directions(
 
 
 def _chunk_variance(
-    mothership: Trajectory, mav_relative: Trajectory, t: FloatArray, dt: FloatArray
+    mothership: Trajectory,
+    mav_relative: Trajectory,
+    t: FloatArray,
+    dt: FloatArray,
+    frame: FrameKind = frenet,
 ) -> dict[str, FloatArray]:
     """Variance of every series on the chunk ``t`` (shape (N,)), by series name."""
     with np.errstate(all="ignore"):
         ms = np.nan_to_num(np.asarray(mothership.derivatives(t, MOTHERSHIP_ORDER)))
         rb = np.nan_to_num(np.asarray(mav_relative.derivatives(t, MAV_RELATIVE_ORDER)))
     ms_range, rb_range = mothership.time_range, mav_relative.time_range
-    base = _series(_Shifted(ms, ms_range), _Shifted(rb, rb_range), t, dt)
+    base = _series(_Shifted(ms, ms_range), _Shifted(rb, rb_range), t, dt, frame)
     variance = {path: np.zeros_like(value) for path, value in base.items()}
     bodies = ((0, mothership, ms), (1, mav_relative, rb))
     for index, trajectory, derivatives in bodies:
@@ -127,7 +152,7 @@ def _chunk_variance(
             pair = [_Shifted(ms, ms_range), _Shifted(rb, rb_range)]
             pair[index] = _Shifted(shifted, trajectory.time_range)
             with np.errstate(all="ignore"):
-                run = _series(pair[0], pair[1], t, dt)
+                run = _series(pair[0], pair[1], t, dt, frame)
             for path, value in run.items():
                 difference = value - base[path]
                 if path in ANGLES:
@@ -143,6 +168,7 @@ def propagate(
     result: AnalysisResult,
     *,
     chunk_size: int = DEFAULT_CHUNK_SIZE,
+    frame: FrameSpec | None = None,
 ) -> AnalysisResult:
     """Propagate the fits' noise: the 1-sigma of every series of ``result``, in a like result.
 
@@ -152,7 +178,10 @@ def propagate(
         The trajectories ``result`` was computed from.  A fitted one (with
         ``derivative_covariance``) contributes its noise; an expression none.
     result : AnalysisResult
-        ``analyze(mothership, mav_relative, result.time)``.
+        ``analyze(mothership, mav_relative, result.time, frame=frame)``.
+    frame : FrameSpec, optional
+        The mothership's frame (Frenet when left out).  A Bishop frame's
+        integrated normal is taken as given: the noise moves its T, not its start.
 
     Returns
     -------
@@ -165,6 +194,7 @@ def propagate(
     t = validate_grid(result.time)
     if not all(getattr(body, "covariance_known", True) for body in (mothership, mav_relative)):
         return _unknown(result)
+    step = frame_step(frame, mothership, t)
     bands = SeriesStore(t.size)  # one allocation; each chunk written in place
     for start in range(0, t.size, chunk_size):
         stop = min(start + chunk_size, t.size)
@@ -173,7 +203,7 @@ def propagate(
             before=float(t[start - 1]) if start > 0 else None,
             after=float(t[stop]) if stop < t.size else None,
         )
-        variance = _chunk_variance(mothership, mav_relative, t[start:stop], dt)
+        variance = _chunk_variance(mothership, mav_relative, t[start:stop], dt, step)
         sigma = {name: np.sqrt(value) for name, value in variance.items()}
         masks = {name: mask[start:stop] for name, mask in result.series.masks.items()}
         bands.write(start, sigma, masks)
