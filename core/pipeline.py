@@ -19,6 +19,7 @@ never call each other.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
 from typing import Protocol
 
@@ -41,6 +42,7 @@ from core.names import (
     ZERO_CURVATURE,
     ZERO_SPEED,
     Body,
+    Reason,
 )
 from core.result import SeriesStore
 from core.rotating import (
@@ -108,6 +110,31 @@ class FrameOnGrid(Protocol):
     @property
     def mothership(self) -> FloatArray:
         """R to R'''' with a regular stand-in where the frame is undefined."""
+        ...
+
+    @property
+    def kind(self) -> str:
+        """The frame kind's name (``frenet``, ``flight_path``, ``bishop``, ``attitude``)."""
+        ...
+
+    @property
+    def rate_bounds(self) -> tuple[FloatArray, FloatArray] | None:
+        """Bounds of the errors of Q' (1/T) and Q'' (1/T^2), each (N,); None when exact."""
+        ...
+
+    @property
+    def reasons(self) -> tuple[tuple[Reason, BoolArray], ...]:
+        """Flags of the frame beyond the mothership's own, each (N,)."""
+        ...
+
+    @property
+    def orientation(self) -> Callable[[FloatArray, FloatArray], FloatArray] | None:
+        """Q (M, 3, 3) at times (M,) given R, R', R'' (3, M, 3); None for Frenet."""
+        ...
+
+    @property
+    def knots(self) -> FloatArray | None:
+        """Times where ``orientation`` is only piecewise smooth; None if smooth."""
         ...
 
 
@@ -376,7 +403,7 @@ def checks(
 
 
 def motion_bounds(
-    frame: FrameOutput, mav_relative: FloatArray
+    frame: FrameOnGrid, mav_relative: FloatArray
 ) -> tuple[FloatArray | None, FloatArray | None, FloatArray | None]:
     """Error bounds of the direct path's v and a and of the Euler-rate omega, each (N,).
 

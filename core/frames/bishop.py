@@ -33,7 +33,6 @@ from __future__ import annotations
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
-from typing import Any
 
 import numpy as np
 from scipy.integrate import solve_ivp
@@ -84,18 +83,17 @@ Vector = tuple[float, float, float]
 def _scalar_evaluator(mothership: Trajectory) -> Callable[[float], tuple[Vector, Vector]]:
     """Return R'(t) and R''(t) at one time as plain floats (the integrator asks one time at a time).
 
-    A compiled expression's own functions take a scalar directly (25x faster
+    A compiled expression's own function takes a scalar directly (25x faster
     than a one-sample array through ``derivatives``); any other trajectory is
     asked through ``derivatives``.
     """
-    # numpy functions of t, which take a scalar t as well
-    functions: Any = mothership._functions if isinstance(mothership, ExpressionTrajectory) else None
-    if functions is not None and len(functions) > 2:
-        first, second = functions[1], functions[2]
+    # the numpy function of every order, which takes a scalar t as well
+    if isinstance(mothership, ExpressionTrajectory) and mothership.max_order >= 2:
+        every_order = mothership.all_orders
 
         def expression(t: float) -> tuple[Vector, Vector]:
-            a, b = first(t), second(t)
-            return (float(a[0]), float(a[1]), float(a[2])), (float(b[0]), float(b[1]), float(b[2]))
+            v = every_order(np.asarray(t))  # order-major: X, Y, Z, X', Y', Z', ...
+            return (float(v[3]), float(v[4]), float(v[5])), (float(v[6]), float(v[7]), float(v[8]))
 
         return expression
 

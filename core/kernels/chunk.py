@@ -12,6 +12,7 @@ is not finite afterwards), then the report's checks and runs of
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass
 from typing import cast
 
@@ -29,7 +30,7 @@ from core.kernels.arrays import (
     MotionArrays,
     TransportArrays,
 )
-from core.names import MAV_RELATIVE, MOTHERSHIP
+from core.names import MAV_RELATIVE, MOTHERSHIP, Reason
 from core.result import SeriesStore
 from core.rotating import TransportKinematics
 from core.thresholds import BoolArray
@@ -56,6 +57,11 @@ class Frame:
     valid: BoolArray
     rotation_rate: FloatArray
     mothership: FloatArray
+    kind: str = "frenet"
+    rate_bounds: tuple[FloatArray, FloatArray] | None = None  # exact jets
+    reasons: tuple[tuple[Reason, BoolArray], ...] = ()  # none beyond the mothership's
+    orientation: Callable[[FloatArray, FloatArray], FloatArray] | None = None  # from R', R''
+    knots: FloatArray | None = None
 
 
 @dataclass(frozen=True)
