@@ -622,6 +622,13 @@ def flagged_runs(
     )
 
 
+def _is_frenet(frame_kind: FrameKind) -> bool:
+    """Tell whether ``frame_kind`` is the Frenet frame, which the kernels compute."""
+    from core.frames.outputs import FrenetStep  # core.frames builds on this module's peers
+
+    return frame_kind is frenet or type(frame_kind) is FrenetStep
+
+
 def run_chunk(
     mothership: Trajectory,
     mav_relative: Trajectory,
@@ -647,9 +654,12 @@ def run_chunk(
         False leaves out the stencil checks and the identities (they evaluate
         the trajectories at other times): for callers that want the series only.
     frame_kind : FrameKind
-        The moving frame (:data:`core.moving_frame.FRAME_KINDS`).
+        The moving frame (:data:`core.moving_frame.FRAME_KINDS`): Frenet
+        (:func:`core.moving_frame.frenet` or the analysis's
+        :class:`core.frames.outputs.FrenetStep`) runs on the compiled kernels
+        when numba is the backend, every other kind on numpy.
     """
-    if frame_kind is frenet and kernels.backend() == "numba":
+    if _is_frenet(frame_kind) and kernels.backend() == "numba":
         from core.kernels.chunk import run_chunk as run_compiled
 
         return run_compiled(

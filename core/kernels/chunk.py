@@ -122,7 +122,8 @@ def run_chunk(
     rb_values, rb_finite = pipeline.evaluate(mav_relative, t, pipeline.MAV_RELATIVE_ORDER)
     ms = _curve(MOTHERSHIP, ms_values, ms_finite, dt, window)
     rb = _curve(MAV_RELATIVE, rb_values, rb_finite, dt, window)
-    frame_valid = ms.curved
+    frame_valid = ms.curved  # Frenet: defined where the mothership is curved
+    m["frame.defined"][...] = frame_valid
     usable = m["mav.defined"]
     np.logical_and(frame_valid, rb_finite, out=usable)
 
