@@ -58,10 +58,15 @@ def test_report_example_is_consistent_in_every_frame_at_both_scales(kind, length
     assert report.acceleration.max_rel < (1e-13 if exact else 1e-7)
     assert report.velocity.tolerance == (1e-9 if exact else report.velocity.tolerance)
     assert report.acceleration.tolerance < 1e-5
-    # The mothership's own curve kinematics do not depend on the frame.
+    # The mothership's own curve kinematics do not depend on the frame (Frenet runs
+    # on the compiled kernels, the other kinds on numpy: equal to rounding).
     frenet = analyze(mothership, mav, REPORT_GRID * hour)
-    assert np.array_equal(result.mothership.curvature, frenet.mothership.curvature)
-    assert np.array_equal(result.mothership.frame.normal, frenet.mothership.frame.normal)
+    np.testing.assert_allclose(
+        result.mothership.curvature, frenet.mothership.curvature, rtol=1e-14, atol=0.0
+    )
+    np.testing.assert_allclose(
+        result.mothership.frame.normal, frenet.mothership.frame.normal, rtol=0.0, atol=1e-14
+    )
 
 
 def test_straight_and_level_flight_with_an_orbiting_mav_in_the_flight_path_frame():
