@@ -151,12 +151,26 @@ class LiveServer:
                 continue
         return total
 
-    def cpu_growth(self, settle_s: float = 1.0, window_s: float = 2.0) -> float:
+    def cpu_growth(
+        self, settle_s: float = 1.0, window_s: float = 2.0, quiet_within_s: float = 0.0
+    ) -> float:
         """Return the CPU seconds the tree used in ``window_s`` after ``settle_s``.
 
         A replaced worker starts in the settle time; near 0 when the work has stopped.
+        With ``quiet_within_s``, the window starts at the first 0.25 s step after
+        ``settle_s`` in which the tree used under 0.03 s of CPU (replacement workers
+        started), or ``quiet_within_s`` after ``settle_s`` at the latest: work that
+        was not stopped keeps the tree busy past that and still shows in the window.
         """
         time.sleep(settle_s)
+        deadline = time.monotonic() + quiet_within_s
+        before = self.cpu_seconds()
+        while time.monotonic() < deadline:
+            time.sleep(0.25)
+            now = self.cpu_seconds()
+            if now - before < 0.03:
+                break
+            before = now
         before = self.cpu_seconds()
         time.sleep(window_s)
         return self.cpu_seconds() - before

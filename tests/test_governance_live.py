@@ -164,7 +164,9 @@ def test_clients_hanging_up_stop_their_work(default_budget: LiveServer) -> None:
             thread.start()
         for thread in threads:
             thread.join()
-        growth = default_budget.cpu_growth(settle_s=2.0)
+        # Killed workers are replaced within about 2.5 s (measured on a quiet machine);
+        # the window starts once the tree is quiet, at most 6 s after the settle.
+        growth = default_budget.cpu_growth(settle_s=1.0, quiet_within_s=6.0)
     assert growth < IDLE_CPU_S, default_budget.text()[-2000:]
     assert memory.peak_pss < GB
     assert httpx.get(f"{default_budget.base}/readyz").status_code == 200
