@@ -670,11 +670,14 @@ def run_chunk(
     ms = classify(ms_values, ms_finite, dt)
     rb = classify(rb_values, rb_finite, dt)
     frame = frame_kind(ms, t)
-    moved = transport(frame.mothership, rb.derivatives, frame)
-    differentiated = direct(frame.mothership, rb.derivatives, frame)
-    angles = euler(frame)
-    series, masks = assemble(ms, rb, frame, moved, differentiated, angles, dt)
-    found = checks(t, ms, rb, frame, moved, differentiated, angles)
+    # A sum or product of finite inputs may leave the float range (r = R + Q rbar near
+    # 1e308): SeriesStore.find_non_finite records it, the service refuses it by name.
+    with np.errstate(over="ignore", invalid="ignore"):
+        moved = transport(frame.mothership, rb.derivatives, frame)
+        differentiated = direct(frame.mothership, rb.derivatives, frame)
+        angles = euler(frame)
+        series, masks = assemble(ms, rb, frame, moved, differentiated, angles, dt)
+        found = checks(t, ms, rb, frame, moved, differentiated, angles)
     trajectories = (mothership, mav_relative)
     store.write(offset, series, masks)
     if with_checks:

@@ -248,6 +248,29 @@ def _layout() -> tuple[list[tuple[str, tuple[int, ...], int, int]], int]:
 
 
 _LAYOUT, _WIDTH = _layout()
+
+
+def _zeros_in_small_pages(count: int) -> FloatArray:
+    """Return ``np.zeros(count)`` backed by ordinary pages, not transparent huge pages.
+
+    numpy advises the kernel to back large arrays with huge pages.  On the
+    development machine the first use of 800 MB of them cost 0.8 to 1.9 s of
+    system time (the kernel compacting memory to find 2 MiB pages) against
+    0.26 s for ordinary pages; the store is written once, front to back, so
+    huge pages buy it nothing.  numpy's switch is private: without it this is
+    plain ``np.zeros``.
+    """
+    advise = getattr(getattr(np, "_core", None), "multiarray", None)
+    switch = getattr(advise, "_set_madvise_hugepage", None)
+    if switch is None:
+        return np.zeros(count)
+    previous = switch(False)
+    try:
+        return np.zeros(count)
+    finally:
+        switch(previous)
+
+
 _MASK_NAMES = mask_names()
 
 
@@ -262,7 +285,7 @@ class SeriesStore:
 
     def __init__(self, size: int) -> None:
         self.size = size
-        self.buffer: FloatArray = np.zeros(size * _WIDTH)
+        self.buffer: FloatArray = _zeros_in_small_pages(size * _WIDTH)
         """Every series, one after the other (one allocation; each series C-contiguous)."""
         self.arrays: dict[str, FloatArray] = {
             name: self.buffer[size * start : size * stop].reshape(size, *shape)
@@ -273,6 +296,8 @@ class SeriesStore:
             name: block[i] for i, name in enumerate(_MASK_NAMES)
         }
         self.non_finite: dict[str, NonFinite] = {}
+        self.verified_finite = 0
+        """Samples whose every series a compiled kernel found finite as it wrote them."""
 
     def window(self, offset: int, size: int) -> SeriesStore:
         """Return the samples ``offset`` to ``offset + size`` as a store of views (no copy)."""
@@ -282,6 +307,7 @@ class SeriesStore:
         view.masks = {name: m[offset : offset + size] for name, m in self.masks.items()}
         view.buffer = np.zeros(0)  # a window has no buffer of its own
         view.non_finite = {}
+        view.verified_finite = 0
         return view
 
     def data(self, name: str) -> FloatArray:
@@ -337,6 +363,8 @@ class SeriesStore:
         defined one: the buffer is scanned a ``block`` of numbers at a time, and
         only a block with one is searched series by series.
         """
+        if self.verified_finite == self.size:  # the kernels looked at every number
+            return self.non_finite
         flat = self.buffer
         if kernels.backend() == "numba":  # one compiled pass, no temporaries
             from core.kernels.compare import all_finite

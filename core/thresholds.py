@@ -99,9 +99,12 @@ spline cannot tell it from the turn the other way round once it nears pi."""
 
 CHECK_SAMPLES = 256
 """Samples per chunk of the derivative checks and the identities (a stride beyond)."""
-DEFAULT_CHUNK_SIZE = 8_192
-"""Samples per chunk: (N, 3) work arrays of 200 kB stay in cache (at N = 10^5 twice as fast
-as 32 768, and the peak memory of ``analyze`` is the result plus one small chunk)."""
+DEFAULT_CHUNK_SIZE = 32_768
+"""Samples per chunk.  On the compiled kernels (per-sample loops, no (N, 3) temporaries)
+a chunk's fixed cost (the stencil checks, about 1 ms) is what matters: analyze at
+N = 10^4, 10^5, 10^6 took 10.6, 124, 1241 ms in chunks of 8 192 and 8.1, 109, 1094 ms in
+chunks of 32 768 (16 384 and 65 536 no better).  The peak memory of ``analyze`` stays the
+result plus one chunk's derivatives and frames (about 10 MB)."""
 
 
 def local_step(

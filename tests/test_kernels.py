@@ -323,10 +323,11 @@ def _with_error(monkeypatch: pytest.MonkeyPatch, step: str, field: str, scale: f
     """Make the compiled ``step`` write ``field`` times ``1 + scale`` (an injected error)."""
     original = getattr(steps, step)
 
-    def faulty(*args: Any) -> None:
-        original(*args)
+    def faulty(*args: Any) -> bool:
+        written_finite = bool(original(*args))
         values = getattr(args[-1], field)
         values *= 1.0 + scale
+        return written_finite
 
     monkeypatch.setattr(steps, step, faulty)
 
@@ -354,3 +355,71 @@ def test_report_of_the_compiled_path_detects_a_wrong_kernel(
     assert analyze(*bodies, t).consistency.consistent
     _with_error(monkeypatch, step, field, 1e-6)
     assert not analyze(*bodies, t).consistency.consistent
+
+
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+def test_a_number_a_kernel_overflows_to_is_found(
+    monkeypatch: pytest.MonkeyPatch, backend: str
+) -> None:
+    """Finite R and rbar whose r = R + Q rbar overflows where T points along +x: found."""
+    from core.analysis import analyze
+    from core.expressions.trajectory import compile_trajectory
+
+    monkeypatch.setenv(kernels.BACKEND_VARIABLE, backend)
+    mothership = compile_trajectory(["exp(709) + cos(t)", "sin(t)", "t"])
+    mav_relative = compile_trajectory(["2*exp(709)", "0", "0"])
+    t = np.linspace(0.0, 6.0, 50)
+    result = analyze(mothership, mav_relative, t)
+    found = result.series.non_finite
+    assert "mav.position" in found
+    tangent_x = result.series.data("mothership.frame.tangent")[:, 0]
+    first = int(np.flatnonzero(~np.isfinite(result.series.data("mav.position")).all(axis=1))[0])
+    assert found["mav.position"].first == first
+    assert tangent_x[first] > 0.0
+    assert result.series.verified_finite < t.size
+
+
+@st.composite
+def comparison_inputs(draw: st.DrawFn) -> tuple[FloatArray, FloatArray, FloatArray, np.ndarray]:
+    """Time, value, reference and valid for a comparison: vectors, scalars or matrices."""
+    n = draw(st.integers(1, 40))
+    columns = draw(st.sampled_from([1, 3, 9]))
+    rng = np.random.default_rng(draw(st.integers(0, 2**32 - 1)))
+    spread = draw(st.sampled_from([0, 1, 250]))  # magnitudes alike, near or far apart
+    lowest = draw(st.integers(-200, 50 - spread))
+    scale = 10.0 ** rng.integers(lowest, lowest + spread + 1, size=(n, 1))
+    reference = rng.normal(size=(n, columns)) * scale
+    delta = rng.normal(size=(n, columns)) * scale * 10.0 ** draw(st.integers(-17, 0))
+    delta[rng.random(n) < 0.2] = 0.0  # exact agreement
+    if draw(st.booleans()):
+        delta[rng.integers(n)] *= 1e250  # beyond the plain sum of squares
+    value = reference + delta
+    if draw(st.booleans()):
+        value[rng.integers(n), 0] = np.nan
+    valid = rng.random(n) < 0.8
+    return np.sort(rng.uniform(0.0, 10.0, n)), value, reference, valid
+
+
+@settings(max_examples=150, deadline=None)
+@given(comparison_inputs())
+def test_comparison_kernel_agrees_with_the_numpy_accumulator(
+    x: tuple[FloatArray, FloatArray, FloatArray, np.ndarray],
+) -> None:
+    """Same count, worst sample and its time, largest reference; sums of squares to rounding."""
+    from core.consistency import ComparisonAccumulator
+
+    time, value, reference, valid = x
+    compiled, numpy_way = ComparisonAccumulator(), ComparisonAccumulator()
+    with np.errstate(all="ignore"):
+        compiled.add(time, value, reference, valid)
+        with pytest.MonkeyPatch.context() as patch:
+            patch.setenv(kernels.BACKEND_VARIABLE, "numpy")
+            numpy_way.add(time, value, reference, valid)
+    assert compiled.count == numpy_way.count
+    # core.vec.norm may scale a whole array at once: the last bit of a norm may differ
+    np.testing.assert_allclose(compiled.max_abs, numpy_way.max_abs, rtol=5e-16)
+    assert compiled.at_time == numpy_way.at_time
+    np.testing.assert_allclose(compiled.reference_max, numpy_way.reference_max, rtol=5e-16)
+    np.testing.assert_allclose(
+        compiled.scaled_sum_squares, numpy_way.scaled_sum_squares, rtol=1e-12
+    )

@@ -209,6 +209,16 @@ def test_overflow_on_the_whole_grid_is_non_finite_result(
     assert "overflow" in response.json()["detail"]
 
 
+def test_an_overflow_inside_the_transform_is_non_finite_result(client: TestClient) -> None:
+    """Finite R and rbar near 1e308 whose sum r = R + Q rbar is not: refused by name."""
+    body = with_body(
+        mothership={"position": ["exp(709) + cos(t)", "sin(t)", "t"]},
+        mav={"position": ["2*exp(709)", "0", "0"]},
+    )
+    errors = problem(client.post("/v1/analyses", json=body), 422, "non-finite-result")
+    assert "mav.position" in [error["field"] for error in errors]
+
+
 def test_a_straight_line_is_still_no_usable_sample(client: TestClient) -> None:
     response = client.post("/v1/analyses", json=with_body(mothership={"position": ["t", "t", "t"]}))
     problem(response, 422, "no-usable-sample")

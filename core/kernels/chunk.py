@@ -80,8 +80,8 @@ def _mask(window: SeriesStore, name: str) -> BoolArray:
 
 def _curve(
     body: str, d: FloatArray, finite: BoolArray, dt: FloatArray, window: SeriesStore
-) -> Curve:
-    """Write a curve's series and masks into ``window``; its derivatives and masks."""
+) -> tuple[Curve, bool]:
+    """Write a curve's series and masks into ``window``; its derivatives, masks, all finite."""
     a = window.arrays
     a[f"{body}.position"][...] = d[0]
     a[f"{body}.velocity"][...] = d[1]
@@ -100,8 +100,8 @@ def _curve(
         moving=_mask(window, f"{body}.moving"),
         curved=_mask(window, f"{body}.curved"),
     )
-    steps.curve(d, dt, finite, scaled, out)
-    return Curve(d, finite, out.moving, out.curved, scaled)
+    written_finite = steps.curve(d, dt, finite, scaled, out)
+    return Curve(d, finite, out.moving, out.curved, scaled), written_finite
 
 
 def run_chunk(
@@ -120,8 +120,10 @@ def run_chunk(
     a, m = window.arrays, window.masks
     ms_values, ms_finite = pipeline.evaluate(mothership, t, pipeline.MOTHERSHIP_ORDER)
     rb_values, rb_finite = pipeline.evaluate(mav_relative, t, pipeline.MAV_RELATIVE_ORDER)
-    ms = _curve(MOTHERSHIP, ms_values, ms_finite, dt, window)
-    rb = _curve(MAV_RELATIVE, rb_values, rb_finite, dt, window)
+    # X, X', X'' are finite (pipeline.evaluate zeroes the rest); each kernel says of its own.
+    ms, ms_written_finite = _curve(MOTHERSHIP, ms_values, ms_finite, dt, window)
+    rb, rb_written_finite = _curve(MAV_RELATIVE, rb_values, rb_finite, dt, window)
+    written_finite = ms_written_finite and rb_written_finite
     frame_valid = ms.curved  # Frenet: defined where the mothership is curved
     m["frame.defined"][...] = frame_valid
     usable = m["mav.defined"]
@@ -137,7 +139,9 @@ def run_chunk(
         velocity_gs=a["mav.velocity.transport"],
         acceleration_gs=a["mav.acceleration.transport"],
     )
-    steps.transport(ms_values, rb_values, frame_valid, rb_finite, ms.scaled, moved)
+    written_finite &= steps.transport(
+        ms_values, rb_values, frame_valid, rb_finite, ms.scaled, moved
+    )
     differentiated = DirectArrays(
         position_gs=np.empty((n, 3)),
         velocity_gs=a["mav.velocity.direct"],
@@ -145,7 +149,9 @@ def run_chunk(
         frame_q=np.empty((n, 3, 3)),
         frame_q_rate=np.empty((n, 3, 3)),
     )
-    steps.direct(ms_values, rb_values, frame_valid, rb_finite, ms.scaled, differentiated)
+    written_finite &= steps.direct(
+        ms_values, rb_values, frame_valid, rb_finite, ms.scaled, differentiated
+    )
     angles = EulerArrays(
         phi=a["frame_motion.euler_angles.phi"],
         theta=a["frame_motion.euler_angles.theta"],
@@ -157,7 +163,9 @@ def run_chunk(
         angular_velocity_gs=a["frame_motion.angular_velocity.euler"],
         regular=m["euler.regular"],
     )
-    steps.euler(differentiated.frame_q, differentiated.frame_q_rate, frame_valid, angles)
+    written_finite &= steps.euler(
+        differentiated.frame_q, differentiated.frame_q_rate, frame_valid, angles
+    )
     for way, v, acc in (
         ("transport", moved.velocity_gs, moved.acceleration_gs),
         ("direct", differentiated.velocity_gs, differentiated.acceleration_gs),
@@ -168,12 +176,14 @@ def run_chunk(
             normal_acceleration=a[f"mav.normal_acceleration.{way}"],
             moving=_mask(window, f"mav.moving_{way}"),
         )
-        steps.motion(v, acc, usable, dt, found_motion)
+        written_finite &= steps.motion(v, acc, usable, dt, found_motion)
     # G = Q^T: rows T, N, B of the mothership, where its frame is defined.
     rotation = a["frame_motion.rotation"]
     np.multiply(a["mothership.frame.tangent"], frame_valid[:, None], out=rotation[:, 0])
     rotation[:, 1] = a["mothership.frame.normal"]
     rotation[:, 2] = a["mothership.frame.binormal"]
+    if written_finite:  # every series of the window (G is T, N, B): no scan needed
+        store.verified_finite += n
 
     frame = Frame(
         q=np.swapaxes(rotation, -1, -2),

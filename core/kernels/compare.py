@@ -38,6 +38,29 @@ def _row_norm(x: FloatArray, i: int) -> float:
     return math.sqrt(total) * safe
 
 
+_PLAIN_SQUARES = 1e140
+"""A largest |delta| within 1 / this .. this: its square and the squares' sum stay in range."""
+_SQUARES_MIN, _SQUARES_MAX = 1e-290, 1e300
+"""A sum of squares in this range is :func:`core.kernels.vec3.norm`'s, squared (as there)."""
+_BELOW = 1.0 - 1e-14
+"""A square under ``_BELOW * peak^2`` has its root under ``peak``: no root needed."""
+
+
+@jit
+def _delta_norm(value: FloatArray, reference: FloatArray, i: int, delta: FloatArray) -> float:
+    """|value[i] - reference[i]| (``delta`` is scratch, shape (1, C))."""
+    for c in range(value.shape[1]):
+        delta[0, c] = value[i, c] - reference[i, c]
+    return _row_norm(delta, 0)
+
+
+@jit
+def _squares(x: float, y: float, z: float) -> float:
+    """x^2 + y^2 + z^2, or -1 where it is outside the safe range (then take the norm)."""
+    squares = x * x + y * y + z * z
+    return squares if _SQUARES_MIN < squares < _SQUARES_MAX else -1.0
+
+
 @jit
 def comparison_kernel(
     time: FloatArray, value: FloatArray, reference: FloatArray, valid: np.ndarray
@@ -46,31 +69,64 @@ def comparison_kernel(
 
     ``value`` and ``reference`` have shape (N, C): C = 1 (scalars), 3 (vectors)
     or more (matrices, flattened).  The first sample of the largest |delta| wins.
+    One pass: the plain sum of squares, divided by max^2 at the end, unless the
+    largest |delta| is so large or small that squares could leave the float
+    range (then a second pass sums (|delta| / max)^2).  For vectors a root is
+    taken only where the square may beat the largest so far.
     """
     n, columns = value.shape
     delta = np.empty((1, columns))
     count = 0
     peak = -1.0
+    peak_squares = -1.0
     at_time = 0.0
     reference_max = 0.0
+    reference_squares = 0.0
+    plain_squares = 0.0
     for i in range(n):
         if not valid[i]:
             continue
         count += 1
-        for c in range(columns):
-            delta[0, c] = value[i, c] - reference[i, c]
-        d = _row_norm(delta, 0)
+        if columns == 3:
+            dx = value[i, 0] - reference[i, 0]
+            dy = value[i, 1] - reference[i, 1]
+            dz = value[i, 2] - reference[i, 2]
+            squares = _squares(dx, dy, dz)
+            if squares >= 0.0:
+                plain_squares += squares
+                if squares >= _BELOW * peak_squares:
+                    d = math.sqrt(squares)
+                    if d > peak:
+                        peak, at_time = d, time[i]
+                        peak_squares = squares
+            elif dx == 0.0 and dy == 0.0 and dz == 0.0:
+                if peak < 0.0:
+                    peak, at_time, peak_squares = 0.0, time[i], 0.0
+            else:  # extreme or not finite: the norm, exactly as the other samples' root
+                d = vec3.norm(dx, dy, dz)
+                plain_squares += d * d
+                if d > peak or (d != d and peak == peak):  # the first NaN wins, as np.argmax
+                    peak, at_time = d, time[i]
+                    peak_squares = d * d if d < _PLAIN_SQUARES else math.inf
+            r_squares = _squares(reference[i, 0], reference[i, 1], reference[i, 2])
+            if r_squares < 0.0 or r_squares > _BELOW * reference_squares:
+                reference_max = max(reference_max, _row_norm(reference, i))
+                reference_squares = reference_max * reference_max
+            continue
+        d = _delta_norm(value, reference, i, delta)
+        plain_squares += d * d
         if d > peak or (d != d and peak == peak):  # the first NaN wins, as np.argmax
             peak, at_time = d, time[i]
         reference_max = max(reference_max, _row_norm(reference, i))
     sum_squares = 0.0
     if peak > 0.0:
-        for i in range(n):
-            if valid[i]:
-                for c in range(columns):
-                    delta[0, c] = value[i, c] - reference[i, c]
-                r = _row_norm(delta, 0) / peak
-                sum_squares += r * r
+        if 1.0 / _PLAIN_SQUARES < peak < _PLAIN_SQUARES:
+            sum_squares = plain_squares / peak / peak
+        else:
+            for i in range(n):
+                if valid[i]:
+                    r = _delta_norm(value, reference, i, delta) / peak
+                    sum_squares += r * r
     return count, peak if count else 0.0, at_time, sum_squares, reference_max
 
 

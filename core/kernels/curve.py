@@ -8,8 +8,6 @@ the same order of operations.  The thresholds are read from
 
 from __future__ import annotations
 
-import math
-
 import numpy as np
 
 from core import thresholds, vec
@@ -85,7 +83,8 @@ def frenet_sample(
     bx, by, bz = cx / safe_c, cy / safe_c, cz / safe_c
     nx, ny, nz = vec3.cross(bx, by, bz, tx, ty, tz)
     # 0 where c = 0 (an inflection) even when (m2 / m1) / m1 overflows: never inf * 0
-    curvature = (m2 / m1) / m1 * (c_norm / math.pow(safe_u, 3.0)) if c_norm > 0.0 else 0.0
+    cube = safe_u * safe_u * safe_u  # not math.pow: a call of the math library per sample
+    curvature = (m2 / m1) / m1 * (c_norm / cube) if c_norm > 0.0 else 0.0
     torsion = vec3.dot(cx, cy, cz, d3x, d3y, d3z) / m1 / m2 / (safe_c * safe_c)
     return (
         m1,
@@ -168,7 +167,7 @@ def curve_kernel(
     binormal: FloatArray,
     moving: np.ndarray,
     curved: np.ndarray,
-) -> None:
+) -> bool:
     """Intrinsic kinematics and masks of a curve, written into the given arrays.
 
     Parameters
@@ -194,8 +193,10 @@ def curve_kernel(
     moving, curved : ndarray of bool, shape (N,)
         Out: where T is defined, and where N and B are too.
 
-    Every output is 0 where its mask is False.
+    Every output is 0 where its mask is False.  Returns whether every number
+    written is finite.
     """
+    ok = True
     for i in range(d.shape[1]):
         s = frenet_at(d, i, scaled)
         d2_norm = vec3.norm(d[2, i, 0], d[2, i, 1], d[2, i, 2])
@@ -204,7 +205,9 @@ def curve_kernel(
         moving[i] = is_moving
         curved[i] = is_curved
         speed[i] = s[20] if finite[i] else 0.0
+        ok &= vec3.finite(speed[i], 0.0, 0.0)
         if is_moving:
+            ok &= vec3.finite(s[21], s[22], s[23]) & vec3.finite(s[11], s[12], s[13])
             tangential_acceleration[i] = s[21]
             normal_acceleration[i] = s[22]
             curvature[i] = s[23]
@@ -217,6 +220,8 @@ def curve_kernel(
             for j in range(3):
                 tangent[i, j] = 0.0
         if is_curved:
+            ok &= vec3.finite(s[24], 0.0, 0.0) & vec3.finite(s[14], s[15], s[16])
+            ok &= vec3.finite(s[17], s[18], s[19])
             torsion[i] = s[24]
             for j in range(3):
                 normal[i, j] = s[14 + j]
@@ -226,3 +231,4 @@ def curve_kernel(
             for j in range(3):
                 normal[i, j] = 0.0
                 binormal[i, j] = 0.0
+    return ok

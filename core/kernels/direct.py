@@ -120,7 +120,7 @@ def direct_kernel(
     acceleration_gs: FloatArray,
     frame_q: FloatArray,
     frame_q_rate: FloatArray,
-) -> None:
+) -> bool:
     """Differentiate r = R + Q rbar: the MAV's r, v, a, and Q, Q', into the given arrays.
 
     Parameters
@@ -139,8 +139,10 @@ def direct_kernel(
     frame_q, frame_q_rate : ndarray, shape (N, 3, 3)
         Out: Q = [T N B] (columns) and its exact derivative Q', where ``frame_valid``.
 
-    Every output is 0 where its mask is False.
+    Every output is 0 where its mask is False.  Returns whether every number
+    written is finite.
     """
+    ok = True
     for n in range(mothership.shape[1]):
         for c in range(3):
             position_gs[n, c] = 0.0
@@ -174,6 +176,10 @@ def direct_kernel(
         tangent = _normalize_scaled(velocity)
         binormal = _normalize_scaled(_jet_cross(velocity, acceleration))
         normal = _jet_cross(binormal, tangent)
+        for k in range(2):
+            ok &= vec3.finite(tangent[k][0], tangent[k][1], tangent[k][2])
+            ok &= vec3.finite(normal[k][0], normal[k][1], normal[k][2])
+            ok &= vec3.finite(binormal[k][0], binormal[k][1], binormal[k][2])
         for c in range(3):
             frame_q[n, c, 0] = tangent[0][c]
             frame_q[n, c, 1] = normal[0][c]
@@ -196,3 +202,7 @@ def direct_kernel(
             position_gs[n, c] = position[0][c]
             velocity_gs[n, c] = position[1][c]
             acceleration_gs[n, c] = position[2][c] * 2.0
+        ok &= vec3.finite(position_gs[n, 0], position_gs[n, 1], position_gs[n, 2])
+        ok &= vec3.finite(velocity_gs[n, 0], velocity_gs[n, 1], velocity_gs[n, 2])
+        ok &= vec3.finite(acceleration_gs[n, 0], acceleration_gs[n, 1], acceleration_gs[n, 2])
+    return ok

@@ -13,6 +13,7 @@ import math
 import numpy as np
 
 from core import thresholds
+from core.kernels import vec3
 from core.kernels._jit import jit
 from core.trajectory import FloatArray
 
@@ -35,7 +36,7 @@ def euler_kernel(
     angular_velocity_frenet: FloatArray,
     angular_velocity_gs: FloatArray,
     regular: np.ndarray,
-) -> None:
+) -> bool:
     """Angles, rates and the Euler-rate angular velocity, into the given arrays.
 
     Parameters
@@ -53,8 +54,10 @@ def euler_kernel(
     regular : ndarray of bool, shape (N,)
         Out: ``frame_valid`` and sin(theta) > ``EULER_SINE_TOL``.
 
-    Every output is 0 where its mask is False.
+    Every output is 0 where its mask is False.  Returns whether every number
+    written is finite.
     """
+    ok = True
     for n in range(frame_q.shape[0]):
         q = frame_q[n]
         dq = frame_q_rate[n]
@@ -69,6 +72,7 @@ def euler_kernel(
         is_regular = frame_valid[n] and sin_theta > EULER_SINE_TOL
         regular[n] = is_regular
         theta[n] = theta_value if frame_valid[n] else 0.0
+        ok &= vec3.finite(theta[n], 0.0, 0.0)
         if not is_regular:
             phi[n] = psi[n] = phi_rate[n] = theta_rate[n] = psi_rate[n] = 0.0
             for c in range(3):
@@ -100,3 +104,9 @@ def euler_kernel(
         angular_velocity_frenet[n, 2] = w2
         for c in range(3):
             angular_velocity_gs[n, c] = q[c, 0] * w0 + q[c, 1] * w1 + q[c, 2] * w2
+        ok &= vec3.finite(phi[n], psi[n], 0.0) & vec3.finite(phi_dot, theta_dot, psi_dot)
+        ok &= vec3.finite(w0, w1, w2)
+        ok &= vec3.finite(
+            angular_velocity_gs[n, 0], angular_velocity_gs[n, 1], angular_velocity_gs[n, 2]
+        )
+    return ok

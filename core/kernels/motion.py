@@ -27,7 +27,7 @@ def motion_kernel(
     tangential_acceleration: FloatArray,
     normal_acceleration: FloatArray,
     moving: np.ndarray,
-) -> None:
+) -> bool:
     """|v|, (v . a)/|v|, |v x a|/|v| and where the speed is nonzero, into the given arrays.
 
     Parameters
@@ -45,8 +45,10 @@ def motion_kernel(
     moving : ndarray of bool, shape (N,)
         Out: ``valid`` and |v| > ``SPEED_RTOL`` |a| dt.
 
-    Every output is 0 where its mask is False.
+    Every output is 0 where its mask is False.  Returns whether every number
+    written is finite.
     """
+    ok = True
     n = velocity.shape[0]
     largest_speed = 0.0
     largest_acceleration = 0.0
@@ -64,6 +66,7 @@ def motion_kernel(
         moving[i] = is_moving
         if not valid[i]:
             speed[i] = 0.0
+        ok &= vec3.finite(speed[i], 0.0, 0.0)
         if not is_moving:
             tangential_acceleration[i] = 0.0
             normal_acceleration[i] = 0.0
@@ -78,3 +81,5 @@ def motion_kernel(
         cx, cy, cz = vec3.cross(vx, vy, vz, ax, ay, az)
         tangential_acceleration[i] = vec3.dot(vx, vy, vz, ax, ay, az) / safe
         normal_acceleration[i] = vec3.norm(cx, cy, cz) / safe
+        ok &= vec3.finite(speed[i], tangential_acceleration[i], normal_acceleration[i])
+    return ok

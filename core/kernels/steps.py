@@ -5,6 +5,10 @@ and writes into the given arrays.  With numba they run the compiled kernels
 (:mod:`core.kernels.curve`, ``transport``, ``direct``, ``euler``, ``motion``);
 without it, or with ``UNSTEADY_FRAMES_KERNELS=numpy``, the numpy reference.
 The choice is made on every call, so tests can switch it.
+
+Each step returns whether every number it wrote is finite, as the compiled
+kernel found while writing it; the numpy reference does not look and returns
+False, so :meth:`core.result.SeriesStore.find_non_finite` scans.
 """
 
 from __future__ import annotations
@@ -54,27 +58,29 @@ def needs_scaling(d: FloatArray, first: int, last: int) -> bool:
     return bool(kernels.needs_scaling(d, first, last))
 
 
-def curve(d: FloatArray, dt: FloatArray, finite: BoolArray, scaled: bool, out: CurveArrays) -> None:
+def curve(d: FloatArray, dt: FloatArray, finite: BoolArray, scaled: bool, out: CurveArrays) -> bool:
     """Frenet state and (moving, curved) of a curve from its derivatives (K + 1, N, 3), K >= 3."""
     kernels = _kernel("curve")
     if kernels is None:
         reference.curve(d, dt, finite, scaled, out)
-        return
-    kernels.curve_kernel(
-        d,
-        dt,
-        finite,
-        scaled,
-        out.speed,
-        out.tangential_acceleration,
-        out.normal_acceleration,
-        out.curvature,
-        out.torsion,
-        out.tangent,
-        out.normal,
-        out.binormal,
-        out.moving,
-        out.curved,
+        return False  # the numpy reference: find_non_finite scans
+    return bool(
+        kernels.curve_kernel(
+            d,
+            dt,
+            finite,
+            scaled,
+            out.speed,
+            out.tangential_acceleration,
+            out.normal_acceleration,
+            out.curvature,
+            out.torsion,
+            out.tangent,
+            out.normal,
+            out.binormal,
+            out.moving,
+            out.curved,
+        )
     )
 
 
@@ -85,25 +91,27 @@ def transport(
     mav_relative_finite: BoolArray,
     scaled: bool,
     out: TransportArrays,
-) -> None:
+) -> bool:
     """Darboux omega, alpha and the transport theorem (math.md section 4)."""
     kernels = _kernel("transport")
     if kernels is None:
         reference.transport(mothership, mav_relative, frame_valid, mav_relative_finite, scaled, out)
-        return
-    kernels.transport_kernel(
-        mothership,
-        mav_relative,
-        frame_valid,
-        mav_relative_finite,
-        scaled,
-        out.omega_gs,
-        out.omega_frenet,
-        out.alpha_gs,
-        out.relative_position_gs,
-        out.position_gs,
-        out.velocity_gs,
-        out.acceleration_gs,
+        return False  # the numpy reference: find_non_finite scans
+    return bool(
+        kernels.transport_kernel(
+            mothership,
+            mav_relative,
+            frame_valid,
+            mav_relative_finite,
+            scaled,
+            out.omega_gs,
+            out.omega_frenet,
+            out.alpha_gs,
+            out.relative_position_gs,
+            out.position_gs,
+            out.velocity_gs,
+            out.acceleration_gs,
+        )
     )
 
 
@@ -114,47 +122,51 @@ def direct(
     mav_relative_finite: BoolArray,
     scaled: bool,
     out: DirectArrays,
-) -> None:
+) -> bool:
     """Jets of the frame and of r = R + Q rbar (math.md section 5)."""
     kernels = _kernel("direct")
     if kernels is None:
         reference.direct(mothership, mav_relative, frame_valid, mav_relative_finite, scaled, out)
-        return
-    kernels.direct_kernel(
-        mothership,
-        mav_relative,
-        frame_valid,
-        mav_relative_finite,
-        scaled,
-        out.position_gs,
-        out.velocity_gs,
-        out.acceleration_gs,
-        out.frame_q,
-        out.frame_q_rate,
+        return False  # the numpy reference: find_non_finite scans
+    return bool(
+        kernels.direct_kernel(
+            mothership,
+            mav_relative,
+            frame_valid,
+            mav_relative_finite,
+            scaled,
+            out.position_gs,
+            out.velocity_gs,
+            out.acceleration_gs,
+            out.frame_q,
+            out.frame_q_rate,
+        )
     )
 
 
 def euler(
     frame_q: FloatArray, frame_q_rate: FloatArray, frame_valid: BoolArray, out: EulerArrays
-) -> None:
+) -> bool:
     """3-1-3 angles and rates of G = Q^T, the body rates and Q omega_F (math.md section 6)."""
     kernels = _kernel("euler")
     if kernels is None:
         reference.euler(frame_q, frame_q_rate, frame_valid, out)
-        return
-    kernels.euler_kernel(
-        frame_q,
-        frame_q_rate,
-        frame_valid,
-        out.phi,
-        out.theta,
-        out.psi,
-        out.phi_rate,
-        out.theta_rate,
-        out.psi_rate,
-        out.angular_velocity_frenet,
-        out.angular_velocity_gs,
-        out.regular,
+        return False  # the numpy reference: find_non_finite scans
+    return bool(
+        kernels.euler_kernel(
+            frame_q,
+            frame_q_rate,
+            frame_valid,
+            out.phi,
+            out.theta,
+            out.psi,
+            out.phi_rate,
+            out.theta_rate,
+            out.psi_rate,
+            out.angular_velocity_frenet,
+            out.angular_velocity_gs,
+            out.regular,
+        )
     )
 
 
@@ -164,19 +176,21 @@ def motion(
     valid: BoolArray,
     dt: FloatArray,
     out: MotionArrays,
-) -> None:
+) -> bool:
     """Speed, a_T and a_N of (v, a) and where the speed is nonzero."""
     kernels = _kernel("motion")
     if kernels is None:
         reference.motion(velocity, acceleration, valid, dt, out)
-        return
-    kernels.motion_kernel(
-        velocity,
-        acceleration,
-        valid,
-        dt,
-        out.speed,
-        out.tangential_acceleration,
-        out.normal_acceleration,
-        out.moving,
+        return False  # the numpy reference: find_non_finite scans
+    return bool(
+        kernels.motion_kernel(
+            velocity,
+            acceleration,
+            valid,
+            dt,
+            out.speed,
+            out.tangential_acceleration,
+            out.normal_acceleration,
+            out.moving,
+        )
     )

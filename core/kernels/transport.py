@@ -33,14 +33,15 @@ def _rotation_sample(
     tx, ty, tz = f[11], f[12], f[13]
     bx, by, bz = f[17], f[18], f[19]
     s, s_rate, a_n, tau = f[20], f[21], f[22], f[24]
-    if scaled:
-        m3 = vec3.scale_of(d[3, i, 0], d[3, i, 1], d[3, i, 2])
-        m4 = vec3.scale_of(d[4, i, 0], d[4, i, 1], d[4, i, 2])
-    else:
-        m3 = 1.0
-        m4 = 1.0
-    zx, zy, zz = d[3, i, 0] / m3, d[3, i, 1] / m3, d[3, i, 2] / m3
-    yx, yy, yz = d[4, i, 0] / m4, d[4, i, 1] / m4, d[4, i, 2] / m4
+    zx, zy, zz = d[3, i, 0], d[3, i, 1], d[3, i, 2]
+    yx, yy, yz = d[4, i, 0], d[4, i, 1], d[4, i, 2]
+    m3 = 1.0
+    m4 = 1.0
+    if scaled:  # unscaled, the divisions by 1 would be exact: skipped
+        m3 = vec3.scale_of(zx, zy, zz)
+        m4 = vec3.scale_of(yx, yy, yz)
+        zx, zy, zz = zx / m3, zy / m3, zz / m3
+        yx, yy, yz = yx / m4, yy / m4, yz / m4
     u_norm = s / m1
     czx, czy, czz = vec3.cross(ux, uy, uz, zx, zy, zz)
     c_dot_c_rate = vec3.dot(chx, chy, chz, czx, czy, czz)  # (c . c') / (m1^2 m2 m3)
@@ -84,7 +85,7 @@ def transport_kernel(
     position_gs: FloatArray,
     velocity_gs: FloatArray,
     acceleration_gs: FloatArray,
-) -> None:
+) -> bool:
     """Omega, alpha and the MAV's r, v, a from the transport theorem, into the given arrays.
 
     Parameters
@@ -105,8 +106,10 @@ def transport_kernel(
     relative_position_gs, position_gs, velocity_gs, acceleration_gs : ndarray, shape (N, 3)
         Out: rho = Q rbar, r = R + rho, v, a where ``frame_valid & mav_relative_finite``.
 
-    Every output is 0 where its mask is False.
+    Every output is 0 where its mask is False.  Returns whether every number
+    written is finite.
     """
+    ok = True
     for i in range(mothership.shape[1]):
         for j in range(3):
             omega_gs[i, j] = 0.0
@@ -120,6 +123,7 @@ def transport_kernel(
             continue
         f = frenet_at(mothership, i, scaled)
         ox, oy, oz, ax, ay, az, s_tau, s_kappa = _rotation_sample(f, mothership, i, scaled)
+        ok &= vec3.finite(ox, oy, oz) & vec3.finite(ax, ay, az) & vec3.finite(s_tau, s_kappa, 0.0)
         omega_gs[i, 0], omega_gs[i, 1], omega_gs[i, 2] = ox, oy, oz
         alpha_gs[i, 0], alpha_gs[i, 1], alpha_gs[i, 2] = ax, ay, az
         omega_frenet[i, 0] = s_tau
@@ -156,3 +160,8 @@ def transport_kernel(
             acceleration_gs[i, j] = (
                 mothership[2, i, j] + ra[j] + a_rho[j] + 2.0 * w_rv[j] + w_w_rho[j]
             )
+        ok &= vec3.finite(position_gs[i, 0], position_gs[i, 1], position_gs[i, 2])
+        ok &= vec3.finite(velocity_gs[i, 0], velocity_gs[i, 1], velocity_gs[i, 2])
+        ok &= vec3.finite(acceleration_gs[i, 0], acceleration_gs[i, 1], acceleration_gs[i, 2])
+        ok &= vec3.finite(rho_x, rho_y, rho_z)
+    return ok

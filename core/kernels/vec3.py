@@ -16,6 +16,13 @@ _SQUARES_MAX = 1e300
 """A sum of squares below this did not overflow (as in :mod:`core.vec`)."""
 _SQUARES_MIN = 1e-290
 """A sum of squares above this kept its digits."""
+_INFINITY = math.inf
+
+
+@jit
+def finite(x: float, y: float, z: float) -> bool:
+    """Return whether x, y and z are all finite (no branch: the kernels call it per write)."""
+    return (abs(x) < _INFINITY) & (abs(y) < _INFINITY) & (abs(z) < _INFINITY)
 
 
 @jit
