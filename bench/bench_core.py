@@ -156,8 +156,12 @@ def sympy_way_cse(n: int) -> None:
     _sympy_way(n, cse=True)
 
 
-def peak_rss_mib(n: int, streamed: bool) -> tuple[float, float]:
-    """Return (seconds, peak resident MiB) of a fresh process analysing N samples once."""
+def peak_rss_mib(n: int, streamed: bool) -> tuple[float, float, float]:
+    """Return (seconds, peak resident MiB, resident MiB before) of a fresh process's analysis.
+
+    "Before" is the process once the libraries are imported, the expressions
+    compiled and the kernels loaded: the peak less it is what the analysis took.
+    """
     call = "check_consistency" if streamed else "analyze"
     code = (
         "import time\n"
@@ -167,19 +171,29 @@ def peak_rss_mib(n: int, streamed: bool) -> tuple[float, float]:
         "ms, mav = bodies()\n"
         "analyze(ms, mav, grid(1000))\n"  # compile and JIT-load outside the timing
         f"t = grid({n})\n"
+        "rss = [l for l in open('/proc/self/status') if l.startswith('VmRSS')][0]\n"
         "start = time.perf_counter()\n"
         f"r = {call}(ms, mav, t)\n"
         "elapsed = time.perf_counter() - start\n"
         # VmHWM, not ru_maxrss: Linux carries the parent's peak into ru_maxrss across exec.
         "hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM')][0]\n"
-        "print(elapsed, int(hwm.split()[1]) / 1024)\n"
+        "print(elapsed, int(hwm.split()[1]) / 1024, int(rss.split()[1]) / 1024)\n"
     )
     root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
     out = subprocess.run(
         [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root
     )
-    elapsed, peak = out.stdout.split()
-    return float(elapsed), float(peak)
+    elapsed, peak, before = out.stdout.split()
+    return float(elapsed), float(peak), float(before)
+
+
+def n_result_mib(n: int) -> float:
+    """Return the MiB of one analysis result of N samples: its series and masks."""
+    from core.result import SeriesStore
+
+    store = SeriesStore(1)
+    masks = len(store.masks)
+    return n * (store.buffer.size * 8 + masks) / 2**20
 
 
 def loop_break_even() -> None:
@@ -269,14 +283,16 @@ def main() -> None:
             f"the derivatives alone, sympy way with cse / warm = {row['cse'] / row['warm']:.0f}"
         )
     if 10**6 in rows:
-        elapsed, peak = peak_rss_mib(10**6, streamed=False)
+        elapsed, peak, before = peak_rss_mib(10**6, streamed=False)
         row = rows[10**6]
         print(
             f"  N = 10^6: {row['warm']:.3f} s in this process, {elapsed:.3f} s in a fresh one "
             f"(at most 0.8 s: {_verdict(row['warm'], 0.8)}), {row['warm'] / row['eval']:.2f}x "
             f"evaluating the derivatives alone, {row['warm'] / row['write']:.2f}x writing "
             f"{SERIES} series; peak memory of the fresh process {peak:.0f} MiB "
-            f"(under 1 GB: {_verdict(peak * 2**20, 1e9)})"
+            f"(under 1 GB: {_verdict(peak * 2**20, 1e9)}), of which {before:.0f} MiB before "
+            f"the analysis (libraries, compiled expressions, kernels) and {peak - before:.0f} "
+            f"MiB the analysis (the result alone: {n_result_mib(10**6):.0f} MiB)"
         )
     compile_time = best_of(args.repeats, compile_cold, 0)
     differentiate = best_of(args.repeats, floor_differentiate, 0)
@@ -292,7 +308,7 @@ def main() -> None:
         start = time.perf_counter()
         check_consistency(ms, mav, grid(n))
         elapsed = time.perf_counter() - start
-        _, peak = peak_rss_mib(n, streamed=True)
+        _, peak, _ = peak_rss_mib(n, streamed=True)
         print(
             f"  N = 10^7 streamed (check_consistency): {elapsed:.1f} s, "
             f"peak RSS of a fresh process {peak:.0f} MiB"

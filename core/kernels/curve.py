@@ -20,6 +20,8 @@ SINE_TOL = thresholds.SINE_TOL
 ACCELERATION_RTOL = thresholds.ACCELERATION_RTOL
 TINY_SPEED = thresholds.TINY_SPEED
 SAFE_MIN, SAFE_MAX = vec.SAFE_MIN, vec.SAFE_MAX
+_CLEAR_MIN, _CLEAR_MAX = SAFE_MIN * 1.0001, SAFE_MAX / 1.7321
+"""A largest |component| m in here has a norm (in [m, sqrt(3) m]) clear of both limits."""
 
 FrenetSample = tuple[float, ...]
 """The 25 floats of :func:`frenet_sample` (see there)."""
@@ -35,7 +37,11 @@ def needs_scaling(d: FloatArray, first: int, last: int) -> bool:
     """
     for k in range(first, last + 1):
         for i in range(d.shape[1]):
-            n = vec3.norm(d[k, i, 0], d[k, i, 1], d[k, i, 2])
+            x, y, z = d[k, i, 0], d[k, i, 1], d[k, i, 2]
+            m = vec3.max_abs(x, y, z)  # |X^(k)| lies in [m, sqrt(3) m]: a root only near a limit
+            if _CLEAR_MIN <= m and m <= _CLEAR_MAX:
+                continue
+            n = vec3.norm(x, y, z)
             if n > SAFE_MAX or (n > 0.0 and n < SAFE_MIN):
                 return True
     return False

@@ -152,7 +152,7 @@ def euler(
     if kernels is None:
         reference.euler(frame_q, frame_q_rate, frame_valid, out)
         return False  # the numpy reference: find_non_finite scans
-    return bool(
+    written_finite = bool(
         kernels.euler_kernel(
             frame_q,
             frame_q_rate,
@@ -168,6 +168,8 @@ def euler(
             out.regular,
         )
     )
+    kernels.angles(frame_q, out.regular, out.phi, out.theta, out.psi)
+    return written_finite
 
 
 def motion(
