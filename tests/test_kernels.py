@@ -423,3 +423,21 @@ def test_comparison_kernel_agrees_with_the_numpy_accumulator(
     np.testing.assert_allclose(
         compiled.scaled_sum_squares, numpy_way.scaled_sum_squares, rtol=1e-12
     )
+
+
+def test_orthonormality_reads_a_transposed_rotation_in_place() -> None:
+    """A transposed view of G gives the statistics of the same Q, copied: bit for bit."""
+    from core.kernels.compare import orthonormality
+
+    rng = np.random.default_rng(7)
+    q, _ = np.linalg.qr(rng.normal(size=(50, 3, 3)))
+    q[3, 0, 1] += 1e-9  # one frame off
+    valid = rng.random(50) < 0.9
+    rotation = np.ascontiguousarray(np.swapaxes(q, -1, -2))  # G = Q^T, as the store holds it
+    view = np.swapaxes(rotation, -1, -2)
+    assert not view.flags.c_contiguous
+    assert orthonormality(view, valid) == orthonormality(np.ascontiguousarray(q), valid)
+    count, deviation, det_min, det_max = orthonormality(view, valid)
+    assert count == int(valid.sum())
+    assert deviation == pytest.approx(1e-9, rel=0.5) if valid[3] else deviation < 1e-14
+    assert -1.0 - 1e-9 < det_min <= det_max < 1.0 + 1e-9

@@ -79,14 +79,26 @@ def _mask(window: SeriesStore, name: str) -> BoolArray:
 
 
 def _curve(
-    body: str, d: FloatArray, finite: BoolArray, dt: FloatArray, window: SeriesStore
+    body: str,
+    trajectory: Trajectory,
+    t: FloatArray,
+    order: int,
+    dt: FloatArray,
+    window: SeriesStore,
 ) -> tuple[Curve, bool]:
-    """Write a curve's series and masks into ``window``; its derivatives, masks, all finite."""
+    """Evaluate a curve, write its series and masks into ``window``; its Curve, all finite.
+
+    The derivatives X .. X^(order) (order + 1, N, 3) are zeroed where one is
+    not finite (:func:`core.pipeline.evaluate`'s rule, on a copy), and those
+    samples are marked False in ``{body}.finite``.
+    """
+    with np.errstate(all="ignore"):
+        d = np.ascontiguousarray(trajectory.derivatives(t, order), dtype=np.float64)
     a = window.arrays
-    a[f"{body}.position"][...] = d[0]
-    a[f"{body}.velocity"][...] = d[1]
-    a[f"{body}.acceleration"][...] = d[2]
-    _mask(window, f"{body}.finite")[...] = finite
+    finite = _mask(window, f"{body}.finite")
+    position, velocity = a[f"{body}.position"], a[f"{body}.velocity"]
+    if steps.inputs(d, position, velocity, a[f"{body}.acceleration"], finite):
+        d = np.where(finite[None, :, None], d, 0.0)
     scaled = steps.needs_scaling(d, 1, d.shape[0] - 1)
     out = CurveArrays(
         speed=a[f"{body}.speed"],
@@ -118,11 +130,12 @@ def run_chunk(
     n = t.size
     window = store.window(offset, n)
     a, m = window.arrays, window.masks
-    ms_values, ms_finite = pipeline.evaluate(mothership, t, pipeline.MOTHERSHIP_ORDER)
-    rb_values, rb_finite = pipeline.evaluate(mav_relative, t, pipeline.MAV_RELATIVE_ORDER)
-    # X, X', X'' are finite (pipeline.evaluate zeroes the rest); each kernel says of its own.
-    ms, ms_written_finite = _curve(MOTHERSHIP, ms_values, ms_finite, dt, window)
-    rb, rb_written_finite = _curve(MAV_RELATIVE, rb_values, rb_finite, dt, window)
+    # X, X', X'' are finite (the rest zeroed); each kernel says of its own outputs.
+    ms, ms_written_finite = _curve(MOTHERSHIP, mothership, t, pipeline.MOTHERSHIP_ORDER, dt, window)
+    rb, rb_written_finite = _curve(
+        MAV_RELATIVE, mav_relative, t, pipeline.MAV_RELATIVE_ORDER, dt, window
+    )
+    ms_values, rb_values, rb_finite = ms.derivatives, rb.derivatives, rb.finite
     written_finite = ms_written_finite and rb_written_finite
     frame_valid = ms.curved  # Frenet: defined where the mothership is curved
     m["frame.defined"][...] = frame_valid

@@ -132,18 +132,24 @@ def comparison_kernel(
 
 @jit
 def orthonormality_kernel(
-    frame_q: FloatArray, valid: np.ndarray
+    frame_q: FloatArray, valid: np.ndarray, transposed: bool
 ) -> tuple[int, float, float, float]:
-    """(count, max |Q^T Q - I|, min det Q, max det Q) over the frames (N, 3, 3) where ``valid``."""
+    """(count, max |Q^T Q - I|, min det Q, max det Q) over the frames (N, 3, 3) where ``valid``.
+
+    ``transposed``: the array holds G = Q^T (the same numbers, read row for column).
+    """
     count = 0
     deviation = 0.0
     det_min = math.inf
     det_max = -math.inf
+    q = np.empty((3, 3))
     for n in range(frame_q.shape[0]):
         if not valid[n]:
             continue
         count += 1
-        q = frame_q[n]
+        for i in range(3):
+            for j in range(3):
+                q[i, j] = frame_q[n, j, i] if transposed else frame_q[n, i, j]
         for i in range(3):
             for j in range(i, 3):
                 dot = q[0, i] * q[0, j] + q[1, i] * q[1, j] + q[2, i] * q[2, j]
@@ -186,5 +192,12 @@ def compare(
 
 
 def orthonormality(frame_q: FloatArray, valid: np.ndarray) -> tuple[int, float, float, float]:
-    """:func:`orthonormality_kernel` on any layout of the inputs."""
-    return orthonormality_kernel(_plain(frame_q), _plain(valid))
+    """:func:`orthonormality_kernel` on any layout of the inputs.
+
+    A transposed view of a C-contiguous G (``np.swapaxes(rotation, -1, -2)``)
+    is read in place rather than copied.
+    """
+    rotation = np.swapaxes(frame_q, -1, -2)
+    if not frame_q.flags.c_contiguous and rotation.flags.c_contiguous:
+        return orthonormality_kernel(rotation, _plain(valid), True)
+    return orthonormality_kernel(_plain(frame_q), _plain(valid), False)

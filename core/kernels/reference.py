@@ -38,6 +38,21 @@ def needs_scaling(d: FloatArray, first: int, last: int) -> bool:
     return not vec.in_safe_range(*[vec.norm(x) for x in d[first : last + 1]])
 
 
+def inputs(
+    d: FloatArray,
+    position: FloatArray,
+    velocity: FloatArray,
+    acceleration: FloatArray,
+    finite: BoolArray,
+) -> int:
+    """Mark where ``d`` is finite, copy X, X', X'' out (0 elsewhere); the samples that are not."""
+    finite[:] = np.asarray(np.isfinite(d).all(axis=0)).all(axis=1)
+    _put(position, d[0], finite)
+    _put(velocity, d[1], finite)
+    _put(acceleration, d[2], finite)
+    return int(finite.size - np.count_nonzero(finite))
+
+
 def curve(d: FloatArray, dt: FloatArray, finite: BoolArray, scaled: bool, out: CurveArrays) -> None:
     """Frenet state and (moving, curved) of a curve: :func:`core.pipeline.classify`."""
     from core.pipeline import classify

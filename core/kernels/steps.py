@@ -37,6 +37,7 @@ def _kernel(name: str) -> ModuleType | None:
         from core.kernels import curve as curve_kernels
         from core.kernels import direct as direct_kernels
         from core.kernels import euler as euler_kernels
+        from core.kernels import inputs as inputs_kernels
         from core.kernels import motion as motion_kernels
         from core.kernels import transport as transport_kernels
 
@@ -45,6 +46,7 @@ def _kernel(name: str) -> ModuleType | None:
             transport=transport_kernels,
             direct=direct_kernels,
             euler=euler_kernels,
+            inputs=inputs_kernels,
             motion=motion_kernels,
         )
     return _compiled[name]
@@ -56,6 +58,20 @@ def needs_scaling(d: FloatArray, first: int, last: int) -> bool:
     if kernels is None:
         return reference.needs_scaling(d, first, last)
     return bool(kernels.needs_scaling(d, first, last))
+
+
+def inputs(
+    d: FloatArray,
+    position: FloatArray,
+    velocity: FloatArray,
+    acceleration: FloatArray,
+    finite: BoolArray,
+) -> int:
+    """Mark where ``d`` is finite, copy X, X', X'' out (0 elsewhere); the samples that are not."""
+    kernels = _kernel("inputs")
+    if kernels is None:
+        return reference.inputs(d, position, velocity, acceleration, finite)
+    return int(kernels.inputs_kernel(d, position, velocity, acceleration, finite))
 
 
 def curve(d: FloatArray, dt: FloatArray, finite: BoolArray, scaled: bool, out: CurveArrays) -> bool:
