@@ -441,3 +441,46 @@ def test_orthonormality_reads_a_transposed_rotation_in_place() -> None:
     assert count == int(valid.sum())
     assert deviation == pytest.approx(1e-9, rel=0.5) if valid[3] else deviation < 1e-14
     assert -1.0 - 1e-9 < det_min <= det_max < 1.0 + 1e-9
+
+
+def _signatures() -> dict[str, int]:
+    """Compiled signatures of every numba function of the kernels, by name."""
+    import importlib
+    import pkgutil
+
+    import core.kernels as package
+
+    found = {}
+    for info in pkgutil.iter_modules(package.__path__):
+        module = importlib.import_module(f"core.kernels.{info.name}")
+        for name, item in vars(module).items():
+            if hasattr(item, "signatures") and hasattr(item, "py_func"):
+                found[f"{info.name}.{name}"] = len(item.signatures)
+    return found
+
+
+def test_no_kernel_compiles_again_after_the_report_example() -> None:
+    """Other inputs, extremes, gaps and long grids reuse the report example's machine code.
+
+    The service's warm-up runs :func:`core.kernels.warm.warm_up` and analyses
+    the report example; a request that made numba compile a new signature
+    would cost seconds.
+    """
+    from core.analysis import analyze
+    from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+    from core.expressions.trajectory import compile_trajectory
+    from core.kernels.warm import warm_up
+
+    warm_up()
+    report = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)
+    analyze(*report, np.linspace(0.0, 6.0, 100))
+    before = _signatures()
+    cases = [
+        (["1e-12*cos(t)", "1e-12*sin(t)", "1e-12*t"], ["1", "0", "0"], np.linspace(0, 6, 50)),
+        (["exp(t)*cos(t)", "exp(t)*sin(t)", "t"], ["1/t", "0", "0"], np.array([0, 1, 2, 800.0])),
+        (["t", "t**3", "0"], ["0", "0", "0"], np.linspace(-1, 1, 41)),
+        (["cos(t)", "sin(t)", "0"], ["t", "1", "0"], np.linspace(0, 6, 70_001)),
+    ]
+    for mothership, mav_relative, t in cases:
+        analyze(compile_trajectory(mothership), compile_trajectory(mav_relative), t)
+    assert _signatures() == before

@@ -34,6 +34,8 @@ def warm_up() -> float:
     dt = np.full(2, 0.5)
     finite = np.ones(2, dtype=bool)
     curve = CurveArrays.allocate(2)
+    finite_out = np.empty(2, dtype=bool)
+    steps.inputs(d, curve.tangent, curve.normal, curve.binormal, finite_out)  # scratch outputs
     scaled = steps.needs_scaling(d, 1, 4)
     steps.curve(d, dt, finite, scaled, curve)
     transport = TransportArrays.allocate(2)
