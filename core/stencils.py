@@ -11,7 +11,9 @@ sample, and the MAV's v and a against central differences of r(t +- h)
   atan2, cbrt or Piecewise, and for polynomial fits.
 - ``central_difference``: the Richardson extrapolation of the central
   differences at h and 2h, ``(f(t-2h) - 8 f(t-h) + 8 f(t+h) - f(t+2h)) / 12h``,
-  error ``h^4 |X^(k+4)| / 30`` plus rounding ``1.5 eps |X^(k-1)| / h``; with
+  error ``h^4 |X^(k+4)| / 30`` plus rounding ``1.5 eps |X^(k-1)| / h`` (the
+  evaluation's, :data:`EVALUATION_ULPS`, and its conditioning in t,
+  :func:`time_conditioning`); with
   ``h = eps^(1/5) T`` both are near ``eps^(4/5)`` relative.  Used for any
   other trajectory.
 - ``one_sided_difference``: the 5-point one-sided stencil on t, t +- h, ...,
@@ -249,6 +251,21 @@ def _complex_step(
     return Reference("complex_step", derivatives, bound, valid, own_scale)
 
 
+def time_conditioning(t: FloatArray, reach: FloatArray, rate: FloatArray) -> FloatArray:
+    """Error of evaluating X near t that its conditioning in t allows: eps/2 |t| |X'|.
+
+    An expression evaluated at a float time cannot be better than X moved by
+    half an ulp of that time, |X'| eps/2 (|t| + reach): each rounding inside
+    it is amplified the same way.  For a well-conditioned X near t = 0 this
+    is below :data:`EVALUATION_ULPS` eps |X|; it dominates for cos(3 t) at
+    t = 1e9 (fl(3 t) alone is off by 2.4e-7) or exp(exp(exp(t))) near t = 1.8
+    (relative error about 4e-13, against 3.6e-15 assumed before, which made
+    the MAV's acceleration stencil fail on a correct analysis).  Shapes
+    broadcast: t, reach (N,), rate (..., N), per unit time.
+    """
+    return 0.5 * EPS * (np.abs(t) + reach) * rate
+
+
 def _stencil_values(trajectory: Trajectory, times: FloatArray, order: int) -> FloatArray:
     """X .. X^(order) at the stencil times (J, N): shape (J, order + 1, N, 3)."""
     j, n = times.shape
@@ -270,7 +287,8 @@ def _central(
         d2 = (p2 - m2) / (4.0 * h3)  # and at 2h
         derivatives = (4.0 * d1 - d2) / 3.0  # Richardson: the 5-point stencil
         magnitude = np.maximum.reduce([vec.norm(v) for v in values])
-        rounding = 1.5 * EVALUATION_ULPS * EPS * magnitude / h[None, :]
+        moved = time_conditioning(t, 2.0 * h, vec.norm(derivatives))
+        rounding = 1.5 * (EVALUATION_ULPS * EPS * magnitude + moved) / h[None, :]
         # |d1 - d2| / 3 ~ h^2 |f'''| / 6 is the error of d1; the stencil's is smaller
         # by about (h / T)^2 for a function of time scale T.
         truncation = vec.norm(d1 - d2) / 3.0 * CENTRAL_STEP**2
@@ -322,7 +340,8 @@ def _one_sided(
     with np.errstate(all="ignore"):
         derivatives = np.tensordot(_FORWARD, values, axes=1) / step[None, :, None]
         magnitude = np.maximum.reduce([vec.norm(v) for v in values])
-        rounding = (128.0 / 12.0) * EVALUATION_ULPS * EPS * magnitude / h[None, :]
+        moved = time_conditioning(t, 4.0 * h, vec.norm(derivatives))
+        rounding = (128.0 / 12.0) * (EVALUATION_ULPS * EPS * magnitude + moved) / h[None, :]
     valid = _finite_rows(values.reshape(-1, t.shape[0], 3)) & _finite_rows(derivatives)
     derivatives = np.where(valid[None, :, None], derivatives, 0.0)
     bound = np.where(valid[None, :], rounding, 0.0)
@@ -418,7 +437,7 @@ def motion_reference(
         a3 = (p1 - 2.0 * position + m1) / h1**2
         a5 = (-p2 + 16.0 * p1 - 30.0 * position + 16.0 * m1 - m2) / (12.0 * h1**2)
         magnitude = np.maximum.reduce([vec.norm(v) for v in (m2, m1, position, p1, p2)])
-        rounding = EVALUATION_ULPS * EPS * magnitude
+        rounding = EVALUATION_ULPS * EPS * magnitude + time_conditioning(t, 2.0 * h, vec.norm(v5))
         velocity_bound = 1.5 * rounding / h + vec.norm(v5 - v3) * SECOND_DERIVATIVE_STEP**2
         acceleration_bound = (64.0 / 12.0) * rounding / h**2 + vec.norm(
             a5 - a3
@@ -494,7 +513,9 @@ def _one_sided_motion(
         velocity = np.tensordot(_FORWARD, values[:5], axes=1) / step[:, None]
         acceleration = np.tensordot(_FORWARD_SECOND, values, axes=1) / (hh**2)[:, None]
         magnitude = np.maximum.reduce([vec.norm(v) for v in values])
-        rounding = EVALUATION_ULPS * EPS * magnitude
+        rounding = EVALUATION_ULPS * EPS * magnitude + time_conditioning(
+            t, 5.0 * hh, vec.norm(velocity)
+        )
         velocity_bound = (128.0 / 12.0) * rounding / hh
         acceleration_bound = (640.0 / 12.0) * rounding / hh**2
     return _motion(values[1:], velocity, acceleration, velocity_bound, acceleration_bound)

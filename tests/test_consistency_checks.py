@@ -72,3 +72,26 @@ def test_a_kink_inside_a_stencil_is_left_out_with_a_warning_not_failed():
     assert report.derivatives.mothership.method == "central_difference"
     assert report.derivatives.mothership.orders[0].samples == 60
     assert any("not smooth" in w for w in report.warnings)
+
+
+@pytest.mark.parametrize(
+    ("mav_relative", "grid", "largest_tolerance"),
+    [
+        # 1e236 at t = 1.84, overflows from t = 1.9 on: checked where finite (1e-7 before)
+        (["exp(exp(exp(t)))", "0", "0"], np.linspace(0.0, 6.28, 100), 1e-4),
+        # fl(3 t) alone is off by 2.4e-7 there: a second difference of r cannot check a,
+        # and its tolerance says so (it passed before only on a noisy reference's size)
+        (["cos(3*t)", "sin(3*t)", "0.1*t"], np.linspace(1e9, 1e9 + 6.28, 200), np.inf),
+    ],
+    ids=["exp(exp(exp(t)))", "t near 1e9"],
+)
+def test_an_ill_conditioned_correct_analysis_is_consistent(mav_relative, grid, largest_tolerance):
+    """The stencils' bounds include the evaluation's conditioning in t (a false alarm before)."""
+    from core.expressions.trajectory import compile_trajectory
+
+    helix = compile_trajectory(["2*cos(t)", "2*sin(t)", "t/2"])
+    report = analyze(helix, compile_trajectory(mav_relative), grid).consistency
+    assert report.consistent
+    acceleration = report.derivatives.mav_acceleration
+    assert acceleration.samples >= 30
+    assert acceleration.tolerance < largest_tolerance
