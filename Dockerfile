@@ -34,10 +34,17 @@ USER 10001:10001
 WORKDIR /home/app
 EXPOSE 8000
 
-# The numba kernels, compiled once here into their disk cache: the service is ready
-# within a second of starting (read-only at run time, the cache is copied to /tmp).
-ENV NUMBA_CACHE_DIR=/home/app/.cache/unsteady-frames/numba
-RUN python -m core.kernels.warm
+# The numba kernels and the report example's expression loops, compiled once here
+# into numba's disk cache, at the path it has at run time (numba keys the loops'
+# entries by their folder).  The cache must be writable, and the deployments'
+# root file system is read-only with a fresh /tmp (deploy/): the image keeps the
+# warm cache as a seed, copied into the empty cache folder when the command starts
+# (service/startup.py, 1.4 MB in milliseconds), so the kernels load, never compile.
+ENV NUMBA_CACHE_DIR=/tmp/unsteady-frames/numba \
+    UNSTEADY_FRAMES_NUMBA_SEED=/home/app/numba-seed
+RUN python -m core.kernels.warm \
+    && cp -a "$NUMBA_CACHE_DIR" "$UNSTEADY_FRAMES_NUMBA_SEED" \
+    && rm -rf /tmp/unsteady-frames
 
 # Checks the address the server recorded in UNSTEADY_FRAMES_PORT_FILE, so a
 # container started with `unsteady-frames --port 9000` is checked on 9000.

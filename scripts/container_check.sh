@@ -1,11 +1,18 @@
 #!/usr/bin/env bash
 # Build the image with buildah, run it, and check it from the host over a real
 # socket: /healthz, /readyz, the report's example, /docs, and the image's own
-# HEALTHCHECK on a server started with --port (called by .ci/run).
+# HEALTHCHECK on a server started with --port (called by .ci/run).  It runs the
+# image twice: as is, and as the deployments run it (deploy/: read-only root
+# file system, a fresh empty /tmp), the numba cache then seeded from the image.
+#
+# Start to ready (container started -> /readyz 200) is printed for each run and
+# must stay within READY_WITHIN_S seconds, default 5 (issue 12's target on this
+# 2-core machine).  A loaded CI machine may relax it: READY_WITHIN_S=15.
 #
 #   scripts/container_check.sh                  # base: python:3.11-slim, else a local Debian one
 #   BASE_IMAGE=debian-python:latest scripts/container_check.sh
 #   PORT=18300 scripts/container_check.sh       # a fixed port instead of a free one
+#   READY_WITHIN_S=15 scripts/container_check.sh
 #
 # The build runs in a network namespace of its own with no network at all
 # (unshare --net): the image installs wheelhouse/ from the hashed lock file.
@@ -45,34 +52,62 @@ healthcheck=("${healthcheck[@]:1}")
 
 port="${PORT:-$("$python" -c 'import socket; s = socket.socket(); s.bind(("127.0.0.1", 0)); print(s.getsockname()[1])')}"
 server_log="$(mktemp)"
+fresh_tmp="$(mktemp -d)"
+chmod 1777 "$fresh_tmp"
 container="$(buildah from --quiet "$image")"
 server=""
-cleanup() {
+stop_server() {
     if [ -n "$server" ]; then kill -TERM -- "-$server" 2>/dev/null || true; wait "$server" 2>/dev/null || true; fi
+    server=""
+}
+cleanup() {
+    stop_server
+    buildah umount "$container" >/dev/null 2>&1 || true
     buildah rm "$container" >/dev/null 2>&1 || true
     buildah rmi "$image" >/dev/null 2>&1 || true
-    rm -f "$server_log"
+    rm -rf "$server_log" "$fresh_tmp"
 }
 trap cleanup EXIT
 
-# The host's network (chroot isolation), on loopback only.  The image sets
-# UNSTEADY_FRAMES_PORT=8000: the flag must win, and the health check follow it.
-log "running the image: unsteady-frames --host 127.0.0.1 --port $port"
-setsid buildah run "$container" -- unsteady-frames --host 127.0.0.1 --port "$port" \
-    >"$server_log" 2>&1 &
-server=$!
+# run_and_probe DESCRIPTION [buildah run options...]: start the server in the
+# container on loopback (the host's network, chroot isolation), probe it, and
+# print the server's own start-up line.  The image sets UNSTEADY_FRAMES_PORT=8000:
+# the flag must win, and the health check follow it.
+run_and_probe() {
+    local description=$1
+    shift
+    log "running the image ($description): unsteady-frames --host 127.0.0.1 --port $port"
+    STARTED_AT="$(date +%s.%N)"
+    export STARTED_AT
+    setsid buildah run "$@" "$container" -- unsteady-frames --host 127.0.0.1 --port "$port" \
+        >"$server_log" 2>&1 &
+    server=$!
+    if ! "$python" scripts/container_probe.py "http://127.0.0.1:$port"; then
+        echo "--- server log" >&2
+        cat "$server_log" >&2
+        exit 1
+    fi
+    grep -h "ready .* after the process started" "$server_log" | sed 's/^/  server: /' || true
+}
 
-if ! "$python" scripts/container_probe.py "http://127.0.0.1:$port"; then
-    echo "--- server log" >&2
-    cat "$server_log" >&2
+# As the deployments run it: the root file system read-only where it matters
+# (the seed and the venv, bind-mounted read-only from the container's own root)
+# and an empty /tmp, where NUMBA_CACHE_DIR lies.
+root="$(buildah mount "$container")"
+run_and_probe "read-only, fresh /tmp" \
+    --volume "$fresh_tmp:/tmp" \
+    --volume "$root/home/app:/home/app:ro" --volume "$root/opt/venv:/opt/venv:ro"
+if [ -z "$(ls -A "$fresh_tmp/unsteady-frames/numba" 2>/dev/null)" ]; then
+    echo "the numba cache was not seeded into the fresh /tmp" >&2
     exit 1
 fi
+stop_server
+
+run_and_probe "as built"
 buildah run "$container" -- "${healthcheck[@]}"
 log "HEALTHCHECK healthy on port $port"
 
-kill -TERM -- "-$server"
-wait "$server" 2>/dev/null || true
-server=""
+stop_server
 if buildah run "$container" -- "${healthcheck[@]}" 2>/dev/null; then
     echo "HEALTHCHECK still healthy after the server stopped" >&2
     exit 1

@@ -1,9 +1,15 @@
 """Check a running Unsteady Frames server from outside, over a real socket.
 
     python scripts/container_probe.py http://127.0.0.1:8000
+    STARTED_AT=$(date +%s.%N) ... python scripts/container_probe.py URL
 
 Used by scripts/container_check.sh against the container.  Waits (bounded)
-for /healthz and /readyz, POSTs the report's example and checks the answer
+for /healthz and /readyz and measures start to ready: from ``STARTED_AT``
+(the Unix time the container was started, given by the caller), else from
+the probe's own start.  It fails past ``READY_WITHIN_S`` seconds (default 5,
+issue 12's target on this 2-core machine, the kernels loading from the disk
+cache warmed at build time); a loaded CI machine may relax it, e.g.
+``READY_WITHIN_S=15``.  Then it POSTs the report's example and checks the answer
 (200, the consistency report passed, and the two velocities and
 accelerations of the series themselves agree), then /docs and the assets it
 references on the server.  Standard library only.  Exit 0, or 1 with the
@@ -24,10 +30,11 @@ from html.parser import HTMLParser
 from typing import Any
 
 STARTUP_TIMEOUT_S = 120.0
-READY_S = float(os.environ.get("READY_WITHIN_S", "30"))
-"""Start to ready, at most: printed against the issue's target of 5 s (issue 12; the kernels
-load from the disk cache warmed at build time), failed only past this bound, because a shared
-machine's load alone can triple the start-up."""
+READY_S = float(os.environ.get("READY_WITHIN_S", "5"))
+"""Start to ready, at most (issue 12: 5 s in the container).  ``READY_WITHIN_S`` overrides
+it: a shared machine's load alone can double the start-up."""
+POLL_S = 0.05
+"""Interval of the probe's requests while it waits: start to ready is measured to it."""
 AGREEMENT = 1e-9
 """Largest |transport - direct| / max |direct| accepted for v and a (math.md, 1e-9)."""
 
@@ -54,7 +61,7 @@ def wait_for(url: str, deadline: float) -> None:
             last = f"status {status}"
         except OSError as error:
             last = str(error)
-        time.sleep(0.5)
+        time.sleep(POLL_S)
     raise AssertionError(f"{url}: not 200 within {STARTUP_TIMEOUT_S:.0f} s ({last})")
 
 
@@ -133,16 +140,18 @@ def check_docs(base: str) -> list[str]:
 def main(argv: list[str]) -> int:
     """Wait for the container at ``argv[1]``, check it; return 0 if every check passed."""
     base = argv[1].rstrip("/") if len(argv) > 1 else "http://127.0.0.1:8000"
-    started = time.monotonic()
-    deadline = started + STARTUP_TIMEOUT_S
+    given = os.environ.get("STARTED_AT")
+    started = float(given) if given else time.time()
+    since = "the container started" if given else "the probe started"
+    deadline = time.monotonic() + STARTUP_TIMEOUT_S
     wait_for(f"{base}/healthz", deadline)
-    print(f"{base}/healthz: 200")
+    print(f"{base}/healthz: 200, {time.time() - started:.2f} s after {since}")
     wait_for(f"{base}/readyz", deadline)
-    ready = time.monotonic() - started
-    print(f"{base}/readyz: 200, {ready:.1f} s after the probe started (target 5 s)")
+    ready = time.time() - started
+    print(f"{base}/readyz: 200, start to ready {ready:.2f} s after {since} (limit {READY_S:g} s)")
     failures = check_report(base) + check_docs(base)
     if ready > READY_S:
-        failures.append(f"ready {ready:.1f} s after start, more than {READY_S:.0f} s")
+        failures.append(f"start to ready {ready:.2f} s, more than READY_WITHIN_S = {READY_S:g} s")
     for failure in failures:
         print(f"FAILED: {failure}", file=sys.stderr)
     print("probe: " + ("failed" if failures else "report example and /docs ok"))

@@ -21,6 +21,7 @@ from typing import Any
 
 import uvicorn
 
+from service import startup
 from service.healthcheck import record_address
 from service.http_protocol import BoundedHttpToolsProtocol
 from service.log_format import log_config
@@ -91,7 +92,13 @@ def main(argv: Sequence[str] | None = None) -> None:
     ``UNSTEADY_FRAMES_SHUTDOWN_TIMEOUT_S``, runs the app's shutdown (which stops
     the worker processes), then raises the signal again: this handler makes
     that an exit with status 0, a clean stop.
+
+    First the numba cache is seeded (:func:`service.startup.seed_numba_cache`),
+    and before uvicorn imports the app the workers' forkserver is started
+    (:func:`service.startup.start_forkserver`): start to ready is then about
+    the longer of the two imports, not their sum.
     """
+    startup.seed_numba_cache()  # before anything imports numba
     args_list = list(sys.argv[1:] if argv is None else argv)
     if args_list and args_list[0] in SUBCOMMANDS:
         command = importlib.import_module(SUBCOMMANDS[args_list[0]])
@@ -102,6 +109,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     settings = get_settings()
     args = parse_args(argv, settings)
     record_address(settings.port_file, args.host, args.port)
+    startup.start_forkserver(args.workers)  # its preload overlaps this process's imports
     signal.signal(signal.SIGTERM, _exit_cleanly)
     uvicorn.run(
         APP_FACTORY, factory=True, **server_options(settings, args.host, args.port, args.workers)

@@ -33,6 +33,7 @@ from pebble import ProcessExpired
 from starlette.responses import Response, StreamingResponse
 from starlette.types import Receive, Scope
 
+from core.kernels.warm import warm_up as warm_up_kernels
 from service.admission import Lane
 from service.compression import EncodedBody, accepts_gzip, gzip_job
 from service.cost import Cost
@@ -48,6 +49,7 @@ from service.problems import (
 from service.refusals import refuse
 from service.settings import Settings
 from service.socket_workers import SocketWorkerPool, WorkerDied
+from service.warmup import analyse_report_example
 from service.workers import WorkerAnswer, WorkerPool
 
 LIGHT_WORKERS = 1
@@ -61,6 +63,8 @@ LIGHT_QUEUE_FACTOR = 4
 GRACE_S = 0.5
 """How long past the budget the route waits for the pool's own timeout to fire."""
 SPOOL_CHUNK_BYTES = 1 << 20
+WARM_UP_TIMEOUT_S = 60.0
+"""Longest a lane's warm-up job may take (kernels compiled without a disk cache: ~10 s)."""
 CLIENT_CLOSED_REQUEST = 499
 """Status logged for a request whose client left before the answer (nginx's code)."""
 
@@ -107,10 +111,20 @@ class Executor:
         self.light_pool.start()
         self.heavy_pool.start()
 
-    def check(self) -> None:
-        """Run one trivial job: the workers are up (the warm-up calls it)."""
-        self.light_pool.check(timeout=60.0)
-        self.heavy_pool.submit(os.getpid, (), timeout=60.0).result(timeout=60.0)
+    def check(self) -> str:
+        """Warm both lanes (the warm-up calls it); the kernels' backend.
+
+        The light lane's worker analyses the report's example
+        (:func:`service.warmup.analyse_report_example`: its error, if any, is
+        raised here), and a heavy lane's worker loads the kernels.
+        """
+        kernels = self.light_pool.call_from_thread(
+            analyse_report_example, (self.settings,), timeout=WARM_UP_TIMEOUT_S
+        )
+        job = self.heavy_pool.submit(warm_up_kernels, (), timeout=WARM_UP_TIMEOUT_S)
+        job.result(timeout=WARM_UP_TIMEOUT_S)
+        assert isinstance(kernels, str)
+        return kernels
 
     def close(self) -> None:
         """Stop both worker pools and remove the spool directory."""

@@ -26,13 +26,13 @@ import socket
 import struct
 from collections import deque
 from collections.abc import Callable
-from multiprocessing import forkserver
 from multiprocessing.process import BaseProcess
 from typing import Any
 
 from service.logger import logger
 from service.settings import Settings
-from service.workers import PRELOAD, WorkerAnswer, _init_worker, _safe_path, call
+from service.startup import ensure_forkserver
+from service.workers import WorkerAnswer, _init_worker, call
 
 _HEADER = struct.Struct("!Q")
 SOCKET_BUFFER_BYTES = 1 << 20
@@ -123,9 +123,7 @@ class SocketWorkerPool:
     def _spawn(self) -> _Worker:
         """Start one worker (blocking for a few ms: the forkserver forks it)."""
         context = multiprocessing.get_context("forkserver")
-        context.set_forkserver_preload(PRELOAD)
-        with _safe_path():
-            forkserver.ensure_running()
+        ensure_forkserver()  # already running when the command started it early
         ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
         for end in (ours, theirs):
             with contextlib.suppress(OSError):
@@ -265,13 +263,19 @@ class SocketWorkerPool:
         self._replacing.add(replacement)
         replacement.add_done_callback(done)
 
-    def check(self, timeout: float = 60.0) -> int:
-        """Run a trivial job from another thread (the warm-up): the pid of a worker."""
+    def call_from_thread(
+        self, function: Callable[..., Any], args: tuple[Any, ...], timeout: float = 60.0
+    ) -> Any:
+        """Run ``function(*args)`` in a worker from another thread (the warm-up); its value."""
         loop = self._loop
         if loop is None:
             raise RuntimeError("the pool was not started from an event loop")
-        future = asyncio.run_coroutine_threadsafe(self.run(_pid, (), timeout), loop)
-        value = future.result(timeout + 1.0).value
+        future = asyncio.run_coroutine_threadsafe(self.run(function, args, timeout), loop)
+        return future.result(timeout + 1.0).value
+
+    def check(self, timeout: float = 60.0) -> int:
+        """Run a trivial job from another thread: the pid of a worker."""
+        value = self.call_from_thread(_pid, (), timeout)
         assert isinstance(value, int)
         return value
 

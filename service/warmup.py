@@ -1,25 +1,31 @@
 """The start-up analysis that /readyz waits for.
 
-It loads the compiled kernels (:mod:`core.kernels.warm`) and analyses the
-report's example once in a background thread, so the JIT, expression
-compilation (cached by the core) and the numerics are exercised before the
-service says it is ready, without delaying liveness.
+The report's example is analysed once at start-up in a background thread,
+without delaying liveness: in the light lane's worker process, which serves
+it (:meth:`service.execution.Executor.check`), and a heavy lane's worker
+loads the kernels.  Only then is the service ready: the kernels are compiled
+or loaded from numba's disk cache (:mod:`core.kernels.warm`), the example's
+expressions compiled (cached by the core), the numerics exercised, in the
+processes that answer requests.  The app's own process computes nothing.
 """
 
 from __future__ import annotations
 
 import threading
+import time
 from collections.abc import Callable
 from dataclasses import dataclass, field
 
 from core.examples import REPORT_SAMPLES
 from core.expressions.grammar import ExpressionLimits
 from core.expressions.trajectory import compile_trajectory
+from core.kernels import backend
 from core.kernels.warm import warm_up as warm_up_kernels
 from service.logger import logger
 from service.runner import BODIES, DERIVATIVE_ORDERS, run_analysis
 from service.schemas import REPORT_EXAMPLE, AnalysisRequest
 from service.settings import Settings
+from service.startup import since_start
 
 
 def compile_report_loops(settings: Settings) -> None:
@@ -38,17 +44,33 @@ def compile_report_loops(settings: Settings) -> None:
         trajectory.compile_loop()
 
 
+def analyse_report_example(settings: Settings) -> str:
+    """Load the kernels, analyse the report's example and compile its loops; the backend.
+
+    The report's grid even when the app's limits are smaller: this is not a
+    user's request.  The same expression limits, so the core's cache is warm
+    for the user's first report example.  Runs in a worker process (or in this
+    one when the app has no workers).
+    """
+    own = settings.model_copy(update={"max_samples": max(settings.max_samples, REPORT_SAMPLES)})
+    warm_up_kernels()  # compiled or loaded from numba's disk cache
+    run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), own)
+    compile_report_loops(own)
+    return backend()
+
+
 @dataclass
 class WarmUp:
     """``done`` is set when the warm-up finished; ``error`` says why it failed.
 
-    ``workers``, when given, is called after the analysis: it checks that the
-    worker processes answer (:meth:`service.execution.Executor.check`).
+    ``workers``, when given, runs the warm-up in the worker processes and
+    checks that they answer (:meth:`service.execution.Executor.check`);
+    without it the report example is analysed in this process.
     """
 
     done: threading.Event = field(default_factory=threading.Event)
     error: str | None = None
-    workers: Callable[[], None] | None = None
+    workers: Callable[[], str] | None = None
     stopping: threading.Event = field(default_factory=threading.Event)
 
     def stop(self) -> None:
@@ -64,15 +86,16 @@ class WarmUp:
         return thread
 
     def _run(self, settings: Settings) -> None:
-        # The report's grid even when the app's limits are smaller: this is not
-        # a user's request.  The same expression limits, so the core's cache is warm.
-        own = settings.model_copy(update={"max_samples": max(settings.max_samples, REPORT_SAMPLES)})
+        started = time.perf_counter()
         try:
-            warm_up_kernels()  # compiled or loaded from numba's disk cache
-            run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), own)
-            compile_report_loops(own)
-            if self.workers is not None:
-                self.workers()
+            kernels = analyse_report_example(settings) if self.workers is None else self.workers()
+            logger.info(
+                "ready %.2f s after the process started: the report example analysed in %.2f s "
+                "(kernels: %s)",
+                since_start(),
+                time.perf_counter() - started,
+                kernels,
+            )
         except Exception as exc:  # readiness reports it; the log has the traceback
             self.error = type(exc).__name__
             if not self.stopping.is_set():

@@ -15,11 +15,9 @@ import ctypes.util
 import multiprocessing
 import os
 import threading
-from collections.abc import Callable, Iterator
+from collections.abc import Callable
 from concurrent.futures import Future
-from contextlib import contextmanager
 from dataclasses import dataclass
-from multiprocessing import forkserver
 from typing import Any
 
 from pebble import ProcessPool
@@ -29,29 +27,7 @@ from core.expressions.trajectory import compile_cache_info
 from core.kernels.warm import warm_up as warm_up_kernels
 from service.problems import core_problem
 from service.settings import Settings
-
-PRELOAD = ["service.compute", "core.kernels.preload"]
-"""Imported once by the forkserver, so a new worker starts in milliseconds, its kernels
-compiled."""
-
-
-@contextmanager
-def _safe_path() -> Iterator[None]:
-    """Start the forkserver without the working directory on its ``sys.path``.
-
-    It runs as ``python -c``, whose ``sys.path[0]`` is the working directory
-    (Python 3.11 ignores the parent's path while preloading): another checkout
-    there would be imported in place of the installed service.
-    """
-    before = os.environ.get("PYTHONSAFEPATH")
-    os.environ["PYTHONSAFEPATH"] = "1"
-    try:
-        yield
-    finally:
-        if before is None:
-            os.environ.pop("PYTHONSAFEPATH", None)
-        else:
-            os.environ["PYTHONSAFEPATH"] = before
+from service.startup import ensure_forkserver
 
 
 def _init_worker(settings: Settings, nice: int) -> None:
@@ -68,16 +44,11 @@ def _init_worker(settings: Settings, nice: int) -> None:
     if nice:
         os.nice(nice)
         return
-    from core.examples import REPORT_SAMPLES
-    from service.runner import run_analysis
-    from service.schemas import REPORT_EXAMPLE, AnalysisRequest
-    from service.warmup import compile_report_loops
+    from service.warmup import analyse_report_example
 
-    own = settings.model_copy(update={"max_samples": max(settings.max_samples, REPORT_SAMPLES)})
     try:
-        run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), own)
-        compile_report_loops(own)
-    except Exception:  # the request that needs it will say what is wrong
+        analyse_report_example(settings)
+    except Exception:  # the warm-up's own call of it, or the request, says what is wrong
         pass
 
 
@@ -153,9 +124,7 @@ class WorkerPool:
         with self._lock:
             if self._pool is None:
                 context = multiprocessing.get_context("forkserver")
-                context.set_forkserver_preload(PRELOAD)
-                with _safe_path():
-                    forkserver.ensure_running()
+                ensure_forkserver()  # already running when the command started it early
                 self._pool = ProcessPool(
                     max_workers=self.size,
                     context=context,

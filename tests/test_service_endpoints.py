@@ -11,6 +11,7 @@ from fastapi.testclient import TestClient
 
 from service.app import create_app
 from service.schemas import REPORT_EXAMPLE
+from service.settings import Settings
 
 
 def test_healthz(client: TestClient) -> None:
@@ -36,17 +37,15 @@ def test_readyz_is_503_until_the_warm_up_ran() -> None:
     assert cold.get("/healthz").status_code == 200
 
 
-def test_readyz_reports_a_failed_warm_up(monkeypatch: pytest.MonkeyPatch) -> None:
-    def broken(*args: Any, **kwargs: Any) -> None:
-        raise RuntimeError("no numerics today")
-
-    monkeypatch.setattr("service.warmup.run_analysis", broken)
-    app = create_app()
+def test_readyz_reports_a_failed_warm_up() -> None:
+    # The report's example is analysed in the light lane's worker: there its
+    # first expression (8 characters) is refused by these limits.
+    app = create_app(Settings(max_expression_length=4))
     with TestClient(app) as test_client:
-        app.state.warm_up.done.wait(10)
+        assert app.state.warm_up.done.wait(60)
         response = test_client.get("/readyz")
     assert response.status_code == 503
-    assert response.json()["detail"] == "The warm-up analysis failed: RuntimeError"
+    assert response.json()["detail"] == "The warm-up analysis failed: ApiProblem"
 
 
 def test_report_example_is_ready_to_post(client: TestClient) -> None:

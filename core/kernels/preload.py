@@ -1,6 +1,6 @@
 """Importing this module compiles the kernels (or loads them from numba's disk cache).
 
-For a forkserver's preload list (:data:`service.workers.PRELOAD`, last in it):
+For a forkserver's preload list (:data:`service.startup.PRELOAD`, last in it):
 worker processes forked from it inherit the compiled kernels and the report
 example's expression loops (their generated modules stay in ``sys.modules``),
 so a new or restarted worker needs no JIT of its own.  Then every object is
