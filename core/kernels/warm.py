@@ -1,13 +1,15 @@
 """Compile (or load from numba's disk cache) every kernel before the first request needs it.
 
 ``python -m core.kernels.warm`` does it, plus the report example's compiled
-expressions, and prints the times: the container image runs it at build
-time, so that its disk cache is warm and the service is ready within a
-second of starting.
+expressions, and prints the times and the cache folder: the container image
+runs it at build time, so that its disk cache is warm and the kernels load
+in a fraction of a second at start (docs/benchmarks.md, "Container start to
+ready").
 """
 
 from __future__ import annotations
 
+import os
 import time
 
 import numpy as np
@@ -75,6 +77,7 @@ def main() -> None:
     print(f"kernels ({backend()}) ready in {seconds:.2f} s")
     seconds = warm_report_example()
     print(f"the report example's compiled expressions ready in {seconds:.2f} s")
+    print(f"numba's disk cache: {os.environ.get('NUMBA_CACHE_DIR')}")
 
 
 if __name__ == "__main__":
