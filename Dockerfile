@@ -38,7 +38,7 @@ EXPOSE 8000
 # into numba's disk cache, at the path it has at run time (numba keys the loops'
 # entries by their folder).  The cache must be writable, and the deployments'
 # root file system is read-only with a fresh /tmp (deploy/): the image keeps the
-# warm cache as a seed, copied into the empty cache folder when the command starts
+# warm cache as a seed, copied into the cache folder when the command starts
 # (service/startup.py, 1.4 MB in milliseconds), so the kernels load, never compile.
 ENV NUMBA_CACHE_DIR=/tmp/unsteady-frames/numba \
     UNSTEADY_FRAMES_NUMBA_SEED=/home/app/numba-seed

@@ -69,9 +69,9 @@ def ensure_forkserver() -> None:
         forkserver.ensure_running()
 
 
-def _copy_if_missing(source: str, target: str) -> None:
-    """Copy one file, times kept, unless ``target`` exists; atomic for a concurrent reader."""
-    if os.path.exists(target):
+def _copy_if_newer(source: str, target: str) -> None:
+    """Copy one file, times kept, unless ``target`` is as new; atomic for a concurrent reader."""
+    if os.path.exists(target) and os.path.getmtime(target) >= os.path.getmtime(source):
         return
     partial = f"{target}.{os.getpid()}.partial"
     shutil.copy2(source, partial)  # modification time kept: numba's index checks it
@@ -81,8 +81,10 @@ def _copy_if_missing(source: str, target: str) -> None:
 def seed_numba_cache() -> bool:
     """Fill ``NUMBA_CACHE_DIR`` from ``UNSTEADY_FRAMES_NUMBA_SEED``; whether it copied.
 
-    Only when both are set and the seed is a folder; files already in the cache
-    are kept (a cache that outlived a restart has newer entries).  The build
+    Only when both are set and the seed is a folder.  A file of the cache as new
+    as the seed's is kept (a cache that outlived a restart has entries written
+    at run time); an older one (a volume's cache from an older image) is
+    replaced.  The build
     warms the cache at the very path it has at run time, so every entry hits,
     the report example's generated modules too (numba keys those by their
     folder, which a copy elsewhere would change).
@@ -92,7 +94,7 @@ def seed_numba_cache() -> bool:
     if not cache or not seed or not Path(seed).is_dir():
         return False
     try:
-        shutil.copytree(seed, cache, copy_function=_copy_if_missing, dirs_exist_ok=True)
+        shutil.copytree(seed, cache, copy_function=_copy_if_newer, dirs_exist_ok=True)
     except (OSError, shutil.Error):  # the kernels compile instead (slower, still correct)
         return False
     return True

@@ -40,17 +40,23 @@ def test_seed_fills_an_empty_cache_keeping_times(
     assert not list(cache.rglob("*.partial"))
 
 
-def test_seed_keeps_what_the_cache_has(
+def test_seed_keeps_newer_files_and_replaces_older_ones(
     seed: Path, tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
     cache = tmp_path / "cache"
     (cache / "kernels_abc").mkdir(parents=True)
-    (cache / "kernels_abc" / "curve.nbi").write_bytes(b"newer index")
+    newer = cache / "kernels_abc" / "curve.nbi"
+    newer.write_bytes(b"written at run time")
+    (cache / "expressions").mkdir()
+    older = cache / "expressions" / "derivatives_1.py"
+    older.write_text("an older image's module\n")
+    os.utime(older, (999_999_999, 999_999_999))
     monkeypatch.setenv("NUMBA_CACHE_DIR", str(cache))
     monkeypatch.setenv(startup.SEED_VARIABLE, str(seed))
     assert startup.seed_numba_cache()
-    assert (cache / "kernels_abc" / "curve.nbi").read_bytes() == b"newer index"
-    assert (cache / "expressions" / "derivatives_1.py").is_file()
+    assert newer.read_bytes() == b"written at run time"
+    assert older.read_text() == "def derivatives(): pass\n"
+    assert older.stat().st_mtime == 1_000_000_000
 
 
 def test_no_seed_without_both_variables(
