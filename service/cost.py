@@ -23,9 +23,11 @@ from service.schemas import AnalysisRequest, BodyInput, FitOptions
 from service.settings import Settings
 
 MB = 1_000_000
-RESULT_BYTES_PER_SAMPLE = 1_000
+RESULT_BYTES_PER_SAMPLE = 1_300
 """Peak memory of the analysis per grid sample: about 100 float64 series and their
-masks, plus one chunk's work arrays (measured: 93 MB at 10^5 samples)."""
+masks, plus one chunk's work arrays (chunks of 32 768 samples; tracemalloc's peak
+of ``core.analysis.analyze`` on the report example: 1 262, 1 228 and 948 bytes per
+sample at 10^4, 32 768 and 10^5 samples)."""
 JSON_BYTES_PER_SAMPLE = 2_000
 """Text of the full JSON answer per sample (196 MB at 10^5 samples)."""
 DATA_BYTES_PER_ROW = 400
