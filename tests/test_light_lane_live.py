@@ -22,7 +22,10 @@ from live_server import LiveServer
 
 from service.schemas import REPORT_EXAMPLE
 
-BUDGET_S = 3.0
+BUDGET_S = 1.5
+"""Half the time :func:`expensive` takes to differentiate (2.9 s on a quiet machine; a
+budget of 3 s made its timeout a coin toss once the cold path got faster), and 15
+times what a report example takes in a fresh worker."""
 IDLE_CPU_S = 0.35
 """Most CPU the tree may use in a 2 s window once the work has stopped."""
 
