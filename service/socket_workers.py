@@ -10,14 +10,22 @@ hands each job through a shared pipe, a lock, an acknowledgement and three
 manager threads; on the report example that cost about 0.3 ms of the main
 process's CPU per request (docs/benchmarks.md).
 
-A frame is an 8-byte big-endian length and a pickle.  The answer's pickle is
-``(True, WorkerAnswer)`` or ``(False, exception)``.
+A frame is a 16-byte header (two big-endian lengths: a pickle's and raw
+bytes'), the pickle, then the raw bytes.  A job's pickle is ``(function,
+args)``; an answer's is ``(True, WorkerAnswer)`` or ``(False, exception)``.
+An answer whose value is bytes (an encoded body, gzip-compressed or not)
+sends them raw, after a pickle without them: the worker writes them to the
+socket from where they are (no pickling into a new buffer), and the server
+reads the frame straight into one buffer (:class:`_Channel`, a buffered
+protocol whose socket stays registered with the event loop: no
+registration per read, unlike ``loop.sock_recv``).
 """
 
 from __future__ import annotations
 
 import asyncio
 import contextlib
+import dataclasses
 import multiprocessing
 import os
 import pickle
@@ -28,13 +36,15 @@ from collections import deque
 from collections.abc import Callable
 from multiprocessing import forkserver
 from multiprocessing.process import BaseProcess
-from typing import Any
+from typing import Any, cast
 
+from service.compression import EncodedBody
 from service.logger import logger
 from service.settings import Settings
 from service.workers import PRELOAD, WorkerAnswer, _init_worker, _safe_path, call
 
-_HEADER = struct.Struct("!Q")
+_HEADER = struct.Struct("!QQ")
+"""A frame's header: the sizes of its pickle and of its raw bytes."""
 SOCKET_BUFFER_BYTES = 1 << 20
 """Asked-for socket buffers: an answer of a few hundred kB goes in one or two writes
 (the kernel caps it at ``net.core.wmem_max``)."""
@@ -47,21 +57,53 @@ class WorkerDied(Exception):
 
 
 def _receive_frame(sock: socket.socket) -> bytes | None:
-    """One frame from a blocking socket; None at end of file."""
+    """One job's pickle from a blocking socket; None at end of file."""
     head = sock.recv(_HEADER.size, socket.MSG_WAITALL)
     if len(head) < _HEADER.size:
         return None
-    (size,) = _HEADER.unpack(head)
-    payload = sock.recv(size, socket.MSG_WAITALL) if size else b""
-    return payload if len(payload) == size else None
+    size, raw = _HEADER.unpack(head)
+    payload = sock.recv(size + raw, socket.MSG_WAITALL) if size + raw else b""
+    return payload[:size] if len(payload) == size + raw else None
 
 
-def _answer_frame(ok: bool, answer: object) -> bytes:
+def _raw_part(answer: object) -> tuple[object, bytes]:
+    """Split the bytes off an answer: ``(answer without them, the bytes)``; ``b""`` if none."""
+    if isinstance(answer, WorkerAnswer):
+        value = answer.value
+        if isinstance(value, bytes) and value:
+            return dataclasses.replace(answer, value=None), value
+        if isinstance(value, EncodedBody) and value.content:
+            empty = dataclasses.replace(value, content=b"")
+            return dataclasses.replace(answer, value=empty), value.content
+    return answer, b""
+
+
+def _with_raw(answer: object, raw: bytes) -> object:
+    """Put the bytes :func:`_raw_part` took back into the answer."""
+    if not isinstance(answer, WorkerAnswer):
+        return answer
+    if isinstance(answer.value, EncodedBody):
+        return dataclasses.replace(answer, value=dataclasses.replace(answer.value, content=raw))
+    return dataclasses.replace(answer, value=raw)
+
+
+def _answer_frame(ok: bool, answer: object) -> list[bytes]:
+    """Return the pieces of an answer's frame (header, pickle, raw bytes), to send as they are."""
+    meta, raw = _raw_part(answer) if ok else (answer, b"")
     try:
-        return pickle.dumps((ok, answer), protocol=pickle.HIGHEST_PROTOCOL)
+        pickled = pickle.dumps((ok, meta), protocol=pickle.HIGHEST_PROTOCOL)
     except Exception as exc:  # an unpicklable value or error: say what it was
         error = RuntimeError(f"the worker's answer could not be pickled: {exc!r} ({answer!r})")
-        return pickle.dumps((False, error), protocol=pickle.HIGHEST_PROTOCOL)
+        pickled, raw = pickle.dumps((False, error), protocol=pickle.HIGHEST_PROTOCOL), b""
+    return [_HEADER.pack(len(pickled), len(raw)), pickled, raw]
+
+
+def _send_all(sock: socket.socket, pieces: list[bytes]) -> None:
+    """Send ``pieces`` in order (one ``sendmsg``; the rest if it sent only part)."""
+    sent = sock.sendmsg(pieces)
+    total = sum(len(piece) for piece in pieces)
+    if sent < total:
+        sock.sendall(b"".join(pieces)[sent:])
 
 
 def serve(sock: socket.socket, settings: Settings, nice: int) -> None:
@@ -72,10 +114,75 @@ def serve(sock: socket.socket, settings: Settings, nice: int) -> None:
         while (frame := _receive_frame(sock)) is not None:
             function, args = pickle.loads(frame)
             try:
-                payload = _answer_frame(True, call(function, args))
+                pieces = _answer_frame(True, call(function, args))
             except Exception as exc:
-                payload = _answer_frame(False, exc)
-            sock.sendmsg([_HEADER.pack(len(payload)), payload])
+                pieces = _answer_frame(False, exc)
+            _send_all(sock, pieces)
+
+
+class _Channel(asyncio.BufferedProtocol):
+    """The server's end of a worker's socket: reads each answer's frame into one buffer.
+
+    :meth:`expect` returns the future of the next frame, ``(pickle, raw
+    bytes)``; it fails with :class:`WorkerDied` when the socket closes first.
+    """
+
+    def __init__(self) -> None:
+        self.transport: asyncio.Transport | None = None
+        self._head = bytearray(_HEADER.size)
+        self._buffer = self._head
+        self._got = 0
+        self._pickle_size = -1  # -1: reading a header
+        self._answer: asyncio.Future[tuple[memoryview, memoryview]] | None = None
+        self._lost: WorkerDied | None = None
+
+    def connection_made(self, transport: asyncio.BaseTransport) -> None:
+        """Keep the transport (to write jobs, and to abort)."""
+        self.transport = cast(asyncio.Transport, transport)  # uvloop's is not a subclass
+
+    def get_buffer(self, sizehint: int) -> memoryview:
+        """Return the rest of the header, or of the frame, to read into."""
+        return memoryview(self._buffer)[self._got :]
+
+    def buffer_updated(self, nbytes: int) -> None:
+        """Count what was read; a complete frame resolves the pending answer."""
+        self._got += nbytes
+        if self._got < len(self._buffer):
+            return
+        if self._pickle_size < 0:
+            size, raw = _HEADER.unpack(self._head)
+            self._pickle_size, self._buffer, self._got = size, bytearray(size + raw), 0
+            if size + raw:
+                return
+        view = memoryview(self._buffer)
+        frame = (view[: self._pickle_size], view[self._pickle_size :])
+        self._buffer, self._got, self._pickle_size = self._head, 0, -1
+        if self._answer is not None and not self._answer.done():
+            self._answer.set_result(frame)
+
+    def eof_received(self) -> bool:
+        """Close on end of file (the worker exited)."""
+        return False
+
+    def connection_lost(self, exc: Exception | None) -> None:
+        """Fail the pending answer: the worker is gone."""
+        why = f" ({exc})" if exc else ""
+        self._lost = WorkerDied(f"the worker process exited while computing{why}")
+        if self._answer is not None and not self._answer.done():
+            self._answer.set_exception(self._lost)
+
+    def expect(self) -> asyncio.Future[tuple[memoryview, memoryview]]:
+        """Return the future of the next answer's frame.
+
+        Raises
+        ------
+        WorkerDied
+            The socket has closed already.
+        """
+        if self._lost is not None or self.transport is None or self.transport.is_closing():
+            raise self._lost or WorkerDied("the worker process is gone")
+        self._answer = asyncio.get_running_loop().create_future()
+        return self._answer
 
 
 class _Worker:
@@ -84,12 +191,28 @@ class _Worker:
     def __init__(self, process: BaseProcess, sock: socket.socket) -> None:
         self.process = process
         self.sock = sock
+        self.channel: _Channel | None = None
+
+    async def attach(self) -> _Channel:
+        """Return the channel of the socket, made on first use (in the event loop)."""
+        if self.channel is None:
+            loop = asyncio.get_running_loop()
+            _, self.channel = await loop.create_unix_connection(_Channel, sock=self.sock)
+        return self.channel
 
     def kill(self) -> None:
         """Stop the process at once (SIGKILL) and close the socket."""
         with contextlib.suppress(OSError, ValueError, AttributeError):
             self.process.kill()
-        self.sock.close()
+        transport = self.channel.transport if self.channel is not None else None
+        if transport is not None:
+            try:
+                transport.abort()  # closes the socket (the transport owns it)
+                return
+            except RuntimeError:  # its event loop is closed
+                pass
+        with contextlib.suppress(OSError):
+            self.sock.close()
 
     def reap(self) -> None:
         """Wait briefly for the killed process and free its handle (blocking: in a thread)."""
@@ -177,7 +300,8 @@ class SocketWorkerPool:
         if not self._started:
             self.start()
         self._loop = asyncio.get_running_loop()
-        frame = pickle.dumps((function, args), protocol=pickle.HIGHEST_PROTOCOL)
+        job = pickle.dumps((function, args), protocol=pickle.HIGHEST_PROTOCOL)
+        frame = _HEADER.pack(len(job), 0) + job
         async with asyncio.timeout(max(timeout, 0.01)):
             worker = await self._acquire()
             try:
@@ -192,27 +316,13 @@ class SocketWorkerPool:
         return answer
 
     async def _exchange(self, worker: _Worker, frame: bytes) -> tuple[bool, Any]:
-        loop = asyncio.get_running_loop()
-        try:
-            await loop.sock_sendall(worker.sock, _HEADER.pack(len(frame)) + frame)
-            head = await self._read(loop, worker.sock, _HEADER.size)
-            payload = await self._read(loop, worker.sock, _HEADER.unpack(head)[0])
-        except OSError as exc:  # a worker killed while idle: broken pipe, reset
-            raise WorkerDied(f"the worker process is gone ({exc})") from exc
-        ok, answer = pickle.loads(payload)
-        return bool(ok), answer
-
-    @staticmethod
-    async def _read(loop: asyncio.AbstractEventLoop, sock: socket.socket, size: int) -> bytearray:
-        buffer = bytearray(size)
-        view = memoryview(buffer)
-        got = 0
-        while got < size:
-            count = await loop.sock_recv_into(sock, view[got:])
-            if count == 0:
-                raise WorkerDied("the worker process exited while computing")
-            got += count
-        return buffer
+        channel = await worker.attach()
+        answer = channel.expect()
+        assert channel.transport is not None
+        channel.transport.write(frame)
+        pickled, raw = await answer
+        ok, meta = pickle.loads(pickled)
+        return bool(ok), _with_raw(meta, bytes(raw)) if raw else meta
 
     async def _acquire(self) -> _Worker:
         while not self._idle:

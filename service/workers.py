@@ -20,7 +20,7 @@ from concurrent.futures import Future
 from contextlib import contextmanager
 from dataclasses import dataclass
 from multiprocessing import forkserver
-from typing import Any
+from typing import Any, ClassVar, cast
 
 from pebble import ProcessPool
 
@@ -104,6 +104,62 @@ def _fixed_mmap_threshold() -> None:
         _MALLOPT(M_MMAP_THRESHOLD, MMAP_THRESHOLD_BYTES)
 
 
+TRIM_FREE_BYTES = 4 << 20
+"""A worker hands freed heap back to the system (``malloc_trim``) after a job that left
+more than this much of it free.  Trimming after every job cost a small job (the report
+example) about 0.12 ms of system CPU: ten ``madvise`` calls, then some 70 page faults to
+take the same pages back for the next job, which leaves no more free than it found."""
+
+
+class _MallInfo2(ctypes.Structure):
+    """glibc's ``struct mallinfo2`` (every field a ``size_t``, in bytes or counts)."""
+
+    _fields_: ClassVar[list[tuple[str, type[ctypes.c_size_t]]]] = [
+        (name, ctypes.c_size_t)
+        for name in (
+            "arena",
+            "ordblks",
+            "smblks",
+            "hblks",
+            "hblkhd",
+            "usmblks",
+            "fsmblks",
+            "uordblks",
+            "fordblks",
+            "keepcost",
+        )
+    ]
+
+
+def _mallinfo2() -> Callable[[], _MallInfo2] | None:
+    function: Any = _libc_function("mallinfo2")  # glibc 2.33 and later
+    if function is None:
+        return None
+    function.restype = _MallInfo2
+    return cast("Callable[[], _MallInfo2]", function)
+
+
+_MALLINFO2 = _mallinfo2()
+
+
+def free_heap_bytes() -> int | None:
+    """Bytes of freed memory the heap holds (glibc's ``fordblks``); None without ``mallinfo2``."""
+    return None if _MALLINFO2 is None else int(_MALLINFO2().fordblks)
+
+
+def trim_heap(free_before: int | None) -> None:
+    """Give freed heap back to the system if the job left over :data:`TRIM_FREE_BYTES` free.
+
+    ``free_before`` is :func:`free_heap_bytes` when the job started.  Without
+    ``mallinfo2`` it always trims.
+    """
+    if _TRIM is None:
+        return
+    free_after = free_heap_bytes()
+    if free_before is None or free_after is None or free_after - free_before > TRIM_FREE_BYTES:
+        _TRIM(0)
+
+
 @dataclass(frozen=True)
 class WorkerAnswer:
     """A job's value, with the compile-cache hits and misses the job made (for metrics)."""
@@ -117,10 +173,11 @@ def call(function: Callable[..., Any], args: tuple[Any, ...]) -> WorkerAnswer:
     """Run ``function(*args)`` in a worker; core errors come back as problems (picklable).
 
     Afterwards the worker hands the memory the job freed back to the system
-    (``malloc_trim``): otherwise each worker would keep the peak of the largest
-    job it ever ran.
+    (``malloc_trim``) when it is over :data:`TRIM_FREE_BYTES`: otherwise each
+    worker would keep the peak of the largest job it ever ran.
     """
     hits, misses = compile_cache_info()
+    free_before = free_heap_bytes()
     try:
         value = function(*args)
         after_hits, after_misses = compile_cache_info()
@@ -129,9 +186,8 @@ def call(function: Callable[..., Any], args: tuple[Any, ...]) -> WorkerAnswer:
         raise core_problem(exc) from None
     finally:
         # No gc.collect(): with SymPy loaded a full collection takes 0.1 s; refcounting
-        # has already freed the job's arrays, and malloc_trim takes 0.1 ms.
-        if _TRIM is not None:
-            _TRIM(0)
+        # has already freed the job's arrays; trim_heap takes 1 us unless it trims.
+        trim_heap(free_before)
 
 
 class WorkerPool:

@@ -4,6 +4,8 @@ Each case runs real worker processes from the forkserver and checks what the
 executor relies on: values and errors come back, a job past its timeout or
 cancelled (the client left) kills its worker at once, a dead worker is a
 :class:`WorkerDied`, and in every case a fresh worker takes the next job.
+Every case runs on asyncio's own event loop and on uvloop's (the server's:
+uvicorn picks it), whose transports are not asyncio's classes.
 """
 
 from __future__ import annotations
@@ -16,6 +18,7 @@ from collections.abc import Awaitable, Callable, Iterator
 
 import psutil
 import pytest
+import uvloop
 
 from service.compression import EncodedBody, gzip_job
 from service.compute import analysis_bytes
@@ -26,6 +29,18 @@ from service.socket_workers import SocketWorkerPool, WorkerDied
 
 SETTINGS = Settings()
 GONE_WITHIN_S = 1.0
+
+
+@pytest.fixture(autouse=True, params=["asyncio", "uvloop"])
+def event_loop_kind(request: pytest.FixtureRequest) -> Iterator[str]:
+    """Run the case's ``asyncio.run`` on asyncio's loop, then on uvloop's."""
+    before = asyncio.get_event_loop_policy()
+    if request.param == "uvloop":
+        asyncio.set_event_loop_policy(uvloop.EventLoopPolicy())
+    try:
+        yield str(request.param)
+    finally:
+        asyncio.set_event_loop_policy(before)
 
 
 @pytest.fixture
@@ -154,5 +169,27 @@ def test_gzip_job_compresses_large_bodies_only(pool: SocketWorkerPool) -> None:
         small = (await p.run(gzip_job, (bytes, 10), 30.0)).value
         assert small == EncodedBody(bytes(10))
         assert small.merged_headers({"Vary": "Accept"}) == {"Vary": "Accept"}
+
+    scenario(pool, steps)
+
+
+def _constant(value: object) -> object:
+    return value
+
+
+@pytest.mark.parametrize("size", [0, 1, 300_000])
+def test_bytes_answers_come_back_whole(pool: SocketWorkerPool, size: int) -> None:
+    """Bytes travel beside the answer's pickle, raw: empty, short and long ones arrive equal."""
+    body = os.urandom(size)
+    encoded = EncodedBody(body, {"Content-Encoding": "gzip"})
+
+    async def steps(p: SocketWorkerPool) -> None:
+        answer = await p.run(_constant, (body,), 30.0)
+        assert type(answer.value) is bytes
+        assert answer.value == body
+        again = await p.run(_constant, (encoded,), 30.0)
+        assert again.value == encoded
+        assert type(again.value.content) is bytes
+        assert (await p.run(_constant, ([body, size],), 30.0)).value == [body, size]
 
     scenario(pool, steps)
