@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from typing import NamedTuple
+
 from fastapi import Request
 
 from service.negotiation import OFFERED, choose_media_type
@@ -46,3 +48,23 @@ async def response_media_type(request: Request) -> str:
         message = f"Accept '{accept}' allows none of {', '.join(OFFERED)}."
         raise ApiProblem(NOT_ACCEPTABLE, message, [FieldError("header.accept", message)])
     return media
+
+
+class JsonAnswerContext(NamedTuple):
+    """What a JSON-bodied computing route needs besides its body (:func:`json_answer_context`)."""
+
+    media_type: str
+    settings: Settings
+
+
+async def json_answer_context(request: Request) -> JsonAnswerContext:
+    """415 unless the body is JSON, then 406 unless ``Accept`` allows an encoding.
+
+    :func:`require_json_body`, :func:`response_media_type` and
+    :func:`app_settings` as one dependency, in that order: FastAPI spends
+    about 11 us of CPU on each dependency of a request, and ``POST
+    /v1/analyses`` is the route small requests take.
+    """
+    await require_json_body(request)
+    media_type = await response_media_type(request)
+    return JsonAnswerContext(media_type, await app_settings(request))

@@ -106,9 +106,32 @@ def _send_all(sock: socket.socket, pieces: list[bytes]) -> None:
         sock.sendall(b"".join(pieces)[sent:])
 
 
+_OWN_SETTINGS: list[Settings] = []
+"""The settings a worker was started with (set by :func:`serve`)."""
+
+
+def _own_settings() -> Settings:
+    return _OWN_SETTINGS[0]
+
+
+class _PoolSettings:
+    """Stands for the pool's settings in a job's arguments: the worker has a copy already.
+
+    The settings are pickled once, when the worker starts, not with every job
+    (about 5 us each way on the report example).
+    """
+
+    def __reduce__(self) -> tuple[Any, tuple[()]]:
+        return _own_settings, ()
+
+
+_POOL_SETTINGS = _PoolSettings()
+
+
 def serve(sock: socket.socket, settings: Settings, nice: int) -> None:
     """Live as a worker: initialise like a pebble worker, then answer jobs until end of file."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the terminal's Ctrl-C is the server's
+    _OWN_SETTINGS[:] = [settings]
     _init_worker(settings, nice)
     with sock:
         while (frame := _receive_frame(sock)) is not None:
@@ -300,6 +323,8 @@ class SocketWorkerPool:
         if not self._started:
             self.start()
         self._loop = asyncio.get_running_loop()
+        own = self._settings
+        args = tuple(_POOL_SETTINGS if arg is own else arg for arg in args)
         job = pickle.dumps((function, args), protocol=pickle.HIGHEST_PROTOCOL)
         frame = _HEADER.pack(len(job), 0) + job
         async with asyncio.timeout(max(timeout, 0.01)):

@@ -193,3 +193,23 @@ def test_bytes_answers_come_back_whole(pool: SocketWorkerPool, size: int) -> Non
         assert (await p.run(_constant, ([body, size],), 30.0)).value == [body, size]
 
     scenario(pool, steps)
+
+
+def _settings_field(settings: Settings, name: str) -> object:
+    return getattr(settings, name)
+
+
+def test_the_pools_settings_reach_the_job_as_the_workers_copy() -> None:
+    """The pool's own settings are not pickled with each job; the job still gets them."""
+    own = Settings(max_samples=1234)
+    workers = SocketWorkerPool(1, own, nice=10)
+    other = Settings(max_samples=4321)
+
+    async def steps(p: SocketWorkerPool) -> None:
+        assert (await p.run(_settings_field, (own, "max_samples"), 30.0)).value == 1234
+        assert (await p.run(_settings_field, (other, "max_samples"), 30.0)).value == 4321
+
+    try:
+        scenario(workers, steps)
+    finally:
+        workers.close()

@@ -13,7 +13,7 @@ from starlette.responses import Response
 
 from service.compute import analysis_bytes, analysis_to_file
 from service.csv_output import CSV_CONTENT_TYPE
-from service.dependencies import require_json_body, response_media_type
+from service.dependencies import JsonAnswerContext, json_answer_context, response_media_type
 from service.errors.examples import ANALYSIS_422, route_problems
 from service.execution import (
     discard,
@@ -192,16 +192,14 @@ async def answer_analysis(
     ),
     response_class=JSONBytesResponse,
     responses=RESPONSES,
-    dependencies=[Depends(require_json_body)],
 )
 async def create_analysis(
     http_request: Request,
     request: AnalysisBody,
-    media_type: Annotated[str, Depends(response_media_type)],
-    settings: AppSettings,
+    context: Annotated[JsonAnswerContext, Depends(json_answer_context)],
 ) -> Response:
     """Answer ``POST /v1/analyses``: analyse the body, in the media type ``Accept`` asks for."""
-    return await answer_analysis(http_request, request, settings, media_type)
+    return await answer_analysis(http_request, request, context.settings, context.media_type)
 
 
 @router.post(
