@@ -5,9 +5,9 @@ only here, served by uvicorn with the console script's options) in a
 subprocess on a free loopback port, then drives it: for 1, 8 and 32 concurrent
 clients, a fixed number of requests to each endpoint, after a short warm-up.
 Prints requests/s, p50 and p99 latency, the server's CPU time per request
-(its whole process tree: uvicorn and the workers), and the ratio of the
-report example's requests/s to ``/healthz``'s (issue 12's target: at least
-0.5 at 1 and 8 clients).
+(its whole process tree: uvicorn and the workers; and uvicorn's process
+alone), and the ratio of the report example's requests/s to ``/healthz``'s
+(issue 12's target: at least 0.5 at 1 and 8 clients).
 
     python bench/bench_http.py                  # 300 requests per level, httpx
     python bench/bench_http.py --requests 1000 --clients 1 8 32 64
@@ -111,6 +111,8 @@ class Measurement:
     seconds: float
     latencies: list[float]
     server_cpu_s: float = 0.0
+    main_cpu_s: float = 0.0
+    """The part of ``server_cpu_s`` spent in uvicorn's process (the rest: the workers)."""
     percentiles: dict[float, float] = field(default_factory=dict)
     """Latency percentiles (s) when the client reports them instead of ``latencies``."""
 
@@ -123,6 +125,11 @@ class Measurement:
     def cpu_per_request_ms(self) -> float:
         """Return the server's CPU time per request (ms), its whole process tree."""
         return 1e3 * self.server_cpu_s / self.requests
+
+    @property
+    def main_cpu_per_request_ms(self) -> float:
+        """Return uvicorn's process's CPU time per request (ms)."""
+        return 1e3 * self.main_cpu_s / self.requests
 
     def percentile(self, q: float) -> float:
         """Return the latency (seconds) at quantile ``q`` in [0, 1], nearest rank."""
@@ -139,21 +146,32 @@ class Measurement:
         return statistics.fmean(self.latencies) * 1e3
 
 
-def tree_cpu_seconds(pid: int) -> float:
-    """User plus system CPU of the server's live processes (uvicorn, forkserver, workers)."""
-    total = 0.0
+def tree_cpu_seconds(pid: int) -> tuple[float, float]:
+    """User plus system CPU of the server's live processes: all of them, and uvicorn's alone.
+
+    The difference is the forkserver's and the workers'.
+    """
+    total = main = 0.0
     try:
         root = psutil.Process(pid)
         processes = [root, *root.children(recursive=True)]
     except psutil.NoSuchProcess:
-        return total
+        return total, main
     for process in processes:
         try:
             times = process.cpu_times()
         except psutil.NoSuchProcess:
             continue
         total += times.user + times.system
-    return total
+        if process.pid == pid:
+            main = times.user + times.system
+    return total, main
+
+
+def cpu_since(pid: int, before: tuple[float, float]) -> tuple[float, float]:
+    """Return the server's CPU seconds (all processes, uvicorn's) since ``before``."""
+    total, main = tree_cpu_seconds(pid)
+    return total - before[0], main - before[1]
 
 
 async def measure_httpx(
@@ -191,14 +209,14 @@ async def measure_httpx(
 
     try:
         await asyncio.gather(*(one(client) for client in pool for _ in range(2)))  # warm-up
-        cpu = tree_cpu_seconds(server_pid)
+        before = tree_cpu_seconds(server_pid)
         started = time.perf_counter()
         await asyncio.gather(*(worker(client) for client in pool))
         seconds = time.perf_counter() - started
-        cpu = tree_cpu_seconds(server_pid) - cpu
+        cpu, main = cpu_since(server_pid, before)
     finally:
         await asyncio.gather(*(client.aclose() for client in pool))
-    return Measurement(endpoint.label, clients, len(latencies), seconds, latencies, cpu)
+    return Measurement(endpoint.label, clients, len(latencies), seconds, latencies, cpu, main)
 
 
 def _ab(base: str, endpoint: Endpoint, clients: int, requests: int, gzip: bool) -> str:
@@ -223,9 +241,9 @@ def measure_ab(
 ) -> Measurement:
     """Time ``requests`` requests from ApacheBench with ``clients`` keep-alive connections."""
     _ab(base, endpoint, clients, max(2 * clients, 20), gzip)  # warm-up
-    cpu = tree_cpu_seconds(server_pid)
+    before = tree_cpu_seconds(server_pid)
     out = _ab(base, endpoint, clients, requests, gzip)
-    cpu = tree_cpu_seconds(server_pid) - cpu
+    cpu, main = cpu_since(server_pid, before)
     failed = re.search(r"Failed requests:\s+(\d+)", out)
     non_2xx = re.search(r"Non-2xx responses:\s+(\d+)", out)
     if (failed and int(failed.group(1))) or non_2xx:
@@ -235,7 +253,7 @@ def measure_ab(
         int(q) / 100: float(ms) / 1e3
         for q, ms in re.findall(r"^\s+(50|99)%\s+(\d+)", out, flags=re.MULTILINE)
     }
-    return Measurement(endpoint.label, clients, requests, seconds, [], cpu, percentiles)
+    return Measurement(endpoint.label, clients, requests, seconds, [], cpu, main, percentiles)
 
 
 def main() -> None:
@@ -311,13 +329,13 @@ def main() -> None:
     )
     print(
         f"{'endpoint':<22}{'clients':>8}{'requests':>10}{'req/s':>10}{'p50 ms':>9}{'p99 ms':>9}"
-        f"{'server CPU ms/req':>19}"
+        f"{'server CPU ms/req':>19}{'of it uvicorn':>15}"
     )
     for (label, clients), m in results.items():
         print(
             f"{label:<22}{clients:>8}{m.requests:>10}{m.rate:>10.0f}"
             f"{1e3 * m.percentile(0.5):>9.2f}{1e3 * m.percentile(0.99):>9.2f}"
-            f"{m.cpu_per_request_ms:>19.3f}"
+            f"{m.cpu_per_request_ms:>19.3f}{m.main_cpu_per_request_ms:>15.3f}"
         )
     print()
     for clients in args.clients:
