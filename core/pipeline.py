@@ -19,11 +19,13 @@ never call each other.
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from dataclasses import dataclass, field
+from typing import Protocol
 
 import numpy as np
 
-from core import degeneracy, identities, stencils, thresholds, time_range, vec
+from core import degeneracy, identities, kernels, stencils, thresholds, time_range, vec
 from core.catalogue import MaskName
 from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.direct import DirectKinematics, direct_kinematics, frame_jet
@@ -40,6 +42,7 @@ from core.names import (
     ZERO_CURVATURE,
     ZERO_SPEED,
     Body,
+    Reason,
 )
 from core.result import SeriesStore
 from core.rotating import (
@@ -50,6 +53,109 @@ from core.rotating import (
 )
 from core.thresholds import BoolArray
 from core.trajectory import FloatArray, Trajectory
+
+
+class Classified(Protocol):
+    """What the checks read of a classified curve (:class:`core.moving_frame.CurveState`)."""
+
+    @property
+    def derivatives(self) -> FloatArray:
+        """X, X', ..., X^(K), shape (K + 1, N, 3)."""
+        ...
+
+    @property
+    def finite(self) -> BoolArray:
+        """Where every derivative is finite, shape (N,)."""
+        ...
+
+    @property
+    def moving(self) -> BoolArray:
+        """Where T is defined, shape (N,)."""
+        ...
+
+    @property
+    def curved(self) -> BoolArray:
+        """Where N and B are defined too, shape (N,)."""
+        ...
+
+    @property
+    def scaled(self) -> bool:
+        """Whether vectors are unit-scaled before squaring."""
+        ...
+
+
+class FrameOnGrid(Protocol):
+    """What the checks read of the frame (:class:`core.moving_frame.FrameOutput`)."""
+
+    @property
+    def q(self) -> FloatArray:
+        """Q = [e1 e2 e3] as columns, shape (N, 3, 3)."""
+        ...
+
+    @property
+    def omega_gs(self) -> FloatArray:
+        """Angular velocity, GS components (rad/T), shape (N, 3)."""
+        ...
+
+    @property
+    def valid(self) -> BoolArray:
+        """Where the frame is defined, shape (N,)."""
+        ...
+
+    @property
+    def rotation_rate(self) -> FloatArray:
+        """|omega| (rad/T), shape (N,)."""
+        ...
+
+    @property
+    def mothership(self) -> FloatArray:
+        """R to R'''' with a regular stand-in where the frame is undefined."""
+        ...
+
+    @property
+    def kind(self) -> str:
+        """The frame kind's name (``frenet``, ``flight_path``, ``bishop``, ``attitude``)."""
+        ...
+
+    @property
+    def rate_bounds(self) -> tuple[FloatArray, FloatArray] | None:
+        """Bounds of the errors of Q' (1/T) and Q'' (1/T^2), each (N,); None when exact."""
+        ...
+
+    @property
+    def reasons(self) -> tuple[tuple[Reason, BoolArray], ...]:
+        """Flags of the frame beyond the mothership's own, each (N,)."""
+        ...
+
+    @property
+    def orientation(self) -> Callable[[FloatArray, FloatArray], FloatArray] | None:
+        """Q (M, 3, 3) at times (M,) given R, R', R'' (3, M, 3); None for Frenet."""
+        ...
+
+    @property
+    def knots(self) -> FloatArray | None:
+        """Times where ``orientation`` is only piecewise smooth; None if smooth."""
+        ...
+
+
+class EulerOnGrid(Protocol):
+    """What the checks read of the Euler step (:class:`EulerOutput`)."""
+
+    @property
+    def omega_gs(self) -> FloatArray:
+        """Angular velocity from the Euler rates, GS components (rad/T), shape (N, 3)."""
+        ...
+
+    @property
+    def regular(self) -> BoolArray:
+        """Where the Euler angles are regular, shape (N,)."""
+        ...
+
+    @property
+    def frame_rate(self) -> FloatArray:
+        """Q', exact, shape (N, 3, 3)."""
+        ...
+
 
 MOTHERSHIP_ORDER = 4
 """Derivatives of R consumed: alpha needs tau', hence R''''."""
@@ -273,12 +379,12 @@ def _compare(
 
 def checks(
     t: FloatArray,
-    ms: CurveState,
-    rb: CurveState,
-    frame: FrameOutput,
+    ms: Classified,
+    rb: Classified,
+    frame: FrameOnGrid,
     moved: TransportKinematics,
     differentiated: DirectKinematics,
-    angles: EulerOutput,
+    angles: EulerOnGrid,
 ) -> ChunkChecks:
     """Compute the exact comparisons of the report on one chunk (math.md section 11)."""
     usable = frame.valid & rb.finite
@@ -297,7 +403,7 @@ def checks(
 
 
 def motion_bounds(
-    frame: FrameOutput, mav_relative: FloatArray
+    frame: FrameOnGrid, mav_relative: FloatArray
 ) -> tuple[FloatArray | None, FloatArray | None, FloatArray | None]:
     """Error bounds of the direct path's v and a and of the Euler-rate omega, each (N,).
 
@@ -317,11 +423,11 @@ def stencil_checks(
     trajectories: tuple[Trajectory, Trajectory],
     t: FloatArray,
     dt: FloatArray,
-    ms: CurveState,
-    rb: CurveState,
-    frame: FrameOutput,
+    ms: Classified,
+    rb: Classified,
+    frame: FrameOnGrid,
     differentiated: DirectKinematics,
-    angles: EulerOutput,
+    angles: EulerOnGrid,
     store: SeriesStore,
 ) -> None:
     """Add the checks that evaluate the trajectories again, and the identities (section 11).
@@ -475,7 +581,7 @@ def assemble(
     return series, masks
 
 
-def _curve_runs(body: Body, curve: CurveState, offset: int) -> list[degeneracy.Run]:
+def _curve_runs(body: Body, curve: Classified, offset: int) -> list[degeneracy.Run]:
     return (
         degeneracy.runs(~curve.finite, NOT_FINITE, body, offset)
         + degeneracy.runs(curve.finite & ~curve.moving, ZERO_SPEED, body, offset)
@@ -486,10 +592,10 @@ def _curve_runs(body: Body, curve: CurveState, offset: int) -> list[degeneracy.R
 def flagged_runs(
     trajectories: tuple[Trajectory, Trajectory],
     t: FloatArray,
-    ms: CurveState,
-    rb: CurveState,
-    frame: FrameOutput,
-    angles: EulerOutput,
+    ms: Classified,
+    rb: Classified,
+    frame: FrameOnGrid,
+    angles: EulerOnGrid,
     mav_moving: BoolArray,
     offset: int,
 ) -> list[degeneracy.Run]:
@@ -514,6 +620,13 @@ def flagged_runs(
             time_range.outside(mav_relative.time_range, t), EXTRAPOLATED, MAV_RELATIVE, offset
         )
     )
+
+
+def _is_frenet(frame_kind: FrameKind) -> bool:
+    """Tell whether ``frame_kind`` is the Frenet frame, which the kernels compute."""
+    from core.frames.outputs import FrenetStep  # core.frames builds on this module's peers
+
+    return frame_kind is frenet or type(frame_kind) is FrenetStep
 
 
 def run_chunk(
@@ -541,18 +654,30 @@ def run_chunk(
         False leaves out the stencil checks and the identities (they evaluate
         the trajectories at other times): for callers that want the series only.
     frame_kind : FrameKind
-        The moving frame (:data:`core.moving_frame.FRAME_KINDS`).
+        The moving frame (:data:`core.moving_frame.FRAME_KINDS`): Frenet
+        (:func:`core.moving_frame.frenet` or the analysis's
+        :class:`core.frames.outputs.FrenetStep`) runs on the compiled kernels
+        when numba is the backend, every other kind on numpy.
     """
+    if _is_frenet(frame_kind) and kernels.backend() == "numba":
+        from core.kernels.chunk import run_chunk as run_compiled
+
+        return run_compiled(
+            mothership, mav_relative, t, dt, store, offset=offset, with_checks=with_checks
+        )
     ms_values, ms_finite = evaluate(mothership, t, MOTHERSHIP_ORDER)
     rb_values, rb_finite = evaluate(mav_relative, t, MAV_RELATIVE_ORDER)
     ms = classify(ms_values, ms_finite, dt)
     rb = classify(rb_values, rb_finite, dt)
     frame = frame_kind(ms, t)
-    moved = transport(frame.mothership, rb.derivatives, frame)
-    differentiated = direct(frame.mothership, rb.derivatives, frame)
-    angles = euler(frame)
-    series, masks = assemble(ms, rb, frame, moved, differentiated, angles, dt)
-    found = checks(t, ms, rb, frame, moved, differentiated, angles)
+    # A sum or product of finite inputs may leave the float range (r = R + Q rbar near
+    # 1e308): SeriesStore.find_non_finite records it, the service refuses it by name.
+    with np.errstate(over="ignore", invalid="ignore"):
+        moved = transport(frame.mothership, rb.derivatives, frame)
+        differentiated = direct(frame.mothership, rb.derivatives, frame)
+        angles = euler(frame)
+        series, masks = assemble(ms, rb, frame, moved, differentiated, angles, dt)
+        found = checks(t, ms, rb, frame, moved, differentiated, angles)
     trajectories = (mothership, mav_relative)
     store.write(offset, series, masks)
     if with_checks:

@@ -40,6 +40,7 @@ from core.fitting.spline import fit_spline
 from core.fitting.trajectory import FittedTrajectory
 from core.frames import FrameSpec, FrenetSpec
 from core.names import Body, Flag
+from core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER
 from core.result import AnalysisResult
 from core.trajectory import FloatArray, Trajectory
 from core.uncertainty import propagate
@@ -56,6 +57,10 @@ _BODY_FIELDS: dict[Body, str] = {"mothership": "mothership", "mav_relative": "ma
 
 BODIES = ("mothership", "mav")
 """The request's bodies, in request (and response) order."""
+
+DERIVATIVE_ORDERS = {"mothership": MOTHERSHIP_ORDER, "mav": MAV_RELATIVE_ORDER}
+"""Highest derivative compiled for each body's expressions: what the analysis consumes
+(the MAV's 4th derivative is never used)."""
 
 
 @dataclass(frozen=True)
@@ -261,7 +266,9 @@ def _trajectory(
 ) -> Trajectory:
     assert body.position is not None  # the schema gives exactly one of position and samples
     try:
-        return compile_trajectory(body.position, request.parameters, limits=limits)
+        return compile_trajectory(
+            body.position, request.parameters, max_order=DERIVATIVE_ORDERS[name], limits=limits
+        )
     except ExpressionError as exc:  # ExpressionTooComplexError too: the table tells them apart
         raise core_problem(exc, [expression_issue(exc, f"{name}.position")]) from exc
 
