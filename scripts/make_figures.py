@@ -36,8 +36,8 @@ from core.fitting.polynomial import fit_polynomial  # noqa: E402
 from core.fitting.spline import fit_spline  # noqa: E402
 from core.uncertainty import propagate  # noqa: E402
 from service.compute import dense_analysis  # noqa: E402
-from service.figures import render_figure  # noqa: E402
 from service.figures.fit import FitInput  # noqa: E402
+from service.figures.render import render_figure  # noqa: E402
 from service.runner import RunResult, run_analysis  # noqa: E402
 from service.schemas import REPORT_EXAMPLE, AnalysisRequest  # noqa: E402
 from service.settings import Settings  # noqa: E402

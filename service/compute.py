@@ -25,7 +25,7 @@ from service.settings import Settings
 
 if TYPE_CHECKING:
     from service.errata_runner import DataReading
-    from service.figures.render import FigureFormat, FigureName
+    from service.figures.options import FigureFormat, FigureName
 
 BANDED_FIGURES = frozenset({"kinematics", "comparison"})
 """Figures drawn with the uncertainty bands of fitted bodies (``fit`` draws its own)."""
@@ -102,8 +102,8 @@ def figure_image(
     height: int,
 ) -> bytes:
     """Draw the figure ``name`` of the analysis of ``request``, encoded as ``fmt`` (png or svg)."""
-    from service.figures import render_figure  # matplotlib: loaded where figures are drawn
     from service.figures.fit import FitInput
+    from service.figures.render import render_figure  # matplotlib: loaded where figures are drawn
 
     result = run_analysis(request, settings, bands_if_fitted=name in BANDED_FIGURES)
     fits = [

@@ -35,14 +35,9 @@ from core.expressions.trajectory import compile_trajectory
 from core.fitting.polynomial import fit_polynomial
 from core.fitting.trajectory import FittedTrajectory
 from core.result import AnalysisResult
-from service.figures import (
-    FIGURE_NAMES,
-    comparison,
-    kinematics,
-    render_figure,
-    style,
-)
+from service.figures import FIGURE_NAMES, comparison, kinematics, style
 from service.figures.fit import FitInput
+from service.figures.render import render_figure
 from service.schemas import REPORT_EXAMPLE
 
 ROOT = Path(__file__).resolve().parents[1]

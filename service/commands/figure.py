@@ -22,8 +22,15 @@ from service.commands.local import (
     write_output,
 )
 from service.compute import figure_image
-from service.figures import FIGURE_NAMES, FORMATS, HEIGHT_RANGE, WIDTH_RANGE, FigureFormat
-from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH
+from service.figures.options import (
+    DEFAULT_HEIGHT,
+    DEFAULT_WIDTH,
+    FIGURE_NAMES,
+    FORMATS,
+    HEIGHT_RANGE,
+    WIDTH_RANGE,
+    FigureFormat,
+)
 from service.problems import ApiProblem
 from service.settings import get_settings
 

@@ -1,24 +1,27 @@
 """Figures of an analysis (the report's Figs. 2-6, corrected), rendered without pyplot.
 
-:func:`render_figure` is the entry point; see :mod:`service.figures.render`.
+:func:`service.figures.render.render_figure` is the entry point.  This
+package's own namespace holds only what a caller may ask of a figure
+(:mod:`service.figures.options`), so that importing it (as the routes do, in
+the server's process) does not load matplotlib.
 """
 
-from service.figures.render import (
+from service.figures.options import (
+    FIGURE_DESCRIPTIONS,
     FIGURE_NAMES,
     FORMATS,
     HEIGHT_RANGE,
     WIDTH_RANGE,
     FigureFormat,
     FigureName,
-    render_figure,
 )
 
 __all__ = [
+    "FIGURE_DESCRIPTIONS",
     "FIGURE_NAMES",
     "FORMATS",
     "HEIGHT_RANGE",
     "WIDTH_RANGE",
     "FigureFormat",
     "FigureName",
-    "render_figure",
 ]

@@ -8,7 +8,6 @@ many threads at once.
 from __future__ import annotations
 
 from collections.abc import Callable, Sequence
-from typing import Literal, get_args
 
 from matplotlib.figure import Figure
 
@@ -16,32 +15,7 @@ from core.fitting.trajectory import FittedTrajectory
 from core.result import AnalysisResult
 from service.figures import comparison, frames, kinematics, style, trajectory
 from service.figures import fit as fit_figure
-
-FigureName = Literal["frames", "kinematics", "trajectory", "comparison", "fit"]
-FigureFormat = Literal["png", "svg"]
-
-FIGURE_NAMES: tuple[str, ...] = get_args(FigureName)
-"""Every figure :func:`render_figure` draws, in the order of the report's Figs. 2-6."""
-
-FIGURE_DESCRIPTIONS: dict[str, str] = {
-    "frames": "R with its T, N, B arrows and rbar in the mothership's frame with its own (Fig. 2)",
-    "kinematics": "speed, a_T and a_N of the mothership and of the MAV relative to it (Fig. 3)",
-    "trajectory": "R and the MAV's r in the GS frame, in 3D (Fig. 4)",
-    "comparison": "the MAV's kinematics from the transport theorem and from direct "
-    "differentiation, with their difference on a log axis (Fig. 5, corrected)",
-    "fit": "data points, fitted curves and residuals per component (Fig. 6; data inputs only)",
-}
-
-FORMATS: dict[FigureFormat, str] = {"png": "image/png", "svg": "image/svg+xml"}
-"""Output formats and their media types."""
-
-WIDTH_RANGE: tuple[int, int] = (200, 4000)
-HEIGHT_RANGE: tuple[int, int] = (150, 3000)
-"""Accepted figure sizes in pixels, inclusive."""
-
-DEFAULT_WIDTH = 1200
-DEFAULT_HEIGHT = 800
-
+from service.figures.options import DEFAULT_HEIGHT, DEFAULT_WIDTH, FigureFormat, FigureName
 
 _DRAW: dict[str, Callable[[Figure, AnalysisResult, AnalysisResult | None], None]] = {
     "frames": frames.draw,
@@ -66,7 +40,7 @@ def render_figure(
     Parameters
     ----------
     name : str
-        One of :data:`FIGURE_NAMES`.
+        One of :data:`service.figures.options.FIGURE_NAMES`.
     result : AnalysisResult or None
         The analysis to draw; not used by ``fit`` (may be None there).
     fit : FitInput, FittedTrajectory or sequence of FitInput, optional
@@ -75,7 +49,7 @@ def render_figure(
     fmt : {"png", "svg"}
     width, height : int
         Size in pixels (PNG) or CSS pixels (the SVG's ``width``/``height``),
-        within :data:`WIDTH_RANGE` and :data:`HEIGHT_RANGE`.
+        within ``WIDTH_RANGE`` and ``HEIGHT_RANGE`` (:mod:`service.figures.options`).
     samples : AnalysisResult, optional
         The analysis at the requested samples when ``result`` is the same
         analysis on a denser grid (as ``POST /v1/figures`` draws expressions): the curves are drawn

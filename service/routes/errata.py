@@ -19,8 +19,7 @@ from service.compute import errata_bytes, errata_image
 from service.dependencies import require_json_body
 from service.errata_runner import DataReading
 from service.errata_schemas import ErrataResponse
-from service.figures import FigureFormat
-from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH
+from service.figures.options import DEFAULT_HEIGHT, DEFAULT_WIDTH, FigureFormat
 from service.json_body import StrictJsonRoute
 from service.routes.analyses import RESPONSES as ANALYSIS_RESPONSES
 from service.routes.analyses import UPLOAD_RESPONSES as ANALYSIS_UPLOAD_RESPONSES

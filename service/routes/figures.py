@@ -18,7 +18,10 @@ from starlette.responses import Response
 from service.compute import figure_image
 from service.dependencies import require_json_body
 from service.errors.examples import ANALYSIS_422, route_problems
-from service.figures import (
+from service.figures.options import (
+    DEFAULT_HEIGHT,
+    DEFAULT_WIDTH,
+    FIGURE_DESCRIPTIONS,
     FIGURE_NAMES,
     FORMATS,
     HEIGHT_RANGE,
@@ -26,7 +29,6 @@ from service.figures import (
     FigureFormat,
     FigureName,
 )
-from service.figures.render import DEFAULT_HEIGHT, DEFAULT_WIDTH, FIGURE_DESCRIPTIONS
 from service.json_body import StrictJsonRoute
 from service.negotiation import choose_media_type
 from service.problems import (
