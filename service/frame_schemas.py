@@ -30,7 +30,21 @@ from service.settings import get_settings
 _LIMITS = get_settings()
 
 FiniteFloat = Annotated[float, Strict(), Field(allow_inf_nan=False)]
+"""A JSON number (an integer is fine), finite; never a boolean or a numeric string."""
 Vector3 = Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]
+"""Three such numbers."""
+
+
+def sample_times() -> Any:
+    """Return the field of sample times (one per row) that every kind of samples has."""
+    return Field(
+        min_length=2,
+        max_length=_LIMITS.max_data_rows,
+        description=(
+            "Sample times (time units), strictly increasing; at most "
+            f"UNSTEADY_FRAMES_MAX_DATA_ROWS ({_LIMITS.max_data_rows})."
+        ),
+    )
 
 
 def _without_null(schema: dict[str, Any]) -> None:
@@ -89,14 +103,7 @@ class QuaternionSeries(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    t: list[FiniteFloat] = Field(
-        min_length=2,
-        max_length=_LIMITS.max_data_rows,
-        description=(
-            "Sample times (time units), strictly increasing; at most "
-            f"UNSTEADY_FRAMES_MAX_DATA_ROWS ({_LIMITS.max_data_rows})."
-        ),
-    )
+    t: list[FiniteFloat] = sample_times()
     q: list[Annotated[list[FiniteFloat], Field(min_length=4, max_length=4)]] = Field(
         min_length=2,
         max_length=_LIMITS.max_data_rows,
@@ -112,15 +119,8 @@ class EulerSeries(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    t: list[FiniteFloat] = Field(
-        min_length=2,
-        max_length=_LIMITS.max_data_rows,
-        description=(
-            "Sample times (time units), strictly increasing; at most "
-            f"UNSTEADY_FRAMES_MAX_DATA_ROWS ({_LIMITS.max_data_rows})."
-        ),
-    )
-    angles: list[Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]] = Field(
+    t: list[FiniteFloat] = sample_times()
+    angles: list[Vector3] = Field(
         min_length=2,
         max_length=_LIMITS.max_data_rows,
         description="One [yaw, pitch, roll] per time, rad (intrinsic z, y', x'').",

@@ -30,14 +30,12 @@ from pydantic_core import PydanticCustomError
 
 from core.columnar import Samples, validate_samples
 from core.examples import REPORT_SAMPLES
-from service.frame_schemas import FRAME_DESCRIPTION, FrameInput
+from service.frame_schemas import FRAME_DESCRIPTION, FiniteFloat, FrameInput, Vector3, sample_times
 from service.limits import MAX_PARAMETERS, MAX_POLYNOMIAL_DEGREE
 from service.settings import get_settings
 
 _LIMITS = get_settings()
 
-FiniteFloat = Annotated[float, Strict(), Field(allow_inf_nan=False)]
-"""A JSON number (an integer is fine), finite; never a boolean or a numeric string."""
 StrictInt = Annotated[int, Strict()]
 """A JSON integer; never a boolean, a string or a float such as 3.0."""
 Expression = Annotated[
@@ -203,15 +201,8 @@ class SamplesInput(BaseModel):
 
     model_config = ConfigDict(extra="forbid")
 
-    t: list[FiniteFloat] = Field(
-        min_length=2,
-        max_length=_LIMITS.max_data_rows,
-        description=(
-            "Sample times (time units), strictly increasing; at most "
-            f"UNSTEADY_FRAMES_MAX_DATA_ROWS ({_LIMITS.max_data_rows})."
-        ),
-    )
-    position: list[Annotated[list[FiniteFloat], Field(min_length=3, max_length=3)]] = Field(
+    t: list[FiniteFloat] = sample_times()
+    position: list[Vector3] = Field(
         min_length=2,
         max_length=_LIMITS.max_data_rows,
         description=(
