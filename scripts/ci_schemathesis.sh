@@ -6,7 +6,10 @@
 # limits, so the schema and the server agree), waits for /readyz, runs
 # schemathesis from the live /openapi.json for at most SCHEMATHESIS_MAX_TIME
 # seconds, and stops the server.  Passing means: no server error, no schema
-# violation, no failed check.
+# violation, no failed check.  One worker: with two threads, hypothesis's
+# lambda descriptions (ast.parse in both at once) can raise "SystemError: AST
+# constructor recursion depth mismatch" on Python 3.11 (CPython gh-106905),
+# a runtime error of schemathesis's own that fails the run.
 #
 #   bash scripts/ci_schemathesis.sh            # as in .ci/run
 #   SCHEMATHESIS_SEED=7 bash scripts/ci_schemathesis.sh
@@ -54,7 +57,7 @@ schemathesis --config-file scripts/schemathesis.toml run "${base}/openapi.json" 
     --max-examples "$max_examples" \
     --seed "$seed" \
     --request-timeout 20 \
-    --workers 2 \
+    --workers 1 \
     --generation-database none \
     --no-color \
     --report ndjson --report-dir "$report" || status=$?

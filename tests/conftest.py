@@ -1,14 +1,24 @@
-"""Shared fixtures of the service tests."""
+"""Shared fixtures of the service tests, and the hypothesis profile of the run.
+
+``HYPOTHESIS_PROFILE=ci`` (as ``.ci/run`` sets it) loads hypothesis's
+built-in ``ci`` profile: derandomized, so a CI run draws the same examples
+every time and fails only on a change; plain runs draw new ones.
+"""
 
 from __future__ import annotations
 
+import os
 import time
 from collections.abc import Callable, Iterator
 
 import pytest
 from fastapi.testclient import TestClient
+from hypothesis import settings
 
 from service.app import create_app
+
+if os.environ.get("HYPOTHESIS_PROFILE"):
+    settings.load_profile(os.environ["HYPOTHESIS_PROFILE"])
 
 
 def _wait_ready(client: TestClient, timeout: float = 30.0) -> None:

@@ -157,19 +157,21 @@ class LiveServer:
         """Return the CPU seconds the tree used in ``window_s`` after ``settle_s``.
 
         A replaced worker starts in the settle time; near 0 when the work has stopped.
-        With ``quiet_within_s``, the window starts at the first 0.25 s step after
-        ``settle_s`` in which the tree used under 0.03 s of CPU (replacement workers
-        started), or ``quiet_within_s`` after ``settle_s`` at the latest: work that
-        was not stopped keeps the tree busy past that and still shows in the window.
+        With ``quiet_within_s``, the window starts after the first two 0.25 s steps in
+        a row (after ``settle_s``) in each of which the tree used under 0.03 s of CPU
+        (replacement workers started: one quiet step can fall between a worker's
+        death and its replacement's start), or ``quiet_within_s`` after ``settle_s``
+        at the latest: work that was not stopped keeps the tree busy past that and
+        still shows in the window.
         """
         time.sleep(settle_s)
         deadline = time.monotonic() + quiet_within_s
         before = self.cpu_seconds()
-        while time.monotonic() < deadline:
+        quiet_steps = 0
+        while time.monotonic() < deadline and quiet_steps < 2:
             time.sleep(0.25)
             now = self.cpu_seconds()
-            if now - before < 0.03:
-                break
+            quiet_steps = quiet_steps + 1 if now - before < 0.03 else 0
             before = now
         before = self.cpu_seconds()
         time.sleep(window_s)
