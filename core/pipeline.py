@@ -51,6 +51,7 @@ from core.rotating import (
     frenet_to_gs,
     transport_kinematics,
 )
+from core.rounding import frenet_rate_bounds
 from core.thresholds import BoolArray
 from core.trajectory import FloatArray, Trajectory
 
@@ -390,7 +391,7 @@ def checks(
     usable = frame.valid & rb.finite
     orthonormality = OrthonormalityAccumulator()
     orthonormality.add(frame.q, frame.valid)
-    bounds = motion_bounds(frame, rb.derivatives)
+    bounds = motion_bounds(frame, rb.derivatives, ms.scaled)
     return ChunkChecks(
         velocity=_compare(t, moved.velocity_gs, differentiated.velocity_gs, usable, bounds[0]),
         acceleration=_compare(
@@ -403,17 +404,23 @@ def checks(
 
 
 def motion_bounds(
-    frame: FrameOnGrid, mav_relative: FloatArray
+    frame: FrameOnGrid, mav_relative: FloatArray, scaled: bool = True
 ) -> tuple[FloatArray | None, FloatArray | None, FloatArray | None]:
     """Error bounds of the direct path's v and a and of the Euler-rate omega, each (N,).
 
-    None (exact comparisons) for a frame whose jets are exact; for a stencil
-    frame, from the bounds e1, e2 of Q' and Q'' (``frame.rate_bounds``):
-    |dv| <= e1 |rbar|, |da| <= e2 |rbar| + 2 e1 |rbar'|, |d omega| <= e1.
+    From the bounds e1, e2 of Q' and Q'': |dv| <= e1 |rbar|, |da| <= e2 |rbar|
+    + 2 e1 |rbar'|, |d omega| <= e1.  A stencil frame gives its own
+    (``frame.rate_bounds``); for Frenet they are the jets' rounding
+    (:func:`core.rounding.frenet_rate_bounds`), which matters only near an
+    inflection; None (plain exact comparisons) for the flight-path frame.
+    ``scaled``: whether the mothership's magnitudes need scaling (its ``scaled``).
     """
-    if frame.rate_bounds is None:
+    if frame.rate_bounds is not None:
+        first, second = frame.rate_bounds
+    elif frame.kind == "frenet":
+        first, second = frenet_rate_bounds(frame.mothership, scaled)
+    else:
         return None, None, None
-    first, second = frame.rate_bounds
     size, rate = vec.norm(mav_relative[0]), vec.norm(mav_relative[1])
     return first * size, second * size + 2.0 * first * rate, first
 

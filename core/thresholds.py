@@ -30,7 +30,9 @@ Norms and cross products are formed from unit-scaled vectors, so no square
 overflows or underflows.  Near these points Frenet quantities lose
 precision as 1 / sine; at the thresholds the loss is about three digits,
 which keeps the two derivative approaches in agreement to better than 1e-10
-relative.
+relative.  Near an inflection of a planar stretch (R'' through 0, where the
+sine stays large) they lose digits as (|c'|/|c|)^2 instead, c = R' x R'':
+the comparisons' tolerance follows (:mod:`core.rounding`).
 
 Consistency report (math.md section 11)
 ---------------------------------------

@@ -333,7 +333,14 @@ class Consistency(_Doc):
     derivatives: DerivativeChecks
     identities: Identities
     orthonormality: Orthonormality
-    tolerance: float | None = Field(description="Relative tolerance of the exact comparisons.")
+    tolerance: float | None = Field(
+        description=(
+            "Relative tolerance of the exact comparisons: the floor to which velocity, "
+            "acceleration and angular_velocity add 10 times their error bound (Frenet: the "
+            "jets' rounding, which matters only near an inflection; bishop, attitude: the "
+            "stencils')."
+        )
+    )
     consistent: bool = Field(description="Every comparison passed.")
     degenerate: list[DegenerateInterval] = Field(
         description=(

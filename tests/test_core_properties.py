@@ -42,6 +42,9 @@ TINY = 6.37701540013412e-134  # found by hypothesis: curvature far below float64
 @example(mothership=[T**3, T, TINY * T**2 + 0.75 * T], rbar=[sp.Integer(1), 0 * T, 0 * T])
 @example(mothership=[0 * T, TINY * T**3, T], rbar=[0 * T, 0 * T, 0 * T])
 @example(mothership=[T**3, T, 0.75 * T], rbar=[0 * T, 0 * T, -5.364e-184 * T])
+@example(  # found by hypothesis: 1.6e-4 from an inflection, a 1.2e-9 rounding difference
+    mothership=[0 * T, T**3 + sp.sin(0.25 * T + 0.015625), T], rbar=[0 * T, 0 * T, 1 + 0 * T]
+)
 def test_transport_and_direct_agree_wherever_the_frame_is_defined(mothership, rbar):
     t = np.linspace(-2.0, 2.0, 41)
     try:
@@ -51,9 +54,11 @@ def test_transport_and_direct_agree_wherever_the_frame_is_defined(mothership, rb
     report = result.consistency
     usable = ~np.ma.getmaskarray(result.mav.velocity.direct)[:, 0]
     assert report.velocity.samples == usable.sum()
-    # Exact approaches; at the 1 mrad degeneracy threshold rounding grows ~1e3-1e6x.
-    assert report.velocity.max_rel < 1e-9
-    assert report.acceleration.max_rel < 1e-9
+    # Exact approaches, within 1e-9 plus 10 times the jets' rounding bound (which grows
+    # near an inflection: tests/test_core_rounding.py shows it is not loose there).
+    for agreement in (report.velocity, report.acceleration, report.angular_velocity):
+        assert 1e-9 <= agreement.tolerance
+        assert agreement.max_rel <= agreement.tolerance
     assert report.orthonormality.passed
     for value in (result.mav.velocity.transport, result.mav.acceleration.direct):
         assert np.isfinite(np.ma.getdata(value)).all()

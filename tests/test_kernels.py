@@ -425,6 +425,29 @@ def test_comparison_kernel_agrees_with_the_numpy_accumulator(
     )
 
 
+@settings(max_examples=80, deadline=None)
+@given(inputs())
+def test_rounding_bounds_kernel_agrees_with_the_numpy_reference(x: Inputs) -> None:
+    """Where the Frenet frame is defined (sine of R', R'' above 1 mrad): equal to rounding."""
+    from core import vec
+    from core.kernels.rounding import frenet_rate_bounds_kernel
+    from core.rounding import frenet_rate_bounds_numpy
+
+    d = x.mothership
+    n = d.shape[1]
+    first, second = np.empty(n), np.empty(n)
+    frenet_rate_bounds_kernel(d, steps.needs_scaling(d, 1, 4), first, second)
+    with np.errstate(all="ignore"):
+        expected = frenet_rate_bounds_numpy(d)
+        (u1, _), (u2, _) = vec.scaled(d[1]), vec.scaled(d[2])
+        sine = vec.norm(vec.cross(u1, u2)) / (vec.norm(u1) * vec.norm(u2))
+    defined = x.mothership_finite & (sine > 1e-3)
+    for compiled, numpy_way in zip((first, second), expected, strict=True):
+        assert np.isfinite(numpy_way[defined]).all()
+        # |R' x R''| loses digits as 1 / sine, differently scaled and unscaled
+        np.testing.assert_allclose(compiled[defined], numpy_way[defined], rtol=1e-11)
+
+
 def test_orthonormality_reads_a_transposed_rotation_in_place() -> None:
     """A transposed view of G gives the statistics of the same Q, copied: bit for bit."""
     from core.kernels.compare import orthonormality

@@ -49,10 +49,12 @@ def warm_up() -> float:
     steps.motion(transport.velocity_gs, transport.acceleration_gs, finite, dt, motion)
     if backend() == "numba":
         from core.kernels.compare import all_finite, compare, orthonormality
+        from core.kernels.rounding import frenet_rate_bounds_kernel
 
         compare(t, transport.velocity_gs, direct.velocity_gs, finite)
         orthonormality(direct.frame_q, finite)
         all_finite(direct.frame_q.reshape(-1))
+        frenet_rate_bounds_kernel(d, scaled, np.empty(2), np.empty(2))
     return time.perf_counter() - start
 
 

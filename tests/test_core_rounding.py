@@ -1,0 +1,106 @@
+"""The Frenet jets' rounding bounds (core/rounding.py) and the tolerances they give."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from core.analysis import analyze
+from core.expressions import compile_trajectory
+from core.rounding import EPS, frenet_rate_bounds, frenet_rate_bounds_numpy
+
+GRID = np.linspace(-2.0, 2.0, 41)
+FLOOR = 1e-9
+SAFETY = 10.0
+
+
+def _helix(a: float, b: float, t: np.ndarray) -> np.ndarray:
+    """R to R'''' of (a cos t, a sin t, b t), shape (5, N, 3)."""
+    d = np.empty((5, t.size, 3))
+    for k in range(5):
+        d[k, :, 0] = a * np.cos(t + k * np.pi / 2)
+        d[k, :, 1] = a * np.sin(t + k * np.pi / 2)
+        d[k, :, 2] = b * t if k == 0 else (b if k == 1 else 0.0)
+    return d
+
+
+@pytest.mark.parametrize(
+    "bounds",
+    [frenet_rate_bounds, frenet_rate_bounds_numpy, lambda d: frenet_rate_bounds(d, False)],
+    ids=["scaled", "numpy", "unscaled"],
+)
+@pytest.mark.parametrize("scale", [1e-50, 1.0, 1e50])
+def test_helix_bounds_have_their_closed_form(bounds, scale):
+    # |R'| = c, |R''| = |R'''| = |R''''| = a; |R' x R''| = |R' x R''''| = a c,
+    # |R' x R'''| = a b, |R'' x R'''| = a^2 (c = sqrt(a^2 + b^2)).
+    a, b = 2.0, 0.5
+    c = np.hypot(a, b)
+    first, second = bounds(_helix(a, b, np.linspace(0.0, 6.0, 7)) * scale)
+    if scale != 1.0:  # the scaled way also far outside the float range of the products
+        far = frenet_rate_bounds(_helix(a, b, np.linspace(0.0, 6.0, 7)) * scale**4)
+        np.testing.assert_allclose(far, (first, second), rtol=1e-14)
+    lam = a / c + b / c
+    mu = a / c + (a / c + 1.0)
+    np.testing.assert_allclose(first, 2.0 * EPS * lam, rtol=1e-14)
+    np.testing.assert_allclose(second, EPS * (6.0 * lam**2 + 2.0 * mu), rtol=1e-14)
+
+
+def _mothership_near_an_inflection(delta: float) -> list[str]:
+    """Return a planar curve whose R'' passes through 0 near t = delta (the grid has t = 0)."""
+    return ["0", f"(t - {delta})**3 + sin(t/4)", "t"]
+
+
+@pytest.mark.parametrize("rbar", [["0", "0", "1"], ["1", "2*t", "3"]])
+def test_near_an_inflection_the_exact_comparisons_pass_within_their_bound(rbar):
+    # Before the bound these were "inconsistent" from 1e-4 to 3e-6 of the inflection
+    # (acceleration max_rel 2.5e-9 to 8.7e-6 against a fixed 1e-9).
+    worst = 0.0
+    for delta in [1e-3, 3e-4, 1e-4, 3e-5, 1e-5, 3e-6, 1e-6]:
+        mothership = compile_trajectory(_mothership_near_an_inflection(delta))
+        report = analyze(mothership, compile_trajectory(rbar), GRID).consistency
+        assert report.consistent, delta
+        assert report.degenerate == [] or all(d.body == "mav_relative" for d in report.degenerate)
+        for agreement in (report.velocity, report.acceleration, report.angular_velocity):
+            bound = (agreement.tolerance - FLOOR) / SAFETY  # max bound / max |reference|
+            # within the bound itself, without the safety factor
+            assert agreement.max_rel <= FLOOR / SAFETY + bound, (delta, agreement)
+            worst = max(worst, agreement.max_rel / bound)
+    assert worst > 0.1  # not loose: some sample comes within 10x of its bound
+
+
+def test_the_bound_stays_far_below_the_floor_on_the_report_example():
+    from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+
+    report = analyze(
+        compile_trajectory(REPORT_MOTHERSHIP),
+        compile_trajectory(REPORT_MAV),
+        np.linspace(0.0, 2.0 * np.pi, 100),
+    ).consistency
+    for agreement in (report.velocity, report.acceleration, report.angular_velocity):
+        assert FLOOR < agreement.tolerance < 1.001 * FLOOR
+
+
+@pytest.mark.parametrize(("error", "consistent"), [(0.0, True), (1e-3, False)])
+def test_near_an_inflection_a_wrong_acceleration_is_still_caught(error, consistent, monkeypatch):
+    # 3e-6 from the inflection the tolerance of a is at its widest in the sweep (4e-4
+    # relative); an error of 1e-3 of |a| in the transport path's a still fails.
+    import dataclasses
+
+    import core.pipeline
+    from core import kernels
+
+    monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")  # the numpy steps, patched here
+    original = core.pipeline.transport_kinematics
+
+    def transport(mothership, frame_q, rbar, rotation):  # type: ignore[no-untyped-def]
+        right = original(mothership, frame_q, rbar, rotation)
+        a = right.acceleration_gs
+        wrong = a + error * np.linalg.norm(a, axis=-1, keepdims=True) * np.array([1.0, 0, 0])
+        return dataclasses.replace(right, acceleration_gs=wrong)
+
+    monkeypatch.setattr(core.pipeline, "transport_kinematics", transport)
+    mothership = compile_trajectory(_mothership_near_an_inflection(3e-6))
+    report = analyze(mothership, compile_trajectory(["1", "2*t", "3"]), GRID).consistency
+    assert report.acceleration.tolerance < 1e-3
+    assert report.acceleration.passed is consistent
+    assert report.consistent is consistent
