@@ -5,14 +5,17 @@
 # image twice: as is, and as the deployments run it (deploy/: read-only root
 # file system, a fresh empty /tmp), the numba cache then seeded from the image.
 #
-# Start to ready (container started -> /readyz 200) is printed for each run and
-# must stay within READY_WITHIN_S seconds, default 5 (issue 12's target on this
-# 2-core machine).  A loaded CI machine may relax it: READY_WITHIN_S=15.
+# Start to ready (container started -> /readyz 200) is printed for each run
+# beside issue 12's target of 5 s, and must stay within READY_WITHIN_S seconds
+# (default 10: this shared machine's load alone can double it).  What makes the
+# start fast is checked exactly: the server's log must say that it compiled no
+# kernel ("kernels: numba, 0 compiled"), every one loaded from the numba cache
+# warmed at build time.
 #
 #   scripts/container_check.sh                  # base: python:3.11-slim, else a local Debian one
 #   BASE_IMAGE=debian-python:latest scripts/container_check.sh
 #   PORT=18300 scripts/container_check.sh       # a fixed port instead of a free one
-#   READY_WITHIN_S=15 scripts/container_check.sh
+#   READY_WITHIN_S=5 scripts/container_check.sh   # fail past the target itself
 #
 # The build runs in a network namespace of its own with no network at all
 # (unshare --net): the image installs wheelhouse/ from the hashed lock file.
@@ -88,6 +91,12 @@ run_and_probe() {
         exit 1
     fi
     grep -h "ready .* after the process started" "$server_log" | sed 's/^/  server: /' || true
+    if ! grep -q "(kernels: numba, 0 compiled)" "$server_log"; then
+        echo "--- server log" >&2
+        cat "$server_log" >&2
+        echo "the server compiled kernels at start: the image's numba cache was not used" >&2
+        exit 1
+    fi
 }
 
 # As the deployments run it: the root file system read-only where it matters

@@ -112,7 +112,7 @@ class Executor:
         self.heavy_pool.start()
 
     def check(self) -> str:
-        """Warm both lanes (the warm-up calls it); the kernels' backend.
+        """Warm both lanes (the warm-up calls it); the kernels' backend and compile count.
 
         The light lane's worker analyses the report's example
         (:func:`service.warmup.analyse_report_example`: its error, if any, is

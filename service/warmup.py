@@ -20,6 +20,7 @@ from core.examples import REPORT_SAMPLES
 from core.expressions.grammar import ExpressionLimits
 from core.expressions.trajectory import compile_trajectory
 from core.kernels import backend
+from core.kernels.warm import compiled_in_this_process
 from core.kernels.warm import warm_up as warm_up_kernels
 from service.logger import logger
 from service.runner import BODIES, DERIVATIVE_ORDERS, run_analysis
@@ -45,7 +46,11 @@ def compile_report_loops(settings: Settings) -> None:
 
 
 def analyse_report_example(settings: Settings) -> str:
-    """Load the kernels, analyse the report's example and compile its loops; the backend.
+    """Load the kernels, analyse the report's example and compile its loops.
+
+    Returns the kernels' backend and how many kernel signatures numba had to
+    compile rather than load from its disk cache, e.g. ``"numba, 0 compiled"``
+    (the container's start needs 0: scripts/container_check.sh).
 
     The report's grid even when the app's limits are smaller: this is not a
     user's request.  The same expression limits, so the core's cache is warm
@@ -56,7 +61,7 @@ def analyse_report_example(settings: Settings) -> str:
     warm_up_kernels()  # compiled or loaded from numba's disk cache
     run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), own)
     compile_report_loops(own)
-    return backend()
+    return f"{backend()}, {compiled_in_this_process()} compiled"
 
 
 @dataclass

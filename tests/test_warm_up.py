@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import textwrap
@@ -32,7 +33,7 @@ PROGRAM = textwrap.dedent(
         return found
 
     settings = Settings()
-    assert analyse_report_example(settings) == "numba"
+    assert analyse_report_example(settings).startswith("numba, ")
     before = compiled()
     run_analysis(AnalysisRequest.model_validate(REPORT_EXAMPLE), settings)
     after = compiled()
@@ -53,3 +54,33 @@ def test_the_report_example_compiles_nothing_after_the_warm_up() -> None:
     )
     assert done.returncode == 0, done.stdout + done.stderr
     assert int(done.stdout.split()[0]) >= 10  # the kernels were found at all
+
+
+COUNT = textwrap.dedent(
+    """
+    import numpy as np
+
+    from core.kernels.rounding import frenet_rate_bounds_kernel
+    from core.kernels.warm import compiled_in_this_process
+
+    d = np.ones((5, 2, 3))
+    frenet_rate_bounds_kernel(d, False, np.empty(2), np.empty(2))
+    print(compiled_in_this_process())
+    """
+)
+
+
+@pytest.mark.skipif(backend() != "numba", reason="the numba kernels are not in use")
+def test_the_compile_count_tells_a_cold_cache_from_a_warm_one(tmp_path) -> None:
+    # What the container check reads in the server's log ("kernels: numba, 0 compiled").
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path)}
+    counts = [
+        subprocess.run(
+            [sys.executable, "-c", COUNT], capture_output=True, text=True, timeout=120, env=env
+        )
+        for _ in range(2)
+    ]
+    assert [done.returncode for done in counts] == [0, 0], [done.stderr for done in counts]
+    cold, warm = (int(done.stdout.split()[-1]) for done in counts)
+    assert cold >= 1  # the kernel, and the vec3 helpers it calls
+    assert warm == 0

@@ -10,6 +10,7 @@ ready").
 from __future__ import annotations
 
 import os
+import sys
 import time
 
 import numpy as np
@@ -58,6 +59,24 @@ def warm_up() -> float:
     return time.perf_counter() - start
 
 
+def compiled_in_this_process() -> int:
+    """Return how many kernel signatures numba compiled in this process.
+
+    The cache misses of every dispatcher of the imported :mod:`core.kernels`
+    modules: 0 when each kernel this process called was loaded from numba's
+    disk cache (and on the numpy backend).
+    """
+    misses = 0
+    for name, module in list(sys.modules.items()):
+        if not name.startswith("core.kernels."):
+            continue
+        for value in list(vars(module).values()):
+            stats = getattr(value, "stats", None)
+            if stats is not None and hasattr(value, "py_func"):
+                misses += sum(stats.cache_misses.values())
+    return misses
+
+
 def warm_report_example() -> float:
     """Compile the report example's expression loops (:mod:`core.expressions.compiled`).
 
@@ -78,7 +97,7 @@ def warm_report_example() -> float:
 def main() -> None:
     """Warm the kernels and the report example's loops; say how long it took."""
     seconds = warm_up()
-    print(f"kernels ({backend()}) ready in {seconds:.2f} s")
+    print(f"kernels ({backend()}) ready in {seconds:.2f} s, {compiled_in_this_process()} compiled")
     seconds = warm_report_example()
     print(f"the report example's compiled expressions ready in {seconds:.2f} s")
     print(f"numba's disk cache: {os.environ.get('NUMBA_CACHE_DIR')}")
