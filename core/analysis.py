@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from core import degeneracy
-from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
+from core.consistency import NO_DIGIT, ComparisonAccumulator, OrthonormalityAccumulator
 from core.errors import GridError, NoUsableSampleError
 from core.fitting.trajectory import FittedTrajectory
 from core.fitting.warnings import NEEDED_ORDER, body_warnings
@@ -43,6 +43,7 @@ from core.thresholds import (
     DEFAULT_TOLERANCE,
     DERIVATIVE_TOLERANCE,
     MOTION_TOLERANCE,
+    WIDE_TOLERANCE,
     local_step,
 )
 from core.trajectory import FloatArray, Trajectory
@@ -235,11 +236,20 @@ class _ReportBuilder:
             for r in runs
         ]
         warnings = self._warnings(intervals)
-        # Exact comparisons have no bound (their tolerance is ``tolerance``); a frame
-        # differentiated by stencils adds 10 times their error bound.
-        velocity = self.velocity.finish_with_bound(self.tolerance)
-        acceleration = self.acceleration.finish_with_bound(self.tolerance)
-        angular = self.angular.finish_with_bound(self.tolerance)
+        # The exact comparisons add 10 times the direct path's error bound: the Frenet
+        # jets' rounding (core.rounding), a stencil frame's stencils.
+        velocity = self.velocity.finish_exact(self.tolerance)
+        acceleration = self.acceleration.finish_exact(self.tolerance)
+        angular = self.angular.finish_exact(self.tolerance)
+        for name, accumulator, agreement in (
+            ("velocity", self.velocity, velocity),
+            ("acceleration", self.acceleration, acceleration),
+            ("angular_velocity", self.angular, angular),
+        ):
+            frenet = self.frame is None or isinstance(self.frame, FrenetStep)
+            warning = _wide_tolerance(name, accumulator, agreement, frenet)
+            if warning:
+                warnings.append(warning)
         position = self.position.finish(self.tolerance)
         derivatives = self._derivative_checks()
         identities = self._identities()
@@ -335,6 +345,31 @@ def iter_analysis(
         # usable sample at all is an error, and iter_analysis cannot know that early.
         store.find_non_finite()
         yield AnalysisResult(chunk.time, store, builder.finish(require_usable=False))
+
+
+def _wide_tolerance(
+    name: str, found: ComparisonAccumulator, agreement: Agreement, frenet: bool
+) -> str | None:
+    """Say where an exact comparison's tolerance grew past ``WIDE_TOLERANCE``, if it did."""
+    if agreement.tolerance <= WIDE_TOLERANCE or found.bound_time is None:
+        return None
+    paths = "Euler-rate and Darboux omega" if name == "angular_velocity" else "transport and direct"
+    cause = (
+        "near an inflection (R'' through 0, where float64 fixes the frame's derivatives only "
+        "to eps |c'|/|c| and eps (|c'|/|c|)^2, c = R' x R'')"
+        if frenet
+        else "where the frame's stencils are least accurate"
+    )
+    where = f"t={found.bound_time:.17g}, {cause}"
+    if agreement.tolerance >= NO_DIGIT:
+        return (
+            f"{name}: {paths} not verified (the check fails): their error bound leaves no "
+            f"digit at {where}."
+        )
+    return (
+        f"{name}: {paths} compared only to {agreement.tolerance:.2g} relative: their error "
+        f"bound peaks at {where}."
+    )
 
 
 def analyze(

@@ -8,7 +8,7 @@ processed whole.  Sums of squares are kept relative to the running maximum
 
 from __future__ import annotations
 
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 
 import numpy as np
 
@@ -22,6 +22,10 @@ ORTHONORMALITY_TOLERANCE = 1e-12
 
 BOUND_SAFETY = 10.0
 """A stencil check passes within this multiple of its own error estimate (plus its floor)."""
+
+NO_DIGIT = 1.0
+"""An exact comparison whose tolerance reaches this (relative) verifies no digit: it fails,
+with this tolerance, rather than pass whatever the difference (or report an infinite one)."""
 
 
 def row_norms(x: FloatArray) -> FloatArray:
@@ -37,12 +41,17 @@ def row_norms(x: FloatArray) -> FloatArray:
     return norms
 
 
+def _above(bound: float, than: float) -> bool:
+    """Whether ``bound`` replaces ``than`` as the largest bound (a NaN is the largest)."""
+    return bound > than or (np.isnan(bound) and not np.isnan(than))
+
+
 @dataclass
 class ComparisonAccumulator:
     """Running statistics of ``|value - reference|`` (Euclidean norm per sample).
 
-    ``bound_max`` optionally tracks the largest expected error (used by the
-    stencil checks, whose tolerance comes from their error bound).
+    ``bound_max`` optionally tracks the largest expected error, at ``bound_time``
+    (bounded checks: the stencils', the exact comparisons' rounding).
     ``scaled_sum_squares`` is the sum of ``(|delta| / max_abs)^2``.
     """
 
@@ -52,6 +61,7 @@ class ComparisonAccumulator:
     scaled_sum_squares: float = 0.0
     count: int = 0
     bound_max: float = 0.0
+    bound_time: float | None = None
 
     def add(
         self,
@@ -84,8 +94,7 @@ class ComparisonAccumulator:
                 self.max_abs, self.at_time = peak, at_time
             self.count += count
             self.reference_max = max(self.reference_max, reference_max)
-            if bound is not None:
-                self.bound_max = max(self.bound_max, float(bound[valid].max()))
+            self._fold_bound(time, valid, bound)
             return
         reference = vec.select(reference, valid)
         delta = row_norms(vec.select(value, valid) - reference)
@@ -93,8 +102,17 @@ class ComparisonAccumulator:
         peak = float(delta[worst])
         self._fold(peak, float(vec.select(time, valid)[worst]), delta, int(delta.size))
         self.reference_max = max(self.reference_max, float(row_norms(reference).max()))
-        if bound is not None:
-            self.bound_max = max(self.bound_max, float(bound[valid].max()))
+        self._fold_bound(time, valid, bound)
+
+    def _fold_bound(self, time: FloatArray, valid: BoolArray, bound: FloatArray | None) -> None:
+        """Keep the largest ``bound`` where ``valid``, and its time (a NaN counts as largest)."""
+        if bound is None:
+            return
+        bounds, times = vec.select(bound, valid), vec.select(time, valid)
+        worst = int(np.argmax(np.where(np.isnan(bounds), np.inf, bounds)))
+        largest = float(bounds[worst])
+        if _above(largest, self.bound_max):
+            self.bound_max, self.bound_time = largest, float(times[worst])
 
     def _fold(self, peak: float, at_time: float, delta: FloatArray | None, count: int) -> None:
         sum_squares = 0.0
@@ -123,7 +141,8 @@ class ComparisonAccumulator:
             self.max_abs, self.at_time = other.max_abs, other.at_time
         self.count += other.count
         self.reference_max = max(self.reference_max, other.reference_max)
-        self.bound_max = max(self.bound_max, other.bound_max)
+        if _above(other.bound_max, self.bound_max):
+            self.bound_max, self.bound_time = other.bound_max, other.bound_time
 
     def max_rel(self) -> float:
         """Return max |delta| / max |reference| (0 when both are 0)."""
@@ -155,6 +174,19 @@ class ComparisonAccumulator:
         if self.reference_max > 0:
             tolerance += BOUND_SAFETY * self.bound_max / self.reference_max
         return self.finish(tolerance)
+
+    def finish_exact(self, floor: float) -> Agreement:
+        """As :meth:`finish_with_bound`, for a comparison of two exact paths.
+
+        A tolerance of :data:`NO_DIGIT` or more (or not a number) fails the check
+        with the tolerance ``NO_DIGIT``: a bound that wide proves nothing.  (The
+        stencil checks of the inputs keep theirs: a derivative a fit does not
+        determine has a bound as large as itself.)
+        """
+        found = self.finish_with_bound(floor)
+        if not found.tolerance < NO_DIGIT:
+            return replace(found, tolerance=NO_DIGIT, passed=False)
+        return found
 
 
 @dataclass

@@ -77,6 +77,10 @@ ORTHONORMALITY_TOLERANCE = 1e-12
 """Bound on max |Q^T Q - I| and |det Q - 1|: a few hundred ulps."""
 BOUND_SAFETY = 10.0
 """A stencil check passes within this multiple of its own error estimate (plus its floor)."""
+WIDE_TOLERANCE = 1e-5
+"""An exact comparison whose tolerance (floor plus bound) exceeds this draws a warning that
+says where its bound peaks (a stencil frame's comparisons reach about 2e-6 on the report's
+example; a Frenet frame's only near an inflection)."""
 
 VERTICAL_SINE_TOL = SINE_TOL
 """Flight-path frame: the track is vertical where |k x T| (the sine of its angle to the up

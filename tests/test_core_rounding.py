@@ -104,3 +104,51 @@ def test_near_an_inflection_a_wrong_acceleration_is_still_caught(error, consiste
     assert report.acceleration.tolerance < 1e-3
     assert report.acceleration.passed is consistent
     assert report.consistent is consistent
+
+
+def _inflection_at_zero(span: float):  # type: ignore[no-untyped-def]
+    t = np.linspace(-span, span, 41)  # R'' = (0, 6t, 0): zero at the middle sample
+    mothership = compile_trajectory(["0", "t**3 + 0.25*t", "t"])
+    return analyze(mothership, compile_trajectory(["0", "0", "1"]), t).consistency
+
+
+def test_a_wide_tolerance_says_where_its_bound_peaks():
+    report = _inflection_at_zero(1e-3)  # |a| itself is 3e-4 at the samples next to it
+    assert report.consistent
+    assert 1e-5 < report.acceleration.tolerance < 1e-3
+    (warning,) = [w for w in report.warnings if w.startswith("acceleration:")]
+    assert "compared only to 0.00089 relative" in warning
+    assert "t=-5.0000000000000023e-05" in warning  # the sample next to the inflection
+    assert not any(w.startswith("velocity:") for w in report.warnings)  # 1.1e-9
+
+
+def test_a_bound_that_leaves_no_digit_fails_the_check():
+    # Scaled to 1e-100 in time the same curve turns at 1e100 rad per unit: float64's
+    # bound on Q'' exceeds |a| itself, so nothing is verified, and the report says so.
+    report = _inflection_at_zero(1e-100)
+    assert not report.consistent
+    for name in ("velocity", "acceleration", "angular_velocity"):
+        agreement = getattr(report, name)
+        assert (agreement.tolerance, agreement.passed) == (1.0, False)
+        (warning,) = [w for w in report.warnings if w.startswith(f"{name}:")]
+        assert "not verified (the check fails)" in warning
+
+
+def test_the_largest_bound_and_its_time_survive_chunks_and_nan():
+    from core.consistency import ComparisonAccumulator
+
+    t = np.array([0.0, 1.0, 2.0])
+    value = reference = np.ones((3, 3))
+    valid = np.ones(3, dtype=bool)
+    first, second = ComparisonAccumulator(), ComparisonAccumulator()
+    first.add(t, value, reference, valid, bound=np.array([1e-12, 3e-12, 2e-12]))
+    second.add(t + 3.0, value, reference, valid, bound=np.array([5e-13, 1e-12, 0.0]))
+    first.merge(second)
+    assert (first.bound_max, first.bound_time) == (3e-12, 1.0)
+    assert first.finish_with_bound(1e-9).tolerance == pytest.approx(1e-9 + 10 * 3e-12 / np.sqrt(3))
+    second.add(t, value, reference, valid, bound=np.array([0.0, np.nan, 1.0]))
+    first.merge(second)
+    assert np.isnan(first.bound_max)
+    assert first.bound_time == 1.0
+    assert first.finish_exact(1e-9).passed is False
+    assert first.finish_exact(1e-9).tolerance == 1.0
