@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from core import degeneracy
-from core.consistency import NO_DIGIT, ComparisonAccumulator, OrthonormalityAccumulator
+from core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
 from core.errors import GridError, NoUsableSampleError
 from core.fitting.trajectory import FittedTrajectory
 from core.fitting.warnings import NEEDED_ORDER, body_warnings
@@ -43,6 +43,7 @@ from core.thresholds import (
     DEFAULT_TOLERANCE,
     DERIVATIVE_TOLERANCE,
     MOTION_TOLERANCE,
+    NO_DIGIT,
     WIDE_TOLERANCE,
     local_step,
 )

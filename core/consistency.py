@@ -15,17 +15,8 @@ import numpy as np
 from core import kernels, vec
 from core.degeneracy import BoolArray
 from core.result import Agreement, Orthonormality
+from core.thresholds import BOUND_SAFETY, NO_DIGIT, ORTHONORMALITY_TOLERANCE
 from core.trajectory import FloatArray
-
-ORTHONORMALITY_TOLERANCE = 1e-12
-"""Bound on max |Q^T Q - I| and |det Q - 1|: a few hundred ulps."""
-
-BOUND_SAFETY = 10.0
-"""A stencil check passes within this multiple of its own error estimate (plus its floor)."""
-
-NO_DIGIT = 1.0
-"""An exact comparison whose tolerance reaches this (relative) verifies no digit: it fails,
-with this tolerance, rather than pass whatever the difference (or report an infinite one)."""
 
 
 def row_norms(x: FloatArray) -> FloatArray:

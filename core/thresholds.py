@@ -77,6 +77,9 @@ ORTHONORMALITY_TOLERANCE = 1e-12
 """Bound on max |Q^T Q - I| and |det Q - 1|: a few hundred ulps."""
 BOUND_SAFETY = 10.0
 """A stencil check passes within this multiple of its own error estimate (plus its floor)."""
+NO_DIGIT = 1.0
+"""An exact comparison whose tolerance reaches this (relative) verifies no digit: it fails,
+with this tolerance, rather than pass whatever the difference (or report an infinite one)."""
 WIDE_TOLERANCE = 1e-5
 """An exact comparison whose tolerance (floor plus bound) exceeds this draws a warning that
 says where its bound peaks (a stencil frame's comparisons reach about 2e-6 on the report's

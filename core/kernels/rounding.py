@@ -9,10 +9,8 @@ from __future__ import annotations
 
 from core.kernels import vec3
 from core.kernels._jit import jit
+from core.rounding import EPS
 from core.trajectory import FloatArray
-
-EPS = 2.220446049250313e-16
-"""float64's machine epsilon (as ``core.rounding.EPS``)."""
 
 
 @jit
