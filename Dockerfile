@@ -39,16 +39,16 @@ EXPOSE 8000
 # entries by their folder).  The cache must be writable, and the deployments'
 # root file system is read-only with a fresh /tmp (deploy/): the image keeps the
 # warm cache as a seed, copied into the cache folder when the command starts
-# (service/startup.py, 1.4 MB in milliseconds), so the kernels load, never compile.
+# (src/unsteady_frames/service/ops/startup.py, 1.4 MB in milliseconds), so the kernels load, never compile.
 ENV NUMBA_CACHE_DIR=/tmp/unsteady-frames/numba \
     UNSTEADY_FRAMES_NUMBA_SEED=/home/app/numba-seed
-RUN python -m core.kernels.warm \
+RUN python -m unsteady_frames.core.kernels.warm \
     && cp -a "$NUMBA_CACHE_DIR" "$UNSTEADY_FRAMES_NUMBA_SEED" \
     && rm -rf /tmp/unsteady-frames
 
 # Checks the address the server recorded in UNSTEADY_FRAMES_PORT_FILE, so a
 # container started with `unsteady-frames --port 9000` is checked on 9000.
 HEALTHCHECK --interval=30s --timeout=5s --start-period=20s --retries=3 \
-    CMD ["python", "-m", "service.healthcheck"]
+    CMD ["python", "-m", "unsteady_frames.service.cli.healthcheck"]
 
 CMD ["unsteady-frames"]

@@ -7,7 +7,7 @@ with ``Accept-Encoding: identity`` and ``gzip``.  Bytes are those on the wire
 last byte, best of ``--repeat`` runs (one run at 100 000 samples).
 
 Part 2, in process: the 100 000-sample JSON answer compressed by zlib at
-levels 1, 6 and 9 (the middleware uses ``service.app.GZIP_LEVEL``) and, if
+levels 1, 6 and 9 (the middleware uses ``unsteady_frames.service.api.app.GZIP_LEVEL``) and, if
 the ``zstandard`` package is installed (it is not a dependency), by zstd at
 levels 1 and 3, as sizes and as ratios to the time of encoding the JSON.
 
@@ -32,8 +32,8 @@ import httpx
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from service.app import GZIP_LEVEL  # noqa: E402
-from service.schemas import REPORT_EXAMPLE  # noqa: E402
+from unsteady_frames.service.api.app import GZIP_LEVEL  # noqa: E402
+from unsteady_frames.service.schemas import REPORT_EXAMPLE  # noqa: E402
 
 SCRIPT = Path(sys.executable).parent / "unsteady-frames"
 HOST = "127.0.0.1"
@@ -98,10 +98,10 @@ def http_table(base: str, repeat: int) -> None:
 
 def in_process_table() -> None:
     """Print the JSON of 100 000 samples, encoded in process, and each codec's size and time."""
-    from service.runner import run_analysis
-    from service.schemas import AnalysisRequest
-    from service.serialize import analysis_json
-    from service.settings import Settings
+    from unsteady_frames.service.execution.analysis import run_analysis
+    from unsteady_frames.service.ops.settings import Settings
+    from unsteady_frames.service.outputs.to_json import analysis_json
+    from unsteady_frames.service.schemas import AnalysisRequest
 
     request = AnalysisRequest.model_validate(body(100_000))
     result = run_analysis(request, Settings())

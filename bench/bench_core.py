@@ -9,7 +9,7 @@ For each N it prints, in ms (best of a few repeats):
 - ``cold``: compile the expressions (parse, differentiate, lambdify) and analyze;
 - ``eval``: the floor of evaluating the derivatives alone (R to R'''', rbar to rbar''')
   with the lambdified numpy functions, and ``loops`` with the compiled loops
-  (:mod:`core.expressions.compiled`), which ``warm`` uses as the service does;
+  (:mod:`unsteady_frames.core.expressions.compiled`), which ``warm`` uses as the service does;
 - ``write``: the floor of writing 100 float64 series of N samples;
 - ``sympy``: compose r(t) = R + T rbar_T + N rbar_N + B rbar_B symbolically,
   differentiate twice, lambdify and evaluate r, v and a, sympy's cache cleared
@@ -33,13 +33,18 @@ from collections.abc import Callable
 import numpy as np
 import sympy as sp
 
-from core import kernels
-from core.analysis import analyze, check_consistency
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
-from core.expressions import trajectory as expression_trajectory
-from core.expressions.grammar import DEFAULT_LIMITS, ExpressionLimits
-from core.expressions.trajectory import ExpressionTrajectory, compile_trajectory
-from core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER
+from unsteady_frames.core import kernels
+from unsteady_frames.core.analysis import analyze, check_consistency
+from unsteady_frames.core.examples import (
+    REPORT_MAV,
+    REPORT_MOTHERSHIP,
+    REPORT_TIME_START,
+    REPORT_TIME_STOP,
+)
+from unsteady_frames.core.expressions import trajectory as expression_trajectory
+from unsteady_frames.core.expressions.grammar import DEFAULT_LIMITS, ExpressionLimits
+from unsteady_frames.core.expressions.trajectory import ExpressionTrajectory, compile_trajectory
+from unsteady_frames.core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER
 
 SERIES = 100
 
@@ -166,7 +171,7 @@ def peak_rss_mib(n: int, streamed: bool) -> tuple[float, float, float]:
     code = (
         "import time\n"
         "import numpy as np\n"
-        "from core.analysis import analyze, check_consistency\n"
+        "from unsteady_frames.core.analysis import analyze, check_consistency\n"
         "from bench.bench_core import bodies, grid\n"
         "ms, mav = bodies()\n"
         "analyze(ms, mav, grid(1000))\n"  # compile and JIT-load outside the timing
@@ -189,7 +194,7 @@ def peak_rss_mib(n: int, streamed: bool) -> tuple[float, float, float]:
 
 def n_result_mib(n: int) -> float:
     """Return the MiB of one analysis result of N samples: its series and masks."""
-    from core.result import SeriesStore
+    from unsteady_frames.core.result import SeriesStore
 
     store = SeriesStore(1)
     masks = len(store.masks)

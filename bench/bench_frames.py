@@ -18,11 +18,16 @@ from collections.abc import Callable
 import numpy as np
 from scipy.spatial.transform import Rotation
 
-from core.analysis import analyze
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
-from core.expressions.trajectory import compile_trajectory
-from core.frames import AttitudeSpec, BishopSpec, FlightPathSpec, FrameSpec
-from core.frames.attitude import attitude_from_quaternions
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.examples import (
+    REPORT_MAV,
+    REPORT_MOTHERSHIP,
+    REPORT_TIME_START,
+    REPORT_TIME_STOP,
+)
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.frames import AttitudeSpec, BishopSpec, FlightPathSpec, FrameSpec
+from unsteady_frames.core.frames.attitude import attitude_from_quaternions
 
 
 def best_of(repeats: int, function: Callable[[], object]) -> float:

@@ -56,9 +56,9 @@ def serve(port: int) -> None:
     sys.path.insert(0, str(ROOT))
     import uvicorn
 
-    from service.app import create_app
-    from service.cli import server_options
-    from service.settings import get_settings
+    from unsteady_frames.service.api.app import create_app
+    from unsteady_frames.service.cli.main import server_options
+    from unsteady_frames.service.ops.settings import get_settings
 
     app = create_app()
 
@@ -276,7 +276,7 @@ def main() -> None:
     sys.path.insert(0, str(ROOT))
     import orjson
 
-    from service.schemas import REPORT_EXAMPLE
+    from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
     port = free_port()
     base = f"http://{HOST}:{port}"

@@ -5,9 +5,9 @@ Usage::
     python bench/bench_kernels.py              # kernels at N = 10^4, checks at N = 100
     python bench/bench_kernels.py --samples 1000000
 
-Part 1 times every step of :mod:`core.kernels.steps` alone on one chunk of the
+Part 1 times every step of :mod:`unsteady_frames.core.kernels.steps` alone on one chunk of the
 report example (best of ``--repeats``, ms), beside the floor of evaluating the
-derivatives with the compiled loops.  Part 2 times ``core.analysis.analyze`` at
+derivatives with the compiled loops.  Part 2 times ``unsteady_frames.core.analysis.analyze`` at
 N = 100, where per-call costs dominate, and the share of the report's stencil
 checks and identities in it (each wrapped by a timer: the wrappers add a few
 microseconds per call).
@@ -29,16 +29,17 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from bench.bench_core import grid, warm_bodies
-from core import analysis, identities, kernels, pipeline, stencils
-from core.kernels import steps
-from core.kernels.arrays import (
+
+from unsteady_frames.core import analysis, identities, kernels, pipeline, stencils
+from unsteady_frames.core.kernels import steps
+from unsteady_frames.core.kernels.arrays import (
     CurveArrays,
     DirectArrays,
     EulerArrays,
     MotionArrays,
     TransportArrays,
 )
-from core.thresholds import local_step
+from unsteady_frames.core.thresholds import local_step
 
 
 def best_ms(function: Callable[[], object], repeats: int) -> float:
@@ -102,7 +103,7 @@ def kernels_alone(n: int, repeats: int) -> None:
     def compare(
         times: np.ndarray, a: TransportArrays, b: DirectArrays, valid: np.ndarray
     ) -> object:
-        from core.kernels.compare import compare as statistics
+        from unsteady_frames.core.kernels.compare import compare as statistics
 
         return statistics(times, a.velocity_gs, b.velocity_gs, valid)
 

@@ -1,4 +1,4 @@
-"""Cost of the Frenet jets' rounding bound (core/rounding.py) in ``analyze``.
+"""Cost of the Frenet jets' rounding bound (src/unsteady_frames/core/rounding.py) in ``analyze``.
 
 Run: ``python bench/bench_rounding.py``.  The report's example at N = 10^2,
 10^4, 10^5, analysed with the bound and without it (``motion_bounds``
@@ -13,11 +13,11 @@ import time
 
 import numpy as np
 
-from core import pipeline
-from core.analysis import analyze
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
-from core.expressions import compile_trajectory
-from core.rounding import frenet_rate_bounds
+from unsteady_frames.core import pipeline
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+from unsteady_frames.core.expressions import compile_trajectory
+from unsteady_frames.core.rounding import frenet_rate_bounds
 
 REPEATS = {100: 60, 10_000: 30, 100_000: 8}
 

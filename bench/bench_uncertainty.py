@@ -23,13 +23,13 @@ from collections.abc import Callable
 
 import numpy as np
 
-from core.analysis import analyze
-from core.columnar import Samples
-from core.examples import REPORT_MOTHERSHIP
-from core.expressions.trajectory import compile_trajectory
-from core.fitting.polynomial import fit_polynomial
-from core.fitting.spline import fit_spline
-from core.uncertainty import propagate
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.columnar import Samples
+from unsteady_frames.core.examples import REPORT_MOTHERSHIP
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.fitting.polynomial import fit_polynomial
+from unsteady_frames.core.fitting.spline import fit_spline
+from unsteady_frames.core.uncertainty import propagate
 
 
 def best_of(repeats: int, function: Callable[[], object]) -> float:

@@ -32,9 +32,8 @@ from test_uncertainty import (
     noisy,
     rbar_truth,
 )
-
-from core.fitting import fit_polynomial, fit_spline
-from core.uncertainty import derivative_bands
+from unsteady_frames.core.fitting import fit_polynomial, fit_spline
+from unsteady_frames.core.uncertainty import derivative_bands
 
 COLUMNS = ("position", "velocity", "acceleration", "mav.v", "mav.a")
 

@@ -31,8 +31,8 @@ def main() -> int:
         print(f"unset {', '.join(overridden)} first: the document must show the defaults")
         return 2
     sys.path.insert(0, str(ROOT))
-    from service.app import create_app
-    from service.openapi_doc import openapi_text
+    from unsteady_frames.service.api.app import create_app
+    from unsteady_frames.service.api.openapi import openapi_text
 
     text = openapi_text(create_app())
     if args.check:

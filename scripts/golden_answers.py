@@ -33,7 +33,7 @@ from typing import Any
 
 from fastapi.testclient import TestClient
 
-from service.app import create_app
+from unsteady_frames.service.api.app import create_app
 
 ROOT = Path(__file__).resolve().parent.parent
 EXAMPLES = ROOT / "examples"

@@ -48,8 +48,8 @@ def answers(figure: bool = False) -> tuple[dict[str, Any], dict[str, Any], bytes
     sys.path.insert(0, str(ROOT))
     from fastapi.testclient import TestClient
 
-    from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
-    from service.app import create_app
+    from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+    from unsteady_frames.service.api.app import create_app
 
     mothership = {"position": list(REPORT_MOTHERSHIP)}
     body = {"mothership": mothership, "mav": {"position": list(REPORT_MAV)}}
@@ -193,7 +193,7 @@ def render(report: dict[str, Any], upload: dict[str, Any]) -> str:
         "The course report this project grew from computes the MAV's velocity and",
         'acceleration two ways and finds they disagree (its Fig. 5, a "scaling',
         'discrepancy"). `POST /v1/errata` reproduces its formulas on purpose',
-        "(`core/published/`), beside the corrected ones, and measures what each of its",
+        "(`core.published`), beside the corrected ones, and measures what each of its",
         "errors does. Every number below is from that endpoint's answer; a test",
         "regenerates this page and fails when it changes.",
         "",

@@ -28,19 +28,19 @@ import numpy as np
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from core.analysis import analyze  # noqa: E402
-from core.columnar import Samples, read_columnar  # noqa: E402
-from core.examples import REPORT_MOTHERSHIP  # noqa: E402
-from core.expressions.trajectory import compile_trajectory  # noqa: E402
-from core.fitting.polynomial import fit_polynomial  # noqa: E402
-from core.fitting.spline import fit_spline  # noqa: E402
-from core.uncertainty import propagate  # noqa: E402
-from service.compute import dense_analysis  # noqa: E402
-from service.figures.fit import FitInput  # noqa: E402
-from service.figures.render import render_figure  # noqa: E402
-from service.runner import RunResult, run_analysis  # noqa: E402
-from service.schemas import REPORT_EXAMPLE, AnalysisRequest  # noqa: E402
-from service.settings import Settings  # noqa: E402
+from unsteady_frames.core.analysis import analyze  # noqa: E402
+from unsteady_frames.core.columnar import Samples, read_columnar  # noqa: E402
+from unsteady_frames.core.examples import REPORT_MOTHERSHIP  # noqa: E402
+from unsteady_frames.core.expressions.trajectory import compile_trajectory  # noqa: E402
+from unsteady_frames.core.fitting.polynomial import fit_polynomial  # noqa: E402
+from unsteady_frames.core.fitting.spline import fit_spline  # noqa: E402
+from unsteady_frames.core.uncertainty import propagate  # noqa: E402
+from unsteady_frames.service.execution.analysis import RunResult, run_analysis  # noqa: E402
+from unsteady_frames.service.execution.jobs import dense_analysis  # noqa: E402
+from unsteady_frames.service.ops.settings import Settings  # noqa: E402
+from unsteady_frames.service.outputs.figures.fit import FitInput  # noqa: E402
+from unsteady_frames.service.outputs.figures.render import render_figure  # noqa: E402
+from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest  # noqa: E402
 
 MAV_DATA = ROOT / "examples" / "mav_data.txt"
 REPORT_FIT_DEGREES = (4, 7, 2)

@@ -1,6 +1,6 @@
 """Write examples/mav_data.txt: noisy samples of the report's MAV trajectory.
 
-rbar(t) = (cos t, sin 2t, cos 2t) (``core.examples.REPORT_MAV``), the MAV's
+rbar(t) = (cos t, sin 2t, cos 2t) (``unsteady_frames.core.examples.REPORT_MAV``), the MAV's
 position along the mothership's T, N, B, sampled at 60 equally spaced times
 on [0, 2 pi], plus Gaussian noise of standard deviation 0.01 (seed 2016) on
 each component.  Columns: time, T, N, B; 6 significant digits.
@@ -15,7 +15,7 @@ from pathlib import Path
 
 import numpy as np
 
-from core.examples import REPORT_MAV, REPORT_TIME_START, REPORT_TIME_STOP
+from unsteady_frames.core.examples import REPORT_MAV, REPORT_TIME_START, REPORT_TIME_STOP
 
 SAMPLES = 60
 NOISE_SIGMA = 0.01

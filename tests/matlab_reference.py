@@ -1,6 +1,6 @@
 """The report's MATLAB (parts 4 to 6), re-implemented sample by sample in mpmath.
 
-Written apart from :mod:`core.published`, as a literal transcription: every
+Written apart from :mod:`unsteady_frames.core.published`, as a literal transcription: every
 ``diff`` the MATLAB takes symbolically is a central difference at 60
 significant digits, of a function of t that recomputes T, N, B, G and the
 angles from scratch; only R and rbar and their first two derivatives come
@@ -11,7 +11,7 @@ expressions.  Error budget (relative): the angle rates have steps of 1e-20
 (1e-30 each): far below the 1e-12 the tests ask.
 
 A variant is the set of the report's errors left in (their names as in
-:mod:`core.published.errors`): ``transpose`` (r = R + G rbar),
+:mod:`unsteady_frames.core.published.errors`): ``transpose`` (r = R + G rbar),
 ``full_position`` (alpha x r, w x (w x r)), ``euler_atan`` (the atan angles
 and element choice), ``omega_components`` (w = wbf, not Q wbf).
 """

@@ -6,8 +6,8 @@ from typing import Any
 
 import httpx
 
-from service.problems import PROBLEM_TYPE_BASE
-from service.responses import AnalysisResponse, Problem
+from unsteady_frames.service.errors.problems import PROBLEM_TYPE_BASE
+from unsteady_frames.service.schemas.responses import AnalysisResponse, Problem
 
 
 def ok(response: httpx.Response) -> dict[str, Any]:

@@ -5,13 +5,13 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import core.pipeline
-from core import kernels
-from core.analysis import analyze
-from core.catalogue import BY_NAME, CATALOGUE, MASKS
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
-from core.expressions.trajectory import compile_trajectory
-from core.result import SeriesStore
+import unsteady_frames.core.pipeline
+from unsteady_frames.core import kernels
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.catalogue import BY_NAME, CATALOGUE, MASKS
+from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.result import SeriesStore
 
 GRID = np.linspace(0.0, 2.0 * np.pi, 50)
 
@@ -19,14 +19,14 @@ GRID = np.linspace(0.0, 2.0 * np.pi, 50)
 def test_the_assemble_step_names_exactly_the_catalogue(monkeypatch: pytest.MonkeyPatch) -> None:
     """Check that no series is computed without a declaration, nor declared without a value."""
     seen: list[tuple[set[str], set[str]]] = []
-    original = core.pipeline.assemble
+    original = unsteady_frames.core.pipeline.assemble
 
     def spy(*args: object, **kwargs: object) -> object:
         series, masks = original(*args, **kwargs)  # type: ignore[arg-type]
         seen.append((set(series), set(masks)))
         return series, masks
 
-    monkeypatch.setattr(core.pipeline, "assemble", spy)
+    monkeypatch.setattr(unsteady_frames.core.pipeline, "assemble", spy)
     # The numpy steps' assemble; the compiled path's writes: tests/test_kernels.py.
     monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")
     analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), GRID)

@@ -21,9 +21,9 @@ from typing import Any
 import httpx
 import pytest
 
-from service.background import background_server
-from service.cli import main
-from service.schemas import HELIX_EXAMPLE, REPORT_EXAMPLE
+from unsteady_frames.service.cli.background import background_server
+from unsteady_frames.service.cli.main import main
+from unsteady_frames.service.schemas import HELIX_EXAMPLE, REPORT_EXAMPLE
 
 ROOT = Path(__file__).resolve().parents[1]
 MAV_DATA = ROOT / "examples" / "mav_data.txt"

@@ -17,12 +17,17 @@ import httpx
 import numpy as np
 import pytest
 
-from core.analysis import analyze
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES, REPORT_TIME_STOP
-from core.expressions.trajectory import compile_trajectory
-from service.app import create_app
-from service.background import background_server
-from service.schemas import REPORT_EXAMPLE
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.examples import (
+    REPORT_MAV,
+    REPORT_MOTHERSHIP,
+    REPORT_SAMPLES,
+    REPORT_TIME_STOP,
+)
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.service.api.app import create_app
+from unsteady_frames.service.cli.background import background_server
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 from unsteady_frames_client import AsyncClient, Client, ProblemError, RetryPolicy
 from unsteady_frames_client.results import series_array
 from unsteady_frames_client.retry import retry_after_seconds

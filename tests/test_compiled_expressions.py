@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core import kernels
-from core.expressions import compiled
-from core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core import kernels
+from unsteady_frames.core.expressions import compiled
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
 
 pytestmark = pytest.mark.skipif(not kernels.NUMBA_AVAILABLE, reason="numba is not installed")
 

@@ -5,8 +5,8 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core import analyze, fit_polynomial, fit_spline
-from core.columnar import validate_samples
+from unsteady_frames.core import analyze, fit_polynomial, fit_spline
+from unsteady_frames.core.columnar import validate_samples
 
 DATA_T = np.linspace(0.0, 2.0 * np.pi, 60)
 R = np.stack([DATA_T * np.cos(DATA_T), DATA_T * np.sin(2 * DATA_T), DATA_T], -1)
@@ -63,8 +63,8 @@ def test_a_fitted_derivative_one_percent_off_is_caught(kind, order, monkeypatch)
 def test_a_kink_inside_a_stencil_is_left_out_with_a_warning_not_failed():
     # abs() is not analytic: real stencils; the sample at t = 3 is 1e-4 from the kink,
     # inside t +- 2h, where the two Richardson levels disagree at first order.
-    from core.examples import REPORT_MAV
-    from core.expressions.trajectory import compile_trajectory
+    from unsteady_frames.core.examples import REPORT_MAV
+    from unsteady_frames.core.expressions.trajectory import compile_trajectory
 
     mothership = compile_trajectory(["t*cos(t)", "abs(t - 3.0001)*t", "t"])
     report = analyze(mothership, compile_trajectory(REPORT_MAV), np.linspace(0, 6, 61)).consistency
@@ -87,7 +87,7 @@ def test_a_kink_inside_a_stencil_is_left_out_with_a_warning_not_failed():
 )
 def test_an_ill_conditioned_correct_analysis_is_consistent(mav_relative, grid, largest_tolerance):
     """The stencils' bounds include the evaluation's conditioning in t (a false alarm before)."""
-    from core.expressions.trajectory import compile_trajectory
+    from unsteady_frames.core.expressions.trajectory import compile_trajectory
 
     helix = compile_trajectory(["2*cos(t)", "2*sin(t)", "t/2"])
     report = analyze(helix, compile_trajectory(mav_relative), grid).consistency

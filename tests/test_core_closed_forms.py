@@ -5,11 +5,11 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-from sympy_reference import SympyMav, SympyTrajectory, T, relative_error
 
-from core.analysis import analyze
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
-from core.expressions.trajectory import compile_trajectory
+from sympy_reference import SympyMav, SympyTrajectory, T, relative_error
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
 
 REPORT_R = [T * sp.cos(T), T * sp.sin(2 * T), T]
 REPORT_RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]

@@ -5,12 +5,12 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
-from sympy_reference import SympyTrajectory, T
 
-from core.analysis import analyze, iter_analysis
-from core.catalogue import CATALOGUE
-from core.errors import GridError, NoUsableSampleError
-from core.frenet import frenet_state
+from sympy_reference import SympyTrajectory, T
+from unsteady_frames.core.analysis import analyze, iter_analysis
+from unsteady_frames.core.catalogue import CATALOGUE
+from unsteady_frames.core.errors import GridError, NoUsableSampleError
+from unsteady_frames.core.frenet import frenet_state
 
 HELIX = [3 * sp.cos(T), 3 * sp.sin(T), 4 * T]
 RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]
@@ -175,7 +175,7 @@ def test_exponential_spiral_is_judged_sample_by_sample(stop):
     # The speed spans 300 decades: no sample is a stop, none is straight; the squares
     # of e^700 overflow, the scaled norms do not.  B tends to k (the curve is planar to
     # rounding), so the Euler angles become singular: that is genuine.
-    from core.expressions.trajectory import compile_trajectory
+    from unsteady_frames.core.expressions.trajectory import compile_trajectory
 
     t = np.linspace(0.0, stop, 50)
     result = analyze(compile_trajectory(SPIRAL), compile_trajectory(["cos(t)", "sin(2*t)", "1"]), t)

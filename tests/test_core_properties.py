@@ -9,10 +9,10 @@ import pytest
 import sympy as sp
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
-from sympy_reference import SympyTrajectory, T
 
-from core.analysis import analyze
-from core.errors import NoUsableSampleError
+from sympy_reference import SympyTrajectory, T
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.errors import NoUsableSampleError
 
 coefficient = st.floats(-3.0, 3.0, allow_nan=False, allow_infinity=False)
 frequency = st.floats(0.2, 3.0, allow_nan=False, allow_infinity=False)
@@ -66,8 +66,8 @@ def test_transport_and_direct_agree_wherever_the_frame_is_defined(mothership, rb
 
 @pytest.mark.parametrize("exponent", [-300, -160, 0, 160, 300])
 def test_norms_and_frames_are_exact_across_the_float_range(exponent):
-    from core import vec
-    from core.frenet import frenet_state
+    from unsteady_frames.core import vec
+    from unsteady_frames.core.frenet import frenet_state
 
     scale = 10.0**exponent
     d1 = np.array([[3.0, 4.0, 0.0], [0.0, 1.0, 1.0]]) * scale

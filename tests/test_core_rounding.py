@@ -5,9 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from core.analysis import analyze
-from core.expressions import compile_trajectory
-from core.rounding import EPS, frenet_rate_bounds, frenet_rate_bounds_numpy
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.expressions import compile_trajectory
+from unsteady_frames.core.rounding import EPS, frenet_rate_bounds, frenet_rate_bounds_numpy
 
 GRID = np.linspace(-2.0, 2.0, 41)
 FLOOR = 1e-9
@@ -69,7 +69,7 @@ def test_near_an_inflection_the_exact_comparisons_pass_within_their_bound(rbar):
 
 
 def test_the_bound_stays_far_below_the_floor_on_the_report_example():
-    from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+    from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
 
     report = analyze(
         compile_trajectory(REPORT_MOTHERSHIP),
@@ -86,11 +86,11 @@ def test_near_an_inflection_a_wrong_acceleration_is_still_caught(error, consiste
     # relative); an error of 1e-3 of |a| in the transport path's a still fails.
     import dataclasses
 
-    import core.pipeline
-    from core import kernels
+    import unsteady_frames.core.pipeline
+    from unsteady_frames.core import kernels
 
     monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")  # the numpy steps, patched here
-    original = core.pipeline.transport_kinematics
+    original = unsteady_frames.core.pipeline.transport_kinematics
 
     def transport(mothership, frame_q, rbar, rotation):  # type: ignore[no-untyped-def]
         right = original(mothership, frame_q, rbar, rotation)
@@ -98,7 +98,7 @@ def test_near_an_inflection_a_wrong_acceleration_is_still_caught(error, consiste
         wrong = a + error * np.linalg.norm(a, axis=-1, keepdims=True) * np.array([1.0, 0, 0])
         return dataclasses.replace(right, acceleration_gs=wrong)
 
-    monkeypatch.setattr(core.pipeline, "transport_kinematics", transport)
+    monkeypatch.setattr(unsteady_frames.core.pipeline, "transport_kinematics", transport)
     mothership = compile_trajectory(_mothership_near_an_inflection(3e-6))
     report = analyze(mothership, compile_trajectory(["1", "2*t", "3"]), GRID).consistency
     assert report.acceleration.tolerance < 1e-3
@@ -135,7 +135,7 @@ def test_a_bound_that_leaves_no_digit_fails_the_check():
 
 
 def test_the_largest_bound_and_its_time_survive_chunks_and_nan():
-    from core.consistency import ComparisonAccumulator
+    from unsteady_frames.core.consistency import ComparisonAccumulator
 
     t = np.array([0.0, 1.0, 2.0])
     value = reference = np.ones((3, 3))

@@ -18,6 +18,7 @@ from urllib.parse import urlsplit
 
 import httpx
 import pytest
+
 from test_server import serve
 
 CHROMIUM = Path(os.environ.get("UNSTEADY_FRAMES_CHROMIUM", "/usr/bin/chromium"))

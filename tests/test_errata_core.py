@@ -1,9 +1,9 @@
-"""core.published against an independent transcription of the report's MATLAB.
+"""unsteady_frames.core.published against an independent transcription of the report's MATLAB.
 
 The table's figures on the report's example must equal those of
 :mod:`matlab_reference` (per-sample mpmath at 60 digits, written apart from
 the code) to 1e-12; each single fix must move the discrepancy the way the
-mechanism says; and the corrected path must never import core.published.
+mechanism says; and the corrected path must never import unsteady_frames.core.published.
 """
 
 from __future__ import annotations
@@ -16,13 +16,18 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from matlab_reference import MatlabSeries, matlab_series, max_relative
 
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES
-from core.expressions.trajectory import compile_trajectory
-from core.published import FORMULA_ERRORS, AblationRow, ErrataResult, errata_analysis
-from core.published.ablation import published_grid
-from core.published.formulas import published_kinematics
+from matlab_reference import MatlabSeries, matlab_series, max_relative
+from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.published import (
+    FORMULA_ERRORS,
+    AblationRow,
+    ErrataResult,
+    errata_analysis,
+)
+from unsteady_frames.core.published.ablation import published_grid
+from unsteady_frames.core.published.formulas import published_kinematics
 
 ROOT = Path(__file__).resolve().parents[1]
 NAMES = [e.name for e in FORMULA_ERRORS]
@@ -230,17 +235,17 @@ def test_unknown_error_name_is_rejected() -> None:
 
 CORRECTED_MODULES = [
     "core",
-    "core.analysis",
-    "core.pipeline",
-    "core.direct",
-    "core.rotating",
-    "core.euler",
-    "core.frenet",
-    "core.fitting",
-    "core.columnar",
-    "service.runner",
-    "service.serialize",
-    "service.routes.analyses",
+    "unsteady_frames.core.analysis",
+    "unsteady_frames.core.pipeline",
+    "unsteady_frames.core.direct",
+    "unsteady_frames.core.rotating",
+    "unsteady_frames.core.euler",
+    "unsteady_frames.core.frenet",
+    "unsteady_frames.core.fitting",
+    "unsteady_frames.core.columnar",
+    "unsteady_frames.service.execution.analysis",
+    "unsteady_frames.service.outputs.to_json",
+    "unsteady_frames.service.api.routes.analyses",
 ]
 
 
@@ -249,7 +254,7 @@ def test_the_corrected_path_never_imports_core_published() -> None:
         "import importlib, sys\n"
         f"for name in {CORRECTED_MODULES!r}:\n"
         "    importlib.import_module(name)\n"
-        "print(sorted(m for m in sys.modules if m.startswith('core.published')))\n"
+        "print(sorted(m for m in sys.modules if m.startswith('unsteady_frames.core.published')))\n"
     )
     done = subprocess.run(
         [sys.executable, "-c", code], cwd=ROOT, capture_output=True, text=True, check=True
@@ -258,10 +263,10 @@ def test_the_corrected_path_never_imports_core_published() -> None:
 
 
 def test_no_core_module_outside_the_package_names_it() -> None:
-    """Static check: no import of core.published anywhere in core/ but core/published/."""
+    """Static check: no module of the core outside core.published imports it."""
     offenders = []
-    for path in (ROOT / "core").rglob("*.py"):
-        if "published" in path.relative_to(ROOT / "core").parts:
+    for path in (ROOT / "src" / "unsteady_frames" / "core").rglob("*.py"):
+        if "published" in path.relative_to(ROOT / "src" / "unsteady_frames" / "core").parts:
             continue
         for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
             names = []
@@ -269,13 +274,19 @@ def test_no_core_module_outside_the_package_names_it() -> None:
                 names = [node.module or ""]
             elif isinstance(node, ast.Import):
                 names = [alias.name for alias in node.names]
-            offenders += [f"{path.name}: {n}" for n in names if n.startswith("core.published")]
+            offenders += [
+                f"{path.name}: {n}" for n in names if n.startswith("unsteady_frames.core.published")
+            ]
     assert offenders == []
 
 
 def test_every_public_function_says_it_reproduces_an_error_on_purpose() -> None:
     for name in ("formulas", "ablation"):
-        tree = ast.parse((ROOT / "core" / "published" / f"{name}.py").read_text(encoding="utf-8"))
+        tree = ast.parse(
+            (ROOT / "src" / "unsteady_frames" / "core" / "published" / f"{name}.py").read_text(
+                encoding="utf-8"
+            )
+        )
         for node in tree.body:
             if isinstance(node, ast.FunctionDef):
                 doc = (ast.get_docstring(node) or "").replace("\n", " ")

@@ -9,11 +9,11 @@ from typing import Any
 import httpx
 import numpy as np
 import pytest
-import service_checks
 from fastapi.testclient import TestClient
 
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES
-from service.errata_schemas import ErrataResponse
+import service_checks
+from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES
+from unsteady_frames.service.schemas.errata import ErrataResponse
 
 MAV_DATA = Path(__file__).resolve().parents[1] / "examples" / "mav_data.txt"
 REPORT = {

@@ -1,4 +1,4 @@
-"""The one table from core errors to problem types (service.errors.table)."""
+"""The one table from core errors to problem types (unsteady_frames.service.errors.table)."""
 
 from __future__ import annotations
 
@@ -6,8 +6,8 @@ import inspect
 
 import pytest
 
-import core.errors
-from core.errors import (
+import unsteady_frames.core.errors
+from unsteady_frames.core.errors import (
     DataError,
     ExpressionError,
     ExpressionTooComplexError,
@@ -15,7 +15,7 @@ from core.errors import (
     NoUsableSampleError,
     UnsteadyFramesError,
 )
-from service.errors.catalogue import (
+from unsteady_frames.service.errors.catalogue import (
     COMPUTATION_TOO_LARGE,
     INVALID_DATA,
     INVALID_EXPRESSION,
@@ -25,15 +25,15 @@ from service.errors.catalogue import (
     PROBLEM_KINDS,
     UNPROCESSABLE,
 )
-from service.errors.problem import FieldError
-from service.errors.table import CORE_ERROR_KINDS, core_problem, problem_kind
+from unsteady_frames.service.errors.problem import FieldError
+from unsteady_frames.service.errors.table import CORE_ERROR_KINDS, core_problem, problem_kind
 
 
 def test_every_core_error_class_has_its_own_row() -> None:
     """Each class of core/errors.py is in the table once, with a documented kind."""
     classes = {
         cls
-        for _, cls in inspect.getmembers(core.errors, inspect.isclass)
+        for _, cls in inspect.getmembers(unsteady_frames.core.errors, inspect.isclass)
         if issubclass(cls, UnsteadyFramesError)
     }
     rows = [cls for cls, _ in CORE_ERROR_KINDS]

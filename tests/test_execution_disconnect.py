@@ -1,6 +1,6 @@
 """A client that leaves mid-computation, driven through the ASGI app in process.
 
-:meth:`service.execution.Executor.run` runs the work in the request's own
+:meth:`unsteady_frames.service.execution.governed.Executor.run` runs the work in the request's own
 task and a watcher cancels it when the client goes: the worker is killed,
 the request ends as 499 (nothing more is sent to the client, the access log
 says 499), and the task is usable again for that answer.  A client that stays
@@ -15,9 +15,9 @@ from typing import Any
 
 import orjson
 
-from service.app import create_app
-from service.schemas import REPORT_EXAMPLE
-from service.settings import Settings
+from unsteady_frames.service.api.app import create_app
+from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 
 def _expensive(offset: int) -> str:

@@ -12,11 +12,11 @@ import sympy
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from core.errors import ExpressionError
-from core.expressions.grammar import DEFAULT_LIMITS, T_SYMBOL, ExpressionLimits
-from core.expressions.parser import parse_expression
-from core.expressions.trajectory import compile_trajectory
-from core.trajectory import Trajectory
+from unsteady_frames.core.errors import ExpressionError
+from unsteady_frames.core.expressions.grammar import DEFAULT_LIMITS, T_SYMBOL, ExpressionLimits
+from unsteady_frames.core.expressions.parser import parse_expression
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.trajectory import Trajectory
 
 t = T_SYMBOL
 

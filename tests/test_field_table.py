@@ -6,7 +6,7 @@ import importlib.util
 from pathlib import Path
 from types import ModuleType
 
-from core.catalogue import CATALOGUE, GROUPS, MASKS, SHAPES
+from unsteady_frames.core.catalogue import CATALOGUE, GROUPS, MASKS, SHAPES
 
 ROOT = Path(__file__).resolve().parents[1]
 

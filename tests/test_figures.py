@@ -22,23 +22,23 @@ import pytest
 from fastapi.testclient import TestClient
 from matplotlib.figure import Figure
 
-from core.analysis import analyze
-from core.columnar import read_columnar
-from core.examples import (
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.columnar import read_columnar
+from unsteady_frames.core.examples import (
     REPORT_MAV,
     REPORT_MOTHERSHIP,
     REPORT_SAMPLES,
     REPORT_TIME_START,
     REPORT_TIME_STOP,
 )
-from core.expressions.trajectory import compile_trajectory
-from core.fitting.polynomial import fit_polynomial
-from core.fitting.trajectory import FittedTrajectory
-from core.result import AnalysisResult
-from service.figures import FIGURE_NAMES, comparison, kinematics, style
-from service.figures.fit import FitInput
-from service.figures.render import render_figure
-from service.schemas import REPORT_EXAMPLE
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.fitting.polynomial import fit_polynomial
+from unsteady_frames.core.fitting.trajectory import FittedTrajectory
+from unsteady_frames.core.result import AnalysisResult
+from unsteady_frames.service.outputs.figures import FIGURE_NAMES, comparison, kinematics, style
+from unsteady_frames.service.outputs.figures.fit import FitInput
+from unsteady_frames.service.outputs.figures.render import render_figure
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 ROOT = Path(__file__).resolve().parents[1]
 MAV_DATA = ROOT / "examples" / "mav_data.txt"
@@ -175,7 +175,7 @@ def test_concurrent_renders_from_eight_threads_all_succeed_and_match_serial_ones
 
 def test_pyplot_is_never_imported() -> None:
     code = (
-        "import sys; import service.figures, service.routes.figures; "
+        "import sys; import service.outputs.figures, service.api.routes.figures; "
         "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'"
     )
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)

@@ -11,15 +11,15 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
-from core.analysis import analyze
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_STOP
-from core.expressions.trajectory import compile_trajectory
-from service import compute as figures_compute
-from service.compute import DENSE_SAMPLES, dense_analysis
-from service.problems import NON_FINITE_RESULT, ApiProblem
-from service.runner import run_analysis
-from service.schemas import REPORT_EXAMPLE, AnalysisRequest
-from service.settings import Settings
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_STOP
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.service.errors.problems import NON_FINITE_RESULT, ApiProblem
+from unsteady_frames.service.execution import jobs as figures_compute
+from unsteady_frames.service.execution.analysis import run_analysis
+from unsteady_frames.service.execution.jobs import DENSE_SAMPLES, dense_analysis
+from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest
 
 SMALL = "width=400&height=300"
 

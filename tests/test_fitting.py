@@ -14,14 +14,18 @@ from numpy.polynomial import Polynomial
 from numpy.polynomial.polynomial import polyvander
 from scipy.interpolate import BSpline
 
-from core.columnar import Samples, read_columnar
-from core.errors import DataError
-from core.fitting.noise import estimate_noise
-from core.fitting.polynomial import fit_polynomial
-from core.fitting.spline import fit_spline
-from core.fitting.trajectory import FittedTrajectory
-from core.fitting.warnings import NEEDED_ORDER, derivative_warnings, quality_warnings
-from core.trajectory import Trajectory
+from unsteady_frames.core.columnar import Samples, read_columnar
+from unsteady_frames.core.errors import DataError
+from unsteady_frames.core.fitting.noise import estimate_noise
+from unsteady_frames.core.fitting.polynomial import fit_polynomial
+from unsteady_frames.core.fitting.spline import fit_spline
+from unsteady_frames.core.fitting.trajectory import FittedTrajectory
+from unsteady_frames.core.fitting.warnings import (
+    NEEDED_ORDER,
+    derivative_warnings,
+    quality_warnings,
+)
+from unsteady_frames.core.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parent.parent
 SIGMA = 0.01

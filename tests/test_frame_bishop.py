@@ -8,18 +8,18 @@ import numpy as np
 import pytest
 import sympy as sp
 from scipy.integrate import quad
-from sympy_reference import SympyTrajectory, T
 
-from core import degeneracy, vec
-from core.errors import FrameError
-from core.examples import REPORT_MAV
-from core.expressions import compile_trajectory
-from core.frames import bishop
-from core.frames.bishop import bishop_frame
-from core.frames.kinds import BishopMovingFrame
-from core.frenet import frenet_state
-from core.rotating import FrameRotation, transport_kinematics
-from core.stencils import time_scale, with_fallback
+from sympy_reference import SympyTrajectory, T
+from unsteady_frames.core import degeneracy, vec
+from unsteady_frames.core.errors import FrameError
+from unsteady_frames.core.examples import REPORT_MAV
+from unsteady_frames.core.expressions import compile_trajectory
+from unsteady_frames.core.frames import bishop
+from unsteady_frames.core.frames.bishop import bishop_frame
+from unsteady_frames.core.frames.kinds import BishopMovingFrame
+from unsteady_frames.core.frenet import frenet_state
+from unsteady_frames.core.rotating import FrameRotation, transport_kinematics
+from unsteady_frames.core.stencils import time_scale, with_fallback
 
 REPORT_R = [T * sp.cos(T), T * sp.sin(2 * T), T]
 

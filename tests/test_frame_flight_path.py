@@ -5,15 +5,15 @@ from __future__ import annotations
 import numpy as np
 import pytest
 import sympy as sp
+
 from frame_reference import T, evaluate_motion, flight_path_frame, mav_motion
 from sympy_reference import SympyTrajectory
-
-from core import degeneracy
-from core.errors import FrameError
-from core.frames.flight_path import flight_path_derivatives, unit_up
-from core.frames.flight_path import flight_path_frame as core_flight_path
-from core.frames.kinds import FlightPathMovingFrame
-from core.rotating import FrameRotation, transport_kinematics
+from unsteady_frames.core import degeneracy
+from unsteady_frames.core.errors import FrameError
+from unsteady_frames.core.frames.flight_path import flight_path_derivatives, unit_up
+from unsteady_frames.core.frames.flight_path import flight_path_frame as core_flight_path
+from unsteady_frames.core.frames.kinds import FlightPathMovingFrame
+from unsteady_frames.core.rotating import FrameRotation, transport_kinematics
 
 REPORT_R = [T * sp.cos(T), T * sp.sin(2 * T), T]
 REPORT_RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]

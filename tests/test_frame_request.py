@@ -6,10 +6,10 @@ import numpy as np
 import pytest
 from pydantic import TypeAdapter, ValidationError
 
-from core.errors import DataError, FrameError
-from core.frames import AttitudeSpec, BishopSpec, FlightPathSpec, FrenetSpec
-from service.frame_input import frame_spec
-from service.frame_schemas import FrameInput
+from unsteady_frames.core.errors import DataError, FrameError
+from unsteady_frames.core.frames import AttitudeSpec, BishopSpec, FlightPathSpec, FrenetSpec
+from unsteady_frames.service.inputs.frames import frame_spec
+from unsteady_frames.service.schemas.frames import FrameInput
 
 FRAME = TypeAdapter(FrameInput)
 

@@ -6,11 +6,16 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from core.analysis import analyze
-from core.errors import NoUsableSampleError
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
-from core.expressions import compile_trajectory
-from core.frames import AttitudeSpec, BishopSpec, FlightPathSpec, attitude_from_quaternions
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.errors import NoUsableSampleError
+from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+from unsteady_frames.core.expressions import compile_trajectory
+from unsteady_frames.core.frames import (
+    AttitudeSpec,
+    BishopSpec,
+    FlightPathSpec,
+    attitude_from_quaternions,
+)
 
 REPORT_GRID = np.linspace(0.0, 2.0 * np.pi, 100)
 

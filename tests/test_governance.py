@@ -14,16 +14,16 @@ import orjson
 import pytest
 from fastapi.testclient import TestClient
 
-from core.analysis import analyze
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
-from core.expressions.trajectory import compile_trajectory
-from service import refusals
-from service.app import create_app
-from service.compute import analysis_bytes, write_analysis
-from service.cost import MAX_FIT_WORK, analysis_cost, fit_work
-from service.problems import PROBLEM_TYPE_BASE, ApiProblem, ProblemKind
-from service.schemas import REPORT_EXAMPLE, AnalysisRequest, FitOptions
-from service.settings import Settings
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.service.api.app import create_app
+from unsteady_frames.service.errors.problems import PROBLEM_TYPE_BASE, ApiProblem, ProblemKind
+from unsteady_frames.service.execution import refusals
+from unsteady_frames.service.execution.cost import MAX_FIT_WORK, analysis_cost, fit_work
+from unsteady_frames.service.execution.jobs import analysis_bytes, write_analysis
+from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest, FitOptions
 
 
 def report_request(samples: int, **extra: object) -> AnalysisRequest:

@@ -19,10 +19,10 @@ import httpx
 import orjson
 import psutil
 import pytest
-from live_server import LiveServer, PeakMemory
 
-from service.problems import PROBLEM_TYPE_BASE
-from service.schemas import REPORT_EXAMPLE
+from live_server import LiveServer, PeakMemory
+from unsteady_frames.service.errors.problems import PROBLEM_TYPE_BASE
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 BUDGET_S = 2.0
 IDLE_CPU_S = 0.35

@@ -10,14 +10,13 @@ import tempfile
 from pathlib import Path
 
 from test_server import SCRIPT, free_port, wait_healthy
-
-from service.healthcheck import health_url, served_address
-from service.settings import Settings
+from unsteady_frames.service.cli.healthcheck import health_url, served_address
+from unsteady_frames.service.ops.settings import Settings
 
 
 def run_healthcheck(env: dict[str, str]) -> subprocess.CompletedProcess[str]:
     return subprocess.run(
-        [sys.executable, "-m", "service.healthcheck"],
+        [sys.executable, "-m", "unsteady_frames.service.cli.healthcheck"],
         env=env,
         capture_output=True,
         text=True,

@@ -1,6 +1,6 @@
 """The compiled kernels agree with their numpy reference to rounding, degenerate samples included.
 
-Inputs are derivative stacks like those :func:`core.pipeline.evaluate` makes:
+Inputs are derivative stacks like those :func:`unsteady_frames.core.pipeline.evaluate` makes:
 random samples mixed with straight legs, stops, near stops, inflections,
 near-collinear derivatives at the threshold, Euler singularities and
 non-finite samples, at scales from 1e-200 to 1e200.  The kernels take stacks
@@ -22,16 +22,16 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from core import kernels
-from core.kernels import reference, steps
-from core.kernels.arrays import (
+from unsteady_frames.core import kernels
+from unsteady_frames.core.kernels import reference, steps
+from unsteady_frames.core.kernels.arrays import (
     CurveArrays,
     DirectArrays,
     EulerArrays,
     MotionArrays,
     TransportArrays,
 )
-from core.trajectory import FloatArray
+from unsteady_frames.core.trajectory import FloatArray
 
 pytestmark = pytest.mark.skipif(not kernels.NUMBA_AVAILABLE, reason="numba is not installed")
 
@@ -232,10 +232,15 @@ def test_kernel_outputs_are_zero_where_undefined(x: Inputs) -> None:
 
 def test_report_example_kernels_equal_reference_closely() -> None:
     """On the report's example every output agrees to 1e-14 of its scale."""
-    from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
-    from core.expressions.trajectory import compile_trajectory
-    from core.pipeline import evaluate as _evaluate
-    from core.thresholds import local_step
+    from unsteady_frames.core.examples import (
+        REPORT_MAV,
+        REPORT_MOTHERSHIP,
+        REPORT_TIME_START,
+        REPORT_TIME_STOP,
+    )
+    from unsteady_frames.core.expressions.trajectory import compile_trajectory
+    from unsteady_frames.core.pipeline import evaluate as _evaluate
+    from unsteady_frames.core.thresholds import local_step
 
     t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, 100)
     ms, ms_finite = _evaluate(compile_trajectory(REPORT_MOTHERSHIP), t, 4)
@@ -282,8 +287,8 @@ def test_without_numba_the_reference_runs() -> None:
         "sys.modules['numba'] = None\n"  # import numba raises ImportError
         "import numpy as np\n"
         "from core import kernels\n"
-        "from core.kernels import steps\n"
-        "from core.kernels.arrays import CurveArrays\n"
+        "from unsteady_frames.core.kernels import steps\n"
+        "from unsteady_frames.core.kernels.arrays import CurveArrays\n"
         "assert not kernels.NUMBA_AVAILABLE and kernels.backend() == 'numpy'\n"
         "d = np.zeros((4, 1, 3)); d[1, 0, 0] = 1.0; d[2, 0, 1] = 2.0\n"
         "out = CurveArrays.allocate(1)\n"
@@ -297,13 +302,13 @@ def test_compiled_chunk_writes_every_series_and_mask() -> None:
     """The kernel path of the pipeline fills every catalogue series and mask it is given.
 
     A store reused across chunks keeps nothing of the last one; a series added to
-    the catalogue but not to :mod:`core.kernels.chunk` fails here.
+    the catalogue but not to :mod:`unsteady_frames.core.kernels.chunk` fails here.
     """
-    from core.examples import REPORT_MAV
-    from core.expressions.trajectory import compile_trajectory
-    from core.kernels.chunk import run_chunk
-    from core.result import SeriesStore
-    from core.thresholds import local_step
+    from unsteady_frames.core.examples import REPORT_MAV
+    from unsteady_frames.core.expressions.trajectory import compile_trajectory
+    from unsteady_frames.core.kernels.chunk import run_chunk
+    from unsteady_frames.core.result import SeriesStore
+    from unsteady_frames.core.thresholds import local_step
 
     t = np.linspace(-1.0, 1.0, 65)
     store = SeriesStore(t.size)
@@ -346,9 +351,14 @@ def test_report_of_the_compiled_path_detects_a_wrong_kernel(
     monkeypatch: pytest.MonkeyPatch, step: str, field: str
 ) -> None:
     """An error of 1e-6 in one kernel's output makes the report inconsistent."""
-    from core.analysis import analyze
-    from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
-    from core.expressions.trajectory import compile_trajectory
+    from unsteady_frames.core.analysis import analyze
+    from unsteady_frames.core.examples import (
+        REPORT_MAV,
+        REPORT_MOTHERSHIP,
+        REPORT_TIME_START,
+        REPORT_TIME_STOP,
+    )
+    from unsteady_frames.core.expressions.trajectory import compile_trajectory
 
     t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, 100)
     bodies = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)
@@ -362,8 +372,8 @@ def test_a_number_a_kernel_overflows_to_is_found(
     monkeypatch: pytest.MonkeyPatch, backend: str
 ) -> None:
     """Finite R and rbar whose r = R + Q rbar overflows where T points along +x: found."""
-    from core.analysis import analyze
-    from core.expressions.trajectory import compile_trajectory
+    from unsteady_frames.core.analysis import analyze
+    from unsteady_frames.core.expressions.trajectory import compile_trajectory
 
     monkeypatch.setenv(kernels.BACKEND_VARIABLE, backend)
     mothership = compile_trajectory(["exp(709) + cos(t)", "sin(t)", "t"])
@@ -406,7 +416,7 @@ def test_comparison_kernel_agrees_with_the_numpy_accumulator(
     x: tuple[FloatArray, FloatArray, FloatArray, np.ndarray],
 ) -> None:
     """Same count, worst sample and its time, largest reference; sums of squares to rounding."""
-    from core.consistency import ComparisonAccumulator
+    from unsteady_frames.core.consistency import ComparisonAccumulator
 
     time, value, reference, valid = x
     compiled, numpy_way = ComparisonAccumulator(), ComparisonAccumulator()
@@ -416,7 +426,8 @@ def test_comparison_kernel_agrees_with_the_numpy_accumulator(
             patch.setenv(kernels.BACKEND_VARIABLE, "numpy")
             numpy_way.add(time, value, reference, valid)
     assert compiled.count == numpy_way.count
-    # core.vec.norm may scale a whole array at once: the last bit of a norm may differ
+    # unsteady_frames.core.vec.norm may scale a whole array at once: the last bit of a norm may
+    # differ
     np.testing.assert_allclose(compiled.max_abs, numpy_way.max_abs, rtol=5e-16)
     assert compiled.at_time == numpy_way.at_time
     np.testing.assert_allclose(compiled.reference_max, numpy_way.reference_max, rtol=5e-16)
@@ -429,9 +440,9 @@ def test_comparison_kernel_agrees_with_the_numpy_accumulator(
 @given(inputs())
 def test_rounding_bounds_kernel_agrees_with_the_numpy_reference(x: Inputs) -> None:
     """Where the Frenet frame is defined (sine of R', R'' above 1 mrad): equal to rounding."""
-    from core import vec
-    from core.kernels.rounding import frenet_rate_bounds_kernel
-    from core.rounding import frenet_rate_bounds_numpy
+    from unsteady_frames.core import vec
+    from unsteady_frames.core.kernels.rounding import frenet_rate_bounds_kernel
+    from unsteady_frames.core.rounding import frenet_rate_bounds_numpy
 
     d = x.mothership
     n = d.shape[1]
@@ -450,7 +461,7 @@ def test_rounding_bounds_kernel_agrees_with_the_numpy_reference(x: Inputs) -> No
 
 def test_orthonormality_reads_a_transposed_rotation_in_place() -> None:
     """A transposed view of G gives the statistics of the same Q, copied: bit for bit."""
-    from core.kernels.compare import orthonormality
+    from unsteady_frames.core.kernels.compare import orthonormality
 
     rng = np.random.default_rng(7)
     q, _ = np.linalg.qr(rng.normal(size=(50, 3, 3)))
@@ -471,11 +482,11 @@ def _signatures() -> dict[str, int]:
     import importlib
     import pkgutil
 
-    import core.kernels as package
+    import unsteady_frames.core.kernels as package
 
     found = {}
     for info in pkgutil.iter_modules(package.__path__):
-        module = importlib.import_module(f"core.kernels.{info.name}")
+        module = importlib.import_module(f"unsteady_frames.core.kernels.{info.name}")
         for name, item in vars(module).items():
             if hasattr(item, "signatures") and hasattr(item, "py_func"):
                 found[f"{info.name}.{name}"] = len(item.signatures)
@@ -485,14 +496,14 @@ def _signatures() -> dict[str, int]:
 def test_no_kernel_compiles_again_after_the_report_example() -> None:
     """Other inputs, extremes, gaps and long grids reuse the report example's machine code.
 
-    The service's warm-up runs :func:`core.kernels.warm.warm_up` and analyses
+    The service's warm-up runs :func:`unsteady_frames.core.kernels.warm.warm_up` and analyses
     the report example; a request that made numba compile a new signature
     would cost seconds.
     """
-    from core.analysis import analyze
-    from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
-    from core.expressions.trajectory import compile_trajectory
-    from core.kernels.warm import warm_up
+    from unsteady_frames.core.analysis import analyze
+    from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+    from unsteady_frames.core.expressions.trajectory import compile_trajectory
+    from unsteady_frames.core.kernels.warm import warm_up
 
     warm_up()
     report = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)

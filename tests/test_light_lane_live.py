@@ -4,7 +4,7 @@ Small requests keep their budget and stop when the client leaves; computed
 answers are gzip-compressed in the worker.
 
 The light lane runs requests of a short grid (the report's 100 samples) in a
-:class:`service.socket_workers.SocketWorkerPool`; these cases drive it from a
+:class:`unsteady_frames.service.execution.socket_pool.SocketWorkerPool`; these cases drive it from a
 real client against the console script, as users do.
 """
 
@@ -18,9 +18,9 @@ from collections.abc import Iterator
 import httpx
 import orjson
 import pytest
-from live_server import LiveServer
 
-from service.schemas import REPORT_EXAMPLE
+from live_server import LiveServer
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 BUDGET_S = 1.5
 """Half the time :func:`expensive` takes to differentiate (2.9 s on a quiet machine; a

@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from typing import Any
 
-from service.errors.validation import UNION_TAGS
-from service.limits import LIMIT_SETTINGS
-from service.schemas import AnalysisRequest
-from service.settings import Settings
+from unsteady_frames.service.errors.validation import UNION_TAGS
+from unsteady_frames.service.ops.limits import LIMIT_SETTINGS
+from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.schemas import AnalysisRequest
 
 
 def _tags(schema: Any) -> set[str]:

@@ -13,11 +13,11 @@ from typing import Any
 
 import httpx
 from fastapi.testclient import TestClient
-from test_server import serve
 
-from service.app import create_app
-from service.log_format import REQUEST_ID, RequestIdFilter, log_config
-from service.schemas import REPORT_EXAMPLE
+from test_server import serve
+from unsteady_frames.service.api.app import create_app
+from unsteady_frames.service.ops.log_format import REQUEST_ID, RequestIdFilter, log_config
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 
 def serve_and_log(env_extra: dict[str, str], calls: list[tuple[str, str, Any]]) -> list[str]:

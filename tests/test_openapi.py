@@ -12,12 +12,12 @@ import pytest
 from fastapi.testclient import TestClient
 from jsonschema import Draft202012Validator
 
-from service.app import create_app
-from service.negotiation import OFFERED
-from service.openapi_doc import openapi_text
-from service.problems import PROBLEM_KINDS
-from service.responses import Problem
-from service.routes.analyses import ANALYSIS_MEDIA_TYPES
+from unsteady_frames.service.api.app import create_app
+from unsteady_frames.service.api.openapi import openapi_text
+from unsteady_frames.service.api.routes.analyses import ANALYSIS_MEDIA_TYPES
+from unsteady_frames.service.errors.problems import PROBLEM_KINDS
+from unsteady_frames.service.outputs.negotiation import OFFERED
+from unsteady_frames.service.schemas.responses import Problem
 
 COMMITTED = Path(__file__).resolve().parents[1] / "openapi" / "openapi.json"
 COMMAND = "python scripts/export_openapi.py"

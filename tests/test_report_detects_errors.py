@@ -17,14 +17,14 @@ from typing import Any
 import numpy as np
 import pytest
 
-import core.moving_frame
-import core.pipeline
-from core import kernels, vec
-from core.analysis import analyze
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP
-from core.expressions.trajectory import compile_trajectory
-from core.result import ConsistencyReport
-from core.rotating import FrameRotation, TransportKinematics, frenet_to_gs
+import unsteady_frames.core.moving_frame
+import unsteady_frames.core.pipeline
+from unsteady_frames.core import kernels, vec
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.result import ConsistencyReport
+from unsteady_frames.core.rotating import FrameRotation, TransportKinematics, frenet_to_gs
 
 CASES = {
     "report example": (REPORT_MOTHERSHIP, REPORT_MAV, np.linspace(0.0, 2.0 * np.pi, 100)),
@@ -83,7 +83,7 @@ A_TERMS = ("R''", "Q rbar''", "alpha x rho", "2 omega x Q rbar'", "omega x (omeg
 def _faulty_transport(
     fault: str | None = None, term: str | None = None, sign: float = 0.0
 ) -> Callable[..., TransportKinematics]:
-    """core.rotating.transport_kinematics written out, with one fault.
+    """unsteady_frames.core.rotating.transport_kinematics written out, with one fault.
 
     ``fault``: "r_for_rho" (the full r as the lever arm), "omega_frenet"
     (Frenet components of omega used as GS ones), "q_transposed"; or
@@ -123,14 +123,16 @@ def _faulty_transport(
 
 def _patch_transport(**fault: Any) -> Patch:
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.pipeline, "transport_kinematics", _faulty_transport(**fault))
+        monkeypatch.setattr(
+            unsteady_frames.core.pipeline, "transport_kinematics", _faulty_transport(**fault)
+        )
 
     return patch
 
 
 def _returned_g_instead_of_q(field: str) -> Patch:
     """Patch the returned r (``position_gs``) or rho (``relative_position_gs``) to use G."""
-    original = core.pipeline.transport_kinematics
+    original = unsteady_frames.core.pipeline.transport_kinematics
 
     def transport(mothership, frame_q, rbar, rotation):  # type: ignore[no-untyped-def]
         right = original(mothership, frame_q, rbar, rotation)
@@ -139,7 +141,7 @@ def _returned_g_instead_of_q(field: str) -> Patch:
         return dataclasses.replace(right, **{field: wrong})
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.pipeline, "transport_kinematics", transport)
+        monkeypatch.setattr(unsteady_frames.core.pipeline, "transport_kinematics", transport)
 
     return patch
 
@@ -150,7 +152,7 @@ def _returned_g_instead_of_q(field: str) -> Patch:
 
 def _wrap_assemble(change: Callable[[dict[str, Any]], None]) -> Patch:
     """Replace ``core.pipeline.assemble`` by one that edits the returned series (by name)."""
-    original = core.pipeline.assemble
+    original = unsteady_frames.core.pipeline.assemble
 
     def build(*args: Any, **kwargs: Any) -> Any:
         series, masks = original(*args, **kwargs)
@@ -158,7 +160,7 @@ def _wrap_assemble(change: Callable[[dict[str, Any]], None]) -> Patch:
         return series, masks
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.pipeline, "assemble", build)
+        monkeypatch.setattr(unsteady_frames.core.pipeline, "assemble", build)
 
     return patch
 
@@ -197,13 +199,13 @@ def _scaled_series(name: str, factor: float = 1.0 + 1e-6) -> Patch:
 
 
 def _torsion_sign_in_use() -> Patch:
-    original = core.moving_frame.darboux_rotation
+    original = unsteady_frames.core.moving_frame.darboux_rotation
 
     def rotation(frame, *derivatives, **options):  # type: ignore[no-untyped-def]
         return original(dataclasses.replace(frame, torsion=-frame.torsion), *derivatives, **options)
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.moving_frame, "darboux_rotation", rotation)
+        monkeypatch.setattr(unsteady_frames.core.moving_frame, "darboux_rotation", rotation)
 
     return patch
 
@@ -215,7 +217,7 @@ def _wrong_alpha(kind: str) -> Patch:
     B' terms cancel (T' = s kappa N, B' = -s tau N); the sign error leaves
     2 s^2 kappa tau N.
     """
-    original = core.moving_frame.darboux_rotation
+    original = unsteady_frames.core.moving_frame.darboux_rotation
 
     def rotation(frame, *derivatives, **options):  # type: ignore[no-untyped-def]
         right = original(frame, *derivatives, **options)
@@ -228,13 +230,13 @@ def _wrong_alpha(kind: str) -> Patch:
         return dataclasses.replace(right, alpha_gs=alpha)
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.moving_frame, "darboux_rotation", rotation)
+        monkeypatch.setattr(unsteady_frames.core.moving_frame, "darboux_rotation", rotation)
 
     return patch
 
 
 def _swapped_euler_angles() -> Patch:
-    original = core.pipeline.euler_angles_313
+    original = unsteady_frames.core.pipeline.euler_angles_313
 
     def angles(g, dg):  # type: ignore[no-untyped-def]
         right = original(g, dg)
@@ -243,20 +245,20 @@ def _swapped_euler_angles() -> Patch:
         )
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.pipeline, "euler_angles_313", angles)
+        monkeypatch.setattr(unsteady_frames.core.pipeline, "euler_angles_313", angles)
 
     return patch
 
 
 def _swapped_body_rate_formula() -> Patch:
     """omega_F with sin(psi) and cos(psi) exchanged in its first two components."""
-    original = core.pipeline.body_rates_313
+    original = unsteady_frames.core.pipeline.body_rates_313
 
     def rates(angles):  # type: ignore[no-untyped-def]
         return original(dataclasses.replace(angles, psi=np.pi / 2 - angles.psi))
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(core.pipeline, "body_rates_313", rates)
+        monkeypatch.setattr(unsteady_frames.core.pipeline, "body_rates_313", rates)
 
     return patch
 

@@ -15,9 +15,14 @@ from pathlib import Path
 import httpx
 import numpy as np
 
-from core.analysis import analyze
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES, REPORT_TIME_STOP
-from core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.examples import (
+    REPORT_MAV,
+    REPORT_MOTHERSHIP,
+    REPORT_SAMPLES,
+    REPORT_TIME_STOP,
+)
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
 
 SCRIPT = Path(sys.executable).parent / "unsteady-frames"
 STARTUP_TIMEOUT = 30.0

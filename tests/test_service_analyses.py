@@ -9,13 +9,18 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
-from core.analysis import analyze
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES, REPORT_TIME_STOP
-from core.expressions.trajectory import compile_trajectory
-from core.result import AnalysisResult
-from service.responses import AnalysisResponse
-from service.schemas import GROUPS, HELIX_EXAMPLE, REPORT_EXAMPLE
-from service.serialize import SERIES
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.examples import (
+    REPORT_MAV,
+    REPORT_MOTHERSHIP,
+    REPORT_SAMPLES,
+    REPORT_TIME_STOP,
+)
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.result import AnalysisResult
+from unsteady_frames.service.outputs.to_json import SERIES
+from unsteady_frames.service.schemas import GROUPS, HELIX_EXAMPLE, REPORT_EXAMPLE
+from unsteady_frames.service.schemas.responses import AnalysisResponse
 
 
 def post(client: TestClient, body: dict[str, Any]) -> dict[str, Any]:

@@ -9,9 +9,9 @@ import orjson
 import pytest
 from fastapi.testclient import TestClient
 
-from service.app import GZIP_MINIMUM_BYTES, create_app
-from service.schemas import REPORT_EXAMPLE
-from service.settings import Settings
+from unsteady_frames.service.api.app import GZIP_MINIMUM_BYTES, create_app
+from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 ALLOWED = "https://app.example.org"
 

@@ -9,10 +9,10 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
-from core.examples import REPORT_SAMPLES
-from service.csv_output import column_names
-from service.schemas import REPORT_EXAMPLE
-from service.serialize import SERIES
+from unsteady_frames.core.examples import REPORT_SAMPLES
+from unsteady_frames.service.outputs.to_csv import column_names
+from unsteady_frames.service.outputs.to_json import SERIES
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 CSV = {"accept": "text/csv"}
 

@@ -9,13 +9,18 @@ from typing import Any
 import numpy as np
 import pytest
 from fastapi.testclient import TestClient
-from service_checks import ok, problem
 
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
-from core.fitting.report import ComponentFitReport
-from service.app import create_app
-from service.schemas import GROUPS
-from service.settings import Settings
+from service_checks import ok, problem
+from unsteady_frames.core.examples import (
+    REPORT_MAV,
+    REPORT_MOTHERSHIP,
+    REPORT_TIME_START,
+    REPORT_TIME_STOP,
+)
+from unsteady_frames.core.fitting.report import ComponentFitReport
+from unsteady_frames.service.api.app import create_app
+from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.schemas import GROUPS
 
 MOTHERSHIP = {"position": list(REPORT_MOTHERSHIP)}
 MAV = {"position": list(REPORT_MAV)}

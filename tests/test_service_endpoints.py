@@ -9,9 +9,9 @@ from typing import Any
 import pytest
 from fastapi.testclient import TestClient
 
-from service.app import create_app
-from service.schemas import REPORT_EXAMPLE
-from service.settings import Settings
+from unsteady_frames.service.api.app import create_app
+from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 
 def test_healthz(client: TestClient) -> None:

@@ -8,9 +8,9 @@ import httpx
 import pytest
 from fastapi.testclient import TestClient
 
-from service.problems import PROBLEM_TYPE_BASE
-from service.responses import Problem
-from service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.errors.problems import PROBLEM_TYPE_BASE
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.responses import Problem
 
 
 def problem(response: httpx.Response, status: int, slug: str | None) -> dict[str, Any]:
@@ -191,7 +191,7 @@ def test_unexpected_exception_is_a_500_problem_hiding_internals(
     def explode(*args: Any, **kwargs: Any) -> None:
         raise RuntimeError("secret internal state /etc/passwd")
 
-    monkeypatch.setattr("service.routes.common.analysis_cost", explode)
+    monkeypatch.setattr("unsteady_frames.service.api.routes.common.analysis_cost", explode)
     with caplog.at_level("ERROR", logger="unsteady_frames"):
         response = client.post("/v1/analyses", json=REPORT_EXAMPLE)
     error = problem(response, 500, None)

@@ -6,8 +6,9 @@ import json
 
 import numpy as np
 import pytest
-import service_checks
 from fastapi.testclient import TestClient
+
+import service_checks
 
 LEVEL = {
     "mothership": {"position": ["50*t", "0", "100"]},

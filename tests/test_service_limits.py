@@ -9,10 +9,10 @@ import orjson
 import pytest
 from fastapi.testclient import TestClient
 
-from service.app import create_app
-from service.limits import MAX_PARAMETERS
-from service.schemas import REPORT_EXAMPLE
-from service.settings import Settings
+from unsteady_frames.service.api.app import create_app
+from unsteady_frames.service.ops.limits import MAX_PARAMETERS
+from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 
 @pytest.fixture
@@ -22,8 +22,8 @@ def no_work(monkeypatch: pytest.MonkeyPatch) -> None:
     def forbidden(*args: Any, **kwargs: Any) -> None:
         raise AssertionError("a rejected request reached the core")
 
-    monkeypatch.setattr("service.runner.compile_trajectory", forbidden)
-    monkeypatch.setattr("service.runner.analyze", forbidden)
+    monkeypatch.setattr("unsteady_frames.service.execution.analysis.compile_trajectory", forbidden)
+    monkeypatch.setattr("unsteady_frames.service.execution.analysis.analyze", forbidden)
 
 
 @pytest.fixture(scope="module")

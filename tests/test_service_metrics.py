@@ -5,9 +5,9 @@ from __future__ import annotations
 from fastapi.testclient import TestClient
 from prometheus_client.parser import text_string_to_metric_families
 
-from service.app import create_app
-from service.metrics import REGISTRY
-from service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.api.app import create_app
+from unsteady_frames.service.ops.metrics import REGISTRY
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 Sample = tuple[str, tuple[tuple[str, str], ...]]
 

@@ -8,15 +8,15 @@ from typing import Any
 
 import numpy as np
 from fastapi.testclient import TestClient
-from service_checks import ok, problem
 
-from core.analysis import analyze
-from core.columnar import Samples
-from core.expressions.trajectory import compile_trajectory
-from core.fitting.spline import fit_spline
-from core.uncertainty import propagate
-from service import refusals
-from service.problems import ProblemKind
+from service_checks import ok, problem
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.columnar import Samples
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.fitting.spline import fit_spline
+from unsteady_frames.core.uncertainty import propagate
+from unsteady_frames.service.errors.problems import ProblemKind
+from unsteady_frames.service.execution import refusals
 
 MOTHERSHIP = {"position": ["10*cos(t/5)", "10*sin(t/5)", "t"]}
 

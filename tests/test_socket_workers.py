@@ -1,4 +1,4 @@
-"""The light lane's pool (:class:`service.socket_workers.SocketWorkerPool`) on its own.
+"""The light lane's pool (:class:`service.execution.socket_pool.SocketWorkerPool`) on its own.
 
 Each case runs real worker processes from the forkserver and checks what the
 executor relies on: values and errors come back, a job past its timeout or
@@ -20,12 +20,12 @@ import psutil
 import pytest
 import uvloop
 
-from service.compression import EncodedBody, gzip_job
-from service.compute import analysis_bytes
-from service.problems import ApiProblem
-from service.schemas import AnalysisRequest
-from service.settings import Settings
-from service.socket_workers import SocketWorkerPool, WorkerDied
+from unsteady_frames.service.errors.problems import ApiProblem
+from unsteady_frames.service.execution.jobs import analysis_bytes
+from unsteady_frames.service.execution.socket_pool import SocketWorkerPool, WorkerDied
+from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.outputs.compression import EncodedBody, gzip_job
+from unsteady_frames.service.schemas import AnalysisRequest
 
 SETTINGS = Settings()
 GONE_WITHIN_S = 1.0

@@ -7,8 +7,8 @@ from pathlib import Path
 
 import pytest
 
-from core.kernels import default_cache_dir
-from service import startup
+from unsteady_frames.core.kernels import default_cache_dir
+from unsteady_frames.service.ops import startup
 
 
 def _tree(folder: Path) -> dict[str, bytes]:

@@ -16,10 +16,10 @@ from pathlib import Path
 
 import httpx
 import pytest
-from test_server import serve
 
-from service.problems import PROBLEM_TYPE_BASE
-from service.schemas import REPORT_EXAMPLE
+from test_server import serve
+from unsteady_frames.service.errors.problems import PROBLEM_TYPE_BASE
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 MAV_DATA = Path(__file__).resolve().parents[1] / "examples" / "mav_data.txt"
 IDLE_CPU_S = 0.15

@@ -1,4 +1,4 @@
-"""The one extrapolation rule (core.time_range.outside) and its two users."""
+"""The one extrapolation rule (unsteady_frames.core.time_range.outside) and its two users."""
 
 from __future__ import annotations
 
@@ -6,11 +6,11 @@ import math
 
 import numpy as np
 
-from core.analysis import analyze
-from core.columnar import Samples
-from core.expressions.trajectory import compile_trajectory
-from core.fitting.polynomial import fit_polynomial
-from core.time_range import TIME_RANGE_RTOL, outside
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.columnar import Samples
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.fitting.polynomial import fit_polynomial
+from unsteady_frames.core.time_range import TIME_RANGE_RTOL, outside
 
 SPAN = 2.0 * math.pi
 

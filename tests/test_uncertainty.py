@@ -2,7 +2,7 @@
 
 Independent paths: the spline's derivative covariance against the dense
 basis matrix, the polynomial's against the closed form of least squares,
-:func:`core.uncertainty.propagate` against brute force (the analysis re-run
+:func:`unsteady_frames.core.uncertainty.propagate` against brute force (the analysis re-run
 on coefficients drawn from their covariance), and the bands against the
 truth by Monte Carlo over noise draws.
 """
@@ -19,10 +19,10 @@ from numpy.polynomial import Polynomial
 from scipy.interpolate import BSpline
 from scipy.optimize import brentq
 
-from core.analysis import analyze
-from core.columnar import Samples
-from core.expressions.trajectory import compile_trajectory
-from core.fitting.penalized_spline import (
+from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.columnar import Samples
+from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.fitting.penalized_spline import (
     BAND_EXTRA_PARAMETERS,
     MAX_SPLINE_INTERVALS,
     band_shrink,
@@ -30,11 +30,11 @@ from core.fitting.penalized_spline import (
     penalty_matrix,
     penalty_order,
 )
-from core.fitting.polynomial import fit_polynomial
-from core.fitting.spline import fit_spline
-from core.fitting.trajectory import FittedTrajectory
-from core.result import AnalysisResult
-from core.uncertainty import band_warnings, derivative_bands, propagate
+from unsteady_frames.core.fitting.polynomial import fit_polynomial
+from unsteady_frames.core.fitting.spline import fit_spline
+from unsteady_frames.core.fitting.trajectory import FittedTrajectory
+from unsteady_frames.core.result import AnalysisResult
+from unsteady_frames.core.uncertainty import band_warnings, derivative_bands, propagate
 
 SIGMA = 1e-3
 MOTHERSHIP = ["10*cos(t/5)", "10*sin(t/5)", "t"]
@@ -265,7 +265,7 @@ def test_forward_differences_are_in_their_linear_regime(monkeypatch: pytest.Monk
     mav = fit_spline(noisy(150, SIGMA, rng)[1])
     result = analyze(mothership, mav, t)
     bands = propagate(mothership, mav, result)
-    monkeypatch.setattr("core.uncertainty.STEP", 1e-2)
+    monkeypatch.setattr("unsteady_frames.core.uncertainty.STEP", 1e-2)
     coarse = propagate(mothership, mav, result)
     checked = 0
     for name in bands.series.arrays:

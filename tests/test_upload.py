@@ -10,15 +10,20 @@ from typing import Any
 import httpx
 import numpy as np
 import pytest
-import service_checks
 from fastapi.testclient import TestClient
 from numpy.polynomial import Polynomial
-from service_checks import ok
 
-from core.columnar import read_columnar
-from core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_START, REPORT_TIME_STOP
-from service.app import create_app
-from service.settings import Settings
+import service_checks
+from service_checks import ok
+from unsteady_frames.core.columnar import read_columnar
+from unsteady_frames.core.examples import (
+    REPORT_MAV,
+    REPORT_MOTHERSHIP,
+    REPORT_TIME_START,
+    REPORT_TIME_STOP,
+)
+from unsteady_frames.service.api.app import create_app
+from unsteady_frames.service.ops.settings import Settings
 
 URL = "/v1/analyses/upload"
 MAV_DATA = Path(__file__).resolve().parents[1] / "examples" / "mav_data.txt"

@@ -16,7 +16,7 @@ from pathlib import Path
 
 import pytest
 
-from service.app import DISTRIBUTION, create_app
+from unsteady_frames.service.api.app import DISTRIBUTION, create_app
 from unsteady_frames_client import __version__
 
 ROOT = Path(__file__).resolve().parents[1]

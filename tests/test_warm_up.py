@@ -9,7 +9,7 @@ import textwrap
 
 import pytest
 
-from core.kernels import backend
+from unsteady_frames.core.kernels import backend
 
 PROGRAM = textwrap.dedent(
     """
@@ -17,10 +17,10 @@ PROGRAM = textwrap.dedent(
 
     from numba.core.registry import CPUDispatcher
 
-    from service.schemas import REPORT_EXAMPLE, AnalysisRequest
-    from service.runner import run_analysis
-    from service.settings import Settings
-    from service.warmup import analyse_report_example
+    from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest
+    from unsteady_frames.service.execution.analysis import run_analysis
+    from unsteady_frames.service.ops.settings import Settings
+    from unsteady_frames.service.execution.warmup import analyse_report_example
 
     def compiled():
         found = {}
@@ -60,8 +60,8 @@ COUNT = textwrap.dedent(
     """
     import numpy as np
 
-    from core.kernels.rounding import frenet_rate_bounds_kernel
-    from core.kernels.warm import compiled_in_this_process
+    from unsteady_frames.core.kernels.rounding import frenet_rate_bounds_kernel
+    from unsteady_frames.core.kernels.warm import compiled_in_this_process
 
     d = np.ones((5, 2, 3))
     frenet_rate_bounds_kernel(d, False, np.empty(2), np.empty(2))

@@ -1,6 +1,6 @@
 """A worker trims its heap after a job that left much of it free, not after every job.
 
-:func:`service.workers.call` runs each job of a worker; ``malloc_trim`` after
+:func:`unsteady_frames.service.execution.pool.call` runs each job of a worker; ``malloc_trim`` after
 every job cost the report example about 0.12 ms of system CPU (docs/benchmarks.md),
 so it trims only when the job left more than ``TRIM_FREE_BYTES`` more heap free
 than it found.
@@ -14,7 +14,7 @@ import textwrap
 
 import pytest
 
-from service import workers
+from unsteady_frames.service.execution import pool as workers
 
 
 def _small_job() -> int:
@@ -65,7 +65,7 @@ def test_a_fresh_process_measures_the_heap_a_job_frees() -> None:
         pytest.skip("no glibc mallinfo2 here: the worker trims after every job")
     script = textwrap.dedent(
         """
-        from service import workers
+        from unsteady_frames.service.execution import pool as workers
         before = workers.free_heap_bytes()
         blocks = [bytearray(8192) for _ in range(2560)]
         fence = bytearray(8192)  # allocated after them: their space stays in the heap

@@ -1,1 +1,0 @@
-"""The HTTP service: the FastAPI app, request schemas and routes over :mod:`core` (no maths)."""

@@ -1,8 +1,0 @@
-"""The service's one logger, ``unsteady_frames`` (its JSON lines: :mod:`service.log_format`)."""
-
-from __future__ import annotations
-
-import logging
-
-logger = logging.getLogger("unsteady_frames")
-"""Every module of ``service/`` logs here."""

@@ -1,0 +1,27 @@
+"""Trajectories given as expressions of t: safe parsing and symbolic derivatives.
+
+Where things live:
+
+- :mod:`~unsteady_frames.core.expressions.grammar`: the allow-list (numbers, ``t``, parameters,
+  operators, functions) and the :class:`~unsteady_frames.core.expressions.grammar.ExpressionLimits`.
+- :mod:`~unsteady_frames.core.expressions.parser`: text to a checked SymPy expression, errors with
+  positions.
+- :mod:`~unsteady_frames.core.expressions.trajectory`: SymPy derivatives compiled to numpy, cached,
+  as an :class:`~unsteady_frames.core.expressions.trajectory.ExpressionTrajectory`.
+
+The names below are re-exported for convenience; new code imports from the submodules.
+"""
+
+from unsteady_frames.core.expressions.grammar import DEFAULT_LIMITS, T_SYMBOL, ExpressionLimits
+from unsteady_frames.core.expressions.parser import check_parameters, parse_expression
+from unsteady_frames.core.expressions.trajectory import ExpressionTrajectory, compile_trajectory
+
+__all__ = [
+    "DEFAULT_LIMITS",
+    "T_SYMBOL",
+    "ExpressionLimits",
+    "ExpressionTrajectory",
+    "check_parameters",
+    "compile_trajectory",
+    "parse_expression",
+]

@@ -1,0 +1,40 @@
+"""Moving frames of the mothership: Frenet, flight path, Bishop, measured attitude.
+
+Each kind is one module returning a :class:`~unsteady_frames.core.frames.solution.FrameSolution`
+(Q, omega_gs, alpha_gs, validity, reasons) plus what the direct approach
+needs; :mod:`unsteady_frames.core.frames.kinds` puts them behind one interface.
+"""
+
+from unsteady_frames.core.frames.attitude import (
+    AttitudeFrame,
+    attitude_from_euler_321,
+    attitude_from_quaternions,
+)
+from unsteady_frames.core.frames.kinds import (
+    FRAME_KINDS,
+    AttitudeSpec,
+    BishopSpec,
+    FlightPathSpec,
+    FrameKind,
+    FrameSpec,
+    FrenetSpec,
+    MovingFrame,
+    moving_frame,
+)
+from unsteady_frames.core.frames.solution import FrameSolution
+
+__all__ = [
+    "FRAME_KINDS",
+    "AttitudeFrame",
+    "AttitudeSpec",
+    "BishopSpec",
+    "FlightPathSpec",
+    "FrameKind",
+    "FrameSolution",
+    "FrameSpec",
+    "FrenetSpec",
+    "MovingFrame",
+    "attitude_from_euler_321",
+    "attitude_from_quaternions",
+    "moving_frame",
+]

@@ -1,0 +1,126 @@
+"""The output arrays of the kernels: plain float64 arrays and bool masks, written in place.
+
+Each dataclass groups what one kernel writes.  :meth:`allocate` makes fresh
+arrays for N samples; callers that hold one allocation for a whole grid pass
+views of it instead (any C-contiguous slice along the samples).  Every value
+is 0 where its mask is False.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, fields
+from typing import Self
+
+import numpy as np
+
+from unsteady_frames.core.thresholds import BoolArray
+from unsteady_frames.core.trajectory import FloatArray
+
+_SHAPES: dict[str, tuple[type, tuple[int, ...]]] = {
+    "Scalar": (np.float64, ()),
+    "Vector": (np.float64, (3,)),
+    "Matrix": (np.float64, (3, 3)),
+    "Mask": (np.bool_, ()),
+}
+Scalar = FloatArray
+"""Shape (N,)."""
+Vector = FloatArray
+"""Shape (N, 3)."""
+Matrix = FloatArray
+"""Shape (N, 3, 3)."""
+Mask = BoolArray
+"""Shape (N,)."""
+
+
+class _Arrays:
+    """Base of the output groups: allocation from the fields' annotations."""
+
+    @classmethod
+    def allocate(cls, n: int) -> Self:
+        """Fresh, uninitialised arrays of each field's shape for ``n`` samples."""
+        values: dict[str, np.ndarray] = {}
+        for f in fields(cls):  # type: ignore[arg-type]
+            dtype, tail = _SHAPES[str(f.type)]
+            values[f.name] = np.empty((n, *tail), dtype=dtype)
+        return cls(**values)
+
+
+@dataclass(frozen=True)
+class CurveArrays(_Arrays):
+    """Intrinsic kinematics of a curve (:func:`unsteady_frames.core.kernels.steps.curve`).
+
+    ``speed`` is valid where the derivatives are finite; ``tangential_acceleration``,
+    ``normal_acceleration``, ``curvature`` and ``tangent`` where ``moving``;
+    ``torsion``, ``normal`` and ``binormal`` where ``curved``.
+    """
+
+    speed: Scalar
+    tangential_acceleration: Scalar
+    normal_acceleration: Scalar
+    curvature: Scalar
+    torsion: Scalar
+    tangent: Vector
+    normal: Vector
+    binormal: Vector
+    moving: Mask
+    curved: Mask
+
+
+@dataclass(frozen=True)
+class TransportArrays(_Arrays):
+    """The rotating-frame approach (:func:`core.kernels.steps.transport`), GS components.
+
+    ``omega_gs``, ``omega_frenet`` (Frenet components) and ``alpha_gs`` are valid
+    where the frame is; rho, r, v and a where the MAV's position is too.
+    """
+
+    omega_gs: Vector
+    omega_frenet: Vector
+    alpha_gs: Vector
+    relative_position_gs: Vector
+    position_gs: Vector
+    velocity_gs: Vector
+    acceleration_gs: Vector
+
+
+@dataclass(frozen=True)
+class DirectArrays(_Arrays):
+    """The direct approach (:func:`unsteady_frames.core.kernels.steps.direct`), GS components.
+
+    r, v and a valid where the frame and the MAV's position are; Q = [T N B]
+    and its derivative Q' where the frame is.
+    """
+
+    position_gs: Vector
+    velocity_gs: Vector
+    acceleration_gs: Vector
+    frame_q: Matrix
+    frame_q_rate: Matrix
+
+
+@dataclass(frozen=True)
+class EulerArrays(_Arrays):
+    """3-1-3 angles (rad), rates (rad/time) and the Euler-rate angular velocity.
+
+    ``theta`` is valid where the frame is; everything else where ``regular``.
+    """
+
+    phi: Scalar
+    theta: Scalar
+    psi: Scalar
+    phi_rate: Scalar
+    theta_rate: Scalar
+    psi_rate: Scalar
+    angular_velocity_frenet: Vector
+    angular_velocity_gs: Vector
+    regular: Mask
+
+
+@dataclass(frozen=True)
+class MotionArrays(_Arrays):
+    """Speed (valid where v and a are), a_T and a_N (where ``moving``) of a pair v, a."""
+
+    speed: Scalar
+    tangential_acceleration: Scalar
+    normal_acceleration: Scalar
+    moving: Mask

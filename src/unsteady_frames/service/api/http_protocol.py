@@ -1,0 +1,97 @@
+"""Uvicorn's httptools protocol with a bound on header size and on the time to send them.
+
+Uvicorn limits neither with httptools (its h11 option bounds the size only,
+and is slower).  :class:`BoundedHttpToolsProtocol` answers 431 and closes
+the connection once a request's line and headers pass
+``UNSTEADY_FRAMES_MAX_HEADER_BYTES``, and 408 when they are not complete
+``UNSTEADY_FRAMES_HEADER_TIMEOUT_S`` after the connection opened or the
+request began (a slow-loris client).  The body is bounded by the app
+(:class:`unsteady_frames.service.api.middleware.BodySizeLimitMiddleware`), idle keep-alive
+connections by uvicorn's ``timeout_keep_alive``.  Production still runs
+behind a reverse proxy, which should set the same limits (README).
+"""
+
+from __future__ import annotations
+
+import asyncio
+from typing import Any
+
+from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
+
+from unsteady_frames.service.ops.settings import get_settings
+
+_CLOSE = b"content-length: 0\r\nconnection: close\r\n\r\n"
+
+
+class BoundedHttpToolsProtocol(HttpToolsProtocol):
+    """:class:`HttpToolsProtocol` plus the header-size and header-time limits of the settings."""
+
+    def __init__(self, *args: Any, **kwargs: Any) -> None:
+        super().__init__(*args, **kwargs)
+        settings = get_settings()
+        self._max_header_bytes = settings.max_header_bytes
+        self._header_timeout_s = settings.header_timeout_s
+        self._header_bytes = 0
+        self._too_large = False
+        self._header_timer: asyncio.TimerHandle | None = None
+
+    def _arm(self) -> None:
+        self._disarm()
+        self._header_timer = self.loop.call_later(self._header_timeout_s, self._headers_late)
+
+    def _disarm(self) -> None:
+        if self._header_timer is not None:
+            self._header_timer.cancel()
+            self._header_timer = None
+
+    def _headers_late(self) -> None:
+        self._header_timer = None
+        if self.transport is not None and not self.transport.is_closing():
+            self.transport.write(b"HTTP/1.1 408 Request Timeout\r\n" + _CLOSE)
+            self.transport.close()
+
+    def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
+        """Start the header timer of the connection's first request."""
+        super().connection_made(transport)
+        self._arm()
+
+    def connection_lost(self, exc: Exception | None) -> None:
+        """Stop the header timer."""
+        self._disarm()
+        super().connection_lost(exc)
+
+    def on_message_begin(self) -> None:
+        """Start counting header bytes and the header timer of a new request."""
+        super().on_message_begin()
+        self._header_bytes = 0
+        self._arm()
+
+    def _count(self, size: int) -> None:
+        self._header_bytes += size
+        if self._header_bytes > self._max_header_bytes:
+            self._too_large = True
+            raise ValueError("request headers too large")  # the parser stops: a 400, sent as 431
+
+    def on_url(self, url: bytes) -> None:
+        """Count the URL's bytes against the header limit."""
+        self._count(len(url))
+        super().on_url(url)
+
+    def on_header(self, name: bytes, value: bytes) -> None:
+        """Count a header's bytes against the header limit."""
+        self._count(len(name) + len(value) + 4)
+        super().on_header(name, value)
+
+    def on_headers_complete(self) -> None:
+        """Stop the header timer: the headers came in time."""
+        self._disarm()
+        super().on_headers_complete()
+
+    def send_400_response(self, msg: str) -> None:
+        """Answer 431 when the headers were too large, else uvicorn's 400."""
+        if not self._too_large:
+            super().send_400_response(msg)
+            return
+        self._disarm()
+        self.transport.write(b"HTTP/1.1 431 Request Header Fields Too Large\r\n" + _CLOSE)
+        self.transport.close()

@@ -1,0 +1,179 @@
+"""Pure ASGI middleware: request ids, the body-size limit, the last-resort 500.
+
+Order (outermost first): :class:`RequestContextMiddleware`, then
+:class:`BodySizeLimitMiddleware`, then the FastAPI app.  So a 413 or 500 also
+carries the ``X-Request-ID`` header, and the body limit holds before FastAPI
+parses anything.
+"""
+
+from __future__ import annotations
+
+import re
+import time
+import uuid
+
+from starlette.datastructures import MutableHeaders
+from starlette.types import ASGIApp, Message, Receive, Scope, Send
+
+from unsteady_frames.service.errors.problems import (
+    BODY_TOO_LARGE,
+    INTERNAL,
+    REQUEST_ID_KEY,
+    FieldError,
+    problem_response,
+)
+from unsteady_frames.service.ops.log_format import REQUEST_ID
+from unsteady_frames.service.ops.logger import logger
+from unsteady_frames.service.ops.settings import MULTIPART_OVERHEAD_BYTES
+
+REQUEST_ID_HEADER = "X-Request-ID"
+STARTED_KEY = "unsteady_frames.started"
+"""The request's arrival (``time.monotonic()``) in the scope: its budget starts there."""
+_CLIENT_ID = re.compile(r"[A-Za-z0-9._:-]{1,128}")
+
+
+def _header(scope: Scope, name: bytes) -> str | None:
+    for key, value in scope.get("headers", ()):
+        if key.lower() == name:
+            return str(value.decode("latin-1"))
+    return None
+
+
+class RequestContextMiddleware:
+    """Give each request an id and its start time, and answer crashes.
+
+    The id is echoed in ``X-Request-ID``; every answer gets
+    ``X-Content-Type-Options: nosniff``.
+
+    A client-sent ``X-Request-ID`` (up to 128 characters of ``[A-Za-z0-9._:-]``)
+    is kept, so ids can be traced across services; otherwise a random one is
+    made.  An exception no handler caught is logged with the id and answered
+    with a 500 problem body that names only the id.
+    """
+
+    def __init__(self, app: ASGIApp) -> None:
+        self.app = app
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Serve the request with its id and start time, and answer a crash with a 500 problem."""
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        sent = _header(scope, b"x-request-id")
+        request_id = sent if sent and _CLIENT_ID.fullmatch(sent) else uuid.uuid4().hex
+        scope[REQUEST_ID_KEY] = request_id
+        scope[STARTED_KEY] = time.monotonic()
+        token = REQUEST_ID.set(request_id)  # on every log line of this request
+        started = False
+
+        async def send_with_id(message: Message) -> None:
+            nonlocal started
+            if message["type"] == "http.response.start":
+                started = True
+                headers = MutableHeaders(scope=message)
+                headers[REQUEST_ID_HEADER] = request_id
+                headers["X-Content-Type-Options"] = "nosniff"
+            await send(message)
+
+        try:
+            await self.app(scope, receive, send_with_id)
+        except Exception:
+            logger.exception(
+                "unexpected error, request_id=%s %s %s",
+                request_id,
+                scope.get("method"),
+                scope.get("path"),
+            )
+            if started:  # too late for a problem body; the server drops the connection
+                raise
+            response = problem_response(
+                scope,
+                INTERNAL,
+                f"An unexpected error occurred. Quote request id {request_id} to report it.",
+            )
+            await response(scope, receive, send_with_id)
+        finally:
+            REQUEST_ID.reset(token)
+
+
+def is_multipart(scope: Scope) -> bool:
+    """Whether the request declares a ``multipart/form-data`` body (an upload)."""
+    declared = _header(scope, b"content-type") or ""
+    return declared.split(";")[0].strip().lower() == "multipart/form-data"
+
+
+class BodySizeLimitMiddleware:
+    """Reject bodies over the limit with 413, before anything parses them.
+
+    The limit is ``max_body_bytes``, or ``max_multipart_bytes`` for a
+    ``multipart/form-data`` upload (large enough for its files to reach the
+    route, which checks each against its own limit and names the file).  A
+    declared ``Content-Length`` over the limit is answered at once, without
+    reading; otherwise the body is read chunk by chunk, counting, and the
+    request is refused as soon as the count passes the limit (chunked uploads
+    and lying clients included).  An accepted body is handed on unchanged.
+    """
+
+    def __init__(
+        self, app: ASGIApp, max_body_bytes: int, max_multipart_bytes: int | None = None
+    ) -> None:
+        self.app = app
+        self.max_body_bytes = max_body_bytes
+        self.max_multipart_bytes = max_multipart_bytes or max_body_bytes
+
+    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+        """Serve the request if its body fits the limit, else answer 413."""
+        if scope["type"] != "http":
+            await self.app(scope, receive, send)
+            return
+        multipart = is_multipart(scope)
+        limit = self.max_multipart_bytes if multipart else self.max_body_bytes
+        declared = _header(scope, b"content-length")
+        if declared is not None and declared.isdigit() and int(declared) > limit:
+            what = f"The body is {int(declared)} bytes"
+            await self._reject(scope, receive, send, what, multipart)
+            return
+        body = bytearray()
+        while True:
+            message = await receive()
+            if message["type"] != "http.request":  # the client went away
+                return
+            body += message.get("body", b"")
+            if len(body) > limit:
+                what = f"The body is over {limit} bytes"
+                await self._reject(scope, receive, send, what, multipart)
+                return
+            if not message.get("more_body", False):
+                break
+        replayed = False
+
+        async def replay() -> Message:
+            nonlocal replayed
+            if replayed:
+                return await receive()
+            replayed = True
+            return {"type": "http.request", "body": bytes(body), "more_body": False}
+
+        await self.app(scope, replay, send)
+
+    async def _reject(
+        self, scope: Scope, receive: Receive, send: Send, what: str, multipart: bool
+    ) -> None:
+        if multipart:
+            message = (
+                f"{what}; the limit of a multipart upload is {self.max_multipart_bytes} "
+                "(twice UNSTEADY_FRAMES_MAX_UPLOAD_BYTES plus UNSTEADY_FRAMES_MAX_BODY_BYTES "
+                f"and {MULTIPART_OVERHEAD_BYTES} bytes for the framing)."
+            )
+        else:
+            message = (
+                f"{what}; the limit is {self.max_body_bytes} (UNSTEADY_FRAMES_MAX_BODY_BYTES)."
+            )
+        response = problem_response(
+            scope,
+            BODY_TOO_LARGE,
+            message,
+            [FieldError("body", message)],
+            headers={"Connection": "close"},
+        )
+        await response(scope, receive, send)

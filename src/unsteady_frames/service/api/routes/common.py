@@ -1,0 +1,50 @@
+"""What the computing routes share: their parameters and the governed run of their work."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from typing import Annotated, Any
+
+from fastapi import Body, Depends, Request
+
+from unsteady_frames.service.api.dependencies import app_settings
+from unsteady_frames.service.execution.cost import Cost, analysis_cost
+from unsteady_frames.service.execution.governed import run_governed
+from unsteady_frames.service.inputs.uploads import upload_request
+from unsteady_frames.service.ops.limits import check_limits
+from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
+
+AnalysisBody = Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)]
+"""The JSON body of ``POST /v1/analyses`` (and of the figures and errata)."""
+UploadedAnalysis = Annotated[AnalysisRequest, Depends(upload_request)]
+"""The same request read from the multipart form of an upload route."""
+AppSettings = Annotated[Settings, Depends(app_settings)]
+"""The app's settings (its limits)."""
+
+
+def checked_cost(request: AnalysisRequest, settings: Settings, *, figure_pixels: int = 0) -> Cost:
+    """Return the cost of ``request`` once its limits are checked (422 before any work)."""
+    check_limits(request, settings)
+    return analysis_cost(request, settings, figure_pixels=figure_pixels)
+
+
+async def governed(
+    http_request: Request,
+    request: AnalysisRequest,
+    settings: Settings,
+    function: Callable[..., Any],
+    *args: Any,
+    figure_pixels: int = 0,
+) -> bytes:
+    """Check ``request`` and run ``function(*args)`` in a worker under its budget.
+
+    Returns
+    -------
+    bytes
+        What ``function`` returned: the answer's body.
+    """
+    cost = checked_cost(request, settings, figure_pixels=figure_pixels)
+    body = await run_governed(http_request, cost, function, *args)
+    assert isinstance(body, bytes)
+    return body

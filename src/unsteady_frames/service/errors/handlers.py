@@ -1,0 +1,71 @@
+"""The app's exception handlers: every handled error is answered with a problem body.
+
+Unexpected exceptions are answered (500) by the request-context middleware
+(:mod:`unsteady_frames.service.api.middleware`), which also logs them.
+"""
+
+from __future__ import annotations
+
+import http
+
+from fastapi import FastAPI, Request
+from fastapi.exceptions import RequestValidationError
+from starlette.exceptions import HTTPException as StarletteHTTPException
+from starlette.responses import Response
+
+from unsteady_frames.core.errors import UnsteadyFramesError
+from unsteady_frames.service.errors.catalogue import HTTP_ERROR, MALFORMED_JSON, VALIDATION
+from unsteady_frames.service.errors.problem import ApiProblem, summarize
+from unsteady_frames.service.errors.response import problem_response
+from unsteady_frames.service.errors.table import core_problem
+from unsteady_frames.service.errors.validation import json_issue, validation_errors
+
+
+async def _api_problem_handler(request: Request, exc: Exception) -> Response:
+    """Answer an :class:`ApiProblem` raised anywhere in the service."""
+    assert isinstance(exc, ApiProblem)
+    return problem_response(request.scope, exc.kind, exc.detail, exc.errors, headers=exc.headers)
+
+
+async def _core_error_handler(request: Request, exc: Exception) -> Response:
+    """Answer a core error that reached a route without field context."""
+    assert isinstance(exc, UnsteadyFramesError)
+    return await _api_problem_handler(request, core_problem(exc))
+
+
+async def _validation_handler(request: Request, exc: Exception) -> Response:
+    """Answer a body FastAPI could not parse (400) or validate (422)."""
+    assert isinstance(exc, RequestValidationError)
+    raw = list(exc.errors())
+    for error in raw:
+        if error.get("type") == "json_invalid":
+            reason = str((error.get("ctx") or {}).get("error", error.get("msg")))
+            issue = json_issue(reason, error.get("loc", ()), exc.body)
+            return problem_response(request.scope, MALFORMED_JSON, summarize([issue]), [issue])
+    issues = validation_errors(raw)
+    return problem_response(request.scope, VALIDATION, summarize(issues), issues)
+
+
+async def _http_handler(request: Request, exc: Exception) -> Response:
+    """Answer a plain HTTP error (404, 405) as ``about:blank`` titled by its status."""
+    assert isinstance(exc, StarletteHTTPException)
+    try:
+        phrase = http.HTTPStatus(exc.status_code).phrase
+    except ValueError:
+        phrase = "Error"
+    return problem_response(
+        request.scope,
+        HTTP_ERROR,
+        str(exc.detail),
+        status=exc.status_code,
+        title=phrase,
+        headers=exc.headers,
+    )
+
+
+def install_problem_handlers(app: FastAPI) -> None:
+    """Answer every handled error with a problem body (unexpected ones: middleware)."""
+    app.add_exception_handler(ApiProblem, _api_problem_handler)
+    app.add_exception_handler(UnsteadyFramesError, _core_error_handler)
+    app.add_exception_handler(RequestValidationError, _validation_handler)
+    app.add_exception_handler(StarletteHTTPException, _http_handler)

@@ -1,0 +1,434 @@
+"""Warm worker processes driven from the event loop over one socket each: no threads.
+
+:class:`SocketWorkerPool` is the light lane's pool
+(:mod:`unsteady_frames.service.execution.governed`).
+It keeps the guarantees of :class:`unsteady_frames.service.execution.pool.WorkerPool` (a job runs in
+a process that can be stopped; past its timeout or on a cancel the process is
+killed, its CPU released at once, and a fresh worker takes its place) at a
+fraction of pebble's cost per job: a job is one frame sent and one frame
+received on a Unix socket pair, awaited by the event loop itself.  pebble
+hands each job through a shared pipe, a lock, an acknowledgement and three
+manager threads; on the report example that cost about 0.3 ms of the main
+process's CPU per request (docs/benchmarks.md).
+
+A frame is a 16-byte header (two big-endian lengths: a pickle's and raw
+bytes'), the pickle, then the raw bytes.  A job's pickle is ``(function,
+args)``; an answer's is ``(True, WorkerAnswer)`` or ``(False, exception)``.
+An answer whose value is bytes (an encoded body, gzip-compressed or not)
+sends them raw, after a pickle without them: the worker writes them to the
+socket from where they are (no pickling into a new buffer), and the server
+reads the frame straight into one buffer (:class:`_Channel`, a buffered
+protocol whose socket stays registered with the event loop: no
+registration per read, unlike ``loop.sock_recv``).
+"""
+
+from __future__ import annotations
+
+import asyncio
+import contextlib
+import dataclasses
+import multiprocessing
+import os
+import pickle
+import signal
+import socket
+import struct
+from collections import deque
+from collections.abc import Callable
+from multiprocessing.process import BaseProcess
+from typing import Any, cast
+
+from unsteady_frames.service.execution.pool import WorkerAnswer, _init_worker, call
+from unsteady_frames.service.ops.logger import logger
+from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.ops.startup import ensure_forkserver
+from unsteady_frames.service.outputs.compression import EncodedBody
+
+_HEADER = struct.Struct("!QQ")
+"""A frame's header: the sizes of its pickle and of its raw bytes."""
+SOCKET_BUFFER_BYTES = 1 << 20
+"""Asked-for socket buffers: an answer of a few hundred kB goes in one or two writes
+(the kernel caps it at ``net.core.wmem_max``)."""
+JOIN_TIMEOUT_S = 1.0
+"""How long a replacement waits for a killed worker to be reaped."""
+
+
+class WorkerDied(Exception):
+    """The worker running a job exited (killed from outside, out of memory, a crash)."""
+
+
+def _receive_frame(sock: socket.socket) -> bytes | None:
+    """One job's pickle from a blocking socket; None at end of file."""
+    head = sock.recv(_HEADER.size, socket.MSG_WAITALL)
+    if len(head) < _HEADER.size:
+        return None
+    size, raw = _HEADER.unpack(head)
+    payload = sock.recv(size + raw, socket.MSG_WAITALL) if size + raw else b""
+    return payload[:size] if len(payload) == size + raw else None
+
+
+def _raw_part(answer: object) -> tuple[object, bytes]:
+    """Split the bytes off an answer: ``(answer without them, the bytes)``; ``b""`` if none."""
+    if isinstance(answer, WorkerAnswer):
+        value = answer.value
+        if isinstance(value, bytes) and value:
+            return dataclasses.replace(answer, value=None), value
+        if isinstance(value, EncodedBody) and value.content:
+            empty = dataclasses.replace(value, content=b"")
+            return dataclasses.replace(answer, value=empty), value.content
+    return answer, b""
+
+
+def _with_raw(answer: object, raw: bytes) -> object:
+    """Put the bytes :func:`_raw_part` took back into the answer."""
+    if not isinstance(answer, WorkerAnswer):
+        return answer
+    if isinstance(answer.value, EncodedBody):
+        return dataclasses.replace(answer, value=dataclasses.replace(answer.value, content=raw))
+    return dataclasses.replace(answer, value=raw)
+
+
+def _answer_frame(ok: bool, answer: object) -> list[bytes]:
+    """Return the pieces of an answer's frame (header, pickle, raw bytes), to send as they are."""
+    meta, raw = _raw_part(answer) if ok else (answer, b"")
+    try:
+        pickled = pickle.dumps((ok, meta), protocol=pickle.HIGHEST_PROTOCOL)
+    except Exception as exc:  # an unpicklable value or error: say what it was
+        error = RuntimeError(f"the worker's answer could not be pickled: {exc!r} ({answer!r})")
+        pickled, raw = pickle.dumps((False, error), protocol=pickle.HIGHEST_PROTOCOL), b""
+    return [_HEADER.pack(len(pickled), len(raw)), pickled, raw]
+
+
+def _send_all(sock: socket.socket, pieces: list[bytes]) -> None:
+    """Send ``pieces`` in order (one ``sendmsg``; the rest if it sent only part)."""
+    sent = sock.sendmsg(pieces)
+    total = sum(len(piece) for piece in pieces)
+    if sent < total:
+        sock.sendall(b"".join(pieces)[sent:])
+
+
+_OWN_SETTINGS: list[Settings] = []
+"""The settings a worker was started with (set by :func:`serve`)."""
+
+
+def _own_settings() -> Settings:
+    return _OWN_SETTINGS[0]
+
+
+class _PoolSettings:
+    """Stands for the pool's settings in a job's arguments: the worker has a copy already.
+
+    The settings are pickled once, when the worker starts, not with every job
+    (about 5 us each way on the report example).
+    """
+
+    def __reduce__(self) -> tuple[Any, tuple[()]]:
+        return _own_settings, ()
+
+
+_POOL_SETTINGS = _PoolSettings()
+
+
+def serve(sock: socket.socket, settings: Settings, nice: int) -> None:
+    """Live as a worker: initialise like a pebble worker, then answer jobs until end of file."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # the terminal's Ctrl-C is the server's
+    _OWN_SETTINGS[:] = [settings]
+    _init_worker(settings, nice)
+    with sock:
+        while (frame := _receive_frame(sock)) is not None:
+            function, args = pickle.loads(frame)
+            try:
+                pieces = _answer_frame(True, call(function, args))
+            except Exception as exc:
+                pieces = _answer_frame(False, exc)
+            _send_all(sock, pieces)
+
+
+class _Channel(asyncio.BufferedProtocol):
+    """The server's end of a worker's socket: reads each answer's frame into one buffer.
+
+    :meth:`expect` returns the future of the next frame, ``(pickle, raw
+    bytes)``; it fails with :class:`WorkerDied` when the socket closes first.
+    """
+
+    def __init__(self) -> None:
+        self.transport: asyncio.Transport | None = None
+        self._head = bytearray(_HEADER.size)
+        self._buffer = self._head
+        self._got = 0
+        self._pickle_size = -1  # -1: reading a header
+        self._answer: asyncio.Future[tuple[memoryview, memoryview]] | None = None
+        self._lost: WorkerDied | None = None
+
+    def connection_made(self, transport: asyncio.BaseTransport) -> None:
+        """Keep the transport (to write jobs, and to abort)."""
+        self.transport = cast(asyncio.Transport, transport)  # uvloop's is not a subclass
+
+    def get_buffer(self, sizehint: int) -> memoryview:
+        """Return the rest of the header, or of the frame, to read into."""
+        return memoryview(self._buffer)[self._got :]
+
+    def buffer_updated(self, nbytes: int) -> None:
+        """Count what was read; a complete frame resolves the pending answer."""
+        self._got += nbytes
+        if self._got < len(self._buffer):
+            return
+        if self._pickle_size < 0:
+            size, raw = _HEADER.unpack(self._head)
+            self._pickle_size, self._buffer, self._got = size, bytearray(size + raw), 0
+            if size + raw:
+                return
+        view = memoryview(self._buffer)
+        frame = (view[: self._pickle_size], view[self._pickle_size :])
+        self._buffer, self._got, self._pickle_size = self._head, 0, -1
+        if self._answer is not None and not self._answer.done():
+            self._answer.set_result(frame)
+
+    def eof_received(self) -> bool:
+        """Close on end of file (the worker exited)."""
+        return False
+
+    def connection_lost(self, exc: Exception | None) -> None:
+        """Fail the pending answer: the worker is gone."""
+        why = f" ({exc})" if exc else ""
+        self._lost = WorkerDied(f"the worker process exited while computing{why}")
+        if self._answer is not None and not self._answer.done():
+            self._answer.set_exception(self._lost)
+
+    def expect(self) -> asyncio.Future[tuple[memoryview, memoryview]]:
+        """Return the future of the next answer's frame.
+
+        Raises
+        ------
+        WorkerDied
+            The socket has closed already.
+        """
+        if self._lost is not None or self.transport is None or self.transport.is_closing():
+            raise self._lost or WorkerDied("the worker process is gone")
+        self._answer = asyncio.get_running_loop().create_future()
+        return self._answer
+
+
+class _Worker:
+    """One worker process and the server's end of its socket (non-blocking)."""
+
+    def __init__(self, process: BaseProcess, sock: socket.socket) -> None:
+        self.process = process
+        self.sock = sock
+        self.channel: _Channel | None = None
+
+    async def attach(self) -> _Channel:
+        """Return the channel of the socket, made on first use (in the event loop)."""
+        if self.channel is None:
+            loop = asyncio.get_running_loop()
+            _, self.channel = await loop.create_unix_connection(_Channel, sock=self.sock)
+        return self.channel
+
+    def kill(self) -> None:
+        """Stop the process at once (SIGKILL) and close the socket."""
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            self.process.kill()
+        transport = self.channel.transport if self.channel is not None else None
+        if transport is not None:
+            try:
+                transport.abort()  # closes the socket (the transport owns it)
+                return
+            except RuntimeError:  # its event loop is closed
+                pass
+        with contextlib.suppress(OSError):
+            self.sock.close()
+
+    def reap(self) -> None:
+        """Wait briefly for the killed process and free its handle (blocking: in a thread)."""
+        with contextlib.suppress(OSError, ValueError, AssertionError):
+            self.process.join(JOIN_TIMEOUT_S)
+            if self.process.exitcode is not None:
+                self.process.close()
+
+
+class SocketWorkerPool:
+    """``size`` warm worker processes (niceness ``nice``) from the forkserver.
+
+    :meth:`run` is a coroutine of the event loop that serves the app; jobs
+    beyond ``size`` wait for a free worker (the admission lane in front keeps
+    them to ``size``).  A worker whose job timed out, was cancelled or died
+    is killed and replaced in the background.
+    """
+
+    def __init__(self, size: int, settings: Settings, nice: int = 0) -> None:
+        self.size = size
+        self.nice = nice
+        self._settings = settings
+        self._idle: list[_Worker] = []
+        self._workers: set[_Worker] = set()
+        self._waiting: deque[asyncio.Future[None]] = deque()
+        self._replacing: set[asyncio.Future[_Worker | None]] = set()
+        self._loop: asyncio.AbstractEventLoop | None = None
+        self._started = False
+        self._closed = False
+
+    def _spawn(self) -> _Worker:
+        """Start one worker (blocking for a few ms: the forkserver forks it)."""
+        context = multiprocessing.get_context("forkserver")
+        ensure_forkserver()  # already running when the command started it early
+        ours, theirs = socket.socketpair(socket.AF_UNIX, socket.SOCK_STREAM)
+        for end in (ours, theirs):
+            with contextlib.suppress(OSError):
+                end.setsockopt(socket.SOL_SOCKET, socket.SO_SNDBUF, SOCKET_BUFFER_BYTES)
+                end.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, SOCKET_BUFFER_BYTES)
+        process = context.Process(
+            target=serve, args=(theirs, self._settings, self.nice), daemon=True
+        )
+        try:
+            process.start()
+        finally:
+            theirs.close()
+        ours.setblocking(False)
+        return _Worker(process, ours)
+
+    def start(self) -> None:
+        """Start the workers now (otherwise at the first job).
+
+        Call it from the event loop that will run the jobs, or from none.
+        """
+        if self._started:
+            return
+        with contextlib.suppress(RuntimeError):
+            self._loop = asyncio.get_running_loop()
+        self._started = True
+        self._closed = False
+        for _ in range(self.size):
+            worker = self._spawn()
+            self._workers.add(worker)
+            self._idle.append(worker)
+
+    async def run(
+        self, function: Callable[..., Any], args: tuple[Any, ...], timeout: float
+    ) -> WorkerAnswer:
+        """Run ``function(*args)`` in a worker, stopped after ``timeout`` seconds.
+
+        The timeout counts the wait for a free worker too.
+
+        Raises
+        ------
+        TimeoutError
+            Past ``timeout``; the worker was killed.
+        WorkerDied
+            The worker exited before it answered.
+        Exception
+            The job's own error, as the worker raised it (an ApiProblem for a
+            core error).
+        """
+        if not self._started:
+            self.start()
+        self._loop = asyncio.get_running_loop()
+        own = self._settings
+        args = tuple(_POOL_SETTINGS if arg is own else arg for arg in args)
+        job = pickle.dumps((function, args), protocol=pickle.HIGHEST_PROTOCOL)
+        frame = _HEADER.pack(len(job), 0) + job
+        async with asyncio.timeout(max(timeout, 0.01)):
+            worker = await self._acquire()
+            try:
+                ok, answer = await self._exchange(worker, frame)
+            except BaseException:  # timeout, cancel (client gone), death: never reuse it
+                self._replace(worker)
+                raise
+            self._release(worker)
+        if not ok:
+            raise answer
+        assert isinstance(answer, WorkerAnswer)
+        return answer
+
+    async def _exchange(self, worker: _Worker, frame: bytes) -> tuple[bool, Any]:
+        channel = await worker.attach()
+        answer = channel.expect()
+        assert channel.transport is not None
+        channel.transport.write(frame)
+        pickled, raw = await answer
+        ok, meta = pickle.loads(pickled)
+        return bool(ok), _with_raw(meta, bytes(raw)) if raw else meta
+
+    async def _acquire(self) -> _Worker:
+        while not self._idle:
+            if self._closed:
+                raise WorkerDied("the worker pool is closed")
+            waiter = asyncio.get_running_loop().create_future()
+            self._waiting.append(waiter)
+            try:
+                await waiter
+            finally:
+                with contextlib.suppress(ValueError):
+                    self._waiting.remove(waiter)
+        return self._idle.pop()
+
+    def _release(self, worker: _Worker) -> None:
+        if self._closed:
+            worker.kill()
+            self._workers.discard(worker)
+            return
+        self._idle.append(worker)
+        while self._waiting:
+            waiter = self._waiting.popleft()
+            if not waiter.done():
+                waiter.set_result(None)
+                break
+
+    def _replace(self, worker: _Worker) -> None:
+        """Kill ``worker`` now; start its successor in a thread, then make it idle."""
+        worker.kill()
+        self._workers.discard(worker)
+        loop = asyncio.get_running_loop()
+
+        def successor() -> _Worker | None:
+            worker.reap()
+            return None if self._closed else self._spawn()
+
+        def done(future: asyncio.Future[_Worker | None]) -> None:
+            self._replacing.discard(future)
+            if future.cancelled():
+                return
+            if future.exception() is not None:  # the lane's jobs wait, then time out
+                logger.error("a worker could not be started: %r", future.exception())
+                return
+            fresh = future.result()
+            if fresh is not None:
+                self._workers.add(fresh)
+                self._release(fresh)
+
+        replacement = loop.run_in_executor(None, successor)
+        self._replacing.add(replacement)
+        replacement.add_done_callback(done)
+
+    def call_from_thread(
+        self, function: Callable[..., Any], args: tuple[Any, ...], timeout: float = 60.0
+    ) -> Any:
+        """Run ``function(*args)`` in a worker from another thread (the warm-up); its value."""
+        loop = self._loop
+        if loop is None:
+            raise RuntimeError("the pool was not started from an event loop")
+        future = asyncio.run_coroutine_threadsafe(self.run(function, args, timeout), loop)
+        return future.result(timeout + 1.0).value
+
+    def check(self, timeout: float = 60.0) -> int:
+        """Run a trivial job from another thread: the pid of a worker."""
+        value = self.call_from_thread(_pid, (), timeout)
+        assert isinstance(value, int)
+        return value
+
+    def close(self) -> None:
+        """Kill every worker, idle or busy (a running job's await fails)."""
+        self._closed = True
+        self._started = False
+        workers, self._workers = list(self._workers), set()
+        for worker in workers:
+            worker.kill()
+        for worker in workers:
+            worker.reap()
+        self._idle.clear()
+        for waiter in self._waiting:
+            if not waiter.done():
+                waiter.set_result(None)
+
+
+def _pid() -> int:
+    return os.getpid()

@@ -1,0 +1,410 @@
+"""Data files uploaded as ``multipart/form-data``, turned into an :class:`AnalysisRequest`.
+
+An upload has up to three parts:
+
+- ``mav_file``, ``mothership_file``: columnar text, one sample a row, the time
+  then three components (the MAV's along the mothership's T, N, B; the
+  mothership's GS x, y, z).  The format is :mod:`unsteady_frames.core.columnar`'s: whitespace,
+  comma, semicolon or tab separated, an optional header row, ``#`` comments,
+  UTF-8, times strictly increasing (never sorted).  At least one file (this
+  one or ``attitude_file``).
+- ``attitude_file``: the mothership's measured attitude for ``"frame":
+  "attitude"``, the time then a quaternion (4 columns) or 3-2-1 angles (3),
+  with the same rules; read when the analysis runs.
+- ``request``: a text field (or a file part) holding the rest of the JSON body of
+  ``POST /v1/analyses``: expressions for a body not uploaded, ``time``,
+  ``parameters``, ``include``, and ``"mav": {"fit": {...}}`` for an uploaded
+  body (no fit given: polynomial, degree ``auto``).  May be left out when
+  both bodies are uploaded.
+
+:func:`parse_upload` does the work on bytes (a plain function, run in a
+worker process); :func:`upload_request` is the FastAPI dependency that declares
+the parts, reads them and calls it.  A route taking uploads::
+
+    @router.post("/things/upload")
+    def create_thing(request: Annotated[AnalysisRequest, Depends(upload_request)], ...):
+        result = run_analysis(request, settings)   # result.fits has the fitted bodies
+
+Errors name the part: ``mav_file`` with the 1-based ``line`` and ``column``
+(the cell: 1 the time, 2 to 4 the components) of the bad cell or row;
+``request`` with the line and column of a JSON syntax error, or
+``request.<path>`` for a schema error inside it.
+"""
+
+from __future__ import annotations
+
+import math
+from typing import Annotated, Any
+
+from fastapi import Depends, File, Form, Request, UploadFile
+from pydantic import ValidationError
+
+from unsteady_frames.core.columnar import read_columnar
+from unsteady_frames.core.errors import DataError
+from unsteady_frames.service.api.dependencies import app_settings, require_multipart_body
+from unsteady_frames.service.errors.problems import (
+    INVALID_DATA,
+    MALFORMED_JSON,
+    VALIDATION,
+    ApiProblem,
+    FieldError,
+    summarize,
+    validation_errors,
+)
+from unsteady_frames.service.execution.cost import upload_cost
+from unsteady_frames.service.execution.governed import run_governed
+from unsteady_frames.service.inputs.frames import ATTITUDE_FILE
+from unsteady_frames.service.inputs.json_body import parse_json_field
+from unsteady_frames.service.ops.limits import check_upload_sizes
+from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.schemas import AnalysisRequest, SamplesInput
+from unsteady_frames.service.schemas.frames import AttitudeFrameInput, FrameInput
+
+REQUEST_FIELD = "request"
+"""The form field holding the JSON body without the uploaded data."""
+
+UPLOAD_FIELDS: dict[str, str] = {"mav": "mav_file", "mothership": "mothership_file"}
+"""Body of the request -> the form field of its data file."""
+
+FORM_FIELDS = (REQUEST_FIELD, *UPLOAD_FIELDS.values(), ATTITUDE_FILE)
+"""Every form field an upload may have; others are rejected."""
+
+_KINDS = {"mothership": "mothership's", "mav": "MAV's"}
+
+
+def parse_upload(
+    request_field: str | bytes | None,
+    mav_file: bytes | None,
+    mothership_file: bytes | None,
+    settings: Settings,
+    attitude_file: bytes | None = None,
+) -> AnalysisRequest:
+    """Read the uploaded files and the ``request`` field into one request.
+
+    Parameters
+    ----------
+    request_field : str, bytes or None
+        JSON object: the analysis body without the uploaded bodies' data;
+        bytes (a file part) must be UTF-8.  None or blank counts as ``{}``.
+    mav_file, mothership_file : bytes or None
+        The files' content; None when not uploaded.  Only the first
+        ``settings.max_upload_bytes + 1`` bytes are needed to tell a file is
+        too large.
+    settings : Settings
+        ``max_upload_bytes``, ``max_data_rows`` and ``max_body_bytes`` (the
+        ``request`` field's size).
+    attitude_file : bytes or None
+        The mothership's measured attitude (time plus 4 quaternion or 3 angle
+        columns), for ``"frame": "attitude"``; read with the data files' rules
+        when the analysis runs (:func:`unsteady_frames.service.inputs.frames.frame_spec`).
+
+    Returns
+    -------
+    AnalysisRequest
+        Each uploaded body has ``samples`` (with ``source`` the form field)
+        and its ``fit`` from ``request`` (or none: the default fit).
+
+    Raises
+    ------
+    ApiProblem
+        413 ``file-too-large`` naming the file; 400 ``malformed-json`` naming
+        ``request`` with the line and column; 422 ``invalid-data`` naming each
+        bad file with the line and column; 422 ``validation-error`` for no
+        file, a body given both ways, or a schema error (``request.<path>``).
+    """
+    files = {
+        body: data
+        for body, data in (("mothership", mothership_file), ("mav", mav_file))
+        if data is not None
+    }
+    sized = {UPLOAD_FIELDS[body]: len(data) for body, data in files.items()}
+    if attitude_file is not None:
+        sized[ATTITUDE_FILE] = len(attitude_file)
+    request_size = None if request_field is None else len(request_field)
+    check_upload_sizes(sized, REQUEST_FIELD, request_size, settings)
+    payload = _request_object(request_field)
+    issues = _conflicts(payload, files, attitude=attitude_file is not None)
+    if issues:
+        raise ApiProblem(VALIDATION, summarize(issues), issues)
+    merged = dict(payload)
+    bad: list[FieldError] = []
+    for body, data in files.items():
+        name = UPLOAD_FIELDS[body]
+        try:
+            samples = read_columnar(
+                data, max_bytes=settings.max_upload_bytes, max_rows=settings.max_data_rows
+            )
+        except DataError as exc:
+            bad.append(FieldError(name, exc.message, exc.column, exc.line))
+            continue
+        given = payload.get(body) or {}
+        merged[body] = {**given, "samples": SamplesInput.from_file(samples, name)}
+    if bad:
+        raise ApiProblem(INVALID_DATA, summarize(bad), bad)
+    try:
+        request = AnalysisRequest.model_validate(merged)
+    except ValidationError as exc:
+        issues = validation_errors(exc.errors(), prefix=(REQUEST_FIELD,))
+        raise ApiProblem(VALIDATION, summarize(issues), issues) from None
+    if attitude_file is None:
+        return request
+    return request.model_copy(update={"frame": _with_attitude(request.frame, attitude_file)})
+
+
+def _with_attitude(frame: FrameInput | None, data: bytes) -> AttitudeFrameInput:
+    """Return the request's attitude frame holding the uploaded samples; 422 for another kind."""
+    if frame == "attitude":
+        return AttitudeFrameInput.model_validate({"kind": "attitude"}).with_file(data)
+    if isinstance(frame, AttitudeFrameInput):
+        if frame.quaternions is not None or frame.euler_321 is not None:
+            issue = FieldError(
+                f"{REQUEST_FIELD}.frame",
+                f"{ATTITUDE_FILE} gives the attitude samples; leave quaternions and "
+                f"euler_321 out of {REQUEST_FIELD} (or the file out of the upload)",
+            )
+            raise ApiProblem(VALIDATION, summarize([issue]), [issue])
+        return frame.with_file(data)
+    issue = FieldError(
+        f"{REQUEST_FIELD}.frame",
+        f'{ATTITUDE_FILE} needs "frame": "attitude" (or {{"kind": "attitude", ...}}) in '
+        f"{REQUEST_FIELD}",
+    )
+    raise ApiProblem(VALIDATION, summarize([issue]), [issue])
+
+
+def _request_object(field: str | bytes | None) -> dict[str, Any]:
+    """Parse the ``request`` field as a dict; 400 with line and column when it is not JSON."""
+    text = _decode_request(field) if isinstance(field, bytes) else field
+    if text is None or not text.strip():
+        return {}
+    value = parse_json_field(text, REQUEST_FIELD)
+    if not isinstance(value, dict):
+        issue = FieldError(
+            REQUEST_FIELD, f"Expected a JSON object; got {_json_kind(value)}", column=1, line=1
+        )
+        raise ApiProblem(VALIDATION, summarize([issue]), [issue])
+    return value
+
+
+def _decode_request(raw: bytes) -> str:
+    """Decode a ``request`` sent as a file part (UTF-8, a BOM allowed)."""
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as exc:
+        line = raw.count(b"\n", 0, exc.start) + 1
+        issue = FieldError(
+            REQUEST_FIELD,
+            f"expected UTF-8 JSON, got byte 0x{raw[exc.start]:02x} at byte offset {exc.start}",
+            line=line,
+        )
+        raise ApiProblem(MALFORMED_JSON, summarize([issue]), [issue]) from None
+
+
+def _json_kind(value: Any) -> str:
+    kinds = {list: "an array", str: "a string", bool: "a boolean", type(None): "null"}
+    return kinds.get(type(value), "a number")
+
+
+def _conflicts(
+    payload: dict[str, Any], files: dict[str, bytes], *, attitude: bool = False
+) -> list[FieldError]:
+    """List what the ``request`` field and the files disagree on, as field errors."""
+    if not files and not attitude:
+        fields = " or ".join(UPLOAD_FIELDS.values())
+        return [
+            FieldError(
+                "body",
+                f"Expected a data file ({fields}); for expressions only, POST the JSON "
+                "body to /v1/analyses",
+            )
+        ]
+    issues = []
+    for body, name in UPLOAD_FIELDS.items():
+        given = payload.get(body)
+        if body in files:
+            if given is not None and not isinstance(given, dict):
+                issues.append(
+                    FieldError(
+                        f"{REQUEST_FIELD}.{body}",
+                        f"Expected an object (the fit for {name}); got {_json_kind(given)}",
+                    )
+                )
+                continue
+            for key in ("position", "samples"):
+                if isinstance(given, dict) and key in given:
+                    issues.append(
+                        FieldError(
+                            f"{REQUEST_FIELD}.{body}.{key}",
+                            f"{name} gives the {_KINDS[body]} data; leave {key} out of "
+                            f"{REQUEST_FIELD} (or the file out of the upload)",
+                        )
+                    )
+        elif given is None:
+            issues.append(
+                FieldError(
+                    f"{REQUEST_FIELD}.{body}",
+                    f"Field required: give the {_KINDS[body]} position expressions in "
+                    f"{REQUEST_FIELD}, or upload {name}",
+                )
+            )
+    return issues
+
+
+def check_form_fields(keys: list[str]) -> None:
+    """422 for a form field an upload does not have, or one given more than once."""
+    issues = []
+    for key in dict.fromkeys(keys):
+        count = keys.count(key)
+        if key not in FORM_FIELDS:
+            issues.append(FieldError(key, f"Unknown form field; expected {', '.join(FORM_FIELDS)}"))
+        elif count > 1:
+            issues.append(FieldError(key, f"Given {count} times; expected once"))
+    if issues:
+        raise ApiProblem(VALIDATION, summarize(issues), issues)
+
+
+async def _read(upload: UploadFile | None, limit: int) -> bytes | None:
+    """At most ``limit + 1`` bytes of an uploaded file (enough to tell it is too large)."""
+    if upload is None:
+        return None
+    return await upload.read(limit + 1)
+
+
+async def _read_field(value: str | UploadFile | None, limit: int) -> str | bytes | None:
+    """Read a text field as it is; a file part's first ``limit + 1`` bytes."""
+    if value is None or isinstance(value, str):
+        return value
+    return await _read(value, limit)
+
+
+async def upload_request(
+    http_request: Request,
+    settings: Annotated[Settings, Depends(app_settings)],
+    _multipart: Annotated[None, Depends(require_multipart_body)],
+    mav_file: Annotated[UploadFile | None, File()] = None,
+    mothership_file: Annotated[UploadFile | None, File()] = None,
+    request: Annotated[str | UploadFile | None, Form()] = None,
+    attitude_file: Annotated[UploadFile | None, File()] = None,
+) -> AnalysisRequest:
+    """Read an upload's parts, then parse them in a worker process under the request's budget.
+
+    This is the dependency of an upload route.
+
+    The parts are documented by :data:`UPLOAD_FORM_SCHEMA` (the route's
+    ``openapi_extra={"requestBody": UPLOAD_REQUEST_BODY}``), not by these parameters.
+    """
+    form = await http_request.form()
+    check_form_fields([key for key, _ in form.multi_items()])
+    limit = settings.max_upload_bytes
+    mav = await _read(mav_file, limit)
+    mothership = await _read(mothership_file, limit)
+    attitude = await _read(attitude_file, limit)
+    text = await _read_field(request, settings.max_body_bytes)
+    sizes = [len(data) for data in (mav, mothership, attitude, text) if data is not None]
+    return await run_governed(  # type: ignore[no-any-return]
+        http_request, upload_cost(sizes), parse_upload, text, mav, mothership, settings, attitude
+    )
+
+
+def _example_rows(body: str, count: int = 16) -> str:
+    """Format the report's trajectories as a data file, on [0, 2 pi], 6 digits.
+
+    ``body`` ``"mav"``: rbar = (cos t, sin 2t, cos 2t) along T, N, B;
+    ``"mothership"``: R = (t cos t, t sin 2t, t) in GS x, y, z.
+    """
+    lines = ["# t T N B" if body == "mav" else "# t x y z"]
+    for i in range(count):
+        t = 2 * math.pi * i / (count - 1)
+        scale = 1.0 if body == "mav" else t
+        last = math.cos(2 * t) if body == "mav" else t
+        values = (t, scale * math.cos(t), scale * math.sin(2 * t), last)
+        lines.append(" ".join(f"{value:.6g}" for value in values))
+    return "\n".join(lines) + "\n"
+
+
+UPLOAD_FORM_SCHEMA: dict[str, Any] = {
+    "type": "object",
+    "title": "UploadForm",
+    "description": (
+        "The parts of an upload: at least one data file, and `request` unless both "
+        "files are given (it then holds the other body's expressions)."
+    ),
+    "properties": {
+        "mav_file": {
+            "type": "string",
+            "format": "binary",
+            "description": (
+                "The MAV's samples: a time column then its T, N, B components (along the "
+                "mothership's Frenet frame). Whitespace, comma, semicolon or tab separated; "
+                "optional header row; `#` comments; UTF-8; ASCII digits; times strictly "
+                "increasing."
+            ),
+        },
+        "mothership_file": {
+            "type": "string",
+            "format": "binary",
+            "description": "The mothership's samples: a time column then GS x, y, z; same format.",
+        },
+        ATTITUDE_FILE: {
+            "type": "string",
+            "format": "binary",
+            "description": (
+                'The mothership\'s measured attitude, with "frame": "attitude" in `request`: a '
+                "time column then a quaternion (x, y, z, w, body to GS; w first with "
+                '"scalar_first": true) or 3-2-1 angles (yaw, pitch, roll, rad); same format '
+                "as the data files."
+            ),
+        },
+        REQUEST_FIELD: {
+            "type": "string",
+            "contentMediaType": "application/json",
+            "description": (
+                "JSON object: the rest of the `POST /v1/analyses` body (expressions for a "
+                'body not uploaded, time, parameters, include, and `"mav": {"fit": ...}` for '
+                "an uploaded body; no fit: polynomial, degree auto). A text field (at most "
+                "1 MiB) or a file part (UTF-8). May be left out when both files are uploaded."
+            ),
+            "examples": ['{"mothership": {"position": ["t*cos(t)", "t*sin(2*t)", "t"]}}'],
+        },
+    },
+    "additionalProperties": False,
+    # Any two of the three parts: both files, or one file and `request` (a lone
+    # file, a lone `request` and an empty form are refused).
+    "minProperties": 2,
+}
+"""The form of the upload routes, as strict as :func:`parse_upload` (OpenAPI component
+``UploadForm``): no other field, at least one file, ``request`` unless both files."""
+
+UPLOAD_REQUEST_BODY: dict[str, Any] = {
+    "required": True,
+    "content": {
+        "multipart/form-data": {
+            "schema": {"$ref": "#/components/schemas/UploadForm"},
+            "encoding": {
+                "mav_file": {"contentType": "text/plain"},
+                "mothership_file": {"contentType": "text/plain"},
+                ATTITUDE_FILE: {"contentType": "text/plain"},
+            },
+            "examples": {
+                "report": {
+                    "summary": "The report's MAV as data, fitted with the report's degrees",
+                    "value": {
+                        "mav_file": _example_rows("mav"),
+                        REQUEST_FIELD: (
+                            '{"mothership": {"position": ["t*cos(t)", "t*sin(2*t)", "t"]}, '
+                            '"mav": {"fit": {"degree": [4, 7, 2]}}}'
+                        ),
+                    },
+                },
+                "both_files": {
+                    "summary": "Both bodies as data, no request field",
+                    "value": {
+                        "mav_file": _example_rows("mav"),
+                        "mothership_file": _example_rows("mothership"),
+                    },
+                },
+            },
+        }
+    },
+}
+"""The request body of the upload routes (their ``openapi_extra``), with examples."""
