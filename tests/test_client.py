@@ -291,7 +291,7 @@ def test_connection_errors_are_httpx_transport_errors() -> None:
 def test_the_client_imports_neither_core_nor_service() -> None:
     code = (
         "import sys, unsteady_frames_client; "
-        "bad = sorted(m for m in sys.modules if m.split('.')[0] in ('core', 'service')); "
+        "bad = sorted(m for m in sys.modules if m.split('.')[0] == 'unsteady_frames'); "
         "assert not bad, bad"
     )
     subprocess.run([sys.executable, "-c", code], check=True, cwd="/")

@@ -175,7 +175,8 @@ def test_concurrent_renders_from_eight_threads_all_succeed_and_match_serial_ones
 
 def test_pyplot_is_never_imported() -> None:
     code = (
-        "import sys; import service.outputs.figures, service.api.routes.figures; "
+        "import sys; import unsteady_frames.service.outputs.figures; "
+        "import unsteady_frames.service.api.routes.figures; "
         "assert 'matplotlib.pyplot' not in sys.modules, 'pyplot imported'"
     )
     subprocess.run([sys.executable, "-c", code], check=True, cwd=ROOT)

@@ -286,7 +286,7 @@ def test_without_numba_the_reference_runs() -> None:
         "import sys\n"
         "sys.modules['numba'] = None\n"  # import numba raises ImportError
         "import numpy as np\n"
-        "from core import kernels\n"
+        "from unsteady_frames.core import kernels\n"
         "from unsteady_frames.core.kernels import steps\n"
         "from unsteady_frames.core.kernels.arrays import CurveArrays\n"
         "assert not kernels.NUMBA_AVAILABLE and kernels.backend() == 'numpy'\n"

@@ -25,7 +25,7 @@ PROGRAM = textwrap.dedent(
     def compiled():
         found = {}
         for name, module in list(sys.modules.items()):
-            if not name.startswith(("core", "service")):
+            if not name.startswith("unsteady_frames."):
                 continue
             for attribute, value in list(vars(module).items()):
                 if isinstance(value, CPUDispatcher):

@@ -56,7 +56,8 @@ class Settings(BaseSettings):
     port_file: Path | None = Field(
         default=None,
         description="File where the console script records the host and port it serves "
-        "(read by the container's health check, python -m service.cli.healthcheck).",
+        "(read by the container's health check, "
+        "python -m unsteady_frames.service.cli.healthcheck).",
     )
     workers: int = Field(default=1, ge=1, description="Uvicorn worker processes.")
     log_level: LogLevel = Field(default="info", description="Uvicorn and application log level.")

@@ -219,7 +219,10 @@ FRAME_DESCRIPTION = (
 )
 
 if set(FRAME_KINDS) != set(get_args(FrameName)):  # one list of kinds
-    raise ImportError("service.schemas.frames.FrameName differs from core.frames.FRAME_KINDS")
+    raise ImportError(
+        "unsteady_frames.service.schemas.frames.FrameName differs from "
+        "unsteady_frames.core.frames.FRAME_KINDS"
+    )
 
 
 def frame_kind(value: FrameInput | None) -> FrameKind:
