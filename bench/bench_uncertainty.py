@@ -24,11 +24,11 @@ from collections.abc import Callable
 import numpy as np
 
 from unsteady_frames.core.analysis import analyze
-from unsteady_frames.core.columnar import Samples
 from unsteady_frames.core.examples import REPORT_MOTHERSHIP
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.polynomial import fit_polynomial
 from unsteady_frames.core.fitting.spline import fit_spline
+from unsteady_frames.core.samples import Samples
 from unsteady_frames.core.uncertainty import propagate
 
 

@@ -29,11 +29,12 @@ ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
 from unsteady_frames.core.analysis import analyze  # noqa: E402
-from unsteady_frames.core.columnar import Samples, read_columnar  # noqa: E402
+from unsteady_frames.core.columnar import read_columnar  # noqa: E402
 from unsteady_frames.core.examples import REPORT_MOTHERSHIP  # noqa: E402
 from unsteady_frames.core.expressions.trajectory import compile_trajectory  # noqa: E402
 from unsteady_frames.core.fitting.polynomial import fit_polynomial  # noqa: E402
 from unsteady_frames.core.fitting.spline import fit_spline  # noqa: E402
+from unsteady_frames.core.samples import Samples  # noqa: E402
 from unsteady_frames.core.uncertainty import propagate  # noqa: E402
 from unsteady_frames.service.execution.analysis import RunResult, run_analysis  # noqa: E402
 from unsteady_frames.service.execution.jobs import dense_analysis  # noqa: E402

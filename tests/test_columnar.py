@@ -5,8 +5,9 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from unsteady_frames.core.columnar import Samples, read_columnar, validate_samples
+from unsteady_frames.core.columnar import read_columnar
 from unsteady_frames.core.errors import DataError
+from unsteady_frames.core.samples import Samples, validate_samples
 
 GOOD_ROWS = "0 1 2 3\n0.5 1.5 2.5 3.5\n1 2 3 4\n"
 EXPECTED_T = np.array([0.0, 0.5, 1.0])

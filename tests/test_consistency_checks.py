@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from unsteady_frames.core import analyze, fit_polynomial, fit_spline
-from unsteady_frames.core.columnar import validate_samples
+from unsteady_frames.core.samples import validate_samples
 
 DATA_T = np.linspace(0.0, 2.0 * np.pi, 60)
 R = np.stack([DATA_T * np.cos(DATA_T), DATA_T * np.sin(2 * DATA_T), DATA_T], -1)

@@ -7,10 +7,11 @@ from pathlib import Path
 import numpy as np
 
 from unsteady_frames.core.analysis import analyze
-from unsteady_frames.core.columnar import Samples, read_columnar
+from unsteady_frames.core.columnar import read_columnar
 from unsteady_frames.core.examples import REPORT_MOTHERSHIP
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.polynomial import fit_polynomial
+from unsteady_frames.core.samples import Samples
 
 ROOT = Path(__file__).resolve().parent.parent
 DATA = read_columnar((ROOT / "examples" / "mav_data.txt").read_bytes())

@@ -14,7 +14,7 @@ from numpy.polynomial import Polynomial
 from numpy.polynomial.polynomial import polyvander
 from scipy.interpolate import BSpline
 
-from unsteady_frames.core.columnar import Samples, read_columnar
+from unsteady_frames.core.columnar import read_columnar
 from unsteady_frames.core.errors import DataError
 from unsteady_frames.core.fitting.noise import estimate_noise
 from unsteady_frames.core.fitting.polynomial import fit_polynomial
@@ -25,6 +25,7 @@ from unsteady_frames.core.fitting.warnings import (
     derivative_warnings,
     quality_warnings,
 )
+from unsteady_frames.core.samples import Samples
 from unsteady_frames.core.trajectory import Trajectory
 
 ROOT = Path(__file__).resolve().parent.parent

@@ -11,9 +11,9 @@ from fastapi.testclient import TestClient
 
 from service_checks import ok, problem
 from unsteady_frames.core.analysis import analyze
-from unsteady_frames.core.columnar import Samples
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.spline import fit_spline
+from unsteady_frames.core.samples import Samples
 from unsteady_frames.core.uncertainty import propagate
 from unsteady_frames.service.errors.problems import ProblemKind
 from unsteady_frames.service.execution import refusals

@@ -7,9 +7,9 @@ import math
 import numpy as np
 
 from unsteady_frames.core.analysis import analyze
-from unsteady_frames.core.columnar import Samples
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.polynomial import fit_polynomial
+from unsteady_frames.core.samples import Samples
 from unsteady_frames.core.time_range import TIME_RANGE_RTOL, outside
 
 SPAN = 2.0 * math.pi

@@ -20,7 +20,6 @@ from scipy.interpolate import BSpline
 from scipy.optimize import brentq
 
 from unsteady_frames.core.analysis import analyze
-from unsteady_frames.core.columnar import Samples
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.penalized_spline import (
     BAND_EXTRA_PARAMETERS,
@@ -34,6 +33,7 @@ from unsteady_frames.core.fitting.polynomial import fit_polynomial
 from unsteady_frames.core.fitting.spline import fit_spline
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory
 from unsteady_frames.core.result import AnalysisResult
+from unsteady_frames.core.samples import Samples
 from unsteady_frames.core.uncertainty import band_warnings, derivative_bands, propagate
 
 SIGMA = 1e-3

@@ -15,7 +15,7 @@ The mathematics is specified in the project's design notes (math.md).
 """
 
 from unsteady_frames.core.analysis import analyze, check_consistency, iter_analysis
-from unsteady_frames.core.columnar import Samples, read_columnar, validate_samples
+from unsteady_frames.core.columnar import read_columnar
 from unsteady_frames.core.errors import (
     DataError,
     ExpressionError,
@@ -28,6 +28,7 @@ from unsteady_frames.core.fitting.polynomial import fit_polynomial
 from unsteady_frames.core.fitting.spline import fit_spline
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory
 from unsteady_frames.core.result import AnalysisResult
+from unsteady_frames.core.samples import Samples, validate_samples
 from unsteady_frames.core.trajectory import Trajectory
 from unsteady_frames.core.uncertainty import propagate
 

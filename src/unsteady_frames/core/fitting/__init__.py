@@ -1,6 +1,6 @@
 """Fitting sampled trajectories with smooth functions (math.md section 9).
 
-A fit turns :class:`~unsteady_frames.core.columnar.Samples` into a
+A fit turns :class:`~unsteady_frames.core.samples.Samples` into a
 :class:`~unsteady_frames.core.fitting.trajectory.FittedTrajectory`, which implements the
 :class:`~unsteady_frames.core.trajectory.Trajectory` protocol.  Each of the three components
 is fitted on its own.  Where things live:

@@ -17,7 +17,6 @@ from numpy.polynomial.polynomial import polyvander
 from scipy.linalg import solve_triangular
 from threadpoolctl import threadpool_limits
 
-from unsteady_frames.core.columnar import Samples
 from unsteady_frames.core.errors import DataError
 from unsteady_frames.core.fitting.arguments import non_negative_int, require_points
 from unsteady_frames.core.fitting.noise import EXACT_RESIDUAL_RTOL, estimate_noise
@@ -28,6 +27,7 @@ from unsteady_frames.core.fitting.report import (
     residual_quality,
 )
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory, Model
+from unsteady_frames.core.samples import Samples
 from unsteady_frames.core.trajectory import FloatArray
 
 DegreeSpec = int | Literal["auto"]

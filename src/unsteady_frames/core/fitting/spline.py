@@ -16,13 +16,13 @@ from typing import Literal
 import numpy as np
 from scipy.interpolate import BSpline, make_splrep
 
-from unsteady_frames.core.columnar import Samples
 from unsteady_frames.core.errors import DataError
 from unsteady_frames.core.fitting.arguments import non_negative_int, require_points
 from unsteady_frames.core.fitting.noise import EXACT_RESIDUAL_RTOL, estimate_noise
 from unsteady_frames.core.fitting.penalized_spline import penalized_spline
 from unsteady_frames.core.fitting.report import ComponentFitReport, FitReport, residual_quality
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory, Model
+from unsteady_frames.core.samples import Samples
 from unsteady_frames.core.trajectory import FloatArray
 
 _MAX_SPLINE_DEGREE = 5

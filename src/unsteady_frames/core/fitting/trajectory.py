@@ -2,7 +2,7 @@
 
 A fit (:mod:`unsteady_frames.core.fitting.polynomial`, :mod:`unsteady_frames.core.fitting.spline`)
 turns
-:class:`~unsteady_frames.core.columnar.Samples` into a :class:`FittedTrajectory`, which
+:class:`~unsteady_frames.core.samples.Samples` into a :class:`FittedTrajectory`, which
 implements :class:`~unsteady_frames.core.trajectory.Trajectory`, so the rest of the core
 differentiates it like an expression.  Each component is a :class:`Model`
 (a fitted scalar function of time with the covariance of its derivatives).
@@ -22,8 +22,8 @@ from typing import Protocol
 import numpy as np
 from numpy.typing import NDArray
 
-from unsteady_frames.core.columnar import Samples
 from unsteady_frames.core.fitting.report import FitReport
+from unsteady_frames.core.samples import Samples
 from unsteady_frames.core.time_range import outside
 from unsteady_frames.core.trajectory import FloatArray
 

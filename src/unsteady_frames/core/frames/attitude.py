@@ -36,9 +36,10 @@ import numpy as np
 from scipy.spatial.transform import Rotation, RotationSpline
 
 from unsteady_frames.core import thresholds, vec
-from unsteady_frames.core.columnar import MIN_ROWS, Table
+from unsteady_frames.core.columnar import Table
 from unsteady_frames.core.errors import DataError
 from unsteady_frames.core.frames.solution import FrameSolution
+from unsteady_frames.core.samples import MIN_ROWS
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.time_range import outside
 from unsteady_frames.core.trajectory import FloatArray

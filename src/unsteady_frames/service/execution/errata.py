@@ -20,10 +20,10 @@ from typing import Literal
 
 import numpy as np
 
-from unsteady_frames.core.columnar import Samples
 from unsteady_frames.core.expressions.grammar import ExpressionLimits
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.published import ErrataResult, errata_analysis
+from unsteady_frames.core.samples import Samples
 from unsteady_frames.core.trajectory import Trajectory
 from unsteady_frames.service.errors.catalogue import INVALID_FRAME
 from unsteady_frames.service.errors.problem import ApiProblem, FieldError, summarize

@@ -29,8 +29,8 @@ from pydantic import (
 )
 from pydantic_core import PydanticCustomError
 
-from unsteady_frames.core.columnar import Samples, validate_samples
 from unsteady_frames.core.examples import REPORT_SAMPLES
+from unsteady_frames.core.samples import Samples, validate_samples
 from unsteady_frames.service.ops.limits import MAX_PARAMETERS, MAX_POLYNOMIAL_DEGREE
 from unsteady_frames.service.ops.settings import get_settings
 from unsteady_frames.service.schemas.frames import (
@@ -238,7 +238,7 @@ class SamplesInput(BaseModel):
         return self._source
 
     def to_samples(self, max_rows: int) -> Samples:
-        """Return the checked core :class:`~core.columnar.Samples` (DataError if invalid)."""
+        """Return the checked core :class:`~core.samples.Samples` (DataError if invalid)."""
         if self._validated is not None:
             return self._validated
         return validate_samples(self.t, self.position, max_rows=max_rows)
