@@ -39,6 +39,7 @@ from unsteady_frames.core.kernels.arrays import (
     MotionArrays,
     TransportArrays,
 )
+from unsteady_frames.core.stencils import motion as stencil_motion
 from unsteady_frames.core.thresholds import local_step
 
 
@@ -124,7 +125,8 @@ def checks_share(n: int, repeats: int) -> None:
         (pipeline, "stencil_checks"),
         (pipeline, "_derivative_check"),
         (stencils, "motion_reference"),
-        (stencils, "position_from_inputs"),
+        (stencils, "position_from_inputs"),  # as the pipeline calls it
+        (stencil_motion, "position_from_inputs"),  # as the motion reference calls it
         (identities, "all_identities"),
         (pipeline, "frame_jet"),
         (pipeline, "checks"),
