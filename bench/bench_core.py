@@ -194,7 +194,7 @@ def peak_rss_mib(n: int, streamed: bool) -> tuple[float, float, float]:
 
 def n_result_mib(n: int) -> float:
     """Return the MiB of one analysis result of N samples: its series and masks."""
-    from unsteady_frames.core.result import SeriesStore
+    from unsteady_frames.core.series_store import SeriesStore
 
     store = SeriesStore(1)
     masks = len(store.masks)

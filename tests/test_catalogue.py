@@ -11,7 +11,7 @@ from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.catalogue import BY_NAME, CATALOGUE, MASKS
 from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
-from unsteady_frames.core.result import SeriesStore
+from unsteady_frames.core.series_store import SeriesStore
 
 GRID = np.linspace(0.0, 2.0 * np.pi, 50)
 

@@ -307,7 +307,7 @@ def test_compiled_chunk_writes_every_series_and_mask() -> None:
     from unsteady_frames.core.examples import REPORT_MAV
     from unsteady_frames.core.expressions.trajectory import compile_trajectory
     from unsteady_frames.core.kernels.chunk import run_chunk
-    from unsteady_frames.core.result import SeriesStore
+    from unsteady_frames.core.series_store import SeriesStore
     from unsteady_frames.core.thresholds import local_step
 
     t = np.linspace(-1.0, 1.0, 65)

@@ -21,9 +21,9 @@ import unsteady_frames.core.moving_frame
 import unsteady_frames.core.pipeline
 from unsteady_frames.core import kernels, vec
 from unsteady_frames.core.analysis import analyze
+from unsteady_frames.core.consistency_report import ConsistencyReport
 from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
-from unsteady_frames.core.result import ConsistencyReport
 from unsteady_frames.core.rotating import FrameRotation, TransportKinematics, frenet_to_gs
 
 CASES = {

@@ -11,7 +11,8 @@ import pytest
 
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
-from unsteady_frames.core.result import AnalysisResult, NonFinite, SeriesStore
+from unsteady_frames.core.result import AnalysisResult
+from unsteady_frames.core.series_store import NonFinite, SeriesStore
 from unsteady_frames.service.cli.main import log_config, parse_args, server_options
 from unsteady_frames.service.errors.problems import ApiProblem, field_path
 from unsteady_frames.service.ops.settings import Settings

@@ -19,6 +19,15 @@ import numpy as np
 
 from unsteady_frames.core import degeneracy
 from unsteady_frames.core.consistency import ComparisonAccumulator, OrthonormalityAccumulator
+from unsteady_frames.core.consistency_report import (
+    Agreement,
+    BodyDerivatives,
+    ConsistencyReport,
+    DerivativeChecks,
+    FlaggedInterval,
+    Identities,
+    Orthonormality,
+)
 from unsteady_frames.core.errors import GridError, NoUsableSampleError
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory
 from unsteady_frames.core.fitting.warnings import NEEDED_ORDER, body_warnings
@@ -32,17 +41,8 @@ from unsteady_frames.core.names import (
     Flag,
 )
 from unsteady_frames.core.pipeline import ChunkOutput, run_chunk
-from unsteady_frames.core.result import (
-    Agreement,
-    AnalysisResult,
-    BodyDerivatives,
-    ConsistencyReport,
-    DerivativeChecks,
-    FlaggedInterval,
-    Identities,
-    Orthonormality,
-    SeriesStore,
-)
+from unsteady_frames.core.result import AnalysisResult
+from unsteady_frames.core.series_store import SeriesStore
 from unsteady_frames.core.thresholds import (
     ATTITUDE_LARGE_STEP,
     DEFAULT_CHUNK_SIZE,

@@ -13,8 +13,8 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from unsteady_frames.core import kernels, vec
+from unsteady_frames.core.consistency_report import Agreement, Orthonormality
 from unsteady_frames.core.degeneracy import BoolArray
-from unsteady_frames.core.result import Agreement, Orthonormality
 from unsteady_frames.core.thresholds import BOUND_SAFETY, NO_DIGIT, ORTHONORMALITY_TOLERANCE
 from unsteady_frames.core.trajectory import FloatArray
 

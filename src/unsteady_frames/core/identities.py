@@ -1,7 +1,7 @@
 """Identities between the returned fields (math.md section 11).
 
 Each check reads the series exactly as the result returns them (the
-:class:`~unsteady_frames.core.result.SeriesStore` of a chunk, at the samples ``every``) and
+:class:`~unsteady_frames.core.series_store.SeriesStore` of a chunk, at the samples ``every``) and
 compares them with each other or with
 jets that neither approach returns, so that a single wrong returned number
 (one field off by 1e-6, a sign, a transpose) cannot pass:
@@ -27,7 +27,7 @@ import numpy as np
 
 from unsteady_frames.core import vec
 from unsteady_frames.core.consistency import ComparisonAccumulator
-from unsteady_frames.core.result import SeriesStore
+from unsteady_frames.core.series_store import SeriesStore
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
 

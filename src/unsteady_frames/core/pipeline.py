@@ -53,7 +53,6 @@ from unsteady_frames.core.names import (
     Body,
     Reason,
 )
-from unsteady_frames.core.result import SeriesStore
 from unsteady_frames.core.rotating import (
     FrameRotation,
     TransportKinematics,
@@ -61,6 +60,7 @@ from unsteady_frames.core.rotating import (
     transport_kinematics,
 )
 from unsteady_frames.core.rounding import frenet_rate_bounds
+from unsteady_frames.core.series_store import SeriesStore
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray, Trajectory
 

@@ -31,8 +31,8 @@ from unsteady_frames.core.kernels.arrays import (
     TransportArrays,
 )
 from unsteady_frames.core.names import MAV_RELATIVE, MOTHERSHIP, Reason
-from unsteady_frames.core.result import SeriesStore
 from unsteady_frames.core.rotating import TransportKinematics
+from unsteady_frames.core.series_store import SeriesStore
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray, Trajectory
 

@@ -8,7 +8,7 @@ catalogue (:data:`unsteady_frames.core.catalogue.CATALOGUE`), shared with the CS
 encoders; :mod:`unsteady_frames.service.schemas.responses` documents it for the OpenAPI document.
 
 Non-finite numbers never reach the encoder: the core records a non-finite
-value in a defined sample (:attr:`unsteady_frames.core.result.SeriesStore.non_finite`), which
+value in a defined sample (:attr:`unsteady_frames.core.series_store.SeriesStore.non_finite`), which
 answers 422 ``non-finite-result`` here (the expressions overflow), and a
 non-finite consistency statistic (``max_rel`` against a zero reference) is
 written as ``null`` (:func:`unsteady_frames.core.plain.to_plain`).
@@ -24,9 +24,10 @@ import orjson
 from starlette.responses import JSONResponse
 
 from unsteady_frames.core.catalogue import CATALOGUE, SERIES_GROUPS, SeriesSpec
+from unsteady_frames.core.consistency_report import ConsistencyReport
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory
 from unsteady_frames.core.plain import to_plain
-from unsteady_frames.core.result import AnalysisResult, ConsistencyReport
+from unsteady_frames.core.result import AnalysisResult
 from unsteady_frames.core.trajectory import FloatArray
 from unsteady_frames.service.errors.problems import NON_FINITE_RESULT, ApiProblem, FieldError
 

@@ -23,7 +23,8 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
-from unsteady_frames.core.result import Agreement, AnalysisResult, Masked
+from unsteady_frames.core.consistency_report import Agreement
+from unsteady_frames.core.result import AnalysisResult, Masked
 from unsteady_frames.service.outputs.figures import style
 
 FLOOR_RELATIVE = 1e-17

@@ -189,7 +189,7 @@ def shade_degenerate(
 ) -> bool:
     """Shade the time intervals where the Frenet frame of ``bodies`` is undefined.
 
-    Each reported :class:`~unsteady_frames.core.result.FlaggedInterval` of one of
+    Each reported :class:`~unsteady_frames.core.consistency_report.FlaggedInterval` of one of
     ``bodies`` for one of ``reasons`` becomes a grey band, half a time step
     wider on each side so that a single sample shows.  Returns whether
     anything was shaded, so the caller can add :data:`UNDEFINED_HANDLE_STYLE`
