@@ -14,7 +14,7 @@ from unsteady_frames.core import degeneracy, vec
 from unsteady_frames.core.errors import FrameError
 from unsteady_frames.core.examples import REPORT_MAV
 from unsteady_frames.core.expressions import compile_trajectory
-from unsteady_frames.core.frames import bishop
+from unsteady_frames.core.frames import bishop_integration
 from unsteady_frames.core.frames.bishop import bishop_frame
 from unsteady_frames.core.frames.kinds import BishopMovingFrame
 from unsteady_frames.core.frenet import frenet_state
@@ -151,7 +151,7 @@ def test_start_is_the_first_moving_sample():
 
 
 def test_integration_beyond_its_budget_is_refused(monkeypatch):
-    monkeypatch.setattr(bishop, "MAX_EVALUATIONS", 500)
+    monkeypatch.setattr(bishop_integration, "MAX_EVALUATIONS", 500)
     spin = compile_trajectory(["cos(50*t)", "sin(50*t)", "t"])
     t = np.linspace(0.0, 10.0, 11)
     frame = bishop_frame(spin, t)
