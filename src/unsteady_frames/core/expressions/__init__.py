@@ -5,7 +5,9 @@ Where things live:
 - :mod:`~unsteady_frames.core.expressions.grammar`: the allow-list (numbers, ``t``, parameters,
   operators, functions) and the :class:`~unsteady_frames.core.expressions.grammar.ExpressionLimits`.
 - :mod:`~unsteady_frames.core.expressions.parser`: text to a checked SymPy expression, errors with
-  positions.
+  positions, in three steps: :mod:`~unsteady_frames.core.expressions.parameters` (names and
+  values), :mod:`~unsteady_frames.core.expressions.source` (text to an ast tree, offsets back)
+  and :mod:`~unsteady_frames.core.expressions.builder` (the tree to SymPy).
 - :mod:`~unsteady_frames.core.expressions.trajectory`: SymPy derivatives compiled to numpy, cached,
   as an :class:`~unsteady_frames.core.expressions.trajectory.ExpressionTrajectory`.
 
@@ -13,7 +15,8 @@ The names below are re-exported for convenience; new code imports from the submo
 """
 
 from unsteady_frames.core.expressions.grammar import DEFAULT_LIMITS, T_SYMBOL, ExpressionLimits
-from unsteady_frames.core.expressions.parser import check_parameters, parse_expression
+from unsteady_frames.core.expressions.parameters import check_parameters
+from unsteady_frames.core.expressions.parser import parse_expression
 from unsteady_frames.core.expressions.trajectory import ExpressionTrajectory, compile_trajectory
 
 __all__ = [

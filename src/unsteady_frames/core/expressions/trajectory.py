@@ -23,7 +23,8 @@ from unsteady_frames.core import kernels
 from unsteady_frames.core.errors import ExpressionError, ExpressionTooComplexError
 from unsteady_frames.core.expressions import compiled
 from unsteady_frames.core.expressions.grammar import DEFAULT_LIMITS, T_SYMBOL, ExpressionLimits
-from unsteady_frames.core.expressions.parser import check_parameters, parse_expression
+from unsteady_frames.core.expressions.parameters import check_parameters
+from unsteady_frames.core.expressions.parser import parse_expression
 from unsteady_frames.core.trajectory import FloatArray
 
 _CACHE_SIZE = 256

@@ -39,7 +39,7 @@ from unsteady_frames.core.errors import (
 )
 from unsteady_frames.core.examples import REPORT_SAMPLES, REPORT_TIME_START, REPORT_TIME_STOP
 from unsteady_frames.core.expressions.grammar import ExpressionLimits
-from unsteady_frames.core.expressions.parser import check_parameters
+from unsteady_frames.core.expressions.parameters import check_parameters
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.polynomial import fit_polynomial
 from unsteady_frames.core.fitting.spline import fit_spline
