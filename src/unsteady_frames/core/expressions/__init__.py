@@ -10,6 +10,9 @@ Where things live:
   and :mod:`~unsteady_frames.core.expressions.builder` (the tree to SymPy).
 - :mod:`~unsteady_frames.core.expressions.trajectory`: SymPy derivatives compiled to numpy, cached,
   as an :class:`~unsteady_frames.core.expressions.trajectory.ExpressionTrajectory`.
+  Its steps: :mod:`~unsteady_frames.core.expressions.symbolic` (the SymPy derivatives),
+  :mod:`~unsteady_frames.core.expressions.lambdified` (one numpy function of every order) and
+  :mod:`~unsteady_frames.core.expressions.compiled` (the numba loop, once it pays).
 
 The names below are re-exported for convenience; new code imports from the submodules.
 """

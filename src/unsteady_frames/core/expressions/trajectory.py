@@ -2,38 +2,39 @@
 
 :func:`compile_trajectory` parses the three component texts with
 :func:`unsteady_frames.core.expressions.parser.parse_expression`, differentiates each up to
-``max_order`` with SymPy and compiles every derivative order to one numpy
-function of t.  The result implements :class:`unsteady_frames.core.trajectory.Trajectory`.
+``max_order`` with SymPy (:mod:`~unsteady_frames.core.expressions.symbolic`)
+and compiles every derivative order to one numpy function of t
+(:mod:`~unsteady_frames.core.expressions.lambdified`).  The result implements
+:class:`unsteady_frames.core.trajectory.Trajectory`.
 Compiled trajectories are cached, so repeating a request costs nothing.
 """
 
 from __future__ import annotations
 
 import functools
-import linecache
 import threading
-from collections.abc import Callable, Mapping, Sequence
+from collections.abc import Mapping, Sequence
 from typing import Any
 
 import numpy as np
 import sympy
-from sympy.printing.numpy import NumPyPrinter
 
 from unsteady_frames.core import kernels
-from unsteady_frames.core.errors import ExpressionError, ExpressionTooComplexError
+from unsteady_frames.core.errors import ExpressionError
 from unsteady_frames.core.expressions import compiled
-from unsteady_frames.core.expressions.grammar import DEFAULT_LIMITS, T_SYMBOL, ExpressionLimits
+from unsteady_frames.core.expressions.grammar import DEFAULT_LIMITS, ExpressionLimits
+from unsteady_frames.core.expressions.lambdified import (
+    TRIAL_TIMES,
+    NumpyFunction,
+    compile_all,
+    evaluate,
+)
 from unsteady_frames.core.expressions.parameters import check_parameters
 from unsteady_frames.core.expressions.parser import parse_expression
+from unsteady_frames.core.expressions.symbolic import derivative_chain, numeric_form
 from unsteady_frames.core.trajectory import FloatArray
 
 _CACHE_SIZE = 256
-
-_TRIAL_TIMES = np.array([0.5, 1.5])
-"""Times of the evaluation run at compile time (any times would do: see _trial)."""
-
-NumpyFunction = Callable[[FloatArray], list[Any]]
-"""Every derivative order lambdified: t of shape (N,) to 3 (K + 1) arrays (N,) or scalars."""
 
 
 class ExpressionTrajectory:
@@ -120,7 +121,7 @@ class ExpressionTrajectory:
             out = np.empty((self.max_order + 1, times.shape[0], 3))
             loop(times, out)
             return out[: order + 1]
-        return _evaluate(self._function, times, self.max_order)[: order + 1]
+        return evaluate(self._function, times, self.max_order)[: order + 1]
 
     def all_orders(self, t: np.ndarray) -> list[Any]:
         """X, X', ... X^(K) at ``t`` (real or complex, shape (N,)): 3 (K + 1) arrays or scalars.
@@ -171,12 +172,12 @@ class ExpressionTrajectory:
             return None
         try:
             loop = compiled.compile_derivatives(self._source())
-            trial = np.empty((self.max_order + 1, _TRIAL_TIMES.shape[0], 3))
+            trial = np.empty((self.max_order + 1, TRIAL_TIMES.shape[0], 3))
             with np.errstate(all="ignore"):
-                loop(_TRIAL_TIMES, trial)
+                loop(TRIAL_TIMES, trial)
         except Exception:  # an expression numba cannot compile: numpy it stays
             return None
-        reference = _evaluate(self._function, _TRIAL_TIMES, self.max_order)
+        reference = evaluate(self._function, TRIAL_TIMES, self.max_order)
         if not np.allclose(trial, reference, rtol=1e-12, atol=0.0, equal_nan=True):
             return None
         return loop
@@ -255,14 +256,14 @@ def _compile(
         _parse_component(index, text, parameters, limits) for index, text in enumerate(texts)
     )
     chains = [
-        _derivative_chain(index, expression, max_order, limits.max_derivative_ops)
+        derivative_chain(index, expression, max_order, limits.max_derivative_ops)
         for index, expression in enumerate(expressions)
     ]
     numeric = tuple(
-        tuple(_numeric_form(index, order, chain[order]) for index, chain in enumerate(chains))
+        tuple(numeric_form(index, order, chain[order]) for index, chain in enumerate(chains))
         for order in range(max_order + 1)
     )
-    return ExpressionTrajectory(texts, parameters, expressions, _compile_all(numeric), numeric)
+    return ExpressionTrajectory(texts, parameters, expressions, compile_all(numeric), numeric)
 
 
 def _parse_component(
@@ -272,143 +273,3 @@ def _parse_component(
         return parse_expression(text, parameters, limits=limits)
     except ExpressionError as error:
         raise error.with_component(index) from None
-
-
-def _derivative_chain(
-    index: int, expression: sympy.Expr, max_order: int, max_ops: int
-) -> list[sympy.Expr]:
-    """``[X, X', ..., X^(max_order)]`` of one component, refusing symbolic blow-up.
-
-    The size of each next derivative is predicted from the growth of the last
-    one (``ops_k**2 / ops_(k-1)``), so that a product of many factors, whose
-    k-th derivative has about n**k terms, is refused before SymPy spends
-    minutes building it.
-    """
-    chain = [expression]
-    previous_ops = max(sympy.count_ops(expression), 1)
-    for order in range(1, max_order + 1):
-        derivative = chain[-1].diff(T_SYMBOL)
-        ops = sympy.count_ops(derivative)
-        predicted = ops * ops / previous_ops if order < max_order else 0
-        if ops > max_ops or predicted > max_ops:
-            raise ExpressionTooComplexError(
-                "expression too complex to differentiate", offset=0, component=index
-            )
-        chain.append(derivative)
-        previous_ops = max(ops, 1)
-    return chain
-
-
-def _kink(argument: sympy.Expr) -> sympy.Expr:
-    """0, except NaN where ``argument`` is 0: the derivative of sign away from its jump."""
-    return sympy.Piecewise((sympy.nan, sympy.Eq(argument, 0)), (0, True))
-
-
-def _is_sign_derivative(expression: sympy.Basic) -> bool:
-    return isinstance(expression, sympy.Derivative) and isinstance(expression.expr, sympy.sign)
-
-
-def _numeric_form(index: int, order: int, expression: sympy.Expr) -> sympy.Expr:
-    """``expression`` with the distributions of abs/sign derivatives made numeric.
-
-    d sign(u)/dt is 2 u' DiracDelta(u) for real u and an unevaluated
-    Derivative otherwise; both are 0 where u != 0 and undefined where u = 0.
-    Any other unevaluated Derivative cannot be computed and is rejected.
-    """
-    numeric = expression.replace(sympy.DiracDelta, lambda argument, *_: _kink(argument))
-    numeric = numeric.replace(_is_sign_derivative, lambda d: _kink(d.expr.args[0]))
-    leftover = numeric.atoms(sympy.Derivative)
-    if leftover:
-        raise ExpressionError(
-            f"derivative {order} cannot be computed symbolically "
-            f"(it contains {sorted(map(str, leftover))[0]})",
-            offset=0,
-            component=index,
-        )
-    return numeric
-
-
-def _compile_all(numeric: tuple[tuple[sympy.Expr, ...], ...]) -> NumpyFunction:
-    """One numpy function of every order and component (one common-subexpression pass).
-
-    Sin t, cos 2t and the like are then computed once for all orders.
-    """
-    function = _lambdify([expression for order in numeric for expression in order])
-    try:
-        _trial(function, len(numeric) - 1)
-    except (ArithmeticError, TypeError, NameError, ValueError) as error:
-        raise _evaluation_error(numeric, error) from None
-    return function
-
-
-def _lambdify(expressions: list[sympy.Expr]) -> NumpyFunction:
-    """``sympy.lambdify`` of the expressions, as one function of t returning a list.
-
-    lambdify files the generated source in ``linecache`` (for ``inspect``)
-    and never removes it: a slow leak in a service compiling many distinct
-    expressions.  The entry is dropped; the function does not need it.
-    """
-    function: NumpyFunction = sympy.lambdify(
-        T_SYMBOL, expressions, modules="numpy", printer=_printer(), cse=True
-    )
-    linecache.cache.pop(function.__code__.co_filename, None)
-    return function
-
-
-def _printer() -> NumPyPrinter:
-    """Make lambdify's numpy printer, printing the terms of a sum in SymPy's own order.
-
-    lambdify's default sorts the terms of every sum for display, a third of
-    the cost of compiling the report's example; the order of the terms
-    changes nothing but the rounding.
-    """
-    return NumPyPrinter(
-        {
-            "fully_qualified_modules": False,
-            "inline": True,
-            "allow_unknown_functions": True,
-            "user_functions": {},
-            "order": "none",
-        }
-    )
-
-
-def _trial(function: NumpyFunction, max_order: int) -> None:
-    """Run ``function`` once, so that what fails at evaluation fails at compile time.
-
-    Python-level failures (an unknown name, a constant too large for a
-    float, a complex constant) do not depend on t: numpy operations on
-    arrays never raise under ``np.errstate(all="ignore")``.
-    """
-    _evaluate(function, _TRIAL_TIMES, max_order)
-
-
-def _evaluation_error(
-    numeric: tuple[tuple[sympy.Expr, ...], ...], error: Exception
-) -> ExpressionError:
-    """Translate a failed trial into an ExpressionError tagged with the failing component."""
-    message = f"expression cannot be evaluated numerically ({error})"
-    for index in range(3):
-        component = [order[index] for order in numeric]
-        try:
-            _evaluate(_lambdify(component), _TRIAL_TIMES, len(numeric) - 1, columns=1)
-        except (ArithmeticError, TypeError, NameError, ValueError):
-            return ExpressionError(message, offset=0, component=index)
-    return ExpressionError(message, offset=0)
-
-
-def _evaluate(
-    function: NumpyFunction, times: FloatArray, max_order: int, columns: int = 3
-) -> FloatArray:
-    """Evaluate every order at ``times``: shape (max_order + 1, N, columns).
-
-    ``function`` returns the values order-major; constant components come
-    back from numpy as scalars and are broadcast.
-    """
-    out = np.empty((max_order + 1, times.shape[0], columns))
-    with np.errstate(all="ignore"):
-        for j, value in enumerate(function(times)):
-            if np.iscomplexobj(value):
-                raise TypeError("the expression has complex values")
-            out[j // columns, :, j % columns] = value
-    return out
