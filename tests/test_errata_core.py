@@ -234,7 +234,7 @@ def test_unknown_error_name_is_rejected() -> None:
 
 
 CORRECTED_MODULES = [
-    "core",
+    "unsteady_frames.core",
     "unsteady_frames.core.analysis",
     "unsteady_frames.core.pipeline",
     "unsteady_frames.core.direct",
@@ -281,7 +281,7 @@ def test_no_core_module_outside_the_package_names_it() -> None:
 
 
 def test_every_public_function_says_it_reproduces_an_error_on_purpose() -> None:
-    for name in ("formulas", "ablation"):
+    for name in ("formulas", "ablation", "measures"):
         tree = ast.parse(
             (ROOT / "src" / "unsteady_frames" / "core" / "published" / f"{name}.py").read_text(
                 encoding="utf-8"

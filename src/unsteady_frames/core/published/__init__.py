@@ -13,11 +13,12 @@ imports this package; a test keeps it so.
   report's MATLAB computes them).
 - :mod:`unsteady_frames.core.published.ablation`: every variant against the corrected
   truth, the table of issue 14.
+- :mod:`unsteady_frames.core.published.measures`: how far one variant is off (its
+  discrepancies) and Fig. 5's speed, a_T and a_N of one approach.
 """
 
 from unsteady_frames.core.published.ablation import (
     AblationRow,
-    Discrepancy,
     ErrataResult,
     errata_analysis,
     variants,
@@ -30,6 +31,7 @@ from unsteady_frames.core.published.errors import (
     PublishedError,
 )
 from unsteady_frames.core.published.formulas import PublishedKinematics, published_kinematics
+from unsteady_frames.core.published.measures import Discrepancy
 
 __all__ = [
     "DATA_ERROR",

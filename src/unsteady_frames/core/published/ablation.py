@@ -10,8 +10,8 @@ against the truth, relative to the truth's largest value:
     max_n |x_n - y_n| / max_n |truth_n|      (Euclidean norms per sample)
 
 over the samples where the truth and the variant are both defined, with the
-time and index of the peak.  Everything here compares reproductions of the
-report's errors, made on purpose.
+time and index of the peak (:mod:`unsteady_frames.core.published.measures`).
+Everything here compares reproductions of the report's errors, made on purpose.
 
 Where the report moves its first sample: its MATLAB sets ``time(1) = 1e-4``
 because its ``atan`` divides by zero at t = 0.  A variant that keeps the
@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from unsteady_frames.core import degeneracy, vec
+from unsteady_frames.core import degeneracy
 from unsteady_frames.core.analysis import analyze, validate_grid
 from unsteady_frames.core.errors import NoUsableSampleError
 from unsteady_frames.core.frenet import substitute_benign
@@ -44,43 +44,17 @@ from unsteady_frames.core.published.formulas import (
     PublishedKinematics,
     published_kinematics,
 )
+from unsteady_frames.core.published.measures import (
+    PublishedMotion,
+    QuantityDiscrepancies,
+    published_motion,
+    quantity_discrepancies,
+)
 from unsteady_frames.core.result import AnalysisResult
 from unsteady_frames.core.trajectory import FloatArray, Trajectory
 
 MOTHERSHIP_ORDER = 4
 MAV_ORDER = 2
-
-
-@dataclass(frozen=True)
-class Discrepancy:
-    """Largest difference of two vector series, relative to the truth's largest norm.
-
-    Attributes
-    ----------
-    max_rel : float or None
-        ``max |x - y| / max |truth|`` over the compared samples; None when no
-        sample was compared or the truth is 0 there.
-    max_abs : float or None
-        ``max |x - y|``, in the quantity's units.
-    at_time : float or None
-        Time of the peak (on the variant's grid).
-    at_index : int or None
-        0-based sample index of the peak.
-    """
-
-    max_rel: float | None
-    max_abs: float | None
-    at_time: float | None
-    at_index: int | None
-
-
-@dataclass(frozen=True)
-class QuantityDiscrepancies:
-    """One quantity (v or a) of one variant: its two approaches, and each against the truth."""
-
-    approaches: Discrepancy
-    transport_vs_truth: Discrepancy
-    direct_vs_truth: Discrepancy
 
 
 @dataclass(frozen=True)
@@ -119,18 +93,6 @@ class AblationRow:
         if self.kind == "left_in_alone":
             return f"only: {self.error}"
         return self.kind
-
-
-@dataclass(frozen=True)
-class PublishedMotion:
-    """Speed, a_T and a_N from one of the report's approaches, shape (N,) each.
-
-    Masked where the variant is undefined; a_T and a_N also where the speed is 0.
-    """
-
-    speed: np.ma.MaskedArray
-    tangential_acceleration: np.ma.MaskedArray
-    normal_acceleration: np.ma.MaskedArray
 
 
 @dataclass(frozen=True)
@@ -237,63 +199,6 @@ def _grid(
     return _Grid(t, truth, usable, ms, rbar, parts)
 
 
-def _discrepancy(
-    time: FloatArray, value: FloatArray, other: FloatArray, truth: FloatArray, valid: np.ndarray
-) -> Discrepancy:
-    """Peak of ``|value - other|`` over ``valid`` samples, relative to ``max |truth|`` there.
-
-    Measures how far a reproduction of the report's errors (made on purpose) is off.
-    """
-    if not valid.any():
-        return Discrepancy(None, None, None, None)
-    index = np.arange(valid.size) if valid.all() else np.flatnonzero(valid)
-    delta = vec.norm(vec.select(value, valid) - vec.select(other, valid))
-    peak = int(np.argmax(delta))
-    scale = float(vec.norm(vec.select(truth, valid)).max())
-    max_abs = float(delta[peak])
-    return Discrepancy(
-        max_rel=max_abs / scale if scale > 0.0 else None,
-        max_abs=max_abs,
-        at_time=float(time[index[peak]]),
-        at_index=int(index[peak]),
-    )
-
-
-def _quantity(
-    time: FloatArray,
-    transport: FloatArray,
-    direct: FloatArray,
-    truth: FloatArray,
-    valid: np.ndarray,
-) -> QuantityDiscrepancies:
-    """Compare a variant's approaches with each other and the truth (its errors in on purpose)."""
-    return QuantityDiscrepancies(
-        approaches=_discrepancy(time, transport, direct, truth, valid),
-        transport_vs_truth=_discrepancy(time, transport, truth, truth, valid),
-        direct_vs_truth=_discrepancy(time, direct, truth, truth, valid),
-    )
-
-
-def _motion(
-    velocity: FloatArray, acceleration: FloatArray, valid: np.ndarray, time: FloatArray
-) -> PublishedMotion:
-    """Fig. 5's speed, a_T and a_N of one of the report's approaches, its errors in on purpose."""
-    speed = vec.norm(velocity)
-    change = vec.norm(acceleration) * degeneracy.local_step(time)  # the speed's change in a step
-    moving = valid & ~degeneracy.zero_speed(speed, change)
-    safe = np.where(moving, speed, 1.0)
-    return PublishedMotion(
-        speed=np.ma.MaskedArray(np.where(valid, speed, 0.0), mask=~valid),
-        tangential_acceleration=np.ma.MaskedArray(
-            np.where(moving, vec.dot(velocity, acceleration) / safe, 0.0), mask=~moving
-        ),
-        normal_acceleration=np.ma.MaskedArray(
-            np.where(moving, vec.norm(vec.cross(velocity, acceleration)) / safe, 0.0),
-            mask=~moving,
-        ),
-    )
-
-
 def _row(
     kind: str, error: str | None, errors_in: frozenset[str], grid: _Grid, moved: bool
 ) -> AblationRow:
@@ -326,10 +231,10 @@ def _measure(
         errors_in=tuple(order),
         first_sample_moved=moved,
         samples=int(valid.sum()),
-        velocity=_quantity(
+        velocity=quantity_discrepancies(
             grid.time, kinematics.velocity_transport, kinematics.velocity_direct, v_truth, valid
         ),
-        acceleration=_quantity(
+        acceleration=quantity_discrepancies(
             grid.time,
             kinematics.acceleration_transport,
             kinematics.acceleration_direct,
@@ -400,10 +305,10 @@ def errata_analysis(
         published_time=moved_t,
         published=published,
         published_defined=defined,
-        published_transport=_motion(
+        published_transport=published_motion(
             published.velocity_transport, published.acceleration_transport, defined, grid.time
         ),
-        published_direct=_motion(
+        published_direct=published_motion(
             published.velocity_direct, published.acceleration_direct, defined, grid.time
         ),
         corrected=grids[False].truth,

@@ -17,7 +17,7 @@ import orjson
 
 from unsteady_frames.core import degeneracy
 from unsteady_frames.core.published import AblationRow, Discrepancy, ErrataResult
-from unsteady_frames.core.published.ablation import PublishedMotion, QuantityDiscrepancies
+from unsteady_frames.core.published.measures import PublishedMotion, QuantityDiscrepancies
 from unsteady_frames.core.trajectory import FloatArray
 from unsteady_frames.service.errors.problems import NON_FINITE_RESULT, ApiProblem, FieldError
 from unsteady_frames.service.execution.errata import ErrataRun

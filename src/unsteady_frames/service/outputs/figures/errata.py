@@ -18,7 +18,7 @@ from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
 from unsteady_frames.core.published import AblationRow, ErrataResult
-from unsteady_frames.core.published.ablation import PublishedMotion
+from unsteady_frames.core.published.measures import PublishedMotion
 from unsteady_frames.core.result import SeriesView
 from unsteady_frames.service.outputs.figures import style
 
