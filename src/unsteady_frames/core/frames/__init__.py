@@ -19,7 +19,6 @@ from unsteady_frames.core.frames.kinds import (
     FrameSpec,
     FrenetSpec,
     MovingFrame,
-    moving_frame,
 )
 from unsteady_frames.core.frames.solution import FrameSolution
 
@@ -36,5 +35,4 @@ __all__ = [
     "MovingFrame",
     "attitude_from_euler_321",
     "attitude_from_quaternions",
-    "moving_frame",
 ]

@@ -9,7 +9,8 @@ A :class:`MovingFrame` answers three questions at the samples of a chunk:
   integrated and interpolated ones), never through omega or alpha;
 - ``orientation``: Q at any times (the finite-difference check of r, figures).
 
-:func:`moving_frame` builds one from a :data:`FrameSpec` (Bishop integrates
+The pipeline builds its frame step from a :data:`FrameSpec` with
+:func:`unsteady_frames.core.frames.outputs.frame_step` (Bishop integrates
 from the grid's start, so it needs the trajectory and the grid).
 """
 
@@ -23,8 +24,12 @@ import numpy as np
 from unsteady_frames.core import jets, vec
 from unsteady_frames.core.direct import direct_kinematics, frame_jet
 from unsteady_frames.core.frames.attitude import AttitudeFrame
-from unsteady_frames.core.frames.bishop import BishopFrame, bishop_frame
-from unsteady_frames.core.frames.dense_direct import ROUNDING, dense_direct_kinematics
+from unsteady_frames.core.frames.bishop import BishopFrame
+from unsteady_frames.core.frames.dense_direct import (
+    ROUNDING,
+    Orientation,
+    dense_direct_kinematics,
+)
 from unsteady_frames.core.frames.flight_path import (
     flight_path_derivatives,
     flight_path_frame,
@@ -35,7 +40,7 @@ from unsteady_frames.core.frames.frenet import frenet_frame, frenet_orientation
 from unsteady_frames.core.frames.solution import FrameSolution
 from unsteady_frames.core.frenet import substitute_benign
 from unsteady_frames.core.thresholds import BoolArray
-from unsteady_frames.core.trajectory import FloatArray, Trajectory
+from unsteady_frames.core.trajectory import FloatArray
 
 FrameKind = Literal["frenet", "flight_path", "bishop", "attitude"]
 FRAME_KINDS: tuple[FrameKind, ...] = ("frenet", "flight_path", "bishop", "attitude")
@@ -144,6 +149,45 @@ def _compose(mothership: FloatArray, rbar: FloatArray, q_derivatives: FloatArray
     for axis in range(3):
         position = position + jets.scale_vector(rbar_jet[:, :, axis], q_jet[:, :, :, axis])
     return jets.to_derivatives(position)
+
+
+def _dense_direct(
+    orientation: Orientation,
+    t: FloatArray,
+    mothership: FloatArray,
+    rbar: FloatArray,
+    time_scale: FloatArray,
+    method: DirectMethod,
+    *,
+    drift_rate: float = 0.0,
+    omega_norm: FloatArray | None = None,
+    knots: FloatArray | None = None,
+) -> DirectMotion:
+    """Return r, v, a with Q', Q'' by stencils on ``orientation``, GS components.
+
+    ``mothership`` is R .. R'''' (5, N, 3) and ``rbar`` rbar .. rbar'' (3, N, 3);
+    the other arguments are those of :func:`dense_direct_kinematics`.
+    """
+    motion = dense_direct_kinematics(
+        orientation,
+        t,
+        mothership[:3],
+        rbar,
+        time_scale,
+        frame_noise=ROUNDING,
+        drift_rate=drift_rate,
+        omega_norm=omega_norm,
+        knots=knots,
+    )
+    return DirectMotion(
+        motion.position_gs,
+        motion.velocity_gs,
+        motion.acceleration_gs,
+        motion.frame_rate,
+        motion.velocity_bound,
+        motion.acceleration_bound,
+        method,
+    )
 
 
 class FrenetMovingFrame:
@@ -260,24 +304,15 @@ class BishopMovingFrame:
         omega_norm: FloatArray,
     ) -> DirectMotion:
         """Central stencils on the integrated frame (:mod:`core.frames.dense_direct`)."""
-        motion = dense_direct_kinematics(
+        return _dense_direct(
             self.frame.orientation,
             t,
-            mothership[:3],
+            mothership,
             rbar,
             time_scale,
-            frame_noise=ROUNDING,
+            "central_stencil",
             drift_rate=self.frame.drift_rate,
             omega_norm=omega_norm,
-        )
-        return DirectMotion(
-            motion.position_gs,
-            motion.velocity_gs,
-            motion.acceleration_gs,
-            motion.frame_rate,
-            motion.velocity_bound,
-            motion.acceleration_bound,
-            "central_stencil",
         )
 
     def orientation(self, t: FloatArray, mothership: FloatArray) -> FloatArray:
@@ -310,45 +345,16 @@ class AttitudeMovingFrame:
         omega_norm: FloatArray,
     ) -> DirectMotion:
         """One-sided stencils on the spline, inside one interval between samples."""
-        motion = dense_direct_kinematics(
+        return _dense_direct(
             self.attitude.orientation,
             t,
-            mothership[:3],
+            mothership,
             rbar,
             time_scale,
-            frame_noise=ROUNDING,
-            knots=self.attitude.knots,
-        )
-        return DirectMotion(
-            motion.position_gs,
-            motion.velocity_gs,
-            motion.acceleration_gs,
-            motion.frame_rate,
-            motion.velocity_bound,
-            motion.acceleration_bound,
             "one_sided_stencil",
+            knots=self.attitude.knots,
         )
 
     def orientation(self, t: FloatArray, mothership: FloatArray) -> FloatArray:
         """Return the spline's Q."""
         return self.attitude.orientation(t)
-
-
-def moving_frame(
-    spec: FrameSpec, mothership: Trajectory, t: FloatArray, dt: FloatArray
-) -> MovingFrame:
-    """Build the :class:`MovingFrame` of ``spec`` for the grid ``t`` with local steps ``dt``.
-
-    Raises
-    ------
-    FrameError
-        An up vector or initial normal that cannot be used.
-    """
-    if isinstance(spec, FlightPathSpec):
-        return FlightPathMovingFrame(None if spec.up is None else np.asarray(spec.up))
-    if isinstance(spec, BishopSpec):
-        normal = None if spec.initial_normal is None else np.asarray(spec.initial_normal)
-        return BishopMovingFrame(bishop_frame(mothership, t, normal))
-    if isinstance(spec, AttitudeSpec):
-        return AttitudeMovingFrame(spec.attitude)
-    return FrenetMovingFrame()
