@@ -105,3 +105,14 @@ def select(a: FloatArray, rows: NDArray[np.bool_]) -> FloatArray:
 def columns_times(q: FloatArray, x: FloatArray) -> FloatArray:
     """Row-wise matrix-vector product ``q @ x`` for q (N, 3, 3) and x (N, 3)."""
     return q[:, :, 0] * x[:, 0:1] + q[:, :, 1] * x[:, 1:2] + q[:, :, 2] * x[:, 2:3]
+
+
+def unit(a: FloatArray) -> FloatArray:
+    """Return the rows of ``a`` (..., 3) divided by their norms; rows of norm 0 stay 0."""
+    size = norm(a)
+    return a / np.where(size > 0.0, size, 1.0)[..., None]
+
+
+def right_handed(e1: FloatArray, e2: FloatArray) -> FloatArray:
+    """Return Q = [e1 e2 e1 x e2] (..., 3, 3) from two stacks of orthonormal columns (..., 3)."""
+    return np.stack([e1, e2, cross(e1, e2)], axis=-1)

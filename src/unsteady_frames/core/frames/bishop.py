@@ -224,13 +224,9 @@ class BishopFrame:
 
 def _complete(velocity: FloatArray, normal: FloatArray) -> FloatArray:
     """[T e2 e3] from R' (N, 3) and an approximate normal (N, 3): orthonormal to rounding."""
-    u, _ = vec.scaled(velocity)
-    u_norm = vec.norm(u)
-    tangent = u / np.where(u_norm > 0.0, u_norm, 1.0)[:, None]
-    e2 = normal - vec.dot(normal, tangent)[:, None] * tangent
-    e2_norm = vec.norm(e2)
-    e2 = e2 / np.where(e2_norm > 0.0, e2_norm, 1.0)[:, None]
-    return np.stack([tangent, e2, vec.cross(tangent, e2)], axis=-1)
+    tangent = vec.unit(vec.scaled(velocity)[0])
+    e2 = vec.unit(normal - vec.dot(normal, tangent)[:, None] * tangent)
+    return vec.right_handed(tangent, e2)
 
 
 def bishop_frame(

@@ -80,13 +80,9 @@ def flight_path_orientation(velocity: FloatArray, up: FloatArray | None = None) 
     or the track vertical (see :func:`flight_path_frame`).
     """
     k = GS_UP if up is None else up
-    a, _ = vec.scaled(velocity)
-    a_norm = vec.norm(a)
-    tangent = a / np.where(a_norm > 0.0, a_norm, 1.0)[:, None]
-    w = vec.cross(np.broadcast_to(k, tangent.shape), tangent)
-    h = vec.norm(w)
-    e2 = w / np.where(h > 0.0, h, 1.0)[:, None]
-    return np.stack([tangent, e2, vec.cross(tangent, e2)], axis=-1)
+    tangent = vec.unit(vec.scaled(velocity)[0])
+    e2 = vec.unit(vec.cross(np.broadcast_to(k, tangent.shape), tangent))
+    return vec.right_handed(tangent, e2)
 
 
 def flight_path_frame(
