@@ -33,7 +33,7 @@ from test_uncertainty import (
     rbar_truth,
 )
 from unsteady_frames.core.fitting import fit_polynomial, fit_spline
-from unsteady_frames.core.uncertainty import derivative_bands
+from unsteady_frames.core.fitting.bands import derivative_bands
 
 COLUMNS = ("position", "velocity", "acceleration", "mav.v", "mav.a")
 

@@ -21,6 +21,7 @@ from scipy.optimize import brentq
 
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.fitting.bands import band_warnings, derivative_bands
 from unsteady_frames.core.fitting.penalized_spline import (
     BAND_EXTRA_PARAMETERS,
     MAX_SPLINE_INTERVALS,
@@ -34,7 +35,7 @@ from unsteady_frames.core.fitting.spline import fit_spline
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory
 from unsteady_frames.core.result import AnalysisResult
 from unsteady_frames.core.samples import Samples
-from unsteady_frames.core.uncertainty import band_warnings, derivative_bands, propagate
+from unsteady_frames.core.uncertainty import propagate
 
 SIGMA = 1e-3
 MOTHERSHIP = ["10*cos(t/5)", "10*sin(t/5)", "t"]

@@ -29,6 +29,7 @@ from unsteady_frames.core.consistency_report import (
     Orthonormality,
 )
 from unsteady_frames.core.errors import GridError, NoUsableSampleError
+from unsteady_frames.core.fitting.bands import band_warnings
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory
 from unsteady_frames.core.fitting.warnings import NEEDED_ORDER, body_warnings
 from unsteady_frames.core.frames.kinds import FrameSpec
@@ -442,7 +443,7 @@ def fit_warnings(mothership: Trajectory, mav: Trajectory, times: FloatArray) -> 
     For each body that is a :class:`~unsteady_frames.core.fitting.trajectory.FittedTrajectory`
     (mothership first): its :func:`unsteady_frames.core.fitting.warnings.body_warnings` (poor
     fits, derivatives its degree cannot supply), then its
-    :func:`unsteady_frames.core.uncertainty.band_warnings` over the grid.  Messages name the
+    :func:`unsteady_frames.core.fitting.bands.band_warnings` over the grid.  Messages name the
     MAV's rbar ``"mav"``.
 
     Parameters
@@ -457,10 +458,6 @@ def fit_warnings(mothership: Trajectory, mav: Trajectory, times: FloatArray) -> 
     list of str
         Empty when neither body is fitted.
     """
-    # unsteady_frames.core.uncertainty builds on this module (validate_grid), so it is imported
-    # here.
-    from unsteady_frames.core.uncertainty import band_warnings
-
     messages: list[str] = []
     for body, trajectory in (("mothership", mothership), ("mav", mav)):
         if isinstance(trajectory, FittedTrajectory):

@@ -19,6 +19,8 @@ is fitted on its own.  Where things live:
 - :mod:`~unsteady_frames.core.fitting.warnings`: the prose of the derivative and fit-quality
   warnings.
 - :mod:`~unsteady_frames.core.fitting.arguments`: checks of the degree and sample-count arguments.
+- :mod:`~unsteady_frames.core.fitting.bands`: the 1-sigma bands of a fit's derivatives, and the
+  warnings where they are wide.
 
 The names below are re-exported for convenience; new code imports from the submodules.
 """

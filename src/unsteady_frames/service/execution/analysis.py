@@ -18,7 +18,7 @@ Rules for data input (documented in the schema and the README):
   the MAV's 2nd): a warning per component in ``consistency.warnings``.
 - **Uncertain derivatives**: a warning when a fitted derivative's 1-sigma
   band is wider than 10 % of its magnitude over more than a tenth of the grid
-  (:func:`unsteady_frames.core.uncertainty.band_warnings`).
+  (:func:`unsteady_frames.core.fitting.bands.band_warnings`).
 """
 
 from __future__ import annotations

@@ -19,9 +19,9 @@ import numpy as np
 from matplotlib.axes import Axes
 from matplotlib.figure import Figure
 
+from unsteady_frames.core.fitting.bands import derivative_bands
 from unsteady_frames.core.fitting.report import ComponentFitReport
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory
-from unsteady_frames.core.uncertainty import derivative_bands
 from unsteady_frames.service.outputs.figures import style
 
 Body = Literal["mothership", "mav"]
