@@ -27,7 +27,7 @@ from unsteady_frames.core.frames.attitude import AttitudeFrame
 from unsteady_frames.core.frames.bishop import BishopFrame
 from unsteady_frames.core.frames.dense_direct import (
     ROUNDING,
-    Orientation,
+    DenseDirectKinematics,
     dense_direct_kinematics,
 )
 from unsteady_frames.core.frames.flight_path import (
@@ -151,34 +151,8 @@ def _compose(mothership: FloatArray, rbar: FloatArray, q_derivatives: FloatArray
     return jets.to_derivatives(position)
 
 
-def _dense_direct(
-    orientation: Orientation,
-    t: FloatArray,
-    mothership: FloatArray,
-    rbar: FloatArray,
-    time_scale: FloatArray,
-    method: DirectMethod,
-    *,
-    drift_rate: float = 0.0,
-    omega_norm: FloatArray | None = None,
-    knots: FloatArray | None = None,
-) -> DirectMotion:
-    """Return r, v, a with Q', Q'' by stencils on ``orientation``, GS components.
-
-    ``mothership`` is R .. R'''' (5, N, 3) and ``rbar`` rbar .. rbar'' (3, N, 3);
-    the other arguments are those of :func:`dense_direct_kinematics`.
-    """
-    motion = dense_direct_kinematics(
-        orientation,
-        t,
-        mothership[:3],
-        rbar,
-        time_scale,
-        frame_noise=ROUNDING,
-        drift_rate=drift_rate,
-        omega_norm=omega_norm,
-        knots=knots,
-    )
+def _from_stencils(motion: DenseDirectKinematics, method: DirectMethod) -> DirectMotion:
+    """Return the direct motion of a dense frame (stencils on Q; see :mod:`.dense_direct`)."""
     return DirectMotion(
         motion.position_gs,
         motion.velocity_gs,
@@ -304,16 +278,17 @@ class BishopMovingFrame:
         omega_norm: FloatArray,
     ) -> DirectMotion:
         """Central stencils on the integrated frame (:mod:`core.frames.dense_direct`)."""
-        return _dense_direct(
+        motion = dense_direct_kinematics(
             self.frame.orientation,
             t,
-            mothership,
+            mothership[:3],
             rbar,
             time_scale,
-            "central_stencil",
+            frame_noise=ROUNDING,
             drift_rate=self.frame.drift_rate,
             omega_norm=omega_norm,
         )
+        return _from_stencils(motion, "central_stencil")
 
     def orientation(self, t: FloatArray, mothership: FloatArray) -> FloatArray:
         """[T e2 e3] from R' and the integrated normal."""
@@ -345,15 +320,16 @@ class AttitudeMovingFrame:
         omega_norm: FloatArray,
     ) -> DirectMotion:
         """One-sided stencils on the spline, inside one interval between samples."""
-        return _dense_direct(
+        motion = dense_direct_kinematics(
             self.attitude.orientation,
             t,
-            mothership,
+            mothership[:3],
             rbar,
             time_scale,
-            "one_sided_stencil",
+            frame_noise=ROUNDING,
             knots=self.attitude.knots,
         )
+        return _from_stencils(motion, "one_sided_stencil")
 
     def orientation(self, t: FloatArray, mothership: FloatArray) -> FloatArray:
         """Return the spline's Q."""
