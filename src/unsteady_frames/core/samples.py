@@ -168,5 +168,5 @@ def check_increasing(
 
 
 def show_float(value: float) -> str:
-    """Shortest round-trip form of a float: 1.5, 0.1, nan, inf."""
+    """Return the shortest round-trip form of a float: 1.5, 0.1, nan, inf."""
     return repr(float(value))

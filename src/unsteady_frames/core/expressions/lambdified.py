@@ -29,7 +29,7 @@ NumpyFunction = Callable[[FloatArray], list[Any]]
 
 
 def compile_all(numeric: tuple[tuple[sympy.Expr, ...], ...]) -> NumpyFunction:
-    """One numpy function of every order and component (one common-subexpression pass).
+    """Return one numpy function of every order and component (one common-subexpression pass).
 
     Sin t, cos 2t and the like are then computed once for all orders.
     """

@@ -51,7 +51,7 @@ class Source:
         self._line_starts = [0] + [i + 1 for i, char in enumerate(self.code) if char == "\n"]
 
     def index(self, lineno: int, col_offset: int) -> int:
-        """Index into ``code`` of an ast position (1-based line, UTF-8 byte column)."""
+        """Return the index into ``code`` of an ast position (1-based line, UTF-8 byte column)."""
         start = self._line_starts[min(max(lineno, 1), len(self._line_starts)) - 1]
         line = self.code[start:]
         if not line.isascii():
@@ -59,11 +59,11 @@ class Source:
         return start + col_offset
 
     def start(self, node: ast.expr | ast.keyword) -> int:
-        """Index into ``code`` where ``node`` begins."""
+        """Return the index into ``code`` where ``node`` begins."""
         return self.index(node.lineno, node.col_offset)
 
     def end(self, node: ast.expr) -> int:
-        """Index into ``code`` just after ``node``."""
+        """Return the index into ``code`` just after ``node``."""
         assert node.end_lineno is not None
         assert node.end_col_offset is not None
         return self.index(node.end_lineno, node.end_col_offset)
@@ -77,7 +77,7 @@ class Source:
         return self.text[self.offset(self.start(node)) : self.offset(self.end(node))]
 
     def next_token(self, index: int) -> int:
-        """Index of the first character at or after ``index`` that is not a space or ')'."""
+        """Return the first index at or after ``index`` that is not a space or ')'."""
         while index < len(self.code) and self.code[index] in " \t\r\n\f)":
             index += 1
         return index
@@ -87,12 +87,12 @@ class Source:
         return self.code[:index].rstrip()[-1:]
 
     def is_caret(self, index: int) -> bool:
-        """Whether code index ``index`` was written as ``^``."""
+        """Return whether code index ``index`` was written as ``^``."""
         return self.text[self.offset(index) : self.offset(index) + 1] == "^"
 
 
 def parse_tree(source: Source) -> ast.Expression:
-    """``ast.parse`` in eval mode, every failure an ExpressionError.
+    """Parse ``source.code`` in eval mode; every failure is an ExpressionError.
 
     SyntaxWarnings (``1if t else 0``: "invalid decimal literal") are silenced:
     the text is the user's, not code to fix, and the tree is checked anyway.

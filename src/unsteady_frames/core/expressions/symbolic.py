@@ -18,7 +18,7 @@ from unsteady_frames.core.expressions.grammar import T_SYMBOL
 def derivative_chain(
     index: int, expression: sympy.Expr, max_order: int, max_ops: int
 ) -> list[sympy.Expr]:
-    """``[X, X', ..., X^(max_order)]`` of one component, refusing symbolic blow-up.
+    """Return ``[X, X', ..., X^(max_order)]`` of one component, refusing symbolic blow-up.
 
     The size of each next derivative is predicted from the growth of the last
     one (``ops_k**2 / ops_(k-1)``), so that a product of many factors, whose
@@ -51,7 +51,7 @@ def _is_sign_derivative(expression: sympy.Basic) -> bool:
 
 
 def numeric_form(index: int, order: int, expression: sympy.Expr) -> sympy.Expr:
-    """``expression`` with the distributions of abs/sign derivatives made numeric.
+    """Return ``expression`` with the distributions of abs/sign derivatives made numeric.
 
     d sign(u)/dt is 2 u' DiracDelta(u) for real u and an unevaluated
     Derivative otherwise; both are 0 where u != 0 and undefined where u = 0.

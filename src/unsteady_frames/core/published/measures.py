@@ -65,7 +65,7 @@ class PublishedMotion:
 def discrepancy(
     time: FloatArray, value: FloatArray, other: FloatArray, truth: FloatArray, valid: np.ndarray
 ) -> Discrepancy:
-    """Peak of ``|value - other|`` over ``valid`` samples, relative to ``max |truth|`` there.
+    """Return the peak of ``|value - other|`` over ``valid`` samples, relative to ``max |truth|``.
 
     Measures how far a reproduction of the report's errors (made on purpose) is off.
     """
@@ -102,7 +102,7 @@ def quantity_discrepancies(
 def published_motion(
     velocity: FloatArray, acceleration: FloatArray, valid: np.ndarray, time: FloatArray
 ) -> PublishedMotion:
-    """Fig. 5's speed, a_T and a_N of one of the report's approaches, its errors in on purpose."""
+    """Return Fig. 5's speed, a_T, a_N of one of the report's approaches (errors in on purpose)."""
     speed = vec.norm(velocity)
     change = vec.norm(acceleration) * degeneracy.local_step(time)  # the speed's change in a step
     moving = valid & ~degeneracy.zero_speed(speed, change)

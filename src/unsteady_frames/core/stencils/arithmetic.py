@@ -63,7 +63,7 @@ def power_of_two(h: FloatArray) -> FloatArray:
 
 
 def time_conditioning(t: FloatArray, reach: FloatArray, rate: FloatArray) -> FloatArray:
-    """Error of evaluating X near t that its conditioning in t allows: eps/2 |t| |X'|.
+    """Return the error of evaluating X near t that its conditioning allows: eps/2 |t| |X'|.
 
     An expression evaluated at a float time cannot be better than X moved by
     half an ulp of that time, |X'| eps/2 (|t| + reach): each rounding inside
@@ -78,7 +78,7 @@ def time_conditioning(t: FloatArray, reach: FloatArray, rate: FloatArray) -> Flo
 
 
 def stencil_values(trajectory: Trajectory, times: FloatArray, order: int) -> FloatArray:
-    """X .. X^(order) at the stencil times (J, N): shape (J, order + 1, N, 3)."""
+    """Return X .. X^(order) at the stencil times (J, N): shape (J, order + 1, N, 3)."""
     j, n = times.shape
     with np.errstate(all="ignore"):
         values = np.asarray(trajectory.derivatives(times.reshape(-1), order), dtype=np.float64)
@@ -86,7 +86,7 @@ def stencil_values(trajectory: Trajectory, times: FloatArray, order: int) -> Flo
 
 
 def finite_rows(values: np.ndarray) -> np.ndarray:
-    """(K, N, 3) -> (N,): every entry of the sample finite."""
+    """Return where every entry of a sample is finite: (K, N, 3) -> (N,)."""
     return np.asarray(np.isfinite(values).all(axis=0).all(axis=1))
 
 
@@ -99,7 +99,7 @@ def spline_knots(trajectory: Trajectory) -> FloatArray | None:
 
 
 def piece_step(t: FloatArray, h: FloatArray, knots: FloatArray) -> FloatArray:
-    """Signed steps (N,) that keep t + j step, j <= 5, inside the spline piece of t.
+    """Return signed steps (N,) that keep t + j step, j <= 5, inside the spline piece of t.
 
     A spline is right-continuous at its knots: its piece at t is [k_i, k_i+1).
     The stencil goes forward from the first half of a piece (and outside the
