@@ -18,7 +18,7 @@ Rules for data input (documented in the schema and the README):
   the MAV's 2nd): a warning per component in ``consistency.warnings``.
 - **Uncertain derivatives**: a warning when a fitted derivative's 1-sigma
   band is wider than 10 % of its magnitude over more than a tenth of the grid
-  (:func:`unsteady_frames.core.uncertainty.band_warnings`).
+  (:func:`unsteady_frames.core.fitting.bands.band_warnings`).
 """
 
 from __future__ import annotations
@@ -39,7 +39,7 @@ from unsteady_frames.core.errors import (
 )
 from unsteady_frames.core.examples import REPORT_SAMPLES, REPORT_TIME_START, REPORT_TIME_STOP
 from unsteady_frames.core.expressions.grammar import ExpressionLimits
-from unsteady_frames.core.expressions.parser import check_parameters
+from unsteady_frames.core.expressions.parameters import check_parameters
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.polynomial import fit_polynomial
 from unsteady_frames.core.fitting.spline import fit_spline
