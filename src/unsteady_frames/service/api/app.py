@@ -16,7 +16,7 @@ from unsteady_frames.service.api.middleware import BodySizeLimitMiddleware, Requ
 from unsteady_frames.service.api.openapi import build_openapi
 from unsteady_frames.service.api.routes import analyses, errata, examples, figures, health
 from unsteady_frames.service.errors.problems import install_problem_handlers
-from unsteady_frames.service.execution.governed import install_executor
+from unsteady_frames.service.execution.governed import WORKER_FAILURES, install_executor
 from unsteady_frames.service.execution.warmup import WarmUp
 from unsteady_frames.service.ops import metrics
 from unsteady_frames.service.ops.settings import Settings, get_settings
@@ -95,7 +95,7 @@ def create_app(settings: Settings | None = None) -> FastAPI:
     )
     app.state.settings = settings
     executor = install_executor(app, settings)
-    app.state.warm_up = WarmUp(workers=executor.check)
+    app.state.warm_up = WarmUp(workers=executor.check, retry_on=WORKER_FAILURES)
     install_problem_handlers(app)
     for router in ROUTERS:
         app.include_router(router)

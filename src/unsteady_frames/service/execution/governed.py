@@ -20,12 +20,14 @@ of :mod:`unsteady_frames.service.execution.jobs` for a route::
 from __future__ import annotations
 
 import asyncio
+import contextlib
 import os
 import shutil
 import tempfile
 import time
 import uuid
 from collections.abc import Awaitable, Callable, Iterator, Mapping
+from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from fastapi import FastAPI, Request
@@ -65,6 +67,16 @@ GRACE_S = 0.5
 SPOOL_CHUNK_BYTES = 1 << 20
 WARM_UP_TIMEOUT_S = 60.0
 """Longest a lane's warm-up job may take (kernels compiled without a disk cache: ~10 s)."""
+WORKER_FAILURES: tuple[type[BaseException], ...] = (
+    ProcessExpired,
+    WorkerDied,
+    BrokenProcessPool,
+    EOFError,
+    ConnectionError,
+)
+"""What a job raises when its worker, its pool or the forkserver died under it."""
+SUPERVISE_INTERVAL_S = 0.25
+"""How often the supervisor checks that each lane can take work."""
 CLIENT_CLOSED_REQUEST = 499
 """Status logged for a request whose client left before the answer (nginx's code)."""
 
@@ -105,11 +117,47 @@ class Executor:
         self.heavy = Lane("heavy", slots, settings.queue_size, retry)
         self.light = Lane("light", LIGHT_WORKERS, LIGHT_QUEUE_FACTOR * settings.queue_size, retry)
         self._spool_dir: str | None = None
+        self._supervisor: asyncio.Task[None] | None = None
+        self.unready: tuple[str, ...] = ("light", "heavy")
+        """The lanes that could not take work at the supervisor's last look."""
 
     def start(self) -> None:
-        """Start both worker pools."""
-        self.light_pool.start()
-        self.heavy_pool.start()
+        """Start both worker pools and, in the running event loop, their supervisor.
+
+        A lane whose workers fail to start (a forkserver that died while it
+        imported the numeric stack) is logged and started again by the
+        supervisor: start-up never fails for it.
+        """
+        for name, pool in (("light", self.light_pool), ("heavy", self.heavy_pool)):
+            try:
+                pool.start()
+            except Exception:
+                logger.exception("%s lane: its workers could not be started; retrying", name)
+        with contextlib.suppress(RuntimeError):  # no running loop: nobody to supervise for
+            self._supervisor = asyncio.get_running_loop().create_task(self._supervise())
+
+    async def _supervise(self) -> None:
+        """Every :data:`SUPERVISE_INTERVAL_S`, replace dead workers and broken pools."""
+        while True:
+            try:
+                unready = tuple(await self._heal())
+            except Exception:  # never let the supervisor die: log, look again
+                logger.exception("supervisor: checking the lanes failed")
+                unready = ("light", "heavy")
+            if unready != self.unready:
+                log = logger.warning if unready else logger.info
+                log("lanes that cannot take work: %s", ", ".join(unready) or "none")
+            self.unready = unready
+            await asyncio.sleep(SUPERVISE_INTERVAL_S)
+
+    async def _heal(self) -> list[str]:
+        """Heal both lanes; the names of those that still cannot take work."""
+        unready = []
+        if not self.light_pool.heal():
+            unready.append("light")
+        if not await asyncio.to_thread(self.heavy_pool.heal):
+            unready.append("heavy")
+        return unready
 
     def check(self) -> str:
         """Warm both lanes (the warm-up calls it); the kernels' backend and compile count.
@@ -128,7 +176,10 @@ class Executor:
         return kernels
 
     def close(self) -> None:
-        """Stop both worker pools and remove the spool directory."""
+        """Stop the supervisor and both worker pools; remove the spool directory."""
+        if self._supervisor is not None:
+            self._supervisor.cancel()
+            self._supervisor = None
         self.light_pool.close()
         self.heavy_pool.close()
         if self._spool_dir is not None:
@@ -212,7 +263,7 @@ class Executor:
             if problem.kind == COMPUTATION_TOO_LARGE:  # a copy, unpickled
                 refuse(COMPUTATION_TOO_LARGE, problem.detail, problem.errors)
             raise
-        except (ProcessExpired, WorkerDied) as exc:
+        except WORKER_FAILURES as exc:
             logger.error("worker process died (%s) while computing a request", exc)
             refuse(
                 SERVER_BUSY,

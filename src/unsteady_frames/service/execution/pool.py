@@ -6,6 +6,13 @@ another thread; a process can.  :class:`WorkerPool` keeps warm workers
 numeric stack, each worker having compiled the report's example), runs one
 job per worker, and on a timeout or a cancel terminates the worker that runs
 it: its CPU is released at once and a fresh worker takes its place.
+
+pebble replaces a worker that dies while it runs a job, but a worker that
+dies idle (or the forkserver, which takes every worker's exit status with it)
+leaves its pool broken for good: every later job fails at once.
+:meth:`WorkerPool.heal` finds such a pool and builds a new one; the executor's
+supervisor calls it every fraction of a second, and :meth:`WorkerPool.submit`
+before each job.
 """
 
 from __future__ import annotations
@@ -26,6 +33,7 @@ from unsteady_frames.core.errors import UnsteadyFramesError
 from unsteady_frames.core.expressions.trajectory import compile_cache_info
 from unsteady_frames.core.kernels.warm import warm_up as warm_up_kernels
 from unsteady_frames.service.errors.problems import core_problem
+from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.ops.startup import ensure_forkserver
 
@@ -175,12 +183,17 @@ class WorkerPool:
         self._settings = settings
         self._pool: ProcessPool | None = None
         self._lock = threading.Lock()
+        self._wanted = False  # started, and not closed since
+        self.rebuilds = 0
+        """How many times a broken pool was replaced by a new one."""
 
     def _started(self) -> ProcessPool:
         with self._lock:
+            if self._pool is not None and not self._pool.active:
+                self._discard_broken()
             if self._pool is None:
                 context = multiprocessing.get_context("forkserver")
-                ensure_forkserver()  # already running when the command started it early
+                ensure_forkserver()  # restarts a forkserver that died
                 self._pool = ProcessPool(
                     max_workers=self.size,
                     context=context,
@@ -189,20 +202,64 @@ class WorkerPool:
                 )
             return self._pool
 
+    def _discard_broken(self) -> None:
+        """Drop the broken pool (its manager threads stopped in the background)."""
+        broken, self._pool = self._pool, None
+        assert broken is not None
+        self.rebuilds += 1
+        logger.warning(
+            "heavy lane: the worker pool broke (a worker or the forkserver died); "
+            "starting a new one (rebuild %d)",
+            self.rebuilds,
+        )
+
+        def stop() -> None:
+            broken.stop()
+            broken.join(timeout=5.0)
+
+        threading.Thread(target=stop, name="unsteady-frames-pool-stop", daemon=True).start()
+
     def start(self) -> None:
         """Start the workers now (otherwise at the first job)."""
+        self._wanted = True
         self._started()
+
+    def heal(self) -> bool:
+        """Replace the pool if it broke, start it if it failed to; whether it can take work.
+
+        Blocking (a new forkserver imports the numeric stack): call it in a thread.
+        False before :meth:`start` and after :meth:`close`.
+        """
+        if not self._wanted:
+            return False
+        try:
+            return bool(self._started().active)
+        except Exception:  # the forkserver could not start: the next call tries again
+            logger.exception("heavy lane: its worker pool could not be started")
+            return False
 
     def submit(
         self, function: Callable[..., Any], args: tuple[Any, ...], timeout: float
     ) -> Future[Any]:
-        """Run ``function(*args)`` in a worker, stopped after ``timeout`` seconds."""
-        return self._started().schedule(call, args=(function, args), timeout=max(timeout, 0.01))
+        """Run ``function(*args)`` in a worker, stopped after ``timeout`` seconds.
+
+        A pool found broken is replaced first, so the job runs in a new one.
+        """
+        pool = self._started()
+        try:
+            return pool.schedule(call, args=(function, args), timeout=max(timeout, 0.01))
+        except RuntimeError:  # it broke since _started looked: once more, in a new one
+            with self._lock:
+                if self._pool is pool:
+                    self._discard_broken()
+            pool = self._started()
+            return pool.schedule(call, args=(function, args), timeout=max(timeout, 0.01))
 
     def close(self, timeout: float = 5.0) -> None:
         """Stop every worker (running jobs are terminated) and wait for them."""
         with self._lock:
             pool, self._pool = self._pool, None
+            self._wanted = False
         if pool is not None:
             pool.stop()
             pool.join(timeout=timeout)

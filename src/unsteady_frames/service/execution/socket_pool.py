@@ -238,6 +238,17 @@ class _Worker:
         with contextlib.suppress(OSError):
             self.sock.close()
 
+    def alive(self) -> bool:
+        """Whether the process still runs.
+
+        False too once the forkserver that started it died: its exit status would
+        be lost with it, so such a worker is replaced (closing its socket ends it).
+        """
+        try:
+            return bool(self.process.is_alive())
+        except (OSError, ValueError, AssertionError):
+            return False
+
     def reap(self) -> None:
         """Wait briefly for the killed process and free its handle (blocking: in a thread)."""
         with contextlib.suppress(OSError, ValueError, AssertionError):
@@ -252,7 +263,9 @@ class SocketWorkerPool:
     :meth:`run` is a coroutine of the event loop that serves the app; jobs
     beyond ``size`` wait for a free worker (the admission lane in front keeps
     them to ``size``).  A worker whose job timed out, was cancelled or died
-    is killed and replaced in the background.
+    is killed and replaced in the background; :meth:`heal` (the executor's
+    supervisor calls it) replaces idle workers that died and starts again any
+    that could not be started.
     """
 
     def __init__(self, size: int, settings: Settings, nice: int = 0) -> None:
@@ -297,8 +310,8 @@ class SocketWorkerPool:
             self._loop = asyncio.get_running_loop()
         self._started = True
         self._closed = False
-        for _ in range(self.size):
-            worker = self._spawn()
+        for _ in range(self.size - len(self._workers)):
+            worker = self._spawn()  # may raise (the forkserver failed): heal tries again
             self._workers.add(worker)
             self._idle.append(worker)
 
@@ -349,17 +362,41 @@ class SocketWorkerPool:
         return bool(ok), _with_raw(meta, bytes(raw)) if raw else meta
 
     async def _acquire(self) -> _Worker:
-        while not self._idle:
-            if self._closed:
-                raise WorkerDied("the worker pool is closed")
-            waiter = asyncio.get_running_loop().create_future()
-            self._waiting.append(waiter)
-            try:
-                await waiter
-            finally:
-                with contextlib.suppress(ValueError):
-                    self._waiting.remove(waiter)
-        return self._idle.pop()
+        while True:
+            while not self._idle:
+                if self._closed:
+                    raise WorkerDied("the worker pool is closed")
+                waiter = asyncio.get_running_loop().create_future()
+                self._waiting.append(waiter)
+                try:
+                    await waiter
+                finally:
+                    with contextlib.suppress(ValueError):
+                        self._waiting.remove(waiter)
+            worker = self._idle.pop()
+            if worker.alive():  # one poll of its sentinel: a few microseconds
+                return worker
+            self._replace_dead(worker)
+
+    def _replace_dead(self, worker: _Worker) -> None:
+        logger.warning(
+            "light lane: worker %s died while idle; starting another", worker.process.pid
+        )
+        self._replace(worker)
+
+    def heal(self) -> bool:
+        """Replace dead idle workers, start missing ones; whether one can take work.
+
+        Runs in the event loop.  A busy worker's death is found by its job
+        (:class:`WorkerDied`), which replaces it.
+        """
+        if not self._started or self._closed:
+            return False
+        for worker in [worker for worker in self._idle if not worker.alive()]:
+            self._idle.remove(worker)
+            self._replace_dead(worker)
+        self._top_up()
+        return any(worker.alive() for worker in self._workers)
 
     def _release(self, worker: _Worker) -> None:
         if self._closed:
@@ -377,25 +414,34 @@ class SocketWorkerPool:
         """Kill ``worker`` now; start its successor in a thread, then make it idle."""
         worker.kill()
         self._workers.discard(worker)
-        loop = asyncio.get_running_loop()
 
         def successor() -> _Worker | None:
             worker.reap()
             return None if self._closed else self._spawn()
 
+        self._start_in_thread(successor)
+
+    def _top_up(self) -> None:
+        """Start workers in threads until ``size`` run or are starting."""
+        for _ in range(self.size - len(self._workers) - len(self._replacing)):
+            self._start_in_thread(lambda: None if self._closed else self._spawn())
+
+    def _start_in_thread(self, make: Callable[[], _Worker | None]) -> None:
+        """Run ``make`` in a thread; the worker it returns joins the idle ones."""
+
         def done(future: asyncio.Future[_Worker | None]) -> None:
             self._replacing.discard(future)
             if future.cancelled():
                 return
-            if future.exception() is not None:  # the lane's jobs wait, then time out
-                logger.error("a worker could not be started: %r", future.exception())
+            if future.exception() is not None:  # heal starts it again; jobs wait meanwhile
+                logger.error("light lane: a worker could not be started: %r", future.exception())
                 return
             fresh = future.result()
             if fresh is not None:
                 self._workers.add(fresh)
                 self._release(fresh)
 
-        replacement = loop.run_in_executor(None, successor)
+        replacement = asyncio.get_running_loop().run_in_executor(None, make)
         self._replacing.add(replacement)
         replacement.add_done_callback(done)
 

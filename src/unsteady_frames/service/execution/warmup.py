@@ -64,6 +64,12 @@ def analyse_report_example(settings: Settings) -> str:
     return f"{backend()}, {compiled_in_this_process()} compiled"
 
 
+WARM_UP_ATTEMPTS = 3
+"""Tries of the warm-up when a worker dies under it (a first start that compiles the kernels)."""
+WARM_UP_RETRY_S = 1.0
+"""Pause before the next try, while the supervisor replaces the worker."""
+
+
 @dataclass
 class WarmUp:
     """``done`` is set when the warm-up finished; ``error`` says why it failed.
@@ -76,6 +82,8 @@ class WarmUp:
     done: threading.Event = field(default_factory=threading.Event)
     error: str | None = None
     workers: Callable[[], str] | None = None
+    retry_on: tuple[type[BaseException], ...] = ()
+    """The errors of a dead worker, after which the warm-up is tried again."""
     stopping: threading.Event = field(default_factory=threading.Event)
 
     def stop(self) -> None:
@@ -93,7 +101,7 @@ class WarmUp:
     def _run(self, settings: Settings) -> None:
         started = time.perf_counter()
         try:
-            kernels = analyse_report_example(settings) if self.workers is None else self.workers()
+            kernels = self._attempts(settings)
             logger.info(
                 "ready %.2f s after the process started: the report example analysed in %.2f s "
                 "(kernels: %s)",
@@ -107,3 +115,21 @@ class WarmUp:
                 logger.exception("warm-up analysis failed")
         finally:
             self.done.set()
+
+    def _attempts(self, settings: Settings) -> str:
+        """Run the warm-up, again after a worker's death (up to :data:`WARM_UP_ATTEMPTS`)."""
+        for attempt in range(1, WARM_UP_ATTEMPTS + 1):
+            try:
+                return analyse_report_example(settings) if self.workers is None else self.workers()
+            except self.retry_on as exc:
+                if attempt == WARM_UP_ATTEMPTS or self.stopping.is_set():
+                    raise
+                logger.warning(
+                    "warm-up attempt %d of %d: a worker died (%r); trying again in %g s",
+                    attempt,
+                    WARM_UP_ATTEMPTS,
+                    exc,
+                    WARM_UP_RETRY_S,
+                )
+                self.stopping.wait(WARM_UP_RETRY_S)  # the supervisor replaces it meanwhile
+        raise AssertionError("unreachable")

@@ -8,6 +8,7 @@ from fastapi import APIRouter, Depends, Request
 
 from unsteady_frames.service.api.problem_examples import problem_responses
 from unsteady_frames.service.errors.problems import NOT_READY, ApiProblem
+from unsteady_frames.service.execution.governed import Executor, executor_of
 from unsteady_frames.service.execution.warmup import WarmUp
 from unsteady_frames.service.schemas.responses import Health, Readiness
 
@@ -18,6 +19,10 @@ async def _warm_up(request: Request) -> WarmUp:
     state = request.app.state.warm_up
     assert isinstance(state, WarmUp)
     return state
+
+
+async def _executor(request: Request) -> Executor:
+    return executor_of(request)
 
 
 @router.get(
@@ -35,20 +40,32 @@ async def healthz() -> Health:
 @router.get(
     "/readyz",
     operation_id="getReadiness",
-    summary="Readiness: the warm-up analysis has run",
+    summary="Readiness: the warm-up analysis has run and every lane can take work",
     description=(
         "200 once the report's example has been analysed at start-up (expressions\n"
-        "compiled, numerics working); 503 before that or if it failed."
+        "compiled, numerics working) and while both lanes have a live worker; 503\n"
+        "before that, if the warm-up failed, or while a dead worker or a broken\n"
+        "worker pool is being replaced."
     ),
     response_model=Readiness,
     responses={
-        503: problem_responses("Warm-up still running, or failed.", (NOT_READY,), "/readyz")
+        503: problem_responses(
+            "Warm-up still running or failed, or a lane is being repaired.", (NOT_READY,), "/readyz"
+        )
     },
 )
-async def readyz(warm_up: Annotated[WarmUp, Depends(_warm_up)]) -> Readiness:
-    """Answer ``GET /readyz``: 200 once the warm-up analysis has run, else 503."""
+async def readyz(
+    warm_up: Annotated[WarmUp, Depends(_warm_up)],
+    executor: Annotated[Executor, Depends(_executor)],
+) -> Readiness:
+    """Answer ``GET /readyz``: 200 once warm and while every lane can take work, else 503."""
     if not warm_up.done.is_set():
         raise ApiProblem(NOT_READY, "The warm-up analysis is still running.")
     if warm_up.error is not None:
         raise ApiProblem(NOT_READY, f"The warm-up analysis failed: {warm_up.error}")
+    if executor.unready:
+        lanes = " and ".join(executor.unready)
+        raise ApiProblem(
+            NOT_READY, f"The {lanes} lane cannot take work now: its workers are being replaced."
+        )
     return Readiness(status="ready")
