@@ -2,26 +2,15 @@
 
 from __future__ import annotations
 
-import importlib.util
-import sys
 from pathlib import Path
 
+from repo_scripts import load_script
+
 ROOT = Path(__file__).resolve().parents[1]
-SCRIPT = ROOT / "scripts" / "make_errata.py"
-
-
-def _script():  # type: ignore[no-untyped-def]
-    spec = importlib.util.spec_from_file_location("make_errata", SCRIPT)
-    assert spec is not None
-    assert spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    sys.modules["make_errata"] = module
-    spec.loader.exec_module(module)
-    return module
 
 
 def test_committed_errata_page_matches_the_endpoint() -> None:
-    script = _script()
+    script = load_script("make_errata")
     report, upload, _ = script.answers()
     generated = script.render(report, upload)
     committed = script.PAGE.read_text(encoding="utf-8") if script.PAGE.exists() else ""

@@ -2,28 +2,16 @@
 
 from __future__ import annotations
 
-import importlib.util
 from pathlib import Path
-from types import ModuleType
 
+from repo_scripts import load_script
 from unsteady_frames.core.catalogue import CATALOGUE, GROUPS, MASKS, SHAPES
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def _script() -> ModuleType:
-    spec = importlib.util.spec_from_file_location(
-        "make_field_table", ROOT / "scripts" / "make_field_table.py"
-    )
-    assert spec is not None
-    assert spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_committed_field_tables_match_the_catalogue() -> None:
-    script = _script()
+    script = load_script("make_field_table")
     readme = (ROOT / "README.md").read_text(encoding="utf-8")
     assert readme == script.updated_readme(readme), (
         f"README.md's field table is out of date; run `{script.COMMAND}` and commit it"
@@ -35,7 +23,7 @@ def test_committed_field_tables_match_the_catalogue() -> None:
 
 
 def test_every_series_is_in_the_table_once_with_its_mask() -> None:
-    table = _script().series_table()
+    table = load_script("make_field_table").series_table()
     for spec in CATALOGUE:
         assert table.count(f"| `{spec.name}` |") == 1, spec.name
         assert spec.mask in MASKS

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib.util
 import json
 import math
 import warnings
@@ -14,6 +13,7 @@ from numpy.polynomial import Polynomial
 from numpy.polynomial.polynomial import polyvander
 from scipy.interpolate import BSpline
 
+from repo_scripts import load_script
 from unsteady_frames.core.columnar import Samples, read_columnar
 from unsteady_frames.core.errors import DataError
 from unsteady_frames.core.fitting.noise import estimate_noise
@@ -418,20 +418,9 @@ def test_default_fits_of_rbar_need_no_warning() -> None:
 # the example file
 
 
-def load_generator() -> object:
-    spec = importlib.util.spec_from_file_location(
-        "make_mav_data", ROOT / "scripts" / "make_mav_data.py"
-    )
-    assert spec is not None
-    assert spec.loader is not None
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
 def test_example_file_is_what_the_script_makes() -> None:
-    generator = load_generator()
-    text = generator.render(*generator.mav_samples())  # type: ignore[attr-defined]
+    generator = load_script("make_mav_data")
+    text = generator.render(*generator.mav_samples())
     assert (ROOT / "examples" / "mav_data.txt").read_text(encoding="utf-8") == text
 
 
