@@ -1,9 +1,9 @@
 """A real server process for tests: the console script on a free loopback port.
 
-``LiveServer`` starts ``unsteady-frames`` with extra environment (a small
-budget, few slots), waits for ``/readyz``, and measures the CPU time and
-resident memory of its whole process tree (uvicorn, the forkserver, the
-workers) with psutil.
+:func:`serve` runs ``unsteady-frames`` for a ``with`` block once ``/healthz``
+answers.  ``LiveServer`` starts it with extra environment (a small budget, few
+slots), waits for ``/readyz``, and measures the CPU time and resident memory
+of its whole process tree (uvicorn, the forkserver, the workers) with psutil.
 """
 
 from __future__ import annotations
@@ -16,6 +16,8 @@ import sys
 import tempfile
 import threading
 import time
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
 from pathlib import Path
 from types import TracebackType
 
@@ -23,14 +25,86 @@ import httpx
 import psutil
 
 SCRIPT = Path(sys.executable).parent / "unsteady-frames"
+HOST = "127.0.0.1"
 STARTUP_TIMEOUT = 60.0
 
 
 def free_port() -> int:
     """Return a free TCP port on the loopback interface."""
     with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
-        probe.bind(("127.0.0.1", 0))
+        probe.bind((HOST, 0))
         return int(probe.getsockname()[1])
+
+
+def server_env(overrides: dict[str, str] | None = None) -> dict[str, str]:
+    """Return this process's environment without ``UNSTEADY_FRAMES_*``, plus ``overrides``."""
+    env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
+    return env | (overrides or {})
+
+
+def start(
+    port: int, env: dict[str, str], log: Path, *options: str, cwd: Path | None = None
+) -> subprocess.Popen[bytes]:
+    """Start the console script on ``HOST:port`` with ``options``, its output to ``log``."""
+    assert SCRIPT.exists(), f"{SCRIPT} missing: pip install -e . creates it"
+    with log.open("wb") as sink:
+        return subprocess.Popen(
+            [str(SCRIPT), "--host", HOST, "--port", str(port), *options],
+            stdout=sink,
+            stderr=subprocess.STDOUT,
+            env=env,
+            cwd=cwd,
+        )
+
+
+def wait_until_up(
+    url: str, process: subprocess.Popen[bytes], log: Callable[[], str], within: float
+) -> None:
+    """Poll ``url`` until it answers 200 (``within`` seconds at most).
+
+    Raises AssertionError, with the server's ``log()``, if the server exits or
+    the time runs out first.
+    """
+    deadline = time.monotonic() + within
+    while time.monotonic() < deadline:
+        if process.poll() is not None:
+            raise AssertionError(f"server exited with {process.returncode}:\n{log()}")
+        try:
+            if httpx.get(url, timeout=2.0).status_code == 200:
+                return
+        except httpx.TransportError:
+            pass
+        time.sleep(0.1)
+    raise AssertionError(f"{url} not 200 within {within} s:\n{log()}")
+
+
+@contextmanager
+def serve(
+    env_overrides: dict[str, str] | None = None,
+    log_path: Path | None = None,
+) -> Iterator[tuple[str, subprocess.Popen[bytes]]]:
+    """Run the console script on a free loopback port until the block ends: (base URL, process).
+
+    The environment is :func:`server_env` of ``env_overrides``; the server is up
+    (``/healthz``, within 30 s) when the block starts and terminated (killed if it
+    lingers) when it ends.  Its output goes to ``log_path`` if given (kept for the
+    caller), else to a file removed at the end.
+    """
+    port = free_port()
+    base = f"http://{HOST}:{port}"
+    with tempfile.TemporaryDirectory() as scratch:
+        log = log_path or Path(scratch) / "server.log"
+        process = start(port, server_env(env_overrides), log)
+        try:
+            wait_until_up(f"{base}/healthz", process, log.read_text, 30.0)
+            yield base, process
+        finally:
+            process.terminate()
+            try:
+                process.wait(timeout=10)
+            except subprocess.TimeoutExpired:
+                process.kill()
+                process.wait()
 
 
 def _tree(pid: int) -> list[psutil.Process]:
@@ -49,9 +123,8 @@ class LiveServer:
 
     def __init__(self, env: dict[str, str] | None = None, workers: int = 1) -> None:
         self.port = free_port()
-        self.base = f"http://127.0.0.1:{self.port}"
-        base_env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
-        self.env = {**base_env, "UNSTEADY_FRAMES_ACCESS_LOG": "false", **(env or {})}
+        self.base = f"http://{HOST}:{self.port}"
+        self.env = server_env({"UNSTEADY_FRAMES_ACCESS_LOG": "false", **(env or {})})
         self.workers = workers
         self._scratch = tempfile.TemporaryDirectory()
         self.log = Path(self._scratch.name) / "server.log"
@@ -59,30 +132,19 @@ class LiveServer:
 
     def __enter__(self) -> LiveServer:
         """Start the server and wait until it is ready."""
-        with self.log.open("wb") as sink:
-            self.process = subprocess.Popen(
-                [
-                    str(SCRIPT),
-                    *("--host", "127.0.0.1", "--port", str(self.port)),
-                    *("--workers", str(self.workers)),
-                ],
-                stdout=sink,
-                stderr=subprocess.STDOUT,
-                env=self.env,
-                cwd=self._scratch.name,  # the installed service, whatever the directory
-            )
-        deadline = time.monotonic() + STARTUP_TIMEOUT
-        while time.monotonic() < deadline:
-            if self.process.poll() is not None:
-                raise AssertionError(f"server exited {self.process.returncode}:\n{self.text()}")
-            try:
-                if httpx.get(f"{self.base}/readyz", timeout=2.0).status_code == 200:
-                    return self
-            except httpx.TransportError:
-                pass
-            time.sleep(0.1)
-        self.stop()
-        raise AssertionError(f"/readyz not 200 within {STARTUP_TIMEOUT} s:\n{self.text()}")
+        self.process = start(
+            self.port,
+            self.env,
+            self.log,
+            *("--workers", str(self.workers)),
+            cwd=self.log.parent,  # the installed service, whatever the directory
+        )
+        try:
+            wait_until_up(f"{self.base}/readyz", self.process, self.text, STARTUP_TIMEOUT)
+        except AssertionError:
+            self.stop()
+            raise
+        return self
 
     def __exit__(
         self,

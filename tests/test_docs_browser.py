@@ -19,7 +19,7 @@ from urllib.parse import urlsplit
 import httpx
 import pytest
 
-from test_server import serve
+from live_server import serve
 
 CHROMIUM = Path(os.environ.get("UNSTEADY_FRAMES_CHROMIUM", "/usr/bin/chromium"))
 CHROMIUM_ARGS = [

@@ -3,13 +3,12 @@
 from __future__ import annotations
 
 import json
-import os
 import subprocess
 import sys
-import tempfile
 from pathlib import Path
+from urllib.parse import urlsplit
 
-from test_server import SCRIPT, free_port, wait_healthy
+from live_server import free_port, serve, server_env
 from unsteady_frames.service.cli.healthcheck import health_url, served_address
 from unsteady_frames.service.ops.settings import Settings
 
@@ -25,32 +24,22 @@ def run_healthcheck(env: dict[str, str]) -> subprocess.CompletedProcess[str]:
     )
 
 
-def test_healthcheck_uses_the_port_given_by_the_flag() -> None:
-    port, other = free_port(), free_port()
-    with tempfile.TemporaryDirectory() as scratch:
-        port_file = Path(scratch) / "run" / "unsteady-frames.port"
-        env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
-        # The environment names another port, as in the image (UNSTEADY_FRAMES_PORT=8000).
-        env |= {"UNSTEADY_FRAMES_PORT": str(other), "UNSTEADY_FRAMES_PORT_FILE": str(port_file)}
-        log = Path(scratch) / "server.log"
-        with log.open("wb") as sink:
-            process = subprocess.Popen(
-                [str(SCRIPT), "--host", "127.0.0.1", "--port", str(port)],
-                stdout=sink,
-                stderr=subprocess.STDOUT,
-                env=env,
-            )
-        try:
-            wait_healthy(f"http://127.0.0.1:{port}", process, log)
-            assert json.loads(port_file.read_text()) == {"host": "127.0.0.1", "port": port}
-            healthy = run_healthcheck(env)
-            assert healthy.returncode == 0, healthy.stderr
-        finally:
-            process.terminate()
-            process.wait(timeout=30)
-        gone = run_healthcheck(env)
-        assert gone.returncode == 1
-        assert f"127.0.0.1:{port}/healthz" in gone.stderr
+def test_healthcheck_uses_the_port_given_by_the_flag(tmp_path: Path) -> None:
+    port_file = tmp_path / "run" / "unsteady-frames.port"
+    # The environment names another port, as in the image (UNSTEADY_FRAMES_PORT=8000).
+    overrides = {
+        "UNSTEADY_FRAMES_PORT": str(free_port()),
+        "UNSTEADY_FRAMES_PORT_FILE": str(port_file),
+    }
+    env = server_env(overrides)
+    with serve(overrides) as (base, _):
+        port = urlsplit(base).port
+        assert json.loads(port_file.read_text()) == {"host": "127.0.0.1", "port": port}
+        healthy = run_healthcheck(env)
+        assert healthy.returncode == 0, healthy.stderr
+    gone = run_healthcheck(env)
+    assert gone.returncode == 1
+    assert f"127.0.0.1:{port}/healthz" in gone.stderr
 
 
 def test_without_a_port_file_the_settings_decide(tmp_path: Path) -> None:

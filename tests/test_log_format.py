@@ -14,7 +14,7 @@ from typing import Any
 import httpx
 from fastapi.testclient import TestClient
 
-from test_server import serve
+from live_server import serve
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.ops.log_format import REQUEST_ID, RequestIdFilter, log_config
 from unsteady_frames.service.schemas import REPORT_EXAMPLE

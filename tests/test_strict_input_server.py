@@ -17,7 +17,7 @@ from pathlib import Path
 import httpx
 import pytest
 
-from test_server import serve
+from live_server import serve
 from unsteady_frames.service.errors.problems import PROBLEM_TYPE_BASE
 from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
