@@ -19,7 +19,6 @@ from __future__ import annotations
 import argparse
 import os
 import platform
-import socket
 import subprocess
 import sys
 import time
@@ -28,6 +27,7 @@ from pathlib import Path
 from typing import Any
 
 import httpx
+from loopback import HOST, free_port, stop, wait_ready
 
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
@@ -36,19 +36,11 @@ from unsteady_frames.service.api.app import GZIP_LEVEL  # noqa: E402
 from unsteady_frames.service.schemas import REPORT_EXAMPLE  # noqa: E402
 
 SCRIPT = Path(sys.executable).parent / "unsteady-frames"
-HOST = "127.0.0.1"
 MEDIA = {
     "JSON": "application/json",
     "CSV": "text/csv",
     "Arrow": "application/vnd.apache.arrow.stream",
 }
-
-
-def free_port() -> int:
-    """Return a free TCP port on the loopback interface."""
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
-        probe.bind((HOST, 0))
-        return int(probe.getsockname()[1])
 
 
 def body(samples: int) -> dict[str, Any]:
@@ -154,18 +146,10 @@ def main() -> None:
         [str(SCRIPT), "--host", HOST, "--port", str(port)], env=env, stdout=subprocess.DEVNULL
     )
     try:
-        deadline = time.monotonic() + 60
-        while time.monotonic() < deadline:
-            try:
-                if httpx.get(f"{base}/readyz", timeout=1).status_code == 200:
-                    break
-            except httpx.TransportError:
-                pass
-            time.sleep(0.1)
+        wait_ready(base, process, 60)
         http_table(base, args.repeat)
     finally:
-        process.terminate()
-        process.wait(timeout=30)
+        stop(process, 30)
     in_process_table()
 
 

@@ -28,10 +28,11 @@ import subprocess
 import sys
 import tempfile
 import time
-from collections.abc import Callable
+from functools import partial
 
 import numpy as np
 import sympy as sp
+from timing import best_of
 
 from unsteady_frames.core import kernels
 from unsteady_frames.core.analysis import analyze, check_consistency
@@ -47,16 +48,6 @@ from unsteady_frames.core.expressions.trajectory import ExpressionTrajectory, co
 from unsteady_frames.core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER
 
 SERIES = 100
-
-
-def best_of(repeats: int, function: Callable[[int], object], n: int) -> float:
-    """Return the best wall time of ``repeats`` calls ``function(n)``, in seconds."""
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function(n)
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def grid(n: int) -> np.ndarray:
@@ -172,7 +163,7 @@ def peak_rss_mib(n: int, streamed: bool) -> tuple[float, float, float]:
         "import time\n"
         "import numpy as np\n"
         "from unsteady_frames.core.analysis import analyze, check_consistency\n"
-        "from bench.bench_core import bodies, grid\n"
+        "from bench_core import bodies, grid\n"
         "ms, mav = bodies()\n"
         "analyze(ms, mav, grid(1000))\n"  # compile and JIT-load outside the timing
         f"t = grid({n})\n"
@@ -184,9 +175,9 @@ def peak_rss_mib(n: int, streamed: bool) -> tuple[float, float, float]:
         "hwm = [l for l in open('/proc/self/status') if l.startswith('VmHWM')][0]\n"
         "print(elapsed, int(hwm.split()[1]) / 1024, int(rss.split()[1]) / 1024)\n"
     )
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    here = os.path.dirname(os.path.abspath(__file__))  # bench_core and timing importable
     out = subprocess.run(
-        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=root
+        [sys.executable, "-c", code], capture_output=True, text=True, check=True, cwd=here
     )
     elapsed, peak, before = out.stdout.split()
     return float(elapsed), float(peak), float(before)
@@ -206,13 +197,13 @@ def loop_break_even() -> None:
     code = (
         "import os, sys, tempfile, time\n"
         "os.environ['NUMBA_CACHE_DIR'] = sys.argv[1]\n"
-        "from bench.bench_core import bodies\n"
+        "from bench_core import bodies\n"
         "ms, mav = bodies()\n"
         "start = time.perf_counter()\n"
         "ms.compile_loop(); mav.compile_loop()\n"
         "print(time.perf_counter() - start)\n"
     )
-    root = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+    here = os.path.dirname(os.path.abspath(__file__))  # bench_core and timing importable
     with tempfile.TemporaryDirectory() as cache:
         seconds = []
         for _ in range(2):  # uncached, then from the disk cache, each in a fresh process
@@ -221,12 +212,12 @@ def loop_break_even() -> None:
                 capture_output=True,
                 text=True,
                 check=True,
-                cwd=root,
+                cwd=here,
             )
             seconds.append(float(out.stdout.strip()))
     n = 10**5
-    numpy_time = best_of(5, floor_evaluate, n)
-    loop_time = best_of(5, floor_evaluate_compiled, n)
+    numpy_time = best_of(5, partial(floor_evaluate, n))
+    loop_time = best_of(5, partial(floor_evaluate_compiled, n))
     gain = (numpy_time - loop_time) / n
     print(
         f"  expression loops (both bodies): compile {seconds[0]:.2f} s uncached, "
@@ -261,15 +252,15 @@ def main() -> None:
         n = 10**exponent
         repeats = args.repeats if n <= 10**4 else 2
         row = {
-            "warm": best_of(repeats, core_warm, n),
-            "cold": best_of(min(repeats, 3), core_cold, n),
-            "eval": best_of(repeats, floor_evaluate, n),
-            "loops": best_of(repeats, floor_evaluate_compiled, n),
-            "write": best_of(repeats, floor_write, n),
+            "warm": best_of(repeats, partial(core_warm, n)),
+            "cold": best_of(min(repeats, 3), partial(core_cold, n)),
+            "eval": best_of(repeats, partial(floor_evaluate, n)),
+            "loops": best_of(repeats, partial(floor_evaluate_compiled, n)),
+            "write": best_of(repeats, partial(floor_write, n)),
         }
         slow = exponent <= args.sympy_max_exponent
-        row["sympy"] = best_of(1, sympy_way, n) if slow else float("nan")
-        row["cse"] = best_of(1, sympy_way_cse, n) if slow else float("nan")
+        row["sympy"] = best_of(1, partial(sympy_way, n)) if slow else float("nan")
+        row["cse"] = best_of(1, partial(sympy_way_cse, n)) if slow else float("nan")
         rows[n] = row
         print(
             f"{n:>9} {row['warm'] * 1e3:>9.2f} {row['cold'] * 1e3:>9.2f} "
@@ -299,8 +290,8 @@ def main() -> None:
             f"the analysis (libraries, compiled expressions, kernels) and {peak - before:.0f} "
             f"MiB the analysis (the result alone: {n_result_mib(10**6):.0f} MiB)"
         )
-    compile_time = best_of(args.repeats, compile_cold, 0)
-    differentiate = best_of(args.repeats, floor_differentiate, 0)
+    compile_time = best_of(args.repeats, partial(compile_cold, 0))
+    differentiate = best_of(args.repeats, partial(floor_differentiate, 0))
     print(
         f"  cold compile of the report example: {compile_time * 1e3:.2f} ms (at most 25 ms: "
         f"{_verdict(compile_time, 25e-3)}), {compile_time / differentiate:.2f}x "

@@ -12,11 +12,10 @@ on the path's turning, not on N.  Every kind runs on the pure-numpy path.
 from __future__ import annotations
 
 import argparse
-import time
-from collections.abc import Callable
 
 import numpy as np
 from scipy.spatial.transform import Rotation
+from timing import best_of
 
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.examples import (
@@ -28,16 +27,6 @@ from unsteady_frames.core.examples import (
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.frames import AttitudeSpec, BishopSpec, FlightPathSpec, FrameSpec
 from unsteady_frames.core.frames.attitude import attitude_from_quaternions
-
-
-def best_of(repeats: int, function: Callable[[], object]) -> float:
-    """Return the best wall time of ``repeats`` calls, in seconds."""
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def specs() -> dict[str, FrameSpec | None]:

@@ -34,7 +34,6 @@ import os
 import platform
 import re
 import shutil
-import socket
 import statistics
 import subprocess
 import sys
@@ -45,9 +44,9 @@ from pathlib import Path
 
 import httpx
 import psutil
+from loopback import HOST, free_port, process_tree, stop, wait_ready
 
 ROOT = Path(__file__).resolve().parents[1]
-HOST = "127.0.0.1"
 STARTUP_TIMEOUT = 60.0
 
 
@@ -67,28 +66,6 @@ def serve(port: int) -> None:
         return {"message": "hello"}
 
     uvicorn.run(app, **server_options(get_settings(), HOST, port, workers=1))
-
-
-def free_port() -> int:
-    """Return a free TCP port on the loopback interface."""
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
-        probe.bind((HOST, 0))
-        return int(probe.getsockname()[1])
-
-
-def wait_ready(base: str, process: subprocess.Popen[bytes]) -> None:
-    """Wait until the server at ``base`` is ready; exit if it dies or takes too long."""
-    deadline = time.monotonic() + STARTUP_TIMEOUT
-    while time.monotonic() < deadline:
-        if process.poll() is not None:
-            raise SystemExit(f"server exited with {process.returncode}")
-        try:
-            if httpx.get(f"{base}/readyz", timeout=1.0).status_code == 200:
-                return
-        except httpx.TransportError:
-            pass
-        time.sleep(0.1)
-    raise SystemExit(f"server not ready within {STARTUP_TIMEOUT} s")
 
 
 @dataclass(frozen=True)
@@ -152,12 +129,7 @@ def tree_cpu_seconds(pid: int) -> tuple[float, float]:
     The difference is the forkserver's and the workers'.
     """
     total = main = 0.0
-    try:
-        root = psutil.Process(pid)
-        processes = [root, *root.children(recursive=True)]
-    except psutil.NoSuchProcess:
-        return total, main
-    for process in processes:
+    for process in process_tree(pid):
         try:
             times = process.cpu_times()
         except psutil.NoSuchProcess:
@@ -301,7 +273,7 @@ def main() -> None:
         ),
     ]
     try:
-        wait_ready(base, process)
+        wait_ready(base, process, STARTUP_TIMEOUT)
 
         def measure(endpoint: Endpoint, clients: int) -> Measurement:
             if args.client == "ab":
@@ -314,11 +286,7 @@ def main() -> None:
             for endpoint in endpoints
         }
     finally:
-        process.terminate()
-        try:
-            process.wait(timeout=10)
-        except subprocess.TimeoutExpired:
-            process.kill()
+        stop(process, 10)
 
     gzip = "gzip" if args.client == "httpx" or args.gzip else "no gzip"
     print(

@@ -26,8 +26,6 @@ import asyncio
 import os
 import platform
 import shutil
-import signal
-import socket
 import subprocess
 import sys
 import tempfile
@@ -40,33 +38,17 @@ from pathlib import Path
 import httpx
 import orjson
 import psutil
+from loopback import HOST, free_port, process_tree, stop, wait_ready
 
 ROOT = Path(__file__).resolve().parents[1]
-HOST = "127.0.0.1"
 STARTUP_TIMEOUT = 90.0
 SCRIPT = shutil.which("unsteady-frames") or str(Path(sys.executable).parent / "unsteady-frames")
-
-
-def free_port() -> int:
-    """Return a free TCP port on the loopback interface."""
-    with socket.socket(socket.AF_INET, socket.SOCK_STREAM) as probe:
-        probe.bind((HOST, 0))
-        return int(probe.getsockname()[1])
-
-
-def tree(pid: int) -> list[psutil.Process]:
-    """Return the process ``pid`` and its descendants (empty if it is gone)."""
-    try:
-        root = psutil.Process(pid)
-        return [root, *root.children(recursive=True)]
-    except psutil.NoSuchProcess:
-        return []
 
 
 def tree_memory(pid: int) -> tuple[int, int]:
     """Return (summed RSS, summed PSS) of the process tree, in bytes."""
     rss = pss = 0
-    for process in tree(pid):
+    for process in process_tree(pid):
         try:
             info = process.memory_full_info()
         except (psutil.NoSuchProcess, psutil.AccessDenied):
@@ -194,30 +176,8 @@ def start_server(workers: int, scratch: str) -> tuple[subprocess.Popen[bytes], s
         cwd=scratch,
     )
     base = f"http://{HOST}:{port}"
-    deadline = time.monotonic() + STARTUP_TIMEOUT
-    while time.monotonic() < deadline:
-        if process.poll() is not None:
-            raise SystemExit(f"server exited with {process.returncode}")
-        try:
-            # Every uvicorn worker must be warm: ask a few times.
-            if all(httpx.get(f"{base}/readyz", timeout=2).status_code == 200 for _ in range(8)):
-                return process, base
-        except httpx.TransportError:
-            pass
-        time.sleep(0.2)
-    process.kill()
-    raise SystemExit(f"server not ready within {STARTUP_TIMEOUT} s")
-
-
-def stop_server(process: subprocess.Popen[bytes]) -> int:
-    """Stop the server with SIGTERM (killing its tree after 60 s); return its exit status."""
-    process.send_signal(signal.SIGTERM)
-    try:
-        return process.wait(timeout=60)
-    except subprocess.TimeoutExpired:
-        for child in tree(process.pid):
-            child.kill()
-        return process.wait()
+    wait_ready(base, process, STARTUP_TIMEOUT, probes=8)  # every uvicorn worker warm
+    return process, base
 
 
 def report(title: str, tallies: dict[str, Tally], duration: float, memory: MemorySampler) -> None:
@@ -274,7 +234,7 @@ def main() -> None:
             try:
                 print(
                     f"\n# {workers} uvicorn worker(s), "
-                    f"server tree {len(tree(process.pid))} processes"
+                    f"server tree {len(process_tree(process.pid))} processes"
                 )
                 with MemorySampler(process.pid) as memory:
                     alone = asyncio.run(
@@ -302,7 +262,7 @@ def main() -> None:
                 ratio = mixed["small"].percentile(0.99) / alone["small"].percentile(0.99)
                 print(f"small p99 beside large / small p99 alone: {ratio:.2f}")
             finally:
-                code = stop_server(process)
+                code = stop(process, 60)
                 print(f"SIGTERM: exit status {code}")
 
 

@@ -18,10 +18,9 @@ from __future__ import annotations
 
 import argparse
 import math
-import time
-from collections.abc import Callable
 
 import numpy as np
+from timing import best_of
 
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.columnar import Samples
@@ -30,16 +29,6 @@ from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.polynomial import fit_polynomial
 from unsteady_frames.core.fitting.spline import fit_spline
 from unsteady_frames.core.uncertainty import propagate
-
-
-def best_of(repeats: int, function: Callable[[], object]) -> float:
-    """Best wall time of ``repeats`` calls, in ms."""
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        function()
-        best = min(best, time.perf_counter() - start)
-    return 1e3 * best
 
 
 def hard_rows(n: int) -> Samples:
@@ -66,8 +55,8 @@ def main(argv: list[str] | None = None) -> int:
     print("|---:|---:|---:|---:|")
     for n in sizes:
         samples = hard_rows(n)
-        spline = best_of(3, lambda samples=samples: fit_spline(samples))
-        polynomial = best_of(3, lambda samples=samples: fit_polynomial(samples))
+        spline = 1e3 * best_of(3, lambda samples=samples: fit_spline(samples))
+        polynomial = 1e3 * best_of(3, lambda samples=samples: fit_polynomial(samples))
         print(f"| {n:,} | {spline:.0f} | {spline / n * 1e3:.2f} | {polynomial:.0f} |")
 
     print()
@@ -80,8 +69,8 @@ def main(argv: list[str] | None = None) -> int:
             fitted = fit_spline(samples) if method == "spline" else fit_polynomial(samples)
             t = samples.t
             result = analyze(mothership, fitted, t)
-            analysis = best_of(5, lambda fitted=fitted, t=t: analyze(mothership, fitted, t))
-            bands = best_of(
+            analysis = 1e3 * best_of(5, lambda fitted=fitted, t=t: analyze(mothership, fitted, t))
+            bands = 1e3 * best_of(
                 3,
                 lambda fitted=fitted, result=result: propagate(mothership, fitted, result),
             )
