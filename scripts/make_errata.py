@@ -30,14 +30,18 @@ COMMAND = "python scripts/make_errata.py"
 ROUNDING = 1e-13
 """Differences below this are rounding; the page says so rather than print noise."""
 
-COLUMNS = (
-    ("velocity", "approaches", "v: V vs VI"),
-    ("velocity", "transport_vs_truth", "v: V vs truth"),
-    ("velocity", "direct_vs_truth", "v: VI vs truth"),
-    ("acceleration", "approaches", "a: V vs VI"),
-    ("acceleration", "transport_vs_truth", "a: V vs truth"),
-    ("acceleration", "direct_vs_truth", "a: VI vs truth"),
+COMPARISONS = (
+    ("approaches", "V vs VI"),
+    ("transport_vs_truth", "V vs truth"),
+    ("direct_vs_truth", "VI vs truth"),
 )
+"""Each comparison in the answer and its heading (the report's sections V and VI)."""
+COLUMNS = tuple(
+    (quantity, comparison, f"{quantity[0]}: {heading}")
+    for quantity in ("velocity", "acceleration")
+    for comparison, heading in COMPARISONS
+)
+"""The table's columns: (quantity, comparison, heading), velocity's then acceleration's."""
 
 
 def answers(figure: bool = False) -> tuple[dict[str, Any], dict[str, Any], bytes | None]:

@@ -190,24 +190,25 @@ def _draw(fitted: FittedTrajectory, rng: np.random.Generator) -> FittedTrajector
     return FittedTrajectory(fitted.samples, models, report)
 
 
-def _get(result: AnalysisResult, path: tuple[str, ...]) -> np.ndarray:
+def _get(result: AnalysisResult, name: str) -> np.ndarray:
+    """Return the series ``name`` (its catalogue name, ``mav.velocity.direct``), unmasked."""
     node: object = result
-    for name in path:
-        node = getattr(node, name)
+    for part in name.split("."):
+        node = getattr(node, part)
     return np.asarray(np.ma.getdata(node))
 
 
 PROPAGATED = (
-    ("mav_relative", "acceleration"),
-    ("mav", "position"),
-    ("mav", "velocity", "transport"),
-    ("mav", "velocity", "direct"),
-    ("mav", "acceleration", "transport"),
-    ("mav", "acceleration", "direct"),
-    ("mav", "speed", "direct"),
-    ("mav", "tangential_acceleration", "transport"),
-    ("mav", "normal_acceleration", "direct"),
-    ("mav_relative", "curvature"),
+    "mav_relative.acceleration",
+    "mav.position",
+    "mav.velocity.transport",
+    "mav.velocity.direct",
+    "mav.acceleration.transport",
+    "mav.acceleration.direct",
+    "mav.speed.direct",
+    "mav.tangential_acceleration.transport",
+    "mav.normal_acceleration.direct",
+    "mav_relative.curvature",
 )
 
 
@@ -222,13 +223,13 @@ def test_propagation_matches_brute_force(method: str) -> None:
     result = analyze(mothership, fitted, t)
     bands = propagate(mothership, fitted, result)
     draws = [analyze(mothership, _draw(fitted, rng), t) for _ in range(150)]
-    for path in PROPAGATED:
-        empirical = np.std([_get(d, path) for d in draws], axis=0)
-        band = _get(bands, path)
+    for series in PROPAGATED:
+        empirical = np.std([_get(d, series) for d in draws], axis=0)
+        band = _get(bands, series)
         ratio = empirical / band
-        assert 0.9 < float(np.median(ratio)) < 1.1, path
-        assert np.percentile(ratio, 2) > 0.75, path
-        assert np.percentile(ratio, 98) < 1.25, path
+        assert 0.9 < float(np.median(ratio)) < 1.1, series
+        assert np.percentile(ratio, 2) > 0.75, series
+        assert np.percentile(ratio, 98) < 1.25, series
 
 
 def test_a_fitted_mothership_gives_bands_for_the_frame_and_rotation() -> None:
@@ -241,16 +242,16 @@ def test_a_fitted_mothership_gives_bands_for_the_frame_and_rotation() -> None:
     result = analyze(fitted, mav, t)
     bands = propagate(fitted, mav, result)
     draws = [analyze(_draw(fitted, rng), mav, t) for _ in range(100)]
-    for path in (
-        ("mothership", "frame", "tangent"),
-        ("frame_motion", "angular_velocity", "darboux"),
-        ("frame_motion", "angular_acceleration"),
-        ("mav", "acceleration", "direct"),
+    for series in (
+        "mothership.frame.tangent",
+        "frame_motion.angular_velocity.darboux",
+        "frame_motion.angular_acceleration",
+        "mav.acceleration.direct",
     ):
-        ratio = np.std([_get(d, path) for d in draws], axis=0) / _get(bands, path)
-        assert 0.85 < float(np.median(ratio)) < 1.15, path
+        ratio = np.std([_get(d, series) for d in draws], axis=0) / _get(bands, series)
+        assert 0.85 < float(np.median(ratio)) < 1.15, series
     # The relative position is an expression: its own bands are exactly zero.
-    assert np.all(_get(bands, ("mav_relative", "acceleration")) == 0.0)
+    assert np.all(_get(bands, "mav_relative.acceleration") == 0.0)
 
 
 def test_forward_differences_are_in_their_linear_regime(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -321,8 +322,8 @@ def coverage(
             result = analyze(mothership, fitted, t)
             sigma_result = propagate(mothership, fitted, result)
             for name, path in (
-                ("mav.v", ("mav", "velocity", "direct")),
-                ("mav.a", ("mav", "acceleration", "direct")),
+                ("mav.v", "mav.velocity.direct"),
+                ("mav.a", "mav.acceleration.direct"),
             ):
                 error = np.abs(_get(result, path) - _get(truth, path))
                 inside = error <= 2 * _get(sigma_result, path)
