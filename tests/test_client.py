@@ -17,14 +17,8 @@ import httpx
 import numpy as np
 import pytest
 
-from unsteady_frames.core.analysis import analyze
-from unsteady_frames.core.examples import (
-    REPORT_MAV,
-    REPORT_MOTHERSHIP,
-    REPORT_SAMPLES,
-    REPORT_TIME_STOP,
-)
-from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from report_core import core_report, report_times
+from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.cli.background import background_server
 from unsteady_frames.service.schemas import REPORT_EXAMPLE
@@ -67,8 +61,7 @@ def test_health_ready_and_the_report_example(api: Client) -> None:
 
 
 def test_series_are_the_cores_numbers_under_the_jsons_names(report: Any) -> None:
-    times = np.linspace(0.0, REPORT_TIME_STOP, REPORT_SAMPLES)
-    core = analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)
+    times, core = report_times(), core_report()
     np.testing.assert_array_equal(report.time, times)
     np.testing.assert_array_equal(report.mav.position, core.mav.position)
     np.testing.assert_array_equal(report["mav.velocity.direct"], core.mav.velocity.direct)

@@ -22,15 +22,9 @@ import pytest
 from fastapi.testclient import TestClient
 from matplotlib.figure import Figure
 
+from report_core import core_report
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.columnar import read_columnar
-from unsteady_frames.core.examples import (
-    REPORT_MAV,
-    REPORT_MOTHERSHIP,
-    REPORT_SAMPLES,
-    REPORT_TIME_START,
-    REPORT_TIME_STOP,
-)
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.polynomial import fit_polynomial
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory
@@ -50,8 +44,7 @@ ANALYSIS_FIGURES = [name for name in FIGURE_NAMES if name != "fit"]
 
 @pytest.fixture(scope="module")
 def report() -> AnalysisResult:
-    times = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, REPORT_SAMPLES)
-    return analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)
+    return core_report()
 
 
 @pytest.fixture(scope="module")

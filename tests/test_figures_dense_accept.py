@@ -11,9 +11,7 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
-from unsteady_frames.core.analysis import analyze
-from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_STOP
-from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from report_core import core_report
 from unsteady_frames.service.errors.problems import NON_FINITE_RESULT, ApiProblem
 from unsteady_frames.service.execution import jobs as figures_compute
 from unsteady_frames.service.execution.analysis import run_analysis
@@ -36,11 +34,7 @@ def test_the_dense_grid_finds_the_speed_peak_the_report_grid_misses() -> None:
     sampled_peak = float(result.mav.speed.direct.max())
     dense_peak = float(dense.mav.speed.direct.max())
     # The true peak, from the core on 200 001 samples: 32.55 near t = 4.721.
-    fine = analyze(
-        compile_trajectory(REPORT_MOTHERSHIP),
-        compile_trajectory(REPORT_MAV),
-        np.linspace(0.0, REPORT_TIME_STOP, 200_001),
-    )
+    fine = core_report(200_001)
     true_peak = float(fine.mav.speed.direct.max())
     assert true_peak == pytest.approx(32.55, abs=0.005)
     assert dense_peak == pytest.approx(true_peak, rel=1e-4)

@@ -6,14 +6,8 @@ import httpx
 import numpy as np
 
 from live_server import serve
-from unsteady_frames.core.analysis import analyze
-from unsteady_frames.core.examples import (
-    REPORT_MAV,
-    REPORT_MOTHERSHIP,
-    REPORT_SAMPLES,
-    REPORT_TIME_STOP,
-)
-from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from report_core import core_report, report_times
+from unsteady_frames.core.examples import REPORT_SAMPLES
 
 
 def test_console_script_serves_the_report_example_over_a_socket() -> None:
@@ -29,8 +23,7 @@ def test_console_script_serves_the_report_example_over_a_socket() -> None:
     assert csv.status_code == 200
     assert len(csv.text.splitlines()) == 1 + REPORT_SAMPLES
 
-    times = np.linspace(0.0, REPORT_TIME_STOP, REPORT_SAMPLES)
-    core = analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)
+    times, core = report_times(), core_report()
     np.testing.assert_array_equal(data["time"], times)
     np.testing.assert_array_equal(data["mav"]["position"], core.mav.position)
     np.testing.assert_array_equal(data["mav"]["velocity"]["direct"], core.mav.velocity.direct)

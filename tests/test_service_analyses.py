@@ -9,14 +9,8 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
-from unsteady_frames.core.analysis import analyze
-from unsteady_frames.core.examples import (
-    REPORT_MAV,
-    REPORT_MOTHERSHIP,
-    REPORT_SAMPLES,
-    REPORT_TIME_STOP,
-)
-from unsteady_frames.core.expressions.trajectory import compile_trajectory
+import report_core
+from unsteady_frames.core.examples import REPORT_SAMPLES, REPORT_TIME_STOP
 from unsteady_frames.core.result import AnalysisResult
 from unsteady_frames.service.outputs.to_json import SERIES
 from unsteady_frames.service.schemas import GROUPS, HELIX_EXAMPLE, REPORT_EXAMPLE
@@ -56,8 +50,7 @@ def report(client: TestClient) -> dict[str, Any]:
 
 @pytest.fixture(scope="module")
 def core_report() -> AnalysisResult:
-    times = np.linspace(0.0, REPORT_TIME_STOP, REPORT_SAMPLES)
-    return analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)
+    return report_core.core_report()
 
 
 def test_report_example_has_every_group(report: dict[str, Any]) -> None:
