@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
+from direct_checks import assert_direct_matches_transport
 from unsteady_frames.core import vec
 from unsteady_frames.core.errors import DataError
 from unsteady_frames.core.frames.attitude import attitude_from_euler_321, attitude_from_quaternions
@@ -146,14 +147,7 @@ def test_direct_stencil_agrees_with_the_transport_theorem_within_its_bound(lengt
     omega = vec.norm(solution.omega_gs)
     direct = attitude.direct(t, mothership, rbar, solution.valid, 1.0 / omega, omega)
     assert direct.method == "one_sided_stencil"
-    for value, reference, bound in (
-        (direct.velocity_gs, transport.velocity_gs, direct.velocity_bound),
-        (direct.acceleration_gs, transport.acceleration_gs, direct.acceleration_bound),
-    ):
-        error = vec.norm(value - reference)
-        assert (error <= bound).all()
-        assert error.max() / vec.norm(reference).max() < 1e-8
-        assert bound.max() / vec.norm(reference).max() < 1e-6
+    assert_direct_matches_transport(direct, transport, 1e-8)
 
 
 @pytest.mark.parametrize("times", [[0.0, 1e-300, 2e-300], [0.0, 1e300, 2e300]])

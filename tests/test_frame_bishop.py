@@ -9,6 +9,7 @@ import pytest
 import sympy as sp
 from scipy.integrate import quad
 
+from direct_checks import assert_direct_matches_transport
 from sympy_reference import SympyTrajectory, T
 from unsteady_frames.core import degeneracy, vec
 from unsteady_frames.core.errors import FrameError
@@ -179,16 +180,9 @@ def test_direct_stencil_agrees_with_the_transport_theorem_within_its_bound(units
     scale = with_fallback(np.minimum(time_scale(d), 1.0 / np.maximum(omega, 1e-300)), dt)
     direct = frame.direct(t, d, rb, solution.valid, scale, omega)
     assert direct.method == "central_stencil"
-    for value, reference, bound in (
-        (direct.velocity_gs, transport.velocity_gs, direct.velocity_bound),
-        (direct.acceleration_gs, transport.acceleration_gs, direct.acceleration_bound),
-    ):
-        error = vec.norm(value - reference)
-        assert (error <= bound).all()
-        # The integration's error (rtol 1e-12) turns the frame by a slowly varying angle:
-        # a measured 1e-10 (v) and 1.4e-8 (a) relative; the bounds stay within 1e-6.
-        assert error.max() / vec.norm(reference).max() < 5e-8
-        assert bound.max() / vec.norm(reference).max() < 1e-6
+    # The integration's error (rtol 1e-12) turns the frame by a slowly varying angle:
+    # a measured 1e-10 (v) and 1.4e-8 (a) relative; the bounds stay within 1e-6.
+    assert_direct_matches_transport(direct, transport, 5e-8)
     assert (
         np.abs(direct.position_gs - transport.position_gs).max()
         < 1e-14 * np.abs(transport.position_gs).max()
