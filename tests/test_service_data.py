@@ -250,6 +250,20 @@ def test_cubic_spline_mothership_is_warned_about_jumps(client: TestClient) -> No
 # schema errors
 
 
+def rejected(
+    client: TestClient, mav: dict[str, Any], slug: str, field: str, fragment: str
+) -> dict[str, Any]:
+    """Check that ``mav`` under the report's mothership is refused (422 ``slug``) for one reason.
+
+    The reason names ``field`` and has ``fragment`` in its message; it is returned.
+    """
+    response = client.post("/v1/analyses", json={"mothership": MOTHERSHIP, "mav": mav})
+    [error] = problem(response, 422, slug)
+    assert error["field"] == field
+    assert fragment in error["message"]
+    return error
+
+
 @pytest.mark.parametrize(
     ("mav", "field", "fragment"),
     [
@@ -275,10 +289,7 @@ def test_cubic_spline_mothership_is_warned_about_jumps(client: TestClient) -> No
 def test_bad_body_is_rejected_naming_the_field(
     client: TestClient, mav: dict[str, Any], field: str, fragment: str
 ) -> None:
-    response = client.post("/v1/analyses", json={"mothership": MOTHERSHIP, "mav": mav})
-    [error] = problem(response, 422, "validation-error")
-    assert error["field"] == field
-    assert fragment in error["message"]
+    rejected(client, mav, "validation-error", field, fragment)
 
 
 # ----------------------------------------------------------------------------
@@ -318,10 +329,7 @@ MAV10 = mav_samples(10)
 def test_bad_samples_are_rejected_naming_the_entry(
     client: TestClient, mav: dict[str, Any], field: str, fragment: str
 ) -> None:
-    response = client.post("/v1/analyses", json={"mothership": MOTHERSHIP, "mav": mav})
-    [error] = problem(response, 422, "invalid-data")
-    assert error["field"] == field
-    assert fragment in error["message"]
+    error = rejected(client, mav, "invalid-data", field, fragment)
     assert "line" not in error
     assert "column" not in error
 
