@@ -9,6 +9,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 import service_checks
+from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 LEVEL = {
     "mothership": {"position": ["50*t", "0", "100"]},
@@ -17,10 +18,8 @@ LEVEL = {
 }
 """Straight and level at 50 length/time, the MAV circling at 20 in forward-left-up axes."""
 
-REPORT = {
-    "mothership": {"position": ["t*cos(t)", "t*sin(2*t)", "t"]},
-    "mav": {"position": ["cos(t)", "sin(2*t)", "cos(2*t)"]},
-}
+REPORT = {"mothership": REPORT_EXAMPLE["mothership"], "mav": REPORT_EXAMPLE["mav"]}
+"""The report's bodies on the default time grid."""
 
 QUATERNIONS = {
     "t": [0.0, 1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0],
