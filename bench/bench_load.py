@@ -234,7 +234,7 @@ def main() -> None:
             try:
                 print(
                     f"\n# {workers} uvicorn worker(s), "
-                    f"server tree {len(process_tree(process.pid))} processes"
+                    f"server tree {len(list(process_tree(process.pid)))} processes"
                 )
                 with MemorySampler(process.pid) as memory:
                     alone = asyncio.run(

@@ -9,6 +9,7 @@ from __future__ import annotations
 import socket
 import subprocess
 import time
+from collections.abc import Iterator
 
 import httpx
 import psutil
@@ -46,13 +47,15 @@ def wait_ready(
     raise SystemExit(f"server not ready within {within} s")
 
 
-def process_tree(pid: int) -> list[psutil.Process]:
-    """Return the process ``pid`` and its descendants (empty if it is gone)."""
+def process_tree(pid: int) -> Iterator[psutil.Process]:
+    """Yield the process ``pid``, then its descendants (nothing if it is gone)."""
     try:
         root = psutil.Process(pid)
-        return [root, *root.children(recursive=True)]
+        descendants = root.children(recursive=True)
     except psutil.NoSuchProcess:
-        return []
+        return
+    yield root
+    yield from descendants
 
 
 def stop(process: subprocess.Popen[bytes], within: float) -> int:
