@@ -26,7 +26,10 @@ import psutil
 
 SCRIPT = Path(sys.executable).parent / "unsteady-frames"
 HOST = "127.0.0.1"
-STARTUP_TIMEOUT = 60.0
+HEALTHY_WITHIN = 30.0
+"""Seconds :func:`serve` waits for ``/healthz``."""
+READY_WITHIN = 60.0
+"""Seconds ``LiveServer`` waits for ``/readyz`` (the warm-up analysis included)."""
 
 
 def free_port() -> int:
@@ -42,7 +45,7 @@ def server_env(overrides: dict[str, str] | None = None) -> dict[str, str]:
     return env | (overrides or {})
 
 
-def start(
+def start_script(
     port: int, env: dict[str, str], log: Path, *options: str, cwd: Path | None = None
 ) -> subprocess.Popen[bytes]:
     """Start the console script on ``HOST:port`` with ``options``, its output to ``log``."""
@@ -86,7 +89,7 @@ def serve(
     """Run the console script on a free loopback port until the block ends: (base URL, process).
 
     The environment is :func:`server_env` of ``env_overrides``; the server is up
-    (``/healthz``, within 30 s) when the block starts and terminated (killed if it
+    (``/healthz``) when the block starts and terminated (killed if it
     lingers) when it ends.  Its output goes to ``log_path`` if given (kept for the
     caller), else to a file removed at the end.
     """
@@ -94,9 +97,9 @@ def serve(
     base = f"http://{HOST}:{port}"
     with tempfile.TemporaryDirectory() as scratch:
         log = log_path or Path(scratch) / "server.log"
-        process = start(port, server_env(env_overrides), log)
+        process = start_script(port, server_env(env_overrides), log)
         try:
-            wait_until_up(f"{base}/healthz", process, log.read_text, 30.0)
+            wait_until_up(f"{base}/healthz", process, log.read_text, HEALTHY_WITHIN)
             yield base, process
         finally:
             process.terminate()
@@ -132,7 +135,7 @@ class LiveServer:
 
     def __enter__(self) -> LiveServer:
         """Start the server and wait until it is ready."""
-        self.process = start(
+        self.process = start_script(
             self.port,
             self.env,
             self.log,
@@ -140,7 +143,7 @@ class LiveServer:
             cwd=self.log.parent,  # the installed service, whatever the directory
         )
         try:
-            wait_until_up(f"{self.base}/readyz", self.process, self.text, STARTUP_TIMEOUT)
+            wait_until_up(f"{self.base}/readyz", self.process, self.text, READY_WITHIN)
         except AssertionError:
             self.stop()
             raise
