@@ -406,7 +406,7 @@ def analyze(
         Relative tolerance of the exact comparisons.
     chunk_size : int
         Samples per chunk.
-    frame_kind : FrameKind
+    frame : FrameSpec, optional
         The mothership's moving frame (:data:`unsteady_frames.core.moving_frame.FRAME_KINDS`).
 
     Returns

@@ -145,8 +145,8 @@ def validate_samples(
     DataError
         With ``line=None`` and a message naming the entry (0-based, as in the
         JSON arrays): wrong shapes, fewer than 2 or more than ``max_rows``
-        samples, non-finite values ("position[4][1] is nan; expected a finite
-        number"), times not strictly increasing ("t[9] = 1.5 is not after
+        samples, non-finite values (``"position[4][1] is nan; expected a finite
+        number"``), times not strictly increasing ("t[9] = 1.5 is not after
         t[8] = 1.5").
     """
     t_arr, pos_arr = _as_arrays(t, position)

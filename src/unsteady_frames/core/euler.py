@@ -56,6 +56,8 @@ def euler_angles_313(rotation_g: FloatArray, rotation_g_rate: FloatArray) -> Eul
     rotation_g_rate : ndarray, shape (N, 3, 3)
         G', the exact time derivative of G.
 
+    Notes
+    -----
     Where sin(theta) is 0 (below 1e-150) the phi and psi rates divide by a denominator of 1
     instead (finite garbage that the caller masks).
     """

@@ -104,6 +104,8 @@ def frenet_state(
         Work with unit-scaled X' and X'' (False only when their norms are known
         to lie in ``unsteady_frames.core.vec.SAFE_MIN`` .. ``SAFE_MAX``: then m_1 = m_2 = 1).
 
+    Notes
+    -----
     Divisions use a denominator of 1 where it is 0 (X' = 0: T, a_T, a_N and
     kappa are undefined; X' x X'' = 0: N, B and tau are), so every entry is
     finite where the true value is; near those points entries may be huge or

@@ -46,6 +46,8 @@ def frenet_rate_bounds(
         Whether some magnitude is extreme, so that the vectors are scaled before
         their products (the chunk's ``scaled``; the numpy path always scales).
 
+    Notes
+    -----
     On the compiled kernel (:mod:`unsteady_frames.core.kernels.rounding`), else
     :func:`frenet_rate_bounds_numpy`.
     """

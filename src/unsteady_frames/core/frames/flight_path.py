@@ -76,6 +76,8 @@ def flight_path_orientation(velocity: FloatArray, up: FloatArray | None = None) 
     up : ndarray, shape (3,), optional
         Unit up vector (:func:`unit_up`); GS z when left out.
 
+    Notes
+    -----
     Entries are finite everywhere; they mean nothing where the speed is zero
     or the track vertical (see :func:`flight_path_frame`).
     """

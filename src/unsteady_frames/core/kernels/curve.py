@@ -199,6 +199,8 @@ def curve_kernel(
     moving, curved : ndarray of bool, shape (N,)
         Out: where T is defined, and where N and B are too.
 
+    Notes
+    -----
     Every output is 0 where its mask is False.  Returns whether every number
     written is finite.
     """

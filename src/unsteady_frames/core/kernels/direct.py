@@ -141,6 +141,8 @@ def direct_kernel(
     frame_q, frame_q_rate : ndarray, shape (N, 3, 3)
         Out: Q = [T N B] (columns) and its exact derivative Q', where ``frame_valid``.
 
+    Notes
+    -----
     Every output is 0 where its mask is False.  Returns whether every number
     written is finite.
     """

@@ -60,6 +60,8 @@ def euler_kernel(
     regular : ndarray of bool, shape (N,)
         Out: ``frame_valid`` and sin(theta) > ``EULER_SINE_TOL``.
 
+    Notes
+    -----
     Every output is 0 where its mask is False.  Returns whether every number
     written is finite.
     """

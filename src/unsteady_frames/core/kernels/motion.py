@@ -45,6 +45,8 @@ def motion_kernel(
     moving : ndarray of bool, shape (N,)
         Out: ``valid`` and |v| > ``SPEED_RTOL`` |a| dt.
 
+    Notes
+    -----
     Every output is 0 where its mask is False.  Returns whether every number
     written is finite.
     """

@@ -108,6 +108,8 @@ def transport_kernel(
     relative_position_gs, position_gs, velocity_gs, acceleration_gs : ndarray, shape (N, 3)
         Out: rho = Q rbar, r = R + rho, v, a where ``frame_valid & mav_relative_finite``.
 
+    Notes
+    -----
     Every output is 0 where its mask is False.  Returns whether every number
     written is finite.
     """
