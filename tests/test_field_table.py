@@ -1,4 +1,4 @@
-"""The README's field table and docs/fields.md are generated from the catalogue (never by hand)."""
+"""The guide's field tables and docs/fields.md are generated from the catalogue (never by hand)."""
 
 from __future__ import annotations
 
@@ -24,9 +24,10 @@ def _script() -> ModuleType:
 
 def test_committed_field_tables_match_the_catalogue() -> None:
     script = _script()
-    readme = (ROOT / "README.md").read_text(encoding="utf-8")
-    assert readme == script.updated_readme(readme), (
-        f"README.md's field table is out of date; run `{script.COMMAND}` and commit it"
+    page = script.ANSWERS.read_text(encoding="utf-8")
+    assert script.START in page, f"{script.ANSWERS} lost its marker {script.START}"
+    assert page == script.updated_page(page), (
+        f"docs/guide/answers.md's tables are out of date; run `{script.COMMAND}` and commit it"
     )
     fields = (ROOT / "docs" / "fields.md").read_text(encoding="utf-8")
     assert fields == script.fields_document(), (
