@@ -32,6 +32,8 @@ class Package:
     modules: tuple[str, ...]
     exports: tuple[tuple[str, str], ...]
     """(exported name, the module that defines it)."""
+    own: tuple[str, ...]
+    """Public names the package's ``__init__`` defines itself (rendered on its page)."""
 
     @property
     def page(self) -> str:
@@ -39,20 +41,33 @@ class Package:
         return f"reference/{self.name.removeprefix('unsteady_frames.')}.md"
 
 
-def _exports(package: str, init: Path) -> tuple[tuple[str, str], ...]:
-    """Return each name of ``__all__`` with the module it comes from (the imports of ``init``)."""
+def _defined(node: ast.stmt) -> list[str]:
+    """Return the names a top-level statement defines (imports aside)."""
+    if isinstance(node, ast.FunctionDef | ast.AsyncFunctionDef | ast.ClassDef):
+        return [node.name]
+    if isinstance(node, ast.AnnAssign) and isinstance(node.target, ast.Name):
+        return [node.target.id]
+    if isinstance(node, ast.Assign):
+        return [target.id for target in node.targets if isinstance(target, ast.Name)]
+    return []
+
+
+def _read_init(package: str, init: Path) -> tuple[tuple[tuple[str, str], ...], tuple[str, ...]]:
+    """Return ``__all__`` with each name's module, and the public names ``init`` defines."""
     tree = ast.parse(init.read_text(encoding="utf-8"))
     origin: dict[str, str] = {}
+    own: list[str] = []
     names: list[str] = []
     for node in tree.body:
         if isinstance(node, ast.ImportFrom) and node.module:
             for alias in node.names:
                 origin[alias.asname or alias.name] = node.module
-        if isinstance(node, ast.Assign) and any(
-            isinstance(target, ast.Name) and target.id == "__all__" for target in node.targets
-        ):
+        defined = _defined(node)
+        if defined == ["__all__"] and isinstance(node, ast.Assign):
             names = list(ast.literal_eval(node.value))
-    return tuple((name, origin.get(name, package)) for name in names)
+        own += [name for name in defined if not name.startswith("_")]
+    exports = tuple((name, origin.get(name, package)) for name in names)
+    return exports, tuple(own)
 
 
 def packages(source: Path = SOURCE) -> list[Package]:
@@ -67,7 +82,7 @@ def packages(source: Path = SOURCE) -> list[Package]:
             for path in sorted(folder.glob("*.py"))
             if not path.stem.startswith("_")
         )
-        found.append(Package(name, modules, _exports(name, init)))
+        found.append(Package(name, modules, *_read_init(name, init)))
     return found
 
 
@@ -78,7 +93,7 @@ def page_text(package: Package) -> str:
         "",
         f"::: {package.name}",
         "    options:",
-        "      members: false",
+        f"      members: {list(package.own) if package.own else 'false'}",
         "      show_root_heading: false",
         "",
     ]
