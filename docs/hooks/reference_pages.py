@@ -86,6 +86,11 @@ def packages(source: Path = SOURCE) -> list[Package]:
     return found
 
 
+def _optional_link(identifier: str, title: str) -> str:
+    """Return a link to ``identifier`` where the reference renders it, else plain code."""
+    return f'<autoref identifier="{identifier}" optional><code>{title}</code></autoref>'
+
+
 def page_text(package: Package) -> str:
     """Return the Markdown of one package's page."""
     lines = [
@@ -99,7 +104,10 @@ def page_text(package: Package) -> str:
     ]
     if package.exports:
         lines += ["## Exported names", ""]
-        lines += [f"- `{name}`, from [`{module}`][{module}]" for name, module in package.exports]
+        lines += [
+            f"- {_optional_link(f'{module}.{name}', name)}, from [`{module}`][{module}]"
+            for name, module in package.exports
+        ]
         lines.append("")
     for module in package.modules:
         lines += [f"::: {module}", ""]
