@@ -76,7 +76,10 @@ def packages(source: Path = SOURCE) -> list[Package]:
     found = []
     for init in sorted(top.rglob("__init__.py")):
         folder = init.parent
-        name = ".".join(folder.relative_to(source).parts)
+        parts = folder.relative_to(source).parts
+        if any(part.startswith("_") for part in parts):
+            continue  # a private package is not part of the reference
+        name = ".".join(parts)
         modules = tuple(
             f"{name}.{path.stem}"
             for path in sorted(folder.glob("*.py"))
