@@ -46,7 +46,7 @@ def test_every_relative_link_resolves() -> None:
 def test_the_example_shows_the_answer_to_the_report_example(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    example = _readme().split("Abridged:", 1)[1].split("\n\n", 2)[1]
+    example = _readme().split("Abridged", 1)[1].split("\n\n", 2)[1]
     numbers = NUMBER.findall(example)
     assert len(numbers) > 10
     out = tmp_path / "report.json"
