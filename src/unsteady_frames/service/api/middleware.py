@@ -1,4 +1,4 @@
-"""Pure ASGI middleware: request ids, the body-size limit, the last-resort 500.
+"""Pure ASGI middleware: request ids, the body-size limit and decoding, the last-resort 500.
 
 Order (outermost first): :class:`RequestContextMiddleware`, then
 :class:`BodySizeLimitMiddleware`, then the FastAPI app.  So a 413 or 500 also
@@ -15,11 +15,21 @@ import uuid
 from starlette.datastructures import MutableHeaders
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
+from unsteady_frames.service.api.body_encoding import (
+    DecodedTooLargeError,
+    UndecodableBodyError,
+    UnsupportedEncodingError,
+    content_coding,
+    decode_body,
+)
 from unsteady_frames.service.errors.problems import (
     BODY_TOO_LARGE,
     INTERNAL,
     REQUEST_ID_KEY,
+    UNDECODABLE_BODY,
+    UNSUPPORTED_MEDIA_TYPE,
     FieldError,
+    ProblemKind,
     problem_response,
 )
 from unsteady_frames.service.ops.log_format import REQUEST_ID
@@ -111,7 +121,11 @@ class BodySizeLimitMiddleware:
     declared ``Content-Length`` over the limit is answered at once, without
     reading; otherwise the body is read chunk by chunk, counting, and the
     request is refused as soon as the count passes the limit (chunked uploads
-    and lying clients included).  An accepted body is handed on unchanged.
+    and lying clients included).  An accepted body is handed on unchanged,
+    or decoded when sent with ``Content-Encoding: gzip`` or ``zstd``
+    (:mod:`unsteady_frames.service.api.body_encoding`): the same limit holds for the
+    decoded size (413), an undecodable stream is 400 ``undecodable-body``,
+    another coding 415 before the body is read.
     """
 
     def __init__(
@@ -128,6 +142,11 @@ class BodySizeLimitMiddleware:
             return
         multipart = is_multipart(scope)
         limit = self.max_multipart_bytes if multipart else self.max_body_bytes
+        try:
+            coding = content_coding(_header(scope, b"content-encoding"))
+        except UnsupportedEncodingError as exc:
+            await _refuse(scope, receive, send, UNSUPPORTED_MEDIA_TYPE, str(exc))
+            return
         declared = _header(scope, b"content-length")
         if declared is not None and declared.isdigit() and int(declared) > limit:
             what = f"The body is {int(declared)} bytes"
@@ -145,6 +164,16 @@ class BodySizeLimitMiddleware:
                 return
             if not message.get("more_body", False):
                 break
+        if coding is not None:
+            try:
+                body = bytearray(decode_body(bytes(body), coding, limit))
+            except DecodedTooLargeError as exc:
+                await self._reject(scope, receive, send, str(exc), multipart)
+                return
+            except UndecodableBodyError as exc:
+                await _refuse(scope, receive, send, UNDECODABLE_BODY, str(exc))
+                return
+            _declare_decoded(scope, len(body))
         replayed = False
 
         async def replay() -> Message:
@@ -169,11 +198,25 @@ class BodySizeLimitMiddleware:
             message = (
                 f"{what}; the limit is {self.max_body_bytes} (UNSTEADY_FRAMES_MAX_BODY_BYTES)."
             )
-        response = problem_response(
-            scope,
-            BODY_TOO_LARGE,
-            message,
-            [FieldError("body", message)],
-            headers={"Connection": "close"},
-        )
-        await response(scope, receive, send)
+        await _refuse(scope, receive, send, BODY_TOO_LARGE, message)
+
+
+async def _refuse(
+    scope: Scope, receive: Receive, send: Send, kind: ProblemKind, message: str
+) -> None:
+    """Answer a body the middleware refuses, and close the connection (the rest is unread)."""
+    field = "header.content-encoding" if kind is UNSUPPORTED_MEDIA_TYPE else "body"
+    response = problem_response(
+        scope, kind, message, [FieldError(field, message)], headers={"Connection": "close"}
+    )
+    await response(scope, receive, send)
+
+
+def _declare_decoded(scope: Scope, size: int) -> None:
+    """Make the headers describe the decoded body: no ``Content-Encoding``, its length."""
+    kept = [
+        (key, value)
+        for key, value in scope["headers"]
+        if key.lower() not in (b"content-encoding", b"content-length")
+    ]
+    scope["headers"] = [*kept, (b"content-length", str(size).encode("ascii"))]

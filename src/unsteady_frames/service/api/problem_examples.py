@@ -15,14 +15,17 @@ from typing import Any
 from unsteady_frames.service.errors.catalogue import (
     COMPUTATION_TIMEOUT,
     COMPUTATION_TOO_LARGE,
+    EMPTY_BODY,
     INTERNAL,
     INVALID_DATA,
     INVALID_EXPRESSION,
     INVALID_FRAME,
     INVALID_TIME_GRID,
+    MALFORMED_JSON,
     NO_USABLE_SAMPLE,
     NON_FINITE_RESULT,
     SERVER_BUSY,
+    UNDECODABLE_BODY,
     UNPROCESSABLE,
     VALIDATION,
     ProblemKind,
@@ -37,6 +40,8 @@ _TOO_LARGE = "The body is 2500000 bytes; the limit is 2000000 (UNSTEADY_FRAMES_M
 
 _ERRORS: dict[str, list[FieldError]] = {
     "malformed-json": [FieldError("body", "trailing comma is not allowed", column=44, line=2)],
+    "empty-body": [FieldError("body", "The request has no body; this operation needs one.")],
+    "undecodable-body": [FieldError("body", "The body is not valid gzip: the stream ends early.")],
     "validation-error": [FieldError("time.samples", "Input should be a valid integer")],
     "invalid-expression": [
         FieldError("mav.position[1]", "unknown function 'sinn'; did you mean 'sin'?", column=1)
@@ -138,6 +143,9 @@ def problem_responses(
         "content": {PROBLEM_MEDIA_TYPE: {"examples": examples}},
     }
 
+
+BODY_400 = (MALFORMED_JSON, EMPTY_BODY, UNDECODABLE_BODY)
+"""What any route with a body can answer with 400: it is empty, undecodable or not JSON."""
 
 ANALYSIS_422 = (
     VALIDATION,

@@ -40,6 +40,19 @@ MALFORMED_JSON = ProblemKind(
     "JSON that does not parse (the body, or an upload's `request` field): a syntax error, "
     "invalid UTF-8, nesting deeper than 1024, a number beyond a double; `line` and `column`.",
 )
+EMPTY_BODY = ProblemKind(
+    "empty-body",
+    400,
+    "Empty request body",
+    "The request has no body (after decoding its Content-Encoding); the operation needs one.",
+)
+UNDECODABLE_BODY = ProblemKind(
+    "undecodable-body",
+    400,
+    "Undecodable request body",
+    "The body is not a valid stream of its Content-Encoding (gzip or zstd): corrupt, cut "
+    "short or followed by other data.",
+)
 VALIDATION = ProblemKind(
     "validation-error",
     422,
@@ -92,7 +105,8 @@ BODY_TOO_LARGE = ProblemKind(
     413,
     "Request body too large",
     "The body exceeds UNSTEADY_FRAMES_MAX_BODY_BYTES (a multipart upload: twice "
-    "UNSTEADY_FRAMES_MAX_UPLOAD_BYTES plus UNSTEADY_FRAMES_MAX_BODY_BYTES); nothing was parsed.",
+    "UNSTEADY_FRAMES_MAX_UPLOAD_BYTES plus UNSTEADY_FRAMES_MAX_BODY_BYTES), sent or once "
+    "decoded from gzip or zstd; nothing was parsed.",
 )
 FILE_TOO_LARGE = ProblemKind(
     "file-too-large",
@@ -104,7 +118,8 @@ UNSUPPORTED_MEDIA_TYPE = ProblemKind(
     "unsupported-media-type",
     415,
     "Unsupported media type",
-    "The body is not sent as application/json (uploads: multipart/form-data).",
+    "The body is not sent as application/json (uploads: multipart/form-data), its JSON "
+    "declares a charset other than UTF-8, or its Content-Encoding is not gzip or zstd.",
 )
 NOT_ACCEPTABLE = ProblemKind(
     "not-acceptable",
@@ -154,6 +169,8 @@ HTTP_ERROR = ProblemKind(
 
 PROBLEM_KINDS: tuple[ProblemKind, ...] = (
     MALFORMED_JSON,
+    EMPTY_BODY,
+    UNDECODABLE_BODY,
     VALIDATION,
     INVALID_EXPRESSION,
     INVALID_TIME_GRID,

@@ -9,7 +9,9 @@ does the parsing: it never recurses in Python and stops at the first error.
 
 Routes with a JSON body use :class:`StrictJsonRoute` (``APIRouter(route_class=...)``),
 whose requests parse with :func:`loads_strict`; the upload form's
-``request`` field calls :func:`parse_json_field`.
+``request`` field calls :func:`parse_json_field`.  Before parsing, the route
+refuses an empty body (400 ``empty-body``) and JSON declared in a charset
+other than UTF-8 (415 ``unsupported-media-type``): JSON is UTF-8 (RFC 8259).
 """
 
 from __future__ import annotations
@@ -23,7 +25,9 @@ from fastapi import Request, Response
 from fastapi.routing import APIRoute
 
 from unsteady_frames.service.errors.problems import (
+    EMPTY_BODY,
     MALFORMED_JSON,
+    UNSUPPORTED_MEDIA_TYPE,
     ApiProblem,
     FieldError,
     summarize,
@@ -71,6 +75,31 @@ def parse_json_field(raw: bytes | str, field: str) -> Any:
         raise ApiProblem(MALFORMED_JSON, summarize([issue]), [issue]) from None
 
 
+def json_charset(content_type: str) -> str | None:
+    """Return the charset a JSON ``Content-Type`` declares (lower case), else None."""
+    media, *parameters = content_type.split(";")
+    kind, _, subtype = media.strip().lower().partition("/")
+    if kind != "application" or not (subtype == "json" or subtype.endswith("+json")):
+        return None
+    for parameter in parameters:
+        name, _, value = parameter.partition("=")
+        if name.strip().lower() == "charset":
+            return value.strip().strip('"').lower()
+    return None
+
+
+async def require_body(request: Request) -> None:
+    """Refuse an empty body (400) and JSON declared in a charset other than UTF-8 (415)."""
+    declared = request.headers.get("content-type", "")
+    if json_charset(declared) not in (None, "utf-8", "utf8"):
+        message = f"JSON is read as UTF-8 only; got Content-Type '{declared}'."
+        issue = FieldError("header.content-type", message)
+        raise ApiProblem(UNSUPPORTED_MEDIA_TYPE, message, [issue])
+    if not await request.body():
+        message = "The request has no body; this operation needs one."
+        raise ApiProblem(EMPTY_BODY, message, [FieldError("body", message)])
+
+
 class StrictJsonRequest(Request):
     """A request whose :meth:`json` is :func:`loads_strict` (FastAPI reads bodies with it)."""
 
@@ -86,14 +115,19 @@ class StrictJsonRoute(APIRoute):
 
     FastAPI turns the :class:`json.JSONDecodeError` of :func:`loads_strict` into a
     ``json_invalid`` validation error, which the problem handler answers as
-    400 ``malformed-json`` with the line and column.
+    400 ``malformed-json`` with the line and column.  A route with a body
+    first passes :func:`require_body`.
     """
 
     def get_route_handler(self) -> Callable[[Request], Coroutine[Any, Any, Response]]:
         """Return the route's handler, reading bodies through :class:`StrictJsonRequest`."""
         handler = super().get_route_handler()
+        has_body = self.body_field is not None
 
         async def strict_handler(request: Request) -> Response:
-            return await handler(StrictJsonRequest(request.scope, request.receive))
+            strict = StrictJsonRequest(request.scope, request.receive)
+            if has_body:
+                await require_body(strict)
+            return await handler(strict)
 
         return strict_handler

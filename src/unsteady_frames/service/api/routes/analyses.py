@@ -16,7 +16,7 @@ from unsteady_frames.service.api.dependencies import (
     json_answer_context,
     response_media_type,
 )
-from unsteady_frames.service.api.problem_examples import ANALYSIS_422, route_problems
+from unsteady_frames.service.api.problem_examples import ANALYSIS_422, BODY_400, route_problems
 from unsteady_frames.service.api.routes.common import (
     AnalysisBody,
     AppSettings,
@@ -26,7 +26,6 @@ from unsteady_frames.service.api.routes.common import (
 from unsteady_frames.service.errors.problems import (
     BODY_TOO_LARGE,
     FILE_TOO_LARGE,
-    MALFORMED_JSON,
     NOT_ACCEPTABLE,
     UNSUPPORTED_MEDIA_TYPE,
 )
@@ -109,7 +108,7 @@ RESPONSES: dict[int | str, dict[str, Any]] = {
     **route_problems(
         _PATH,
         {
-            400: ("The body is not valid JSON.", (MALFORMED_JSON,)),
+            400: ("The body is empty, does not decode, or is not valid JSON.", BODY_400),
             406: ("The Accept header allows none of the analysis's media types.", _NOT_ACCEPTABLE),
             413: ("The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES.", (BODY_TOO_LARGE,)),
             415: ("The body is not application/json.", (UNSUPPORTED_MEDIA_TYPE,)),
@@ -133,8 +132,8 @@ UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
         {
             400: (
                 "The `request` field is not valid JSON (the error names its line and column), "
-                "or the multipart body is malformed.",
-                (MALFORMED_JSON,),
+                "or the multipart body is malformed, empty or does not decode.",
+                BODY_400,
             ),
             406: ("The Accept header allows none of the analysis's media types.", _NOT_ACCEPTABLE),
             413: (

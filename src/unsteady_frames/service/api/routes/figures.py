@@ -18,7 +18,7 @@ from fastapi import APIRouter, Depends, Path, Query, Request
 from starlette.responses import Response
 
 from unsteady_frames.service.api.dependencies import require_json_body
-from unsteady_frames.service.api.problem_examples import ANALYSIS_422, route_problems
+from unsteady_frames.service.api.problem_examples import ANALYSIS_422, BODY_400, route_problems
 from unsteady_frames.service.api.routes.common import (
     AnalysisBody,
     AppSettings,
@@ -29,7 +29,6 @@ from unsteady_frames.service.errors.problems import (
     BODY_TOO_LARGE,
     FIGURE_NEEDS_DATA,
     FILE_TOO_LARGE,
-    MALFORMED_JSON,
     NOT_ACCEPTABLE,
     UNSUPPORTED_MEDIA_TYPE,
     ApiProblem,
@@ -129,7 +128,7 @@ RESPONSES: dict[int | str, dict[str, Any]] = {
     **route_problems(
         _PATH,
         {
-            400: ("The body is not valid JSON.", (MALFORMED_JSON,)),
+            400: ("The body is empty, does not decode, or is not valid JSON.", BODY_400),
             406: _NOT_ACCEPTABLE,
             413: ("The body is larger than UNSTEADY_FRAMES_MAX_BODY_BYTES.", (BODY_TOO_LARGE,)),
             415: ("The body is not application/json.", (UNSUPPORTED_MEDIA_TYPE,)),
@@ -151,8 +150,9 @@ UPLOAD_RESPONSES: dict[int | str, dict[str, Any]] = {
         _UPLOAD_PATH,
         {
             400: (
-                "The `request` field is not valid JSON, or the multipart body is malformed.",
-                (MALFORMED_JSON,),
+                "The `request` field is not valid JSON, or the multipart body is malformed, "
+                "empty or does not decode.",
+                BODY_400,
             ),
             406: _NOT_ACCEPTABLE,
             413: (
