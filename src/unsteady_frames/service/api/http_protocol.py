@@ -1,11 +1,15 @@
-"""Uvicorn's httptools protocol with a bound on header size and on the time to send them.
+"""Uvicorn's httptools protocol with bounds on header size and on the time to send a request.
 
 Uvicorn limits neither with httptools (its h11 option bounds the size only,
 and is slower).  :class:`BoundedHttpToolsProtocol` answers 431 and closes
 the connection once a request's line and headers pass
 ``UNSTEADY_FRAMES_MAX_HEADER_BYTES``, and 408 when they are not complete
 ``UNSTEADY_FRAMES_HEADER_TIMEOUT_S`` after the connection opened or the
-request began (a slow-loris client).  The body is bounded by the app
+request began (a slow-loris client).  The body then has
+``UNSTEADY_FRAMES_BODY_TIMEOUT_S``, plus one second for every
+``UNSTEADY_FRAMES_BODY_MIN_BYTES_PER_S`` bytes it has sent: a client that
+trickles its body slower than that rate is answered 408 (or, if an answer has
+begun, cut off) and its connection closed.  The body's size is bounded by the app
 (:class:`unsteady_frames.service.api.middleware.BodySizeLimitMiddleware`), idle keep-alive
 connections by uvicorn's ``timeout_keep_alive``.  Production still runs
 behind a reverse proxy, which should set the same limits (README).
@@ -24,7 +28,7 @@ _CLOSE = b"content-length: 0\r\nconnection: close\r\n\r\n"
 
 
 class BoundedHttpToolsProtocol(HttpToolsProtocol):
-    """:class:`HttpToolsProtocol` plus the header-size and header-time limits of the settings."""
+    """:class:`HttpToolsProtocol` plus the header-size, header-time and body-time limits."""
 
     def __init__(self, *args: Any, **kwargs: Any) -> None:
         super().__init__(*args, **kwargs)
@@ -34,6 +38,11 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
         self._header_bytes = 0
         self._too_large = False
         self._header_timer: asyncio.TimerHandle | None = None
+        self._body_timeout_s = settings.body_timeout_s
+        self._body_min_rate = settings.body_min_bytes_per_s
+        self._body_started = 0.0
+        self._body_bytes = 0
+        self._body_timer: asyncio.TimerHandle | None = None
 
     def _arm(self) -> None:
         self._disarm()
@@ -46,9 +55,34 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
 
     def _headers_late(self) -> None:
         self._header_timer = None
-        if self.transport is not None and not self.transport.is_closing():
+        self._time_out(answer=True)
+
+    def _time_out(self, answer: bool) -> None:
+        """Answer 408 if ``answer`` and close the connection."""
+        if self.transport is None or self.transport.is_closing():
+            return
+        if answer:
             self.transport.write(b"HTTP/1.1 408 Request Timeout\r\n" + _CLOSE)
-            self.transport.close()
+        self.transport.close()
+
+    def _arm_body(self, delay_s: float) -> None:
+        self._disarm_body()
+        self._body_timer = self.loop.call_later(delay_s, self._check_body_rate)
+
+    def _disarm_body(self) -> None:
+        if self._body_timer is not None:
+            self._body_timer.cancel()
+            self._body_timer = None
+
+    def _check_body_rate(self) -> None:
+        """Time the body out, unless the bytes it has sent earned it more time."""
+        self._body_timer = None
+        allowed = self._body_timeout_s + self._body_bytes / self._body_min_rate
+        left = allowed - (self.loop.time() - self._body_started)
+        if left > 0:
+            self._arm_body(left)
+        else:  # the request's own answer may have begun (a route that ignores its body)
+            self._time_out(answer=not self.cycle.response_started)
 
     def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
         """Start the header timer of the connection's first request."""
@@ -56,8 +90,9 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
         self._arm()
 
     def connection_lost(self, exc: Exception | None) -> None:
-        """Stop the header timer."""
+        """Stop the header and body timers."""
         self._disarm()
+        self._disarm_body()
         super().connection_lost(exc)
 
     def on_message_begin(self) -> None:
@@ -83,9 +118,22 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
         super().on_header(name, value)
 
     def on_headers_complete(self) -> None:
-        """Stop the header timer: the headers came in time."""
+        """Stop the header timer (the headers came in time) and start the body's."""
         self._disarm()
         super().on_headers_complete()
+        self._body_started = self.loop.time()
+        self._body_bytes = 0
+        self._arm_body(self._body_timeout_s)
+
+    def on_body(self, body: bytes) -> None:
+        """Count the body's bytes: each earns the client time at the minimum rate."""
+        self._body_bytes += len(body)
+        super().on_body(body)
+
+    def on_message_complete(self) -> None:
+        """Stop the body timer: the whole request came in time."""
+        self._disarm_body()
+        super().on_message_complete()
 
     def send_400_response(self, msg: str) -> None:
         """Answer 431 when the headers were too large, else uvicorn's 400."""
@@ -93,5 +141,6 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
             super().send_400_response(msg)
             return
         self._disarm()
+        self._disarm_body()
         self.transport.write(b"HTTP/1.1 431 Request Header Fields Too Large\r\n" + _CLOSE)
         self.transport.close()

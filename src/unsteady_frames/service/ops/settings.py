@@ -104,6 +104,23 @@ class Settings(BaseSettings):
         gt=0,
         description="Time a client has to send a request's line and headers; then 408.",
     )
+    body_timeout_s: float = Field(
+        default=5.0,
+        gt=0,
+        description=(
+            "Time a client has to send a request's body after its headers, plus one second "
+            "for every UNSTEADY_FRAMES_BODY_MIN_BYTES_PER_S bytes sent; then 408 and the "
+            "connection is closed."
+        ),
+    )
+    body_min_bytes_per_s: int = Field(
+        default=65_536,
+        ge=1,
+        description=(
+            "Slowest rate at which a body may arrive (bytes per second) once its "
+            "UNSTEADY_FRAMES_BODY_TIMEOUT_S is spent."
+        ),
+    )
     shutdown_timeout_s: float = Field(
         default=10.0,
         ge=0,
