@@ -2,14 +2,21 @@
 
 from __future__ import annotations
 
+import pytest
 from fastapi.testclient import TestClient
 from prometheus_client.parser import text_string_to_metric_families
 
 from unsteady_frames.service.api.app import create_app
-from unsteady_frames.service.ops.metrics import REGISTRY
+from unsteady_frames.service.ops.metrics import EXPOSITION, REGISTRY
 from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 Sample = tuple[str, tuple[tuple[str, str], ...]]
+
+
+@pytest.fixture(autouse=True)
+def uncached_metrics(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Render every scrape anew: these tests count what happened between two scrapes."""
+    monkeypatch.setattr(EXPOSITION, "max_age_s", 0.0)
 
 
 def scrape(client: TestClient) -> dict[Sample, float]:

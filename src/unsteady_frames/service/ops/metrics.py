@@ -19,11 +19,16 @@ What is counted (all names start ``unsteady_frames_``):
 - prometheus-client's ``process_*`` (memory, CPU, open files) and ``python_*``.
 
 The registry is per process: with several uvicorn workers each scrape reaches
-one worker and reports that worker's counts.
+one worker and reports that worker's counts.  The page is rendered in a thread,
+never on the event loop, and at most once a second (:class:`CachedExposition`):
+a hundred scrapers at once cost one render, and ``/healthz`` beside them waits
+for none.
 """
 
 from __future__ import annotations
 
+import asyncio
+import threading
 import time
 from collections.abc import Iterable
 
@@ -171,6 +176,41 @@ class MetricsMiddleware:
                 PROBLEMS.labels(problem, str(status)).inc()
 
 
+class CachedExposition:
+    """The text exposition of a registry, rendered in a thread and kept ``max_age_s`` seconds.
+
+    :meth:`page` answers from the cache while it is fresh, without leaving
+    the event loop; a stale cache is rendered again in a worker thread, once
+    however many scrapes wait for it (the others find it fresh under the lock).
+    """
+
+    def __init__(self, registry: CollectorRegistry, max_age_s: float = 1.0) -> None:
+        self._registry = registry
+        self.max_age_s = max_age_s
+        self._lock = threading.Lock()
+        self._page = b""
+        self._rendered_at = -float("inf")
+
+    def _fresh(self) -> bool:
+        return time.monotonic() - self._rendered_at < self.max_age_s
+
+    def _render_if_stale(self) -> bytes:
+        with self._lock:
+            if not self._fresh():
+                self._page = generate_latest(self._registry)
+                self._rendered_at = time.monotonic()
+            return self._page
+
+    async def page(self) -> bytes:
+        """Return the exposition, at most ``max_age_s`` seconds old."""
+        if self._fresh():
+            return self._page
+        return await asyncio.to_thread(self._render_if_stale)
+
+
+EXPOSITION = CachedExposition(REGISTRY)
+"""What ``GET /metrics`` serves: :data:`REGISTRY`'s text, at most a second old."""
+
 router = APIRouter(tags=["health"])
 
 
@@ -179,7 +219,8 @@ router = APIRouter(tags=["health"])
     summary="Prometheus metrics (text exposition format)",
     description=(
         "Requests by route and status, latency, samples analysed, compile-cache hits and\n"
-        "misses, problem responses by type and status, and the process's resources."
+        "misses, problem responses by type and status, and the process's resources;\n"
+        "rendered at most once a second (a scrape may be up to a second old)."
     ),
     response_class=Response,
     responses={
@@ -190,5 +231,5 @@ router = APIRouter(tags=["health"])
     },
 )
 async def metrics() -> Response:
-    """Serve this process's metrics in the Prometheus text format."""
-    return Response(generate_latest(REGISTRY), media_type=CONTENT_TYPE_LATEST)
+    """Serve this process's metrics in the Prometheus text format (at most a second old)."""
+    return Response(await EXPOSITION.page(), media_type=CONTENT_TYPE_LATEST)
