@@ -18,7 +18,12 @@ from scipy.linalg import solve_triangular
 from threadpoolctl import threadpool_limits
 
 from unsteady_frames.core.errors import DataError
-from unsteady_frames.core.fitting.arguments import non_negative_int, require_points
+from unsteady_frames.core.fitting.arguments import (
+    non_negative_int,
+    numeric_failure,
+    require_fit_range,
+    require_points,
+)
 from unsteady_frames.core.fitting.noise import EXACT_RESIDUAL_RTOL, estimate_noise
 from unsteady_frames.core.fitting.report import (
     ComponentFitReport,
@@ -118,9 +123,13 @@ def fit_polynomial(
         A degree that is not an integer >= 0, fewer than degree + 1 samples
         ("component 2 needs at least 8 points for degree 7, got 5"), or fewer
         than 4 samples for "auto".
+        Positions or times out of a fit's range, or steps too small
+        (:func:`~unsteady_frames.core.fitting.arguments.require_fit_range`).
+        An overflow or failed decomposition, naming the component.
     """
     specs = _degree_specs(degree)
     max_degree = non_negative_int(max_degree, "max_degree")
+    require_fit_range(samples)
     # Small least-squares problems: one BLAS thread (threads only contend, see penalized_spline).
     with threadpool_limits(limits=1, user_api="blas"):
         return _fit_polynomial(samples, specs, max_degree)
@@ -132,19 +141,20 @@ def _fit_polynomial(samples: Samples, specs: list[DegreeSpec], max_degree: int) 
     for j, spec in enumerate(specs):
         y = samples.position[:, j]
         selection = None
-        if spec == "auto":
-            selection = _select_degree(samples.t, y, max_degree, j)
-            d = selection.chosen
-        else:
-            d = spec
-            require_points(samples.n, d + 1, f"degree {d}", j)
-        polynomial = Polynomial.fit(samples.t, y, d)
-        band_degree = d
-        if spec == "auto":
-            band_degree = min(d + BAND_EXTRA_DEGREES, max_degree, samples.n - 2)
-        covariance = _polynomial_covariance(polynomial, samples.t, y, max(d, band_degree))
+        with numeric_failure(j):
+            if spec == "auto":
+                selection = _select_degree(samples.t, y, max_degree, j)
+                d = selection.chosen
+            else:
+                d = spec
+                require_points(samples.n, d + 1, f"degree {d}", j)
+            polynomial = Polynomial.fit(samples.t, y, d)
+            band_degree = d
+            if spec == "auto":
+                band_degree = min(d + BAND_EXTRA_DEGREES, max_degree, samples.n - 2)
+            covariance = _polynomial_covariance(polynomial, samples.t, y, max(d, band_degree))
+            fits.append(_polynomial_report(j, polynomial, samples, selection))
         models.append(_PolynomialModel(polynomial, covariance))
-        fits.append(_polynomial_report(j, polynomial, samples, selection))
     return FittedTrajectory(samples, models, FitReport(tuple(fits)))
 
 

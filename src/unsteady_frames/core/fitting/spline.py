@@ -17,7 +17,12 @@ import numpy as np
 from scipy.interpolate import BSpline, make_splrep
 
 from unsteady_frames.core.errors import DataError
-from unsteady_frames.core.fitting.arguments import non_negative_int, require_points
+from unsteady_frames.core.fitting.arguments import (
+    non_negative_int,
+    numeric_failure,
+    require_fit_range,
+    require_points,
+)
 from unsteady_frames.core.fitting.noise import EXACT_RESIDUAL_RTOL, estimate_noise
 from unsteady_frames.core.fitting.penalized_spline import penalized_spline
 from unsteady_frames.core.fitting.report import ComponentFitReport, FitReport, residual_quality
@@ -139,6 +144,8 @@ def fit_spline(
     DataError
         A degree outside 1 .. 5, a negative or non-finite smoothing, or
         fewer than degree + 1 samples.
+        Positions or times out of a fit's range, or steps too small
+        (:func:`~unsteady_frames.core.fitting.arguments.require_fit_range`).
     """
     degree = non_negative_int(degree, "degree")
     if not 1 <= degree <= _MAX_SPLINE_DEGREE:
@@ -146,6 +153,7 @@ def fit_spline(
     if smoothing != "auto":
         if isinstance(smoothing, bool | str) or not math.isfinite(smoothing) or smoothing < 0:
             raise DataError(f"expected smoothing to be a number >= 0 or 'auto', got {smoothing!r}")
+    require_fit_range(samples)
     models: list[Model] = []
     fits: list[ComponentFitReport] = []
     for j in range(3):
