@@ -97,6 +97,17 @@ def test_the_jobs_error_is_raised_and_the_worker_kept(pool: SocketWorkerPool) ->
     scenario(pool, steps)
 
 
+def test_the_jobs_error_carries_the_workers_traceback(pool: SocketWorkerPool) -> None:
+    async def steps(p: SocketWorkerPool) -> None:
+        with pytest.raises(ValueError, match="invalid literal") as caught:
+            await p.run(int, ("x",), 30.0)
+        (note,) = caught.value.__notes__
+        assert note.startswith("In the light-lane worker:\nTraceback (most recent call last):")
+        assert "ValueError: invalid literal" in note
+
+    scenario(pool, steps)
+
+
 def test_a_job_past_its_timeout_kills_its_worker(pool: SocketWorkerPool) -> None:
     async def steps(p: SocketWorkerPool) -> None:
         before = await worker_pid(p)

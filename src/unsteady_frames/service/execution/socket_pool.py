@@ -33,6 +33,7 @@ import pickle
 import signal
 import socket
 import struct
+import traceback
 from collections import deque
 from collections.abc import Callable
 from multiprocessing.process import BaseProcess
@@ -139,7 +140,8 @@ def serve(sock: socket.socket, settings: Settings, nice: int) -> None:
             function, args = pickle.loads(frame)
             try:
                 pieces = _answer_frame(True, call(function, args))
-            except Exception as exc:
+            except Exception as exc:  # its traceback rides along: the server logs it
+                exc.add_note(f"In the light-lane worker:\n{traceback.format_exc()}")
                 pieces = _answer_frame(False, exc)
             _send_all(sock, pieces)
 
