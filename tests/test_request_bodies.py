@@ -144,16 +144,15 @@ def test_an_empty_body_is_400(client: TestClient, path: str, content_type: str) 
     assert_still_serving(client)
 
 
-@pytest.mark.parametrize("charset", ["latin-1", "iso-8859-1", "utf-16", '"windows-1252"'])
-def test_json_in_another_charset_is_415(client: TestClient, charset: str) -> None:
+@pytest.mark.parametrize(
+    "charset",
+    ["latin-1", "iso-8859-1", "utf-16", '"windows-1252"', "utf-8", "UTF-8", "utf8", '"utf-8"'],
+)
+def test_json_is_read_in_utf8_only(client: TestClient, charset: str) -> None:
     content_type = f"application/json; charset={charset}"
     response = client.post("/v1/analyses", content=BODY, headers={"content-type": content_type})
-    assert_problem(response, UNSUPPORTED_MEDIA_TYPE, "header.content-type")
+    if charset.strip('"').lower() in ("utf-8", "utf8"):
+        assert response.status_code == 200
+    else:
+        assert_problem(response, UNSUPPORTED_MEDIA_TYPE, "header.content-type")
     assert_still_serving(client)
-
-
-@pytest.mark.parametrize("charset", ["utf-8", "UTF-8", "utf8", '"utf-8"'])
-def test_json_declared_utf8_is_read(client: TestClient, charset: str) -> None:
-    content_type = f"application/json; charset={charset}"
-    response = client.post("/v1/analyses", content=BODY, headers={"content-type": content_type})
-    assert response.status_code == 200

@@ -19,7 +19,6 @@ from scipy.interpolate import BSpline, make_splrep
 from unsteady_frames.core.errors import DataError
 from unsteady_frames.core.fitting.arguments import (
     non_negative_int,
-    numeric_failure,
     require_fit_range,
     require_points,
 )

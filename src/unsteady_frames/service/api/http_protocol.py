@@ -18,6 +18,7 @@ behind a reverse proxy, which should set the same limits (README).
 from __future__ import annotations
 
 import asyncio
+from collections.abc import Callable
 from typing import Any
 
 from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
@@ -25,6 +26,30 @@ from uvicorn.protocols.http.httptools_impl import HttpToolsProtocol
 from unsteady_frames.service.ops.settings import get_settings
 
 _CLOSE = b"content-length: 0\r\nconnection: close\r\n\r\n"
+
+
+class _Timer:
+    """One of a connection's timers: :meth:`arm` (re)starts it, :meth:`disarm` stops it."""
+
+    def __init__(self, loop: asyncio.AbstractEventLoop, due: Callable[[], None]) -> None:
+        self._loop = loop
+        self._due = due
+        self._handle: asyncio.TimerHandle | None = None
+
+    def arm(self, delay_s: float) -> None:
+        """Call ``due`` in ``delay_s`` seconds, instead of when it was due before."""
+        self.disarm()
+        self._handle = self._loop.call_later(delay_s, self._fire)
+
+    def disarm(self) -> None:
+        """Do not call ``due``."""
+        if self._handle is not None:
+            self._handle.cancel()
+            self._handle = None
+
+    def _fire(self) -> None:
+        self._handle = None
+        self._due()
 
 
 class BoundedHttpToolsProtocol(HttpToolsProtocol):
@@ -37,25 +62,12 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
         self._header_timeout_s = settings.header_timeout_s
         self._header_bytes = 0
         self._too_large = False
-        self._header_timer: asyncio.TimerHandle | None = None
+        self._header_timer = _Timer(self.loop, lambda: self._time_out(answer=True))
         self._body_timeout_s = settings.body_timeout_s
         self._body_min_rate = settings.body_min_bytes_per_s
         self._body_started = 0.0
         self._body_bytes = 0
-        self._body_timer: asyncio.TimerHandle | None = None
-
-    def _arm(self) -> None:
-        self._disarm()
-        self._header_timer = self.loop.call_later(self._header_timeout_s, self._headers_late)
-
-    def _disarm(self) -> None:
-        if self._header_timer is not None:
-            self._header_timer.cancel()
-            self._header_timer = None
-
-    def _headers_late(self) -> None:
-        self._header_timer = None
-        self._time_out(answer=True)
+        self._body_timer = _Timer(self.loop, self._check_body_rate)
 
     def _time_out(self, answer: bool) -> None:
         """Answer 408 if ``answer`` and close the connection."""
@@ -65,41 +77,31 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
             self.transport.write(b"HTTP/1.1 408 Request Timeout\r\n" + _CLOSE)
         self.transport.close()
 
-    def _arm_body(self, delay_s: float) -> None:
-        self._disarm_body()
-        self._body_timer = self.loop.call_later(delay_s, self._check_body_rate)
-
-    def _disarm_body(self) -> None:
-        if self._body_timer is not None:
-            self._body_timer.cancel()
-            self._body_timer = None
-
     def _check_body_rate(self) -> None:
         """Time the body out, unless the bytes it has sent earned it more time."""
-        self._body_timer = None
         allowed = self._body_timeout_s + self._body_bytes / self._body_min_rate
         left = allowed - (self.loop.time() - self._body_started)
         if left > 0:
-            self._arm_body(left)
+            self._body_timer.arm(left)
         else:  # the request's own answer may have begun (a route that ignores its body)
             self._time_out(answer=not self.cycle.response_started)
 
     def connection_made(self, transport: asyncio.Transport) -> None:  # type: ignore[override]
         """Start the header timer of the connection's first request."""
         super().connection_made(transport)
-        self._arm()
+        self._header_timer.arm(self._header_timeout_s)
 
     def connection_lost(self, exc: Exception | None) -> None:
         """Stop the header and body timers."""
-        self._disarm()
-        self._disarm_body()
+        self._header_timer.disarm()
+        self._body_timer.disarm()
         super().connection_lost(exc)
 
     def on_message_begin(self) -> None:
         """Start counting header bytes and the header timer of a new request."""
         super().on_message_begin()
         self._header_bytes = 0
-        self._arm()
+        self._header_timer.arm(self._header_timeout_s)
 
     def _count(self, size: int) -> None:
         self._header_bytes += size
@@ -119,11 +121,11 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
 
     def on_headers_complete(self) -> None:
         """Stop the header timer (the headers came in time) and start the body's."""
-        self._disarm()
+        self._header_timer.disarm()
         super().on_headers_complete()
         self._body_started = self.loop.time()
         self._body_bytes = 0
-        self._arm_body(self._body_timeout_s)
+        self._body_timer.arm(self._body_timeout_s)
 
     def on_body(self, body: bytes) -> None:
         """Count the body's bytes: each earns the client time at the minimum rate."""
@@ -132,7 +134,7 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
 
     def on_message_complete(self) -> None:
         """Stop the body timer: the whole request came in time."""
-        self._disarm_body()
+        self._body_timer.disarm()
         super().on_message_complete()
 
     def send_400_response(self, msg: str) -> None:
@@ -140,7 +142,7 @@ class BoundedHttpToolsProtocol(HttpToolsProtocol):
         if not self._too_large:
             super().send_400_response(msg)
             return
-        self._disarm()
-        self._disarm_body()
+        self._header_timer.disarm()
+        self._body_timer.disarm()
         self.transport.write(b"HTTP/1.1 431 Request Header Fields Too Large\r\n" + _CLOSE)
         self.transport.close()
