@@ -3,8 +3,10 @@
 from __future__ import annotations
 
 import asyncio
+import json
 import statistics
-import threading
+import subprocess
+import sys
 import time
 from collections.abc import Iterable, Iterator
 
@@ -17,8 +19,10 @@ from live_server import LiveServer
 from unsteady_frames.service.ops.metrics import CachedExposition
 
 SCRAPERS = 100
-HEALTHZ_BOUND_S = 0.5
-"""Most a /healthz beside the scrapers may take past the slowest unloaded one."""
+HEALTHZ_BOUND_S = 0.25
+"""Most the median /healthz beside the scrapers may take past the unloaded median."""
+HEALTHZ_MAX_S = 1.0
+"""Most any /healthz beside the scrapers may take (issue 23 measured 1.3 to 4 s)."""
 
 
 class SlowCollector:
@@ -90,32 +94,47 @@ def healthz_seconds(client: httpx.Client) -> float:
     return time.perf_counter() - started
 
 
+SCRAPER_SCRIPT = """
+import asyncio, json, sys, time
+import httpx
+
+async def main(base, scrapers, seconds):
+    statuses = []
+    deadline = time.monotonic() + seconds
+    async with httpx.AsyncClient(base_url=base, timeout=30,
+                                 limits=httpx.Limits(max_connections=scrapers)) as client:
+        async def scrape():
+            while time.monotonic() < deadline:
+                statuses.append((await client.get("/metrics")).status_code)
+        await asyncio.gather(*(scrape() for _ in range(scrapers)))
+    print(json.dumps(statuses))
+
+asyncio.run(main(sys.argv[1], int(sys.argv[2]), float(sys.argv[3])))
+"""
+"""Scrape ``/metrics`` with N concurrent clients for S seconds; print the statuses (JSON)."""
+
+
 @pytest.mark.live
 def test_a_hundred_scrapers_do_not_delay_healthz(server: LiveServer) -> None:
     with httpx.Client(base_url=server.base, timeout=30) as client:
         unloaded = [healthz_seconds(client) for _ in range(20)]
-        stop = threading.Event()
-        statuses: list[int] = []
-
-        def scrape() -> None:
-            with httpx.Client(base_url=server.base, timeout=30) as scraper:
-                while not stop.is_set():
-                    statuses.append(scraper.get("/metrics").status_code)
-
-        scrapers = [threading.Thread(target=scrape) for _ in range(SCRAPERS)]
-        for scraper in scrapers:
-            scraper.start()
-        time.sleep(0.5)
-        loaded = [healthz_seconds(client) for _ in range(20)]
-        stop.set()
-        for scraper in scrapers:
-            scraper.join(timeout=30)
-        assert statuses
+        scrapers = subprocess.Popen(  # another process: its clients do not share our GIL
+            [sys.executable, "-c", SCRAPER_SCRIPT, server.base, str(SCRAPERS), "5"],
+            stdout=subprocess.PIPE,
+        )
+        time.sleep(1.5)
+        loaded = []
+        for _ in range(20):
+            loaded.append(healthz_seconds(client))
+            time.sleep(0.1)
+        output, _ = scrapers.communicate(timeout=60)
+        statuses = json.loads(output)
         assert set(statuses) == {200}
         assert len(statuses) > SCRAPERS
-        assert max(loaded) < max(unloaded) + HEALTHZ_BOUND_S, (
-            f"/healthz beside {SCRAPERS} scrapers: median "
-            f"{statistics.median(loaded):.3f} s, max {max(loaded):.3f} s; unloaded max "
-            f"{max(unloaded):.3f} s"
+        summary = (
+            f"/healthz beside {SCRAPERS} scrapers ({len(statuses)} scrapes): median "
+            f"{statistics.median(loaded):.3f} s, max {max(loaded):.3f} s; unloaded median "
+            f"{statistics.median(unloaded):.3f} s"
         )
-        assert healthz_seconds(client) < 5
+        assert statistics.median(loaded) < statistics.median(unloaded) + HEALTHZ_BOUND_S, summary
+        assert max(loaded) < HEALTHZ_MAX_S, summary

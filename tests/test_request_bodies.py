@@ -124,6 +124,13 @@ def test_another_content_encoding_is_415(client: TestClient, coding: str) -> Non
     assert_still_serving(client)
 
 
+@pytest.mark.parametrize("coding", ["br", "gzip", "zstd"])
+def test_a_request_without_a_body_ignores_its_content_encoding(
+    client: TestClient, coding: str
+) -> None:
+    assert client.get("/healthz", headers={"content-encoding": coding}).status_code == 200
+
+
 @pytest.mark.parametrize(
     ("path", "content_type"),
     [

@@ -125,7 +125,8 @@ class BodySizeLimitMiddleware:
     or decoded when sent with ``Content-Encoding: gzip`` or ``zstd``
     (:mod:`unsteady_frames.service.api.body_encoding`): the same limit holds for the
     decoded size (413), an undecodable stream is 400 ``undecodable-body``,
-    another coding 415 before the body is read.
+    another coding 415 before the body is read (if the headers
+    announce one; without a body the header is moot).
     """
 
     def __init__(
@@ -145,8 +146,10 @@ class BodySizeLimitMiddleware:
         try:
             coding = content_coding(_header(scope, b"content-encoding"))
         except UnsupportedEncodingError as exc:
-            await _refuse(scope, receive, send, UNSUPPORTED_MEDIA_TYPE, str(exc))
-            return
+            if _declares_body(scope):
+                await _refuse(scope, receive, send, UNSUPPORTED_MEDIA_TYPE, str(exc))
+                return
+            coding = None  # nothing is encoded: the header is moot
         declared = _header(scope, b"content-length")
         if declared is not None and declared.isdigit() and int(declared) > limit:
             what = f"The body is {int(declared)} bytes"
@@ -164,7 +167,7 @@ class BodySizeLimitMiddleware:
                 return
             if not message.get("more_body", False):
                 break
-        if coding is not None:
+        if coding is not None and body:
             try:
                 body = bytearray(decode_body(bytes(body), coding, limit))
             except DecodedTooLargeError as exc:
@@ -210,6 +213,13 @@ async def _refuse(
         scope, kind, message, [FieldError(field, message)], headers={"Connection": "close"}
     )
     await response(scope, receive, send)
+
+
+def _declares_body(scope: Scope) -> bool:
+    """Tell whether the request's headers announce a body (a length over 0, or chunks)."""
+    length = _header(scope, b"content-length")
+    chunked = _header(scope, b"transfer-encoding") is not None
+    return chunked or (length is not None and length.strip() not in ("", "0"))
 
 
 def _declare_decoded(scope: Scope, size: int) -> None:
