@@ -143,6 +143,20 @@ def test_the_issues_uploads_are_422_invalid_data_naming_the_file(
     assert client.get("/healthz").status_code == 200
 
 
+def test_inline_samples_out_of_a_fits_range_are_422_naming_them(client: TestClient) -> None:
+    t = list(range(30))
+    body = {
+        "mothership": MOTHERSHIP,
+        "mav": {"samples": {"t": t, "position": [[1e308, -1e308, 1e308]] * 30}},
+    }
+    response = client.post("/v1/analyses", json=body)
+    assert response.status_code == 422, response.text
+    problem = response.json()
+    assert problem["type"] == INVALID_DATA.type
+    assert [error["field"] for error in problem["errors"]] == ["mav.samples"]
+    assert client.get("/healthz").status_code == 200
+
+
 @settings(max_examples=25, deadline=None, suppress_health_check=list(HealthCheck))
 @given(data=samples(), method=st.sampled_from(["polynomial", "spline"]))
 def test_uploads_of_edge_data_are_never_a_500(
