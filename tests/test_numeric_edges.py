@@ -88,6 +88,50 @@ def test_the_reader_and_the_fits_raise_only_data_errors(
     assert fit.samples.n == len(t)
 
 
+CELLS = [
+    "1e309",
+    "-1e309",
+    "1e-400",
+    "4.9e-324",
+    "2.4e-324",
+    "1.7976931348623157e308",
+    "1.7976931348623159e308",
+    "0",
+    "-0",
+    "1e+308",
+    ".5",
+    "5.",
+    "1_0",
+    "0x10",
+    "nan",
+    "inf",
+    "1e",
+    "--1",
+    "9" * 400,
+    "0." + "0" * 400 + "1",
+]
+"""Cells at and past the edges of a double, and near-numbers a reader might take."""
+
+cell = st.one_of(st.sampled_from(CELLS), number.map(repr), number.map(lambda v: f"{v:.17g}"))
+
+
+@FUZZ
+@given(
+    rows=st.lists(st.lists(cell, min_size=4, max_size=4), min_size=2, max_size=12),
+    separator=st.sampled_from([" ", ",", "\t", ";"]),
+)
+def test_the_reader_takes_edge_cells_or_raises_a_data_error(
+    rows: list[list[str]], separator: str
+) -> None:
+    text = "\n".join(separator.join(row) for row in rows)
+    try:
+        read = read_columnar(text)
+    except DataError:
+        return
+    assert np.all(np.isfinite(read.position))
+    assert np.all(np.diff(read.t) > 0)
+
+
 @pytest.mark.parametrize("method", ["polynomial", "spline"])
 @pytest.mark.parametrize(
     ("rows", "names"),
