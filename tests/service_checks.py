@@ -6,7 +6,7 @@ from typing import Any
 
 import httpx
 
-from unsteady_frames.service.errors.problems import PROBLEM_TYPE_BASE
+from unsteady_frames.service.errors.catalogue import PROBLEM_TYPE_BASE
 from unsteady_frames.service.schemas.responses import AnalysisResponse, Problem
 
 

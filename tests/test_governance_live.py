@@ -21,7 +21,7 @@ import psutil
 import pytest
 
 from live_server import LiveServer, PeakMemory
-from unsteady_frames.service.errors.problems import PROBLEM_TYPE_BASE
+from unsteady_frames.service.errors.catalogue import PROBLEM_TYPE_BASE
 from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 BUDGET_S = 2.0

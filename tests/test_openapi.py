@@ -15,7 +15,7 @@ from jsonschema import Draft202012Validator
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.api.openapi import openapi_text
 from unsteady_frames.service.api.routes.analyses import ANALYSIS_MEDIA_TYPES
-from unsteady_frames.service.errors.problems import PROBLEM_KINDS
+from unsteady_frames.service.errors.catalogue import PROBLEM_KINDS
 from unsteady_frames.service.outputs.negotiation import OFFERED
 from unsteady_frames.service.schemas.responses import Problem
 

@@ -15,7 +15,7 @@ from unsteady_frames.core.columnar import Samples
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.spline import fit_spline
 from unsteady_frames.core.uncertainty import propagate
-from unsteady_frames.service.errors.problems import ProblemKind
+from unsteady_frames.service.errors.catalogue import ProblemKind
 from unsteady_frames.service.execution import refusals
 
 MOTHERSHIP = {"position": ["10*cos(t/5)", "10*sin(t/5)", "t"]}

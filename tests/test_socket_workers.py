@@ -20,7 +20,7 @@ import psutil
 import pytest
 import uvloop
 
-from unsteady_frames.service.errors.problems import ApiProblem
+from unsteady_frames.service.errors.problem import ApiProblem
 from unsteady_frames.service.execution.jobs import analysis_bytes
 from unsteady_frames.service.execution.socket_pool import SocketWorkerPool, WorkerDied
 from unsteady_frames.service.ops.settings import Settings

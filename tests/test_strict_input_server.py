@@ -18,7 +18,7 @@ import httpx
 import pytest
 
 from test_server import serve
-from unsteady_frames.service.errors.problems import PROBLEM_TYPE_BASE
+from unsteady_frames.service.errors.catalogue import PROBLEM_TYPE_BASE
 from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 MAV_DATA = Path(__file__).resolve().parents[1] / "examples" / "mav_data.txt"

@@ -6,12 +6,8 @@ from typing import NamedTuple
 
 from fastapi import Request
 
-from unsteady_frames.service.errors.problems import (
-    NOT_ACCEPTABLE,
-    UNSUPPORTED_MEDIA_TYPE,
-    ApiProblem,
-    FieldError,
-)
+from unsteady_frames.service.errors.catalogue import NOT_ACCEPTABLE, UNSUPPORTED_MEDIA_TYPE
+from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.negotiation import OFFERED, choose_media_type
 

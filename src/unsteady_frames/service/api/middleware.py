@@ -15,13 +15,9 @@ import uuid
 from starlette.datastructures import MutableHeaders
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
-from unsteady_frames.service.errors.problems import (
-    BODY_TOO_LARGE,
-    INTERNAL,
-    REQUEST_ID_KEY,
-    FieldError,
-    problem_response,
-)
+from unsteady_frames.service.errors.catalogue import BODY_TOO_LARGE, INTERNAL
+from unsteady_frames.service.errors.problem import FieldError
+from unsteady_frames.service.errors.response import REQUEST_ID_KEY, problem_response
 from unsteady_frames.service.ops.log_format import REQUEST_ID
 from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.settings import MULTIPART_OVERHEAD_BYTES

@@ -15,7 +15,8 @@ from typing import Any
 from fastapi import FastAPI
 from fastapi.openapi.utils import get_openapi
 
-from unsteady_frames.service.errors.problems import PROBLEM_KINDS, PROBLEM_MEDIA_TYPE
+from unsteady_frames.service.errors.catalogue import PROBLEM_KINDS
+from unsteady_frames.service.errors.response import PROBLEM_MEDIA_TYPE
 from unsteady_frames.service.inputs.uploads import UPLOAD_FORM_SCHEMA
 
 

@@ -19,7 +19,7 @@ from unsteady_frames.service.cli.local import (
     print_problem,
     write_output,
 )
-from unsteady_frames.service.errors.problems import ApiProblem
+from unsteady_frames.service.errors.problem import ApiProblem
 from unsteady_frames.service.execution.jobs import analysis_bytes
 from unsteady_frames.service.ops.settings import get_settings
 from unsteady_frames.service.outputs.negotiation import (

@@ -22,7 +22,7 @@ from unsteady_frames.service.cli.local import (
     print_problem,
     write_output,
 )
-from unsteady_frames.service.errors.problems import ApiProblem
+from unsteady_frames.service.errors.problem import ApiProblem
 from unsteady_frames.service.execution.jobs import figure_image
 from unsteady_frames.service.ops.settings import get_settings
 from unsteady_frames.service.outputs.figures.options import (

@@ -4,7 +4,7 @@ A request file holds the JSON body of ``POST /v1/analyses``; with data files
 it holds the ``request`` part of an upload, read by the upload route's own
 :func:`unsteady_frames.service.inputs.uploads.parse_upload`.  The limits are the server's
 (:class:`~unsteady_frames.service.ops.settings.Settings`, from the same environment variables).
-Bad input raises :class:`~unsteady_frames.service.errors.problems.ApiProblem`, as over HTTP; the
+Bad input raises :class:`~unsteady_frames.service.errors.problem.ApiProblem`, as over HTTP; the
 command prints it as problem details and exits with :data:`EXIT_PROBLEM`.
 """
 
@@ -17,12 +17,9 @@ from typing import IO, Any
 
 from pydantic import ValidationError
 
-from unsteady_frames.service.errors.problems import (
-    VALIDATION,
-    ApiProblem,
-    summarize,
-    validation_errors,
-)
+from unsteady_frames.service.errors.catalogue import VALIDATION
+from unsteady_frames.service.errors.problem import ApiProblem, summarize
+from unsteady_frames.service.errors.validation import validation_errors
 from unsteady_frames.service.inputs.json_body import parse_json_field
 from unsteady_frames.service.inputs.uploads import parse_upload
 from unsteady_frames.service.ops.limits import check_body_size

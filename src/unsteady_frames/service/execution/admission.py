@@ -15,7 +15,7 @@ import asyncio
 from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
-from unsteady_frames.service.errors.problems import SERVER_BUSY
+from unsteady_frames.service.errors.catalogue import SERVER_BUSY
 from unsteady_frames.service.execution.refusals import refuse
 
 

@@ -16,7 +16,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from unsteady_frames.service.errors.problems import COMPUTATION_TOO_LARGE, FieldError
+from unsteady_frames.service.errors.catalogue import COMPUTATION_TOO_LARGE
+from unsteady_frames.service.errors.problem import FieldError
 from unsteady_frames.service.execution.refusals import refuse
 from unsteady_frames.service.ops.limits import MAX_FIT_WORK, default_grid_size
 from unsteady_frames.service.ops.settings import Settings

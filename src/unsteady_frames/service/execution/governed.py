@@ -35,12 +35,12 @@ from starlette.types import Receive, Scope
 
 from unsteady_frames.core.kernels.warm import warm_up as warm_up_kernels
 from unsteady_frames.service.api.middleware import STARTED_KEY
-from unsteady_frames.service.errors.problems import (
+from unsteady_frames.service.errors.catalogue import (
     COMPUTATION_TIMEOUT,
     COMPUTATION_TOO_LARGE,
     SERVER_BUSY,
-    ApiProblem,
 )
+from unsteady_frames.service.errors.problem import ApiProblem
 from unsteady_frames.service.execution.admission import Lane
 from unsteady_frames.service.execution.cost import Cost
 from unsteady_frames.service.execution.pool import WorkerAnswer, WorkerPool

@@ -7,7 +7,7 @@ command-line client or a script calls them directly::
     from unsteady_frames.service.execution.jobs import analysis_bytes
     body = analysis_bytes(AnalysisRequest.model_validate(data), Settings(), "application/json")
 
-Each raises :class:`~unsteady_frames.service.errors.problems.ApiProblem` (422, naming the field) for
+Each raises :class:`~unsteady_frames.service.errors.problem.ApiProblem` (422, naming the field) for
 input the core rejects, exactly as the HTTP answer would say.
 """
 
@@ -15,7 +15,8 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, BinaryIO
 
-from unsteady_frames.service.errors.problems import FIGURE_NEEDS_DATA, ApiProblem, FieldError
+from unsteady_frames.service.errors.catalogue import FIGURE_NEEDS_DATA
+from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 from unsteady_frames.service.execution.analysis import RunResult, run_analysis
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.negotiation import ARROW_MEDIA_TYPE, CSV_MEDIA_TYPE

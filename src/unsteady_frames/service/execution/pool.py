@@ -25,7 +25,7 @@ from pebble import ProcessPool
 from unsteady_frames.core.errors import UnsteadyFramesError
 from unsteady_frames.core.expressions.trajectory import compile_cache_info
 from unsteady_frames.core.kernels.warm import warm_up as warm_up_kernels
-from unsteady_frames.service.errors.problems import core_problem
+from unsteady_frames.service.errors.table import core_problem
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.ops.startup import ensure_forkserver
 

@@ -12,7 +12,8 @@ import math
 from collections.abc import Callable, Sequence
 from typing import NoReturn
 
-from unsteady_frames.service.errors.problems import ApiProblem, FieldError, ProblemKind
+from unsteady_frames.service.errors.catalogue import ProblemKind
+from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 from unsteady_frames.service.ops.logger import logger
 
 REFUSAL_HOOKS: list[Callable[[ProblemKind], None]] = []

@@ -22,12 +22,8 @@ import orjson
 from fastapi import Request, Response
 from fastapi.routing import APIRoute
 
-from unsteady_frames.service.errors.problems import (
-    MALFORMED_JSON,
-    ApiProblem,
-    FieldError,
-    summarize,
-)
+from unsteady_frames.service.errors.catalogue import MALFORMED_JSON
+from unsteady_frames.service.errors.problem import ApiProblem, FieldError, summarize
 
 
 def loads_strict(raw: bytes | str) -> Any:

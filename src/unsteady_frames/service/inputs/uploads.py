@@ -42,15 +42,9 @@ from pydantic import ValidationError
 from unsteady_frames.core.columnar import read_columnar
 from unsteady_frames.core.errors import DataError
 from unsteady_frames.service.api.dependencies import app_settings, require_multipart_body
-from unsteady_frames.service.errors.problems import (
-    INVALID_DATA,
-    MALFORMED_JSON,
-    VALIDATION,
-    ApiProblem,
-    FieldError,
-    summarize,
-    validation_errors,
-)
+from unsteady_frames.service.errors.catalogue import INVALID_DATA, MALFORMED_JSON, VALIDATION
+from unsteady_frames.service.errors.problem import ApiProblem, FieldError, summarize
+from unsteady_frames.service.errors.validation import validation_errors
 from unsteady_frames.service.execution.cost import upload_cost
 from unsteady_frames.service.execution.governed import run_governed
 from unsteady_frames.service.inputs.frames import ATTITUDE_FILE

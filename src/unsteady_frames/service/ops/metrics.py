@@ -45,7 +45,7 @@ from starlette.routing import BaseRoute
 from starlette.types import ASGIApp, Message, Receive, Scope, Send
 
 from unsteady_frames.core.expressions.trajectory import compile_cache_info
-from unsteady_frames.service.errors.problems import PROBLEM_TYPE_KEY
+from unsteady_frames.service.errors.response import PROBLEM_TYPE_KEY
 
 PREFIX = "unsteady_frames"
 REGISTRY = CollectorRegistry(auto_describe=True)

@@ -28,7 +28,8 @@ from unsteady_frames.core.fitting.trajectory import FittedTrajectory
 from unsteady_frames.core.plain import to_plain
 from unsteady_frames.core.result import AnalysisResult, ConsistencyReport
 from unsteady_frames.core.trajectory import FloatArray
-from unsteady_frames.service.errors.problems import NON_FINITE_RESULT, ApiProblem, FieldError
+from unsteady_frames.service.errors.catalogue import NON_FINITE_RESULT
+from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 
 SERIES: tuple[SeriesSpec, ...] = CATALOGUE
 """Every per-sample series, in response order (:data:`unsteady_frames.core.catalogue.CATALOGUE`)."""

@@ -23,7 +23,7 @@ from unsteady_frames.service.api.routes.common import (
     UploadedAnalysis,
     checked_cost,
 )
-from unsteady_frames.service.errors.problems import (
+from unsteady_frames.service.errors.catalogue import (
     BODY_TOO_LARGE,
     FILE_TOO_LARGE,
     MALFORMED_JSON,

@@ -25,16 +25,15 @@ from unsteady_frames.service.api.routes.common import (
     UploadedAnalysis,
     governed,
 )
-from unsteady_frames.service.errors.problems import (
+from unsteady_frames.service.errors.catalogue import (
     BODY_TOO_LARGE,
     FIGURE_NEEDS_DATA,
     FILE_TOO_LARGE,
     MALFORMED_JSON,
     NOT_ACCEPTABLE,
     UNSUPPORTED_MEDIA_TYPE,
-    ApiProblem,
-    FieldError,
 )
+from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 from unsteady_frames.service.execution.jobs import figure_image
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
 from unsteady_frames.service.inputs.uploads import UPLOAD_REQUEST_BODY

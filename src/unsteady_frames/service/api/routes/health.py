@@ -7,7 +7,8 @@ from typing import Annotated
 from fastapi import APIRouter, Depends, Request
 
 from unsteady_frames.service.api.problem_examples import problem_responses
-from unsteady_frames.service.errors.problems import NOT_READY, ApiProblem
+from unsteady_frames.service.errors.catalogue import NOT_READY
+from unsteady_frames.service.errors.problem import ApiProblem
 from unsteady_frames.service.execution.warmup import WarmUp
 from unsteady_frames.service.schemas.responses import Health, Readiness
 
