@@ -4,10 +4,10 @@ from __future__ import annotations
 
 from typing import Any
 
-from unsteady_frames.service.errors.validation import UNION_TAGS
 from unsteady_frames.service.ops.limits import LIMIT_SETTINGS
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas import AnalysisRequest
+from unsteady_frames.service.schemas.validation import UNION_TAGS
 
 
 def _tags(schema: Any) -> set[str]:

@@ -14,10 +14,10 @@ from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.result import AnalysisResult, NonFinite, SeriesStore
 from unsteady_frames.service.cli.main import log_config, parse_args, server_options
 from unsteady_frames.service.errors.problem import ApiProblem
-from unsteady_frames.service.errors.validation import field_path
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.negotiation import choose_media_type
 from unsteady_frames.service.outputs.to_json import analysis_json
+from unsteady_frames.service.schemas.validation import field_path
 
 
 @pytest.mark.parametrize(

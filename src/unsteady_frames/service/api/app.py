@@ -14,8 +14,8 @@ from starlette.middleware.cors import CORSMiddleware
 from unsteady_frames.service.api.docs_pages import install_docs
 from unsteady_frames.service.api.middleware import BodySizeLimitMiddleware, RequestContextMiddleware
 from unsteady_frames.service.api.openapi import build_openapi
+from unsteady_frames.service.api.problem_handlers import install_problem_handlers
 from unsteady_frames.service.api.routes import analyses, errata, examples, figures, health
-from unsteady_frames.service.errors.handlers import install_problem_handlers
 from unsteady_frames.service.execution.governed import install_executor
 from unsteady_frames.service.execution.warmup import WarmUp
 from unsteady_frames.service.ops import metrics

@@ -44,7 +44,6 @@ from unsteady_frames.core.errors import DataError
 from unsteady_frames.service.api.dependencies import app_settings, require_multipart_body
 from unsteady_frames.service.errors.catalogue import INVALID_DATA, MALFORMED_JSON, VALIDATION
 from unsteady_frames.service.errors.problem import ApiProblem, FieldError, summarize
-from unsteady_frames.service.errors.validation import validation_errors
 from unsteady_frames.service.execution.cost import upload_cost
 from unsteady_frames.service.execution.governed import run_governed
 from unsteady_frames.service.inputs.frames import ATTITUDE_FILE
@@ -53,6 +52,7 @@ from unsteady_frames.service.ops.limits import check_upload_sizes
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas import AnalysisRequest, SamplesInput
 from unsteady_frames.service.schemas.frames import AttitudeFrameInput, FrameInput
+from unsteady_frames.service.schemas.validation import validation_errors
 
 REQUEST_FIELD = "request"
 """The form field holding the JSON body without the uploaded data."""

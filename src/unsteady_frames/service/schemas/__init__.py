@@ -7,7 +7,7 @@
 Response models, declared for the docs only, are in
 :mod:`unsteady_frames.service.schemas.responses`;
 how a validation error's location becomes a field path, in
-:mod:`unsteady_frames.service.errors.validation`.
+:mod:`unsteady_frames.service.schemas.validation`.
 """
 
 from unsteady_frames.service.schemas.examples import (

@@ -6,7 +6,7 @@ limits in force; :func:`unsteady_frames.service.ops.limits.check_limits` checks 
 the app's own :class:`~unsteady_frames.service.ops.settings.Settings`.  The union tags
 (``TimeRange``,
 ``DegreeAuto``, ...) are left out of error paths by
-:data:`unsteady_frames.service.errors.validation.UNION_TAGS`.  Response models, declared
+:data:`unsteady_frames.service.schemas.validation.UNION_TAGS`.  Response models, declared
 for the docs only, are in :mod:`unsteady_frames.service.schemas.responses`.
 """
 

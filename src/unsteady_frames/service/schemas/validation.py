@@ -1,4 +1,4 @@
-"""Pydantic's validation errors as field errors: paths such as ``mav.position[1]``.
+"""Pydantic's validation errors on the request models as field errors (``mav.position[1]``).
 
 :func:`validation_errors` is the one translation, used for a JSON body (the
 handler), for the ``request`` field of an upload and by the command line.
@@ -79,13 +79,3 @@ def _limit_setting(loc: Sequence[int | str], kind: str) -> str | None:
         if setting is not None:
             return setting
     return LIMIT_SETTINGS.get((names[-1], kind))
-
-
-def json_issue(reason: str, loc: Sequence[Any], doc: Any) -> FieldError:
-    """Return the body's JSON error at character ``loc[-1]`` of ``doc``, as line and column."""
-    position = loc[-1] if len(loc) > 1 and isinstance(loc[-1], int) else None
-    if position is None or not isinstance(doc, str):
-        return FieldError("body", reason)
-    line = doc.count("\n", 0, position) + 1
-    column = position - (doc.rfind("\n", 0, position) + 1) + 1
-    return FieldError("body", reason, column=column, line=line)

@@ -7,6 +7,8 @@ Unexpected exceptions are answered (500) by the request-context middleware
 from __future__ import annotations
 
 import http
+from collections.abc import Sequence
+from typing import Any
 
 from fastapi import FastAPI, Request
 from fastapi.exceptions import RequestValidationError
@@ -15,10 +17,20 @@ from starlette.responses import Response
 
 from unsteady_frames.core.errors import UnsteadyFramesError
 from unsteady_frames.service.errors.catalogue import HTTP_ERROR, MALFORMED_JSON, VALIDATION
-from unsteady_frames.service.errors.problem import ApiProblem, summarize
+from unsteady_frames.service.errors.problem import ApiProblem, FieldError, summarize
 from unsteady_frames.service.errors.response import problem_response
 from unsteady_frames.service.errors.table import core_problem
-from unsteady_frames.service.errors.validation import json_issue, validation_errors
+from unsteady_frames.service.schemas.validation import validation_errors
+
+
+def _json_issue(reason: str, loc: Sequence[Any], doc: Any) -> FieldError:
+    """Return the body's JSON error at character ``loc[-1]`` of ``doc``, as line and column."""
+    position = loc[-1] if len(loc) > 1 and isinstance(loc[-1], int) else None
+    if position is None or not isinstance(doc, str):
+        return FieldError("body", reason)
+    line = doc.count("\n", 0, position) + 1
+    column = position - (doc.rfind("\n", 0, position) + 1) + 1
+    return FieldError("body", reason, column=column, line=line)
 
 
 async def _api_problem_handler(request: Request, exc: Exception) -> Response:
@@ -40,7 +52,7 @@ async def _validation_handler(request: Request, exc: Exception) -> Response:
     for error in raw:
         if error.get("type") == "json_invalid":
             reason = str((error.get("ctx") or {}).get("error", error.get("msg")))
-            issue = json_issue(reason, error.get("loc", ()), exc.body)
+            issue = _json_issue(reason, error.get("loc", ()), exc.body)
             return problem_response(request.scope, MALFORMED_JSON, summarize([issue]), [issue])
     issues = validation_errors(raw)
     return problem_response(request.scope, VALIDATION, summarize(issues), issues)
