@@ -16,7 +16,7 @@ from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.spline import fit_spline
 from unsteady_frames.core.uncertainty import propagate
 from unsteady_frames.service.errors.catalogue import ProblemKind
-from unsteady_frames.service.execution import refusals
+from unsteady_frames.service.ops import refusals
 
 MOTHERSHIP = {"position": ["10*cos(t/5)", "10*sin(t/5)", "t"]}
 

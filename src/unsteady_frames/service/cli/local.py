@@ -20,8 +20,8 @@ from pydantic import ValidationError
 from unsteady_frames.service.errors.catalogue import VALIDATION
 from unsteady_frames.service.errors.problem import ApiProblem, summarize
 from unsteady_frames.service.inputs.json_body import parse_json_field
+from unsteady_frames.service.inputs.limit_checks import check_body_size
 from unsteady_frames.service.inputs.uploads import parse_upload
-from unsteady_frames.service.ops.limits import check_body_size
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas import AnalysisRequest
 from unsteady_frames.service.schemas.validation import validation_errors

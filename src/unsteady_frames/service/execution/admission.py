@@ -16,7 +16,7 @@ from collections.abc import AsyncIterator
 from contextlib import asynccontextmanager
 
 from unsteady_frames.service.errors.catalogue import SERVER_BUSY
-from unsteady_frames.service.execution.refusals import refuse
+from unsteady_frames.service.ops.refusals import refuse
 
 
 class Lane:

@@ -53,7 +53,8 @@ from unsteady_frames.core.uncertainty import propagate
 from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 from unsteady_frames.service.errors.table import core_problem, expression_issue
 from unsteady_frames.service.inputs.frames import ATTITUDE_FILE, frame_spec
-from unsteady_frames.service.ops.limits import MAX_UNCERTAINTY_SAMPLES, check_limits
+from unsteady_frames.service.inputs.limit_checks import check_limits
+from unsteady_frames.service.ops.limits import MAX_UNCERTAINTY_SAMPLES
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange
 from unsteady_frames.service.schemas.frames import AttitudeFrameInput

@@ -18,8 +18,9 @@ from dataclasses import dataclass
 
 from unsteady_frames.service.errors.catalogue import COMPUTATION_TOO_LARGE
 from unsteady_frames.service.errors.problem import FieldError
-from unsteady_frames.service.execution.refusals import refuse
-from unsteady_frames.service.ops.limits import MAX_FIT_WORK, default_grid_size
+from unsteady_frames.service.inputs.limit_checks import default_grid_size
+from unsteady_frames.service.ops.limits import MAX_FIT_WORK
+from unsteady_frames.service.ops.refusals import refuse
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas import AnalysisRequest, BodyInput, FitOptions
 from unsteady_frames.service.schemas.frames import frame_kind

@@ -44,11 +44,11 @@ from unsteady_frames.service.errors.problem import ApiProblem
 from unsteady_frames.service.execution.admission import Lane
 from unsteady_frames.service.execution.cost import Cost
 from unsteady_frames.service.execution.pool import WorkerAnswer, WorkerPool
-from unsteady_frames.service.execution.refusals import refuse
 from unsteady_frames.service.execution.socket_pool import SocketWorkerPool, WorkerDied
 from unsteady_frames.service.execution.warmup import analyse_report_example
 from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.metrics import record_samples, record_worker_cache
+from unsteady_frames.service.ops.refusals import refuse
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.compression import EncodedBody, accepts_gzip, gzip_job
 

@@ -48,7 +48,7 @@ from unsteady_frames.service.execution.cost import upload_cost
 from unsteady_frames.service.execution.governed import run_governed
 from unsteady_frames.service.inputs.frames import ATTITUDE_FILE
 from unsteady_frames.service.inputs.json_body import parse_json_field
-from unsteady_frames.service.ops.limits import check_upload_sizes
+from unsteady_frames.service.inputs.limit_checks import check_upload_sizes
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas import AnalysisRequest, SamplesInput
 from unsteady_frames.service.schemas.frames import AttitudeFrameInput, FrameInput

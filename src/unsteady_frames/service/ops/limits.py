@@ -1,39 +1,18 @@
-"""Every limit of one request: the numbers, the variables that set them, and the checks.
+"""Every fixed limit of one request, and the variable of each configurable one.
 
 The configurable numbers are fields of :class:`~unsteady_frames.service.ops.settings.Settings`
 (each one the variable ``UNSTEADY_FRAMES_<NAME>``); the fixed ones are the
 constants below.  The request schema (:mod:`unsteady_frames.service.schemas.requests`) puts
 them in its types, from the environment at import time, so that the OpenAPI
-document shows the limits in force; :func:`check_limits` checks them again
-against the app's own settings (an app built in code may have others)
-before anything is allocated.  What a request will cost (memory against
-``UNSTEADY_FRAMES_MAX_REQUEST_MEMORY_MB``, fit work against
-:data:`MAX_FIT_WORK`) is estimated and refused by :mod:`unsteady_frames.service.execution.cost`; the
-body size of an HTTP request, as it streams in, by
-:class:`unsteady_frames.service.api.middleware.BodySizeLimitMiddleware`.  The checks of sizes
-already known are here: :func:`check_limits` (a validated request),
-:func:`check_upload_sizes` (an upload's files and ``request`` field) and
-:func:`check_body_size` (a body read by the command line).
+document shows the limits in force.  The checks against the app's own settings are in
+:mod:`unsteady_frames.service.inputs.limit_checks`; what a request will cost, in
+:mod:`unsteady_frames.service.execution.cost`; the body size of an HTTP request, as it
+streams in, in :class:`unsteady_frames.service.api.middleware.BodySizeLimitMiddleware`.
 
-This module imports no request model at run time: the models import it.
+This module imports nothing: the schema, the checks and the error translation read it.
 """
 
 from __future__ import annotations
-
-from typing import TYPE_CHECKING
-
-from unsteady_frames.core.examples import REPORT_SAMPLES
-from unsteady_frames.service.errors.catalogue import (
-    BODY_TOO_LARGE,
-    COMPUTATION_TOO_LARGE,
-    FILE_TOO_LARGE,
-    VALIDATION,
-)
-from unsteady_frames.service.errors.problem import FieldError, field_problem
-from unsteady_frames.service.ops.settings import Settings
-
-if TYPE_CHECKING:
-    from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 MAX_PARAMETERS = 32
 """Most named parameters one request may give."""
@@ -59,157 +38,3 @@ LIMIT_SETTINGS: dict[tuple[str, str], str] = {
 The name is the field's own, or, for an error on the field itself (not on
 one of its items), its parent's and its own joined by a dot where the own
 name alone is ambiguous (``samples.position``)."""
-
-
-def check_limits(request: AnalysisRequest, settings: Settings) -> None:
-    """Refuse (422 ``validation-error``) a request over ``settings``' limits.
-
-    Checked before any allocation: the grid's samples (given, or those of the
-    grid used when ``time`` is left out), each expression's length, the rows
-    of samples given inline; then the grid of an ``uncertainty`` request
-    (:func:`refuse_large_bands`).
-
-    Raises
-    ------
-    ApiProblem
-        422 ``validation-error`` naming every field over its limit, or 422
-        ``computation-too-large`` naming ``include``.
-    """
-    issues: list[FieldError] = []
-    grid = request.time
-    default_samples, default_source = default_grid_size(request)
-    if grid is None and default_samples > settings.max_samples:
-        issues.append(
-            FieldError(
-                "time",
-                f"Left out, the grid is {default_source} with {default_samples} samples; "
-                f"at most {settings.max_samples} are allowed",
-            )
-        )
-    if grid is not None and grid.sample_count > settings.max_samples:
-        issues.append(
-            FieldError(
-                f"time.{grid.count_field}",
-                f"At most {settings.max_samples} samples; got {grid.sample_count}",
-            )
-        )
-    for name, body in (("mothership", request.mothership), ("mav", request.mav)):
-        for index, text in enumerate(body.position or ()):
-            if len(text) > settings.max_expression_length:
-                issues.append(
-                    FieldError(
-                        f"{name}.position[{index}]",
-                        f"At most {settings.max_expression_length} characters; got {len(text)}",
-                    )
-                )
-        if body.samples is not None and body.samples.source is None:
-            for part in ("t", "position"):
-                rows = len(getattr(body.samples, part))
-                if rows > settings.max_data_rows:
-                    issues.append(
-                        FieldError(
-                            f"{name}.samples.{part}",
-                            f"At most {settings.max_data_rows} samples "
-                            f"(the limit UNSTEADY_FRAMES_MAX_DATA_ROWS); got {rows}",
-                        )
-                    )
-    if issues:
-        raise field_problem(VALIDATION, issues)
-    if grid is None:
-        refuse_large_bands(request, default_samples, "time")
-    else:
-        refuse_large_bands(request, grid.sample_count, f"time.{grid.count_field}")
-
-
-def refuse_large_bands(request: AnalysisRequest, samples: int, grid_field: str) -> None:
-    """Refuse (422 ``computation-too-large`` naming ``include``) bands on too long a grid.
-
-    The bands re-run the analysis once per direction of the fits' noise (12
-    to 27 times), so they are computed on at most ``MAX_UNCERTAINTY_SAMPLES``
-    samples.  The refusal goes through :func:`unsteady_frames.service.execution.refusals.refuse`, as
-    every refusal for cost does.
-
-    Parameters
-    ----------
-    request : AnalysisRequest
-    samples : int
-        The grid's sample count.
-    grid_field : str
-        The field that sets it (``time.samples``), named in the message.
-    """
-    if "uncertainty" not in (request.include or ()) or samples <= MAX_UNCERTAINTY_SAMPLES:
-        return
-    # Imported here: unsteady_frames.service.execution.refusals imports the problem handlers, which
-    # import this module.
-    from unsteady_frames.service.execution.refusals import refuse
-
-    message = (
-        f"uncertainty is limited to grids of {MAX_UNCERTAINTY_SAMPLES} samples (it re-runs "
-        f"the analysis once per direction of the fits' noise, 12 to 27 times); this grid "
-        f"({grid_field}) has {samples}"
-    )
-    refuse(COMPUTATION_TOO_LARGE, f"include: {message}", [FieldError("include", message)])
-
-
-def default_grid_size(request: AnalysisRequest) -> tuple[int, str]:
-    """Return the samples of the grid used when ``time`` is left out, and what it is.
-
-    The data's own times (the MAV's when it is given as samples, else the
-    mothership's), else the report's grid, as
-    :func:`unsteady_frames.service.execution.analysis.time_grid`
-    builds it.
-    """
-    for name in ("mav", "mothership"):
-        samples = getattr(request, name).samples
-        if samples is not None:
-            return len(samples.t), f"the {name} data's times"
-    return REPORT_SAMPLES, "the report's grid"
-
-
-def check_upload_sizes(
-    files: dict[str, int], request_field: str, request_size: int | None, settings: Settings
-) -> None:
-    """Refuse an upload's file over ``max_upload_bytes`` or ``request`` field over the body limit.
-
-    Parameters
-    ----------
-    files : dict of str to int
-        The size in bytes of each uploaded file, by its form field (``mav_file``).
-    request_field : str
-        The name of the form field with the JSON body (``request``).
-    request_size : int or None
-        Its length (characters or bytes); None when it was not sent.
-    settings : Settings
-        The app's limits.
-
-    Raises
-    ------
-    ApiProblem
-        413 ``file-too-large`` naming the first file over the limit; 422
-        ``validation-error`` for the ``request`` field.
-    """
-    for field, size in files.items():
-        if size > settings.max_upload_bytes:
-            message = (
-                f"The file is over {settings.max_upload_bytes} bytes "
-                "(the limit UNSTEADY_FRAMES_MAX_UPLOAD_BYTES)"
-            )
-            raise field_problem(FILE_TOO_LARGE, [FieldError(field, message)])
-    if request_size is not None and request_size > settings.max_body_bytes:
-        issue = FieldError(
-            request_field,
-            f"At most {settings.max_body_bytes} characters "
-            f"(the limit UNSTEADY_FRAMES_MAX_BODY_BYTES); got {request_size}",
-        )
-        raise field_problem(VALIDATION, [issue])
-
-
-def check_body_size(size: int, settings: Settings) -> None:
-    """Refuse (413 ``body-too-large``) a request body of ``size`` bytes over the limit."""
-    if size > settings.max_body_bytes:
-        issue = FieldError(
-            "body",
-            f"The request is over {settings.max_body_bytes} bytes "
-            "(the limit UNSTEADY_FRAMES_MAX_BODY_BYTES)",
-        )
-        raise field_problem(BODY_TOO_LARGE, [issue])

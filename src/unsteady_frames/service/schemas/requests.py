@@ -2,10 +2,9 @@
 
 The configurable limits (samples, expression length, data rows) come from the
 process's environment when this module is imported, so the OpenAPI document shows the
-limits in force; :func:`unsteady_frames.service.ops.limits.check_limits` checks them again against
-the app's own :class:`~unsteady_frames.service.ops.settings.Settings`.  The union tags
-(``TimeRange``,
-``DegreeAuto``, ...) are left out of error paths by
+limits in force; :func:`unsteady_frames.service.inputs.limit_checks.check_limits` checks
+them again against the app's own :class:`~unsteady_frames.service.ops.settings.Settings`.
+The union tags (``TimeRange``, ``DegreeAuto``, ...) are left out of error paths by
 :data:`unsteady_frames.service.schemas.validation.UNION_TAGS`.  Response models, declared
 for the docs only, are in :mod:`unsteady_frames.service.schemas.responses`.
 """
