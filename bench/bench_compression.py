@@ -98,7 +98,7 @@ def http_table(base: str, repeat: int) -> None:
 
 def in_process_table() -> None:
     """Print the JSON of 100 000 samples, encoded in process, and each codec's size and time."""
-    from unsteady_frames.service.execution.analysis import run_analysis
+    from unsteady_frames.service.compute.analysis import run_analysis
     from unsteady_frames.service.ops.settings import Settings
     from unsteady_frames.service.outputs.to_json import analysis_json
     from unsteady_frames.service.schemas import AnalysisRequest

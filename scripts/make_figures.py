@@ -35,7 +35,7 @@ from unsteady_frames.core.expressions.trajectory import compile_trajectory  # no
 from unsteady_frames.core.fitting.polynomial import fit_polynomial  # noqa: E402
 from unsteady_frames.core.fitting.spline import fit_spline  # noqa: E402
 from unsteady_frames.core.uncertainty import propagate  # noqa: E402
-from unsteady_frames.service.execution.analysis import RunResult, run_analysis  # noqa: E402
+from unsteady_frames.service.compute.analysis import RunResult, run_analysis  # noqa: E402
 from unsteady_frames.service.execution.jobs import dense_analysis  # noqa: E402
 from unsteady_frames.service.ops.settings import Settings  # noqa: E402
 from unsteady_frames.service.outputs.figures.fit import FitInput  # noqa: E402

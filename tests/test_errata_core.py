@@ -234,7 +234,7 @@ def test_unknown_error_name_is_rejected() -> None:
 
 
 CORRECTED_MODULES = [
-    "core",
+    "unsteady_frames.core",
     "unsteady_frames.core.analysis",
     "unsteady_frames.core.pipeline",
     "unsteady_frames.core.direct",
@@ -243,7 +243,7 @@ CORRECTED_MODULES = [
     "unsteady_frames.core.frenet",
     "unsteady_frames.core.fitting",
     "unsteady_frames.core.columnar",
-    "unsteady_frames.service.execution.analysis",
+    "unsteady_frames.service.compute.analysis",
     "unsteady_frames.service.outputs.to_json",
     "unsteady_frames.service.api.routes.analyses",
 ]

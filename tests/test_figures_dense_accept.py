@@ -14,10 +14,10 @@ from fastapi.testclient import TestClient
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_TIME_STOP
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.service.compute.analysis import run_analysis
 from unsteady_frames.service.errors.catalogue import NON_FINITE_RESULT
 from unsteady_frames.service.errors.problem import ApiProblem
 from unsteady_frames.service.execution import jobs as figures_compute
-from unsteady_frames.service.execution.analysis import run_analysis
 from unsteady_frames.service.execution.jobs import DENSE_SAMPLES, dense_analysis
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest

@@ -22,8 +22,8 @@ def no_work(monkeypatch: pytest.MonkeyPatch) -> None:
     def forbidden(*args: Any, **kwargs: Any) -> None:
         raise AssertionError("a rejected request reached the core")
 
-    monkeypatch.setattr("unsteady_frames.service.execution.analysis.compile_trajectory", forbidden)
-    monkeypatch.setattr("unsteady_frames.service.execution.analysis.analyze", forbidden)
+    monkeypatch.setattr("unsteady_frames.service.compute.analysis.compile_trajectory", forbidden)
+    monkeypatch.setattr("unsteady_frames.service.compute.analysis.analyze", forbidden)
 
 
 @pytest.fixture(scope="module")

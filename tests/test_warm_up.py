@@ -18,7 +18,7 @@ PROGRAM = textwrap.dedent(
     from numba.core.registry import CPUDispatcher
 
     from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest
-    from unsteady_frames.service.execution.analysis import run_analysis
+    from unsteady_frames.service.compute.analysis import run_analysis
     from unsteady_frames.service.ops.settings import Settings
     from unsteady_frames.service.execution.warmup import analyse_report_example
 

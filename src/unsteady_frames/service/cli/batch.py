@@ -26,8 +26,8 @@ from tqdm import tqdm
 
 from unsteady_frames.service.cli.analyze import OUTPUT_FORMATS
 from unsteady_frames.service.cli.local import EXIT_PROBLEM, EXIT_USAGE, UsageError, load_request
+from unsteady_frames.service.compute.analysis import run_analysis
 from unsteady_frames.service.errors.problem import ApiProblem
-from unsteady_frames.service.execution.analysis import run_analysis
 from unsteady_frames.service.execution.jobs import encode_analysis
 from unsteady_frames.service.ops.settings import get_settings
 

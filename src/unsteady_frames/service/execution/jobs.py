@@ -15,9 +15,9 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, BinaryIO
 
+from unsteady_frames.service.compute.analysis import RunResult, run_analysis
 from unsteady_frames.service.errors.catalogue import FIGURE_NEEDS_DATA
 from unsteady_frames.service.errors.problem import ApiProblem, FieldError
-from unsteady_frames.service.execution.analysis import RunResult, run_analysis
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.negotiation import ARROW_MEDIA_TYPE, CSV_MEDIA_TYPE
 from unsteady_frames.service.outputs.to_csv import iter_analysis_csv
@@ -25,7 +25,7 @@ from unsteady_frames.service.outputs.to_json import analysis_json, iter_analysis
 from unsteady_frames.service.schemas import AnalysisRequest, TimeRange
 
 if TYPE_CHECKING:
-    from unsteady_frames.service.execution.errata import DataReading
+    from unsteady_frames.service.compute.errata import DataReading
     from unsteady_frames.service.outputs.figures.options import FigureFormat, FigureName
 
 BANDED_FIGURES = frozenset({"kinematics", "comparison"})
@@ -153,7 +153,7 @@ def errata_bytes(
     request: AnalysisRequest, settings: Settings, data_reading: DataReading | None = None
 ) -> bytes:
     """Encode the body of ``POST /v1/errata``: the published method beside the corrected one."""
-    from unsteady_frames.service.execution.errata import run_errata
+    from unsteady_frames.service.compute.errata import run_errata
     from unsteady_frames.service.outputs.errata import errata_json
 
     return errata_json(run_errata(request, settings, data_reading), request.include)
@@ -168,7 +168,7 @@ def errata_image(
     height: int,
 ) -> bytes:
     """Draw the errata figure (the report's Fig. 5 as published and corrected, the ablation)."""
-    from unsteady_frames.service.execution.errata import run_errata
+    from unsteady_frames.service.compute.errata import run_errata
     from unsteady_frames.service.outputs.figures.errata import (
         render_errata,  # matplotlib: loaded where figures are drawn
     )

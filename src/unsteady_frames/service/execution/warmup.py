@@ -22,7 +22,7 @@ from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.kernels import backend
 from unsteady_frames.core.kernels.warm import compiled_in_this_process
 from unsteady_frames.core.kernels.warm import warm_up as warm_up_kernels
-from unsteady_frames.service.execution.analysis import BODIES, DERIVATIVE_ORDERS, run_analysis
+from unsteady_frames.service.compute.analysis import BODIES, DERIVATIVE_ORDERS, run_analysis
 from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.ops.startup import since_start

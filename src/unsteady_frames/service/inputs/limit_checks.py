@@ -115,7 +115,7 @@ def default_grid_size(request: AnalysisRequest) -> tuple[int, str]:
 
     The data's own times (the MAV's when it is given as samples, else the
     mothership's), else the report's grid, as
-    :func:`unsteady_frames.service.execution.analysis.time_grid`
+    :func:`unsteady_frames.service.compute.analysis.time_grid`
     builds it.
     """
     for name in ("mav", "mothership"):

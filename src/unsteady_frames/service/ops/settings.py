@@ -24,7 +24,7 @@ class Settings(BaseSettings):
 
     The limits are checked before any array is allocated: the body size by a
     middleware (413), samples, expression length and data rows by the request
-    schema and again by :func:`unsteady_frames.service.execution.analysis.run_analysis` (422), the
+    schema and again by :func:`unsteady_frames.service.compute.analysis.run_analysis` (422), the
     size of
     an uploaded file by :func:`unsteady_frames.service.inputs.uploads.parse_upload` (413) before it
     is decoded.  A multipart upload may be up to :attr:`max_multipart_bytes`.

@@ -19,9 +19,9 @@ from unsteady_frames.core import degeneracy
 from unsteady_frames.core.published import AblationRow, Discrepancy, ErrataResult
 from unsteady_frames.core.published.ablation import PublishedMotion, QuantityDiscrepancies
 from unsteady_frames.core.trajectory import FloatArray
+from unsteady_frames.service.compute.errata import ErrataRun
 from unsteady_frames.service.errors.catalogue import NON_FINITE_RESULT
 from unsteady_frames.service.errors.problem import ApiProblem, FieldError
-from unsteady_frames.service.execution.errata import ErrataRun
 from unsteady_frames.service.outputs.to_json import analysis_document
 
 METRIC = (

@@ -1,7 +1,7 @@
 """``POST /v1/figures/{name}``: one figure of an analysis, as PNG or SVG.
 
 The body is the one ``POST /v1/analyses`` takes; the figure is drawn from
-the same :func:`~unsteady_frames.service.execution.analysis.run_analysis` result.  Name, format and
+the same :func:`~unsteady_frames.service.compute.analysis.run_analysis` result.  Name, format and
 size
 are checked by the route's types before any work (422 problems naming the
 allowed values); the analysis and the rendering run in a worker process under

@@ -1,7 +1,7 @@
 """The call the errata routes make: a validated request in, the report's method beside ours out.
 
 :func:`run_errata` first runs the corrected analysis exactly as
-``POST /v1/analyses`` does (:func:`unsteady_frames.service.execution.analysis.run_analysis`: limits,
+``POST /v1/analyses`` does (:func:`unsteady_frames.service.compute.analysis.run_analysis`: limits,
 expressions, fits, time grid and every problem they raise), then the
 report's formulas on the same trajectories (:func:`unsteady_frames.core.published.errata_analysis`).
 It does no maths of its own.
@@ -25,14 +25,9 @@ from unsteady_frames.core.expressions.grammar import ExpressionLimits
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.published import ErrataResult, errata_analysis
 from unsteady_frames.core.trajectory import Trajectory
+from unsteady_frames.service.compute.analysis import RunResult, fit_bodies, run_analysis, time_grid
 from unsteady_frames.service.errors.catalogue import INVALID_FRAME
 from unsteady_frames.service.errors.problem import ApiProblem, FieldError, summarize
-from unsteady_frames.service.execution.analysis import (
-    RunResult,
-    fit_bodies,
-    run_analysis,
-    time_grid,
-)
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas import AnalysisRequest, BodyInput, SamplesInput
 from unsteady_frames.service.schemas.frames import frame_kind

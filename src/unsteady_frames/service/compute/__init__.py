@@ -1,0 +1,1 @@
+"""The computation of one request through the core."""
