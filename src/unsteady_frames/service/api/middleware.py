@@ -18,13 +18,12 @@ from starlette.types import ASGIApp, Message, Receive, Scope, Send
 from unsteady_frames.service.errors.catalogue import BODY_TOO_LARGE, INTERNAL
 from unsteady_frames.service.errors.problem import FieldError
 from unsteady_frames.service.errors.response import REQUEST_ID_KEY, problem_response
+from unsteady_frames.service.execution.governed import STARTED_KEY
 from unsteady_frames.service.ops.log_format import REQUEST_ID
 from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.settings import MULTIPART_OVERHEAD_BYTES
 
 REQUEST_ID_HEADER = "X-Request-ID"
-STARTED_KEY = "unsteady_frames.started"
-"""The request's arrival (``time.monotonic()``) in the scope: its budget starts there."""
 _CLIENT_ID = re.compile(r"[A-Za-z0-9._:-]{1,128}")
 
 

@@ -4,7 +4,7 @@ FastAPI files every documented response model under ``application/json``;
 error responses here are ``application/problem+json``, so their content is
 moved there (beside the examples the routes give), the problem types are
 listed in the ``Problem`` schema, and the upload routes' form is the
-``UploadForm`` component (:data:`unsteady_frames.service.inputs.uploads.UPLOAD_FORM_SCHEMA`).
+``UploadForm`` component (:data:`unsteady_frames.service.api.upload_form.UPLOAD_FORM_SCHEMA`).
 """
 
 from __future__ import annotations
@@ -15,9 +15,9 @@ from typing import Any
 from fastapi import FastAPI
 from fastapi.openapi.utils import get_openapi
 
+from unsteady_frames.service.api.upload_form import UPLOAD_FORM_SCHEMA
 from unsteady_frames.service.errors.catalogue import PROBLEM_KINDS
 from unsteady_frames.service.errors.response import PROBLEM_MEDIA_TYPE
-from unsteady_frames.service.inputs.uploads import UPLOAD_FORM_SCHEMA
 
 
 def build_openapi(app: FastAPI) -> dict[str, Any]:

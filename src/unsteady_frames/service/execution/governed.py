@@ -34,7 +34,6 @@ from starlette.responses import Response, StreamingResponse
 from starlette.types import Receive, Scope
 
 from unsteady_frames.core.kernels.warm import warm_up as warm_up_kernels
-from unsteady_frames.service.api.middleware import STARTED_KEY
 from unsteady_frames.service.errors.catalogue import (
     COMPUTATION_TIMEOUT,
     COMPUTATION_TOO_LARGE,
@@ -65,6 +64,10 @@ GRACE_S = 0.5
 SPOOL_CHUNK_BYTES = 1 << 20
 WARM_UP_TIMEOUT_S = 60.0
 """Longest a lane's warm-up job may take (kernels compiled without a disk cache: ~10 s)."""
+STARTED_KEY = "unsteady_frames.started"
+"""The request's arrival (``time.monotonic()``) in the scope: its budget starts there.
+
+Set by :class:`unsteady_frames.service.api.middleware.RequestContextMiddleware`."""
 CLIENT_CLOSED_REQUEST = 499
 """Status logged for a request whose client left before the answer (nginx's code)."""
 

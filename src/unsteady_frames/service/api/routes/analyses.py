@@ -23,6 +23,7 @@ from unsteady_frames.service.api.routes.common import (
     UploadedAnalysis,
     checked_cost,
 )
+from unsteady_frames.service.api.upload_form import UPLOAD_REQUEST_BODY
 from unsteady_frames.service.errors.catalogue import (
     BODY_TOO_LARGE,
     FILE_TOO_LARGE,
@@ -39,7 +40,6 @@ from unsteady_frames.service.execution.governed import (
 )
 from unsteady_frames.service.execution.jobs import analysis_bytes, analysis_to_file
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
-from unsteady_frames.service.inputs.uploads import UPLOAD_REQUEST_BODY
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.negotiation import (
     ARROW_MEDIA_TYPE,

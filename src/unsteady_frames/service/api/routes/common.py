@@ -8,10 +8,10 @@ from typing import Annotated, Any
 from fastapi import Body, Depends, Request
 
 from unsteady_frames.service.api.dependencies import app_settings
+from unsteady_frames.service.api.upload_form import upload_request
 from unsteady_frames.service.execution.cost import Cost, analysis_cost
 from unsteady_frames.service.execution.governed import run_governed
 from unsteady_frames.service.inputs.limit_checks import check_limits
-from unsteady_frames.service.inputs.uploads import upload_request
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
 

@@ -34,10 +34,10 @@ from unsteady_frames.service.api.routes.figures import (
     WidthQuery,
     figure_response,
 )
+from unsteady_frames.service.api.upload_form import UPLOAD_REQUEST_BODY
 from unsteady_frames.service.compute.errata import DataReading
 from unsteady_frames.service.execution.jobs import errata_bytes, errata_image
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
-from unsteady_frames.service.inputs.uploads import UPLOAD_REQUEST_BODY
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.figures.options import (
     DEFAULT_HEIGHT,

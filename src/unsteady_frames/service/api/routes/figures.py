@@ -25,6 +25,7 @@ from unsteady_frames.service.api.routes.common import (
     UploadedAnalysis,
     governed,
 )
+from unsteady_frames.service.api.upload_form import UPLOAD_REQUEST_BODY
 from unsteady_frames.service.errors.catalogue import (
     BODY_TOO_LARGE,
     FIGURE_NEEDS_DATA,
@@ -36,7 +37,6 @@ from unsteady_frames.service.errors.catalogue import (
 from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 from unsteady_frames.service.execution.jobs import figure_image
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
-from unsteady_frames.service.inputs.uploads import UPLOAD_REQUEST_BODY
 from unsteady_frames.service.outputs.figures.options import (
     DEFAULT_HEIGHT,
     DEFAULT_WIDTH,
