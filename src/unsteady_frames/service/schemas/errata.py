@@ -13,7 +13,8 @@ from typing import Literal
 
 from pydantic import BaseModel, ConfigDict, Field
 
-from unsteady_frames.service.schemas.responses import AnalysisResponse, Scalars, Vectors
+from unsteady_frames.service.schemas.json_types import Scalars, Vectors
+from unsteady_frames.service.schemas.responses import AnalysisResponse
 
 
 class _Doc(BaseModel):
