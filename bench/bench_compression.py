@@ -33,7 +33,7 @@ ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
 from unsteady_frames.service.api.app import GZIP_LEVEL  # noqa: E402
-from unsteady_frames.service.schemas import REPORT_EXAMPLE  # noqa: E402
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE  # noqa: E402
 
 SCRIPT = Path(sys.executable).parent / "unsteady-frames"
 HOST = "127.0.0.1"
@@ -101,7 +101,7 @@ def in_process_table() -> None:
     from unsteady_frames.service.compute.analysis import run_analysis
     from unsteady_frames.service.ops.settings import Settings
     from unsteady_frames.service.outputs.to_json import analysis_json
-    from unsteady_frames.service.schemas import AnalysisRequest
+    from unsteady_frames.service.schemas.requests import AnalysisRequest
 
     request = AnalysisRequest.model_validate(body(100_000))
     result = run_analysis(request, Settings())

@@ -21,7 +21,7 @@ from fastapi.testclient import TestClient  # noqa: E402
 
 from unsteady_frames.service.api.app import create_app  # noqa: E402
 from unsteady_frames.service.api.routes import figures  # noqa: E402
-from unsteady_frames.service.schemas import REPORT_EXAMPLE  # noqa: E402
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE  # noqa: E402
 
 
 def best(client: TestClient, name: str, fmt: str, repeat: int) -> tuple[float, int]:

@@ -276,7 +276,7 @@ def main() -> None:
     sys.path.insert(0, str(ROOT))
     import orjson
 
-    from unsteady_frames.service.schemas import REPORT_EXAMPLE
+    from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
     port = free_port()
     base = f"http://{HOST}:{port}"

@@ -254,7 +254,7 @@ def main() -> None:
         raise SystemExit("bounded: at most 600 s per phase and 256 clients")
 
     sys.path.insert(0, str(ROOT))
-    from unsteady_frames.service.schemas import REPORT_EXAMPLE
+    from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
     small = orjson.dumps(REPORT_EXAMPLE)
     large = orjson.dumps(

@@ -40,7 +40,8 @@ from unsteady_frames.service.execution.jobs import dense_analysis  # noqa: E402
 from unsteady_frames.service.ops.settings import Settings  # noqa: E402
 from unsteady_frames.service.outputs.figures.fit import FitInput  # noqa: E402
 from unsteady_frames.service.outputs.figures.render import render_figure  # noqa: E402
-from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest  # noqa: E402
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE  # noqa: E402
+from unsteady_frames.service.schemas.requests import AnalysisRequest  # noqa: E402
 
 MAV_DATA = ROOT / "examples" / "mav_data.txt"
 REPORT_FIT_DEGREES = (4, 7, 2)

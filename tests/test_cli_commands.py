@@ -23,7 +23,7 @@ import pytest
 
 from unsteady_frames.service.cli.background import background_server
 from unsteady_frames.service.cli.main import main
-from unsteady_frames.service.schemas import HELIX_EXAMPLE, REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import HELIX_EXAMPLE, REPORT_EXAMPLE
 
 ROOT = Path(__file__).resolve().parents[1]
 MAV_DATA = ROOT / "examples" / "mav_data.txt"

@@ -27,7 +27,7 @@ from unsteady_frames.core.examples import (
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.cli.background import background_server
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 from unsteady_frames_client import AsyncClient, Client, ProblemError, RetryPolicy
 from unsteady_frames_client.results import series_array
 from unsteady_frames_client.retry import retry_after_seconds

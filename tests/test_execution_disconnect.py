@@ -17,7 +17,7 @@ import orjson
 
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 
 def _expensive(offset: int) -> str:

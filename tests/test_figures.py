@@ -38,7 +38,7 @@ from unsteady_frames.core.result import AnalysisResult
 from unsteady_frames.service.outputs.figures import FIGURE_NAMES, comparison, kinematics, style
 from unsteady_frames.service.outputs.figures.fit import FitInput
 from unsteady_frames.service.outputs.figures.render import render_figure
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 ROOT = Path(__file__).resolve().parents[1]
 MAV_DATA = ROOT / "examples" / "mav_data.txt"

@@ -20,7 +20,8 @@ from unsteady_frames.service.errors.problem import ApiProblem
 from unsteady_frames.service.execution import jobs as figures_compute
 from unsteady_frames.service.execution.jobs import DENSE_SAMPLES, dense_analysis
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 SMALL = "width=400&height=300"
 

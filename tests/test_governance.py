@@ -24,7 +24,9 @@ from unsteady_frames.service.execution.cost import MAX_FIT_WORK, analysis_cost, 
 from unsteady_frames.service.execution.jobs import analysis_bytes, write_analysis
 from unsteady_frames.service.ops import refusals
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest, FitOptions
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.fit_options import FitOptions
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 
 def report_request(samples: int, **extra: object) -> AnalysisRequest:

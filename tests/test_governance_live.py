@@ -22,7 +22,7 @@ import pytest
 
 from live_server import LiveServer, PeakMemory
 from unsteady_frames.service.errors.catalogue import PROBLEM_TYPE_BASE
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 BUDGET_S = 2.0
 IDLE_CPU_S = 0.35

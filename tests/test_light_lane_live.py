@@ -20,7 +20,7 @@ import orjson
 import pytest
 
 from live_server import LiveServer
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 BUDGET_S = 1.5
 """Half the time :func:`expensive` takes to differentiate (2.9 s on a quiet machine; a

@@ -6,7 +6,7 @@ from typing import Any
 
 from unsteady_frames.service.ops.limits import LIMIT_SETTINGS
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import AnalysisRequest
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 from unsteady_frames.service.schemas.validation import UNION_TAGS
 
 

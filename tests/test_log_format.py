@@ -17,7 +17,7 @@ from fastapi.testclient import TestClient
 from test_server import serve
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.ops.log_format import REQUEST_ID, RequestIdFilter, log_config
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 
 def serve_and_log(env_extra: dict[str, str], calls: list[tuple[str, str, Any]]) -> list[str]:

@@ -14,7 +14,7 @@ from pathlib import Path
 import httpx
 
 from live_server import LiveServer
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 

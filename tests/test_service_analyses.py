@@ -19,7 +19,8 @@ from unsteady_frames.core.examples import (
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.result import AnalysisResult
 from unsteady_frames.service.outputs.to_json import SERIES
-from unsteady_frames.service.schemas import GROUPS, HELIX_EXAMPLE, REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import HELIX_EXAMPLE, REPORT_EXAMPLE
+from unsteady_frames.service.schemas.requests import GROUPS
 from unsteady_frames.service.schemas.responses import AnalysisResponse
 
 

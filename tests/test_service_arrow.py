@@ -12,7 +12,7 @@ from fastapi.testclient import TestClient
 from unsteady_frames.core.examples import REPORT_SAMPLES
 from unsteady_frames.service.outputs.to_csv import column_names
 from unsteady_frames.service.outputs.to_json import SERIES
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 ARROW = "application/vnd.apache.arrow.stream"
 

@@ -11,7 +11,7 @@ from fastapi.testclient import TestClient
 
 from unsteady_frames.service.api.app import GZIP_MINIMUM_BYTES, create_app
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 ALLOWED = "https://app.example.org"
 

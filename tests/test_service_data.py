@@ -20,7 +20,7 @@ from unsteady_frames.core.examples import (
 from unsteady_frames.core.fitting.report import ComponentFitReport
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import GROUPS
+from unsteady_frames.service.schemas.requests import GROUPS
 
 MOTHERSHIP = {"position": list(REPORT_MOTHERSHIP)}
 MAV = {"position": list(REPORT_MAV)}

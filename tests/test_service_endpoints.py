@@ -11,7 +11,7 @@ from fastapi.testclient import TestClient
 
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 
 def test_healthz(client: TestClient) -> None:

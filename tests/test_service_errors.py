@@ -9,7 +9,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 from unsteady_frames.service.errors.catalogue import PROBLEM_TYPE_BASE
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 from unsteady_frames.service.schemas.responses import Problem
 
 

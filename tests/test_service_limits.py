@@ -12,7 +12,7 @@ from fastapi.testclient import TestClient
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.ops.limits import MAX_PARAMETERS
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 
 @pytest.fixture

@@ -7,7 +7,7 @@ from prometheus_client.parser import text_string_to_metric_families
 
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.ops.metrics import REGISTRY
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 Sample = tuple[str, tuple[tuple[str, str], ...]]
 

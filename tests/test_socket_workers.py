@@ -25,7 +25,7 @@ from unsteady_frames.service.execution.jobs import analysis_bytes
 from unsteady_frames.service.execution.socket_pool import SocketWorkerPool, WorkerDied
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.compression import EncodedBody, gzip_job
-from unsteady_frames.service.schemas import AnalysisRequest
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 SETTINGS = Settings()
 GONE_WITHIN_S = 1.0

@@ -18,7 +18,7 @@ from service_checks import ok, problem
 from unsteady_frames.core.columnar import read_columnar
 from unsteady_frames.core.errors import DataError
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 JSON = {"content-type": "application/json"}
 MAV_DATA = (Path(__file__).resolve().parents[1] / "examples" / "mav_data.txt").read_bytes()

@@ -19,7 +19,7 @@ import pytest
 
 from test_server import serve
 from unsteady_frames.service.errors.catalogue import PROBLEM_TYPE_BASE
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 MAV_DATA = Path(__file__).resolve().parents[1] / "examples" / "mav_data.txt"
 IDLE_CPU_S = 0.15

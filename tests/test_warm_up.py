@@ -17,7 +17,8 @@ PROGRAM = textwrap.dedent(
 
     from numba.core.registry import CPUDispatcher
 
-    from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest
+    from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
+    from unsteady_frames.service.schemas.requests import AnalysisRequest
     from unsteady_frames.service.compute.analysis import run_analysis
     from unsteady_frames.service.ops.settings import Settings
     from unsteady_frames.service.execution.warmup import analyse_report_example

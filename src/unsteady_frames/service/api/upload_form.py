@@ -22,7 +22,7 @@ from unsteady_frames.service.execution.governed import run_governed
 from unsteady_frames.service.inputs.frames import ATTITUDE_FILE
 from unsteady_frames.service.inputs.uploads import REQUEST_FIELD, UPLOAD_FIELDS, parse_upload
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import AnalysisRequest
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 FORM_FIELDS = (REQUEST_FIELD, *UPLOAD_FIELDS.values(), ATTITUDE_FILE)
 """Every form field an upload may have; others are rejected."""

@@ -23,7 +23,7 @@ from unsteady_frames.service.inputs.json_body import parse_json_field
 from unsteady_frames.service.inputs.limit_checks import check_body_size
 from unsteady_frames.service.inputs.uploads import parse_upload
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import AnalysisRequest
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 from unsteady_frames.service.schemas.validation import validation_errors
 
 STDIN = "-"

@@ -56,8 +56,11 @@ from unsteady_frames.service.inputs.frames import ATTITUDE_FILE, frame_spec
 from unsteady_frames.service.inputs.limit_checks import check_limits
 from unsteady_frames.service.ops.limits import MAX_UNCERTAINTY_SAMPLES
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import AnalysisRequest, BodyInput, FitOptions, TimeRange
+from unsteady_frames.service.schemas.bodies import BodyInput
+from unsteady_frames.service.schemas.fit_options import FitOptions
 from unsteady_frames.service.schemas.frames import AttitudeFrameInput
+from unsteady_frames.service.schemas.requests import AnalysisRequest
+from unsteady_frames.service.schemas.time_grid import TimeRange
 
 _BODY_FIELDS: dict[Body, str] = {"mothership": "mothership", "mav_relative": "mav", "mav": "mav"}
 """Core body names (``FlaggedInterval.body``) -> request fields."""

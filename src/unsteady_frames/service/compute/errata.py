@@ -29,8 +29,9 @@ from unsteady_frames.service.compute.analysis import RunResult, fit_bodies, run_
 from unsteady_frames.service.errors.catalogue import INVALID_FRAME
 from unsteady_frames.service.errors.problem import ApiProblem, FieldError, summarize
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import AnalysisRequest, BodyInput, SamplesInput
+from unsteady_frames.service.schemas.bodies import BodyInput, SamplesInput
 from unsteady_frames.service.schemas.frames import frame_kind
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 DataReading = Literal["published", "corrected"]
 """How an uploaded MAV file is read: the report's way (rbar_B = the time column) or right."""

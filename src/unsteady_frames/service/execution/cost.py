@@ -22,8 +22,10 @@ from unsteady_frames.service.inputs.limit_checks import default_grid_size
 from unsteady_frames.service.ops.limits import MAX_FIT_WORK
 from unsteady_frames.service.ops.refusals import refuse
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import AnalysisRequest, BodyInput, FitOptions
+from unsteady_frames.service.schemas.bodies import BodyInput
+from unsteady_frames.service.schemas.fit_options import FitOptions
 from unsteady_frames.service.schemas.frames import frame_kind
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 MB = 1_000_000
 RESULT_BYTES_PER_SAMPLE = 1_300

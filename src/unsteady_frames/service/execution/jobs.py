@@ -22,7 +22,8 @@ from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.negotiation import ARROW_MEDIA_TYPE, CSV_MEDIA_TYPE
 from unsteady_frames.service.outputs.to_csv import iter_analysis_csv
 from unsteady_frames.service.outputs.to_json import analysis_json, iter_analysis_json
-from unsteady_frames.service.schemas import AnalysisRequest, TimeRange
+from unsteady_frames.service.schemas.requests import AnalysisRequest
+from unsteady_frames.service.schemas.time_grid import TimeRange
 
 if TYPE_CHECKING:
     from unsteady_frames.service.compute.errata import DataReading

@@ -26,7 +26,8 @@ from unsteady_frames.service.compute.analysis import BODIES, DERIVATIVE_ORDERS, 
 from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.ops.startup import since_start
-from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 
 def compile_report_loops(settings: Settings) -> None:

@@ -41,8 +41,9 @@ from unsteady_frames.service.inputs.frames import ATTITUDE_FILE
 from unsteady_frames.service.inputs.json_body import parse_json_field
 from unsteady_frames.service.inputs.limit_checks import check_upload_sizes
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import AnalysisRequest, SamplesInput
+from unsteady_frames.service.schemas.bodies import SamplesInput
 from unsteady_frames.service.schemas.frames import AttitudeFrameInput, FrameInput
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 from unsteady_frames.service.schemas.validation import validation_errors
 
 REQUEST_FIELD = "request"

@@ -1,47 +1,14 @@
-"""The request schema, one job a module.
+"""The request and response models: what a body may hold and what an answer documents.
 
-- :mod:`~unsteady_frames.service.schemas.requests`: the pydantic models of a request body, limits in
-  their types (the numbers: :mod:`unsteady_frames.service.ops.limits`).
-- :mod:`~unsteady_frames.service.schemas.examples`: example bodies (the report's, a helix).
+Owns the pydantic models of a request (:mod:`~.requests`, built from :mod:`~.bodies`,
+:mod:`~.fit_options`, :mod:`~.time_grid`, :mod:`~.frames`), their examples
+(:mod:`~.examples`), the translation of their validation errors into field paths
+(:mod:`~.validation`), and the response models the OpenAPI document shows
+(:mod:`~.responses`, built from :mod:`~.series`, :mod:`~.consistency`, :mod:`~.fits`,
+:mod:`~.json_types`; the errata's in :mod:`~.errata`).
 
-Response models, declared for the docs only, are in
-:mod:`unsteady_frames.service.schemas.responses`;
-how a validation error's location becomes a field path, in
-:mod:`unsteady_frames.service.schemas.validation`.
+May import the core, :mod:`unsteady_frames.service.ops` (settings, limits) and
+:mod:`unsteady_frames.service.errors`; nothing above (the ``layers`` contract in
+``pyproject.toml``).  The package itself imports nothing: import each name from the
+module that defines it.
 """
-
-from unsteady_frames.service.schemas.examples import (
-    ANALYSIS_EXAMPLES,
-    HELIX_EXAMPLE,
-    REPORT_EXAMPLE,
-)
-from unsteady_frames.service.schemas.requests import (
-    DATA_GROUPS,
-    GROUPS,
-    ON_REQUEST_GROUPS,
-    AnalysisRequest,
-    BodyInput,
-    FitOptions,
-    Group,
-    SamplesInput,
-    TimeGrid,
-    TimeRange,
-    TimeValues,
-)
-
-__all__ = [
-    "ANALYSIS_EXAMPLES",
-    "DATA_GROUPS",
-    "GROUPS",
-    "HELIX_EXAMPLE",
-    "ON_REQUEST_GROUPS",
-    "REPORT_EXAMPLE",
-    "AnalysisRequest",
-    "BodyInput",
-    "FitOptions",
-    "Group",
-    "SamplesInput",
-    "TimeGrid",
-    "TimeRange",
-    "TimeValues",
-]

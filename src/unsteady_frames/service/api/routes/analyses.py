@@ -48,7 +48,7 @@ from unsteady_frames.service.outputs.negotiation import (
 )
 from unsteady_frames.service.outputs.to_csv import CSV_CONTENT_TYPE
 from unsteady_frames.service.outputs.to_json import JSONBytesResponse
-from unsteady_frames.service.schemas import AnalysisRequest
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 from unsteady_frames.service.schemas.responses import AnalysisResponse
 
 router = APIRouter(prefix="/v1", tags=["analyses"], route_class=StrictJsonRoute)

@@ -13,7 +13,8 @@ from unsteady_frames.service.execution.cost import Cost, analysis_cost
 from unsteady_frames.service.execution.governed import run_governed
 from unsteady_frames.service.inputs.limit_checks import check_limits
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import ANALYSIS_EXAMPLES, AnalysisRequest
+from unsteady_frames.service.schemas.examples import ANALYSIS_EXAMPLES
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 AnalysisBody = Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLES)]
 """The JSON body of ``POST /v1/analyses`` (and of the figures and errata)."""

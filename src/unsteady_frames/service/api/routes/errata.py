@@ -45,8 +45,8 @@ from unsteady_frames.service.outputs.figures.options import (
     FigureFormat,
 )
 from unsteady_frames.service.outputs.to_json import JSONBytesResponse
-from unsteady_frames.service.schemas import AnalysisRequest
 from unsteady_frames.service.schemas.errata import ErrataResponse
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 router = APIRouter(prefix="/v1", tags=["errata"], route_class=StrictJsonRoute)
 

@@ -7,7 +7,8 @@ from fastapi import APIRouter
 from starlette.responses import Response
 
 from unsteady_frames.service.outputs.to_json import JSONBytesResponse
-from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 router = APIRouter(prefix="/v1/examples", tags=["examples"])
 
