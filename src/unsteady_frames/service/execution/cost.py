@@ -18,7 +18,6 @@ from dataclasses import dataclass
 
 from unsteady_frames.service.errors.catalogue import COMPUTATION_TOO_LARGE
 from unsteady_frames.service.errors.problem import FieldError
-from unsteady_frames.service.inputs.limit_checks import default_grid_size
 from unsteady_frames.service.ops.limits import MAX_FIT_WORK
 from unsteady_frames.service.ops.refusals import refuse
 from unsteady_frames.service.ops.settings import Settings
@@ -75,14 +74,6 @@ class Cost:
     spool: bool
 
 
-def grid_samples(request: AnalysisRequest) -> tuple[int, str]:
-    """Return the grid's sample count and the field that sets it."""
-    grid = request.time
-    if grid is not None:
-        return grid.sample_count, f"time.{grid.count_field}"
-    return default_grid_size(request)[0], "time"
-
-
 def _rows(body: BodyInput) -> int:
     return 0 if body.samples is None else len(body.samples.t)
 
@@ -119,7 +110,7 @@ def analysis_cost(request: AnalysisRequest, settings: Settings, *, figure_pixels
         when the estimated memory is over the limit, or the fit field when a
         fit's work is.
     """
-    samples, grid_field = grid_samples(request)
+    samples, grid_field, _ = request.grid_size()
     bodies = (("mothership", request.mothership), ("mav", request.mav))
     rows = sum(_rows(body) for _, body in bodies)
     spool = samples > SPOOL_SAMPLES and not figure_pixels

@@ -10,7 +10,6 @@ field) and :func:`check_body_size` (a body read by the command line).
 
 from __future__ import annotations
 
-from unsteady_frames.core.examples import REPORT_SAMPLES
 from unsteady_frames.service.errors.catalogue import (
     BODY_TOO_LARGE,
     COMPUTATION_TOO_LARGE,
@@ -39,23 +38,15 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
         ``computation-too-large`` naming ``include``.
     """
     issues: list[FieldError] = []
-    grid = request.time
-    default_samples, default_source = default_grid_size(request)
-    if grid is None and default_samples > settings.max_samples:
-        issues.append(
-            FieldError(
-                "time",
-                f"Left out, the grid is {default_source} with {default_samples} samples; "
-                f"at most {settings.max_samples} are allowed",
+    grid = request.grid_size()
+    if grid.samples > settings.max_samples:
+        message = f"At most {settings.max_samples} samples; got {grid.samples}"
+        if request.time is None:
+            message = (
+                f"Left out, the grid is {grid.source} with {grid.samples} samples; "
+                f"at most {settings.max_samples} are allowed"
             )
-        )
-    if grid is not None and grid.sample_count > settings.max_samples:
-        issues.append(
-            FieldError(
-                f"time.{grid.count_field}",
-                f"At most {settings.max_samples} samples; got {grid.sample_count}",
-            )
-        )
+        issues.append(FieldError(grid.field, message))
     for name, body in (("mothership", request.mothership), ("mav", request.mav)):
         for index, text in enumerate(body.position or ()):
             if len(text) > settings.max_expression_length:
@@ -78,10 +69,7 @@ def check_limits(request: AnalysisRequest, settings: Settings) -> None:
                     )
     if issues:
         raise field_problem(VALIDATION, issues)
-    if grid is None:
-        refuse_large_bands(request, default_samples, "time")
-    else:
-        refuse_large_bands(request, grid.sample_count, f"time.{grid.count_field}")
+    refuse_large_bands(request, grid.samples, grid.field)
 
 
 def refuse_large_bands(request: AnalysisRequest, samples: int, grid_field: str) -> None:
@@ -108,21 +96,6 @@ def refuse_large_bands(request: AnalysisRequest, samples: int, grid_field: str) 
         f"({grid_field}) has {samples}"
     )
     refuse(COMPUTATION_TOO_LARGE, f"include: {message}", [FieldError("include", message)])
-
-
-def default_grid_size(request: AnalysisRequest) -> tuple[int, str]:
-    """Return the samples of the grid used when ``time`` is left out, and what it is.
-
-    The data's own times (the MAV's when it is given as samples, else the
-    mothership's), else the report's grid, as
-    :func:`unsteady_frames.service.compute.analysis.time_grid`
-    builds it.
-    """
-    for name in ("mav", "mothership"):
-        samples = getattr(request, name).samples
-        if samples is not None:
-            return len(samples.t), f"the {name} data's times"
-    return REPORT_SAMPLES, "the report's grid"
 
 
 def check_upload_sizes(

@@ -11,7 +11,7 @@ for the docs only, are in :mod:`unsteady_frames.service.schemas.responses`.
 
 from __future__ import annotations
 
-from typing import Annotated, Literal
+from typing import Annotated, Literal, NamedTuple
 
 from pydantic import (
     BaseModel,
@@ -49,6 +49,17 @@ DATA_GROUPS: tuple[Group, ...] = ("fit",)
 """Groups present only when a body is given as samples; they come after GROUPS."""
 ON_REQUEST_GROUPS: tuple[Group, ...] = ("uncertainty",)
 """Groups returned only when ``include`` names them (they cost more than the analysis)."""
+
+
+class GridSize(NamedTuple):
+    """How many samples a request's time grid has, which field sets them, and what it is."""
+
+    samples: int
+    field: str
+    """``time.samples`` or ``time.values``; ``time`` when it is left out."""
+    source: str
+    """The grid, for a message: ``the time grid``, ``the mav data's times``, ``the report's
+    grid``."""
 
 
 class AnalysisRequest(BaseModel):
@@ -97,3 +108,20 @@ class AnalysisRequest(BaseModel):
         ),
     )
     frame: FrameInput | None = Field(None, description=FRAME_DESCRIPTION)
+
+    def grid_size(self) -> GridSize:
+        """Return the size of the time grid the analysis will use.
+
+        Left out, ``time`` is the data's own times (the MAV's when it is given as
+        samples, else the mothership's), else the report's grid, as
+        :func:`unsteady_frames.service.compute.analysis.time_grid` builds it.
+        """
+        if self.time is not None:
+            return GridSize(
+                self.time.sample_count, f"time.{self.time.count_field}", "the time grid"
+            )
+        for name in ("mav", "mothership"):
+            samples = getattr(self, name).samples
+            if samples is not None:
+                return GridSize(len(samples.t), "time", f"the {name} data's times")
+        return GridSize(REPORT_SAMPLES, "time", "the report's grid")

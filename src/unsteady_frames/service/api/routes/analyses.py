@@ -21,7 +21,6 @@ from unsteady_frames.service.api.routes.common import (
     AnalysisBody,
     AppSettings,
     UploadedAnalysis,
-    checked_cost,
 )
 from unsteady_frames.service.api.upload_form import UPLOAD_REQUEST_BODY
 from unsteady_frames.service.errors.catalogue import (
@@ -31,6 +30,7 @@ from unsteady_frames.service.errors.catalogue import (
     NOT_ACCEPTABLE,
     UNSUPPORTED_MEDIA_TYPE,
 )
+from unsteady_frames.service.execution.cost import analysis_cost
 from unsteady_frames.service.execution.governed import (
     discard,
     executor_of,
@@ -40,6 +40,7 @@ from unsteady_frames.service.execution.governed import (
 )
 from unsteady_frames.service.execution.jobs import analysis_bytes, analysis_to_file
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
+from unsteady_frames.service.inputs.limit_checks import check_limits
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.negotiation import (
     ARROW_MEDIA_TYPE,
@@ -166,7 +167,8 @@ async def answer_analysis(
     long grid's answer is written to a spool file a series at a time and
     streamed from there.
     """
-    cost = checked_cost(request, settings)
+    check_limits(request, settings)  # 422 before any work
+    cost = analysis_cost(request, settings)
     headers = {"Vary": "Accept"}
     content_type = {CSV_MEDIA_TYPE: CSV_CONTENT_TYPE}.get(media_type, media_type)
     suffix = {CSV_MEDIA_TYPE: ".csv", ARROW_MEDIA_TYPE: ".arrow"}.get(media_type, ".json")

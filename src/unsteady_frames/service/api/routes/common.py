@@ -9,7 +9,7 @@ from fastapi import Body, Depends, Request
 
 from unsteady_frames.service.api.dependencies import app_settings
 from unsteady_frames.service.api.upload_form import upload_request
-from unsteady_frames.service.execution.cost import Cost, analysis_cost
+from unsteady_frames.service.execution.cost import analysis_cost
 from unsteady_frames.service.execution.governed import run_governed
 from unsteady_frames.service.inputs.limit_checks import check_limits
 from unsteady_frames.service.ops.settings import Settings
@@ -24,12 +24,6 @@ AppSettings = Annotated[Settings, Depends(app_settings)]
 """The app's settings (its limits)."""
 
 
-def checked_cost(request: AnalysisRequest, settings: Settings, *, figure_pixels: int = 0) -> Cost:
-    """Return the cost of ``request`` once its limits are checked (422 before any work)."""
-    check_limits(request, settings)
-    return analysis_cost(request, settings, figure_pixels=figure_pixels)
-
-
 async def governed(
     http_request: Request,
     request: AnalysisRequest,
@@ -38,14 +32,15 @@ async def governed(
     *args: Any,
     figure_pixels: int = 0,
 ) -> bytes:
-    """Check ``request`` and run ``function(*args)`` in a worker under its budget.
+    """Check ``request``'s limits, cost it, run ``function(*args)`` in a worker under its budget.
 
     Returns
     -------
     bytes
         What ``function`` returned: the answer's body.
     """
-    cost = checked_cost(request, settings, figure_pixels=figure_pixels)
+    check_limits(request, settings)  # 422 before any work
+    cost = analysis_cost(request, settings, figure_pixels=figure_pixels)
     body = await run_governed(http_request, cost, function, *args)
     assert isinstance(body, bytes)
     return body
