@@ -35,8 +35,9 @@ from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.polynomial import fit_polynomial
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory
 from unsteady_frames.core.result import AnalysisResult
-from unsteady_frames.service.outputs.figures import FIGURE_NAMES, comparison, kinematics, style
+from unsteady_frames.service.outputs.figures import comparison, kinematics, style
 from unsteady_frames.service.outputs.figures.fit import FitInput
+from unsteady_frames.service.outputs.figures.options import FIGURE_NAMES
 from unsteady_frames.service.outputs.figures.render import render_figure
 from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 

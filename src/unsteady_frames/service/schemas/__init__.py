@@ -7,8 +7,8 @@ Owns the pydantic models of a request (:mod:`~.requests`, built from :mod:`~.bod
 (:mod:`~.responses`, built from :mod:`~.series`, :mod:`~.consistency`, :mod:`~.fits`,
 :mod:`~.json_types`; the errata's in :mod:`~.errata`).
 
-May import the core, :mod:`unsteady_frames.service.ops` (settings, limits) and
-:mod:`unsteady_frames.service.errors`; nothing above (the ``layers`` contract in
+May import :mod:`unsteady_frames.service.ops` (settings, limits),
+:mod:`unsteady_frames.service.errors` and the core; nothing above (the ``layers`` contract in
 ``pyproject.toml``).  The package itself imports nothing: import each name from the
 module that defines it.
 """

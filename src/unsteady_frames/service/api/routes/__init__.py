@@ -1,1 +1,1 @@
-"""HTTP endpoints, one router module per resource."""
+"""HTTP endpoints, one router module per resource (analyses, figures, errata, examples, health)."""
