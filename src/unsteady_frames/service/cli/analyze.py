@@ -8,20 +8,10 @@ the routes answer with (in a worker process): the same request gives the same fi
 from __future__ import annotations
 
 import argparse
-import sys
 from collections.abc import Sequence
 
-from unsteady_frames.service.cli.local import (
-    EXIT_PROBLEM,
-    EXIT_USAGE,
-    UsageError,
-    load_request,
-    print_problem,
-    write_output,
-)
-from unsteady_frames.service.errors.problem import ApiProblem
+from unsteady_frames.service.cli.local import answer_locally
 from unsteady_frames.service.execution.jobs import analysis_bytes
-from unsteady_frames.service.ops.settings import get_settings
 from unsteady_frames.service.outputs.negotiation import (
     ARROW_MEDIA_TYPE,
     CSV_MEDIA_TYPE,
@@ -72,15 +62,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the subcommand; returns the exit status (0, or 1 with the problem on stderr)."""
     args = build_parser().parse_args(argv)
-    settings = get_settings()
-    try:
-        request = load_request(args.request, settings, args.mav_file, args.mothership_file)
-        body = analysis_bytes(request, settings, OUTPUT_FORMATS[args.format])
-        write_output(body, args.output)
-    except ApiProblem as problem:
-        print_problem(problem, args.request)
-        return EXIT_PROBLEM
-    except UsageError as exc:
-        print(f"unsteady-frames analyze: {exc}", file=sys.stderr)
-        return EXIT_USAGE
-    return 0
+    media_type = OUTPUT_FORMATS[args.format]
+    return answer_locally(
+        "analyze", args, lambda request, settings: analysis_bytes(request, settings, media_type)
+    )

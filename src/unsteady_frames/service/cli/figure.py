@@ -14,17 +14,9 @@ from pathlib import Path
 from typing import cast
 
 from unsteady_frames.service.cli.analyze import add_data_options
-from unsteady_frames.service.cli.local import (
-    EXIT_PROBLEM,
-    EXIT_USAGE,
-    UsageError,
-    load_request,
-    print_problem,
-    write_output,
-)
-from unsteady_frames.service.errors.problem import ApiProblem
+from unsteady_frames.service.cli.local import answer_locally
 from unsteady_frames.service.execution.jobs import figure_image
-from unsteady_frames.service.ops.settings import get_settings
+from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.figures.options import (
     DEFAULT_HEIGHT,
     DEFAULT_WIDTH,
@@ -34,6 +26,7 @@ from unsteady_frames.service.outputs.figures.options import (
     WIDTH_RANGE,
     FigureFormat,
 )
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -87,15 +80,9 @@ def main(argv: Sequence[str] | None = None) -> int:
             parser.error(f"{option} must be {low} to {high}; got {value}")
     if args.output in (None, "-") and sys.stdout.isatty():
         parser.error("an image is not for the terminal: give -o FILE")
-    settings = get_settings()
-    try:
-        request = load_request(args.request, settings, args.mav_file, args.mothership_file)
-        image = figure_image(args.name, request, settings, _format(args), args.width, args.height)
-        write_output(image, args.output)
-    except ApiProblem as problem:
-        print_problem(problem, args.request)
-        return EXIT_PROBLEM
-    except UsageError as exc:
-        print(f"unsteady-frames figure: {exc}", file=sys.stderr)
-        return EXIT_USAGE
-    return 0
+    fmt = _format(args)
+
+    def draw(request: AnalysisRequest, settings: Settings) -> bytes:
+        return figure_image(args.name, request, settings, fmt, args.width, args.height)
+
+    return answer_locally("figure", args, draw)

@@ -10,8 +10,10 @@ command prints it as problem details and exits with :data:`EXIT_PROBLEM`.
 
 from __future__ import annotations
 
+import argparse
 import json
 import sys
+from collections.abc import Callable
 from pathlib import Path
 from typing import IO, Any
 
@@ -22,7 +24,7 @@ from unsteady_frames.service.errors.problem import ApiProblem, summarize
 from unsteady_frames.service.inputs.json_body import parse_json_field
 from unsteady_frames.service.inputs.limit_checks import check_body_size
 from unsteady_frames.service.inputs.uploads import parse_upload
-from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.ops.settings import Settings, get_settings
 from unsteady_frames.service.schemas.requests import AnalysisRequest
 from unsteady_frames.service.schemas.validation import validation_errors
 
@@ -107,3 +109,26 @@ def write_output(data: bytes, output: str | None) -> None:
         Path(output).write_bytes(data)
     except OSError as exc:
         raise UsageError(f"cannot write {output}: {exc.strerror or exc}") from exc
+
+
+def answer_locally(
+    command: str, args: argparse.Namespace, answer: Callable[[AnalysisRequest, Settings], bytes]
+) -> int:
+    """Write ``answer`` of the request ``args`` names to ``args.output``; return the exit status.
+
+    The request is read as :func:`load_request` reads it (``args.request``,
+    ``args.mav_file``, ``args.mothership_file``) under the server's settings; a
+    problem is printed as problem details (:data:`EXIT_PROBLEM`), an unreadable
+    file as one line naming ``command`` (:data:`EXIT_USAGE`).
+    """
+    settings = get_settings()
+    try:
+        request = load_request(args.request, settings, args.mav_file, args.mothership_file)
+        write_output(answer(request, settings), args.output)
+    except ApiProblem as problem:
+        print_problem(problem, args.request)
+        return EXIT_PROBLEM
+    except UsageError as exc:
+        print(f"unsteady-frames {command}: {exc}", file=sys.stderr)
+        return EXIT_USAGE
+    return 0

@@ -23,11 +23,7 @@ from pydantic_core import PydanticCustomError
 from unsteady_frames.core.columnar import Samples, validate_samples
 from unsteady_frames.service.ops.settings import get_settings
 from unsteady_frames.service.schemas.fit_options import FitOptions
-from unsteady_frames.service.schemas.frames import (
-    FiniteFloat,
-    Vector3,
-    sample_times,
-)
+from unsteady_frames.service.schemas.frames import FiniteFloat, Vector3, sample_times
 
 _LIMITS = get_settings()
 """The limits in force when the module is imported (the OpenAPI document shows them)."""

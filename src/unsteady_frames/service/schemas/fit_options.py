@@ -4,22 +4,12 @@ from __future__ import annotations
 
 from typing import Annotated, Any, Literal
 
-from pydantic import (
-    BaseModel,
-    ConfigDict,
-    Discriminator,
-    Field,
-    Strict,
-    Tag,
-    ValidationInfo,
-    field_validator,
-)
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Strict, Tag, field_validator
 from pydantic_core import PydanticCustomError
+from pydantic_core.core_schema import ValidationInfo
 
 from unsteady_frames.service.ops.limits import MAX_POLYNOMIAL_DEGREE
-from unsteady_frames.service.schemas.frames import (
-    FiniteFloat,
-)
+from unsteady_frames.service.schemas.frames import FiniteFloat
 
 PolynomialDegree = Annotated[int, Strict(), Field(ge=0, le=MAX_POLYNOMIAL_DEGREE)]
 

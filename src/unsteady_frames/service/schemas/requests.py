@@ -13,21 +13,12 @@ from __future__ import annotations
 
 from typing import Annotated, Literal, NamedTuple
 
-from pydantic import (
-    BaseModel,
-    ConfigDict,
-    Field,
-    StringConstraints,
-)
+from pydantic import BaseModel, ConfigDict, Field, StringConstraints
 
 from unsteady_frames.core.examples import REPORT_SAMPLES
 from unsteady_frames.service.ops.limits import MAX_PARAMETERS
 from unsteady_frames.service.schemas.bodies import BodyInput
-from unsteady_frames.service.schemas.frames import (
-    FRAME_DESCRIPTION,
-    FiniteFloat,
-    FrameInput,
-)
+from unsteady_frames.service.schemas.frames import FRAME_DESCRIPTION, FiniteFloat, FrameInput
 from unsteady_frames.service.schemas.time_grid import TimeGrid
 
 ParameterName = Annotated[

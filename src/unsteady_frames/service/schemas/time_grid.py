@@ -9,22 +9,12 @@ from __future__ import annotations
 
 from typing import Annotated, Any, ClassVar
 
-from pydantic import (
-    BaseModel,
-    ConfigDict,
-    Discriminator,
-    Field,
-    Strict,
-    Tag,
-    ValidationInfo,
-    field_validator,
-)
+from pydantic import BaseModel, ConfigDict, Discriminator, Field, Strict, Tag, field_validator
 from pydantic_core import PydanticCustomError
+from pydantic_core.core_schema import ValidationInfo
 
 from unsteady_frames.service.ops.settings import get_settings
-from unsteady_frames.service.schemas.frames import (
-    FiniteFloat,
-)
+from unsteady_frames.service.schemas.frames import FiniteFloat
 
 _LIMITS = get_settings()
 """The limits in force when the module is imported (the OpenAPI document shows them)."""

@@ -17,11 +17,7 @@ from unsteady_frames.service.api.dependencies import (
     response_media_type,
 )
 from unsteady_frames.service.api.problem_examples import ANALYSIS_422, route_problems
-from unsteady_frames.service.api.routes.common import (
-    AnalysisBody,
-    AppSettings,
-    UploadedAnalysis,
-)
+from unsteady_frames.service.api.routes.common import AnalysisBody, AppSettings, UploadedAnalysis
 from unsteady_frames.service.api.upload_form import UPLOAD_REQUEST_BODY
 from unsteady_frames.service.errors.catalogue import (
     BODY_TOO_LARGE,

@@ -32,18 +32,14 @@ from unsteady_frames.service.api.routes.figures import (
     ChosenFormat,
     HeightQuery,
     WidthQuery,
-    figure_response,
+    answer_figure,
 )
 from unsteady_frames.service.api.upload_form import UPLOAD_REQUEST_BODY
 from unsteady_frames.service.compute.errata import DataReading
 from unsteady_frames.service.execution.jobs import errata_bytes, errata_image
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.outputs.figures.options import (
-    DEFAULT_HEIGHT,
-    DEFAULT_WIDTH,
-    FigureFormat,
-)
+from unsteady_frames.service.outputs.figures.options import DEFAULT_HEIGHT, DEFAULT_WIDTH
 from unsteady_frames.service.outputs.to_json import JSONBytesResponse
 from unsteady_frames.service.schemas.errata import ErrataResponse
 from unsteady_frames.service.schemas.requests import AnalysisRequest
@@ -137,23 +133,6 @@ async def create_errata_upload(
     return JSONBytesResponse(await _errata(http_request, request, settings, data_reading))
 
 
-async def _draw(
-    http_request: Request,
-    request: AnalysisRequest,
-    settings: Settings,
-    data_reading: DataReading | None,
-    fmt: FigureFormat,
-    width: int,
-    height: int,
-) -> Response:
-    """Draw the errata figure in a worker under the request's budget."""
-    pixels, job = width * height, (request, settings, data_reading, fmt, width, height)
-    image = await governed(
-        http_request, request, settings, errata_image, *job, figure_pixels=pixels
-    )
-    return figure_response(image, "errata", fmt)
-
-
 @router.post(
     "/figures/errata",
     operation_id="createErrataFigure",
@@ -176,7 +155,10 @@ async def create_errata_figure(
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
     """Answer ``POST /v1/figures/errata``: draw the errata figure of the body."""
-    return await _draw(http_request, request, settings, None, fmt, width, height)
+    job = (request, settings, None)
+    return await answer_figure(
+        http_request, request, settings, errata_image, job, "errata", fmt, width, height
+    )
 
 
 @router.post(
@@ -198,4 +180,7 @@ async def create_errata_figure_upload(
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
     """Answer ``POST /v1/figures/errata/upload``: draw the errata figure of an upload."""
-    return await _draw(http_request, request, settings, data_reading, fmt, width, height)
+    job = (request, settings, data_reading)
+    return await answer_figure(
+        http_request, request, settings, errata_image, job, "errata", fmt, width, height
+    )

@@ -12,6 +12,7 @@ its thread (:mod:`unsteady_frames.service.outputs.figures`).
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Depends, Path, Query, Request
@@ -37,6 +38,7 @@ from unsteady_frames.service.errors.catalogue import (
 from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 from unsteady_frames.service.execution.jobs import figure_image
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
+from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.figures.options import (
     DEFAULT_HEIGHT,
     DEFAULT_WIDTH,
@@ -49,6 +51,7 @@ from unsteady_frames.service.outputs.figures.options import (
     FigureName,
 )
 from unsteady_frames.service.outputs.negotiation import choose_media_type
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 router = APIRouter(prefix="/v1/figures", tags=["figures"], route_class=StrictJsonRoute)
 
@@ -180,6 +183,29 @@ def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
     )
 
 
+async def answer_figure(
+    http_request: Request,
+    request: AnalysisRequest,
+    settings: Settings,
+    draw: Callable[..., bytes],
+    args: tuple[Any, ...],
+    name: str,
+    fmt: FigureFormat,
+    width: int,
+    height: int,
+) -> Response:
+    """Draw ``draw(*args, fmt, width, height)`` in a worker under the request's budget.
+
+    The budget counts the canvas (``width`` x ``height`` pixels); the answer is
+    :func:`figure_response`'s, named ``name``.
+    """
+    job = (*args, fmt, width, height)
+    image = await governed(
+        http_request, request, settings, draw, *job, figure_pixels=width * height
+    )
+    return figure_response(image, name, fmt)
+
+
 @router.post(
     "/{name}",
     operation_id="createFigure",
@@ -207,11 +233,10 @@ async def create_figure(
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
     """Answer ``POST /v1/figures/{name}``: analyse the body and draw the figure ``name``."""
-    pixels, job = width * height, (name, request, settings, fmt, width, height)
-    image = await governed(
-        http_request, request, settings, figure_image, *job, figure_pixels=pixels
+    job = (name, request, settings)
+    return await answer_figure(
+        http_request, request, settings, figure_image, job, name, fmt, width, height
     )
-    return figure_response(image, name, fmt)
 
 
 @router.post(
@@ -238,8 +263,7 @@ async def create_figure_upload(
     height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
     """Answer ``POST /v1/figures/{name}/upload``: draw the figure ``name`` of an upload."""
-    pixels, job = width * height, (name, request, settings, fmt, width, height)
-    image = await governed(
-        http_request, request, settings, figure_image, *job, figure_pixels=pixels
+    job = (name, request, settings)
+    return await answer_figure(
+        http_request, request, settings, figure_image, job, name, fmt, width, height
     )
-    return figure_response(image, name, fmt)
