@@ -29,9 +29,7 @@ from unsteady_frames.service.api.routes.common import (
 from unsteady_frames.service.api.routes.figures import RESPONSES as FIGURE_RESPONSES
 from unsteady_frames.service.api.routes.figures import UPLOAD_RESPONSES as FIGURE_UPLOAD_RESPONSES
 from unsteady_frames.service.api.routes.figures import (
-    ChosenFormat,
-    HeightQuery,
-    WidthQuery,
+    CanvasQuery,
     answer_figure,
 )
 from unsteady_frames.service.api.upload_form import UPLOAD_REQUEST_BODY
@@ -39,7 +37,6 @@ from unsteady_frames.service.compute.errata import DataReading
 from unsteady_frames.service.execution.jobs import errata_bytes, errata_image
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.outputs.figures.options import DEFAULT_HEIGHT, DEFAULT_WIDTH
 from unsteady_frames.service.outputs.to_json import JSONBytesResponse
 from unsteady_frames.service.schemas.errata import ErrataResponse
 from unsteady_frames.service.schemas.requests import AnalysisRequest
@@ -150,15 +147,11 @@ async def create_errata_figure(
     http_request: Request,
     request: AnalysisBody,
     settings: AppSettings,
-    fmt: ChosenFormat,
-    width: WidthQuery = DEFAULT_WIDTH,
-    height: HeightQuery = DEFAULT_HEIGHT,
+    canvas: CanvasQuery,
 ) -> Response:
     """Answer ``POST /v1/figures/errata``: draw the errata figure of the body."""
     job = (request, settings, None)
-    return await answer_figure(
-        http_request, request, settings, errata_image, job, "errata", fmt, width, height
-    )
+    return await answer_figure(http_request, request, settings, errata_image, job, "errata", canvas)
 
 
 @router.post(
@@ -174,13 +167,9 @@ async def create_errata_figure_upload(
     http_request: Request,
     request: UploadedAnalysis,
     settings: AppSettings,
-    fmt: ChosenFormat,
+    canvas: CanvasQuery,
     data_reading: ReadingQuery = "published",
-    width: WidthQuery = DEFAULT_WIDTH,
-    height: HeightQuery = DEFAULT_HEIGHT,
 ) -> Response:
     """Answer ``POST /v1/figures/errata/upload``: draw the errata figure of an upload."""
     job = (request, settings, data_reading)
-    return await answer_figure(
-        http_request, request, settings, errata_image, job, "errata", fmt, width, height
-    )
+    return await answer_figure(http_request, request, settings, errata_image, job, "errata", canvas)

@@ -13,6 +13,7 @@ its thread (:mod:`unsteady_frames.service.outputs.figures`).
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Depends, Path, Query, Request
@@ -111,6 +112,25 @@ HeightQuery = Annotated[
 ]
 
 
+@dataclass(frozen=True)
+class Canvas:
+    """What a figure is drawn on: its format and its size in pixels."""
+
+    fmt: FigureFormat
+    width: int
+    height: int
+
+
+async def figure_canvas(
+    fmt: ChosenFormat, width: WidthQuery = DEFAULT_WIDTH, height: HeightQuery = DEFAULT_HEIGHT
+) -> Canvas:
+    """``?format=`` (else ``Accept``), ``?width=`` and ``?height=`` of a figure route."""
+    return Canvas(fmt, width, height)
+
+
+CanvasQuery = Annotated[Canvas, Depends(figure_canvas)]
+"""The figure's canvas, from the query and the ``Accept`` header."""
+
 _PATH = "/v1/figures/comparison"
 _UPLOAD_PATH = "/v1/figures/fit/upload"
 
@@ -190,20 +210,17 @@ async def answer_figure(
     draw: Callable[..., bytes],
     args: tuple[Any, ...],
     name: str,
-    fmt: FigureFormat,
-    width: int,
-    height: int,
+    canvas: Canvas,
 ) -> Response:
-    """Draw ``draw(*args, fmt, width, height)`` in a worker under the request's budget.
+    """Draw ``draw(*args, format, width, height)`` in a worker under the request's budget.
 
-    The budget counts the canvas (``width`` x ``height`` pixels); the answer is
-    :func:`figure_response`'s, named ``name``.
+    The budget counts the canvas's pixels; the answer is :func:`figure_response`'s,
+    named ``name``.
     """
-    job = (*args, fmt, width, height)
-    image = await governed(
-        http_request, request, settings, draw, *job, figure_pixels=width * height
-    )
-    return figure_response(image, name, fmt)
+    job = (*args, canvas.fmt, canvas.width, canvas.height)
+    pixels = canvas.width * canvas.height
+    image = await governed(http_request, request, settings, draw, *job, figure_pixels=pixels)
+    return figure_response(image, name, canvas.fmt)
 
 
 @router.post(
@@ -228,15 +245,11 @@ async def create_figure(
     name: NamePath,
     request: AnalysisBody,
     settings: AppSettings,
-    fmt: ChosenFormat,
-    width: WidthQuery = DEFAULT_WIDTH,
-    height: HeightQuery = DEFAULT_HEIGHT,
+    canvas: CanvasQuery,
 ) -> Response:
     """Answer ``POST /v1/figures/{name}``: analyse the body and draw the figure ``name``."""
     job = (name, request, settings)
-    return await answer_figure(
-        http_request, request, settings, figure_image, job, name, fmt, width, height
-    )
+    return await answer_figure(http_request, request, settings, figure_image, job, name, canvas)
 
 
 @router.post(
@@ -258,12 +271,8 @@ async def create_figure_upload(
     name: NamePath,
     request: UploadedAnalysis,
     settings: AppSettings,
-    fmt: ChosenFormat,
-    width: WidthQuery = DEFAULT_WIDTH,
-    height: HeightQuery = DEFAULT_HEIGHT,
+    canvas: CanvasQuery,
 ) -> Response:
     """Answer ``POST /v1/figures/{name}/upload``: draw the figure ``name`` of an upload."""
     job = (name, request, settings)
-    return await answer_figure(
-        http_request, request, settings, figure_image, job, name, fmt, width, height
-    )
+    return await answer_figure(http_request, request, settings, figure_image, job, name, canvas)
