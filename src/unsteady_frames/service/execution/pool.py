@@ -30,7 +30,7 @@ from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.ops.startup import ensure_forkserver
 
 
-def _init_worker(settings: Settings, nice: int) -> None:
+def init_worker(settings: Settings, nice: int) -> None:
     """Prepare each new worker: lower its priority by ``nice``, warm the light lane.
 
     A worker of normal priority (the light lane's, where the report's example runs)
@@ -184,7 +184,7 @@ class WorkerPool:
                 self._pool = ProcessPool(
                     max_workers=self.size,
                     context=context,
-                    initializer=_init_worker,
+                    initializer=init_worker,
                     initargs=(self._settings, self.nice),
                 )
             return self._pool

@@ -18,7 +18,7 @@ import socket
 import struct
 from typing import Any
 
-from unsteady_frames.service.execution.pool import WorkerAnswer, _init_worker, call
+from unsteady_frames.service.execution.pool import WorkerAnswer, call, init_worker
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.compression import EncodedBody
 
@@ -105,7 +105,7 @@ def serve(sock: socket.socket, settings: Settings, nice: int) -> None:
     """Live as a worker: initialise like a pebble worker, then answer jobs until end of file."""
     signal.signal(signal.SIGINT, signal.SIG_IGN)  # the terminal's Ctrl-C is the server's
     _OWN_SETTINGS[:] = [settings]
-    _init_worker(settings, nice)
+    init_worker(settings, nice)
     with sock:
         while (frame := _receive_frame(sock)) is not None:
             function, args = pickle.loads(frame)
