@@ -191,7 +191,7 @@ def test_unexpected_exception_is_a_500_problem_hiding_internals(
     def explode(*args: Any, **kwargs: Any) -> None:
         raise RuntimeError("secret internal state /etc/passwd")
 
-    monkeypatch.setattr("unsteady_frames.service.api.routes.common.analysis_cost", explode)
+    monkeypatch.setattr("unsteady_frames.service.api.routes.analyses.analysis_cost", explode)
     with caplog.at_level("ERROR", logger="unsteady_frames"):
         response = client.post("/v1/analyses", json=REPORT_EXAMPLE)
     error = problem(response, 500, None)
