@@ -7,8 +7,9 @@ with ``Accept-Encoding: identity`` and ``gzip``.  Bytes are those on the wire
 last byte, best of ``--repeat`` runs (one run at 100 000 samples).
 
 Part 2, in process: the 100 000-sample JSON answer compressed by zlib at
-levels 1, 6 and 9 (the middleware uses ``unsteady_frames.service.api.app.GZIP_LEVEL``) and, if
-the ``zstandard`` package is installed (it is not a dependency), by zstd at
+levels 1, 6 and 9 (the middleware uses
+``unsteady_frames.service.outputs.compression.GZIP_LEVEL``) and, if the
+``zstandard`` package is installed (it is not a dependency), by zstd at
 levels 1 and 3, as sizes and as ratios to the time of encoding the JSON.
 
     python bench/bench_compression.py [--repeat 5]
@@ -32,7 +33,7 @@ import httpx
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from unsteady_frames.service.api.app import GZIP_LEVEL  # noqa: E402
+from unsteady_frames.service.outputs.compression import GZIP_LEVEL  # noqa: E402
 from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE  # noqa: E402
 
 SCRIPT = Path(sys.executable).parent / "unsteady-frames"

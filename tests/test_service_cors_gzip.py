@@ -9,8 +9,9 @@ import orjson
 import pytest
 from fastapi.testclient import TestClient
 
-from unsteady_frames.service.api.app import GZIP_MINIMUM_BYTES, create_app
+from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.ops.settings import Settings
+from unsteady_frames.service.outputs.compression import GZIP_MINIMUM_BYTES
 from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 ALLOWED = "https://app.example.org"

@@ -21,7 +21,6 @@ from unsteady_frames.service.execution.warmup import WarmUp
 from unsteady_frames.service.ops import metrics
 from unsteady_frames.service.ops.settings import Settings, get_settings
 from unsteady_frames.service.outputs.compression import (
-    GZIP_LEVEL,
     GZIP_MINIMUM_BYTES,
     GZipMiddleware,
 )
@@ -35,8 +34,6 @@ ROUTERS: list[APIRouter] = [
     metrics.router,
 ]
 """Every router the app serves; a new resource module appends its router here."""
-
-__all__ = ["GZIP_LEVEL", "GZIP_MINIMUM_BYTES", "ROUTERS", "create_app"]
 
 DISTRIBUTION = "unsteady-frames"
 """The service's distribution, whose installed metadata gives the app's (and OpenAPI's) version."""
