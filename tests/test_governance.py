@@ -20,9 +20,10 @@ from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.errors.catalogue import PROBLEM_TYPE_BASE, ProblemKind
 from unsteady_frames.service.errors.problem import ApiProblem
-from unsteady_frames.service.execution.cost import MAX_FIT_WORK, analysis_cost, fit_work
+from unsteady_frames.service.execution.cost import analysis_cost, fit_work
 from unsteady_frames.service.execution.jobs import analysis_bytes, write_analysis
 from unsteady_frames.service.ops import refusals
+from unsteady_frames.service.ops.limits import MAX_FIT_WORK
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 from unsteady_frames.service.schemas.fit_options import FitOptions

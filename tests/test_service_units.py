@@ -12,8 +12,9 @@ import pytest
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.result import AnalysisResult, NonFinite, SeriesStore
-from unsteady_frames.service.cli.main import log_config, parse_args, server_options
+from unsteady_frames.service.cli.main import parse_args, server_options
 from unsteady_frames.service.errors.problem import ApiProblem
+from unsteady_frames.service.ops.log_format import log_config
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.negotiation import choose_media_type
 from unsteady_frames.service.outputs.to_json import analysis_json
