@@ -21,7 +21,7 @@ from report_core import core_report, report_times
 from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.cli.background import background_server
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 from unsteady_frames_client import AsyncClient, Client, ProblemError, RetryPolicy
 from unsteady_frames_client.results import series_array
 from unsteady_frames_client.retry import retry_after_seconds

@@ -29,10 +29,11 @@ from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.fitting.polynomial import fit_polynomial
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory
 from unsteady_frames.core.result import AnalysisResult
-from unsteady_frames.service.outputs.figures import FIGURE_NAMES, comparison, kinematics, style
+from unsteady_frames.service.outputs.figures import comparison, kinematics, style
 from unsteady_frames.service.outputs.figures.fit import FitInput
+from unsteady_frames.service.outputs.figures.options import FIGURE_NAMES
 from unsteady_frames.service.outputs.figures.render import render_figure
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 ROOT = Path(__file__).resolve().parents[1]
 MAV_DATA = ROOT / "examples" / "mav_data.txt"

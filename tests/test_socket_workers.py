@@ -20,12 +20,12 @@ import psutil
 import pytest
 import uvloop
 
-from unsteady_frames.service.errors.problems import ApiProblem
+from unsteady_frames.service.errors.problem import ApiProblem
 from unsteady_frames.service.execution.jobs import analysis_bytes
 from unsteady_frames.service.execution.socket_pool import SocketWorkerPool, WorkerDied
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.compression import EncodedBody, gzip_job
-from unsteady_frames.service.schemas import AnalysisRequest
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 SETTINGS = Settings()
 GONE_WITHIN_S = 1.0

@@ -18,8 +18,8 @@ import httpx
 import pytest
 
 from live_server import serve
-from unsteady_frames.service.errors.problems import PROBLEM_TYPE_BASE
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.errors.catalogue import PROBLEM_TYPE_BASE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 MAV_DATA = Path(__file__).resolve().parents[1] / "examples" / "mav_data.txt"
 IDLE_CPU_S = 0.15

@@ -36,21 +36,20 @@ from starlette.responses import Response, StreamingResponse
 from starlette.types import Receive, Scope
 
 from unsteady_frames.core.kernels.warm import warm_up as warm_up_kernels
-from unsteady_frames.service.api.middleware import STARTED_KEY
-from unsteady_frames.service.errors.problems import (
+from unsteady_frames.service.errors.catalogue import (
     COMPUTATION_TIMEOUT,
     COMPUTATION_TOO_LARGE,
     SERVER_BUSY,
-    ApiProblem,
 )
+from unsteady_frames.service.errors.problem import ApiProblem
 from unsteady_frames.service.execution.admission import Lane
 from unsteady_frames.service.execution.cost import Cost
 from unsteady_frames.service.execution.pool import WorkerAnswer, WorkerPool
-from unsteady_frames.service.execution.refusals import refuse
 from unsteady_frames.service.execution.socket_pool import SocketWorkerPool, WorkerDied
 from unsteady_frames.service.execution.warmup import analyse_report_example
 from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.metrics import record_samples, record_worker_cache
+from unsteady_frames.service.ops.refusals import refuse
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.compression import EncodedBody, accepts_gzip, gzip_job
 
@@ -77,6 +76,10 @@ WORKER_FAILURES: tuple[type[BaseException], ...] = (
 """What a job raises when its worker, its pool or the forkserver died under it."""
 SUPERVISE_INTERVAL_S = 0.25
 """How often the supervisor checks that each lane can take work."""
+STARTED_KEY = "unsteady_frames.started"
+"""The request's arrival (``time.monotonic()``) in the scope: its budget starts there.
+
+Set by :class:`unsteady_frames.service.api.middleware.RequestContextMiddleware`."""
 CLIENT_CLOSED_REQUEST = 499
 """Status logged for a request whose client left before the answer (nginx's code)."""
 

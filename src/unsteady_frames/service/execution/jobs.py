@@ -7,7 +7,7 @@ command-line client or a script calls them directly::
     from unsteady_frames.service.execution.jobs import analysis_bytes
     body = analysis_bytes(AnalysisRequest.model_validate(data), Settings(), "application/json")
 
-Each raises :class:`~unsteady_frames.service.errors.problems.ApiProblem` (422, naming the field) for
+Each raises :class:`~unsteady_frames.service.errors.problem.ApiProblem` (422, naming the field) for
 input the core rejects, exactly as the HTTP answer would say.
 """
 
@@ -15,16 +15,18 @@ from __future__ import annotations
 
 from typing import TYPE_CHECKING, BinaryIO
 
-from unsteady_frames.service.errors.problems import FIGURE_NEEDS_DATA, ApiProblem, FieldError
-from unsteady_frames.service.execution.analysis import RunResult, run_analysis
+from unsteady_frames.service.compute.analysis import RunResult, run_analysis
+from unsteady_frames.service.errors.catalogue import FIGURE_NEEDS_DATA
+from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.negotiation import ARROW_MEDIA_TYPE, CSV_MEDIA_TYPE
 from unsteady_frames.service.outputs.to_csv import iter_analysis_csv
 from unsteady_frames.service.outputs.to_json import analysis_json, iter_analysis_json
-from unsteady_frames.service.schemas import AnalysisRequest, TimeRange
+from unsteady_frames.service.schemas.requests import AnalysisRequest
+from unsteady_frames.service.schemas.time_grid import TimeRange
 
 if TYPE_CHECKING:
-    from unsteady_frames.service.execution.errata import DataReading
+    from unsteady_frames.service.compute.errata import DataReading
     from unsteady_frames.service.outputs.figures.options import FigureFormat, FigureName
 
 BANDED_FIGURES = frozenset({"kinematics", "comparison"})
@@ -152,7 +154,7 @@ def errata_bytes(
     request: AnalysisRequest, settings: Settings, data_reading: DataReading | None = None
 ) -> bytes:
     """Encode the body of ``POST /v1/errata``: the published method beside the corrected one."""
-    from unsteady_frames.service.execution.errata import run_errata
+    from unsteady_frames.service.compute.errata import run_errata
     from unsteady_frames.service.outputs.errata import errata_json
 
     return errata_json(run_errata(request, settings, data_reading), request.include)
@@ -167,7 +169,7 @@ def errata_image(
     height: int,
 ) -> bytes:
     """Draw the errata figure (the report's Fig. 5 as published and corrected, the ablation)."""
-    from unsteady_frames.service.execution.errata import run_errata
+    from unsteady_frames.service.compute.errata import run_errata
     from unsteady_frames.service.outputs.figures.errata import (
         render_errata,  # matplotlib: loaded where figures are drawn
     )

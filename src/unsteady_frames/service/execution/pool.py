@@ -32,13 +32,13 @@ from pebble import ProcessPool
 from unsteady_frames.core.errors import UnsteadyFramesError
 from unsteady_frames.core.expressions.trajectory import compile_cache_info
 from unsteady_frames.core.kernels.warm import warm_up as warm_up_kernels
-from unsteady_frames.service.errors.problems import core_problem
+from unsteady_frames.service.errors.table import core_problem
 from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.ops.startup import ensure_forkserver
 
 
-def _init_worker(settings: Settings, nice: int) -> None:
+def init_worker(settings: Settings, nice: int) -> None:
     """Prepare each new worker: lower its priority by ``nice``, warm the light lane.
 
     A worker of normal priority (the light lane's, where the report's example runs)
@@ -197,7 +197,7 @@ class WorkerPool:
                 self._pool = ProcessPool(
                     max_workers=self.size,
                     context=context,
-                    initializer=_init_worker,
+                    initializer=init_worker,
                     initargs=(self._settings, self.nice),
                 )
             return self._pool

@@ -22,11 +22,12 @@ from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.kernels import backend
 from unsteady_frames.core.kernels.warm import compiled_in_this_process
 from unsteady_frames.core.kernels.warm import warm_up as warm_up_kernels
-from unsteady_frames.service.execution.analysis import BODIES, DERIVATIVE_ORDERS, run_analysis
+from unsteady_frames.service.compute.analysis import BODIES, DERIVATIVE_ORDERS, run_analysis
 from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.ops.startup import since_start
-from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 
 def compile_report_loops(settings: Settings) -> None:

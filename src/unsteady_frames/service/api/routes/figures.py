@@ -1,7 +1,7 @@
 """``POST /v1/figures/{name}``: one figure of an analysis, as PNG or SVG.
 
 The body is the one ``POST /v1/analyses`` takes; the figure is drawn from
-the same :func:`~unsteady_frames.service.execution.analysis.run_analysis` result.  Name, format and
+the same :func:`~unsteady_frames.service.compute.analysis.run_analysis` result.  Name, format and
 size
 are checked by the route's types before any work (422 problems naming the
 allowed values); the analysis and the rendering run in a worker process under
@@ -12,6 +12,8 @@ its thread (:mod:`unsteady_frames.service.outputs.figures`).
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Annotated, Any
 
 from fastapi import APIRouter, Depends, Path, Query, Request
@@ -25,19 +27,19 @@ from unsteady_frames.service.api.routes.common import (
     UploadedAnalysis,
     governed,
 )
-from unsteady_frames.service.errors.problems import (
+from unsteady_frames.service.api.upload_form import UPLOAD_REQUEST_BODY
+from unsteady_frames.service.errors.catalogue import (
     BODY_TOO_LARGE,
     FIGURE_NEEDS_DATA,
     FILE_TOO_LARGE,
     MALFORMED_JSON,
     NOT_ACCEPTABLE,
     UNSUPPORTED_MEDIA_TYPE,
-    ApiProblem,
-    FieldError,
 )
+from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 from unsteady_frames.service.execution.jobs import figure_image
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
-from unsteady_frames.service.inputs.uploads import UPLOAD_REQUEST_BODY
+from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.figures.options import (
     DEFAULT_HEIGHT,
     DEFAULT_WIDTH,
@@ -50,6 +52,7 @@ from unsteady_frames.service.outputs.figures.options import (
     FigureName,
 )
 from unsteady_frames.service.outputs.negotiation import choose_media_type
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 router = APIRouter(prefix="/v1/figures", tags=["figures"], route_class=StrictJsonRoute)
 
@@ -108,6 +111,25 @@ HeightQuery = Annotated[
     ),
 ]
 
+
+@dataclass(frozen=True)
+class Canvas:
+    """What a figure is drawn on: its format and its size in pixels."""
+
+    fmt: FigureFormat
+    width: int
+    height: int
+
+
+async def figure_canvas(
+    fmt: ChosenFormat, width: WidthQuery = DEFAULT_WIDTH, height: HeightQuery = DEFAULT_HEIGHT
+) -> Canvas:
+    """``?format=`` (else ``Accept``), ``?width=`` and ``?height=`` of a figure route."""
+    return Canvas(fmt, width, height)
+
+
+CanvasQuery = Annotated[Canvas, Depends(figure_canvas)]
+"""The figure's canvas, from the query and the ``Accept`` header."""
 
 _PATH = "/v1/figures/comparison"
 _UPLOAD_PATH = "/v1/figures/fit/upload"
@@ -181,6 +203,26 @@ def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
     )
 
 
+async def answer_figure(
+    http_request: Request,
+    request: AnalysisRequest,
+    settings: Settings,
+    draw: Callable[..., bytes],
+    args: tuple[Any, ...],
+    name: str,
+    canvas: Canvas,
+) -> Response:
+    """Draw ``draw(*args, format, width, height)`` in a worker under the request's budget.
+
+    The budget counts the canvas's pixels; the answer is :func:`figure_response`'s,
+    named ``name``.
+    """
+    job = (*args, canvas.fmt, canvas.width, canvas.height)
+    pixels = canvas.width * canvas.height
+    image = await governed(http_request, request, settings, draw, *job, figure_pixels=pixels)
+    return figure_response(image, name, canvas.fmt)
+
+
 @router.post(
     "/{name}",
     operation_id="createFigure",
@@ -203,16 +245,11 @@ async def create_figure(
     name: NamePath,
     request: AnalysisBody,
     settings: AppSettings,
-    fmt: ChosenFormat,
-    width: WidthQuery = DEFAULT_WIDTH,
-    height: HeightQuery = DEFAULT_HEIGHT,
+    canvas: CanvasQuery,
 ) -> Response:
     """Answer ``POST /v1/figures/{name}``: analyse the body and draw the figure ``name``."""
-    pixels, job = width * height, (name, request, settings, fmt, width, height)
-    image = await governed(
-        http_request, request, settings, figure_image, *job, figure_pixels=pixels
-    )
-    return figure_response(image, name, fmt)
+    job = (name, request, settings)
+    return await answer_figure(http_request, request, settings, figure_image, job, name, canvas)
 
 
 @router.post(
@@ -234,13 +271,8 @@ async def create_figure_upload(
     name: NamePath,
     request: UploadedAnalysis,
     settings: AppSettings,
-    fmt: ChosenFormat,
-    width: WidthQuery = DEFAULT_WIDTH,
-    height: HeightQuery = DEFAULT_HEIGHT,
+    canvas: CanvasQuery,
 ) -> Response:
     """Answer ``POST /v1/figures/{name}/upload``: draw the figure ``name`` of an upload."""
-    pixels, job = width * height, (name, request, settings, fmt, width, height)
-    image = await governed(
-        http_request, request, settings, figure_image, *job, figure_pixels=pixels
-    )
-    return figure_response(image, name, fmt)
+    job = (name, request, settings)
+    return await answer_figure(http_request, request, settings, figure_image, job, name, canvas)
