@@ -42,8 +42,10 @@ import numpy as np
 
 from unsteady_frames.core import degeneracy, vec
 from unsteady_frames.core.analysis import DEFAULT_CHUNK_SIZE, validate_grid
+from unsteady_frames.core.catalogue import mask_names
+from unsteady_frames.core.frames.attitude_fit import ATTITUDE_ORDER
 from unsteady_frames.core.frames.kinds import FrameSpec
-from unsteady_frames.core.frames.outputs import frame_step
+from unsteady_frames.core.frames.outputs import AttitudeStep, SmoothAttitudeStep, frame_step
 from unsteady_frames.core.moving_frame import FrameKind, frenet
 from unsteady_frames.core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER, run_chunk
 from unsteady_frames.core.result import AnalysisResult, SeriesStore
@@ -153,13 +155,33 @@ def _chunk_variance(
             pair[index] = _Shifted(shifted, trajectory.time_range)
             with np.errstate(all="ignore"):
                 run = _series(pair[0], pair[1], t, dt, frame)
-            for path, value in run.items():
-                difference = value - base[path]
-                if path in ANGLES:
-                    difference = np.remainder(difference + math.pi, 2 * math.pi) - math.pi
-                factor = (1.0 / step).reshape((-1,) + (1,) * (difference.ndim - 1))
-                variance[path] += np.square(np.nan_to_num(difference * factor))
+            _add_direction(variance, base, run, step)
+    if isinstance(frame, SmoothAttitudeStep):  # the smoothed attitude's own noise
+        smoothed = frame.smoothed
+        p = smoothed.derivatives(t, ATTITUDE_ORDER)
+        for j, shift, step in _directions(smoothed.derivative_covariance(t, ATTITUDE_ORDER), p):
+            shifted = p.copy()
+            shifted[:, :, j] += step * shift
+            moved = frame.with_derivatives(_Shifted(shifted, smoothed.time_range))
+            with np.errstate(all="ignore"):
+                run = _series(_Shifted(ms, ms_range), _Shifted(rb, rb_range), t, dt, moved)
+            _add_direction(variance, base, run, step)
     return variance
+
+
+def _add_direction(
+    variance: dict[str, FloatArray],
+    base: dict[str, FloatArray],
+    run: dict[str, FloatArray],
+    step: FloatArray,
+) -> None:
+    """Add one direction's squared forward difference (run - base) / step to ``variance``."""
+    for path, value in run.items():
+        difference = value - base[path]
+        if path in ANGLES:
+            difference = np.remainder(difference + math.pi, 2 * math.pi) - math.pi
+        factor = (1.0 / step).reshape((-1,) + (1,) * (difference.ndim - 1))
+        variance[path] += np.square(np.nan_to_num(difference * factor))
 
 
 def propagate(
@@ -195,6 +217,7 @@ def propagate(
     if not all(getattr(body, "covariance_known", True) for body in (mothership, mav_relative)):
         return _unknown(result)
     step = frame_step(frame, mothership, t)
+    unbanded = _unbanded_masks(step)
     bands = SeriesStore(t.size)  # one allocation; each chunk written in place
     for start in range(0, t.size, chunk_size):
         stop = min(start + chunk_size, t.size)
@@ -205,10 +228,27 @@ def propagate(
         )
         variance = _chunk_variance(mothership, mav_relative, t[start:stop], dt, step)
         sigma = {name: np.sqrt(value) for name, value in variance.items()}
-        masks = {name: mask[start:stop] for name, mask in result.series.masks.items()}
+        masks = {
+            name: mask[start:stop] & (name not in unbanded)
+            for name, mask in result.series.masks.items()
+        }
         bands.write(start, sigma, masks)
     bands.find_non_finite()
     return AnalysisResult(time=result.time, series=bands, consistency=result.consistency)
+
+
+def _unbanded_masks(step: object) -> frozenset[str]:
+    """Return the masks whose series have no band: the frame's, on interpolated attitude.
+
+    An attitude interpolated exactly (:class:`AttitudeStep`) has no noise
+    model, so the frame and every series built on it (the masks not of the
+    mothership's or rbar's own curve) are null in the bands, not 0; the
+    reason is in ``consistency.frame.attitude.bands``.
+    """
+    if not isinstance(step, AttitudeStep):
+        return frozenset()
+    own = ("mothership", "mav_relative")
+    return frozenset(name for name in mask_names() if name.split(".")[0] not in own)
 
 
 def _unknown(result: AnalysisResult) -> AnalysisResult:

@@ -28,7 +28,7 @@ from unsteady_frames.core.trajectory import FloatArray
 _MAX_SPLINE_DEGREE = 5
 
 
-class _SplineModel:
+class SplineModel:
     """A scipy BSpline behind the :class:`Model` interface.
 
     ``covariance`` (n_c, n_c) is that of ``spline.c``; None for exact data,
@@ -43,10 +43,12 @@ class _SplineModel:
         self.covariance_known = known
 
     def __call__(self, t: FloatArray) -> FloatArray:
+        """Return the spline's values at ``t`` (N,)."""
         return np.asarray(self.spline(t), dtype=np.float64)
 
-    def derivative(self, k: int) -> _SplineModel:
-        return _SplineModel(self.spline.derivative(k))
+    def derivative(self, k: int) -> SplineModel:
+        """Return its k-th derivative (without covariance)."""
+        return SplineModel(self.spline.derivative(k))
 
     def derivative_covariance(self, t: FloatArray, order: int) -> FloatArray:
         """Covariance of (f, f', ..., f^(order)) at each t, shape (N, order + 1, order + 1).
@@ -154,7 +156,7 @@ def fit_spline(
         exact = estimate_noise(y) <= EXACT_RESIDUAL_RTOL * float(np.max(np.abs(y)))
         if smoothing == "auto" and not exact:
             fit = penalized_spline(samples.t, y, degree)
-            models.append(_SplineModel(fit.spline, fit.covariance))
+            models.append(SplineModel(fit.spline, fit.covariance))
             fits.append(
                 _spline_report(
                     j,
@@ -172,7 +174,7 @@ def fit_spline(
         spline, notes = _smoothing_spline(samples.t, y, degree, s)
         covariance = None if exact else _least_squares_covariance(spline, samples.t, y)
         known = exact or covariance is not None
-        models.append(_SplineModel(spline, covariance, known=known))
+        models.append(SplineModel(spline, covariance, known=known))
         fits.append(_spline_report(j, spline, samples, s, None, notes))
     return FittedTrajectory(samples, models, FitReport(tuple(fits)))
 

@@ -16,6 +16,7 @@ from the grid's start, so it needs the trajectory and the grid).
 from __future__ import annotations
 
 from dataclasses import dataclass
+from functools import cached_property
 from typing import Literal, Protocol
 
 import numpy as np
@@ -23,6 +24,11 @@ import numpy as np
 from unsteady_frames.core import jets, vec
 from unsteady_frames.core.direct import direct_kinematics, frame_jet
 from unsteady_frames.core.frames.attitude import AttitudeFrame
+from unsteady_frames.core.frames.attitude_fit import (
+    AttitudeFitChoice,
+    AttitudeFitMethod,
+    choose_attitude_fit,
+)
 from unsteady_frames.core.frames.bishop import BishopFrame, bishop_frame
 from unsteady_frames.core.frames.dense_direct import ROUNDING, dense_direct_kinematics
 from unsteady_frames.core.frames.flight_path import (
@@ -68,10 +74,21 @@ class BishopSpec:
 
 @dataclass(frozen=True)
 class AttitudeSpec:
-    """Measured attitude, already read (:mod:`unsteady_frames.core.frames.attitude`)."""
+    """Measured attitude, already read (:mod:`unsteady_frames.core.frames.attitude`).
+
+    ``fit`` is ``interpolate`` (the exact RotationSpline), ``smooth`` or
+    ``auto`` (smooth when the samples' noise is above rounding), see
+    :mod:`unsteady_frames.core.frames.attitude_fit`.
+    """
 
     attitude: AttitudeFrame
     kind: Literal["attitude"] = "attitude"
+    fit: AttitudeFitMethod = "auto"
+
+    @cached_property
+    def choice(self) -> AttitudeFitChoice:
+        """Return what ``fit`` chose (smoothed once, for the analysis and its bands)."""
+        return choose_attitude_fit(self.attitude, self.fit)
 
 
 FrameSpec = FrenetSpec | FlightPathSpec | BishopSpec | AttitudeSpec

@@ -18,6 +18,11 @@ import numpy as np
 from unsteady_frames.core import jets, stencils, thresholds, vec
 from unsteady_frames.core.direct import FrameJet
 from unsteady_frames.core.frames.attitude import AttitudeFrame
+from unsteady_frames.core.frames.attitude_fit import (
+    ATTITUDE_ORDER,
+    AttitudeFitChoice,
+    SmoothAttitude,
+)
 from unsteady_frames.core.frames.bishop import BishopFrame, bishop_frame
 from unsteady_frames.core.frames.dense_direct import frame_derivatives
 from unsteady_frames.core.frames.flight_path import (
@@ -33,8 +38,10 @@ from unsteady_frames.core.frames.kinds import (
     FlightPathSpec,
     FrameSpec,
 )
-from unsteady_frames.core.frames.report import AttitudeReport, FrameReport
+from unsteady_frames.core.frames.quaternion_motion import quaternion_motion
+from unsteady_frames.core.frames.report import AttitudeReport, AttitudeSmoothing, FrameReport
 from unsteady_frames.core.moving_frame import CurveState, FrameOutput, frenet
+from unsteady_frames.core.time_range import outside
 from unsteady_frames.core.trajectory import FloatArray, Trajectory
 
 _EXACT = (
@@ -179,11 +186,20 @@ class BishopStep:
         )
 
 
+INTERPOLATED_BANDS = (
+    "null: the attitude is interpolated exactly (RotationSpline), so its noise is not "
+    "modelled; the frame's series and those built on it have no band (fit method smooth "
+    "gives them one)"
+)
+SMOOTHED_BANDS = "from the covariance of the quaternion components' penalised splines"
+
+
 class AttitudeStep:
     """Measured attitude: a rotation spline; direct path by one-sided stencils in its pieces."""
 
-    def __init__(self, attitude: AttitudeFrame) -> None:
+    def __init__(self, attitude: AttitudeFrame, choice: AttitudeFitChoice) -> None:
         self.attitude = attitude
+        self.choice = choice
 
     def __call__(self, mothership: CurveState, t: FloatArray) -> FrameOutput:
         """Return the attitude frame on the chunk (defined wherever R is finite)."""
@@ -220,15 +236,104 @@ class AttitudeStep:
             "attitude",
             "one_sided_stencil",
             _STENCIL.format(how="one-sided", what="attitude spline, inside one interval"),
-            attitude=AttitudeReport(
-                samples=int(self.attitude.times.size),
-                time_range=self.attitude.time_range,
-                max_residual_angle=fit.max_residual,
-                rms_residual_angle=fit.rms_residual,
-                interpolation_error=error if np.isfinite(error) else None,
-                largest_step=fit.largest_step,
+            attitude=_attitude_report(
+                self.attitude,
+                self.choice,
+                (fit.max_residual, fit.rms_residual),
+                error if np.isfinite(error) else None,
             ),
         )
+
+
+class SmoothAttitudeStep:
+    """Measured attitude smoothed (:mod:`core.frames.attitude_fit`); direct path by exact jets.
+
+    The transport theorem takes omega and alpha from q' and q'' of the
+    normalised fit, the direct path Q' and Q'' from the same derivatives by
+    the product rule (:mod:`core.frames.quaternion_motion`): both exact for
+    the fitted curve, compared at the exact tolerance.
+
+    ``source`` gives the four components' derivatives p, p', p'' (3, N, 4)
+    on a chunk: the smoother itself, or (for the bands) a shifted copy
+    (:meth:`with_derivatives`).
+    """
+
+    def __init__(
+        self,
+        attitude: AttitudeFrame,
+        choice: AttitudeFitChoice,
+        smoothed: SmoothAttitude,
+        source: Trajectory | SmoothAttitude | None = None,
+    ) -> None:
+        self.attitude = attitude
+        self.choice = choice
+        self.smoothed = smoothed
+        self._source = smoothed if source is None else source
+
+    def with_derivatives(self, source: Trajectory) -> SmoothAttitudeStep:
+        """Return this step taking p, p', p'' from ``source`` (its ``derivatives(t, 2)``)."""
+        return SmoothAttitudeStep(self.attitude, self.choice, self.smoothed, source)
+
+    def __call__(self, mothership: CurveState, t: FloatArray) -> FrameOutput:
+        """Return the smoothed attitude frame on the chunk (defined wherever R is finite)."""
+        smoothed = self.smoothed
+        motion = quaternion_motion(self._source.derivatives(t, ATTITUDE_ORDER))
+        return FrameOutput(
+            q=motion.frame_q,
+            jet=_jet(motion.frame_q, motion.frame_rate, motion.frame_acceleration),
+            omega_gs=motion.omega_gs,
+            alpha_gs=motion.alpha_gs,
+            omega_frame=motion.omega_body,
+            rotation_rate=vec.norm(motion.omega_gs),
+            valid=mothership.finite.copy(),
+            mothership=mothership.derivatives,
+            kind="attitude",
+            reasons=(("attitude_extrapolated", outside(smoothed.time_range, t)),),
+            orientation=lambda times, ms: smoothed.orientation(times),
+            knots=smoothed.knots,
+        )
+
+    def report(self) -> FrameReport | None:
+        """Describe the smoothed attitude: its residuals, noise and smoothing."""
+        attitude, smoothed = self.attitude, self.smoothed
+        residual = (smoothed.rotation(attitude.times) * attitude.rotations.inv()).magnitude()
+        angles = (float(residual.max()), float(np.sqrt(np.mean(residual**2))))
+        return FrameReport(
+            "attitude",
+            "jets",
+            _EXACT,
+            attitude=_attitude_report(attitude, self.choice, angles, None),
+        )
+
+
+def _attitude_report(
+    attitude: AttitudeFrame,
+    choice: AttitudeFitChoice,
+    residual: tuple[float, float],
+    interpolation_error: float | None,
+) -> AttitudeReport:
+    """Return the consistency report's attitude part: residual angles (max, rms), fit, noise."""
+    noise = choice.noise.per_axis
+    smoothing = None
+    if choice.smoothed is not None:
+        smoothing = tuple(
+            AttitudeSmoothing(name, fit.penalty, fit.effective_parameters, fit.sigma)
+            for name, fit in zip("xyzw", choice.smoothed.fits, strict=True)
+        )
+    return AttitudeReport(
+        samples=int(attitude.times.size),
+        time_range=attitude.time_range,
+        max_residual_angle=residual[0],
+        rms_residual_angle=residual[1],
+        interpolation_error=interpolation_error,
+        largest_step=attitude.fit.largest_step,
+        fit_method=choice.method,
+        requested_fit=choice.requested,
+        noise=noise if all(np.isfinite(noise)) else None,
+        noise_above_rounding=choice.noise.above_rounding,
+        bands=INTERPOLATED_BANDS if choice.smoothed is None else SMOOTHED_BANDS,
+        smoothing=smoothing,
+    )
 
 
 def frame_step(spec: FrameSpec | None, mothership: Trajectory, t: FloatArray) -> FrameStep:
@@ -245,5 +350,8 @@ def frame_step(spec: FrameSpec | None, mothership: Trajectory, t: FloatArray) ->
         normal = None if spec.initial_normal is None else np.asarray(spec.initial_normal)
         return BishopStep(bishop_frame(mothership, t, normal))
     if isinstance(spec, AttitudeSpec):
-        return AttitudeStep(spec.attitude)
+        choice = spec.choice
+        if choice.smoothed is None:
+            return AttitudeStep(spec.attitude, choice)
+        return SmoothAttitudeStep(spec.attitude, choice, choice.smoothed)
     return FrenetStep()

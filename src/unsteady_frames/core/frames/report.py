@@ -9,6 +9,28 @@ _OMIT = {"omit_none": True}
 
 
 @dataclass(frozen=True)
+class AttitudeSmoothing:
+    """What GCV chose for one quaternion component's penalised spline.
+
+    Attributes
+    ----------
+    component : str
+        ``x``, ``y``, ``z`` or ``w`` (scalar last).
+    penalty : float
+        lambda, in T^10 (the quintic's penalty integrates the squared 5th derivative).
+    effective_parameters : float
+        Trace of the hat matrix.
+    sigma : float
+        The component's residual noise estimate (about half the angle noise).
+    """
+
+    component: str
+    penalty: float
+    effective_parameters: float
+    sigma: float
+
+
+@dataclass(frozen=True)
 class AttitudeReport:
     """How the attitude spline meets its samples (angles in rad, times in T).
 
@@ -25,6 +47,20 @@ class AttitudeReport:
         spline); None with fewer than 5 samples.
     largest_step : float
         Largest turn between consecutive samples.
+    fit_method : str
+        ``interpolate`` (the exact RotationSpline) or ``smooth`` (penalised
+        splines of the quaternion components, GCV).
+    requested_fit : str
+        The request's method: ``interpolate``, ``smooth`` or ``auto``.
+    noise : tuple of 3 float, or None
+        The samples' noise about the body x, y, z axes, rad, from their
+        8th differences; None with 8 samples or fewer.
+    noise_above_rounding : bool
+        Whether that noise dominates the differences above rounding (``auto`` then smooths).
+    smoothing : tuple of AttitudeSmoothing, or None
+        Per quaternion component, what GCV chose; None when interpolated.
+    bands : str
+        Where the frame's bands (``uncertainty``) come from, or why they are null.
     """
 
     samples: int
@@ -33,6 +69,12 @@ class AttitudeReport:
     rms_residual_angle: float
     interpolation_error: float | None
     largest_step: float
+    fit_method: str
+    requested_fit: str
+    noise: tuple[float, float, float] | None
+    noise_above_rounding: bool
+    bands: str
+    smoothing: tuple[AttitudeSmoothing, ...] | None = field(default=None, metadata=_OMIT)
 
 
 @dataclass(frozen=True)

@@ -103,6 +103,7 @@ def _attitude(
     max_rows: int,
 ) -> AttitudeSpec:
     scalar_first = frame.scalar_first if frame is not None else False
+    fit = frame.fit.method if frame is not None else "auto"
     inline = frame is not None and (frame.quaternions is not None or frame.euler_321 is not None)
     if inline and attitude_file is not None:
         raise FrameError(
@@ -113,7 +114,7 @@ def _attitude(
         table = read_table(
             attitude_file, layouts=ATTITUDE_LAYOUTS, max_bytes=max_bytes, max_rows=max_rows
         )
-        return AttitudeSpec(attitude_from_table(table, scalar_first=scalar_first))
+        return AttitudeSpec(attitude_from_table(table, scalar_first=scalar_first), fit=fit)
     if frame is not None and frame.quaternions is not None:
         series = frame.quaternions
         return AttitudeSpec(
@@ -122,14 +123,16 @@ def _attitude(
                 np.asarray(series.q),
                 scalar_first=scalar_first,
                 field="frame.quaternions",
-            )
+            ),
+            fit=fit,
         )
     if frame is not None and frame.euler_321 is not None:
         angles = frame.euler_321
         return AttitudeSpec(
             attitude_from_euler_321(
                 np.asarray(angles.t), np.asarray(angles.angles), field="frame.euler_321"
-            )
+            ),
+            fit=fit,
         )
     raise FrameError(
         'The attitude frame needs its samples: "quaternions" or "euler_321" in frame, or '

@@ -25,6 +25,7 @@ from pydantic import (
 from pydantic_core import PydanticCustomError
 
 from unsteady_frames.core.frames import FRAME_KINDS, FrameKind
+from unsteady_frames.core.frames.attitude_fit import AttitudeFitMethod
 from unsteady_frames.service.ops.settings import get_settings
 
 _LIMITS = get_settings()
@@ -127,8 +128,24 @@ class EulerSeries(BaseModel):
     )
 
 
+class AttitudeFitInput(BaseModel):
+    """How the attitude samples become a smooth rotation."""
+
+    model_config = ConfigDict(extra="forbid")
+
+    method: AttitudeFitMethod = Field(
+        "auto",
+        description=(
+            "`interpolate`: scipy's RotationSpline through every sample (exact data). "
+            "`smooth`: a penalised spline per quaternion component, its smoothing chosen by "
+            "GCV, normalised; omega and alpha then get bands in `uncertainty`. `auto` (left "
+            "out): `smooth` when the samples' noise is above rounding, else `interpolate`."
+        ),
+    )
+
+
 class AttitudeFrameInput(BaseModel):
-    """The mothership's measured body axes, interpolated by scipy's RotationSpline.
+    """The mothership's measured body axes, interpolated or smoothed (`fit`).
 
     Give `quaternions` or `euler_321` inline, or neither and upload the
     samples as the form part `attitude_file` (time plus 4 quaternion or 3
@@ -146,6 +163,10 @@ class AttitudeFrameInput(BaseModel):
     )
     scalar_first: Annotated[bool, Strict()] = Field(
         False, description="Quaternions are [w, x, y, z] (inline or in the uploaded file)."
+    )
+    fit: AttitudeFitInput = Field(
+        default_factory=AttitudeFitInput,
+        description='Left out: {"method": "auto"}.',
     )
     _file: bytes | None = PrivateAttr(None)
 

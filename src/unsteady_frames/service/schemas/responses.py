@@ -263,6 +263,15 @@ class Identities(_Doc):
     )
 
 
+class AttitudeSmoothing(_Doc):
+    """What GCV chose for one quaternion component's penalised spline."""
+
+    component: Literal["x", "y", "z", "w"] = Field(description="The component (scalar last).")
+    penalty: float = Field(description="lambda (time^10: the squared 5th derivative's weight).")
+    effective_parameters: float = Field(description="Trace of the smoother's hat matrix.")
+    sigma: float = Field(description="The component's residual noise (about half the angle's).")
+
+
 class AttitudeFit(_Doc):
     """How the attitude spline meets its samples (angles in rad)."""
 
@@ -282,6 +291,30 @@ class AttitudeFit(_Doc):
     )
     largest_step: float = Field(
         description="Largest turn between consecutive samples (keep it well below pi)."
+    )
+    fit_method: Literal["interpolate", "smooth"] = Field(
+        description=(
+            "`interpolate`: the exact RotationSpline through the samples; `smooth`: penalised "
+            "splines of the four quaternion components, smoothing by GCV, then normalised."
+        )
+    )
+    requested_fit: Literal["interpolate", "smooth", "auto"] = Field(
+        description="The request's `frame.fit.method` (`auto` when left out)."
+    )
+    noise: list[float] | None = Field(
+        description=(
+            "The samples' noise about the body x, y, z axes (rad), from their 8th differences; "
+            "null with 8 samples or fewer."
+        )
+    )
+    noise_above_rounding: bool = Field(
+        description="That noise dominates the high differences above rounding: `auto` smooths."
+    )
+    bands: str = Field(
+        description="Where the frame's bands in `uncertainty` come from, or why they are null."
+    )
+    smoothing: list[AttitudeSmoothing] | SkipJsonSchema[None] = Field(
+        None, description="Per quaternion component x, y, z, w, when smoothed."
     )
 
 
@@ -448,9 +481,11 @@ class Uncertainty(_Doc):
 
     `uncertainty.mav.acceleration.direct` is the standard deviation of
     `mav.acceleration.direct`, component by component, from the fitted
-    bodies' noise propagated linearly through the analysis; `null` where the
-    series is. Model error (a degree too low, a smoothing too strong) is not
-    included. Zero for a body given as expressions.
+    bodies' noise (and a smoothed attitude's) propagated linearly through the
+    analysis; `null` where the series is. Model error (a degree too low, a
+    smoothing too strong) is not included. Zero for a body given as
+    expressions; `null` for the frame and every series built on it when the
+    attitude is interpolated (`consistency.frame.attitude.bands` says so).
     """
 
     mothership: MothershipKinematics | SkipJsonSchema[None] = None
