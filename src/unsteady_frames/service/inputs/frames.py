@@ -103,7 +103,7 @@ def _attitude(
     max_rows: int,
 ) -> AttitudeSpec:
     scalar_first = frame.scalar_first if frame is not None else False
-    fit = frame.fit.method if frame is not None else "auto"
+    fit = frame.fit.method if frame is not None and frame.fit is not None else "auto"
     inline = frame is not None and (frame.quaternions is not None or frame.euler_321 is not None)
     if inline and attitude_file is not None:
         raise FrameError(

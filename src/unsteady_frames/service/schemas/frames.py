@@ -164,9 +164,11 @@ class AttitudeFrameInput(BaseModel):
     scalar_first: Annotated[bool, Strict()] = Field(
         False, description="Quaternions are [w, x, y, z] (inline or in the uploaded file)."
     )
-    fit: AttitudeFitInput = Field(
-        default_factory=AttitudeFitInput,
-        description='Left out: {"method": "auto"}.',
+    fit: AttitudeFitInput | None = Field(
+        None,
+        description='How the samples become a rotation; left out, {"method": "auto"}.',
+        examples=[{"method": "smooth"}],
+        json_schema_extra=_without_null,
     )
     _file: bytes | None = PrivateAttr(None)
 
