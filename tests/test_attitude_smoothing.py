@@ -39,7 +39,8 @@ def test_smoothing_recovers_omega_and_alpha_of_noisy_attitude() -> None:
     t = np.arange(6000) * 0.01
     attitude = attitude_from_quaternions(t, noisy_quaternions(t, 1e-3, np.random.default_rng(1)))
     choice = choose_attitude_fit(attitude, "auto")
-    assert choice.method == "smooth" and choice.smoothed is not None
+    assert choice.method == "smooth"
+    assert choice.smoothed is not None
     grid = np.linspace(1.0, 59.0, 2000)
     motion = choice.smoothed.motion(grid)
     omega_error, alpha_error = _errors(grid, motion.omega_gs, motion.alpha_gs)
@@ -47,7 +48,8 @@ def test_smoothing_recovers_omega_and_alpha_of_noisy_attitude() -> None:
     assert alpha_error < 1e-2
     exact = attitude.frame(grid)
     interpolated = _errors(grid, exact.omega_gs, exact.alpha_gs)
-    assert interpolated[0] > 100 * omega_error and interpolated[1] > 1000 * alpha_error
+    assert interpolated[0] > 100 * omega_error
+    assert interpolated[1] > 1000 * alpha_error
     body = Rotation.from_matrix(motion.frame_q).inv().apply(motion.omega_gs)
     assert np.abs(body - motion.omega_body).max() < 1e-12
 
@@ -62,7 +64,8 @@ def test_quaternion_signs_do_not_matter() -> None:
         choose_attitude_fit(attitude_from_quaternions(t, x), "smooth").smoothed
         for x in (q, flipped)
     )
-    assert one is not None and two is not None
+    assert one is not None
+    assert two is not None
     grid = np.linspace(1.0, 19.0, 50)
     assert np.abs(one.motion(grid).alpha_gs - two.motion(grid).alpha_gs).max() < 1e-9
 
@@ -113,7 +116,8 @@ def test_smoothed_attitude_passes_its_checks_and_reports_its_fit() -> None:
     assert [s.component for s in report.smoothing] == ["x", "y", "z", "w"]
     assert report.rms_residual_angle == pytest.approx(np.sqrt(3) * 1e-3, rel=0.1)
     omega_error, alpha_error = _errors(grid, result.series.data(OMEGA), result.series.data(ALPHA))
-    assert omega_error < 1e-3 and alpha_error < 1e-2
+    assert omega_error < 1e-3
+    assert alpha_error < 1e-2
 
 
 def test_interpolated_attitude_has_null_bands_with_a_reason() -> None:

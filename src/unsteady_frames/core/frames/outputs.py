@@ -11,6 +11,7 @@ stencils on the dense representation (Bishop, attitude), then with
 
 from __future__ import annotations
 
+from collections.abc import Callable
 from typing import Protocol
 
 import numpy as np
@@ -40,7 +41,9 @@ from unsteady_frames.core.frames.kinds import (
 )
 from unsteady_frames.core.frames.quaternion_motion import quaternion_motion
 from unsteady_frames.core.frames.report import AttitudeReport, AttitudeSmoothing, FrameReport
+from unsteady_frames.core.frames.solution import FrameSolution
 from unsteady_frames.core.moving_frame import CurveState, FrameOutput, frenet
+from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.time_range import outside
 from unsteady_frames.core.trajectory import FloatArray, Trajectory
 
@@ -211,21 +214,14 @@ class AttitudeStep:
             _time_scale(mothership, solution.omega_gs, t),
             knots=attitude.knots,
         )
-        return FrameOutput(
-            q=solution.frame_q,
-            jet=_jet(solution.frame_q, found.first, found.second),
-            omega_gs=solution.omega_gs,
-            alpha_gs=solution.alpha_gs,
-            omega_frame=solution.omega_frame,
-            rotation_rate=vec.norm(solution.omega_gs),
-            valid=mothership.finite.copy(),
-            mothership=mothership.derivatives,
-            kind="attitude",
-            direct_method="one_sided_stencil",
+        return _attitude_output(
+            mothership,
+            solution,
+            (found.first, found.second),
+            attitude.outside(t),
+            attitude.orientation,
+            attitude.knots,
             rate_bounds=(found.first_bound, found.second_bound),
-            reasons=(("attitude_extrapolated", attitude.outside(t)),),
-            orientation=lambda times, ms: attitude.orientation(times),
-            knots=attitude.knots,
         )
 
     def report(self) -> FrameReport | None:
@@ -278,19 +274,16 @@ class SmoothAttitudeStep:
         """Return the smoothed attitude frame on the chunk (defined wherever R is finite)."""
         smoothed = self.smoothed
         motion = quaternion_motion(self._source.derivatives(t, ATTITUDE_ORDER))
-        return FrameOutput(
-            q=motion.frame_q,
-            jet=_jet(motion.frame_q, motion.frame_rate, motion.frame_acceleration),
-            omega_gs=motion.omega_gs,
-            alpha_gs=motion.alpha_gs,
-            omega_frame=motion.omega_body,
-            rotation_rate=vec.norm(motion.omega_gs),
-            valid=mothership.finite.copy(),
-            mothership=mothership.derivatives,
-            kind="attitude",
-            reasons=(("attitude_extrapolated", outside(smoothed.time_range, t)),),
-            orientation=lambda times, ms: smoothed.orientation(times),
-            knots=smoothed.knots,
+        solution = FrameSolution(
+            motion.frame_q, motion.omega_gs, motion.alpha_gs, mothership.finite, ()
+        )
+        return _attitude_output(
+            mothership,
+            solution,
+            (motion.frame_rate, motion.frame_acceleration),
+            outside(smoothed.time_range, t),
+            smoothed.orientation,
+            smoothed.knots,
         )
 
     def report(self) -> FrameReport | None:
@@ -304,6 +297,37 @@ class SmoothAttitudeStep:
             _EXACT,
             attitude=_attitude_report(attitude, self.choice, angles, None),
         )
+
+
+def _attitude_output(
+    mothership: CurveState,
+    solution: FrameSolution,
+    rates: tuple[FloatArray, FloatArray],
+    extrapolated: BoolArray,
+    orientation: Callable[[FloatArray], FloatArray],
+    knots: FloatArray,
+    rate_bounds: tuple[FloatArray, FloatArray] | None = None,
+) -> FrameOutput:
+    """Return an attitude frame's output: Q, omega, alpha and Q', Q'' (``rates``) on a chunk.
+
+    Defined wherever R is finite; ``rate_bounds`` None means Q', Q'' are exact (jets).
+    """
+    return FrameOutput(
+        q=solution.frame_q,
+        jet=_jet(solution.frame_q, *rates),
+        omega_gs=solution.omega_gs,
+        alpha_gs=solution.alpha_gs,
+        omega_frame=solution.omega_frame,
+        rotation_rate=vec.norm(solution.omega_gs),
+        valid=mothership.finite.copy(),
+        mothership=mothership.derivatives,
+        kind="attitude",
+        direct_method="jets" if rate_bounds is None else "one_sided_stencil",
+        rate_bounds=rate_bounds,
+        reasons=(("attitude_extrapolated", extrapolated),),
+        orientation=lambda times, ms: orientation(times),
+        knots=knots,
+    )
 
 
 def _attitude_report(
