@@ -35,7 +35,7 @@ def _errors(grid: np.ndarray, omega: np.ndarray, alpha: np.ndarray) -> tuple[flo
 
 def test_smoothing_recovers_omega_and_alpha_of_noisy_attitude() -> None:
     # 100 Hz for 60 s, 1e-3 rad of noise per axis.  Measured (seed 1): omega 1.7e-4 rad/s,
-    # alpha 3.0e-4 rad/s^2 (median |omega| 0.23); the exact interpolation: 0.08 and 5.6.
+    # alpha 3.0e-4 rad/s^2 (median |omega| 0.23); the exact interpolation: 0.23 and 50.
     t = np.arange(6000) * 0.01
     attitude = attitude_from_quaternions(t, noisy_quaternions(t, 1e-3, np.random.default_rng(1)))
     choice = choose_attitude_fit(attitude, "auto")
@@ -174,9 +174,9 @@ def coverage(samples: int, span: float, draws: int, seed: int) -> dict[str, floa
     ],
 )
 def test_smoothed_attitude_bands_are_calibrated(samples: int, span: float, draws: int) -> None:
-    # Measured (seed 11): 50 samples 0.92 / 0.93 (omega / alpha), 2 000 samples 0.93 / 0.94,
-    # 100 000 samples 0.95 / 0.95.  The bands ignore model error: 50 samples over 60 s
-    # (0.6 rad per step) do not resolve this motion and cover 0.40 / 0.29.
+    # Measured (seed 11): 50 samples 0.927 / 0.933 (omega / alpha), 2 000 samples 0.931 / 0.936,
+    # 100 000 samples 0.940 / 0.945.  The bands ignore model error: 50 samples over 60 s
+    # (up to 0.6 rad per step) do not resolve this motion and cover 0.41 / 0.29.
     found = coverage(samples, span, draws, seed=11)
     for name, share in found.items():
         assert 0.90 <= share <= 0.98, (name, share)

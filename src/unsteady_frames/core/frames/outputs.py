@@ -52,6 +52,11 @@ _EXACT = (
     "differentiation of r = R + Q rbar by jets of the frame's closed form: both exact, "
     "compared at the exact tolerance"
 )
+_SMOOTHED = (
+    "transport theorem (omega and alpha from q' and q'' of the smoothed attitude) against "
+    "direct differentiation of r = R + Q rbar with Q' and Q'' by the product rule on the same "
+    "smoothed quaternion: both exact for the fitted curve, compared at the exact tolerance"
+)
 _STENCIL = (
     "transport theorem (the frame's omega and alpha) against direct differentiation of "
     "r = R + Q rbar with Q' and Q'' by 5-point {how} stencils on the frame's {what}: "
@@ -294,7 +299,7 @@ class SmoothAttitudeStep:
         return FrameReport(
             "attitude",
             "jets",
-            _EXACT,
+            _SMOOTHED,
             attitude=_attitude_report(attitude, self.choice, angles, None),
         )
 

@@ -41,10 +41,11 @@ class AttitudeReport:
     time_range : tuple of float
         First and last sample time; outside it the spline is extrapolated.
     max_residual_angle, rms_residual_angle : float
-        Angle between the spline and the samples at their times (rounding).
+        Angle between the spline and the samples at their times (rounding
+        when interpolated, the noise removed when smoothed).
     interpolation_error : float or None
         Estimated largest angle error between samples (every-other-sample
-        spline); None with fewer than 5 samples.
+        spline); None with fewer than 5 samples, or smoothed.
     largest_step : float
         Largest turn between consecutive samples.
     fit_method : str
@@ -86,8 +87,9 @@ class FrameReport:
     kind : str
         ``flight_path``, ``bishop`` or ``attitude``.
     direct_method : str
-        ``jets``: the direct path differentiates the frame's closed form by jets
-        (exact: the comparison's tolerance is the exact one); ``central_stencil``
+        ``jets``: the direct path differentiates the frame's closed form (or
+        the smoothed attitude's quaternion) by jets (exact: the comparison's
+        tolerance is the exact one); ``central_stencil``
         or ``one_sided_stencil``: it differentiates the frame's dense
         representation (the integrated Bishop frame, the attitude spline) by
         5-point stencils, and the tolerances add 10 times their error bounds.

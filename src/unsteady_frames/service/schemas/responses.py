@@ -280,13 +280,16 @@ class AttitudeFit(_Doc):
         description="First and last sample time; outside, the spline is extrapolated."
     )
     max_residual_angle: float = Field(
-        description="Largest angle between the spline and a sample at its time (rounding)."
+        description=(
+            "Largest angle between the spline and a sample at its time (rounding when "
+            "interpolated; the noise the smoothing removed when smoothed)."
+        )
     )
     rms_residual_angle: float = Field(description="Root mean square of those angles.")
     interpolation_error: float | None = Field(
         description=(
             "Estimated largest angle error between samples (from a spline through every "
-            "other sample); null with fewer than 5 samples."
+            "other sample); null with fewer than 5 samples or when smoothed."
         )
     )
     largest_step: float = Field(
@@ -324,8 +327,9 @@ class FrameReport(_Doc):
     kind: Literal["flight_path", "bishop", "attitude"] = Field(description="The frame kind.")
     direct_method: Literal["jets", "central_stencil", "one_sided_stencil"] = Field(
         description=(
-            "How the direct path differentiated the frame: jets of its closed form (exact; "
-            "the comparisons use the exact tolerance) or 5-point stencils on its dense "
+            "How the direct path differentiated the frame: jets of its closed form or of the "
+            "smoothed attitude's quaternion (exact; the comparisons use the exact tolerance) "
+            "or 5-point stencils on its dense "
             "representation (the tolerances of velocity, acceleration, angular_velocity and "
             "euler_body_rates add 10 times the stencils' error bounds)."
         )
