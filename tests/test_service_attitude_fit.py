@@ -8,6 +8,9 @@ from fastapi.testclient import TestClient
 
 import service_checks
 from attitude_truth import noisy_quaternions
+from unsteady_frames.service.execution.cost import analysis_cost
+from unsteady_frames.service.ops.settings import get_settings
+from unsteady_frames.service.schemas import AnalysisRequest
 
 T = np.arange(1000) * 0.01
 """100 Hz for 10 s."""
@@ -76,3 +79,17 @@ def test_unusable_fit_is_a_problem_naming_it(
     response = client.post("/v1/analyses", json=_request(fit, quaternions))
     errors = service_checks.problem(response, 422, slug)
     assert [e["field"] for e in errors] == [field]
+
+
+def test_an_attitude_that_may_be_smoothed_is_a_heavy_request() -> None:
+    settings = get_settings()
+    small = {"t": NOISY["t"][:8], "q": NOISY["q"][:8]}
+    cases = [
+        (_request(None), True),
+        (_request({"method": "interpolate"}), False),
+        (_request(None, small), False),
+        ({**_request(None), "frame": "frenet"}, False),
+    ]
+    for body, heavy in cases:
+        request = AnalysisRequest.model_validate({**body, "include": None})  # bands are heavy
+        assert analysis_cost(request, settings).heavy is heavy, body["frame"]

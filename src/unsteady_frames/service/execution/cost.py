@@ -16,12 +16,13 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+from unsteady_frames.core.frames.attitude_fit import MIN_SMOOTH_SAMPLES
 from unsteady_frames.service.errors.problems import COMPUTATION_TOO_LARGE, FieldError
 from unsteady_frames.service.execution.refusals import refuse
 from unsteady_frames.service.ops.limits import MAX_FIT_WORK, default_grid_size
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas import AnalysisRequest, BodyInput, FitOptions
-from unsteady_frames.service.schemas.frames import frame_kind
+from unsteady_frames.service.schemas.frames import AttitudeFrameInput, FrameInput, frame_kind
 
 MB = 1_000_000
 RESULT_BYTES_PER_SAMPLE = 1_300
@@ -105,6 +106,22 @@ def fit_work(rows: int, fit: FitOptions | None) -> int:
     return work
 
 
+def may_smooth_attitude(frame: FrameInput | None) -> bool:
+    """Whether the frame is an attitude that its fit may smooth (four penalised splines).
+
+    True unless its ``fit.method`` is ``interpolate`` or it has fewer inline
+    samples than the smoother needs; an uploaded ``attitude_file`` may.
+    """
+    if frame == "attitude":  # the shorthand: samples uploaded, fit auto
+        return True
+    if not isinstance(frame, AttitudeFrameInput):
+        return False
+    if frame.fit is not None and frame.fit.method == "interpolate":
+        return False
+    series = frame.quaternions or frame.euler_321
+    return series is None or len(series.t) >= MIN_SMOOTH_SAMPLES
+
+
 def analysis_cost(request: AnalysisRequest, settings: Settings, *, figure_pixels: int = 0) -> Cost:
     """Estimate the cost of analysing ``request`` (and drawing a figure of ``figure_pixels``).
 
@@ -158,11 +175,14 @@ def analysis_cost(request: AnalysisRequest, settings: Settings, *, figure_pixels
     # A Bishop frame is integrated step by step along the path (0.1 s to 2 s, by how
     # much it turns, whatever the grid): never in the light lane either.
     integrated = frame_kind(request.frame) == "bishop"
+    # A smoothed attitude fits a penalised spline per quaternion component (0.3 s for
+    # 6 000 samples here): a heavy request too.
     heavy = (
         bool(figure_pixels)
         or splines
         or bands
         or integrated
+        or may_smooth_attitude(request.frame)
         or samples > HEAVY_SAMPLES
         or rows > HEAVY_SAMPLES
     )
