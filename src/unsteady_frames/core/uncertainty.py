@@ -13,6 +13,10 @@ g_i . sqrt(lambda_p) u_p by re-running the whole chunk analysis, vectorised
 over the samples, with the body's derivatives shifted along u_p by a small
 fraction ``STEP`` of sqrt(lambda_p) (a forward difference): one run per
 principal direction, (K + 1) x 3 for each fitted body, plus the base run.
+A smoothed attitude (:mod:`unsteady_frames.core.frames.attitude_fit`) is
+one more source, the same way: its four quaternion components' p, p', p''
+are shifted (3 x 4 runs); an interpolated one has no noise model, and the
+bands of the frame and of what is built on it are null.
 
 Why differences, not an exact Jacobian: the shifts are exact (the jets are
 linear in the fit's coefficients, so a shift of the coefficients is a
@@ -204,6 +208,8 @@ def propagate(
     frame : FrameSpec, optional
         The mothership's frame (Frenet when left out).  A Bishop frame's
         integrated normal is taken as given: the noise moves its T, not its start.
+        A smoothed attitude contributes its noise; an interpolated one nulls
+        the frame's bands (:func:`_unbanded_masks`).
 
     Returns
     -------

@@ -101,12 +101,13 @@ def attitude_noise(q: FloatArray) -> AttitudeNoise:
     angles at the window's middle sample (:func:`body_axis_angles`), give
     sigma_m^2 = mean(angle^2) / C(2m, m), as
     :func:`~unsteady_frames.core.fitting.noise.estimate_noise` does for
-    positions.  For white noise sigma_6 and sigma_8 agree; a smooth signal
-    sampled at step h with its fastest rate w falls by about sin(w h / 2)^2
-    from one to the next, so sigma_8 < ``NOISE_FLATNESS`` sigma_6 means the
-    differences are still signal (exact data, even sampled coarsely, below
-    about 1.4 rad per step).  Noise is above rounding on an axis where
-    neither holds: sigma_8 >= ``NOISE_FLATNESS`` sigma_6 and sigma_8 > ``NOISE_FLOOR``.
+    positions.  For white noise sigma_6 and sigma_8 agree; for a smooth
+    signal sampled at step h, whose components' fastest frequency is w (half
+    the rotation rate), sigma_8 / sigma_6 is about 1.07 sin(w h / 2)^2, so
+    sigma_8 < ``NOISE_FLATNESS`` sigma_6 means the differences are still
+    signal: exact data stays exact while w h < 1.5 (a turn of up to about
+    3 rad per step).  Noise is above rounding on an axis where neither holds:
+    sigma_8 >= ``NOISE_FLATNESS`` sigma_6 and sigma_8 > ``NOISE_FLOOR``.
 
     Parameters
     ----------
