@@ -105,9 +105,10 @@ def attitude_noise(q: FloatArray) -> AttitudeNoise:
     signal sampled at step h, whose components' fastest frequency is w (half
     the rotation rate), sigma_8 / sigma_6 is about 1.07 sin(w h / 2)^2, so
     sigma_8 < ``NOISE_FLATNESS`` sigma_6 means the differences are still
-    signal: exact data stays exact while w h < 1.5 (a turn of up to about
-    3 rad per step).  Noise is above rounding on an axis where neither holds:
-    sigma_8 >= ``NOISE_FLATNESS`` sigma_6 and sigma_8 > ``NOISE_FLOOR``.
+    signal (measured: exact yaw at 2.0 rad per step with a slow pitch stays
+    exact, at 2.2 it reads as noise).  Noise is above rounding on an axis
+    where neither holds: sigma_8 >= ``NOISE_FLATNESS`` sigma_6 and
+    sigma_8 > ``NOISE_FLOOR``.
 
     Parameters
     ----------
