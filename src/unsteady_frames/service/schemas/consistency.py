@@ -138,6 +138,15 @@ class Identities(ResponseModel):
     )
 
 
+class AttitudeSmoothing(ResponseModel):
+    """What GCV chose for one quaternion component's penalised spline."""
+
+    component: Literal["x", "y", "z", "w"] = Field(description="The component (scalar last).")
+    penalty: float = Field(description="lambda (time^10: the squared 5th derivative's weight).")
+    effective_parameters: float = Field(description="Trace of the smoother's hat matrix.")
+    sigma: float = Field(description="The component's residual noise (about half the angle's).")
+
+
 class AttitudeFit(ResponseModel):
     """How the attitude spline meets its samples (angles in rad)."""
 
@@ -146,17 +155,44 @@ class AttitudeFit(ResponseModel):
         description="First and last sample time; outside, the spline is extrapolated."
     )
     max_residual_angle: float = Field(
-        description="Largest angle between the spline and a sample at its time (rounding)."
+        description=(
+            "Largest angle between the spline and a sample at its time (rounding when "
+            "interpolated; the noise the smoothing removed when smoothed)."
+        )
     )
     rms_residual_angle: float = Field(description="Root mean square of those angles.")
     interpolation_error: float | None = Field(
         description=(
             "Estimated largest angle error between samples (from a spline through every "
-            "other sample); null with fewer than 5 samples."
+            "other sample); null with fewer than 5 samples or when smoothed."
         )
     )
     largest_step: float = Field(
         description="Largest turn between consecutive samples (keep it well below pi)."
+    )
+    fit_method: Literal["interpolate", "smooth"] = Field(
+        description=(
+            "`interpolate`: the exact RotationSpline through the samples; `smooth`: penalised "
+            "splines of the four quaternion components, smoothing by GCV, then normalised."
+        )
+    )
+    requested_fit: Literal["interpolate", "smooth", "auto"] = Field(
+        description="The request's `frame.fit.method` (`auto` when left out)."
+    )
+    noise: list[float] | None = Field(
+        description=(
+            "The samples' noise about the body x, y, z axes (rad), from their 8th differences; "
+            "null with 8 samples or fewer."
+        )
+    )
+    noise_above_rounding: bool = Field(
+        description="That noise dominates the high differences above rounding: `auto` smooths."
+    )
+    bands: str = Field(
+        description="Where the frame's bands in `uncertainty` come from, or why they are null."
+    )
+    smoothing: list[AttitudeSmoothing] | SkipJsonSchema[None] = Field(
+        None, description="Per quaternion component x, y, z, w, when smoothed."
     )
 
 
@@ -166,8 +202,9 @@ class FrameReport(ResponseModel):
     kind: Literal["flight_path", "bishop", "attitude"] = Field(description="The frame kind.")
     direct_method: Literal["jets", "central_stencil", "one_sided_stencil"] = Field(
         description=(
-            "How the direct path differentiated the frame: jets of its closed form (exact; "
-            "the comparisons use the exact tolerance) or 5-point stencils on its dense "
+            "How the direct path differentiated the frame: jets of its closed form or of the "
+            "smoothed attitude's quaternion (exact; the comparisons use the exact tolerance) "
+            "or 5-point stencils on its dense "
             "representation (the tolerances of velocity, acceleration, angular_velocity and "
             "euler_body_rates add 10 times the stencils' error bounds)."
         )

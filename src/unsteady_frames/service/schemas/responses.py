@@ -31,9 +31,11 @@ class Uncertainty(ResponseModel):
 
     `uncertainty.mav.acceleration.direct` is the standard deviation of
     `mav.acceleration.direct`, component by component, from the fitted
-    bodies' noise propagated linearly through the analysis; `null` where the
-    series is. Model error (a degree too low, a smoothing too strong) is not
-    included. Zero for a body given as expressions.
+    bodies' noise (and a smoothed attitude's) propagated linearly through the
+    analysis; `null` where the series is. Model error (a degree too low, a
+    smoothing too strong) is not included. Zero for a body given as
+    expressions; `null` for the frame and every series built on it when the
+    attitude is interpolated (`consistency.frame.attitude.bands` says so).
     """
 
     mothership: MothershipKinematics | SkipJsonSchema[None] = None
