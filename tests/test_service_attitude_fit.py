@@ -10,7 +10,7 @@ import service_checks
 from attitude_truth import noisy_quaternions
 from unsteady_frames.service.execution.cost import analysis_cost
 from unsteady_frames.service.ops.settings import get_settings
-from unsteady_frames.service.schemas import AnalysisRequest
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 T = np.arange(1000) * 0.01
 """100 Hz for 10 s."""

@@ -9,7 +9,7 @@ import pytest
 from fastapi.testclient import TestClient
 
 import service_checks
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 LEVEL = {
     "mothership": {"position": ["50*t", "0", "100"]},

@@ -20,7 +20,7 @@ import psutil
 import pytest
 
 from live_server import LiveServer
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 pytestmark = pytest.mark.live
 
