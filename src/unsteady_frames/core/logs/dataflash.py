@@ -1,0 +1,86 @@
+"""ArduPilot DataFlash logs (``.bin``), read with pymavlink's ``mavlink_connection``.
+
+pymavlink applies each field's multiplier (centidegrees to degrees, 1e-7 degrees to degrees), so
+``ATT`` angles are in degrees, ``POS`` latitude and longitude in degrees and altitudes in m.  Times
+are ``TimeUS``, microseconds since boot.  ArduPilot's frames are NED and FRD; the EKF quaternion
+``XKQ`` (``Q1`` scalar) rotates FRD components into NED ones.  A multi-instance message (``XKQ``,
+``XKF1``: EKF core ``C``; ``IMU``: sensor ``I``) is read for instance 0 unless ``source.instance``
+says otherwise.
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+from pymavlink import mavutil
+
+from unsteady_frames.core.logs.choices import Choice, encode, resolve
+from unsteady_frames.core.logs.mavlink_records import columns_of, records_of
+from unsteady_frames.core.logs.model import Quantity, RawSeries, Source
+
+_DEG = math.pi / 180.0
+DEFAULTS: dict[Quantity, tuple[Choice, ...]] = {
+    "attitude": (
+        Choice("XKQ", ("Q1", "Q2", "Q3", "Q4"), "quaternion"),
+        Choice("ATT", ("Roll", "Pitch", "Yaw"), "euler", (_DEG,) * 3),
+    ),
+    "position": (
+        Choice("XKF1", ("PN", "PE", "PD"), "vector"),
+        Choice("POS", ("Lat", "Lng", "Alt"), "geodetic"),
+    ),
+    "angular_velocity": (Choice("IMU", ("GyrX", "GyrY", "GyrZ"), "vector"),),
+    "acceleration": (Choice("IMU", ("AccX", "AccY", "AccZ"), "vector"),),
+}
+"""The messages and fields read by default, preferred first."""
+
+INSTANCE_COLUMNS = ("C", "I")
+"""Columns that number a message's instances (EKF core, sensor)."""
+
+
+def read_dataflash(path: Path, quantity: Quantity, source: Source, *, part: str) -> RawSeries:
+    """Read one quantity from an ArduPilot DataFlash log.
+
+    Parameters
+    ----------
+    path : Path
+        The log, under a name ending in ``.bin`` (pymavlink chooses its parser by name).
+    quantity : Quantity
+        What to read.
+    source : Source
+        Message name, instance (``C`` or ``I`` column), fields, window.
+    part : str
+        The file part, named in errors.
+
+    Returns
+    -------
+    RawSeries
+        Times in s since boot, values in NED / FRD.
+    """
+    log = mavutil.mavlink_connection(str(path))
+    try:
+        tables = {
+            fmt.name: list(fmt.columns)
+            for type_id, fmt in log.formats.items()
+            if log.counts[type_id] > 0
+        }
+        choice = resolve(quantity, DEFAULTS[quantity], source, tables, part=part)
+        numbered = [name for name in INSTANCE_COLUMNS if name in tables[choice.topic]]
+        records = records_of(lambda: log.recv_match(type=choice.topic))
+    finally:
+        log.close()
+    table = columns_of(records, ("TimeUS", *choice.fields, *numbered[:1]))
+    instance = None
+    if numbered:
+        instance = source.instance or 0
+        table = table[table[:, -1] == instance, :-1]
+    return RawSeries(
+        t=table[:, 0] * 1e-6,
+        values=encode(choice, table[:, 1:]),
+        topic=choice.topic,
+        instance=instance,
+        fields=choice.fields,
+        ground_axes="NED",
+        body_axes="FRD",
+        geodetic=choice.encoding == "geodetic",
+    )

@@ -1,0 +1,163 @@
+"""ROS 1 and ROS 2 bags, read with rosbags' ``AnyReader``.
+
+REP 103 frames: ENU (ground) and FLU (body).  ROS quaternions are x, y, z, w; they become w, x, y,
+z here, once.  The time of a record is its ``header.stamp`` (ROS time, s and ns), the time of the
+measurement; where every stamp of the series is zero, the time the bag recorded the message.
+
+===================  ==========================================================================
+quantity             message types, preferred first (the first topic of the first type is read)
+===================  ==========================================================================
+attitude             PoseStamped, Odometry, Imu (``orientation``), TFMessage (``child_frame``)
+position             PoseStamped, Odometry, TFMessage (``child_frame``)
+angular_velocity     Imu (``angular_velocity``)
+acceleration         Imu (``linear_acceleration``)
+===================  ==========================================================================
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterator
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+from rosbags.highlevel import AnyReader
+from rosbags.interfaces import Connection
+
+from unsteady_frames.core.logs.errors import LogError
+from unsteady_frames.core.logs.model import Quantity, RawSeries, Source
+
+POSE = "geometry_msgs/msg/PoseStamped"
+ODOMETRY = "nav_msgs/msg/Odometry"
+IMU = "sensor_msgs/msg/Imu"
+TF = "tf2_msgs/msg/TFMessage"
+
+TYPES: dict[Quantity, tuple[str, ...]] = {
+    "attitude": (POSE, ODOMETRY, IMU, TF),
+    "position": (POSE, ODOMETRY, TF),
+    "angular_velocity": (IMU,),
+    "acceleration": (IMU,),
+}
+"""The message types each quantity is read from, preferred first."""
+
+_Part = Callable[[Any], Any]
+_PARTS: dict[tuple[Quantity, str], tuple[_Part, tuple[str, ...]]] = {
+    ("attitude", POSE): (lambda m: m.pose.orientation, ("pose.orientation",)),
+    ("attitude", ODOMETRY): (lambda m: m.pose.pose.orientation, ("pose.pose.orientation",)),
+    ("attitude", IMU): (lambda m: m.orientation, ("orientation",)),
+    ("attitude", TF): (lambda m: m.transform.rotation, ("transform.rotation",)),
+    ("position", POSE): (lambda m: m.pose.position, ("pose.position",)),
+    ("position", ODOMETRY): (lambda m: m.pose.pose.position, ("pose.pose.position",)),
+    ("position", TF): (lambda m: m.transform.translation, ("transform.translation",)),
+    ("angular_velocity", IMU): (lambda m: m.angular_velocity, ("angular_velocity",)),
+    ("acceleration", IMU): (lambda m: m.linear_acceleration, ("linear_acceleration",)),
+}
+"""(quantity, type) -> the message's part that holds the values, and that part's name."""
+
+
+def read_rosbag(path: Path, quantity: Quantity, source: Source, *, part: str) -> RawSeries:
+    """Read one quantity from a ROS 1 bag (``.bag``) or ROS 2 bag (folder, ``.mcap``, ``.db3``).
+
+    Parameters
+    ----------
+    path : Path
+        The bag, under the name its storage needs.
+    quantity : Quantity
+        What to read.
+    source : Source
+        Topic, ``child_frame`` for TFMessage, window (``fields`` and ``instance`` do not apply).
+    part : str
+        The file part, named in errors.
+
+    Returns
+    -------
+    RawSeries
+        Times in s of ROS time, values in ENU / FLU.
+    """
+    if source.fields is not None or source.instance is not None:
+        raise LogError(
+            "source.fields and source.instance do not apply to ROS topics",
+            part=part,
+            topic=source.topic,
+            expected="a topic (and child_frame for tf2_msgs/TFMessage)",
+        )
+    with AnyReader([path]) as reader:
+        connection = _connection(reader.connections, quantity, source.topic, part)
+        message_type = connection.msgtype
+        pick, name = _PARTS[(quantity, message_type)]
+        records = list(_records(reader, connection, source.child_frame, part))
+    stamps = np.array([stamp for stamp, _, _ in records], dtype=np.float64).reshape(-1, 2)
+    received = np.array([time for _, time, _ in records], dtype=np.float64)
+    parts = [pick(message) for _, _, message in records]
+    t = stamps[:, 0] + stamps[:, 1] * 1e-9 if np.any(stamps) else received * 1e-9
+    return RawSeries(
+        t=t,
+        values=_values(parts, quantity),
+        topic=connection.topic,
+        instance=None,
+        fields=name,
+        ground_axes="ENU",
+        body_axes="FLU",
+    )
+
+
+def _connection(
+    connections: list[Connection], quantity: Quantity, topic: str | None, part: str
+) -> Connection:
+    accepted = TYPES[quantity]
+    listed = (f"{c.topic} ({c.msgtype})" for c in connections)
+    if topic is not None:
+        named = [c for c in connections if c.topic == topic]
+        if not named:
+            raise LogError("no such topic in the bag", part=part, topic=topic, available=listed)
+        if named[0].msgtype not in accepted:
+            raise LogError(
+                f"{named[0].msgtype} holds no {quantity}",
+                part=part,
+                topic=topic,
+                expected=" or ".join(accepted),
+            )
+        return named[0]
+    for message_type in accepted:
+        typed = sorted((c for c in connections if c.msgtype == message_type), key=lambda c: c.topic)
+        if typed:
+            return typed[0]
+    raise LogError(
+        f"no {quantity} topic in the bag",
+        part=part,
+        expected=" or ".join(accepted),
+        available=listed,
+    )
+
+
+def _records(
+    reader: AnyReader, connection: Connection, child_frame: str | None, part: str
+) -> Iterator[tuple[tuple[int, int], int, Any]]:
+    """Yield (header stamp (s, ns), bag time in ns, the message or the named transform)."""
+    frames: set[str] = set()
+    for _, time, raw in reader.messages(connections=[connection]):
+        message: Any = reader.deserialize(raw, connection.msgtype)
+        if connection.msgtype != TF:
+            yield (message.header.stamp.sec, message.header.stamp.nanosec), time, message
+            continue
+        for transform in message.transforms:
+            frames.add(transform.child_frame_id)
+            if transform.child_frame_id == child_frame:
+                stamp = transform.header.stamp
+                yield (stamp.sec, stamp.nanosec), time, transform
+    if connection.msgtype == TF and child_frame not in frames:
+        raise LogError(
+            "name the transform's child frame in source.child_frame"
+            if child_frame is None
+            else f"no transform to child frame {child_frame!r}",
+            part=part,
+            topic=connection.topic,
+            available=frames,
+        )
+
+
+def _values(parts: list[Any], quantity: Quantity) -> NDArray[np.float64]:
+    if quantity != "attitude":
+        return np.array([[p.x, p.y, p.z] for p in parts], dtype=np.float64).reshape(-1, 3)
+    return np.array([[p.w, p.x, p.y, p.z] for p in parts], dtype=np.float64).reshape(-1, 4)

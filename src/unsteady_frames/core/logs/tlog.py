@@ -1,0 +1,119 @@
+"""MAVLink telemetry logs (``.tlog``), read with pymavlink's ``mavlink_connection``.
+
+A telemetry log is each received MAVLink message after the 8-byte time at which the ground station
+received it.  The readers use the vehicle's own clock inside the message instead (``time_boot_ms``
+or ``time_usec``, since boot), so that the times are the ones the vehicle measured at.  The frames
+are NED and FRD; ``ATTITUDE_QUATERNION`` is ``q1`` (scalar) to ``q4`` and ``ATTITUDE`` holds 3-2-1
+angles in rad.  ``RAW_IMU`` and ``SCALED_IMU`` carry mrad/s and milli-g (ArduPilot's scaling);
+``GLOBAL_POSITION_INT`` 1e-7 degrees and mm.  A log can hold several vehicles: the instance is the
+MAVLink system id, by default that of the first chosen message.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+from pymavlink import mavutil
+
+from unsteady_frames.core.logs.choices import Choice, encode, resolve
+from unsteady_frames.core.logs.errors import LogError
+from unsteady_frames.core.logs.mavlink_records import columns_of, records_of
+from unsteady_frames.core.logs.model import Quantity, RawSeries, Source
+
+_MILLI = (1e-3,) * 3
+_MILLI_G = (9.80665e-3,) * 3
+_GYRO = ("xgyro", "ygyro", "zgyro")
+_ACC = ("xacc", "yacc", "zacc")
+DEFAULTS: dict[Quantity, tuple[Choice, ...]] = {
+    "attitude": (
+        Choice("ATTITUDE_QUATERNION", ("q1", "q2", "q3", "q4"), "quaternion"),
+        Choice("ATTITUDE", ("roll", "pitch", "yaw"), "euler"),
+    ),
+    "position": (
+        Choice("LOCAL_POSITION_NED", ("x", "y", "z"), "vector"),
+        Choice("GLOBAL_POSITION_INT", ("lat", "lon", "alt"), "geodetic", (1e-7, 1e-7, 1e-3)),
+    ),
+    "angular_velocity": (
+        Choice("HIGHRES_IMU", _GYRO, "vector"),
+        Choice("RAW_IMU", _GYRO, "vector", _MILLI),
+        Choice("SCALED_IMU", _GYRO, "vector", _MILLI),
+    ),
+    "acceleration": (
+        Choice("HIGHRES_IMU", _ACC, "vector"),
+        Choice("RAW_IMU", _ACC, "vector", _MILLI_G),
+        Choice("SCALED_IMU", _ACC, "vector", _MILLI_G),
+    ),
+}
+"""The messages and fields read by default, preferred first."""
+
+CLOCKS = (("time_usec", 1e-6), ("time_boot_ms", 1e-3))
+"""The vehicle-clock field of a message and its unit in s, preferred first."""
+
+
+def read_tlog(path: Path, quantity: Quantity, source: Source, *, part: str) -> RawSeries:
+    """Read one quantity from a MAVLink telemetry log.
+
+    Parameters
+    ----------
+    path : Path
+        The log, under a name ending in ``.tlog``.
+    quantity : Quantity
+        What to read.
+    source : Source
+        Message name, instance (system id), fields, window.
+    part : str
+        The file part, named in errors.
+
+    Returns
+    -------
+    RawSeries
+        Times in s of the vehicle's clock, values in NED / FRD.
+    """
+    wanted = {choice.topic for choice in DEFAULTS[quantity]}
+    if source.topic is not None:
+        wanted.add(source.topic)
+    log = mavutil.mavlink_connection(str(path), robust_parsing=True)
+    try:
+        records = records_of(lambda: log.recv_match(type=sorted(wanted)))
+        tables = {record.get_type(): list(record.get_fieldnames()) for record in records}
+        if source.topic is not None and source.topic not in tables:
+            log.rewind()
+            seen = {record.get_type() for record in records_of(log.recv_msg)} - {"BAD_DATA"}
+            raise LogError(
+                "no such message in the log", part=part, topic=source.topic, available=seen
+            )
+    finally:
+        log.close()
+    choice = resolve(quantity, DEFAULTS[quantity], source, tables, part=part)
+    clocks = [(name, unit) for name, unit in CLOCKS if name in tables[choice.topic]]
+    if not clocks:
+        raise LogError(
+            "the message has no vehicle clock",
+            part=part,
+            topic=choice.topic,
+            expected=" or ".join(name for name, _ in CLOCKS),
+        )
+    clock, unit = clocks[0]
+    chosen = [record for record in records if record.get_type() == choice.topic]
+    table = columns_of(chosen, (clock, *choice.fields))
+    systems = np.array([record.get_srcSystem() for record in chosen])
+    instance = int(systems[0]) if source.instance is None else source.instance
+    mine = systems == instance
+    if not np.any(mine):
+        raise LogError(
+            f"no {choice.topic} from system {instance}",
+            part=part,
+            topic=choice.topic,
+            available=(f"system {system}" for system in np.unique(systems)),
+        )
+    return RawSeries(
+        t=table[mine, 0] * unit,
+        values=encode(choice, table[mine, 1:]),
+        topic=choice.topic,
+        instance=instance,
+        fields=choice.fields,
+        ground_axes="NED",
+        body_axes="FRD",
+        geodetic=choice.encoding == "geodetic",
+    )
