@@ -112,7 +112,7 @@ def _finish(
             f"no record inside the window [{source.start}, {source.stop}] s",
             part=part,
             topic=raw.topic,
-            expected=f"a window within [{t[0]!r}, {t[-1]!r}] s",
+            expected=f"a window within [{float(t[0])!r}, {float(t[-1])!r}] s",
         )
     t, values = t[inside], values[inside]
     if not np.all(np.isfinite(values)):

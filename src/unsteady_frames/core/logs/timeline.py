@@ -67,7 +67,7 @@ def check_times(t: NDArray[np.float64], *, part: str, topic: str) -> Timeline:
     if backwards.size:
         record = int(backwards[0]) + 1
         raise LogError(
-            f"time goes backwards, from {t[record - 1]!r} s to {t[record]!r} s",
+            f"time goes backwards, from {float(t[record - 1])!r} s to {float(t[record])!r} s",
             part=part,
             topic=topic,
             record=record,
