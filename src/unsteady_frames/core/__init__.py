@@ -11,7 +11,8 @@ Pure numpy, scipy and sympy; usable from a script::
     result.series.data("mav.velocity.direct")  # (100, 3), GS components
     result.consistency.velocity.max_rel  # transport theorem vs direct differentiation
 
-The mathematics is specified in the project's design notes (math.md).
+The mathematics is specified in the project's design notes (math.md).  Flight logs (PX4,
+ArduPilot, ROS) are read by :mod:`unsteady_frames.core.logs` (docs/logs.md).
 """
 
 from unsteady_frames.core.analysis import analyze, check_consistency, iter_analysis
