@@ -18,7 +18,7 @@ from numpy.typing import NDArray
 from scipy.spatial.transform import Rotation
 
 from unsteady_frames.core.logs.errors import LogError
-from unsteady_frames.core.logs.model import Quantity, Source
+from unsteady_frames.core.logs.model import Quantity, RawSeries, Source
 
 Encoding = Literal["quaternion", "euler", "vector", "geodetic"]
 """How a choice's columns become values: ``wxyz`` quaternion, 3-2-1 angles (roll, pitch, yaw),
@@ -155,3 +155,30 @@ def encode(choice: Choice, columns: NDArray[np.float64]) -> NDArray[np.float64]:
         return np.empty((0, 4))
     xyzw = Rotation.from_euler("ZYX", scaled[:, ::-1]).as_quat()
     return np.asarray(np.roll(xyzw, 1, axis=1), dtype=np.float64)
+
+
+def px4_series(
+    choice: Choice,
+    t: NDArray[np.float64],
+    columns: NDArray[np.float64],
+    instance: int | None,
+    *,
+    origin: tuple[float, float, float] | None = None,
+    warnings: tuple[str, ...] = (),
+) -> RawSeries:
+    """Return a choice's records as a series in NED and FRD, the frames of PX4 and ArduPilot.
+
+    ``t`` is in s, ``columns`` of shape (n, 3) or (n, 4) the fields in the log's units.
+    """
+    return RawSeries(
+        t=t,
+        values=encode(choice, columns),
+        topic=choice.topic,
+        instance=instance,
+        fields=choice.fields,
+        ground_axes="NED",
+        body_axes="FRD",
+        geodetic=choice.encoding == "geodetic",
+        origin=origin,
+        warnings=warnings,
+    )

@@ -15,7 +15,7 @@ from pathlib import Path
 
 from pymavlink import mavutil
 
-from unsteady_frames.core.logs.choices import Choice, encode, resolve
+from unsteady_frames.core.logs.choices import Choice, px4_series, resolve
 from unsteady_frames.core.logs.mavlink_records import columns_of, records_of
 from unsteady_frames.core.logs.model import Quantity, RawSeries, Source
 
@@ -39,23 +39,10 @@ INSTANCE_COLUMNS = ("C", "I")
 
 
 def read_dataflash(path: Path, quantity: Quantity, source: Source, *, part: str) -> RawSeries:
-    """Read one quantity from an ArduPilot DataFlash log.
+    """Read ``quantity`` from the ArduPilot DataFlash log at ``path`` (a name ending in ``.bin``).
 
-    Parameters
-    ----------
-    path : Path
-        The log, under a name ending in ``.bin`` (pymavlink chooses its parser by name).
-    quantity : Quantity
-        What to read.
-    source : Source
-        Message name, instance (``C`` or ``I`` column), fields, window.
-    part : str
-        The file part, named in errors.
-
-    Returns
-    -------
-    RawSeries
-        Times in s since boot, values in NED / FRD.
+    ``source.topic`` is a message name and ``source.instance`` the value of its ``C`` or ``I``
+    column; ``part`` names the file in errors.  Times are in s since boot, values in NED and FRD.
     """
     log = mavutil.mavlink_connection(str(path))
     try:
@@ -74,13 +61,4 @@ def read_dataflash(path: Path, quantity: Quantity, source: Source, *, part: str)
     if numbered:
         instance = source.instance or 0
         table = table[table[:, -1] == instance, :-1]
-    return RawSeries(
-        t=table[:, 0] * 1e-6,
-        values=encode(choice, table[:, 1:]),
-        topic=choice.topic,
-        instance=instance,
-        fields=choice.fields,
-        ground_axes="NED",
-        body_axes="FRD",
-        geodetic=choice.encoding == "geodetic",
-    )
+    return px4_series(choice, table[:, 0] * 1e-6, table[:, 1:], instance)

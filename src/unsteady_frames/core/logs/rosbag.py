@@ -57,23 +57,11 @@ _PARTS: dict[tuple[Quantity, str], tuple[_Part, tuple[str, ...]]] = {
 
 
 def read_rosbag(path: Path, quantity: Quantity, source: Source, *, part: str) -> RawSeries:
-    """Read one quantity from a ROS 1 bag (``.bag``) or ROS 2 bag (folder, ``.mcap``, ``.db3``).
+    """Read ``quantity`` from the ROS 1 or ROS 2 bag at ``path`` (a name its storage needs).
 
-    Parameters
-    ----------
-    path : Path
-        The bag, under the name its storage needs.
-    quantity : Quantity
-        What to read.
-    source : Source
-        Topic, ``child_frame`` for TFMessage, window (``fields`` and ``instance`` do not apply).
-    part : str
-        The file part, named in errors.
-
-    Returns
-    -------
-    RawSeries
-        Times in s of ROS time, values in ENU / FLU.
+    ``source.topic`` is a ROS topic and ``source.child_frame`` the frame followed in a
+    ``TFMessage``; ``fields`` and ``instance`` do not apply.  ``part`` names the file in errors.
+    Times are in s of ROS time, values in ENU and FLU.
     """
     if source.fields is not None or source.instance is not None:
         raise LogError(

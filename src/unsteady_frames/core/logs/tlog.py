@@ -16,7 +16,7 @@ from pathlib import Path
 import numpy as np
 from pymavlink import mavutil
 
-from unsteady_frames.core.logs.choices import Choice, encode, resolve
+from unsteady_frames.core.logs.choices import Choice, px4_series, resolve
 from unsteady_frames.core.logs.errors import LogError
 from unsteady_frames.core.logs.mavlink_records import columns_of, records_of
 from unsteady_frames.core.logs.model import Quantity, RawSeries, Source
@@ -52,23 +52,10 @@ CLOCKS = (("time_usec", 1e-6), ("time_boot_ms", 1e-3))
 
 
 def read_tlog(path: Path, quantity: Quantity, source: Source, *, part: str) -> RawSeries:
-    """Read one quantity from a MAVLink telemetry log.
+    """Read ``quantity`` from the MAVLink telemetry log at ``path`` (a name ending in ``.tlog``).
 
-    Parameters
-    ----------
-    path : Path
-        The log, under a name ending in ``.tlog``.
-    quantity : Quantity
-        What to read.
-    source : Source
-        Message name, instance (system id), fields, window.
-    part : str
-        The file part, named in errors.
-
-    Returns
-    -------
-    RawSeries
-        Times in s of the vehicle's clock, values in NED / FRD.
+    ``source.topic`` is a message name and ``source.instance`` the sending system's id; ``part``
+    names the file in errors.  Times are in s of the vehicle's clock, values in NED and FRD.
     """
     wanted = {choice.topic for choice in DEFAULTS[quantity]}
     if source.topic is not None:
@@ -107,13 +94,4 @@ def read_tlog(path: Path, quantity: Quantity, source: Source, *, part: str) -> R
             topic=choice.topic,
             available=(f"system {system}" for system in np.unique(systems)),
         )
-    return RawSeries(
-        t=table[mine, 0] * unit,
-        values=encode(choice, table[mine, 1:]),
-        topic=choice.topic,
-        instance=instance,
-        fields=choice.fields,
-        ground_axes="NED",
-        body_axes="FRD",
-        geodetic=choice.encoding == "geodetic",
-    )
+    return px4_series(choice, table[mine, 0] * unit, table[mine, 1:], instance)

@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 from pyulog import ULog
 
-from unsteady_frames.core.logs.choices import Choice, encode, resolve
+from unsteady_frames.core.logs.choices import Choice, px4_series, resolve
 from unsteady_frames.core.logs.errors import LogError
 from unsteady_frames.core.logs.model import Quantity, RawSeries, Source
 
@@ -53,23 +53,10 @@ CORRUPTION_WARNING = "the ULog has corrupt records, which pyulog skipped"
 
 
 def read_ulog(path: Path, quantity: Quantity, source: Source, *, part: str) -> RawSeries:
-    """Read one quantity from a PX4 ULog.
+    """Read ``quantity`` from the PX4 ULog at ``path``, parsing only the candidate topics.
 
-    Parameters
-    ----------
-    path : Path
-        The ``.ulg`` file.
-    quantity : Quantity
-        What to read.
-    source : Source
-        Topic (a ULog topic name), instance (its ``multi_id``), fields, window.
-    part : str
-        The file part, named in errors.
-
-    Returns
-    -------
-    RawSeries
-        Times in s since boot, values in NED / FRD.
+    ``source.topic`` is a ULog topic and ``source.instance`` its ``multi_id``; ``part`` names the
+    file in errors.  Times are in s since boot, values in NED and FRD.
     """
     topics = sorted({choice.topic for choice in DEFAULTS[quantity]})
     if source.topic is not None:
@@ -98,15 +85,11 @@ def read_ulog(path: Path, quantity: Quantity, source: Source, *, part: str) -> R
             float(data["ref_lon"][0]),
             float(data["ref_alt"][0]),
         )
-    return RawSeries(
-        t=np.asarray(data["timestamp"], dtype=np.float64) * 1e-6,
-        values=encode(choice, columns),
-        topic=choice.topic,
-        instance=instance,
-        fields=choice.fields,
-        ground_axes="NED",
-        body_axes="FRD",
-        geodetic=choice.encoding == "geodetic",
+    return px4_series(
+        choice,
+        np.asarray(data["timestamp"], dtype=np.float64) * 1e-6,
+        columns,
+        instance,
         origin=origin,
         warnings=(CORRUPTION_WARNING,) if log.file_corruption else (),
     )
