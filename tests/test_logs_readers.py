@@ -401,3 +401,11 @@ def test_ros_fields_do_not_apply(tmp_path: Path) -> None:
     with pytest.raises(LogError, match="no angular_velocity topic") as caught:
         read_log(bag, "angular_velocity", part="p")
     assert caught.value.available == (f"/pose ({POSE})",)
+
+
+def test_ros_messages_without_stamps_take_the_bag_time(tmp_path: Path) -> None:
+    unstamped = ros_messages("pose", np.zeros(T.size), ROS_VALUES)
+    recorded = [(int(1.7e18 + k * 2e7), message) for k, (_, message) in enumerate(unstamped)]
+    bag = write_rosbag1(tmp_path / "flight", {"/pose": (POSE, recorded)})
+    series = read_log(bag, "attitude", part="p")
+    np.testing.assert_allclose(series.t, STAMPS, rtol=0, atol=STAMP_RESOLUTION)
