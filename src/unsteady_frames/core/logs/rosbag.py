@@ -3,6 +3,8 @@
 REP 103 frames: ENU (ground) and FLU (body).  ROS quaternions are x, y, z, w; they become w, x, y,
 z here, once.  The time of a record is its ``header.stamp`` (ROS time, s and ns), the time of the
 measurement; where every stamp of the series is zero, the time the bag recorded the message.
+A bag without embedded message definitions (older ROS 2 ``.db3``) is read with the standard
+definitions of rosbags' latest type store.
 
 ===================  ==========================================================================
 quantity             message types, preferred first (the first topic of the first type is read)
@@ -24,6 +26,7 @@ import numpy as np
 from numpy.typing import NDArray
 from rosbags.highlevel import AnyReader
 from rosbags.interfaces import Connection
+from rosbags.typesys import Stores, get_typestore
 
 from unsteady_frames.core.logs.errors import LogError
 from unsteady_frames.core.logs.model import Quantity, RawSeries, Source
@@ -70,7 +73,7 @@ def read_rosbag(path: Path, quantity: Quantity, source: Source, *, part: str) ->
             topic=source.topic,
             expected="a topic (and child_frame for tf2_msgs/TFMessage)",
         )
-    with AnyReader([path]) as reader:
+    with AnyReader([path], default_typestore=get_typestore(Stores.LATEST)) as reader:
         connection = _connection(reader.connections, quantity, source.topic, part)
         message_type = connection.msgtype
         pick, name = _PARTS[(quantity, message_type)]
