@@ -409,3 +409,16 @@ def test_ros_messages_without_stamps_take_the_bag_time(tmp_path: Path) -> None:
     bag = write_rosbag1(tmp_path / "flight", {"/pose": (POSE, recorded)})
     series = read_log(bag, "attitude", part="p")
     np.testing.assert_allclose(series.t, STAMPS, rtol=0, atol=STAMP_RESOLUTION)
+
+
+def test_dataflash_skipped_bytes_are_a_warning(tmp_path: Path, dataflash: Path) -> None:
+    data = dataflash.read_bytes()
+    formats_end = 4 * 89
+    damaged = tmp_path / "damaged"
+    damaged.write_bytes(data[:formats_end] + b"\x00\x01\x02garbage" + data[formats_end:])
+    series = read_log(damaged, "attitude", part="attitude_file")
+    assert series.t.size == T.size
+    assert series.warnings == (
+        "attitude_file: the DataFlash log has corrupt bytes or records, which pymavlink skipped",
+    )
+    assert read_log(dataflash, "attitude", part="attitude_file").warnings == ()

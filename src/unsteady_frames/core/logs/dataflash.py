@@ -16,7 +16,7 @@ from pathlib import Path
 from pymavlink import mavutil
 
 from unsteady_frames.core.logs.choices import Choice, px4_series, resolve
-from unsteady_frames.core.logs.mavlink_records import columns_of, records_of
+from unsteady_frames.core.logs.mavlink_records import columns_of, counted_prints, records_of
 from unsteady_frames.core.logs.model import Quantity, RawSeries, Source
 
 _DEG = math.pi / 180.0
@@ -34,6 +34,8 @@ DEFAULTS: dict[Quantity, tuple[Choice, ...]] = {
 }
 """The messages and fields read by default, preferred first."""
 
+CORRUPTION_WARNING = "the DataFlash log has corrupt bytes or records, which pymavlink skipped"
+
 INSTANCE_COLUMNS = ("C", "I")
 """Columns that number a message's instances (EKF core, sensor)."""
 
@@ -44,21 +46,23 @@ def read_dataflash(path: Path, quantity: Quantity, source: Source, *, part: str)
     ``source.topic`` is a message name and ``source.instance`` the value of its ``C`` or ``I``
     column; ``part`` names the file in errors.  Times are in s since boot, values in NED and FRD.
     """
-    log = mavutil.mavlink_connection(str(path))
-    try:
-        tables = {
-            fmt.name: list(fmt.columns)
-            for type_id, fmt in log.formats.items()
-            if log.counts[type_id] > 0
-        }
-        choice = resolve(quantity, DEFAULTS[quantity], source, tables, part=part)
-        numbered = [name for name in INSTANCE_COLUMNS if name in tables[choice.topic]]
-        records = records_of(lambda: log.recv_match(type=choice.topic))
-    finally:
-        log.close()
+    with counted_prints() as prints:
+        log = mavutil.mavlink_connection(str(path))
+        try:
+            tables = {
+                fmt.name: list(fmt.columns)
+                for type_id, fmt in log.formats.items()
+                if log.counts[type_id] > 0
+            }
+            choice = resolve(quantity, DEFAULTS[quantity], source, tables, part=part)
+            numbered = [name for name in INSTANCE_COLUMNS if name in tables[choice.topic]]
+            records = records_of(lambda: log.recv_match(type=choice.topic))
+        finally:
+            log.close()
     table = columns_of(records, ("TimeUS", *choice.fields, *numbered[:1]))
     instance = None
     if numbered:
         instance = source.instance or 0
         table = table[table[:, -1] == instance, :-1]
-    return px4_series(choice, table[:, 0] * 1e-6, table[:, 1:], instance)
+    warnings = (CORRUPTION_WARNING,) if prints.writes else ()
+    return px4_series(choice, table[:, 0] * 1e-6, table[:, 1:], instance, warnings=warnings)

@@ -125,7 +125,7 @@ def _finish(
         window_mask(timeline.gaps[:, 1], source.start, None)
         & window_mask(timeline.gaps[:, 0], None, source.stop)
     ]
-    warnings = list(raw.warnings)
+    warnings = [f"{part}: {warning}" for warning in raw.warnings]
     if timeline.duplicates:
         warnings.append(
             f"{part}: {timeline.duplicates} records of {raw.topic} repeated the previous "
