@@ -11,13 +11,15 @@ says otherwise.
 from __future__ import annotations
 
 import math
+from operator import attrgetter
 from pathlib import Path
 
 from pymavlink import mavutil
 
 from unsteady_frames.core.logs.choices import Choice, px4_series, resolve
-from unsteady_frames.core.logs.mavlink_records import columns_of, counted_prints, records_of
+from unsteady_frames.core.logs.columns import stream_table
 from unsteady_frames.core.logs.model import Quantity, RawSeries, Source
+from unsteady_frames.core.logs.prints import counted_prints
 
 _DEG = math.pi / 180.0
 DEFAULTS: dict[Quantity, tuple[Choice, ...]] = {
@@ -56,10 +58,11 @@ def read_dataflash(path: Path, quantity: Quantity, source: Source, *, part: str)
             }
             choice = resolve(quantity, DEFAULTS[quantity], source, tables, part=part)
             numbered = [name for name in INSTANCE_COLUMNS if name in tables[choice.topic]]
-            records = records_of(lambda: log.recv_match(type=choice.topic))
+            columns = ("TimeUS", *choice.fields, *numbered[:1])
+            records = iter(lambda: log.recv_match(type=choice.topic), None)
+            table = stream_table(records, attrgetter(*columns), len(columns))
         finally:
             log.close()
-    table = columns_of(records, ("TimeUS", *choice.fields, *numbered[:1]))
     instance = None
     if numbered:
         instance = source.instance or 0

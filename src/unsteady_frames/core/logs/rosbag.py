@@ -19,15 +19,16 @@ acceleration         Imu (``linear_acceleration``)
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator
+from operator import attrgetter
 from pathlib import Path
 from typing import Any
 
 import numpy as np
-from numpy.typing import NDArray
 from rosbags.highlevel import AnyReader
 from rosbags.interfaces import Connection
 from rosbags.typesys import Stores, get_typestore
 
+from unsteady_frames.core.logs.columns import stream_table
 from unsteady_frames.core.logs.errors import LogError
 from unsteady_frames.core.logs.model import Quantity, RawSeries, Source
 
@@ -58,6 +59,14 @@ _PARTS: dict[tuple[Quantity, str], tuple[_Part, tuple[str, ...]]] = {
 }
 """(quantity, type) -> the message's part that holds the values, and that part's name."""
 
+_COMPONENTS: dict[Quantity, tuple[str, ...]] = {
+    "attitude": ("w", "x", "y", "z"),
+    "position": ("x", "y", "z"),
+    "angular_velocity": ("x", "y", "z"),
+    "acceleration": ("x", "y", "z"),
+}
+"""The part's components, in the order of the values (quaternions scalar first)."""
+
 
 def read_rosbag(path: Path, quantity: Quantity, source: Source, *, part: str) -> RawSeries:
     """Read ``quantity`` from the ROS 1 or ROS 2 bag at ``path`` (a name its storage needs).
@@ -75,16 +84,18 @@ def read_rosbag(path: Path, quantity: Quantity, source: Source, *, part: str) ->
         )
     with AnyReader([path], default_typestore=get_typestore(Stores.LATEST)) as reader:
         connection = _connection(reader.connections, quantity, source.topic, part)
-        message_type = connection.msgtype
-        pick, name = _PARTS[(quantity, message_type)]
-        records = list(_records(reader, connection, source.child_frame, part))
-    stamps = np.array([stamp for stamp, _, _ in records], dtype=np.float64).reshape(-1, 2)
-    received = np.array([time for _, time, _ in records], dtype=np.float64)
-    parts = [pick(message) for _, _, message in records]
-    t = stamps[:, 0] + stamps[:, 1] * 1e-9 if np.any(stamps) else received * 1e-9
+        pick, name = _PARTS[(quantity, connection.msgtype)]
+        components = attrgetter(*_COMPONENTS[quantity])
+        table = stream_table(
+            _records(reader, connection, source.child_frame, part),
+            lambda record: (*record[:3], *components(pick(record[3]))),
+            3 + len(_COMPONENTS[quantity]),
+        )
+    stamped = np.any(table[:, :2])
+    t = table[:, 0] + table[:, 1] * 1e-9 if stamped else table[:, 2] * 1e-9
     return RawSeries(
         t=t,
-        values=_values(parts, quantity),
+        values=table[:, 3:],
         topic=connection.topic,
         instance=None,
         fields=name,
@@ -124,19 +135,19 @@ def _connection(
 
 def _records(
     reader: AnyReader, connection: Connection, child_frame: str | None, part: str
-) -> Iterator[tuple[tuple[int, int], int, Any]]:
-    """Yield (header stamp (s, ns), bag time in ns, the message or the named transform)."""
+) -> Iterator[tuple[int, int, int, Any]]:
+    """Yield (stamp s, stamp ns, bag time in ns, the message or the named transform)."""
     frames: set[str] = set()
     for _, time, raw in reader.messages(connections=[connection]):
         message: Any = reader.deserialize(raw, connection.msgtype)
         if connection.msgtype != TF:
-            yield (message.header.stamp.sec, message.header.stamp.nanosec), time, message
+            yield message.header.stamp.sec, message.header.stamp.nanosec, time, message
             continue
         for transform in message.transforms:
             frames.add(transform.child_frame_id)
             if transform.child_frame_id == child_frame:
                 stamp = transform.header.stamp
-                yield (stamp.sec, stamp.nanosec), time, transform
+                yield stamp.sec, stamp.nanosec, time, transform
     if connection.msgtype == TF and child_frame not in frames:
         raise LogError(
             "name the transform's child frame in source.child_frame"
@@ -146,9 +157,3 @@ def _records(
             topic=connection.topic,
             available=frames,
         )
-
-
-def _values(parts: list[Any], quantity: Quantity) -> NDArray[np.float64]:
-    if quantity != "attitude":
-        return np.array([[p.x, p.y, p.z] for p in parts], dtype=np.float64).reshape(-1, 3)
-    return np.array([[p.w, p.x, p.y, p.z] for p in parts], dtype=np.float64).reshape(-1, 4)

@@ -11,14 +11,15 @@ MAVLink system id, by default that of the first chosen message.
 
 from __future__ import annotations
 
+from operator import attrgetter
 from pathlib import Path
 
 import numpy as np
 from pymavlink import mavutil
 
 from unsteady_frames.core.logs.choices import Choice, px4_series, resolve
+from unsteady_frames.core.logs.columns import stream_table
 from unsteady_frames.core.logs.errors import LogError
-from unsteady_frames.core.logs.mavlink_records import columns_of, records_of
 from unsteady_frames.core.logs.model import Quantity, RawSeries, Source
 
 _MILLI = (1e-3,) * 3
@@ -62,29 +63,28 @@ def read_tlog(path: Path, quantity: Quantity, source: Source, *, part: str) -> R
         wanted.add(source.topic)
     log = mavutil.mavlink_connection(str(path), robust_parsing=True)
     try:
-        records = records_of(lambda: log.recv_match(type=sorted(wanted)))
-        tables = {record.get_type(): list(record.get_fieldnames()) for record in records}
+        tables = {
+            record.get_type(): list(record.get_fieldnames())
+            for record in iter(lambda: log.recv_match(type=sorted(wanted)), None)
+        }
         if source.topic is not None and source.topic not in tables:
             log.rewind()
-            seen = {record.get_type() for record in records_of(log.recv_msg)} - {"BAD_DATA"}
+            seen = {record.get_type() for record in iter(log.recv_msg, None)} - {"BAD_DATA"}
             raise LogError(
                 "no such message in the log", part=part, topic=source.topic, available=seen
             )
+        choice = resolve(quantity, DEFAULTS[quantity], source, tables, part=part)
+        clock, unit = _clock(choice.topic, tables[choice.topic], part)
+        fields = attrgetter(clock, *choice.fields)
+        log.rewind()
+        table = stream_table(
+            iter(lambda: log.recv_match(type=choice.topic), None),
+            lambda record: (record.get_srcSystem(), *fields(record)),
+            len(choice.fields) + 2,
+        )
     finally:
         log.close()
-    choice = resolve(quantity, DEFAULTS[quantity], source, tables, part=part)
-    clocks = [(name, unit) for name, unit in CLOCKS if name in tables[choice.topic]]
-    if not clocks:
-        raise LogError(
-            "the message has no vehicle clock",
-            part=part,
-            topic=choice.topic,
-            expected=" or ".join(name for name, _ in CLOCKS),
-        )
-    clock, unit = clocks[0]
-    chosen = [record for record in records if record.get_type() == choice.topic]
-    table = columns_of(chosen, (clock, *choice.fields))
-    systems = np.array([record.get_srcSystem() for record in chosen])
+    systems = table[:, 0]
     instance = int(systems[0]) if source.instance is None else source.instance
     mine = systems == instance
     if not np.any(mine):
@@ -92,6 +92,19 @@ def read_tlog(path: Path, quantity: Quantity, source: Source, *, part: str) -> R
             f"no {choice.topic} from system {instance}",
             part=part,
             topic=choice.topic,
-            available=(f"system {system}" for system in np.unique(systems)),
+            available=(f"system {system:.0f}" for system in np.unique(systems)),
         )
-    return px4_series(choice, table[mine, 0] * unit, table[mine, 1:], instance)
+    return px4_series(choice, table[mine, 1] * unit, table[mine, 2:], instance)
+
+
+def _clock(topic: str, fields: list[str], part: str) -> tuple[str, float]:
+    """Return the message's vehicle-clock field and its unit in s."""
+    clocks = [(name, unit) for name, unit in CLOCKS if name in fields]
+    if not clocks:
+        raise LogError(
+            "the message has no vehicle clock",
+            part=part,
+            topic=topic,
+            expected=" or ".join(name for name, _ in CLOCKS),
+        )
+    return clocks[0]
