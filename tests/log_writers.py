@@ -127,23 +127,18 @@ def ros_messages(kind: str, t: NDArray, values: NDArray) -> list[tuple[int, obje
             pose = types["geometry_msgs/msg/Pose"](position=position, orientation=orientation)
             out.append((ns, types["geometry_msgs/msg/PoseStamped"](header=header, pose=pose)))
         elif kind == "imu":
-            rate = Vector3(x=row[7], y=row[8], z=row[9])
-            acc = Vector3(x=row[0], y=row[1], z=row[2])
-            cov = np.zeros(9)
-            out.append(
-                (
-                    ns,
-                    types["sensor_msgs/msg/Imu"](
-                        header=header,
-                        orientation=orientation,
-                        orientation_covariance=cov,
-                        angular_velocity=rate,
-                        angular_velocity_covariance=cov,
-                        linear_acceleration=acc,
-                        linear_acceleration_covariance=cov,
-                    ),
-                )
+            covariances = {
+                f"{name}_covariance": np.zeros(9)
+                for name in ("orientation", "angular_velocity", "linear_acceleration")
+            }
+            imu = types["sensor_msgs/msg/Imu"](
+                header=header,
+                orientation=orientation,
+                angular_velocity=Vector3(x=row[7], y=row[8], z=row[9]),
+                linear_acceleration=Vector3(x=row[0], y=row[1], z=row[2]),
+                **covariances,
             )
+            out.append((ns, imu))
         else:
             transform = types["geometry_msgs/msg/Transform"](
                 translation=Vector3(x=row[0], y=row[1], z=row[2]), rotation=orientation
