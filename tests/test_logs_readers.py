@@ -422,3 +422,35 @@ def test_dataflash_skipped_bytes_are_a_warning(tmp_path: Path, dataflash: Path) 
         "attitude_file: the DataFlash log has corrupt bytes or records, which pymavlink skipped",
     )
     assert read_log(dataflash, "attitude", part="attitude_file").warnings == ()
+
+
+def test_ulog_gps_position_in_integer_units(tmp_path: Path) -> None:
+    gps = {
+        "timestamp": np.round(T * 1e6).astype(np.uint64),
+        "lat": np.round(LAT * 1e7).astype(np.int32),
+        "lon": np.round(LON * 1e7).astype(np.int32),
+        "alt_ellipsoid": np.round(ALT * 1e3).astype(np.int32),
+    }
+    path = write_ulog(tmp_path / "gps", {"vehicle_gps_position": gps})
+    series = read_log(path, "position", part="mav_file")
+    assert series.fields == ("lat", "lon", "alt_ellipsoid")
+    expected, bound = flat_earth_ned(
+        gps["lat"] * 1e-7, gps["lon"] * 1e-7, gps["alt_ellipsoid"] * 1e-3
+    )
+    np.testing.assert_allclose(series.values, expected, atol=bound)
+
+
+def test_local_positions_of_the_ekf_and_of_mavlink(tmp_path: Path) -> None:
+    ned = np.column_stack((T, -2 * T, 0.5 * T))
+    rows = np.column_stack((np.round(T * 1e6), np.zeros(T.size), ned))
+    dataflash = write_dataflash(tmp_path / "ekf", [("XKF1", "QBfff", "TimeUS,C,PN,PE,PD", rows)])
+    ekf = read_log(dataflash, "position", part="mav_file")
+    assert (ekf.topic, ekf.instance, ekf.origin) == ("XKF1", 0, None)
+    np.testing.assert_allclose(ekf.values, ned, atol=FLOAT32)
+    messages = [
+        (1.7e9 + k, mavlink.MAVLink_local_position_ned_message(round(t * 1e3), *p, 0, 0, 0))
+        for k, (t, p) in enumerate(zip(T, ned, strict=True))
+    ]
+    local = read_log(write_tlog(tmp_path / "local", messages), "position", part="mav_file")
+    assert (local.topic, local.ground_axes) == ("LOCAL_POSITION_NED", "NED")
+    np.testing.assert_allclose(local.values, ned, atol=FLOAT32)
