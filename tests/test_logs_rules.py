@@ -179,3 +179,17 @@ def test_local_axes_and_a_stated_origin() -> None:
     lifted, stated = to_local(geodetic, "ENU", (47.0, 8.0, 400.0))
     assert stated == (47.0, 8.0, 400.0)
     np.testing.assert_allclose(lifted[0], [0.0, 0.0, 100.0], atol=1e-6)
+
+
+def test_a_value_not_finite_names_its_record_in_the_log(tmp_path: Path) -> None:
+    topics = _ulog_topics()
+    attitude = topics["vehicle_attitude"]
+    attitude["timestamp"] = attitude["timestamp"].copy()
+    attitude["timestamp"][5] = attitude["timestamp"][4]
+    attitude["q[2]"] = attitude["q[2]"].copy()
+    attitude["q[2]"][12] = np.nan
+    path = write_ulog(tmp_path / "nan", topics)
+    with pytest.raises(LogError, match=r"a value at t=0\.24 s is not finite") as caught:
+        read_log(path, "attitude", part="attitude_file")
+    assert caught.value.record == 12
+    assert read_log(path, "attitude", Source(start=0.25), part="p").t.size == 37

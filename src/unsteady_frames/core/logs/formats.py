@@ -39,6 +39,15 @@ LogFormat = Literal["ulog", "dataflash", "tlog", "rosbag1", "rosbag2"]
 MAX_LOG_BYTES = 64 * 1024 * 1024
 """Default limit of a log's size, compressed or decompressed (64 MiB)."""
 
+FORMAT_NAMES: dict[LogFormat, str] = {
+    "ulog": "PX4 ULog",
+    "dataflash": "ArduPilot DataFlash log",
+    "tlog": "MAVLink telemetry log",
+    "rosbag1": "ROS 1 bag",
+    "rosbag2": "ROS 2 bag",
+}
+"""Each format as messages name it."""
+
 EXPECTED = "a PX4 ULog, ArduPilot DataFlash, MAVLink telemetry log or ROS 1 or ROS 2 bag"
 """What a file part must hold, as error messages say it."""
 

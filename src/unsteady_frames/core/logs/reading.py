@@ -13,7 +13,7 @@ import numpy as np
 
 from unsteady_frames.core.logs.dataflash import read_dataflash
 from unsteady_frames.core.logs.errors import LogError
-from unsteady_frames.core.logs.formats import EXPECTED, MAX_LOG_BYTES, LogFormat, opened_log
+from unsteady_frames.core.logs.formats import FORMAT_NAMES, MAX_LOG_BYTES, LogFormat, opened_log
 from unsteady_frames.core.logs.geodetic import to_local
 from unsteady_frames.core.logs.model import (
     QUANTITIES,
@@ -90,10 +90,10 @@ def _read_opened(
         raise
     except Exception as exc:
         raise LogError(
-            f"the {log_format} log cannot be read ({type(exc).__name__}: {exc})",
+            f"the {FORMAT_NAMES[log_format]} cannot be read ({type(exc).__name__}: {exc})",
             part=part,
             topic=source.topic,
-            expected=EXPECTED,
+            expected=f"a complete {FORMAT_NAMES[log_format]}",
         ) from exc
     return _finish(raw, quantity, log_format, source, part)
 
@@ -115,9 +115,16 @@ def _finish(
             expected=f"a window within [{float(t[0])!r}, {float(t[-1])!r}] s",
         )
     t, values = t[inside], values[inside]
-    if not np.all(np.isfinite(values)):
-        record = int(np.flatnonzero(~np.all(np.isfinite(values), axis=1))[0])
-        raise LogError("a value is not finite", part=part, topic=raw.topic, record=record)
+    finite = np.all(np.isfinite(values), axis=1)
+    if not np.all(finite):
+        first = int(np.flatnonzero(~finite)[0])
+        raise LogError(
+            f"a value at t={float(t[first])!r} s is not finite",
+            part=part,
+            topic=raw.topic,
+            record=int(np.flatnonzero(timeline.keep)[inside][first]),
+            expected="finite values: a window (source.start, source.stop) that leaves it out",
+        )
     origin = raw.origin
     if raw.geodetic:
         values, origin = to_local(values, raw.ground_axes, source.origin)

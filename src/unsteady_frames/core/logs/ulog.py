@@ -6,9 +6,13 @@ FRD (body); ``vehicle_attitude.q`` is scalar first and rotates FRD components in
 
 from __future__ import annotations
 
+import math
+from collections.abc import Mapping
 from pathlib import Path
+from typing import Any
 
 import numpy as np
+from numpy.typing import NDArray
 from pyulog import ULog
 
 from unsteady_frames.core.logs.choices import Choice, px4_series, resolve
@@ -77,14 +81,7 @@ def read_ulog(path: Path, quantity: Quantity, source: Source, *, part: str) -> R
     choice = resolve(quantity, DEFAULTS[quantity], source, tables, part=part)
     data = datasets[choice.topic].data
     columns = np.column_stack([np.asarray(data[name], dtype=np.float64) for name in choice.fields])
-    origin = None
-    referenced = bool(data["xy_global"][0]) if "xy_global" in data else True
-    if choice.topic == "vehicle_local_position" and referenced and set(_REFERENCE) <= set(data):
-        origin = (
-            float(data["ref_lat"][0]),
-            float(data["ref_lon"][0]),
-            float(data["ref_alt"][0]),
-        )
+    origin = _reference(data) if choice.topic == "vehicle_local_position" else None
     return px4_series(
         choice,
         np.asarray(data["timestamp"], dtype=np.float64) * 1e-6,
@@ -93,3 +90,12 @@ def read_ulog(path: Path, quantity: Quantity, source: Source, *, part: str) -> R
         origin=origin,
         warnings=(CORRUPTION_WARNING,) if log.file_corruption else (),
     )
+
+
+def _reference(data: Mapping[str, NDArray[Any]]) -> tuple[float, float, float] | None:
+    """Return the local frame's reference (lat deg, lon deg, alt m) where PX4 says it is valid."""
+    if not set(_REFERENCE) <= set(data) or ("xy_global" in data and not data["xy_global"][0]):
+        return None
+    latitude, longitude, altitude = (float(data[name][0]) for name in _REFERENCE)
+    finite = all(map(math.isfinite, (latitude, longitude, altitude)))
+    return (latitude, longitude, altitude) if finite else None
