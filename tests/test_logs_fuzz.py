@@ -105,7 +105,6 @@ def _assert_valid(series: LogSeries) -> None:
 FUZZ = settings(
     max_examples=25,
     deadline=None,
-    derandomize=True,
     suppress_health_check=[HealthCheck.function_scoped_fixture, HealthCheck.too_slow],
 )
 
