@@ -36,12 +36,13 @@ from unsteady_frames.core.fitting.polynomial import fit_polynomial  # noqa: E402
 from unsteady_frames.core.fitting.spline import fit_spline  # noqa: E402
 from unsteady_frames.core.samples import Samples  # noqa: E402
 from unsteady_frames.core.uncertainty import propagate  # noqa: E402
-from unsteady_frames.service.execution.analysis import RunResult, run_analysis  # noqa: E402
+from unsteady_frames.service.compute.analysis import RunResult, run_analysis  # noqa: E402
 from unsteady_frames.service.execution.jobs import dense_analysis  # noqa: E402
 from unsteady_frames.service.ops.settings import Settings  # noqa: E402
 from unsteady_frames.service.outputs.figures.fit import FitInput  # noqa: E402
 from unsteady_frames.service.outputs.figures.render import render_figure  # noqa: E402
-from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest  # noqa: E402
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE  # noqa: E402
+from unsteady_frames.service.schemas.requests import AnalysisRequest  # noqa: E402
 
 MAV_DATA = ROOT / "examples" / "mav_data.txt"
 REPORT_FIT_DEGREES = (4, 7, 2)

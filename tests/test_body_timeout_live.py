@@ -13,7 +13,7 @@ import psutil
 import pytest
 
 from live_server import HOST, LiveServer
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 pytestmark = pytest.mark.live
 

@@ -243,7 +243,7 @@ CORRECTED_MODULES = [
     "unsteady_frames.core.frenet",
     "unsteady_frames.core.fitting",
     "unsteady_frames.core.columnar",
-    "unsteady_frames.service.execution.analysis",
+    "unsteady_frames.service.compute.analysis",
     "unsteady_frames.service.outputs.to_json",
     "unsteady_frames.service.api.routes.analyses",
 ]

@@ -12,12 +12,14 @@ import pytest
 from fastapi.testclient import TestClient
 
 from report_core import core_report
-from unsteady_frames.service.errors.problems import NON_FINITE_RESULT, ApiProblem
+from unsteady_frames.service.compute.analysis import run_analysis
+from unsteady_frames.service.errors.catalogue import NON_FINITE_RESULT
+from unsteady_frames.service.errors.problem import ApiProblem
 from unsteady_frames.service.execution import jobs as figures_compute
-from unsteady_frames.service.execution.analysis import run_analysis
 from unsteady_frames.service.execution.jobs import DENSE_SAMPLES, dense_analysis
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import REPORT_EXAMPLE, AnalysisRequest
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 
 SMALL = "width=400&height=300"
 

@@ -23,7 +23,7 @@ from unsteady_frames.service.errors.catalogue import (
     UNSUPPORTED_MEDIA_TYPE,
     ProblemKind,
 )
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 if sys.version_info >= (3, 14):
     from compression import zstd

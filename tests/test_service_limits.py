@@ -12,7 +12,7 @@ from fastapi.testclient import TestClient
 from unsteady_frames.service.api.app import create_app
 from unsteady_frames.service.ops.limits import MAX_PARAMETERS
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 
 @pytest.fixture
@@ -22,8 +22,8 @@ def no_work(monkeypatch: pytest.MonkeyPatch) -> None:
     def forbidden(*args: Any, **kwargs: Any) -> None:
         raise AssertionError("a rejected request reached the core")
 
-    monkeypatch.setattr("unsteady_frames.service.execution.analysis.compile_trajectory", forbidden)
-    monkeypatch.setattr("unsteady_frames.service.execution.analysis.analyze", forbidden)
+    monkeypatch.setattr("unsteady_frames.service.compute.analysis.compile_trajectory", forbidden)
+    monkeypatch.setattr("unsteady_frames.service.compute.analysis.analyze", forbidden)
 
 
 @pytest.fixture(scope="module")

@@ -152,7 +152,7 @@ def check_increasing(
     one it is compared with (default: ``describe``), ``line_of(i)`` gives the
     DataError's line (or None).
     """
-    bad = np.flatnonzero(np.diff(t) <= 0)
+    bad = np.flatnonzero(t[1:] <= t[:-1])  # no subtraction: -1e308 to 1e308 does not overflow
     if not bad.size:
         return
     i = int(bad[0]) + 1

@@ -9,6 +9,28 @@ _OMIT = {"omit_none": True}
 
 
 @dataclass(frozen=True)
+class AttitudeSmoothing:
+    """What GCV chose for one quaternion component's penalised spline.
+
+    Attributes
+    ----------
+    component : str
+        ``x``, ``y``, ``z`` or ``w`` (scalar last).
+    penalty : float
+        lambda, in T^10 (the quintic's penalty integrates the squared 5th derivative).
+    effective_parameters : float
+        Trace of the hat matrix.
+    sigma : float
+        The component's residual noise estimate (about half the angle noise).
+    """
+
+    component: str
+    penalty: float
+    effective_parameters: float
+    sigma: float
+
+
+@dataclass(frozen=True)
 class AttitudeReport:
     """How the attitude spline meets its samples (angles in rad, times in T).
 
@@ -19,12 +41,27 @@ class AttitudeReport:
     time_range : tuple of float
         First and last sample time; outside it the spline is extrapolated.
     max_residual_angle, rms_residual_angle : float
-        Angle between the spline and the samples at their times (rounding).
+        Angle between the spline and the samples at their times (rounding
+        when interpolated, the noise removed when smoothed).
     interpolation_error : float or None
         Estimated largest angle error between samples (every-other-sample
-        spline); None with fewer than 5 samples.
+        spline); None with fewer than 5 samples, or smoothed.
     largest_step : float
         Largest turn between consecutive samples.
+    fit_method : str
+        ``interpolate`` (the exact RotationSpline) or ``smooth`` (penalised
+        splines of the quaternion components, GCV).
+    requested_fit : str
+        The request's method: ``interpolate``, ``smooth`` or ``auto``.
+    noise : tuple of 3 float, or None
+        The samples' noise about the body x, y, z axes, rad, from their
+        8th differences; None with 8 samples or fewer.
+    noise_above_rounding : bool
+        Whether that noise dominates the differences above rounding (``auto`` then smooths).
+    smoothing : tuple of AttitudeSmoothing, or None
+        Per quaternion component, what GCV chose; None when interpolated.
+    bands : str
+        Where the frame's bands (``uncertainty``) come from, or why they are null.
     """
 
     samples: int
@@ -33,6 +70,12 @@ class AttitudeReport:
     rms_residual_angle: float
     interpolation_error: float | None
     largest_step: float
+    fit_method: str
+    requested_fit: str
+    noise: tuple[float, float, float] | None
+    noise_above_rounding: bool
+    bands: str
+    smoothing: tuple[AttitudeSmoothing, ...] | None = field(default=None, metadata=_OMIT)
 
 
 @dataclass(frozen=True)
@@ -44,8 +87,9 @@ class FrameReport:
     kind : str
         ``flight_path``, ``bishop`` or ``attitude``.
     direct_method : str
-        ``jets``: the direct path differentiates the frame's closed form by jets
-        (exact: the comparison's tolerance is the exact one); ``central_stencil``
+        ``jets``: the direct path differentiates the frame's closed form (or
+        the smoothed attitude's quaternion) by jets (exact: the comparison's
+        tolerance is the exact one); ``central_stencil``
         or ``one_sided_stencil``: it differentiates the frame's dense
         representation (the integrated Bishop frame, the attitude spline) by
         5-point stencils, and the tolerances add 10 times their error bounds.

@@ -14,14 +14,13 @@ from starlette.middleware.cors import CORSMiddleware
 from unsteady_frames.service.api.docs_pages import install_docs
 from unsteady_frames.service.api.middleware import BodySizeLimitMiddleware, RequestContextMiddleware
 from unsteady_frames.service.api.openapi import build_openapi
+from unsteady_frames.service.api.problem_handlers import install_problem_handlers
 from unsteady_frames.service.api.routes import analyses, errata, examples, figures, health
-from unsteady_frames.service.errors.problems import install_problem_handlers
 from unsteady_frames.service.execution.governed import WORKER_FAILURES, install_executor
 from unsteady_frames.service.execution.warmup import WarmUp
 from unsteady_frames.service.ops import metrics
 from unsteady_frames.service.ops.settings import Settings, get_settings
 from unsteady_frames.service.outputs.compression import (
-    GZIP_LEVEL,
     GZIP_MINIMUM_BYTES,
     GZipMiddleware,
 )
@@ -35,8 +34,6 @@ ROUTERS: list[APIRouter] = [
     metrics.router,
 ]
 """Every router the app serves; a new resource module appends its router here."""
-
-__all__ = ["GZIP_LEVEL", "GZIP_MINIMUM_BYTES", "ROUTERS", "create_app"]
 
 DISTRIBUTION = "unsteady-frames"
 """The service's distribution, whose installed metadata gives the app's (and OpenAPI's) version."""

@@ -24,14 +24,12 @@ import orjson
 from fastapi import Request, Response
 from fastapi.routing import APIRoute
 
-from unsteady_frames.service.errors.problems import (
+from unsteady_frames.service.errors.catalogue import (
     EMPTY_BODY,
     MALFORMED_JSON,
     UNSUPPORTED_MEDIA_TYPE,
-    ApiProblem,
-    FieldError,
-    summarize,
 )
+from unsteady_frames.service.errors.problem import ApiProblem, FieldError, summarize
 
 
 def loads_strict(raw: bytes | str) -> Any:

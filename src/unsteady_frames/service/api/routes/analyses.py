@@ -17,18 +17,15 @@ from unsteady_frames.service.api.dependencies import (
     response_media_type,
 )
 from unsteady_frames.service.api.problem_examples import ANALYSIS_422, BODY_400, route_problems
-from unsteady_frames.service.api.routes.common import (
-    AnalysisBody,
-    AppSettings,
-    UploadedAnalysis,
-    checked_cost,
-)
-from unsteady_frames.service.errors.problems import (
+from unsteady_frames.service.api.routes.common import AnalysisBody, AppSettings, UploadedAnalysis
+from unsteady_frames.service.api.upload_form import UPLOAD_REQUEST_BODY
+from unsteady_frames.service.errors.catalogue import (
     BODY_TOO_LARGE,
     FILE_TOO_LARGE,
     NOT_ACCEPTABLE,
     UNSUPPORTED_MEDIA_TYPE,
 )
+from unsteady_frames.service.execution.cost import analysis_cost
 from unsteady_frames.service.execution.governed import (
     discard,
     executor_of,
@@ -38,7 +35,7 @@ from unsteady_frames.service.execution.governed import (
 )
 from unsteady_frames.service.execution.jobs import analysis_bytes, analysis_to_file
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
-from unsteady_frames.service.inputs.uploads import UPLOAD_REQUEST_BODY
+from unsteady_frames.service.inputs.limit_checks import check_limits
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.negotiation import (
     ARROW_MEDIA_TYPE,
@@ -47,7 +44,7 @@ from unsteady_frames.service.outputs.negotiation import (
 )
 from unsteady_frames.service.outputs.to_csv import CSV_CONTENT_TYPE
 from unsteady_frames.service.outputs.to_json import JSONBytesResponse
-from unsteady_frames.service.schemas import AnalysisRequest
+from unsteady_frames.service.schemas.requests import AnalysisRequest
 from unsteady_frames.service.schemas.responses import AnalysisResponse
 
 router = APIRouter(prefix="/v1", tags=["analyses"], route_class=StrictJsonRoute)
@@ -165,7 +162,8 @@ async def answer_analysis(
     long grid's answer is written to a spool file a series at a time and
     streamed from there.
     """
-    cost = checked_cost(request, settings)
+    check_limits(request, settings)  # 422 before any work
+    cost = analysis_cost(request, settings)
     headers = {"Vary": "Accept"}
     content_type = {CSV_MEDIA_TYPE: CSV_CONTENT_TYPE}.get(media_type, media_type)
     suffix = {CSV_MEDIA_TYPE: ".csv", ARROW_MEDIA_TYPE: ".arrow"}.get(media_type, ".json")
