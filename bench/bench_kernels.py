@@ -5,7 +5,7 @@ Usage::
     python bench/bench_kernels.py              # kernels at N = 10^4, checks at N = 100
     python bench/bench_kernels.py --samples 1000000
 
-Part 1 times every step of :mod:`unsteady_frames.core.kernels.steps` alone on one chunk of the
+Part 1 times every step of :mod:`unsteady_frames.core.kinematics.steps` alone on one chunk of the
 report example (best of ``--repeats``, ms), beside the floor of evaluating the
 derivatives with the compiled loops.  Part 2 times ``unsteady_frames.core.analysis.analyze`` at
 N = 100, where per-call costs dominate, and the share of the report's stencil
@@ -32,7 +32,7 @@ from bench.bench_core import grid, warm_bodies
 
 from unsteady_frames.core import analysis, identities, kernels, pipeline, stencils
 from unsteady_frames.core.kernels import steps
-from unsteady_frames.core.kernels.arrays import (
+from unsteady_frames.core.kinematics.arrays import (
     CurveArrays,
     DirectArrays,
     EulerArrays,
@@ -103,7 +103,7 @@ def kernels_alone(n: int, repeats: int) -> None:
     def compare(
         times: np.ndarray, a: TransportArrays, b: DirectArrays, valid: np.ndarray
     ) -> object:
-        from unsteady_frames.core.kernels.compare import compare as statistics
+        from unsteady_frames.core.kinematics.comparison_kernel import compare as statistics
 
         return statistics(times, a.velocity_gs, b.velocity_gs, valid)
 

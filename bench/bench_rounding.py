@@ -17,7 +17,7 @@ from unsteady_frames.core import pipeline
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
 from unsteady_frames.core.expressions import compile_trajectory
-from unsteady_frames.core.rounding import frenet_rate_bounds
+from unsteady_frames.core.kinematics.rounding_reference import frenet_rate_bounds
 
 REPEATS = {100: 60, 10_000: 30, 100_000: 8}
 

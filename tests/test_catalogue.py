@@ -5,13 +5,14 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-import unsteady_frames.core.pipeline
-from unsteady_frames.core import kernels
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.catalogue import BY_NAME, CATALOGUE, MASKS
 from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.moving_frame import frenet
+from unsteady_frames.core.pipeline import any_frame
 from unsteady_frames.core.result import SeriesStore
+from unsteady_frames.core.thresholds import local_step
 
 GRID = np.linspace(0.0, 2.0 * np.pi, 50)
 
@@ -19,17 +20,21 @@ GRID = np.linspace(0.0, 2.0 * np.pi, 50)
 def test_the_assemble_step_names_exactly_the_catalogue(monkeypatch: pytest.MonkeyPatch) -> None:
     """Check that no series is computed without a declaration, nor declared without a value."""
     seen: list[tuple[set[str], set[str]]] = []
-    original = unsteady_frames.core.pipeline.assemble
+    original = any_frame.assemble
 
     def spy(*args: object, **kwargs: object) -> object:
         series, masks = original(*args, **kwargs)  # type: ignore[arg-type]
         seen.append((set(series), set(masks)))
         return series, masks
 
-    monkeypatch.setattr(unsteady_frames.core.pipeline, "assemble", spy)
-    # The numpy steps' assemble; the compiled path's writes: tests/test_kernels.py.
-    monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")
-    analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), GRID)
+    monkeypatch.setattr(any_frame, "assemble", spy)
+    # The chunk of any frame kind names its series; the Frenet chunk's steps write theirs
+    # (tests/test_kernels.py, test_frenet_chunk_writes_every_series_and_mask).
+    bodies = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)
+    store = SeriesStore(GRID.size)
+    any_frame.run_chunk(
+        *bodies, GRID, local_step(GRID), store, offset=0, with_checks=True, frame_kind=frenet
+    )
     assert seen
     for series, masks in seen:
         assert series == set(BY_NAME)

@@ -10,7 +10,7 @@ from sympy_reference import SympyTrajectory, T
 from unsteady_frames.core.analysis import analyze, iter_analysis
 from unsteady_frames.core.catalogue import CATALOGUE
 from unsteady_frames.core.errors import GridError, NoUsableSampleError
-from unsteady_frames.core.frenet import frenet_state
+from unsteady_frames.core.kinematics.frenet_reference import frenet_state
 
 HELIX = [3 * sp.cos(T), 3 * sp.sin(T), 4 * T]
 RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]

@@ -11,7 +11,7 @@ import sympy as sp
 from sympy_reference import SympyTrajectory, T
 from unsteady_frames.core.analysis import analyze, check_consistency, iter_analysis
 from unsteady_frames.core.catalogue import CATALOGUE
-from unsteady_frames.core.direct import frame_jet
+from unsteady_frames.core.kinematics.direct_reference import frame_jet
 
 R_EXPR = [T * sp.cos(T), T * sp.sin(2 * T), T]
 RBAR_EXPR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]

@@ -67,7 +67,7 @@ def test_transport_and_direct_agree_wherever_the_frame_is_defined(mothership, rb
 @pytest.mark.parametrize("exponent", [-300, -160, 0, 160, 300])
 def test_norms_and_frames_are_exact_across_the_float_range(exponent):
     from unsteady_frames.core import vec
-    from unsteady_frames.core.frenet import frenet_state
+    from unsteady_frames.core.kinematics.frenet_reference import frenet_state
 
     scale = 10.0**exponent
     d1 = np.array([[3.0, 4.0, 0.0], [0.0, 1.0, 1.0]]) * scale

@@ -1,4 +1,4 @@
-"""The Frenet jets' rounding bounds (core/rounding.py) and the tolerances they give."""
+"""The Frenet jets' rounding bounds (core/kinematics/rounding_*.py) and their tolerances."""
 
 from __future__ import annotations
 
@@ -7,7 +7,9 @@ import pytest
 
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.expressions import compile_trajectory
-from unsteady_frames.core.rounding import EPS, frenet_rate_bounds, frenet_rate_bounds_numpy
+from unsteady_frames.core.kinematics import rounding_reference
+from unsteady_frames.core.kinematics.rounding_reference import EPS
+from unsteady_frames.core.kinematics.steps import frenet_rate_bounds
 
 GRID = np.linspace(-2.0, 2.0, 41)
 FLOOR = 1e-9
@@ -26,7 +28,11 @@ def _helix(a: float, b: float, t: np.ndarray) -> np.ndarray:
 
 @pytest.mark.parametrize(
     "bounds",
-    [frenet_rate_bounds, frenet_rate_bounds_numpy, lambda d: frenet_rate_bounds(d, False)],
+    [
+        frenet_rate_bounds,
+        rounding_reference.frenet_rate_bounds,
+        lambda d: frenet_rate_bounds(d, False),
+    ],
     ids=["scaled", "numpy", "unscaled"],
 )
 @pytest.mark.parametrize("scale", [1e-50, 1.0, 1e50])
@@ -86,11 +92,11 @@ def test_near_an_inflection_a_wrong_acceleration_is_still_caught(error, consiste
     # relative); an error of 1e-3 of |a| in the transport path's a still fails.
     import dataclasses
 
-    import unsteady_frames.core.pipeline
     from unsteady_frames.core import kernels
+    from unsteady_frames.core.kinematics import transport_reference
 
     monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")  # the numpy steps, patched here
-    original = unsteady_frames.core.pipeline.transport_kinematics
+    original = transport_reference.transport_kinematics
 
     def transport(mothership, frame_q, rbar, rotation):  # type: ignore[no-untyped-def]
         right = original(mothership, frame_q, rbar, rotation)
@@ -98,7 +104,7 @@ def test_near_an_inflection_a_wrong_acceleration_is_still_caught(error, consiste
         wrong = a + error * np.linalg.norm(a, axis=-1, keepdims=True) * np.array([1.0, 0, 0])
         return dataclasses.replace(right, acceleration_gs=wrong)
 
-    monkeypatch.setattr(unsteady_frames.core.pipeline, "transport_kinematics", transport)
+    monkeypatch.setattr(transport_reference, "transport_kinematics", transport)
     mothership = compile_trajectory(_mothership_near_an_inflection(3e-6))
     report = analyze(mothership, compile_trajectory(["1", "2*t", "3"]), GRID).consistency
     assert report.acceleration.tolerance < 1e-3

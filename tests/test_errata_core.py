@@ -234,13 +234,13 @@ def test_unknown_error_name_is_rejected() -> None:
 
 
 CORRECTED_MODULES = [
-    "core",
+    "unsteady_frames.core",
     "unsteady_frames.core.analysis",
     "unsteady_frames.core.pipeline",
-    "unsteady_frames.core.direct",
-    "unsteady_frames.core.rotating",
-    "unsteady_frames.core.euler",
-    "unsteady_frames.core.frenet",
+    "unsteady_frames.core.kinematics.direct_reference",
+    "unsteady_frames.core.kinematics.transport_reference",
+    "unsteady_frames.core.kinematics.euler_reference",
+    "unsteady_frames.core.kinematics.frenet_reference",
     "unsteady_frames.core.fitting",
     "unsteady_frames.core.columnar",
     "unsteady_frames.service.execution.analysis",

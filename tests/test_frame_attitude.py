@@ -10,7 +10,7 @@ from unsteady_frames.core import vec
 from unsteady_frames.core.errors import DataError
 from unsteady_frames.core.frames.attitude import attitude_from_euler_321, attitude_from_quaternions
 from unsteady_frames.core.frames.kinds import AttitudeMovingFrame
-from unsteady_frames.core.rotating import FrameRotation, transport_kinematics
+from unsteady_frames.core.kinematics.transport_reference import FrameRotation, transport_kinematics
 
 PRECESSION, SPIN, CONE = 0.7, 2.3, 0.4  # rad/time, rad/time, rad
 K = np.array([0.0, 0.0, 1.0])

@@ -17,8 +17,8 @@ from unsteady_frames.core.expressions import compile_trajectory
 from unsteady_frames.core.frames import bishop
 from unsteady_frames.core.frames.bishop import bishop_frame
 from unsteady_frames.core.frames.kinds import BishopMovingFrame
-from unsteady_frames.core.frenet import frenet_state
-from unsteady_frames.core.rotating import FrameRotation, transport_kinematics
+from unsteady_frames.core.kinematics.frenet_reference import frenet_state
+from unsteady_frames.core.kinematics.transport_reference import FrameRotation, transport_kinematics
 from unsteady_frames.core.stencils import time_scale, with_fallback
 
 REPORT_R = [T * sp.cos(T), T * sp.sin(2 * T), T]

@@ -13,7 +13,7 @@ from unsteady_frames.core.errors import FrameError
 from unsteady_frames.core.frames.flight_path import flight_path_derivatives, unit_up
 from unsteady_frames.core.frames.flight_path import flight_path_frame as core_flight_path
 from unsteady_frames.core.frames.kinds import FlightPathMovingFrame
-from unsteady_frames.core.rotating import FrameRotation, transport_kinematics
+from unsteady_frames.core.kinematics.transport_reference import FrameRotation, transport_kinematics
 
 REPORT_R = [T * sp.cos(T), T * sp.sin(2 * T), T]
 REPORT_RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]

@@ -1,6 +1,9 @@
 """The compiled kernels agree with their numpy reference to rounding, degenerate samples included.
 
-Inputs are derivative stacks like those :func:`unsteady_frames.core.pipeline.evaluate` makes:
+Both sides run :mod:`unsteady_frames.core.kinematics.steps`, once on each backend: the
+reference compared here is the very code the numpy fallback runs.
+Inputs are derivative stacks like those :func:`unsteady_frames.core.pipeline.inputs.evaluate`
+makes:
 random samples mixed with straight legs, stops, near stops, inflections,
 near-collinear derivatives at the threshold, Euler singularities and
 non-finite samples, at scales from 1e-200 to 1e200.  The kernels take stacks
@@ -12,9 +15,10 @@ is finite, and 0 where its mask is False.
 from __future__ import annotations
 
 import dataclasses
+import importlib
+import pkgutil
 import subprocess
 import sys
-from types import ModuleType
 from typing import Any
 
 import numpy as np
@@ -22,9 +26,9 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from unsteady_frames.core import kernels
-from unsteady_frames.core.kernels import reference, steps
-from unsteady_frames.core.kernels.arrays import (
+from unsteady_frames.core import kernels, kinematics
+from unsteady_frames.core.kinematics import frenet_reference, steps
+from unsteady_frames.core.kinematics.arrays import (
     CurveArrays,
     DirectArrays,
     EulerArrays,
@@ -130,8 +134,17 @@ class Outputs:
         return {f.name: getattr(self, f.name) for f in dataclasses.fields(self)[2:]}
 
 
-def _run(m: ModuleType, x: Inputs) -> Outputs:
-    """Every kernel on ``x`` through ``m`` (:mod:`core.kernels.steps` or ``reference``)."""
+def _run(backend: str, x: Inputs) -> Outputs:
+    """Every step on ``x`` on the ``backend`` (``numba``: the kernels, ``numpy``: the reference)."""
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv(kernels.BACKEND_VARIABLE, backend)
+        assert kernels.backend() == backend
+        return _run_steps(x)
+
+
+def _run_steps(x: Inputs) -> Outputs:
+    """Every step of :mod:`unsteady_frames.core.kinematics.steps` on ``x``."""
+    m = steps
     n = x.dt.size
     out = Outputs(
         m.needs_scaling(x.mothership, 1, 4),
@@ -192,7 +205,7 @@ def _compare(kernel: Outputs, ref: Outputs) -> None:
 @given(inputs())
 def test_kernels_agree_with_the_numpy_reference(x: Inputs) -> None:
     """Check masks equal and values to rounding, every output finite."""
-    _compare(_run(steps, x), _run(reference, x))
+    _compare(_run("numba", x), _run("numpy", x))
 
 
 def _zero_where_masked(out: Any, masks: dict[str, np.ndarray]) -> None:
@@ -205,7 +218,7 @@ def _zero_where_masked(out: Any, masks: dict[str, np.ndarray]) -> None:
 @given(inputs())
 def test_kernel_outputs_are_zero_where_undefined(x: Inputs) -> None:
     """Check that nothing is left but 0 where a mask is False."""
-    out = _run(steps, x)
+    out = _run("numba", x)
     ms = out.mothership
     _zero_where_masked(
         ms,
@@ -239,14 +252,14 @@ def test_report_example_kernels_equal_reference_closely() -> None:
         REPORT_TIME_STOP,
     )
     from unsteady_frames.core.expressions.trajectory import compile_trajectory
-    from unsteady_frames.core.pipeline import evaluate as _evaluate
+    from unsteady_frames.core.pipeline.inputs import evaluate as _evaluate
     from unsteady_frames.core.thresholds import local_step
 
     t = np.linspace(REPORT_TIME_START, REPORT_TIME_STOP, 100)
     ms, ms_finite = _evaluate(compile_trajectory(REPORT_MOTHERSHIP), t, 4)
     rb, rb_finite = _evaluate(compile_trajectory(REPORT_MAV), t, 3)
     x = Inputs(ms, ms_finite, rb, rb_finite, local_step(t))
-    kernel, ref = _run(steps, x), _run(reference, x)
+    kernel, ref = _run("numba", x), _run("numpy", x)
     _compare(kernel, ref)
     assert kernel.mothership.curved.all()
     assert kernel.euler.regular.all()
@@ -255,13 +268,13 @@ def test_report_example_kernels_equal_reference_closely() -> None:
 def test_backend_switch(monkeypatch: pytest.MonkeyPatch) -> None:
     """``UNSTEADY_FRAMES_KERNELS=numpy``, or numba missing, runs the numpy reference."""
     calls: list[str] = []
-    original = reference.curve
+    original = frenet_reference.curve_step
 
     def spy(*args: object) -> None:
         calls.append("reference")
         original(*args)  # type: ignore[arg-type]
 
-    monkeypatch.setattr(reference, "curve", spy)
+    monkeypatch.setattr(frenet_reference, "curve_step", spy)
     d = np.zeros((4, 2, 3))
     d[1, :, 0] = 1.0
     d[2, :, 1] = 1.0
@@ -287,8 +300,8 @@ def test_without_numba_the_reference_runs() -> None:
         "sys.modules['numba'] = None\n"  # import numba raises ImportError
         "import numpy as np\n"
         "from unsteady_frames.core import kernels\n"
-        "from unsteady_frames.core.kernels import steps\n"
-        "from unsteady_frames.core.kernels.arrays import CurveArrays\n"
+        "from unsteady_frames.core.kinematics import steps\n"
+        "from unsteady_frames.core.kinematics.arrays import CurveArrays\n"
         "assert not kernels.NUMBA_AVAILABLE and kernels.backend() == 'numpy'\n"
         "d = np.zeros((4, 1, 3)); d[1, 0, 0] = 1.0; d[2, 0, 1] = 2.0\n"
         "out = CurveArrays.allocate(1)\n"
@@ -298,15 +311,20 @@ def test_without_numba_the_reference_runs() -> None:
     subprocess.run([sys.executable, "-c", code], check=True)
 
 
-def test_compiled_chunk_writes_every_series_and_mask() -> None:
-    """The kernel path of the pipeline fills every catalogue series and mask it is given.
+@pytest.mark.parametrize("backend", ["numba", "numpy"])
+def test_frenet_chunk_writes_every_series_and_mask(
+    monkeypatch: pytest.MonkeyPatch, backend: str
+) -> None:
+    """The Frenet chunk fills every catalogue series and mask it is given, on either backend.
 
     A store reused across chunks keeps nothing of the last one; a series added to
-    the catalogue but not to :mod:`unsteady_frames.core.kernels.chunk` fails here.
+    the catalogue but not to :mod:`unsteady_frames.core.pipeline.frenet_chunk` fails here.
     """
+    from unsteady_frames.core.pipeline.frenet_chunk import run_chunk
+
+    monkeypatch.setenv(kernels.BACKEND_VARIABLE, backend)
     from unsteady_frames.core.examples import REPORT_MAV
     from unsteady_frames.core.expressions.trajectory import compile_trajectory
-    from unsteady_frames.core.kernels.chunk import run_chunk
     from unsteady_frames.core.result import SeriesStore
     from unsteady_frames.core.thresholds import local_step
 
@@ -441,15 +459,15 @@ def test_comparison_kernel_agrees_with_the_numpy_accumulator(
 def test_rounding_bounds_kernel_agrees_with_the_numpy_reference(x: Inputs) -> None:
     """Where the Frenet frame is defined (sine of R', R'' above 1 mrad): equal to rounding."""
     from unsteady_frames.core import vec
-    from unsteady_frames.core.kernels.rounding import frenet_rate_bounds_kernel
-    from unsteady_frames.core.rounding import frenet_rate_bounds_numpy
+    from unsteady_frames.core.kinematics.rounding_kernel import frenet_rate_bounds_kernel
+    from unsteady_frames.core.kinematics.rounding_reference import frenet_rate_bounds
 
     d = x.mothership
     n = d.shape[1]
     first, second = np.empty(n), np.empty(n)
     frenet_rate_bounds_kernel(d, steps.needs_scaling(d, 1, 4), first, second)
     with np.errstate(all="ignore"):
-        expected = frenet_rate_bounds_numpy(d)
+        expected = frenet_rate_bounds(d)
         (u1, _), (u2, _) = vec.scaled(d[1]), vec.scaled(d[2])
         sine = vec.norm(vec.cross(u1, u2)) / (vec.norm(u1) * vec.norm(u2))
     defined = x.mothership_finite & (sine > 1e-3)
@@ -461,7 +479,7 @@ def test_rounding_bounds_kernel_agrees_with_the_numpy_reference(x: Inputs) -> No
 
 def test_orthonormality_reads_a_transposed_rotation_in_place() -> None:
     """A transposed view of G gives the statistics of the same Q, copied: bit for bit."""
-    from unsteady_frames.core.kernels.compare import orthonormality
+    from unsteady_frames.core.kinematics.comparison_kernel import orthonormality
 
     rng = np.random.default_rng(7)
     q, _ = np.linalg.qr(rng.normal(size=(50, 3, 3)))
@@ -477,19 +495,26 @@ def test_orthonormality_reads_a_transposed_rotation_in_place() -> None:
     assert -1.0 - 1e-9 < det_min <= det_max < 1.0 + 1e-9
 
 
+def _kernel_modules() -> list[str]:
+    """Every module holding numba functions: the kernels' machinery and each ``*_kernel``."""
+    names = [f"{kernels.__name__}.{info.name}" for info in pkgutil.iter_modules(kernels.__path__)]
+    names += [
+        f"{kinematics.__name__}.{info.name}"
+        for info in pkgutil.iter_modules(kinematics.__path__)
+        if info.name.endswith("_kernel")
+    ]
+    return names
+
+
 def _signatures() -> dict[str, int]:
     """Compiled signatures of every numba function of the kernels, by name."""
-    import importlib
-    import pkgutil
-
-    import unsteady_frames.core.kernels as package
-
     found = {}
-    for info in pkgutil.iter_modules(package.__path__):
-        module = importlib.import_module(f"unsteady_frames.core.kernels.{info.name}")
+    for module_name in _kernel_modules():
+        module = importlib.import_module(module_name)
+        info_name = module_name.rsplit(".", 1)[1]
         for name, item in vars(module).items():
             if hasattr(item, "signatures") and hasattr(item, "py_func"):
-                found[f"{info.name}.{name}"] = len(item.signatures)
+                found[f"{info_name}.{name}"] = len(item.signatures)
     return found
 
 

@@ -17,14 +17,18 @@ from typing import Any
 import numpy as np
 import pytest
 
-import unsteady_frames.core.moving_frame
-import unsteady_frames.core.pipeline
+import unsteady_frames.core.pipeline.frenet_chunk
 from unsteady_frames.core import kernels, vec
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
+from unsteady_frames.core.kinematics import euler_reference, transport_reference
+from unsteady_frames.core.kinematics.transport_reference import (
+    FrameRotation,
+    TransportKinematics,
+    frenet_to_gs,
+)
 from unsteady_frames.core.result import ConsistencyReport
-from unsteady_frames.core.rotating import FrameRotation, TransportKinematics, frenet_to_gs
 
 CASES = {
     "report example": (REPORT_MOTHERSHIP, REPORT_MAV, np.linspace(0.0, 2.0 * np.pi, 100)),
@@ -38,8 +42,9 @@ Patch = Callable[[pytest.MonkeyPatch], None]
 def _numpy_kernels(monkeypatch: pytest.MonkeyPatch) -> None:
     """Run the numpy reference of the pipeline's steps: the errors are injected there.
 
-    The compiled kernels agree with it to rounding (tests/test_kernels.py), and
-    errors in their outputs are detected too (``test_kernels``, injected errors).
+    It is the Frenet chunk's own code on the numpy backend; the compiled kernels
+    agree with it to rounding (tests/test_kernels.py), and errors in their outputs
+    are detected too (``test_kernels``, injected errors).
     """
     monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")
 
@@ -83,7 +88,7 @@ A_TERMS = ("R''", "Q rbar''", "alpha x rho", "2 omega x Q rbar'", "omega x (omeg
 def _faulty_transport(
     fault: str | None = None, term: str | None = None, sign: float = 0.0
 ) -> Callable[..., TransportKinematics]:
-    """unsteady_frames.core.rotating.transport_kinematics written out, with one fault.
+    """core.kinematics.transport_reference.transport_kinematics written out, with one fault.
 
     ``fault``: "r_for_rho" (the full r as the lever arm), "omega_frenet"
     (Frenet components of omega used as GS ones), "q_transposed"; or
@@ -123,16 +128,14 @@ def _faulty_transport(
 
 def _patch_transport(**fault: Any) -> Patch:
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(
-            unsteady_frames.core.pipeline, "transport_kinematics", _faulty_transport(**fault)
-        )
+        monkeypatch.setattr(transport_reference, "transport_kinematics", _faulty_transport(**fault))
 
     return patch
 
 
 def _returned_g_instead_of_q(field: str) -> Patch:
     """Patch the returned r (``position_gs``) or rho (``relative_position_gs``) to use G."""
-    original = unsteady_frames.core.pipeline.transport_kinematics
+    original = transport_reference.transport_kinematics
 
     def transport(mothership, frame_q, rbar, rotation):  # type: ignore[no-untyped-def]
         right = original(mothership, frame_q, rbar, rotation)
@@ -141,7 +144,7 @@ def _returned_g_instead_of_q(field: str) -> Patch:
         return dataclasses.replace(right, **{field: wrong})
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(unsteady_frames.core.pipeline, "transport_kinematics", transport)
+        monkeypatch.setattr(transport_reference, "transport_kinematics", transport)
 
     return patch
 
@@ -151,16 +154,25 @@ def _returned_g_instead_of_q(field: str) -> Patch:
 
 
 def _wrap_assemble(change: Callable[[dict[str, Any]], None]) -> Patch:
-    """Replace ``core.pipeline.assemble`` by one that edits the returned series (by name)."""
-    original = unsteady_frames.core.pipeline.assemble
+    """Edit the chunk's returned series (by name) once the steps have written them.
 
-    def build(*args: Any, **kwargs: Any) -> Any:
-        series, masks = original(*args, **kwargs)
+    The Frenet chunk's stencil checks and identities read the series from the store
+    (its last argument, the chunk's window): they are edited there first.
+    """
+    chunk = unsteady_frames.core.pipeline.frenet_chunk
+    original = chunk.stencil_checks
+
+    def checks(*args: Any) -> None:
+        arrays = args[-1].arrays
+        series = dict(arrays)
         change(series)
-        return series, masks
+        for name, values in series.items():
+            if values is not arrays[name]:
+                arrays[name][...] = values
+        original(*args)
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(unsteady_frames.core.pipeline, "assemble", build)
+        monkeypatch.setattr(chunk, "stencil_checks", checks)
 
     return patch
 
@@ -180,7 +192,9 @@ def _frame_field(name: str) -> Patch:
 
 def _transposed_rotation() -> Patch:
     def change(series: dict[str, Any]) -> None:
-        series["frame_motion.rotation"] = np.swapaxes(series["frame_motion.rotation"], -1, -2)
+        series["frame_motion.rotation"] = np.swapaxes(
+            series["frame_motion.rotation"], -1, -2
+        ).copy()
 
     return _wrap_assemble(change)
 
@@ -199,13 +213,13 @@ def _scaled_series(name: str, factor: float = 1.0 + 1e-6) -> Patch:
 
 
 def _torsion_sign_in_use() -> Patch:
-    original = unsteady_frames.core.moving_frame.darboux_rotation
+    original = transport_reference.darboux_rotation
 
     def rotation(frame, *derivatives, **options):  # type: ignore[no-untyped-def]
         return original(dataclasses.replace(frame, torsion=-frame.torsion), *derivatives, **options)
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(unsteady_frames.core.moving_frame, "darboux_rotation", rotation)
+        monkeypatch.setattr(transport_reference, "darboux_rotation", rotation)
 
     return patch
 
@@ -217,7 +231,7 @@ def _wrong_alpha(kind: str) -> Patch:
     B' terms cancel (T' = s kappa N, B' = -s tau N); the sign error leaves
     2 s^2 kappa tau N.
     """
-    original = unsteady_frames.core.moving_frame.darboux_rotation
+    original = transport_reference.darboux_rotation
 
     def rotation(frame, *derivatives, **options):  # type: ignore[no-untyped-def]
         right = original(frame, *derivatives, **options)
@@ -230,13 +244,13 @@ def _wrong_alpha(kind: str) -> Patch:
         return dataclasses.replace(right, alpha_gs=alpha)
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(unsteady_frames.core.moving_frame, "darboux_rotation", rotation)
+        monkeypatch.setattr(transport_reference, "darboux_rotation", rotation)
 
     return patch
 
 
 def _swapped_euler_angles() -> Patch:
-    original = unsteady_frames.core.pipeline.euler_angles_313
+    original = euler_reference.euler_angles_313
 
     def angles(g, dg):  # type: ignore[no-untyped-def]
         right = original(g, dg)
@@ -245,20 +259,20 @@ def _swapped_euler_angles() -> Patch:
         )
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(unsteady_frames.core.pipeline, "euler_angles_313", angles)
+        monkeypatch.setattr(euler_reference, "euler_angles_313", angles)
 
     return patch
 
 
 def _swapped_body_rate_formula() -> Patch:
     """omega_F with sin(psi) and cos(psi) exchanged in its first two components."""
-    original = unsteady_frames.core.pipeline.body_rates_313
+    original = euler_reference.body_rates_313
 
     def rates(angles):  # type: ignore[no-untyped-def]
         return original(dataclasses.replace(angles, psi=np.pi / 2 - angles.psi))
 
     def patch(monkeypatch: pytest.MonkeyPatch) -> None:
-        monkeypatch.setattr(unsteady_frames.core.pipeline, "body_rates_313", rates)
+        monkeypatch.setattr(euler_reference, "body_rates_313", rates)
 
     return patch
 

@@ -60,7 +60,7 @@ COUNT = textwrap.dedent(
     """
     import numpy as np
 
-    from unsteady_frames.core.kernels.rounding import frenet_rate_bounds_kernel
+    from unsteady_frames.core.kinematics.rounding_kernel import frenet_rate_bounds_kernel
     from unsteady_frames.core.kernels.warm import compiled_in_this_process
 
     d = np.ones((5, 2, 3))

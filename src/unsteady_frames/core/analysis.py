@@ -244,7 +244,7 @@ class _ReportBuilder:
         ]
         warnings = self._warnings(intervals)
         # The exact comparisons add 10 times the direct path's error bound: the Frenet
-        # jets' rounding (unsteady_frames.core.rounding), a stencil frame's stencils.
+        # jets' rounding (core.kinematics.rounding_reference), a stencil frame's stencils.
         velocity = self.velocity.finish_exact(self.tolerance)
         acceleration = self.acceleration.finish_exact(self.tolerance)
         angular = self.angular.finish_exact(self.tolerance)

@@ -3,7 +3,9 @@
 Each accumulator keeps only combinable statistics (maxima, scaled sums,
 counts), so a grid processed in chunks gives the same report as one
 processed whole.  Sums of squares are kept relative to the running maximum
-(as LAPACK's nrm2 does), so that they cannot overflow.
+(as LAPACK's nrm2 does), so that they cannot overflow.  The statistics of one
+chunk come from :func:`unsteady_frames.core.kinematics.steps.compare` and
+:func:`~unsteady_frames.core.kinematics.steps.orthonormality` (kernel or reference).
 """
 
 from __future__ import annotations
@@ -12,24 +14,12 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from unsteady_frames.core import kernels, vec
+from unsteady_frames.core import vec
 from unsteady_frames.core.degeneracy import BoolArray
+from unsteady_frames.core.kinematics import steps
 from unsteady_frames.core.result import Agreement, Orthonormality
 from unsteady_frames.core.thresholds import BOUND_SAFETY, NO_DIGIT, ORTHONORMALITY_TOLERANCE
 from unsteady_frames.core.trajectory import FloatArray
-
-
-def row_norms(x: FloatArray) -> FloatArray:
-    """Euclidean norm of each sample of a series: |x| for (N,), per row for (N, ...)."""
-    if x.ndim == 1:
-        return np.abs(x)
-    flat = x.reshape(x.shape[0], -1)
-    if flat.shape[1] == 3:
-        return vec.norm(flat)
-    m = np.abs(flat).max(axis=1)
-    safe = np.where(m > 0.0, m, 1.0)
-    norms: FloatArray = np.sqrt(((flat / safe[:, None]) ** 2).sum(axis=1)) * safe
-    return norms
 
 
 def _above(bound: float, than: float) -> bool:
@@ -74,25 +64,14 @@ class ComparisonAccumulator:
         """
         if not valid.any():
             return
-        if kernels.backend() == "numba":  # one compiled pass over the samples
-            from unsteady_frames.core.kernels.compare import compare
-
-            count, peak, at_time, sum_squares, reference_max = compare(
-                time, value, reference, valid
-            )
-            self._merge_squares(peak, sum_squares)
-            if self.at_time is None or peak > self.max_abs:
-                self.max_abs, self.at_time = peak, at_time
-            self.count += count
-            self.reference_max = max(self.reference_max, reference_max)
-            self._fold_bound(time, valid, bound)
-            return
-        reference = vec.select(reference, valid)
-        delta = row_norms(vec.select(value, valid) - reference)
-        worst = int(np.argmax(delta))
-        peak = float(delta[worst])
-        self._fold(peak, float(vec.select(time, valid)[worst]), delta, int(delta.size))
-        self.reference_max = max(self.reference_max, float(row_norms(reference).max()))
+        count, peak, at_time, sum_squares, reference_max = steps.compare(
+            time, value, reference, valid
+        )
+        self._merge_squares(peak, sum_squares)
+        if self.at_time is None or peak > self.max_abs:
+            self.max_abs, self.at_time = peak, at_time
+        self.count += count
+        self.reference_max = max(self.reference_max, reference_max)
         self._fold_bound(time, valid, bound)
 
     def _fold_bound(self, time: FloatArray, valid: BoolArray, bound: FloatArray | None) -> None:
@@ -104,15 +83,6 @@ class ComparisonAccumulator:
         largest = float(bounds[worst])
         if _above(largest, self.bound_max):
             self.bound_max, self.bound_time = largest, float(times[worst])
-
-    def _fold(self, peak: float, at_time: float, delta: FloatArray | None, count: int) -> None:
-        sum_squares = 0.0
-        if delta is not None and peak > 0.0:
-            sum_squares = float(np.square(delta / peak).sum())
-        self._merge_squares(peak, sum_squares)
-        if self.at_time is None or peak > self.max_abs:
-            self.max_abs, self.at_time = peak, at_time
-        self.count += count
 
     def _merge_squares(self, peak: float, sum_squares: float) -> None:
         """Fold a sum of squares relative to ``peak`` into ours (relative to max_abs)."""
@@ -192,25 +162,10 @@ class OrthonormalityAccumulator:
         """Add the frames ``frame_q`` (shape (N, 3, 3)) where ``valid``."""
         if not valid.any():
             return
-        if kernels.backend() == "numba":
-            from unsteady_frames.core.kernels.compare import orthonormality
-
-            _, deviation, det_min, det_max = orthonormality(frame_q, valid)
-            self.max_deviation = max(self.max_deviation, deviation)
-            self.det_min = min(self.det_min, det_min)
-            self.det_max = max(self.det_max, det_max)
-            return
-        q = vec.select(frame_q, valid)
-        columns = [q[:, :, k] for k in range(3)]
-        deviation = max(
-            float(np.abs(vec.dot(columns[i], columns[j]) - (i == j)).max())
-            for i in range(3)
-            for j in range(i, 3)
-        )
+        _, deviation, det_min, det_max = steps.orthonormality(frame_q, valid)
         self.max_deviation = max(self.max_deviation, deviation)
-        det = vec.dot(columns[0], vec.cross(columns[1], columns[2]))  # T . (N x B)
-        self.det_min = min(self.det_min, float(det.min()))
-        self.det_max = max(self.det_max, float(det.max()))
+        self.det_min = min(self.det_min, det_min)
+        self.det_max = max(self.det_max, det_max)
 
     def merge(self, other: OrthonormalityAccumulator) -> None:
         """Fold another chunk's statistics into this one."""

@@ -18,37 +18,16 @@ from typing import Final, Literal
 
 import numpy as np
 
-from unsteady_frames.core.direct import FrameJet, frame_jet
-from unsteady_frames.core.frenet import FrenetState, frenet_state, substitute_benign
+from unsteady_frames.core.kinematics.direct_reference import FrameJet, frame_jet
+from unsteady_frames.core.kinematics.frenet_reference import (
+    CurveState,
+    frenet_state,
+    substitute_benign,
+)
+from unsteady_frames.core.kinematics.transport_reference import darboux_rotation
 from unsteady_frames.core.names import Reason
-from unsteady_frames.core.rotating import darboux_rotation
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
-
-
-@dataclass(frozen=True)
-class CurveState:
-    """One curve's derivatives and where its Frenet quantities are defined.
-
-    Attributes
-    ----------
-    derivatives : ndarray, shape (K + 1, N, 3)
-        X, X', ..., X^(K), non-finite samples zeroed (L, L/T, ...).
-    finite, moving, curved : ndarray of bool, shape (N,)
-        Finite; and |X'| nonzero (T defined); and X', X'' not parallel (N, B defined).
-    frenet : FrenetState
-        ``frenet_state(X', X'', X''')``.
-    scaled : bool
-        Whether some magnitude is extreme, so vectors are unit-scaled before squaring.
-    """
-
-    derivatives: FloatArray
-    finite: BoolArray
-    moving: BoolArray
-    curved: BoolArray
-    frenet: FrenetState
-    scaled: bool
-
 
 DirectMethod = Literal["jets", "central_stencil", "one_sided_stencil"]
 """How the direct approach differentiated Q."""
@@ -121,7 +100,7 @@ def frenet(mothership: CurveState, t: FloatArray | None = None) -> FrameOutput:
     omega and alpha come from the Darboux closed forms (curvature, torsion
     and their rates); the jets of T, N, B from jets of the normalised R' and
     R' x R''.  Where the frame is undefined, R's derivatives are replaced by
-    a regular stand-in (:func:`unsteady_frames.core.frenet.substitute_benign`) first.
+    a regular stand-in (:func:`core.kinematics.frenet_reference.substitute_benign`) first.
 
     Parameters
     ----------

@@ -367,7 +367,7 @@ class SeriesStore:
             return self.non_finite
         flat = self.buffer
         if kernels.backend() == "numba":  # one compiled pass, no temporaries
-            from unsteady_frames.core.kernels.compare import all_finite
+            from unsteady_frames.core.kinematics.comparison_kernel import all_finite
 
             if all_finite(flat):
                 return self.non_finite

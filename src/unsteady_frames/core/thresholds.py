@@ -32,7 +32,7 @@ precision as 1 / sine; at the thresholds the loss is about three digits,
 which keeps the two derivative approaches in agreement to better than 1e-10
 relative.  Near an inflection of a planar stretch (R'' through 0, where the
 sine stays large) they lose digits as (|c'|/|c|)^2 instead, c = R' x R'':
-the comparisons' tolerance follows (:mod:`unsteady_frames.core.rounding`).
+the comparisons' tolerance follows (:mod:`unsteady_frames.core.kinematics.rounding_reference`).
 
 Consistency report (math.md section 11)
 ---------------------------------------

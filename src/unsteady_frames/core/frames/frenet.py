@@ -1,8 +1,8 @@
 """The Frenet-Serret frame as a frame kind: today's behaviour (math.md sections 2 to 4).
 
 Q = [T N B], omega = s tau T + s kappa B (Darboux), alpha in closed form
-(:func:`unsteady_frames.core.rotating.darboux_rotation`); the direct approach differentiates
-T, N, B by jets (:func:`unsteady_frames.core.direct.frame_jet`).  Undefined where the speed
+(:func:`core.kinematics.transport_reference.darboux_rotation`); the direct approach differentiates
+T, N, B by jets (:func:`core.kinematics.direct_reference.frame_jet`).  Undefined where the speed
 or the curvature vanishes (``zero_speed``, ``zero_curvature``).
 """
 
@@ -11,10 +11,10 @@ from __future__ import annotations
 import numpy as np
 
 from unsteady_frames.core import thresholds, vec
-from unsteady_frames.core.direct import frame_jet
 from unsteady_frames.core.frames.solution import FrameSolution, disjoint_reasons
-from unsteady_frames.core.frenet import frenet_state, substitute_benign
-from unsteady_frames.core.rotating import darboux_rotation
+from unsteady_frames.core.kinematics.direct_reference import frame_jet
+from unsteady_frames.core.kinematics.frenet_reference import frenet_state, substitute_benign
+from unsteady_frames.core.kinematics.transport_reference import darboux_rotation
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
 

@@ -21,10 +21,8 @@ from typing import Literal, Protocol
 import numpy as np
 
 from unsteady_frames.core import jets, vec
-from unsteady_frames.core.direct import direct_kinematics, frame_jet
 from unsteady_frames.core.frames.attitude import AttitudeFrame
 from unsteady_frames.core.frames.bishop import BishopFrame, bishop_frame
-from unsteady_frames.core.frames.dense_direct import ROUNDING, dense_direct_kinematics
 from unsteady_frames.core.frames.flight_path import (
     flight_path_derivatives,
     flight_path_frame,
@@ -33,7 +31,9 @@ from unsteady_frames.core.frames.flight_path import (
 )
 from unsteady_frames.core.frames.frenet import frenet_frame, frenet_orientation
 from unsteady_frames.core.frames.solution import FrameSolution
-from unsteady_frames.core.frenet import substitute_benign
+from unsteady_frames.core.kinematics.direct_dense import ROUNDING, dense_direct_kinematics
+from unsteady_frames.core.kinematics.direct_reference import direct_kinematics, frame_jet
+from unsteady_frames.core.kinematics.frenet_reference import substitute_benign
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray, Trajectory
 
@@ -167,7 +167,7 @@ class FrenetMovingFrame:
         time_scale: FloatArray,
         omega_norm: FloatArray,
     ) -> DirectMotion:
-        """Jets of T, N, B (:mod:`unsteady_frames.core.direct`)."""
+        """Jets of T, N, B (:mod:`unsteady_frames.core.kinematics.direct_reference`)."""
         regular = mothership if valid.all() else substitute_benign(mothership, ~valid)
         norms = [vec.norm(x) for x in regular[1:]]
         frame = frame_jet(regular, order=2, scale=not vec.in_safe_range(*norms))
@@ -259,7 +259,7 @@ class BishopMovingFrame:
         time_scale: FloatArray,
         omega_norm: FloatArray,
     ) -> DirectMotion:
-        """Central stencils on the integrated frame (:mod:`core.frames.dense_direct`)."""
+        """Central stencils on the integrated frame (:mod:`core.kinematics.direct_dense`)."""
         motion = dense_direct_kinematics(
             self.frame.orientation,
             t,

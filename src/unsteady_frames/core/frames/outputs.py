@@ -16,10 +16,8 @@ from typing import Protocol
 import numpy as np
 
 from unsteady_frames.core import jets, stencils, thresholds, vec
-from unsteady_frames.core.direct import FrameJet
 from unsteady_frames.core.frames.attitude import AttitudeFrame
 from unsteady_frames.core.frames.bishop import BishopFrame, bishop_frame
-from unsteady_frames.core.frames.dense_direct import frame_derivatives
 from unsteady_frames.core.frames.flight_path import (
     flight_path_derivatives,
     flight_path_frame,
@@ -34,7 +32,10 @@ from unsteady_frames.core.frames.kinds import (
     FrameSpec,
 )
 from unsteady_frames.core.frames.report import AttitudeReport, FrameReport
-from unsteady_frames.core.moving_frame import CurveState, FrameOutput, frenet
+from unsteady_frames.core.kinematics.direct_dense import frame_derivatives
+from unsteady_frames.core.kinematics.direct_reference import FrameJet
+from unsteady_frames.core.kinematics.frenet_reference import CurveState
+from unsteady_frames.core.moving_frame import FrameOutput, frenet
 from unsteady_frames.core.trajectory import FloatArray, Trajectory
 
 _EXACT = (

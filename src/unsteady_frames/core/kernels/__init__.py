@@ -1,30 +1,21 @@
-"""Compiled per-sample kernels (numba) and their numpy reference.
+"""The numba backend of the per-sample maths: its selection, disk cache, decorator and warm-up.
 
-The per-sample work of an analysis chunk runs in four kernels, each a loop
-over the samples that writes into preallocated arrays and computes its own
-validity masks:
-
-- :mod:`unsteady_frames.core.kernels.curve`: Frenet frame, intrinsic kinematics and the
-  degeneracy classification of one curve (math.md sections 2 and 7);
-- :mod:`unsteady_frames.core.kernels.transport`: Darboux omega and alpha, transport theorem
-  on rho = Q rbar (section 4);
-- :mod:`unsteady_frames.core.kernels.direct`: jets of T, N, B and of r = R + Q rbar
-  (section 5); shares no code with the transport kernel;
-- :mod:`unsteady_frames.core.kernels.euler`: 3-1-3 angles, their rates and the body rates
-  from the direct path's Q and Q' (section 6);
-
-plus :mod:`unsteady_frames.core.kernels.motion` (speed, a_T, a_N of a pair v, a).
-:mod:`unsteady_frames.core.kernels.reference` implements the same functions with the
-readable numpy code of :mod:`unsteady_frames.core.frenet`, :mod:`unsteady_frames.core.rotating`,
-:mod:`unsteady_frames.core.direct` and :mod:`unsteady_frames.core.euler`: it is what the kernels are
-tested
-against, and the fallback where numba is missing.
+The kernels themselves live beside their numpy references in
+:mod:`unsteady_frames.core.kinematics` (``*_kernel.py`` beside ``*_reference.py``);
+this package holds only what every kernel shares: :func:`backend` (which of the
+two runs), the on-disk cache folder (set here, before numba is imported),
+the one ``jit`` decorator (:mod:`unsteady_frames.core.kernels._jit`), the scalar
+3-vector primitives (:mod:`unsteady_frames.core.kernels.vec3`) and the warm-up
+(:mod:`unsteady_frames.core.kernels.warm`, :mod:`unsteady_frames.core.kernels.preload`).
+It never imports the kinematics at module level (only ``warm`` does, to run them).
 
 Selection: :func:`backend` is ``"numba"`` when numba imports and the
 environment variable ``UNSTEADY_FRAMES_KERNELS`` is not ``numpy``.  Numba's
 compiled code is cached on disk in ``NUMBA_CACHE_DIR``, which defaults to
 ``$XDG_CACHE_HOME/unsteady-frames/numba`` (``~/.cache/...``) when unset, and
 falls back to a copy in the temporary directory where it is read-only.
+The thresholds a kernel applies are passed to it as arguments on every call
+(never read as globals, which numba would freeze into its cached code).
 """
 
 from __future__ import annotations

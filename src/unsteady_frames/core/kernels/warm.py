@@ -15,14 +15,18 @@ import time
 
 import numpy as np
 
-from unsteady_frames.core.kernels import backend, steps
-from unsteady_frames.core.kernels.arrays import (
+from unsteady_frames.core.kernels import backend
+from unsteady_frames.core.kinematics import steps
+from unsteady_frames.core.kinematics.arrays import (
     CurveArrays,
     DirectArrays,
     EulerArrays,
     MotionArrays,
     TransportArrays,
 )
+
+_KERNEL_MODULES = ("unsteady_frames.core.kernels.", "unsteady_frames.core.kinematics.")
+"""Where the compiled dispatchers live (the references there have none)."""
 
 
 def warm_up() -> float:
@@ -48,28 +52,29 @@ def warm_up() -> float:
     steps.euler(direct.frame_q, direct.frame_q_rate, curve.curved, EulerArrays.allocate(2))
     motion = MotionArrays.allocate(2)
     steps.motion(transport.velocity_gs, transport.acceleration_gs, finite, dt, motion)
+    steps.compare(t, transport.velocity_gs, direct.velocity_gs, finite)
+    steps.orthonormality(direct.frame_q, finite)
+    steps.frenet_rate_bounds(d, scaled)
     if backend() == "numba":
-        from unsteady_frames.core.kernels.compare import all_finite, compare, orthonormality
-        from unsteady_frames.core.kernels.rounding import frenet_rate_bounds_kernel
+        from unsteady_frames.core.kinematics.comparison_kernel import all_finite
 
-        compare(t, transport.velocity_gs, direct.velocity_gs, finite)
-        orthonormality(direct.frame_q, finite)
         all_finite(direct.frame_q.reshape(-1))
-        frenet_rate_bounds_kernel(d, scaled, np.empty(2), np.empty(2))
     return time.perf_counter() - start
 
 
 def compiled_in_this_process() -> int:
     """Return how many kernel signatures numba compiled in this process.
 
-    The cache misses of every dispatcher of the imported :mod:`unsteady_frames.core.kernels`
-    modules: 0 when each kernel this process called was loaded from numba's
-    disk cache (and on the numpy backend).
+    The cache misses of every dispatcher of the imported kernel modules
+    (:mod:`unsteady_frames.core.kernels` and the ``*_kernel`` modules of
+    :mod:`unsteady_frames.core.kinematics`): 0 when each kernel this process
+    called was loaded from numba's disk cache (and on the numpy backend).
     """
     misses = 0
     for name, module in list(sys.modules.items()):
-        if not name.startswith("unsteady_frames.core.kernels."):
+        if not name.startswith(_KERNEL_MODULES):
             continue
+
         for value in list(vars(module).values()):
             stats = getattr(value, "stats", None)
             if stats is not None and hasattr(value, "py_func"):

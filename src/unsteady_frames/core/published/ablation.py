@@ -32,7 +32,7 @@ import numpy as np
 from unsteady_frames.core import degeneracy, vec
 from unsteady_frames.core.analysis import analyze, validate_grid
 from unsteady_frames.core.errors import NoUsableSampleError
-from unsteady_frames.core.frenet import substitute_benign
+from unsteady_frames.core.kinematics.frenet_reference import substitute_benign
 from unsteady_frames.core.published.errors import (
     DATA_ERROR,
     FORMULA_ERRORS,

@@ -17,7 +17,7 @@ variant is the set of error names left in
 
 With every error fixed this is the corrected method computed the long way
 (omega from Euler rates, alpha by differentiating it), which agrees with
-:mod:`unsteady_frames.core.rotating` and :mod:`unsteady_frames.core.direct` to rounding.
+:mod:`core.kinematics.transport_reference` and :mod:`core.kinematics.direct_reference` to rounding.
 
 Both approaches are computed as the report does: the transport theorem
 (its section V) with ``w`` and ``alpha = w'``, and the direct derivative of
@@ -37,7 +37,7 @@ import numpy as np
 
 from unsteady_frames.core import jets, vec
 from unsteady_frames.core.degeneracy import EULER_SINE_TOL, BoolArray
-from unsteady_frames.core.direct import frame_jet
+from unsteady_frames.core.kinematics.direct_reference import frame_jet
 from unsteady_frames.core.published.errors import FORMULA_ERRORS
 from unsteady_frames.core.trajectory import FloatArray
 

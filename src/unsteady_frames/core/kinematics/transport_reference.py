@@ -1,4 +1,6 @@
-"""Rotating-frame approach (math.md section 4, the report's section V, corrected).
+"""Rotating-frame approach (math.md section 4, the report's section V, corrected): reference.
+
+:mod:`.transport_kernel` is its compiled twin; nothing here is shared with the direct path.
 
 The mothership's Frenet frame rotates with the Darboux vector; the MAV's
 velocity and acceleration follow from the transport theorem applied to the
@@ -16,7 +18,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from unsteady_frames.core import vec
-from unsteady_frames.core.frenet import FrenetState
+from unsteady_frames.core.kinematics.arrays import TransportArrays, put
+from unsteady_frames.core.kinematics.frenet_reference import (
+    FrenetState,
+    frenet_state,
+    substitute_benign,
+)
+from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
 
 
@@ -163,3 +171,30 @@ def transport_kinematics(
         velocity_gs=velocity,
         acceleration_gs=acceleration,
     )
+
+
+def transport_step(
+    mothership: FloatArray,
+    mav_relative: FloatArray,
+    frame_valid: BoolArray,
+    mav_relative_finite: BoolArray,
+    scaled: bool,
+    out: TransportArrays,
+) -> None:
+    """Write Darboux omega, alpha and the transport theorem's r, v, a into ``out``, masked.
+
+    ``mothership`` (5, N, 3): R to R'''' (GS); ``mav_relative`` (K + 1, N, 3), K >= 2:
+    rbar, rbar', rbar'' (frame components); ``scaled``: whether R's magnitudes need scaling.
+    """
+    regular = substitute_benign(mothership, ~frame_valid)
+    frame = frenet_state(regular[1], regular[2], regular[3], scale=scaled)
+    rotation = darboux_rotation(frame, *regular[1:5], scale=scaled)
+    kinematics = transport_kinematics(regular[:3], frame.frame_q, mav_relative[:3], rotation)
+    usable = frame_valid & mav_relative_finite
+    put(out.omega_gs, rotation.omega_gs, frame_valid)
+    put(out.omega_frenet, rotation.omega_frenet, frame_valid)
+    put(out.alpha_gs, rotation.alpha_gs, frame_valid)
+    put(out.relative_position_gs, kinematics.relative_position_gs, usable)
+    put(out.position_gs, kinematics.position_gs, usable)
+    put(out.velocity_gs, kinematics.velocity_gs, usable)
+    put(out.acceleration_gs, kinematics.acceleration_gs, usable)

@@ -1,20 +1,17 @@
 """Kernel: speed, tangential and normal acceleration of a motion given by v and a.
 
-The per-sample twin of :func:`unsteady_frames.core.pipeline.motion`: applied to the transport
-path's and the direct path's (v, a) alike, after both are computed.
+The per-sample twin of :func:`.motion_reference.motion`: applied to the transport
+path's and the direct path's (v, a) alike, after both are computed.  The thresholds
+come in as arguments (:func:`unsteady_frames.core.kinematics.steps.motion_limits`).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from unsteady_frames.core import thresholds
 from unsteady_frames.core.kernels import vec3
 from unsteady_frames.core.kernels._jit import jit
 from unsteady_frames.core.trajectory import FloatArray
-
-SPEED_RTOL = thresholds.SPEED_RTOL
-PRODUCT_SAFE = thresholds.PRODUCT_SAFE
 
 
 @jit
@@ -23,6 +20,7 @@ def motion_kernel(
     acceleration: FloatArray,
     valid: np.ndarray,
     dt: FloatArray,
+    limits: tuple[float, float],
     speed: FloatArray,
     tangential_acceleration: FloatArray,
     normal_acceleration: FloatArray,
@@ -38,6 +36,8 @@ def motion_kernel(
         Where v and a are defined.
     dt : ndarray, shape (N,)
         Local time step.
+    limits : tuple of 2 floats
+        ``SPEED_RTOL`` and ``PRODUCT_SAFE`` of :mod:`unsteady_frames.core.thresholds`.
     speed : ndarray, shape (N,)
         Out: |v| where ``valid``.
     tangential_acceleration, normal_acceleration : ndarray, shape (N,)
@@ -48,6 +48,7 @@ def motion_kernel(
     Every output is 0 where its mask is False.  Returns whether every number
     written is finite.
     """
+    speed_rtol, product_safe = limits
     ok = True
     n = velocity.shape[0]
     largest_speed = 0.0
@@ -59,10 +60,11 @@ def motion_kernel(
         normal_acceleration[i] = m  # |a| for now, overwritten below
         largest_speed = max(largest_speed, s)
         largest_acceleration = max(largest_acceleration, m)
-    unscaled = largest_speed * largest_acceleration < PRODUCT_SAFE
+    unscaled = largest_speed * largest_acceleration < product_safe
     for i in range(n):
         s = speed[i]
-        is_moving = valid[i] and not s <= SPEED_RTOL * (normal_acceleration[i] * dt[i])
+        is_moving = valid[i] and not s <= speed_rtol * (normal_acceleration[i] * dt[i])
+
         moving[i] = is_moving
         if not valid[i]:
             speed[i] = 0.0

@@ -1,9 +1,9 @@
-"""The output arrays of the kernels: plain float64 arrays and bool masks, written in place.
+"""The output arrays of the steps: plain float64 arrays and bool masks, written in place.
 
-Each dataclass groups what one kernel writes.  :meth:`allocate` makes fresh
-arrays for N samples; callers that hold one allocation for a whole grid pass
-views of it instead (any C-contiguous slice along the samples).  Every value
-is 0 where its mask is False.
+Each dataclass groups what one step writes (its kernel and its reference alike).
+:meth:`allocate` makes fresh arrays for N samples; callers that hold one allocation for
+a whole grid pass views of it instead (any C-contiguous slice along the samples). Every
+value is 0 where its mask is False.
 """
 
 from __future__ import annotations
@@ -44,10 +44,20 @@ class _Arrays:
             values[f.name] = np.empty((n, *tail), dtype=dtype)
         return cls(**values)
 
+    def columns(self) -> tuple[np.ndarray, ...]:
+        """Return the arrays in field order: a kernel's output arguments."""
+        return tuple(getattr(self, f.name) for f in fields(self))  # type: ignore[arg-type]
+
+
+def put(out: np.ndarray, values: np.ndarray, valid: BoolArray) -> None:
+    """Write ``values`` into ``out`` where ``valid`` (shape (N,)), 0 elsewhere."""
+    shape = valid.shape + (1,) * (values.ndim - 1)
+    np.copyto(out, np.where(valid.reshape(shape), values, 0.0))
+
 
 @dataclass(frozen=True)
 class CurveArrays(_Arrays):
-    """Intrinsic kinematics of a curve (:func:`unsteady_frames.core.kernels.steps.curve`).
+    """Intrinsic kinematics of a curve (:func:`core.kinematics.steps.curve`).
 
     ``speed`` is valid where the derivatives are finite; ``tangential_acceleration``,
     ``normal_acceleration``, ``curvature`` and ``tangent`` where ``moving``;
@@ -68,7 +78,7 @@ class CurveArrays(_Arrays):
 
 @dataclass(frozen=True)
 class TransportArrays(_Arrays):
-    """The rotating-frame approach (:func:`core.kernels.steps.transport`), GS components.
+    """The rotating-frame approach (:func:`core.kinematics.steps.transport`), GS components.
 
     ``omega_gs``, ``omega_frenet`` (Frenet components) and ``alpha_gs`` are valid
     where the frame is; rho, r, v and a where the MAV's position is too.
@@ -85,7 +95,7 @@ class TransportArrays(_Arrays):
 
 @dataclass(frozen=True)
 class DirectArrays(_Arrays):
-    """The direct approach (:func:`unsteady_frames.core.kernels.steps.direct`), GS components.
+    """The direct approach (:func:`unsteady_frames.core.kinematics.steps.direct`), GS components.
 
     r, v and a valid where the frame and the MAV's position are; Q = [T N B]
     and its derivative Q' where the frame is.

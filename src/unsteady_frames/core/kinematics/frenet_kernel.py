@@ -1,48 +1,47 @@
 """Kernel: Frenet frame, intrinsic kinematics and degeneracy masks of one curve.
 
-The per-sample twin of :func:`unsteady_frames.core.frenet.frenet_state` followed by the
-classification of :mod:`unsteady_frames.core.thresholds` (zero speed, zero curvature), in
-the same order of operations.  The thresholds are read from
-:mod:`unsteady_frames.core.thresholds` (numba freezes module constants at compile time).
+The per-sample twin of :mod:`.frenet_reference` (:func:`~.frenet_reference.frenet_state`
+then :func:`~.frenet_reference.classify`), in the same order of operations.  The
+thresholds of :mod:`unsteady_frames.core.thresholds` and the safe range of
+:mod:`unsteady_frames.core.vec` come in as arguments on every call
+(:func:`unsteady_frames.core.kinematics.steps.frenet_limits`): numba would freeze
+module constants into its cached code, whose cache checks only this file.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from unsteady_frames.core import thresholds, vec
 from unsteady_frames.core.kernels import vec3
 from unsteady_frames.core.kernels._jit import jit
 from unsteady_frames.core.trajectory import FloatArray
 
-SPEED_RTOL = thresholds.SPEED_RTOL
-SINE_TOL = thresholds.SINE_TOL
-ACCELERATION_RTOL = thresholds.ACCELERATION_RTOL
-TINY_SPEED = thresholds.TINY_SPEED
-SAFE_MIN, SAFE_MAX = vec.SAFE_MIN, vec.SAFE_MAX
-_CLEAR_MIN, _CLEAR_MAX = SAFE_MIN * 1.0001, SAFE_MAX / 1.7321
-"""A largest |component| m in here has a norm (in [m, sqrt(3) m]) clear of both limits."""
-
 FrenetSample = tuple[float, ...]
 """The 25 floats of :func:`frenet_sample` (see there)."""
+FrenetLimits = tuple[float, float, float, float]
+"""SPEED_RTOL, SINE_TOL, ACCELERATION_RTOL, TINY_SPEED of :mod:`core.thresholds`."""
 
 
 @jit
-def needs_scaling(d: FloatArray, first: int, last: int) -> bool:
-    """Whether some nonzero |X^(k)|, k in first .. last, leaves SAFE_MIN .. SAFE_MAX.
+def needs_scaling(d: FloatArray, first: int, last: int, safe: tuple[float, float]) -> bool:
+    """Whether some nonzero |X^(k)|, k in first .. last, leaves the range ``safe``.
 
     The negation of :func:`unsteady_frames.core.vec.in_safe_range` over the norms of
     ``d[first]`` to ``d[last]`` (``d`` of shape (K + 1, N, 3)): the chunk-wide
-    decision to unit-scale before squaring (math.md section 7).
+    decision to unit-scale before squaring (math.md section 7).  ``safe`` is
+    (``vec.SAFE_MIN``, ``vec.SAFE_MAX``).
     """
+    safe_min, safe_max = safe
+    # A largest |component| m in here has a norm (in [m, sqrt(3) m]) clear of both limits.
+    clear_min, clear_max = safe_min * 1.0001, safe_max / 1.7321
     for k in range(first, last + 1):
         for i in range(d.shape[1]):
             x, y, z = d[k, i, 0], d[k, i, 1], d[k, i, 2]
             m = vec3.max_abs(x, y, z)  # |X^(k)| lies in [m, sqrt(3) m]: a root only near a limit
-            if _CLEAR_MIN <= m and m <= _CLEAR_MAX:
+            if clear_min <= m and m <= clear_max:
                 continue
             n = vec3.norm(x, y, z)
-            if n > SAFE_MAX or (n > 0.0 and n < SAFE_MIN):
+            if n > safe_max or (n > 0.0 and n < safe_min):
                 return True
     return False
 
@@ -60,7 +59,7 @@ def frenet_sample(
     d3z: float,
     scaled: bool,
 ) -> FrenetSample:
-    """Frenet state of one sample from X', X'', X''' (as :func:`core.frenet.frenet_state`).
+    """Frenet state of one sample from X', X'', X''' (as :func:`.frenet_reference.frenet_state`).
 
     Returns
     -------
@@ -140,20 +139,27 @@ def frenet_at(d: FloatArray, i: int, scaled: bool) -> FrenetSample:
 
 @jit
 def classify_sample(
-    state: FrenetSample, d2_norm: float, d3_norm: float, dt: float, finite: bool, scaled: bool
+    state: FrenetSample,
+    d2_norm: float,
+    d3_norm: float,
+    dt: float,
+    finite: bool,
+    scaled: bool,
+    limits: FrenetLimits,
 ) -> tuple[bool, bool]:
-    """Classify one sample: (moving, curved), as :func:`unsteady_frames.core.pipeline.classify`.
+    """Classify one sample: (moving, curved), as :func:`.frenet_reference.classify`.
 
     ``d2_norm``, ``d3_norm`` are |X''| and |X'''| (unscaled); ``dt`` the local step.
     """
+    speed_rtol, sine_tol, acceleration_rtol, tiny_speed = limits
     m1, m2 = state[0], state[1]
     u_norm, w_norm, c_norm = state[5], state[6], state[10]
-    stopped = state[20] <= SPEED_RTOL * (d2_norm * dt)
-    if scaled and m1 < TINY_SPEED:
+    stopped = state[20] <= speed_rtol * (d2_norm * dt)
+    if scaled and m1 < tiny_speed:
         stopped = True
     moving = finite and not stopped
-    floor = ACCELERATION_RTOL * (d3_norm * dt) / m2
-    collinear = c_norm <= SINE_TOL * u_norm * max(w_norm, floor)
+    floor = acceleration_rtol * (d3_norm * dt) / m2
+    collinear = c_norm <= sine_tol * u_norm * max(w_norm, floor)
     return moving, moving and not collinear
 
 
@@ -163,6 +169,7 @@ def curve_kernel(
     dt: FloatArray,
     finite: np.ndarray,
     scaled: bool,
+    limits: FrenetLimits,
     speed: FloatArray,
     tangential_acceleration: FloatArray,
     normal_acceleration: FloatArray,
@@ -186,6 +193,8 @@ def curve_kernel(
         Where the derivatives were finite.
     scaled : bool
         :func:`needs_scaling` of X' .. X^(K).
+    limits : tuple of 4 floats
+        The thresholds (:data:`FrenetLimits`).
     speed : ndarray, shape (N,)
         Out: |X'| where ``finite``.
     tangential_acceleration, normal_acceleration, curvature : ndarray, shape (N,)
@@ -207,7 +216,10 @@ def curve_kernel(
         s = frenet_at(d, i, scaled)
         d2_norm = vec3.norm(d[2, i, 0], d[2, i, 1], d[2, i, 2])
         d3_norm = vec3.norm(d[3, i, 0], d[3, i, 1], d[3, i, 2])
-        is_moving, is_curved = classify_sample(s, d2_norm, d3_norm, dt[i], finite[i], scaled)
+        is_moving, is_curved = classify_sample(
+            s, d2_norm, d3_norm, dt[i], finite[i], scaled, limits
+        )
+
         moving[i] = is_moving
         curved[i] = is_curved
         speed[i] = s[20] if finite[i] else 0.0

@@ -1,5 +1,6 @@
-"""Frenet-Serret frame and intrinsic kinematics of a curve (math.md section 2).
+"""Frenet-Serret frame, intrinsic kinematics and classification of a curve: the reference.
 
+Math.md sections 2 and 7, vectorised numpy; :mod:`.frenet_kernel` is its compiled twin.
 All vectors are in the components of the space the curve lives in: GS for
 the mothership R(t), Frenet (T, N, B of the mothership) for rbar(t).
 """
@@ -10,8 +11,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from unsteady_frames.core import vec
-from unsteady_frames.core.degeneracy import BoolArray
+from unsteady_frames.core import thresholds, vec
+from unsteady_frames.core.kinematics.arrays import CurveArrays, put
+from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
 
 # Derivatives X', X'', X''', X'''' of the unit helix (cos t, sin t, t) at t = 0:
@@ -148,3 +150,81 @@ def frenet_state(
         scaled_cross=c,
         scaled_cross_norm=c_norm,
     )
+
+
+@dataclass(frozen=True)
+class CurveState:
+    """One curve's derivatives and where its Frenet quantities are defined.
+
+    Attributes
+    ----------
+    derivatives : ndarray, shape (K + 1, N, 3)
+        X, X', ..., X^(K), non-finite samples zeroed (L, L/T, ...).
+    finite, moving, curved : ndarray of bool, shape (N,)
+        Finite; and |X'| nonzero (T defined); and X', X'' not parallel (N, B defined).
+    frenet : FrenetState
+        ``frenet_state(X', X'', X''')``.
+    scaled : bool
+        Whether some magnitude is extreme, so vectors are unit-scaled before squaring.
+    """
+
+    derivatives: FloatArray
+    finite: BoolArray
+    moving: BoolArray
+    curved: BoolArray
+    frenet: FrenetState
+    scaled: bool
+
+
+def needs_scaling(d: FloatArray, first: int, last: int) -> bool:
+    """Whether the norms of ``d[first]`` .. ``d[last]`` leave ``core.vec``'s safe range."""
+    return not vec.in_safe_range(*[vec.norm(x) for x in d[first : last + 1]])
+
+
+def classify(derivatives: FloatArray, finite: BoolArray, dt: FloatArray) -> CurveState:
+    """Build a curve's Frenet state and where T, and N and B, are defined (sections 2, 7).
+
+    Parameters
+    ----------
+    derivatives : ndarray, shape (K + 1, N, 3), K >= 3
+        X to X^(K), non-finite samples zeroed.
+    finite : ndarray of bool, shape (N,)
+    dt : ndarray, shape (N,)
+        The local grid step (:func:`unsteady_frames.core.thresholds.local_step`, T).
+    """
+    norms = [vec.norm(x) for x in derivatives[1:]]  # |X'| .. |X^(K)|
+    # Scale before squaring only where some magnitude is extreme (math.md section 7).
+    scaled = not vec.in_safe_range(*norms)
+    state = frenet_state(derivatives[1], derivatives[2], derivatives[3], scale=scaled)
+    m1, m2 = state.scales
+    speed_change = thresholds.change_over_step(norms[1:2], dt)  # |X''| dt
+    moving = finite & ~thresholds.zero_speed(state.speed, speed_change, m1)
+    floor = thresholds.ACCELERATION_RTOL * thresholds.change_over_step(norms[2:3], dt) / m2
+    curved = moving & ~thresholds.collinear(
+        state.scaled_cross_norm, state.scaled_speed, state.scaled_acceleration_norm, floor
+    )
+    return CurveState(derivatives, finite, moving, curved, state, scaled)
+
+
+def curve_step(
+    d: FloatArray, dt: FloatArray, finite: BoolArray, scaled: bool, out: CurveArrays
+) -> None:
+    """Write a curve's Frenet state and (moving, curved) into ``out``, 0 where masked.
+
+    ``d`` (K + 1, N, 3), K >= 3: X to X^(K), zeroed where not ``finite``; ``dt`` (N,)
+    the local step; ``scaled``: :func:`needs_scaling` of X' .. X^(K).
+    """
+    classified = classify(d, finite, dt)
+    assert classified.scaled == scaled
+    state = classified.frenet
+    moving, curved = classified.moving, classified.curved
+    put(out.speed, state.speed, finite)
+    put(out.tangential_acceleration, state.tangential_acceleration, moving)
+    put(out.normal_acceleration, state.normal_acceleration, moving)
+    put(out.curvature, state.curvature, moving)
+    put(out.torsion, state.torsion, curved)
+    put(out.tangent, state.tangent, moving)
+    put(out.normal, state.normal, curved)
+    put(out.binormal, state.binormal, curved)
+    out.moving[:] = moving
+    out.curved[:] = curved

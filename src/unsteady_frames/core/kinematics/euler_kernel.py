@@ -1,9 +1,9 @@
 """Kernel: 3-1-3 Euler angles of the frame, their rates and the body rates (math.md section 6).
 
-The per-sample twin of :func:`unsteady_frames.core.euler.euler_angles_313` and
-:func:`unsteady_frames.core.euler.body_rates_313` on G = Q^T and G' = Q'^T, then
-omega = Q omega_F.  The singularity threshold is
-:data:`unsteady_frames.core.thresholds.EULER_SINE_TOL`.
+The per-sample twin of :func:`unsteady_frames.core.kinematics.euler_reference.euler_angles_313` and
+:func:`core.kinematics.euler_reference.body_rates_313` on G = Q^T and G' = Q'^T, then
+omega = Q omega_F.  The singularity threshold
+:data:`unsteady_frames.core.thresholds.EULER_SINE_TOL` comes in as an argument.
 
 The angles themselves are left to :func:`angles` (numpy's ``arctan2``, as the
 reference): the kernel writes sin(theta) where theta goes.  The math
@@ -17,14 +17,12 @@ import math
 
 import numpy as np
 
-from unsteady_frames.core import thresholds
 from unsteady_frames.core.kernels import vec3
 from unsteady_frames.core.kernels._jit import jit
 from unsteady_frames.core.trajectory import FloatArray
 
-EULER_SINE_TOL = thresholds.EULER_SINE_TOL
 _SQUARE_SAFE = 1e-150
-"""Below this sin(theta) is treated as 0 (as in :mod:`unsteady_frames.core.euler`)."""
+"""Below this sin(theta) is treated as 0 (as in :mod:`core.kinematics.euler_reference`)."""
 
 
 @jit
@@ -32,6 +30,7 @@ def euler_kernel(
     frame_q: FloatArray,
     frame_q_rate: FloatArray,
     frame_valid: np.ndarray,
+    euler_sine_tol: float,
     phi: FloatArray,
     theta: FloatArray,
     psi: FloatArray,
@@ -50,6 +49,8 @@ def euler_kernel(
         Q = [T N B] (columns) and its exact derivative Q'.
     frame_valid : ndarray of bool, shape (N,)
         Where the frame is defined.
+    euler_sine_tol : float
+        :data:`unsteady_frames.core.thresholds.EULER_SINE_TOL`.
     phi, theta, psi : ndarray, shape (N,)
         Out: 0, sin(theta) where ``frame_valid`` (else 0), 0: :func:`angles` makes them
         the angles.
@@ -58,7 +59,7 @@ def euler_kernel(
     angular_velocity_frenet, angular_velocity_gs : ndarray, shape (N, 3)
         Out: omega_F from the rates (Frenet components) and Q omega_F (GS), where ``regular``.
     regular : ndarray of bool, shape (N,)
-        Out: ``frame_valid`` and sin(theta) > ``EULER_SINE_TOL``.
+        Out: ``frame_valid`` and sin(theta) > ``euler_sine_tol``.
 
     Every output is 0 where its mask is False.  Returns whether every number
     written is finite.
@@ -74,7 +75,8 @@ def euler_kernel(
         nonzero = sin_theta > _SQUARE_SAFE
         safe_sin = sin_theta if nonzero else 1.0
         sin_theta_rate = (g31 * dg31 + g32 * dg32) / safe_sin
-        is_regular = frame_valid[n] and sin_theta > EULER_SINE_TOL
+        is_regular = frame_valid[n] and sin_theta > euler_sine_tol
+
         regular[n] = is_regular
         theta[n] = sin_theta if frame_valid[n] else 0.0
         ok &= vec3.finite(theta[n], 0.0, 0.0)

@@ -1,4 +1,4 @@
-"""3-1-3 (z-x-z) Euler angles of the frame and the angular velocity from their rates.
+"""3-1-3 (z-x-z) Euler angles of the frame and the angular velocity from their rates: reference.
 
 Math.md section 6: ``G = R3(psi) R1(theta) R3(phi)`` with G = Q^T mapping GS
 components to Frenet components, so
@@ -10,6 +10,7 @@ Every angle comes from atan2 (never atan of a quotient).  The rates follow
 from the exact derivative G' by differentiating those atan2 expressions;
 the body (Frenet) angular velocity is then the classic 3-1-3 kinematic
 relation.  Everything is singular where sin(theta) = 0 (B parallel to k).
+:mod:`.euler_kernel` is the compiled twin.
 """
 
 from __future__ import annotations
@@ -18,6 +19,9 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from unsteady_frames.core import thresholds, vec
+from unsteady_frames.core.kinematics.arrays import EulerArrays, put
+from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
 
 _SQUARE_SAFE = 1e-150
@@ -99,3 +103,26 @@ def body_rates_313(angles: EulerAngles313) -> FloatArray:
         ],
         axis=-1,
     )
+
+
+def euler_step(
+    frame_q: FloatArray, frame_q_rate: FloatArray, frame_valid: BoolArray, out: EulerArrays
+) -> None:
+    """Write the 3-1-3 angles and rates of G = Q^T, the body rates and Q omega_F into ``out``.
+
+    ``frame_q``, ``frame_q_rate`` (N, 3, 3): Q = [T N B] and Q' (0 where not
+    ``frame_valid``); regular where sin(theta) > ``EULER_SINE_TOL`` (math.md section 6).
+    """
+    with np.errstate(invalid="ignore", divide="ignore", over="ignore"):  # Q = 0 where masked
+        angles = euler_angles_313(np.swapaxes(frame_q, -1, -2), np.swapaxes(frame_q_rate, -1, -2))
+        omega_frenet = body_rates_313(angles)
+        regular = frame_valid & (angles.sin_theta > thresholds.EULER_SINE_TOL)
+        put(out.phi, angles.phi, regular)
+        put(out.theta, angles.theta, frame_valid)
+        put(out.psi, angles.psi, regular)
+        put(out.phi_rate, angles.phi_rate, regular)
+        put(out.theta_rate, angles.theta_rate, regular)
+        put(out.psi_rate, angles.psi_rate, regular)
+        put(out.angular_velocity_frenet, omega_frenet, regular)
+        put(out.angular_velocity_gs, vec.columns_times(frame_q, omega_frenet), regular)
+    out.regular[:] = regular

@@ -1,11 +1,11 @@
 """Kernel: the rotating-frame approach (math.md section 4), one loop over the samples.
 
-Per sample: the mothership's Frenet state (:func:`unsteady_frames.core.kernels.curve.frenet_at`),
+Per sample: the mothership's Frenet state (:func:`core.kinematics.frenet_kernel.frenet_at`),
 the Darboux omega and alpha in closed form (as
-:func:`unsteady_frames.core.rotating.darboux_rotation`)
+:func:`unsteady_frames.core.kinematics.transport_reference.darboux_rotation`)
 and the transport theorem on rho = Q rbar (as
-:func:`unsteady_frames.core.rotating.transport_kinematics`), in the same order of operations.
-Nothing here is shared with :mod:`unsteady_frames.core.kernels.direct`.
+:func:`core.kinematics.transport_reference.transport_kinematics`), in the same order of operations.
+Nothing here is shared with :mod:`unsteady_frames.core.kinematics.direct_kernel`.
 """
 
 from __future__ import annotations
@@ -14,7 +14,7 @@ import numpy as np
 
 from unsteady_frames.core.kernels import vec3
 from unsteady_frames.core.kernels._jit import jit
-from unsteady_frames.core.kernels.curve import FrenetSample, frenet_at
+from unsteady_frames.core.kinematics.frenet_kernel import FrenetSample, frenet_at
 from unsteady_frames.core.trajectory import FloatArray
 
 
@@ -25,7 +25,7 @@ def _rotation_sample(
     """Omega and alpha (GS components) of sample ``i``, then s tau and s kappa.
 
     ``f`` is the Frenet state of the sample
-    (:func:`unsteady_frames.core.kernels.curve.frenet_sample`),
+    (:func:`unsteady_frames.core.kinematics.frenet_kernel.frenet_sample`),
     ``d`` the derivatives R to R'''' (shape (5, N, 3)).  Returns 8 floats:
     omega_gs (3), alpha_gs (3), s tau, s kappa.
     """
@@ -100,7 +100,7 @@ def transport_kernel(
         Where the mothership's frame is defined (``curved`` of its curve kernel).
     mav_relative_finite : ndarray of bool, shape (N,)
     scaled : bool
-        :func:`unsteady_frames.core.kernels.curve.needs_scaling` of R' .. R''''.
+        :func:`unsteady_frames.core.kinematics.frenet_kernel.needs_scaling` of R' .. R''''.
     omega_gs, alpha_gs : ndarray, shape (N, 3)
         Out: Darboux omega and alpha (GS components) where ``frame_valid``.
     omega_frenet : ndarray, shape (N, 3)

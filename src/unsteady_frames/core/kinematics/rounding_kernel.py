@@ -1,15 +1,15 @@
 """Kernel: the rounding bounds of the Frenet jets, per sample.
 
-The per-sample twin of :func:`unsteady_frames.core.rounding.frenet_rate_bounds_numpy`: the
-same ratios, from max-abs-scaled vectors where a sample needs the scaling;
-equal to it to rounding.
+The per-sample twin of :func:`.rounding_reference.frenet_rate_bounds`: the same
+ratios, from max-abs-scaled vectors where a sample needs the scaling; equal to it
+to rounding.
 """
 
 from __future__ import annotations
 
 from unsteady_frames.core.kernels import vec3
 from unsteady_frames.core.kernels._jit import jit
-from unsteady_frames.core.rounding import EPS
+from unsteady_frames.core.kinematics.rounding_reference import EPS
 from unsteady_frames.core.trajectory import FloatArray
 
 
@@ -34,7 +34,7 @@ def frenet_rate_bounds_kernel(
     """Write e1 of Q' (1/T) and e2 of Q'' (1/T^2) into ``first`` and ``second`` (each (N,)).
 
     ``derivatives`` (5, N, 3): R to R'''' (see
-    :func:`unsteady_frames.core.rounding.frenet_rate_bounds`).
+    :func:`.rounding_reference.frenet_rate_bounds`).
     ``scale``: whether some magnitude is extreme, so the vectors are max-abs-scaled
     before their products (the chunk's ``scaled``).
     """

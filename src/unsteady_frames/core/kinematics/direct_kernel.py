@@ -3,11 +3,11 @@
 Per sample: second-order jets (normalised Taylor coefficients) of T, N and B
 built from the jets of R' and R'' through a norm, a cross product and a
 quotient, then the jet of r = R + T rbar_T + N rbar_N + B rbar_B, as
-:func:`unsteady_frames.core.direct.frame_jet` and
-:func:`unsteady_frames.core.direct.direct_kinematics` do,
+:func:`unsteady_frames.core.kinematics.direct_reference.frame_jet` and
+:func:`unsteady_frames.core.kinematics.direct_reference.direct_kinematics` do,
 in the same order of operations.  Nothing here uses the angular velocity,
 the angular acceleration or the Frenet-Serret formulas, and nothing is
-shared with :mod:`unsteady_frames.core.kernels.transport`.
+shared with :mod:`unsteady_frames.core.kinematics.transport_kernel`.
 
 A jet here is a tuple of 3 coefficients (X, X', X''/2): of 3-tuples for a
 vector, of floats for a scalar.
@@ -135,7 +135,7 @@ def direct_kernel(
         Where the mothership's frame is defined.
     mav_relative_finite : ndarray of bool, shape (N,)
     scaled : bool
-        Unit-scale the jets of R' and R'' first (as ``unsteady_frames.core.direct.frame_jet``).
+        Unit-scale the jets of R' and R'' first (as ``core.kinematics.direct_reference.frame_jet``).
     position_gs, velocity_gs, acceleration_gs : ndarray, shape (N, 3)
         Out: r, r', r'' where ``frame_valid & mav_relative_finite``.
     frame_q, frame_q_rate : ndarray, shape (N, 3, 3)

@@ -1,10 +1,13 @@
-"""Direct approach (math.md section 5, the report's section VI).
+"""Direct approach (math.md section 5, the report's section VI): the reference.
+
+:mod:`.direct_kernel` is its compiled twin, :mod:`.direct_dense` the same approach for
+frames known only densely (Bishop, attitude).
 
 r(t) = R(t) + Q(t) rbar(t) is differentiated as one function of t with jet
 arithmetic (:mod:`unsteady_frames.core.jets`) through the norms, cross products and
 quotients that build T, N and B from the derivatives of R.  Nothing here uses
 the angular velocity, the angular acceleration or the Frenet-Serret
-formulas: this is the independent check of :mod:`unsteady_frames.core.rotating`.
+formulas: this is the independent check of :mod:`core.kinematics.transport_reference`.
 """
 
 from __future__ import annotations
@@ -14,6 +17,9 @@ from dataclasses import dataclass
 import numpy as np
 
 from unsteady_frames.core import jets
+from unsteady_frames.core.kinematics.arrays import DirectArrays, put
+from unsteady_frames.core.kinematics.frenet_reference import substitute_benign
+from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
 
 
@@ -87,3 +93,27 @@ def direct_kinematics(
         position = position + jets.scale_vector(rbar_jet[:, :, axis], unit)
     r = jets.to_derivatives(position)
     return DirectKinematics(position_gs=r[0], velocity_gs=r[1], acceleration_gs=r[2])
+
+
+def direct_step(
+    mothership: FloatArray,
+    mav_relative: FloatArray,
+    frame_valid: BoolArray,
+    mav_relative_finite: BoolArray,
+    scaled: bool,
+    out: DirectArrays,
+) -> None:
+    """Write the jets' Q, Q' and the direct r, v, a into ``out``, masked (math.md section 5).
+
+    The inputs of :func:`.transport_reference.transport_step`, none of its code.
+    """
+    regular = substitute_benign(mothership, ~frame_valid)
+    jet = frame_jet(regular, order=2, scale=scaled)
+    kinematics = direct_kinematics(regular, mav_relative[:3], jet)
+    q_jet = jet.derivatives_q()
+    usable = frame_valid & mav_relative_finite
+    put(out.position_gs, kinematics.position_gs, usable)
+    put(out.velocity_gs, kinematics.velocity_gs, usable)
+    put(out.acceleration_gs, kinematics.acceleration_gs, usable)
+    put(out.frame_q, q_jet[0], frame_valid)
+    put(out.frame_q_rate, q_jet[1], frame_valid)

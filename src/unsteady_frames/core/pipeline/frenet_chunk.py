@@ -1,13 +1,14 @@
-"""The pipeline of :func:`core.pipeline.run_chunk` on the compiled kernels (Frenet frame).
+"""The chunk of :func:`core.pipeline.run_chunk` with the Frenet frame, on either backend.
 
-The same steps, the same contract: evaluate (numpy, or the compiled
-expression loops), then the curve, transport, direct, Euler and motion
-kernels (:mod:`unsteady_frames.core.kernels.steps`), each writing straight into the grid's
+Evaluate (numpy, or the compiled expression loops), then the inputs, curve,
+transport, direct, Euler and motion steps (:mod:`unsteady_frames.core.kinematics.steps`:
+the compiled kernels, or their numpy references), each writing straight into the grid's
 :class:`unsteady_frames.core.result.SeriesStore` at the chunk's offset (no per-series
 temporaries, nothing to mask afterwards: the kernels write 0 where a mask is
 False; :meth:`unsteady_frames.core.result.SeriesStore.find_non_finite` finds any value that
-is not finite afterwards), then the report's checks and runs of
-:mod:`unsteady_frames.core.pipeline`, which take what the kernels wrote.
+is not finite afterwards), then the report's checks and runs
+(:mod:`.checks`, :mod:`.stencil_checks`, :mod:`.flagged_runs`), which take what the
+steps wrote.  The numpy fallback is this same code on the references.
 """
 
 from __future__ import annotations
@@ -18,28 +19,32 @@ from typing import cast
 
 import numpy as np
 
-from unsteady_frames.core import pipeline
 from unsteady_frames.core.catalogue import MaskName
-from unsteady_frames.core.direct import DirectKinematics
-from unsteady_frames.core.frenet import substitute_benign
-from unsteady_frames.core.kernels import steps
-from unsteady_frames.core.kernels.arrays import (
+from unsteady_frames.core.kinematics import steps
+from unsteady_frames.core.kinematics.arrays import (
     CurveArrays,
     DirectArrays,
     EulerArrays,
     MotionArrays,
     TransportArrays,
 )
+from unsteady_frames.core.kinematics.direct_reference import DirectKinematics
+from unsteady_frames.core.kinematics.frenet_reference import substitute_benign
+from unsteady_frames.core.kinematics.transport_reference import TransportKinematics
 from unsteady_frames.core.names import MAV_RELATIVE, MOTHERSHIP, Reason
+from unsteady_frames.core.pipeline.checks import checks
+from unsteady_frames.core.pipeline.flagged_runs import flagged_runs
+from unsteady_frames.core.pipeline.inputs import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER
+from unsteady_frames.core.pipeline.outputs import ChunkOutput
+from unsteady_frames.core.pipeline.stencil_checks import stencil_checks
 from unsteady_frames.core.result import SeriesStore
-from unsteady_frames.core.rotating import TransportKinematics
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray, Trajectory
 
 
 @dataclass(frozen=True)
 class Curve:
-    """A curve's derivatives and masks, as the checks read them (:class:`pipeline.Classified`)."""
+    """A curve's derivatives and masks, as the checks read them (:class:`.outputs.Classified`)."""
 
     derivatives: FloatArray
     finite: BoolArray
@@ -50,7 +55,7 @@ class Curve:
 
 @dataclass(frozen=True)
 class Frame:
-    """The Frenet frame as the checks read it (:class:`core.pipeline.FrameOnGrid`)."""
+    """The Frenet frame as the checks read it (:class:`.outputs.FrameOnGrid`)."""
 
     q: FloatArray
     omega_gs: FloatArray
@@ -66,7 +71,7 @@ class Frame:
 
 @dataclass(frozen=True)
 class Euler:
-    """Euler-rate omega (GS), where the angles are regular, and Q' (``pipeline.EulerOnGrid``)."""
+    """Euler-rate omega (GS), where the angles are regular, and Q' (``outputs.EulerOnGrid``)."""
 
     omega_gs: FloatArray
     regular: BoolArray
@@ -89,7 +94,7 @@ def _curve(
     """Evaluate a curve, write its series and masks into ``window``; its Curve, all finite.
 
     The derivatives X .. X^(order) (order + 1, N, 3) are zeroed where one is
-    not finite (:func:`unsteady_frames.core.pipeline.evaluate`'s rule, on a copy), and those
+    not finite (:func:`.inputs.evaluate`'s rule, on a copy), and those
     samples are marked False in ``{body}.finite``.
     """
     with np.errstate(all="ignore"):
@@ -125,16 +130,14 @@ def run_chunk(
     *,
     offset: int = 0,
     with_checks: bool = True,
-) -> pipeline.ChunkOutput:
-    """:func:`core.pipeline.run_chunk` with the Frenet frame, on the compiled kernels."""
+) -> ChunkOutput:
+    """:func:`core.pipeline.run_chunk` with the Frenet frame, on the steps' backend."""
     n = t.size
     window = store.window(offset, n)
     a, m = window.arrays, window.masks
     # X, X', X'' are finite (the rest zeroed); each kernel says of its own outputs.
-    ms, ms_written_finite = _curve(MOTHERSHIP, mothership, t, pipeline.MOTHERSHIP_ORDER, dt, window)
-    rb, rb_written_finite = _curve(
-        MAV_RELATIVE, mav_relative, t, pipeline.MAV_RELATIVE_ORDER, dt, window
-    )
+    ms, ms_written_finite = _curve(MOTHERSHIP, mothership, t, MOTHERSHIP_ORDER, dt, window)
+    rb, rb_written_finite = _curve(MAV_RELATIVE, mav_relative, t, MAV_RELATIVE_ORDER, dt, window)
     ms_values, rb_values, rb_finite = ms.derivatives, rb.derivatives, rb.finite
     written_finite = ms_written_finite and rb_written_finite
     frame_valid = ms.curved  # Frenet: defined where the mothership is curved
@@ -218,11 +221,9 @@ def run_chunk(
         acceleration_gs=differentiated.acceleration_gs,
     )
     euler = Euler(angles.angular_velocity_gs, angles.regular, differentiated.frame_q_rate)
-    found = pipeline.checks(t, ms, rb, frame, transport, direct, euler)
+    found = checks(t, ms, rb, frame, transport, direct, euler)
     trajectories = (mothership, mav_relative)
     if with_checks:
-        pipeline.stencil_checks(found, trajectories, t, dt, ms, rb, frame, direct, euler, window)
-    runs = pipeline.flagged_runs(
-        trajectories, t, ms, rb, frame, euler, m["mav.moving_direct"], offset
-    )
-    return pipeline.ChunkOutput(offset, t, found, int(usable.sum()), runs)
+        stencil_checks(found, trajectories, t, dt, ms, rb, frame, direct, euler, window)
+    runs = flagged_runs(trajectories, t, ms, rb, frame, euler, m["mav.moving_direct"], offset)
+    return ChunkOutput(offset, t, found, int(usable.sum()), runs)

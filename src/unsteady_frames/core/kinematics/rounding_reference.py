@@ -1,4 +1,4 @@
-"""Rounding bounds of the Frenet frame's jets: how far float64 may move Q' and Q''.
+"""Rounding bounds of the Frenet frame's jets (how far float64 moves Q' and Q''): reference.
 
 The direct path differentiates T = R'/|R'| and B = c/|c| (c = R' x R'') by
 jets (math.md section 5).  Each derivative of a unit vector u = w/|w| is a
@@ -19,14 +19,15 @@ because R'' stays perpendicular to R'), ``|c'|/|c|`` grows as 1/(t - t_i):
 the two approaches differed by up to 4.6 ``eps lambda^2 |rbar|`` on 300
 random such curves, by 2.5e-9 to 8.7e-6 of |a| at 1e-4 to 3e-6 T from the
 inflection (tests/test_core_rounding.py).  The bounds let the comparisons'
-tolerance follow (:func:`unsteady_frames.core.pipeline.motion_bounds`).
+tolerance follow (:func:`unsteady_frames.core.chunk.checks.motion_bounds`).
+:mod:`.rounding_kernel` is the compiled twin.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from unsteady_frames.core import kernels, vec
+from unsteady_frames.core import vec
 from unsteady_frames.core.trajectory import FloatArray
 
 EPS = float(np.finfo(np.float64).eps)
@@ -44,22 +45,7 @@ def frenet_rate_bounds(
         stand-ins where the frame is undefined.
     scale : bool
         Whether some magnitude is extreme, so that the vectors are scaled before
-        their products (the chunk's ``scaled``; the numpy path always scales).
-
-    On the compiled kernel (:mod:`unsteady_frames.core.kernels.rounding`), else
-    :func:`frenet_rate_bounds_numpy`.
-    """
-    if kernels.backend() != "numba":
-        return frenet_rate_bounds_numpy(derivatives)
-    from unsteady_frames.core.kernels.rounding import frenet_rate_bounds_kernel
-
-    first, second = np.empty(derivatives.shape[1]), np.empty(derivatives.shape[1])
-    frenet_rate_bounds_kernel(derivatives, scale, first, second)
-    return first, second
-
-
-def frenet_rate_bounds_numpy(derivatives: FloatArray) -> tuple[FloatArray, FloatArray]:
-    """:func:`frenet_rate_bounds` in numpy: the kernel's reference, and its fallback.
+        their products (the chunk's ``scaled``): the kernel scales only then, this reference always.
 
     Every magnitude is formed from max-abs-scaled vectors (:func:`unsteady_frames.core.vec.scaled`),
     so the bounds leave the float range only where the rates themselves do.
