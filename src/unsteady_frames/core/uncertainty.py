@@ -41,12 +41,13 @@ from typing import Any
 import numpy as np
 
 from unsteady_frames.core import degeneracy, vec
-from unsteady_frames.core.analysis import DEFAULT_CHUNK_SIZE, validate_grid
 from unsteady_frames.core.frames.kinds import FrameSpec
 from unsteady_frames.core.frames.outputs import frame_step
+from unsteady_frames.core.grid import validate_grid
 from unsteady_frames.core.moving_frame import FrameKind, frenet
 from unsteady_frames.core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER, run_chunk
 from unsteady_frames.core.result import AnalysisResult, SeriesStore
+from unsteady_frames.core.thresholds import DEFAULT_CHUNK_SIZE
 from unsteady_frames.core.trajectory import FloatArray, Trajectory
 
 STEP = 1e-3
