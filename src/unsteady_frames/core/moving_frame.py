@@ -19,12 +19,8 @@ from typing import Final, Literal
 import numpy as np
 
 from unsteady_frames.core.kinematics.direct_reference import FrameJet, frame_jet
-from unsteady_frames.core.kinematics.frenet_reference import (
-    CurveState,
-    frenet_state,
-    substitute_benign,
-)
-from unsteady_frames.core.kinematics.transport_reference import darboux_rotation
+from unsteady_frames.core.kinematics.frenet_reference import CurveState
+from unsteady_frames.core.kinematics.transport_reference import regular_rotation
 from unsteady_frames.core.names import Reason
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
@@ -109,16 +105,12 @@ def frenet(mothership: CurveState, t: FloatArray | None = None) -> FrameOutput:
     t : ndarray, shape (N,), optional
         The chunk's times (not needed).
     """
-    ms, scaled = mothership.derivatives, mothership.scaled
-    if mothership.curved.all():  # the usual case: nothing to replace
-        regular, state = ms, mothership.frenet
-    else:
-        regular = substitute_benign(ms, ~mothership.curved)
-        state = frenet_state(regular[1], regular[2], regular[3], scale=scaled)
-    rotation = darboux_rotation(state, *regular[1:5], scale=scaled)
+    regular, state, rotation = regular_rotation(
+        mothership.derivatives, mothership.curved, mothership.scaled, mothership.frenet
+    )
     return FrameOutput(
         q=state.frame_q,
-        jet=frame_jet(regular, order=2, scale=scaled),
+        jet=frame_jet(regular, order=2, scale=mothership.scaled),
         omega_gs=rotation.omega_gs,
         alpha_gs=rotation.alpha_gs,
         omega_frame=rotation.omega_frenet,

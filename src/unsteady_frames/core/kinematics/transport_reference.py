@@ -109,6 +109,27 @@ def darboux_rotation(
     return FrameRotation(omega_gs=omega_gs, omega_frenet=omega_frenet, alpha_gs=alpha_gs)
 
 
+def regular_rotation(
+    derivatives: FloatArray,
+    valid: BoolArray,
+    scaled: bool,
+    state: FrenetState | None = None,
+) -> tuple[FloatArray, FrenetState, FrameRotation]:
+    """Return R with stand-ins where the frame is undefined, its Frenet state, and omega, alpha.
+
+    ``derivatives`` (5, N, 3): R to R''''; ``valid`` (N,): where the frame is defined;
+    ``state``: the Frenet state of ``derivatives`` when the caller has it (used as it is
+    when the frame is defined everywhere).  Undefined samples get the regular
+    stand-in of :func:`.frenet_reference.substitute_benign`, masked by the caller.
+    """
+    if state is not None and valid.all():  # the usual case: nothing to replace
+        regular = derivatives
+    else:
+        regular = substitute_benign(derivatives, ~valid)
+        state = frenet_state(regular[1], regular[2], regular[3], scale=scaled)
+    return regular, state, darboux_rotation(state, *regular[1:5], scale=scaled)
+
+
 def frenet_to_gs(frame_q: FloatArray, vectors_frenet: FloatArray) -> FloatArray:
     """Map Frenet components to GS components: ``Q x``.
 
@@ -186,9 +207,7 @@ def transport_step(
     ``mothership`` (5, N, 3): R to R'''' (GS); ``mav_relative`` (K + 1, N, 3), K >= 2:
     rbar, rbar', rbar'' (frame components); ``scaled``: whether R's magnitudes need scaling.
     """
-    regular = substitute_benign(mothership, ~frame_valid)
-    frame = frenet_state(regular[1], regular[2], regular[3], scale=scaled)
-    rotation = darboux_rotation(frame, *regular[1:5], scale=scaled)
+    regular, frame, rotation = regular_rotation(mothership, frame_valid, scaled)
     kinematics = transport_kinematics(regular[:3], frame.frame_q, mav_relative[:3], rotation)
     usable = frame_valid & mav_relative_finite
     put(out.omega_gs, rotation.omega_gs, frame_valid)
