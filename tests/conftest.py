@@ -1,4 +1,4 @@
-"""Shared fixtures of the service tests, and the hypothesis profile of the run.
+"""Shared fixtures of the tests (the service's app, the core's two backends), and hypothesis.
 
 ``HYPOTHESIS_PROFILE=ci`` (as ``.ci/run`` sets it) loads hypothesis's
 built-in ``ci`` profile: derandomized, so a CI run draws the same examples
@@ -15,6 +15,7 @@ import pytest
 from fastapi.testclient import TestClient
 from hypothesis import settings
 
+from unsteady_frames.core import kernels
 from unsteady_frames.service.api.app import create_app
 
 if os.environ.get("HYPOTHESIS_PROFILE"):
@@ -42,3 +43,20 @@ def client() -> Iterator[TestClient]:
 def wait_ready() -> Callable[[TestClient], None]:
     """``wait_ready(client)``: poll /readyz until 200 (30 s at most)."""
     return _wait_ready
+
+
+@pytest.fixture(scope="module", params=["numba", "numpy"])
+def kernels_backend(request: pytest.FixtureRequest) -> Iterator[str]:
+    """Run a module's tests on each backend: the compiled kernels, then their numpy reference.
+
+    The numpy reference is the fallback the service runs without numba; the
+    closed forms and sympy derivations check it on its own, not only against the
+    kernels (tests/test_kernels.py).  Skips the numba run where numba is missing or
+    ``UNSTEADY_FRAMES_KERNELS=numpy`` asks for the reference alone.
+    """
+    backend: str = request.param
+    if backend == "numba" and kernels.backend() != "numba":
+        pytest.skip("the numba kernels are not in use")
+    with pytest.MonkeyPatch.context() as patch:
+        patch.setenv(kernels.BACKEND_VARIABLE, backend)
+        yield backend

@@ -11,13 +11,15 @@ from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 
+pytestmark = pytest.mark.usefixtures("kernels_backend")  # the kernels, then their reference
+
 REPORT_R = [T * sp.cos(T), T * sp.sin(2 * T), T]
 REPORT_RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]
 REPORT_GRID = np.linspace(0.0, 2.0 * np.pi, 100)
 
 
 @pytest.fixture(scope="module")
-def report_result():
+def report_result(kernels_backend):
     return analyze(SympyTrajectory(REPORT_R), SympyTrajectory(REPORT_RBAR), REPORT_GRID)
 
 

@@ -12,6 +12,8 @@ from unsteady_frames.core.catalogue import CATALOGUE
 from unsteady_frames.core.errors import GridError, NoUsableSampleError
 from unsteady_frames.core.kinematics.frenet_reference import frenet_state
 
+pytestmark = pytest.mark.usefixtures("kernels_backend")  # the kernels, then their reference
+
 HELIX = [3 * sp.cos(T), 3 * sp.sin(T), 4 * T]
 RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]
 

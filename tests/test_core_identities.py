@@ -13,6 +13,8 @@ from unsteady_frames.core.analysis import analyze, check_consistency, iter_analy
 from unsteady_frames.core.catalogue import CATALOGUE
 from unsteady_frames.core.kinematics.direct_reference import frame_jet
 
+pytestmark = pytest.mark.usefixtures("kernels_backend")  # the kernels, then their reference
+
 R_EXPR = [T * sp.cos(T), T * sp.sin(2 * T), T]
 RBAR_EXPR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]
 GRID = np.linspace(0.0, 2.0 * np.pi, 100)
@@ -24,7 +26,7 @@ def trajectories():
 
 
 @pytest.fixture(scope="module")
-def result(trajectories):
+def result(trajectories, kernels_backend):
     return analyze(*trajectories, GRID)
 
 

@@ -14,6 +14,8 @@ from sympy_reference import SympyTrajectory, T
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.errors import NoUsableSampleError
 
+pytestmark = pytest.mark.usefixtures("kernels_backend")  # the kernels, then their reference
+
 coefficient = st.floats(-3.0, 3.0, allow_nan=False, allow_infinity=False)
 frequency = st.floats(0.2, 3.0, allow_nan=False, allow_infinity=False)
 

@@ -11,6 +11,8 @@ from unsteady_frames.core.kinematics import rounding_reference
 from unsteady_frames.core.kinematics.rounding_reference import EPS
 from unsteady_frames.core.kinematics.steps import frenet_rate_bounds
 
+pytestmark = pytest.mark.usefixtures("kernels_backend")  # the kernels, then their reference
+
 GRID = np.linspace(-2.0, 2.0, 41)
 FLOOR = 1e-9
 SAFETY = 10.0
