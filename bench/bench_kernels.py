@@ -31,14 +31,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from bench.bench_core import grid, warm_bodies
 
 from unsteady_frames.core import analysis, identities, kernels, pipeline, stencils
-from unsteady_frames.core.kernels import steps
-from unsteady_frames.core.kinematics.arrays import (
-    CurveArrays,
-    DirectArrays,
-    EulerArrays,
-    MotionArrays,
-    TransportArrays,
-)
+from unsteady_frames.core.kinematics import arrays, steps
 from unsteady_frames.core.thresholds import local_step
 
 
@@ -60,23 +53,23 @@ def kernels_alone(n: int, repeats: int) -> None:
     dt = local_step(t)
     ms = np.ascontiguousarray(mothership.derivatives(t, pipeline.MOTHERSHIP_ORDER))
     rb = np.ascontiguousarray(mav_relative.derivatives(t, pipeline.MAV_RELATIVE_ORDER))
-    scratch = np.empty((n, 3))
-    finite = np.empty(n, dtype=bool)
-    ms_curve, rb_curve = CurveArrays.allocate(n), CurveArrays.allocate(n)
-    steps.inputs(ms, scratch, scratch, scratch, finite)
+    scratch = arrays.InputArrays.allocate(n)
+    finite = scratch.finite
+    ms_curve, rb_curve = arrays.CurveArrays.allocate(n), arrays.CurveArrays.allocate(n)
+    steps.inputs(ms, scratch)
     steps.curve(ms, dt, finite, False, ms_curve)
     steps.curve(rb, dt, finite, False, rb_curve)
     frame = ms_curve.curved
-    moved, direct = TransportArrays.allocate(n), DirectArrays.allocate(n)
-    angles, motion = EulerArrays.allocate(n), MotionArrays.allocate(n)
-    args = (ms, rb, frame, finite, False)
+    moved, direct = arrays.TransportArrays.allocate(n), arrays.DirectArrays.allocate(n)
+    angles, motion = arrays.EulerArrays.allocate(n), arrays.MotionArrays.allocate(n)
+    shared = arrays.PathInputs(ms, rb, frame, finite, False)
     rows: list[tuple[str, Callable[[], object]]] = [
         ("expression loops, both bodies", lambda: (ms_loop(t), rb_loop(t))),
         ("inputs, both bodies", lambda: (inputs(ms), inputs(rb))),
         ("needs_scaling, both bodies", lambda: (scaling(ms), scaling(rb))),
         ("curve, both bodies", lambda: (curve(ms, ms_curve), curve(rb, rb_curve))),
-        ("transport", lambda: steps.transport(*args, moved)),
-        ("direct", lambda: steps.direct(*args, direct)),
+        ("transport", lambda: steps.transport(shared, moved)),
+        ("direct", lambda: steps.direct(shared, direct)),
         ("euler", lambda: steps.euler(direct.frame_q, direct.frame_q_rate, frame, angles)),
         ("motion, both ways", lambda: (motion_of(moved), motion_of(direct))),
         ("one full-length comparison", lambda: compare(t, moved, direct, frame)),
@@ -89,19 +82,19 @@ def kernels_alone(n: int, repeats: int) -> None:
         return mav_relative.derivatives(times, pipeline.MAV_RELATIVE_ORDER)
 
     def inputs(d: np.ndarray) -> int:
-        return steps.inputs(d, scratch, scratch, scratch, finite)
+        return steps.inputs(d, scratch)
 
     def scaling(d: np.ndarray) -> bool:
         return steps.needs_scaling(d, 1, d.shape[0] - 1)
 
-    def curve(d: np.ndarray, out: CurveArrays) -> bool:
+    def curve(d: np.ndarray, out: arrays.CurveArrays) -> bool:
         return steps.curve(d, dt, finite, False, out)
 
-    def motion_of(way: TransportArrays | DirectArrays) -> bool:
+    def motion_of(way: arrays.TransportArrays | arrays.DirectArrays) -> bool:
         return steps.motion(way.velocity_gs, way.acceleration_gs, frame, dt, motion)
 
     def compare(
-        times: np.ndarray, a: TransportArrays, b: DirectArrays, valid: np.ndarray
+        times: np.ndarray, a: arrays.TransportArrays, b: arrays.DirectArrays, valid: np.ndarray
     ) -> object:
         from unsteady_frames.core.kinematics.comparison_kernel import compare as statistics
 

@@ -13,11 +13,11 @@ import time
 
 import numpy as np
 
-from unsteady_frames.core import pipeline
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
 from unsteady_frames.core.expressions import compile_trajectory
-from unsteady_frames.core.kinematics.rounding_reference import frenet_rate_bounds
+from unsteady_frames.core.kinematics.steps import frenet_rate_bounds
+from unsteady_frames.core.pipeline import checks
 
 REPEATS = {100: 60, 10_000: 30, 100_000: 8}
 
@@ -35,7 +35,7 @@ def _seconds(function, *args) -> float:  # type: ignore[no-untyped-def]
 def main() -> None:
     """Print the medians with and without the bound, per N."""
     mothership, mav = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)
-    with_bound = pipeline.motion_bounds
+    with_bound = checks.motion_bounds
     print("| N | with the bound (ms) | without (ms) | ratio | the kernel alone (ms) |")
     print("|---:|---:|---:|---:|---:|")
     for n, repeats in REPEATS.items():
@@ -44,9 +44,9 @@ def main() -> None:
         times: dict[str, list[float]] = {"with": [], "without": []}
         for _ in range(repeats):
             for name, bounds in (("with", with_bound), ("without", _without_bound)):
-                pipeline.motion_bounds = bounds  # type: ignore[assignment]
+                checks.motion_bounds = bounds  # type: ignore[assignment]
                 times[name].append(_seconds(analyze, mothership, mav, t))
-        pipeline.motion_bounds = with_bound
+        checks.motion_bounds = with_bound
         chunk = min(n, 32_768)
         d = mothership.derivatives(t[:chunk], 4)
         frenet_rate_bounds(d, False)

@@ -32,9 +32,8 @@ def test_the_assemble_step_names_exactly_the_catalogue(monkeypatch: pytest.Monke
     # (tests/test_kernels.py, test_frenet_chunk_writes_every_series_and_mask).
     bodies = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)
     store = SeriesStore(GRID.size)
-    any_frame.run_chunk(
-        *bodies, GRID, local_step(GRID), store, offset=0, with_checks=True, frame_kind=frenet
-    )
+    any_frame.run_chunk(frenet, bodies, GRID, local_step(GRID), store, 0, True)
+
     assert seen
     for series, masks in seen:
         assert series == set(BY_NAME)

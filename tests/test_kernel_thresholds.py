@@ -43,7 +43,9 @@ PROGRAM = textwrap.dedent(
     from unsteady_frames.core.kernels import backend
     from unsteady_frames.core.kernels.warm import compiled_in_this_process, warm_up
     from unsteady_frames.core.kinematics import steps
-    from unsteady_frames.core.kinematics.arrays import CurveArrays, DirectArrays, EulerArrays
+    from unsteady_frames.core.kinematics.arrays import (
+        CurveArrays, DirectArrays, EulerArrays, PathInputs
+    )
 
     warm_up()
     # X' along x, X'' 5 mrad off it; B 5 mrad off +k (theta = 5 mrad): both sines at 5e-3.
@@ -54,7 +56,8 @@ PROGRAM = textwrap.dedent(
     curve = CurveArrays.allocate(1)
     steps.curve(d, dt, finite, False, curve)
     direct = DirectArrays.allocate(1)
-    steps.direct(d, d[:4], finite, finite, False, direct)
+    steps.direct(PathInputs(d, d[:4], finite, finite, False), direct)
+
     euler = EulerArrays.allocate(1)
     steps.euler(direct.frame_q, direct.frame_q_rate, finite, euler)
     print(json.dumps({

@@ -33,6 +33,7 @@ from unsteady_frames.core.kinematics.arrays import (
     DirectArrays,
     EulerArrays,
     MotionArrays,
+    PathInputs,
     TransportArrays,
 )
 from unsteady_frames.core.trajectory import FloatArray
@@ -160,9 +161,9 @@ def _run_steps(x: Inputs) -> Outputs:
     m.curve(x.mothership, x.dt, x.mothership_finite, out.ms_scaled, out.mothership)
     m.curve(x.mav_relative, x.dt, x.mav_relative_finite, out.rb_scaled, out.mav_relative)
     frame = out.mothership.curved
-    args = (x.mothership, x.mav_relative, frame, x.mav_relative_finite, out.ms_scaled)
-    m.transport(*args, out.transport)
-    m.direct(*args, out.direct)
+    shared = PathInputs(x.mothership, x.mav_relative, frame, x.mav_relative_finite, out.ms_scaled)
+    m.transport(shared, out.transport)
+    m.direct(shared, out.direct)
     m.euler(out.direct.frame_q, out.direct.frame_q_rate, frame, out.euler)
     usable = frame & x.mav_relative_finite
     transport, direct = out.transport, out.direct
@@ -335,7 +336,8 @@ def test_frenet_chunk_writes_every_series_and_mask(
     for mask in store.masks.values():
         mask.fill(True)
     mothership = compile_trajectory(["t", "t**3", "0"])  # an inflection at t = 0
-    run_chunk(mothership, compile_trajectory(REPORT_MAV), t, local_step(t), store)
+    run_chunk((mothership, compile_trajectory(REPORT_MAV)), t, local_step(t), store)
+
     for name, array in store.arrays.items():
         assert np.isfinite(array).all(), name
     assert not store.masks["mothership.curved"].all()

@@ -16,14 +16,7 @@ import time
 import numpy as np
 
 from unsteady_frames.core.kernels import backend
-from unsteady_frames.core.kinematics import steps
-from unsteady_frames.core.kinematics.arrays import (
-    CurveArrays,
-    DirectArrays,
-    EulerArrays,
-    MotionArrays,
-    TransportArrays,
-)
+from unsteady_frames.core.kinematics import arrays, steps
 
 _KERNEL_MODULES = ("unsteady_frames.core.kernels.", "unsteady_frames.core.kinematics.")
 """Where the compiled dispatchers live (the references there have none)."""
@@ -40,17 +33,17 @@ def warm_up() -> float:
         d[k, :, 2] = t if k == 0 else (1.0 if k == 1 else 0.0)
     dt = np.full(2, 0.5)
     finite = np.ones(2, dtype=bool)
-    curve = CurveArrays.allocate(2)
-    finite_out = np.empty(2, dtype=bool)
-    steps.inputs(d, curve.tangent, curve.normal, curve.binormal, finite_out)  # scratch outputs
+    curve = arrays.CurveArrays.allocate(2)
+    steps.inputs(d, arrays.InputArrays.allocate(2))
     scaled = steps.needs_scaling(d, 1, 4)
     steps.curve(d, dt, finite, scaled, curve)
-    transport = TransportArrays.allocate(2)
-    steps.transport(d, d[:4], curve.curved, finite, scaled, transport)
-    direct = DirectArrays.allocate(2)
-    steps.direct(d, d[:4], curve.curved, finite, scaled, direct)
-    steps.euler(direct.frame_q, direct.frame_q_rate, curve.curved, EulerArrays.allocate(2))
-    motion = MotionArrays.allocate(2)
+    shared = arrays.PathInputs(d, d[:4], curve.curved, finite, scaled)
+    transport = arrays.TransportArrays.allocate(2)
+    steps.transport(shared, transport)
+    direct = arrays.DirectArrays.allocate(2)
+    steps.direct(shared, direct)
+    steps.euler(direct.frame_q, direct.frame_q_rate, curve.curved, arrays.EulerArrays.allocate(2))
+    motion = arrays.MotionArrays.allocate(2)
     steps.motion(transport.velocity_gs, transport.acceleration_gs, finite, dt, motion)
     steps.compare(t, transport.velocity_gs, direct.velocity_gs, finite)
     steps.orthonormality(direct.frame_q, finite)

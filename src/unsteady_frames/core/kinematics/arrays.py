@@ -56,6 +56,49 @@ def put(out: np.ndarray, values: np.ndarray, valid: BoolArray) -> None:
 
 
 @dataclass(frozen=True)
+class PathInputs:
+    """What the transport and the direct steps both read, and nothing else.
+
+    Attributes
+    ----------
+    mothership : ndarray, shape (5, N, 3)
+        R .. R'''' in GS components (non-finite samples zeroed).
+    mav_relative : ndarray, shape (K + 1, N, 3), K >= 2
+        rbar, rbar', rbar'' (, ...) in frame components.
+    frame_valid, mav_relative_finite : ndarray of bool, shape (N,)
+        Where the mothership's frame is defined, and where rbar is finite.
+    scaled : bool
+        Whether R's magnitudes need unit-scaling before products.
+    """
+
+    mothership: FloatArray
+    mav_relative: FloatArray
+    frame_valid: BoolArray
+    mav_relative_finite: BoolArray
+    scaled: bool
+
+    def columns(self) -> tuple[FloatArray, FloatArray, BoolArray, BoolArray, bool]:
+        """Return the fields in order: a kernel's input arguments."""
+        return (
+            self.mothership,
+            self.mav_relative,
+            self.frame_valid,
+            self.mav_relative_finite,
+            self.scaled,
+        )
+
+
+@dataclass(frozen=True)
+class InputArrays(_Arrays):
+    """X, X', X'' where every derivative is finite (0 elsewhere), and where that is."""
+
+    position: Vector
+    velocity: Vector
+    acceleration: Vector
+    finite: Mask
+
+
+@dataclass(frozen=True)
 class CurveArrays(_Arrays):
     """Intrinsic kinematics of a curve (:func:`core.kinematics.steps.curve`).
 

@@ -17,9 +17,8 @@ from dataclasses import dataclass
 import numpy as np
 
 from unsteady_frames.core import jets
-from unsteady_frames.core.kinematics.arrays import DirectArrays, put
+from unsteady_frames.core.kinematics.arrays import DirectArrays, PathInputs, put
 from unsteady_frames.core.kinematics.frenet_reference import substitute_benign
-from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
 
 
@@ -95,23 +94,18 @@ def direct_kinematics(
     return DirectKinematics(position_gs=r[0], velocity_gs=r[1], acceleration_gs=r[2])
 
 
-def direct_step(
-    mothership: FloatArray,
-    mav_relative: FloatArray,
-    frame_valid: BoolArray,
-    mav_relative_finite: BoolArray,
-    scaled: bool,
-    out: DirectArrays,
-) -> None:
+def direct_step(given: PathInputs, out: DirectArrays) -> None:
     """Write the jets' Q, Q' and the direct r, v, a into ``out``, masked (math.md section 5).
 
-    The inputs of :func:`.transport_reference.transport_step`, none of its code.
+    The inputs of the transport step, none of its code.
     """
-    regular = substitute_benign(mothership, ~frame_valid)
-    jet = frame_jet(regular, order=2, scale=scaled)
-    kinematics = direct_kinematics(regular, mav_relative[:3], jet)
+    frame_valid = given.frame_valid
+    regular = substitute_benign(given.mothership, ~frame_valid)
+    jet = frame_jet(regular, order=2, scale=given.scaled)
+    kinematics = direct_kinematics(regular, given.mav_relative[:3], jet)
     q_jet = jet.derivatives_q()
-    usable = frame_valid & mav_relative_finite
+    usable = frame_valid & given.mav_relative_finite
+
     put(out.position_gs, kinematics.position_gs, usable)
     put(out.velocity_gs, kinematics.velocity_gs, usable)
     put(out.acceleration_gs, kinematics.acceleration_gs, usable)

@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from unsteady_frames.core.kinematics.arrays import put
+from unsteady_frames.core.kinematics.arrays import InputArrays, put
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
 
@@ -20,16 +20,11 @@ def finite_samples(d: FloatArray) -> BoolArray:
     return finite
 
 
-def inputs_step(
-    d: FloatArray,
-    position: FloatArray,
-    velocity: FloatArray,
-    acceleration: FloatArray,
-    finite: BoolArray,
-) -> int:
+def inputs_step(d: FloatArray, out: InputArrays) -> int:
     """Mark where ``d`` is finite, copy X, X', X'' out (0 elsewhere); the samples that are not."""
+    finite = out.finite
     finite[:] = finite_samples(d)
-    put(position, d[0], finite)
-    put(velocity, d[1], finite)
-    put(acceleration, d[2], finite)
+    put(out.position, d[0], finite)
+    put(out.velocity, d[1], finite)
+    put(out.acceleration, d[2], finite)
     return int(finite.size - np.count_nonzero(finite))

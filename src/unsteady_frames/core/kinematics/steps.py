@@ -9,7 +9,8 @@ A reference step takes the inputs and the output group (:mod:`.arrays`) and read
 the thresholds of :mod:`unsteady_frames.core.thresholds` itself; the kernel takes the
 inputs, the thresholds (:func:`frenet_limits`, :func:`motion_limits`, read here on every
 call, so that a changed threshold reaches compiled code numba has cached) and the
-group's arrays.
+group's arrays.  The transport and direct steps take the same
+:class:`~.arrays.PathInputs`: the two approaches share their inputs, not code.
 
 Each step returns whether every number it wrote is finite, as the compiled
 kernel found while writing it; the numpy reference does not look and returns
@@ -20,6 +21,7 @@ from __future__ import annotations
 
 import importlib
 from collections.abc import Callable
+from functools import partial
 from types import ModuleType
 from typing import Any
 
@@ -28,6 +30,7 @@ import numpy as np
 from unsteady_frames.core import thresholds, vec
 from unsteady_frames.core.kernels import backend
 from unsteady_frames.core.kinematics import (
+    arrays,
     comparison_reference,
     direct_reference,
     euler_reference,
@@ -36,13 +39,6 @@ from unsteady_frames.core.kinematics import (
     motion_reference,
     rounding_reference,
     transport_reference,
-)
-from unsteady_frames.core.kinematics.arrays import (
-    CurveArrays,
-    DirectArrays,
-    EulerArrays,
-    MotionArrays,
-    TransportArrays,
 )
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
@@ -71,20 +67,19 @@ def motion_limits() -> tuple[float, float]:
 
 
 def _run(
-    concept: str,
-    kernel: str,
-    reference: Callable[..., None],
-    inputs: tuple[Any, ...],
-    out: Any,
-    limits: tuple[Any, ...] = (),
+    concept: str, kernel: str, reference: Callable[[], None], inputs: tuple[Any, ...], out: Any
 ) -> bool:
-    """Run the step ``kernel`` of ``concept`` on ``inputs`` into the group ``out``."""
+    """Run the kernel ``kernel`` of ``concept`` on ``inputs`` into the group ``out``.
+
+    On the numpy backend ``reference`` runs instead (the reference step, its
+    arguments bound), and the step says nothing of finiteness (False).
+    """
     compiled = _kernel(concept)
     if compiled is None:
         with np.errstate(over="ignore", invalid="ignore"):  # masked: find_non_finite scans
-            reference(*inputs, out)
+            reference()
         return False
-    return bool(getattr(compiled, kernel)(*inputs, *limits, *out.columns()))
+    return bool(getattr(compiled, kernel)(*inputs, *out.columns()))
 
 
 def needs_scaling(d: FloatArray, first: int, last: int) -> bool:
@@ -95,59 +90,42 @@ def needs_scaling(d: FloatArray, first: int, last: int) -> bool:
     return bool(compiled.needs_scaling(d, first, last, (vec.SAFE_MIN, vec.SAFE_MAX)))
 
 
-def inputs(
-    d: FloatArray,
-    position: FloatArray,
-    velocity: FloatArray,
-    acceleration: FloatArray,
-    finite: BoolArray,
-) -> int:
+def inputs(d: FloatArray, out: arrays.InputArrays) -> int:
     """Mark where ``d`` is finite, copy X, X', X'' out (0 elsewhere); the samples that are not."""
     compiled = _kernel("inputs")
     if compiled is None:
-        return inputs_reference.inputs_step(d, position, velocity, acceleration, finite)
-    return int(compiled.inputs_kernel(d, position, velocity, acceleration, finite))
+        return inputs_reference.inputs_step(d, out)
+    return int(compiled.inputs_kernel(d, *out.columns()))
 
 
-def curve(d: FloatArray, dt: FloatArray, finite: BoolArray, scaled: bool, out: CurveArrays) -> bool:
+def curve(
+    d: FloatArray, dt: FloatArray, finite: BoolArray, scaled: bool, out: arrays.CurveArrays
+) -> bool:
     """Frenet state and (moving, curved) of a curve from its derivatives (K + 1, N, 3), K >= 3."""
-    step = frenet_reference.curve_step
-    return _run("frenet", "curve_kernel", step, (d, dt, finite, scaled), out, (frenet_limits(),))
+    reference = partial(frenet_reference.curve_step, d, dt, finite, scaled, out)
+    given = (d, dt, finite, scaled, frenet_limits())
+    return _run("frenet", "curve_kernel", reference, given, out)
 
 
-def transport(
-    mothership: FloatArray,
-    mav_relative: FloatArray,
-    frame_valid: BoolArray,
-    mav_relative_finite: BoolArray,
-    scaled: bool,
-    out: TransportArrays,
-) -> bool:
+def transport(given: arrays.PathInputs, out: arrays.TransportArrays) -> bool:
     """Darboux omega, alpha and the transport theorem (math.md section 4)."""
-    given = (mothership, mav_relative, frame_valid, mav_relative_finite, scaled)
-    return _run("transport", "transport_kernel", transport_reference.transport_step, given, out)
+    reference = partial(transport_reference.transport_step, given, out)
+    return _run("transport", "transport_kernel", reference, given.columns(), out)
 
 
-def direct(
-    mothership: FloatArray,
-    mav_relative: FloatArray,
-    frame_valid: BoolArray,
-    mav_relative_finite: BoolArray,
-    scaled: bool,
-    out: DirectArrays,
-) -> bool:
+def direct(given: arrays.PathInputs, out: arrays.DirectArrays) -> bool:
     """Jets of the frame and of r = R + Q rbar (math.md section 5)."""
-    given = (mothership, mav_relative, frame_valid, mav_relative_finite, scaled)
-    return _run("direct", "direct_kernel", direct_reference.direct_step, given, out)
+    reference = partial(direct_reference.direct_step, given, out)
+    return _run("direct", "direct_kernel", reference, given.columns(), out)
 
 
 def euler(
-    frame_q: FloatArray, frame_q_rate: FloatArray, frame_valid: BoolArray, out: EulerArrays
+    frame_q: FloatArray, frame_q_rate: FloatArray, frame_valid: BoolArray, out: arrays.EulerArrays
 ) -> bool:
     """3-1-3 angles and rates of G = Q^T, the body rates and Q omega_F (math.md section 6)."""
-    step = euler_reference.euler_step
-    given = (frame_q, frame_q_rate, frame_valid)
-    written_finite = _run("euler", "euler_kernel", step, given, out, (thresholds.EULER_SINE_TOL,))
+    reference = partial(euler_reference.euler_step, frame_q, frame_q_rate, frame_valid, out)
+    given = (frame_q, frame_q_rate, frame_valid, thresholds.EULER_SINE_TOL)
+    written_finite = _run("euler", "euler_kernel", reference, given, out)
     compiled = _kernel("euler")
     if compiled is not None:  # the kernel wrote sin(theta), 0, 0: the angles from them
         compiled.angles(frame_q, out.regular, out.phi, out.theta, out.psi)
@@ -159,12 +137,12 @@ def motion(
     acceleration: FloatArray,
     valid: BoolArray,
     dt: FloatArray,
-    out: MotionArrays,
+    out: arrays.MotionArrays,
 ) -> bool:
     """Speed, a_T and a_N of (v, a) and where the speed is nonzero."""
-    step = motion_reference.motion_step
-    given = (velocity, acceleration, valid, dt)
-    return _run("motion", "motion_kernel", step, given, out, (motion_limits(),))
+    reference = partial(motion_reference.motion_step, velocity, acceleration, valid, dt, out)
+    given = (velocity, acceleration, valid, dt, motion_limits())
+    return _run("motion", "motion_kernel", reference, given, out)
 
 
 def frenet_rate_bounds(

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from unsteady_frames.core import vec
-from unsteady_frames.core.kinematics.arrays import TransportArrays, put
+from unsteady_frames.core.kinematics.arrays import PathInputs, TransportArrays, put
 from unsteady_frames.core.kinematics.frenet_reference import (
     FrenetState,
     frenet_state,
@@ -194,22 +194,14 @@ def transport_kinematics(
     )
 
 
-def transport_step(
-    mothership: FloatArray,
-    mav_relative: FloatArray,
-    frame_valid: BoolArray,
-    mav_relative_finite: BoolArray,
-    scaled: bool,
-    out: TransportArrays,
-) -> None:
-    """Write Darboux omega, alpha and the transport theorem's r, v, a into ``out``, masked.
+def transport_step(given: PathInputs, out: TransportArrays) -> None:
+    """Write Darboux omega, alpha and the transport theorem's r, v, a into ``out``, masked."""
+    frame_valid = given.frame_valid
+    regular, frame, rotation = regular_rotation(given.mothership, frame_valid, given.scaled)
+    rbar = given.mav_relative[:3]
+    kinematics = transport_kinematics(regular[:3], frame.frame_q, rbar, rotation)
+    usable = frame_valid & given.mav_relative_finite
 
-    ``mothership`` (5, N, 3): R to R'''' (GS); ``mav_relative`` (K + 1, N, 3), K >= 2:
-    rbar, rbar', rbar'' (frame components); ``scaled``: whether R's magnitudes need scaling.
-    """
-    regular, frame, rotation = regular_rotation(mothership, frame_valid, scaled)
-    kinematics = transport_kinematics(regular[:3], frame.frame_q, mav_relative[:3], rotation)
-    usable = frame_valid & mav_relative_finite
     put(out.omega_gs, rotation.omega_gs, frame_valid)
     put(out.omega_frenet, rotation.omega_frenet, frame_valid)
     put(out.alpha_gs, rotation.alpha_gs, frame_valid)

@@ -63,17 +63,7 @@ def run_chunk(
         :class:`unsteady_frames.core.frames.outputs.FrenetStep`) runs :mod:`.frenet_chunk`,
         every other kind :mod:`.any_frame`.
     """
+    trajectories = (mothership, mav_relative)
     if frame_kind is frenet or type(frame_kind) is FrenetStep:
-        return frenet_chunk.run_chunk(
-            mothership, mav_relative, t, dt, store, offset=offset, with_checks=with_checks
-        )
-    return any_frame.run_chunk(
-        mothership,
-        mav_relative,
-        t,
-        dt,
-        store,
-        offset=offset,
-        with_checks=with_checks,
-        frame_kind=frame_kind,
-    )
+        return frenet_chunk.run_chunk(trajectories, t, dt, store, offset, with_checks)
+    return any_frame.run_chunk(frame_kind, trajectories, t, dt, store, offset, with_checks)

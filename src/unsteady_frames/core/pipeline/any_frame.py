@@ -194,17 +194,19 @@ def assemble(
 
 
 def run_chunk(
-    mothership: Trajectory,
-    mav_relative: Trajectory,
+    frame_kind: FrameKind,
+    trajectories: tuple[Trajectory, Trajectory],
     t: FloatArray,
     dt: FloatArray,
     store: SeriesStore,
-    *,
     offset: int,
     with_checks: bool,
-    frame_kind: FrameKind,
 ) -> ChunkOutput:
-    """:func:`unsteady_frames.core.pipeline.run_chunk` with any frame kind, on numpy."""
+    """:func:`unsteady_frames.core.pipeline.run_chunk` with any frame kind, on numpy.
+
+    ``trajectories``: R(t) (GS) and rbar(t) (frame components); the rest as there.
+    """
+    mothership, mav_relative = trajectories
     ms_values, ms_finite = evaluate(mothership, t, MOTHERSHIP_ORDER)
     rb_values, rb_finite = evaluate(mav_relative, t, MAV_RELATIVE_ORDER)
     ms = classify(ms_values, ms_finite, dt)
@@ -218,8 +220,8 @@ def run_chunk(
         angles = euler(frame)
         series, masks = assemble(ms, rb, frame, moved, differentiated, angles, dt)
         found = checks(t, ms, rb, frame, moved, differentiated, angles)
-    trajectories = (mothership, mav_relative)
     store.write(offset, series, masks)
+
     if with_checks:
         window = store.window(offset, t.size)
         stencil_checks(found, trajectories, t, dt, ms, rb, frame, differentiated, angles, window)

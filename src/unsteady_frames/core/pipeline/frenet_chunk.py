@@ -25,7 +25,9 @@ from unsteady_frames.core.kinematics.arrays import (
     CurveArrays,
     DirectArrays,
     EulerArrays,
+    InputArrays,
     MotionArrays,
+    PathInputs,
     TransportArrays,
 )
 from unsteady_frames.core.kinematics.direct_reference import DirectKinematics
@@ -101,8 +103,10 @@ def _curve(
         d = np.ascontiguousarray(trajectory.derivatives(t, order), dtype=np.float64)
     a = window.arrays
     finite = _mask(window, f"{body}.finite")
-    position, velocity = a[f"{body}.position"], a[f"{body}.velocity"]
-    if steps.inputs(d, position, velocity, a[f"{body}.acceleration"], finite):
+    given = InputArrays(
+        a[f"{body}.position"], a[f"{body}.velocity"], a[f"{body}.acceleration"], finite
+    )
+    if steps.inputs(d, given):
         d = np.where(finite[None, :, None], d, 0.0)
     scaled = steps.needs_scaling(d, 1, d.shape[0] - 1)
     out = CurveArrays(
@@ -122,16 +126,18 @@ def _curve(
 
 
 def run_chunk(
-    mothership: Trajectory,
-    mav_relative: Trajectory,
+    trajectories: tuple[Trajectory, Trajectory],
     t: FloatArray,
     dt: FloatArray,
     store: SeriesStore,
-    *,
     offset: int = 0,
     with_checks: bool = True,
 ) -> ChunkOutput:
-    """:func:`core.pipeline.run_chunk` with the Frenet frame, on the steps' backend."""
+    """:func:`core.pipeline.run_chunk` with the Frenet frame, on the steps' backend.
+
+    ``trajectories``: R(t) (GS) and rbar(t) (Frenet components); the rest as there.
+    """
+    mothership, mav_relative = trajectories
     n = t.size
     window = store.window(offset, n)
     a, m = window.arrays, window.masks
@@ -155,9 +161,8 @@ def run_chunk(
         velocity_gs=a["mav.velocity.transport"],
         acceleration_gs=a["mav.acceleration.transport"],
     )
-    written_finite &= steps.transport(
-        ms_values, rb_values, frame_valid, rb_finite, ms.scaled, moved
-    )
+    shared = PathInputs(ms_values, rb_values, frame_valid, rb_finite, ms.scaled)
+    written_finite &= steps.transport(shared, moved)
     differentiated = DirectArrays(
         position_gs=np.empty((n, 3)),
         velocity_gs=a["mav.velocity.direct"],
@@ -165,9 +170,7 @@ def run_chunk(
         frame_q=np.empty((n, 3, 3)),
         frame_q_rate=np.empty((n, 3, 3)),
     )
-    written_finite &= steps.direct(
-        ms_values, rb_values, frame_valid, rb_finite, ms.scaled, differentiated
-    )
+    written_finite &= steps.direct(shared, differentiated)
     angles = EulerArrays(
         phi=a["frame_motion.euler_angles.phi"],
         theta=a["frame_motion.euler_angles.theta"],
@@ -222,7 +225,6 @@ def run_chunk(
     )
     euler = Euler(angles.angular_velocity_gs, angles.regular, differentiated.frame_q_rate)
     found = checks(t, ms, rb, frame, transport, direct, euler)
-    trajectories = (mothership, mav_relative)
     if with_checks:
         stencil_checks(found, trajectories, t, dt, ms, rb, frame, direct, euler, window)
     runs = flagged_runs(trajectories, t, ms, rb, frame, euler, m["mav.moving_direct"], offset)
