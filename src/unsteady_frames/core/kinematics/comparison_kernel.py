@@ -21,7 +21,7 @@ from unsteady_frames.core.trajectory import FloatArray
 
 @jit
 def _row_norm(x: FloatArray, i: int) -> float:
-    """|x[i]| as ``core.consistency.row_norms``: abs, the 3-vector norm, or scaled for more."""
+    """|x[i]| as ``comparison_reference.row_norms``: abs, the 3-vector norm, or scaled for more."""
     columns = x.shape[1]
     if columns == 1:
         return float(abs(x[i, 0]))

@@ -1,8 +1,8 @@
 """Kernel: where a curve's evaluated derivatives are finite, and X, X', X'' copied out.
 
-The per-sample twin of the tail of :func:`unsteady_frames.core.pipeline.evaluate` (where every
-derivative is finite) and of the copy of X, X' and X'' into the returned
-series, in one pass.  The derivatives themselves are not changed (they may be
+The per-sample twin of :func:`.inputs_reference.inputs_step`: where every
+derivative is finite, and the copy of X, X' and X'' into the returned series, in
+one pass.  The derivatives themselves are not changed (they may be
 the trajectory's own array): the caller zeroes a copy when some sample is not
 finite.
 """

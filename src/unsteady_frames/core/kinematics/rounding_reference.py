@@ -19,7 +19,7 @@ because R'' stays perpendicular to R'), ``|c'|/|c|`` grows as 1/(t - t_i):
 the two approaches differed by up to 4.6 ``eps lambda^2 |rbar|`` on 300
 random such curves, by 2.5e-9 to 8.7e-6 of |a| at 1e-4 to 3e-6 T from the
 inflection (tests/test_core_rounding.py).  The bounds let the comparisons'
-tolerance follow (:func:`unsteady_frames.core.chunk.checks.motion_bounds`).
+tolerance follow (:func:`unsteady_frames.core.pipeline.checks.motion_bounds`).
 :mod:`.rounding_kernel` is the compiled twin.
 """
 

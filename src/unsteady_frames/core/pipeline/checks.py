@@ -62,7 +62,7 @@ def motion_bounds(
     From the bounds e1, e2 of Q' and Q'': |dv| <= e1 |rbar|, |da| <= e2 |rbar|
     + 2 e1 |rbar'|, |d omega| <= e1.  A stencil frame gives its own
     (``frame.rate_bounds``); for Frenet they are the jets' rounding
-    (:func:`unsteady_frames.core.rounding.frenet_rate_bounds`), which matters only near an
+    (:func:`unsteady_frames.core.kinematics.steps.frenet_rate_bounds`), which matters only near an
     inflection; None (plain exact comparisons) for the flight-path frame.
     ``scaled``: whether the mothership's magnitudes need scaling (its ``scaled``).
     """

@@ -20,7 +20,7 @@ from unsteady_frames.core.trajectory import FloatArray
 
 
 class Classified(Protocol):
-    """What the checks read of a classified curve (:class:`core.moving_frame.CurveState`)."""
+    """What the checks read of a classified curve (``kinematics.frenet_reference.CurveState``)."""
 
     @property
     def derivatives(self) -> FloatArray:
