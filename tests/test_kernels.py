@@ -280,7 +280,9 @@ def test_backend_switch(monkeypatch: pytest.MonkeyPatch) -> None:
     d[1, :, 0] = 1.0
     d[2, :, 1] = 1.0
     args = (d, np.full(2, 0.1), np.ones(2, dtype=bool), False, CurveArrays.allocate(2))
+    monkeypatch.delenv(kernels.BACKEND_VARIABLE, raising=False)  # the default, whatever the run's
     assert kernels.backend() == "numba"
+
     steps.curve(*args)
     assert calls == []
     monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")
