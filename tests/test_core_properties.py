@@ -44,6 +44,9 @@ TINY = 6.37701540013412e-134  # found by hypothesis: curvature far below float64
 @example(mothership=[T**3, T, TINY * T**2 + 0.75 * T], rbar=[sp.Integer(1), 0 * T, 0 * T])
 @example(mothership=[0 * T, TINY * T**3, T], rbar=[0 * T, 0 * T, 0 * T])
 @example(mothership=[T**3, T, 0.75 * T], rbar=[0 * T, 0 * T, -5.364e-184 * T])
+@example(  # found by hypothesis on the numpy reference: R'' so small that m3 / m2^2 overflows
+    mothership=[0 * T, 3.4357763333604e-282 * T**2, T], rbar=[0 * T, 0 * T, 0 * T]
+)
 @example(  # found by hypothesis: 1.6e-4 from an inflection, a 1.2e-9 rounding difference
     mothership=[0 * T, T**3 + sp.sin(0.25 * T + 0.015625), T], rbar=[0 * T, 0 * T, 1 + 0 * T]
 )

@@ -55,8 +55,11 @@ def _rotation_sample(
         2.0 * s_kappa * s_rate / s
     )
     # tau' with tau = (c . X''') / |c|^2, so that no |c|^4 is formed
+    # 0 where X''' = 0 even when (m3 / m2) / m2 overflows (a tiny R''): never inf * 0
+    cz_z = vec3.dot(czx, czy, czz, zx, zy, zz)
+    first = (m3 / m1) * (m3 / m2) / m2 * cz_z if cz_z != 0.0 else cz_z
     tau_rate = (
-        (m3 / m1) * (m3 / m2) / m2 * vec3.dot(czx, czy, czz, zx, zy, zz)
+        first
         + (m4 / m1) / m2 * vec3.dot(chx, chy, chz, yx, yy, yz)
         - 2.0 * tau * (m3 / m2) * c_dot_c_rate
     ) / (ch_norm * ch_norm)

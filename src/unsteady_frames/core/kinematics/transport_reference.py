@@ -95,10 +95,12 @@ def darboux_rotation(
     s_kappa_rate = (m3 / m1) * c_dot_c_rate / (ch_norm * u_norm**2) - 2.0 * s_kappa * s_rate / s
     # tau' = ((c' . X''' + c . X'''') |c|^2 - 2 (c . X''') (c . c')) / |c|^4, with
     # tau = (c . X''') / |c|^2 so that no |c|^4 is formed.
+    # 0 where X''' = 0 even when (m3 / m2) / m2 overflows (a tiny R''): never inf * 0
+    cz_z = vec.dot(cz, z)
+    with np.errstate(over="ignore", invalid="ignore"):
+        first = np.where(cz_z != 0.0, (m3 / m1) * (m3 / m2) / m2 * cz_z, cz_z)
     tau_rate = (
-        (m3 / m1) * (m3 / m2) / m2 * vec.dot(cz, z)
-        + (m4 / m1) / m2 * vec.dot(ch, y)
-        - 2.0 * tau * (m3 / m2) * c_dot_c_rate
+        first + (m4 / m1) / m2 * vec.dot(ch, y) - 2.0 * tau * (m3 / m2) * c_dot_c_rate
     ) / ch_norm**2
     s_tau_rate = s_rate * tau + s * tau_rate
 
