@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from unsteady_frames.core import vec
 from unsteady_frames.core.frames.kinds import DirectMotion
-from unsteady_frames.core.rotating import TransportKinematics
+from unsteady_frames.core.kinematics.transport_reference import TransportKinematics
 
 BOUND_AT_MOST = 1e-6
 """A stencil's error bounds stay under this much of the largest |v| (|a|)."""

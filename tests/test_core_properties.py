@@ -14,6 +14,8 @@ from sympy_reference import SympyTrajectory, T
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.errors import NoUsableSampleError
 
+pytestmark = pytest.mark.usefixtures("kernels_backend")  # the kernels, then their reference
+
 coefficient = st.floats(-3.0, 3.0, allow_nan=False, allow_infinity=False)
 frequency = st.floats(0.2, 3.0, allow_nan=False, allow_infinity=False)
 
@@ -42,6 +44,9 @@ TINY = 6.37701540013412e-134  # found by hypothesis: curvature far below float64
 @example(mothership=[T**3, T, TINY * T**2 + 0.75 * T], rbar=[sp.Integer(1), 0 * T, 0 * T])
 @example(mothership=[0 * T, TINY * T**3, T], rbar=[0 * T, 0 * T, 0 * T])
 @example(mothership=[T**3, T, 0.75 * T], rbar=[0 * T, 0 * T, -5.364e-184 * T])
+@example(  # found by hypothesis on the numpy reference: R'' so small that m3 / m2^2 overflows
+    mothership=[0 * T, 3.4357763333604e-282 * T**2, T], rbar=[0 * T, 0 * T, 0 * T]
+)
 @example(  # found by hypothesis: 1.6e-4 from an inflection, a 1.2e-9 rounding difference
     mothership=[0 * T, T**3 + sp.sin(0.25 * T + 0.015625), T], rbar=[0 * T, 0 * T, 1 + 0 * T]
 )
@@ -67,7 +72,7 @@ def test_transport_and_direct_agree_wherever_the_frame_is_defined(mothership, rb
 @pytest.mark.parametrize("exponent", [-300, -160, 0, 160, 300])
 def test_norms_and_frames_are_exact_across_the_float_range(exponent):
     from unsteady_frames.core import vec
-    from unsteady_frames.core.frenet import frenet_state
+    from unsteady_frames.core.kinematics.frenet_reference import frenet_state
 
     scale = 10.0**exponent
     d1 = np.array([[3.0, 4.0, 0.0], [0.0, 1.0, 1.0]]) * scale

@@ -44,11 +44,11 @@ import math
 import numpy as np
 
 from unsteady_frames.core import degeneracy
-from unsteady_frames.core.analysis import validate_grid
 from unsteady_frames.core.catalogue import mask_names
 from unsteady_frames.core.frames.attitude_fit import ATTITUDE_ORDER
 from unsteady_frames.core.frames.kinds import FrameSpec
 from unsteady_frames.core.frames.outputs import AttitudeStep, SmoothAttitudeStep, frame_step
+from unsteady_frames.core.grid import validate_grid
 from unsteady_frames.core.moving_frame import FrameKind, frenet
 from unsteady_frames.core.pipeline import MAV_RELATIVE_ORDER, MOTHERSHIP_ORDER, run_chunk
 from unsteady_frames.core.result import AnalysisResult

@@ -1,4 +1,6 @@
-"""Rotating-frame approach (math.md section 4, the report's section V, corrected).
+"""Rotating-frame approach (math.md section 4, the report's section V, corrected): reference.
+
+:mod:`.transport_kernel` is its compiled twin; nothing here is shared with the direct path.
 
 The mothership's Frenet frame rotates with the Darboux vector; the MAV's
 velocity and acceleration follow from the transport theorem applied to the
@@ -16,7 +18,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from unsteady_frames.core import vec
-from unsteady_frames.core.frenet import FrenetState
+from unsteady_frames.core.kinematics.arrays import PathInputs, TransportArrays, put
+from unsteady_frames.core.kinematics.frenet_reference import (
+    FrenetState,
+    frenet_state,
+    substitute_benign,
+)
+from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
 
 
@@ -87,10 +95,12 @@ def darboux_rotation(
     s_kappa_rate = (m3 / m1) * c_dot_c_rate / (ch_norm * u_norm**2) - 2.0 * s_kappa * s_rate / s
     # tau' = ((c' . X''' + c . X'''') |c|^2 - 2 (c . X''') (c . c')) / |c|^4, with
     # tau = (c . X''') / |c|^2 so that no |c|^4 is formed.
+    # 0 where X''' = 0 even when (m3 / m2) / m2 overflows (a tiny R''): never inf * 0
+    cz_z = vec.dot(cz, z)
+    with np.errstate(over="ignore", invalid="ignore"):
+        first = np.where(cz_z != 0.0, (m3 / m1) * (m3 / m2) / m2 * cz_z, cz_z)
     tau_rate = (
-        (m3 / m1) * (m3 / m2) / m2 * vec.dot(cz, z)
-        + (m4 / m1) / m2 * vec.dot(ch, y)
-        - 2.0 * tau * (m3 / m2) * c_dot_c_rate
+        first + (m4 / m1) / m2 * vec.dot(ch, y) - 2.0 * tau * (m3 / m2) * c_dot_c_rate
     ) / ch_norm**2
     s_tau_rate = s_rate * tau + s * tau_rate
 
@@ -99,6 +109,27 @@ def darboux_rotation(
     alpha_gs = s_tau_rate[:, None] * tangent + s_kappa_rate[:, None] * binormal
     omega_frenet = np.stack([s_tau, np.zeros_like(s_tau), s_kappa], axis=-1)
     return FrameRotation(omega_gs=omega_gs, omega_frenet=omega_frenet, alpha_gs=alpha_gs)
+
+
+def regular_rotation(
+    derivatives: FloatArray,
+    valid: BoolArray,
+    scaled: bool,
+    state: FrenetState | None = None,
+) -> tuple[FloatArray, FrenetState, FrameRotation]:
+    """Return R with stand-ins where the frame is undefined, its Frenet state, and omega, alpha.
+
+    ``derivatives`` (5, N, 3): R to R''''; ``valid`` (N,): where the frame is defined;
+    ``state``: the Frenet state of ``derivatives`` when the caller has it (used as it is
+    when the frame is defined everywhere).  Undefined samples get the regular
+    stand-in of :func:`.frenet_reference.substitute_benign`, masked by the caller.
+    """
+    if state is not None and valid.all():  # the usual case: nothing to replace
+        regular = derivatives
+    else:
+        regular = substitute_benign(derivatives, ~valid)
+        state = frenet_state(regular[1], regular[2], regular[3], scale=scaled)
+    return regular, state, darboux_rotation(state, *regular[1:5], scale=scaled)
 
 
 def frenet_to_gs(frame_q: FloatArray, vectors_frenet: FloatArray) -> FloatArray:
@@ -163,3 +194,20 @@ def transport_kinematics(
         velocity_gs=velocity,
         acceleration_gs=acceleration,
     )
+
+
+def transport_step(given: PathInputs, out: TransportArrays) -> None:
+    """Write Darboux omega, alpha and the transport theorem's r, v, a into ``out``, masked."""
+    frame_valid = given.frame_valid
+    regular, frame, rotation = regular_rotation(given.mothership, frame_valid, given.scaled)
+    rbar = given.mav_relative[:3]
+    kinematics = transport_kinematics(regular[:3], frame.frame_q, rbar, rotation)
+    usable = frame_valid & given.mav_relative_finite
+
+    put(out.omega_gs, rotation.omega_gs, frame_valid)
+    put(out.omega_frenet, rotation.omega_frenet, frame_valid)
+    put(out.alpha_gs, rotation.alpha_gs, frame_valid)
+    put(out.relative_position_gs, kinematics.relative_position_gs, usable)
+    put(out.position_gs, kinematics.position_gs, usable)
+    put(out.velocity_gs, kinematics.velocity_gs, usable)
+    put(out.acceleration_gs, kinematics.acceleration_gs, usable)
