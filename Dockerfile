@@ -42,7 +42,7 @@ EXPOSE 8000
 # (src/unsteady_frames/service/ops/startup.py, 1.4 MB in milliseconds), so the kernels load, never compile.
 ENV NUMBA_CACHE_DIR=/tmp/unsteady-frames/numba \
     UNSTEADY_FRAMES_NUMBA_SEED=/home/app/numba-seed
-RUN python -m unsteady_frames.core.kernels.warm \
+RUN python -m unsteady_frames.core.warm \
     && cp -a "$NUMBA_CACHE_DIR" "$UNSTEADY_FRAMES_NUMBA_SEED" \
     && rm -rf /tmp/unsteady-frames
 

@@ -41,7 +41,7 @@ PROGRAM = textwrap.dedent(
         setattr(thresholds, name, float(value))  # as an edit of core/thresholds.py would
 
     from unsteady_frames.core.kernels import backend
-    from unsteady_frames.core.kernels.warm import compiled_in_this_process, warm_up
+    from unsteady_frames.core.warm import compiled_in_this_process, warm_up
     from unsteady_frames.core.kinematics import steps
     from unsteady_frames.core.kinematics.arrays import (
         CurveArrays, DirectArrays, EulerArrays, PathInputs

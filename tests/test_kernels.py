@@ -525,14 +525,14 @@ def _signatures() -> dict[str, int]:
 def test_no_kernel_compiles_again_after_the_report_example() -> None:
     """Other inputs, extremes, gaps and long grids reuse the report example's machine code.
 
-    The service's warm-up runs :func:`unsteady_frames.core.kernels.warm.warm_up` and analyses
+    The service's warm-up runs :func:`unsteady_frames.core.warm.warm_up` and analyses
     the report example; a request that made numba compile a new signature
     would cost seconds.
     """
     from unsteady_frames.core.analysis import analyze
     from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
     from unsteady_frames.core.expressions.trajectory import compile_trajectory
-    from unsteady_frames.core.kernels.warm import warm_up
+    from unsteady_frames.core.warm import warm_up
 
     warm_up()
     report = compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV)

@@ -62,7 +62,7 @@ COUNT = textwrap.dedent(
     import numpy as np
 
     from unsteady_frames.core.kinematics.rounding_kernel import frenet_rate_bounds_kernel
-    from unsteady_frames.core.kernels.warm import compiled_in_this_process
+    from unsteady_frames.core.warm import compiled_in_this_process
 
     d = np.ones((5, 2, 3))
     frenet_rate_bounds_kernel(d, False, np.empty(2), np.empty(2))

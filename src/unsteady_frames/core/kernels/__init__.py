@@ -4,10 +4,11 @@ The kernels themselves live beside their numpy references in
 :mod:`unsteady_frames.core.kinematics` (``*_kernel.py`` beside ``*_reference.py``);
 this package holds only what every kernel shares: :func:`backend` (which of the
 two runs), the on-disk cache folder (set here, before numba is imported),
-the one ``jit`` decorator (:mod:`unsteady_frames.core.kernels._jit`), the scalar
-3-vector primitives (:mod:`unsteady_frames.core.kernels.vec3`) and the warm-up
-(:mod:`unsteady_frames.core.kernels.warm`, :mod:`unsteady_frames.core.kernels.preload`).
-It never imports the kinematics at module level (only ``warm`` does, to run them).
+the one ``jit`` decorator (:mod:`unsteady_frames.core.kernels._jit`) and the scalar
+3-vector primitives (:mod:`unsteady_frames.core.kernels.vec3`).  It imports no
+other module of the core: the warm-up, which runs every kernel, is
+:mod:`unsteady_frames.core.warm` (and :mod:`unsteady_frames.core.preload` for the
+forkserver), outside it.
 
 Selection: :func:`backend` is ``"numba"`` when numba imports and the
 environment variable ``UNSTEADY_FRAMES_KERNELS`` is not ``numpy``.  Numba's

@@ -35,7 +35,7 @@ from pebble import ProcessExpired
 from starlette.responses import Response, StreamingResponse
 from starlette.types import Receive, Scope
 
-from unsteady_frames.core.kernels.warm import warm_up as warm_up_kernels
+from unsteady_frames.core.warm import warm_up as warm_up_kernels
 from unsteady_frames.service.errors.catalogue import (
     COMPUTATION_TIMEOUT,
     COMPUTATION_TOO_LARGE,

@@ -31,7 +31,7 @@ from pebble import ProcessPool
 
 from unsteady_frames.core.errors import UnsteadyFramesError
 from unsteady_frames.core.expressions.trajectory import compile_cache_info
-from unsteady_frames.core.kernels.warm import warm_up as warm_up_kernels
+from unsteady_frames.core.warm import warm_up as warm_up_kernels
 from unsteady_frames.service.errors.table import core_problem
 from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.settings import Settings

@@ -4,7 +4,7 @@ The report's example is analysed once at start-up in a background thread,
 without delaying liveness: in the light lane's worker process, which serves
 it (:meth:`unsteady_frames.service.execution.governed.Executor.check`), and a heavy lane's worker
 loads the kernels.  Only then is the service ready: the kernels are compiled
-or loaded from numba's disk cache (:mod:`unsteady_frames.core.kernels.warm`), the example's
+or loaded from numba's disk cache (:mod:`unsteady_frames.core.warm`), the example's
 expressions compiled (cached by the core), the numerics exercised, in the
 processes that answer requests.  The app's own process computes nothing.
 """
@@ -20,8 +20,8 @@ from unsteady_frames.core.examples import REPORT_SAMPLES
 from unsteady_frames.core.expressions.grammar import ExpressionLimits
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.kernels import backend
-from unsteady_frames.core.kernels.warm import compiled_in_this_process
-from unsteady_frames.core.kernels.warm import warm_up as warm_up_kernels
+from unsteady_frames.core.warm import compiled_in_this_process
+from unsteady_frames.core.warm import warm_up as warm_up_kernels
 from unsteady_frames.service.compute.analysis import BODIES, DERIVATIVE_ORDERS, run_analysis
 from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.settings import Settings

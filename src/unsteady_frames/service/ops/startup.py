@@ -24,7 +24,7 @@ from pathlib import Path
 STARTED = time.monotonic()
 """When this module was imported (the fallback of :func:`since_start`)."""
 
-PRELOAD = ["unsteady_frames.service.execution.jobs", "unsteady_frames.core.kernels.preload"]
+PRELOAD = ["unsteady_frames.service.execution.jobs", "unsteady_frames.core.preload"]
 """Imported once by the forkserver, so a new worker starts in milliseconds, its kernels
 compiled."""
 

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import gc
 
-from unsteady_frames.core.kernels.warm import warm_report_example, warm_up
+from unsteady_frames.core.warm import warm_report_example, warm_up
 
 SECONDS = warm_up() + warm_report_example()
 """How long the warm-up took at import."""

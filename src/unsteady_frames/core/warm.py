@@ -1,6 +1,6 @@
 """Compile (or load from numba's disk cache) every kernel before the first request needs it.
 
-``python -m unsteady_frames.core.kernels.warm`` does it, plus the report example's compiled
+``python -m unsteady_frames.core.warm`` does it, plus the report example's compiled
 expressions, and prints the times and the cache folder: the container image
 runs it at build time, so that its disk cache is warm and the kernels load
 in a fraction of a second at start (docs/benchmarks.md, "Container start to
