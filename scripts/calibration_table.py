@@ -8,7 +8,7 @@ For each fit, sample count n and noise sigma: over ``--draws`` noise draws
 of issue 15's rbar under a slow helix mothership, the percentage of the
 interior 90 % of the samples (and nonzero components) whose truth lies
 inside the 2-sigma band, for rbar, rbar', rbar'' and the MAV's v and a
-(direct).  It is ``coverage`` of tests/test_uncertainty.py, which
+(direct).  It is ``coverage`` of tests/core/test_uncertainty.py, which
 ``test_bands_are_calibrated`` (``python -m pytest -m slow``) asserts in
 90 % to 99 %.
 """
@@ -22,9 +22,9 @@ from pathlib import Path
 
 import numpy as np
 
-sys.path.insert(0, str(Path(__file__).resolve().parent.parent / "tests"))
+sys.path.insert(0, str(Path(__file__).resolve().parent.parent))
 
-from test_uncertainty import (
+from tests.core.test_uncertainty import (
     CALIBRATION_NOISE,
     CALIBRATION_SAMPLES,
     coverage,
@@ -32,6 +32,7 @@ from test_uncertainty import (
     noisy,
     rbar_truth,
 )
+
 from unsteady_frames.core.fitting import fit_polynomial, fit_spline
 from unsteady_frames.core.uncertainty import derivative_bands
 

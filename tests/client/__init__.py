@@ -1,0 +1,1 @@
+"""Tests of ``unsteady_frames_client``, the Python client."""

@@ -1,0 +1,1 @@
+"""Tests of ``unsteady_frames.core``: the numbers, against closed forms and sympy."""

@@ -1,0 +1,1 @@
+"""Tests of ``unsteady_frames.core.fitting``: fits of sampled trajectories."""

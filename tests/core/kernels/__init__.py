@@ -1,0 +1,1 @@
+"""Tests of ``unsteady_frames.core.kernels``: compiled kernels against the numpy reference."""

@@ -1,0 +1,1 @@
+"""Tests of the project's files: deployment, docs, lock, notebook, version."""

@@ -1,0 +1,1 @@
+"""Tests of ``unsteady_frames.service.api``: routes, OpenAPI, the docs pages."""

@@ -1,0 +1,1 @@
+"""Tests of ``unsteady_frames.service.cli``: the console script and its commands."""

@@ -1,0 +1,1 @@
+"""Tests of ``unsteady_frames.service.errors``: problems and the tables behind them."""

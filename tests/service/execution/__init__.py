@@ -1,0 +1,1 @@
+"""Tests of ``unsteady_frames.service.execution``: admission, workers, budgets."""

@@ -1,0 +1,1 @@
+"""Tests of ``unsteady_frames.service.inputs``: JSON bodies, uploads, data files."""

@@ -1,0 +1,1 @@
+"""Tests of ``unsteady_frames.service.ops``: settings, logging, metrics, start-up."""

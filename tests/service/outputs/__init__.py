@@ -1,0 +1,1 @@
+"""Tests of ``unsteady_frames.service.outputs``: JSON, CSV, Arrow, figures."""

@@ -1,0 +1,1 @@
+"""Tests of ``unsteady_frames.service.schemas``: the request and response models."""

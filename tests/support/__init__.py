@@ -1,0 +1,1 @@
+"""Helpers the tests share: independent references (sympy, mpmath) and a live server."""
