@@ -12,5 +12,6 @@ if ! [ -x /usr/bin/chromium ]; then
 fi
 python -m pip install --quiet -e '.[browser]'
 /usr/bin/chromium --version 2>/dev/null | head -n 1
-UNSTEADY_FRAMES_CHROMIUM=/usr/bin/chromium python -m pytest -q -p no:cacheprovider \
-    tests/test_docs_browser.py tests/test_docs_offline.py
+# The browser group only (tests/service/api/test_docs_browser.py); the offline checks of the
+# same pages run in process in the unit layer.
+UNSTEADY_FRAMES_CHROMIUM=/usr/bin/chromium python -m pytest -q -p no:cacheprovider -m browser -n 0

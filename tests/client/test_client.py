@@ -60,12 +60,14 @@ def report(api: Client) -> Any:
     return api.analyze(**api.report_example())
 
 
+@pytest.mark.live
 def test_health_ready_and_the_report_example(api: Client) -> None:
     assert api.health() == {"status": "ok"}
     assert api.ready() is True
     assert api.report_example() == REPORT_EXAMPLE
 
 
+@pytest.mark.live
 def test_series_are_the_cores_numbers_under_the_jsons_names(report: Any) -> None:
     times = np.linspace(0.0, REPORT_TIME_STOP, REPORT_SAMPLES)
     core = analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), times)
@@ -91,6 +93,7 @@ def test_series_are_the_cores_numbers_under_the_jsons_names(report: Any) -> None
     assert report.fit is None
 
 
+@pytest.mark.live
 def test_null_is_masked_with_nan_underneath(api: Client) -> None:
     analysis = api.analyze(**INFLECTION)
     middle = 2  # t = 0
@@ -120,6 +123,7 @@ def test_series_array_shapes_and_all_null() -> None:
     assert vectors.mask.tolist() == [[False] * 3, [True] * 3]
 
 
+@pytest.mark.live
 def test_to_pandas_wide_is_the_csv_answer_and_tidy_has_one_row_per_value(api: Client) -> None:
     analysis = api.analyze(**INFLECTION)
     rows = list(csv.reader(io.StringIO(api.analyze_csv(**INFLECTION))))
@@ -139,6 +143,7 @@ def test_to_pandas_wide_is_the_csv_answer_and_tidy_has_one_row_per_value(api: Cl
     assert relative == {"T", "N", "B"}
 
 
+@pytest.mark.live
 def test_a_problem_is_one_exception_with_type_status_detail_and_errors(api: Client) -> None:
     with pytest.raises(ProblemError) as caught:
         api.analyze(mothership=["t*cos(t)", "sinn(t)", "t"], mav=["1", "0", "0"])
@@ -156,6 +161,7 @@ def test_a_problem_is_one_exception_with_type_status_detail_and_errors(api: Clie
     assert unknown.value.errors[0].field.startswith("path")
 
 
+@pytest.mark.live
 def test_upload_gives_the_fit_and_its_warnings(api: Client) -> None:
     example = api.report_example()
     analysis = api.analyze_upload(
@@ -175,6 +181,7 @@ def test_upload_gives_the_fit_and_its_warnings(api: Client) -> None:
     np.testing.assert_array_equal(again.mav.position, analysis.mav.position)
 
 
+@pytest.mark.live
 def test_figures_png_svg_and_the_fit_of_an_upload(api: Client) -> None:
     example = api.report_example()
     png = api.figure("comparison", **example)
@@ -185,6 +192,7 @@ def test_figures_png_svg_and_the_fit_of_an_upload(api: Client) -> None:
     assert fit.startswith(b"\x89PNG")
 
 
+@pytest.mark.live
 def test_numpy_times_are_sent_as_values(api: Client) -> None:
     times = np.array([0.0, 0.5, 1.25, 2.0])
     analysis = api.analyze(
@@ -227,6 +235,7 @@ class Refusing:
         await self.app(scope, receive, send)
 
 
+@pytest.mark.live
 def test_503_with_retry_after_is_retried_and_connections_are_pooled() -> None:
     front = Refusing(refuse=2, retry_after="0")
     with background_server(app=front) as url:
@@ -238,6 +247,7 @@ def test_503_with_retry_after_is_retried_and_connections_are_pooled() -> None:
     assert len({port for _, port in front.seen}) == 1  # one kept-alive connection
 
 
+@pytest.mark.live
 def test_retries_are_bounded() -> None:
     front = Refusing(refuse=10, retry_after="0")
     with background_server(app=front) as url:
@@ -263,6 +273,7 @@ def test_retry_after_as_seconds_or_http_date() -> None:
     assert retry_after_seconds(None) is None
 
 
+@pytest.mark.live
 def test_async_client_runs_calls_concurrently(base_url: str, report: Any) -> None:
     async def run() -> list[Any]:
         async with AsyncClient(base_url, timeout=30.0) as api:

@@ -21,6 +21,8 @@ import pytest
 
 from tests.service.cli.test_server import serve
 
+pytestmark = pytest.mark.browser
+
 CHROMIUM = Path(os.environ.get("UNSTEADY_FRAMES_CHROMIUM", "/usr/bin/chromium"))
 CHROMIUM_ARGS = [
     "--no-sandbox",  # root in CI

@@ -70,6 +70,7 @@ def write(folder: Path, name: str, body: Any) -> Path:
     return path
 
 
+@pytest.mark.live
 @pytest.mark.parametrize(
     ("body", "fmt"),
     [
@@ -100,6 +101,7 @@ def test_analyze_writes_the_http_answer_byte_for_byte(
     assert out.read_bytes() == answer.content
 
 
+@pytest.mark.live
 def test_analyze_with_a_data_file_is_the_upload_answer(
     http: httpx.Client, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -119,6 +121,7 @@ def test_analyze_with_a_data_file_is_the_upload_answer(
     assert [component["degree"] for component in fit] == [4, 7, 2]
 
 
+@pytest.mark.live
 def test_figure_writes_the_http_answer(
     http: httpx.Client, tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:
@@ -163,6 +166,7 @@ def same_problem(printed: dict[str, Any], answer: httpx.Response) -> None:
         assert printed[key] == expected[key], key
 
 
+@pytest.mark.live
 @pytest.mark.parametrize("name", list(BAD_BODIES))
 def test_bad_input_exits_non_zero_with_the_http_problem_on_stderr(
     http: httpx.Client, tmp_path: Path, capsys: pytest.CaptureFixture[str], name: str
@@ -178,6 +182,7 @@ def test_bad_input_exits_non_zero_with_the_http_problem_on_stderr(
     assert printed["instance"] == str(request)
 
 
+@pytest.mark.live
 def test_the_console_script_reads_stdin_and_exits_1_on_a_problem(http: httpx.Client) -> None:
     """As a user runs it: the installed script, the request on stdin."""
     env = {k: v for k, v in os.environ.items() if not k.startswith("UNSTEADY_FRAMES_")}
@@ -258,6 +263,7 @@ def test_batch_analyses_a_folder_in_parallel_with_a_summary(
     assert (out / "b_sampled.json").read_bytes() == single.read_bytes()
 
 
+@pytest.mark.live
 def test_batch_shows_a_progress_bar_on_a_terminal(tmp_path: Path) -> None:
     """The console script on a pseudo-terminal of 100 columns."""
     write(tmp_path, "helix.json", {**HELIX_EXAMPLE, "include": None})

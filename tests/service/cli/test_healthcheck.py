@@ -9,6 +9,8 @@ import sys
 import tempfile
 from pathlib import Path
 
+import pytest
+
 from tests.service.cli.test_server import SCRIPT, free_port, wait_healthy
 from unsteady_frames.service.cli.healthcheck import health_url, served_address
 from unsteady_frames.service.ops.settings import Settings
@@ -25,6 +27,7 @@ def run_healthcheck(env: dict[str, str]) -> subprocess.CompletedProcess[str]:
     )
 
 
+@pytest.mark.live
 def test_healthcheck_uses_the_port_given_by_the_flag() -> None:
     port, other = free_port(), free_port()
     with tempfile.TemporaryDirectory() as scratch:

@@ -14,6 +14,7 @@ from pathlib import Path
 
 import httpx
 import numpy as np
+import pytest
 
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.examples import (
@@ -23,6 +24,8 @@ from unsteady_frames.core.examples import (
     REPORT_TIME_STOP,
 )
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
+
+pytestmark = pytest.mark.live
 
 SCRIPT = Path(sys.executable).parent / "unsteady-frames"
 STARTUP_TIMEOUT = 30.0

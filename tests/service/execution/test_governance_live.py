@@ -24,6 +24,8 @@ from tests.support.live_server import LiveServer, PeakMemory
 from unsteady_frames.service.errors.problems import PROBLEM_TYPE_BASE
 from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
+pytestmark = pytest.mark.live
+
 BUDGET_S = 2.0
 IDLE_CPU_S = 0.35
 """Most CPU the tree may use in a 2 s window once the work has stopped (a busy core: 2 s)."""

@@ -22,6 +22,8 @@ import pytest
 from tests.support.live_server import LiveServer
 from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
+pytestmark = pytest.mark.live
+
 BUDGET_S = 1.5
 """Half the time :func:`expensive` takes to differentiate (2.9 s on a quiet machine; a
 budget of 3 s made its timeout a coin toss once the cold path got faster), and 15

@@ -12,9 +12,12 @@ from __future__ import annotations
 from pathlib import Path
 
 import httpx
+import pytest
 
 from tests.support.live_server import LiveServer
 from unsteady_frames.service.schemas import REPORT_EXAMPLE
+
+pytestmark = pytest.mark.live
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
 

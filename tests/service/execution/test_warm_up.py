@@ -70,6 +70,7 @@ COUNT = textwrap.dedent(
 )
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(backend() != "numba", reason="the numba kernels are not in use")
 def test_the_compile_count_tells_a_cold_cache_from_a_warm_one(tmp_path) -> None:
     # What the container check reads in the server's log ("kernels: numba, 0 compiled").

@@ -25,9 +25,12 @@ MAV_DATA = Path(__file__).resolve().parents[3] / "examples" / "mav_data.txt"
 IDLE_CPU_S = 0.15
 """Most CPU seconds an idle server may use in the second after its answers."""
 
-pytestmark = pytest.mark.skipif(
-    not sys.platform.startswith("linux"), reason="reads the CPU time from /proc"
-)
+pytestmark = [
+    pytest.mark.live,
+    pytest.mark.skipif(
+        not sys.platform.startswith("linux"), reason="reads the CPU time from /proc"
+    ),
+]
 
 
 def cpu_seconds(pid: int) -> float:

@@ -12,6 +12,7 @@ from pathlib import Path
 from typing import Any
 
 import httpx
+import pytest
 from fastapi.testclient import TestClient
 
 from tests.service.cli.test_server import serve
@@ -32,6 +33,7 @@ def serve_and_log(env_extra: dict[str, str], calls: list[tuple[str, str, Any]]) 
         return log.read_text().splitlines()
 
 
+@pytest.mark.live
 def test_json_lines_carry_the_request_id_access_log_included() -> None:
     calls = [
         ("POST", "/v1/analyses", REPORT_EXAMPLE),
@@ -53,6 +55,7 @@ def test_json_lines_carry_the_request_id_access_log_included() -> None:
     assert not any("color_message" in r for r in records)
 
 
+@pytest.mark.live
 def test_text_is_the_default() -> None:
     lines = serve_and_log({}, [("GET", "/healthz", None)])
     assert any('"GET /healthz HTTP/1.1" 200' in line for line in lines)
