@@ -3,7 +3,7 @@
 # (not the test extra) for the container image's interpreter (CPython 3.11 on
 # Linux), every version pinned, every file's sha256 listed.
 # The container image installs exactly this (scripts/wheelhouse.sh, Dockerfile);
-# tests/test_lock.py fails, naming this script, when the lock misses a
+# tests/project/test_lock.py fails, naming this script, when the lock misses a
 # dependency of pyproject.toml.
 #
 #   scripts/lock.sh            # after any change to [project] dependencies

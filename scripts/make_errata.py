@@ -8,7 +8,7 @@ Usage::
 Every number on the page comes from the endpoint's answer for the report's
 example (100 samples) and for ``examples/mav_data.txt`` uploaded with the
 report's fit degrees and read as the report's code reads it; a test
-(``tests/test_errata_doc.py``) regenerates the page and fails when it
+(``tests/project/test_errata_doc.py``) regenerates the page and fails when it
 differs from the committed one.
 """
 

@@ -27,7 +27,7 @@ def test_the_assemble_step_names_exactly_the_catalogue(monkeypatch: pytest.Monke
         return series, masks
 
     monkeypatch.setattr(unsteady_frames.core.pipeline, "assemble", spy)
-    # The numpy steps' assemble; the compiled path's writes: tests/test_kernels.py.
+    # The numpy steps' assemble; the compiled path's writes: tests/core/kernels/test_kernels.py.
     monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")
     analyze(compile_trajectory(REPORT_MOTHERSHIP), compile_trajectory(REPORT_MAV), GRID)
     assert seen

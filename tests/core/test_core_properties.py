@@ -55,7 +55,7 @@ def test_transport_and_direct_agree_wherever_the_frame_is_defined(mothership, rb
     usable = ~np.ma.getmaskarray(result.mav.velocity.direct)[:, 0]
     assert report.velocity.samples == usable.sum()
     # Exact approaches, within 1e-9 plus 10 times the jets' rounding bound (which grows
-    # near an inflection: tests/test_core_rounding.py shows it is not loose there).
+    # near an inflection: tests/core/test_core_rounding.py shows it is not loose there).
     for agreement in (report.velocity, report.acceleration, report.angular_velocity):
         assert 1e-9 <= agreement.tolerance
         assert agreement.max_rel <= agreement.tolerance

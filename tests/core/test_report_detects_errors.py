@@ -38,7 +38,7 @@ Patch = Callable[[pytest.MonkeyPatch], None]
 def _numpy_kernels(monkeypatch: pytest.MonkeyPatch) -> None:
     """Run the numpy reference of the pipeline's steps: the errors are injected there.
 
-    The compiled kernels agree with it to rounding (tests/test_kernels.py), and
+    The compiled kernels agree with it to rounding (tests/core/kernels/test_kernels.py), and
     errors in their outputs are detected too (``test_kernels``, injected errors).
     """
     monkeypatch.setenv(kernels.BACKEND_VARIABLE, "numpy")
