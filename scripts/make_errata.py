@@ -290,7 +290,7 @@ def render(report: dict[str, Any], upload: dict[str, Any]) -> str:
         f" a {number(rows['only: full_position']['acceleration']['approaches']['max_rel'])}",
         '(the row `only: full_position`: "the omega frame fixed" needs errors 3 and 4',
         "fixed together). The report's MATLAB transcribed sample by sample in mpmath",
-        "(`tests/matlab_reference.py`) gives this page's figures to 1e-12. Pointwise",
+        "(`tests/support/matlab_reference.py`) gives this page's figures to 1e-12. Pointwise",
         "measures come closer to the issue's for v but not for a: the largest",
         f"|v_V - v_VI| / |v_truth| at one sample is {pointwise['v']:.3g} and of a"
         f" {pointwise['a']:.3g}.",
