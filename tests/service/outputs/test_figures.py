@@ -150,6 +150,7 @@ def test_same_input_gives_the_same_png_bytes(
     assert render("trajectory", report, fitted, **SMALL) == first
 
 
+@pytest.mark.slow
 def test_concurrent_renders_from_eight_threads_all_succeed_and_match_serial_ones(
     report: AnalysisResult, fitted: FittedTrajectory
 ) -> None:
