@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from tests.support.sympy_reference import SympyMav, SympyTrajectory, T, relative_error
+from sympy_reference import SympyMav, SympyTrajectory, T, relative_error
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP
 from unsteady_frames.core.expressions.trajectory import compile_trajectory

@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from tests.support.sympy_reference import SympyTrajectory, T
+from sympy_reference import SympyTrajectory, T
 from unsteady_frames.core.analysis import analyze, iter_analysis
 from unsteady_frames.core.catalogue import CATALOGUE
 from unsteady_frames.core.errors import GridError, NoUsableSampleError

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from tests.support.sympy_reference import SympyTrajectory, T
+from sympy_reference import SympyTrajectory, T
 from unsteady_frames.core.analysis import analyze, check_consistency, iter_analysis
 from unsteady_frames.core.catalogue import CATALOGUE
 from unsteady_frames.core.direct import frame_jet

@@ -10,7 +10,7 @@ import sympy as sp
 from hypothesis import HealthCheck, example, given, settings
 from hypothesis import strategies as st
 
-from tests.support.sympy_reference import SympyTrajectory, T
+from sympy_reference import SympyTrajectory, T
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.errors import NoUsableSampleError
 

@@ -17,7 +17,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from tests.support.matlab_reference import MatlabSeries, matlab_series, max_relative
+from matlab_reference import MatlabSeries, matlab_series, max_relative
 from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES
 from unsteady_frames.core.expressions.trajectory import compile_trajectory
 from unsteady_frames.core.published import (

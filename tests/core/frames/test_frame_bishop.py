@@ -9,7 +9,7 @@ import pytest
 import sympy as sp
 from scipy.integrate import quad
 
-from tests.support.sympy_reference import SympyTrajectory, T
+from sympy_reference import SympyTrajectory, T
 from unsteady_frames.core import degeneracy, vec
 from unsteady_frames.core.errors import FrameError
 from unsteady_frames.core.examples import REPORT_MAV

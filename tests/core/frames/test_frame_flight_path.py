@@ -6,8 +6,8 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from tests.support.frame_reference import T, evaluate_motion, flight_path_frame, mav_motion
-from tests.support.sympy_reference import SympyTrajectory
+from frame_reference import T, evaluate_motion, flight_path_frame, mav_motion
+from sympy_reference import SympyTrajectory
 from unsteady_frames.core import degeneracy
 from unsteady_frames.core.errors import FrameError
 from unsteady_frames.core.frames.flight_path import flight_path_derivatives, unit_up

@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
-from tests.support import service_checks
+import service_checks
 from unsteady_frames.core.examples import REPORT_MAV, REPORT_MOTHERSHIP, REPORT_SAMPLES
 from unsteady_frames.service.schemas.errata import ErrataResponse
 

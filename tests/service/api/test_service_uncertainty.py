@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 from fastapi.testclient import TestClient
 
-from tests.support.service_checks import ok, problem
+from service_checks import ok, problem
 from unsteady_frames.core.analysis import analyze
 from unsteady_frames.core.columnar import Samples
 from unsteady_frames.core.expressions.trajectory import compile_trajectory

@@ -20,7 +20,7 @@ import orjson
 import psutil
 import pytest
 
-from tests.support.live_server import LiveServer, PeakMemory
+from live_server import LiveServer, PeakMemory
 from unsteady_frames.service.errors.problems import PROBLEM_TYPE_BASE
 from unsteady_frames.service.schemas import REPORT_EXAMPLE
 

@@ -19,7 +19,7 @@ import httpx
 import orjson
 import pytest
 
-from tests.support.live_server import LiveServer
+from live_server import LiveServer
 from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 pytestmark = pytest.mark.live

@@ -14,7 +14,7 @@ from pathlib import Path
 import httpx
 import pytest
 
-from tests.support.live_server import LiveServer
+from live_server import LiveServer
 from unsteady_frames.service.schemas import REPORT_EXAMPLE
 
 pytestmark = pytest.mark.live

@@ -10,7 +10,7 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
-from tests.support.service_checks import ok, problem
+from service_checks import ok, problem
 from unsteady_frames.core.examples import (
     REPORT_MAV,
     REPORT_MOTHERSHIP,

@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 from fastapi.testclient import TestClient
 
-from tests.support import service_checks
+import service_checks
 
 LEVEL = {
     "mothership": {"position": ["50*t", "0", "100"]},

@@ -14,7 +14,7 @@ import pytest
 from fastapi.routing import APIRoute
 from fastapi.testclient import TestClient
 
-from tests.support.service_checks import ok, problem
+from service_checks import ok, problem
 from unsteady_frames.core.columnar import read_columnar
 from unsteady_frames.core.errors import DataError
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute

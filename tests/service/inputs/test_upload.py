@@ -13,8 +13,8 @@ import pytest
 from fastapi.testclient import TestClient
 from numpy.polynomial import Polynomial
 
-from tests.support import service_checks
-from tests.support.service_checks import ok
+import service_checks
+from service_checks import ok
 from unsteady_frames.core.columnar import read_columnar
 from unsteady_frames.core.examples import (
     REPORT_MAV,

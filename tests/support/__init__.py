@@ -1,1 +1,0 @@
-"""Helpers the tests share: independent references (sympy, mpmath) and a live server."""
