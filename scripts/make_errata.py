@@ -8,7 +8,7 @@ Usage::
 Every number on the page comes from the endpoint's answer for the report's
 example (100 samples) and for ``examples/mav_data.txt`` uploaded with the
 report's fit degrees and read as the report's code reads it; a test
-(``tests/test_errata_doc.py``) regenerates the page and fails when it
+(``tests/project/test_errata_doc.py``) regenerates the page and fails when it
 differs from the committed one.
 """
 
@@ -295,7 +295,7 @@ def render(report: dict[str, Any], upload: dict[str, Any]) -> str:
         f" a {number(rows['only: full_position']['acceleration']['approaches']['max_rel'])}",
         '(the row `only: full_position`: "the omega frame fixed" needs errors 3 and 4',
         "fixed together). The report's MATLAB transcribed sample by sample in mpmath",
-        "(`tests/matlab_reference.py`) gives this page's figures to 1e-12. Pointwise",
+        "(`tests/support/matlab_reference.py`) gives this page's figures to 1e-12. Pointwise",
         "measures come closer to the issue's for v but not for a: the largest",
         f"|v_V - v_VI| / |v_truth| at one sample is {pointwise['v']:.3g} and of a"
         f" {pointwise['a']:.3g}.",

@@ -51,7 +51,7 @@ def kernels_backend(request: pytest.FixtureRequest) -> Iterator[str]:
 
     The numpy reference is the fallback the service runs without numba; the
     closed forms and sympy derivations check it on its own, not only against the
-    kernels (tests/test_kernels.py).  Skips the numba run where numba is missing or
+    kernels (tests/core/kernels/test_kernels.py).  Skips the numba run where numba is missing or
     ``UNSTEADY_FRAMES_KERNELS=numpy`` asks for the reference alone.
     """
     backend: str = request.param

@@ -1,0 +1,1 @@
+"""Tests of the flight-log readers (unsteady_frames.core.logs)."""
