@@ -20,9 +20,15 @@ import numpy as np
 import pytest
 from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
-from test_logs_readers import ROS_TOPICS, _dataflash, _tlog, _ulog_topics, write_ulog
 
 from log_writers import write_rosbag1, write_rosbag2
+from tests.core.logs.test_logs_readers import (
+    ROS_TOPICS,
+    _dataflash,
+    _tlog,
+    _ulog_topics,
+    write_ulog,
+)
 from unsteady_frames.core.logs import LogError, LogSeries, read_log
 from unsteady_frames.core.logs.model import QUANTITIES, WIDTHS
 

@@ -13,9 +13,9 @@ from pathlib import Path
 import numpy as np
 import pyarrow as pa
 import pytest
-from test_logs_readers import TRUTH_Q, _ulog_topics
 
 from log_writers import mavlink, write_tlog, write_ulog
+from tests.core.logs.test_logs_readers import TRUTH_Q, _ulog_topics
 from unsteady_frames.core.logs import LogError, Source, read_log
 from unsteady_frames.core.logs.formats import recognise
 from unsteady_frames.core.logs.geodetic import to_local
