@@ -17,7 +17,6 @@ from typing import Protocol
 import numpy as np
 
 from unsteady_frames.core import jets, stencils, thresholds, vec
-from unsteady_frames.core.direct import FrameJet
 from unsteady_frames.core.frames.attitude import AttitudeFrame
 from unsteady_frames.core.frames.attitude_fit import (
     ATTITUDE_ORDER,
@@ -25,7 +24,6 @@ from unsteady_frames.core.frames.attitude_fit import (
     SmoothAttitude,
 )
 from unsteady_frames.core.frames.bishop import BishopFrame, bishop_frame
-from unsteady_frames.core.frames.dense_direct import frame_derivatives
 from unsteady_frames.core.frames.flight_path import (
     flight_path_derivatives,
     flight_path_frame,
@@ -42,7 +40,10 @@ from unsteady_frames.core.frames.kinds import (
 from unsteady_frames.core.frames.quaternion_motion import quaternion_motion
 from unsteady_frames.core.frames.report import AttitudeReport, AttitudeSmoothing, FrameReport
 from unsteady_frames.core.frames.solution import FrameSolution
-from unsteady_frames.core.moving_frame import CurveState, FrameOutput, frenet
+from unsteady_frames.core.kinematics.direct_dense import frame_derivatives
+from unsteady_frames.core.kinematics.direct_reference import FrameJet
+from unsteady_frames.core.kinematics.frenet_reference import CurveState
+from unsteady_frames.core.moving_frame import FrameOutput, frenet
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.time_range import outside
 from unsteady_frames.core.trajectory import FloatArray, Trajectory
