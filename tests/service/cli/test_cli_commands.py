@@ -255,7 +255,11 @@ def test_batch_analyses_a_folder_in_parallel_with_a_summary(
     assert table[3].split()[:3] == ["c_broken.json", "-", "refused"]
     assert any(line.startswith("c_broken.json: malformed-json:") for line in table)
     assert table[-1].startswith("3 files, 1 refused")
-    assert sorted(path.name for path in out.iterdir()) == ["a_report.json", "b_sampled.json"]
+    assert sorted(path.name for path in out.iterdir()) == [
+        "a_report.json",
+        "b_sampled.json",
+        "summary.json",  # the batch's own summary, beside the answers
+    ]
     # Each answer is the one `analyze` writes (and so the HTTP answer).
     single = tmp_path / "single.json"
     code, _ = run(["analyze", str(folder / "b_sampled.json"), "-o", str(single)], capsys)

@@ -1,143 +1,50 @@
-"""``unsteady-frames batch DIR``: analyse every request file of a folder, in parallel.
+"""``unsteady-frames batch DIR``: analyse every request file of a folder, on all cores or a cluster.
 
-Every ``*.json`` file directly in DIR (sorted by name) is one request body.
-The files are analysed in worker processes (``--jobs``, default one per
-core), with a progress bar on a terminal, and each answer is written to
-``OUT/<name>.json`` (or ``.csv``) when ``-o OUT`` is given: the bytes of
-:func:`unsteady_frames.service.execution.jobs.encode_analysis`, as over HTTP.  A summary table
-follows (file, samples, consistent, max_rel of v and of a, seconds), then
-each failed file's problem.  Exit status 0 when every file was analysed, 1
-when any was refused.
+Every file directly in DIR with a suffix of
+:data:`~unsteady_frames.service.cli.batch_jobs.READERS` (sorted by name; a
+``*.json`` request body) is one job: read, analysed, and its answer written to
+``OUT/<name>.<format>`` when ``-o OUT`` is given, the bytes ``unsteady-frames
+analyze`` writes (and so the HTTP answer's), or Parquet of the Arrow answer's
+table.  The jobs run on ``--jobs`` worker processes of this machine (default
+one per core: :mod:`~unsteady_frames.service.cli.batch_pool`) or, with
+``--scheduler ADDRESS``, on a Dask cluster
+(:mod:`~unsteady_frames.service.cli.batch_cluster`); each under the HTTP
+service's request budget (``UNSTEADY_FRAMES_REQUEST_TIMEOUT_S``), stopped past
+it.  A progress bar shows on a terminal; a summary table follows (file,
+samples, consistent, max_rel of v and of a, seconds, then each refused file's
+problem and the totals), and ``OUT/summary.json`` says per file its status,
+problem, seconds and answer file.  Exit status 0 when every file was answered,
+1 when any was not.
 """
 
 from __future__ import annotations
 
 import argparse
-import multiprocessing
 import os
 import sys
 import time
-from collections.abc import Iterable, Iterator, Sequence
-from concurrent.futures import Future, ProcessPoolExecutor, as_completed
-from dataclasses import dataclass
+from collections.abc import Iterator, Sequence
 from pathlib import Path
 
 from tqdm import tqdm
 
-from unsteady_frames.service.cli.analyze import OUTPUT_FORMATS
-from unsteady_frames.service.cli.local import EXIT_PROBLEM, EXIT_USAGE, UsageError, load_request
-from unsteady_frames.service.compute.analysis import run_analysis
-from unsteady_frames.service.errors.problem import ApiProblem
-from unsteady_frames.service.execution.jobs import encode_analysis
-from unsteady_frames.service.ops.settings import get_settings
-
-
-@dataclass(frozen=True)
-class Outcome:
-    """What became of one request file (picklable: it comes back from a worker)."""
-
-    file: str
-    seconds: float
-    samples: int | None = None
-    consistent: bool | None = None
-    velocity_max_rel: float | None = None
-    acceleration_max_rel: float | None = None
-    problem: str | None = None
-    """``<type slug or title>: <detail>`` when the request was refused."""
-
-
-def analyse_file(path: Path, output_dir: Path | None, fmt: str) -> Outcome:
-    """Analyse one request file; write its answer to ``output_dir`` (if given)."""
-    start = time.perf_counter()
-    settings = get_settings()
-    try:
-        request = load_request(path, settings)
-        result = run_analysis(request, settings)
-        body = encode_analysis(result, request, OUTPUT_FORMATS[fmt])
-    except (ApiProblem, UsageError) as exc:
-        if isinstance(exc, ApiProblem):
-            kind = exc.kind.slug or exc.kind.title
-            text = f"{kind}: {exc.detail}"
-        else:
-            text = str(exc)
-        return Outcome(path.name, time.perf_counter() - start, problem=text)
-    if output_dir is not None:
-        (output_dir / f"{path.stem}.{fmt}").write_bytes(body)
-    report = result.consistency
-    return Outcome(
-        path.name,
-        time.perf_counter() - start,
-        samples=int(result.time.shape[0]),
-        consistent=report.consistent,
-        velocity_max_rel=report.velocity.max_rel,
-        acceleration_max_rel=report.acceleration.max_rel,
-    )
-
-
-def request_files(folder: Path) -> list[Path]:
-    """List the ``*.json`` files directly in ``folder``, sorted by name."""
-    return sorted(path for path in folder.glob("*.json") if path.is_file())
-
-
-def _worker_context() -> multiprocessing.context.BaseContext:
-    """Return the multiprocessing context of the batch's workers.
-
-    Workers are forked from a clean server process with this module loaded (never
-    from a parent that runs threads); spawned where there is no fork server.
-    """
-    if "forkserver" not in multiprocessing.get_all_start_methods():
-        return multiprocessing.get_context("spawn")
-    context = multiprocessing.get_context("forkserver")
-    context.set_forkserver_preload([__name__])
-    return context
-
-
-def _run(files: Sequence[Path], output_dir: Path | None, fmt: str, jobs: int) -> Iterator[Outcome]:
-    if jobs == 1:
-        for path in files:
-            yield analyse_file(path, output_dir, fmt)
-        return
-    with ProcessPoolExecutor(max_workers=jobs, mp_context=_worker_context()) as pool:
-        futures: list[Future[Outcome]] = [
-            pool.submit(analyse_file, path, output_dir, fmt) for path in files
-        ]
-        for future in as_completed(futures):
-            yield future.result()
-
-
-def _number(value: float | None) -> str:
-    return "-" if value is None else f"{value:.2e}"
-
-
-def summary_table(outcomes: Iterable[Outcome]) -> str:
-    """Format the summary, one row per file (in file order), aligned columns, then the problems."""
-    rows = [("file", "samples", "consistent", "v max_rel", "a max_rel", "time (s)")]
-    problems = []
-    for outcome in sorted(outcomes, key=lambda item: item.file):
-        if outcome.problem is not None:
-            consistent = "refused"
-            problems.append(f"{outcome.file}: {outcome.problem}")
-        else:
-            consistent = "yes" if outcome.consistent else "NO"
-        rows.append(
-            (
-                outcome.file,
-                "-" if outcome.samples is None else str(outcome.samples),
-                consistent,
-                _number(outcome.velocity_max_rel),
-                _number(outcome.acceleration_max_rel),
-                f"{outcome.seconds:.3f}",
-            )
-        )
-    widths = [max(len(row[column]) for row in rows) for column in range(len(rows[0]))]
-    lines = [
-        "  ".join(
-            cell.ljust(width) if column == 0 else cell.rjust(width)
-            for column, (cell, width) in enumerate(zip(row, widths, strict=True))
-        ).rstrip()
-        for row in rows
-    ]
-    return "\n".join(lines + problems) + "\n"
+from unsteady_frames.service.cli.batch_cluster import ClusterUnavailable, connect, run_on_cluster
+from unsteady_frames.service.cli.batch_jobs import (
+    ANSWER_FORMATS,
+    READERS,
+    Job,
+    Outcome,
+    folder_jobs,
+)
+from unsteady_frames.service.cli.batch_pool import run_on_pool
+from unsteady_frames.service.cli.batch_summary import (
+    SUMMARY_FILE,
+    summary_table,
+    totals_line,
+    write_summary,
+)
+from unsteady_frames.service.cli.local import EXIT_PROBLEM, EXIT_USAGE
+from unsteady_frames.service.ops.settings import Settings, get_settings
 
 
 def default_jobs() -> int:
@@ -150,53 +57,87 @@ def default_jobs() -> int:
 
 def build_parser() -> argparse.ArgumentParser:
     """Build the parser of ``unsteady-frames batch``."""
+    suffixes = ", ".join(f"*{suffix}" for suffix in READERS)
     parser = argparse.ArgumentParser(
         prog="unsteady-frames batch",
-        description="Analyse every *.json request file in DIR locally, in parallel.",
+        description=f"Analyse every request file ({suffixes}) in DIR, on this machine's cores "
+        "or on a Dask cluster.",
     )
-    parser.add_argument("folder", metavar="DIR", help="folder of request files (*.json)")
+    parser.add_argument("folder", metavar="DIR", help=f"folder of request files ({suffixes})")
     parser.add_argument(
-        "-o", "--output-dir", metavar="OUT", help="write each answer to OUT/<name>.<format>"
+        "-o",
+        "--output-dir",
+        metavar="OUT",
+        help=f"write each answer to OUT/<name>.<format>, and OUT/{SUMMARY_FILE}",
     )
     parser.add_argument(
-        "--format", choices=sorted(OUTPUT_FORMATS), default="json", help="answer format (json)"
+        "--format", choices=ANSWER_FORMATS, default="json", help="answer format (json)"
     )
-    parser.add_argument(
+    where = parser.add_mutually_exclusive_group()
+    where.add_argument(
         "-j", "--jobs", type=int, default=None, help="worker processes (default: one per core)"
     )
+    where.add_argument(
+        "--scheduler",
+        metavar="ADDRESS",
+        help="run the jobs on the Dask cluster of this scheduler (tcp://host:8786; "
+        "needs the [cluster] extra)",
+    )
     return parser
+
+
+def _outcomes(
+    args: argparse.Namespace, jobs: Sequence[Job], settings: Settings
+) -> tuple[Iterator[Outcome], str]:
+    """Start the jobs where the command line says; their outcomes and where they ran."""
+    if args.scheduler is not None:
+        client = connect(args.scheduler)
+        workers = len(client.nthreads())
+
+        def on_cluster() -> Iterator[Outcome]:
+            with client:
+                yield from run_on_cluster(jobs, client, settings)
+
+        return on_cluster(), f"on {args.scheduler} ({workers} workers)"
+    count = min(args.jobs if args.jobs is not None else default_jobs(), len(jobs))
+    return run_on_pool(jobs, count, settings), f"with {count} worker{'s' if count > 1 else ''}"
 
 
 def main(argv: Sequence[str] | None = None) -> int:
     """Run the subcommand; returns the exit status."""
     parser = build_parser()
     args = parser.parse_args(argv)
+    if args.jobs is not None and args.jobs < 1:
+        parser.error(f"--jobs must be at least 1; got {args.jobs}")
     folder = Path(args.folder)
     if not folder.is_dir():
         print(f"unsteady-frames batch: {folder} is not a folder", file=sys.stderr)
         return EXIT_USAGE
-    files = request_files(folder)
-    if not files:
-        print(f"unsteady-frames batch: no *.json request files in {folder}", file=sys.stderr)
+    output_dir = None if args.output_dir is None else Path(args.output_dir).resolve()
+    jobs = folder_jobs(folder.resolve(), output_dir, args.format)
+    if not jobs:
+        print(f"unsteady-frames batch: no request files in {folder}", file=sys.stderr)
         return EXIT_USAGE
-    jobs = args.jobs if args.jobs is not None else default_jobs()
-    if jobs < 1:
-        parser.error(f"--jobs must be at least 1; got {jobs}")
-    output_dir = None if args.output_dir is None else Path(args.output_dir)
     if output_dir is not None:
+        if any(job.output == output_dir / SUMMARY_FILE for job in jobs):
+            print(
+                f"unsteady-frames batch: an answer would overwrite {SUMMARY_FILE}", file=sys.stderr
+            )
+            return EXIT_USAGE
         output_dir.mkdir(parents=True, exist_ok=True)
-    jobs = min(jobs, len(files))
     start = time.perf_counter()
+    try:
+        running, where = _outcomes(args, jobs, get_settings())
+    except ClusterUnavailable as exc:
+        print(f"unsteady-frames batch: {exc}", file=sys.stderr)
+        return EXIT_USAGE
     outcomes = []
-    with tqdm(total=len(files), unit="file", file=sys.stderr, disable=None) as progress:
-        for outcome in _run(files, output_dir, args.format, jobs):
+    with tqdm(total=len(jobs), unit="file", file=sys.stderr, disable=None) as progress:
+        for outcome in running:
             outcomes.append(outcome)
             progress.update(1)
     sys.stdout.write(summary_table(outcomes))
-    refused = sum(outcome.problem is not None for outcome in outcomes)
-    sys.stdout.write(
-        f"{len(outcomes)} file{'s' if len(outcomes) != 1 else ''}, {refused} refused, "
-        f"{time.perf_counter() - start:.2f} s "
-        f"with {jobs} worker{'s' if jobs > 1 else ''}\n"
-    )
-    return EXIT_PROBLEM if refused else 0
+    sys.stdout.write(totals_line(outcomes, time.perf_counter() - start, where))
+    if output_dir is not None:
+        write_summary(outcomes, output_dir)
+    return 0 if all(outcome.status == "ok" for outcome in outcomes) else EXIT_PROBLEM
