@@ -9,18 +9,21 @@ and writes its answer where it runs.
 At most as many jobs are handed to the cluster as it has worker threads, so
 a job starts when it is handed over; its budget (the request budget,
 ``UNSTEADY_FRAMES_REQUEST_TIMEOUT_S``) counts from then.  A Dask task cannot
-be interrupted, so a job past its budget is cancelled and the worker running
-it is restarted by its nanny (workers must run with one, as ``dask worker``
-and ``LocalCluster(processes=True)`` do); other jobs that were running there
-are run again, with a fresh budget.
+be interrupted, so a job past its budget is cancelled and the process of the
+worker running it is killed through its nanny, which starts a fresh one (as
+after a crash: workers must run with a nanny, as ``dask worker`` and
+``LocalCluster(processes=True)`` do); other jobs that were running there are
+run again elsewhere, with a fresh budget.
 """
 
 from __future__ import annotations
 
+import os
+import signal
 import time
 from collections import deque
 from collections.abc import Iterator, Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from unsteady_frames.service.cli.batch_jobs import Job, Outcome, run_job, stopped
 from unsteady_frames.service.cli.batch_pool import WORKER_FAILED, timed_out
@@ -46,6 +49,11 @@ def connect(address: str) -> Client:
         return Client(address, timeout="10s")
     except (OSError, TimeoutError) as exc:
         raise ClusterUnavailable(f"cannot reach the Dask scheduler at {address}: {exc}") from exc
+
+
+def _kill_worker_process(dask_worker: Any) -> None:
+    """Kill the worker process of this nanny (run on the nanny); the nanny starts a new one."""
+    os.kill(dask_worker.pid, signal.SIGKILL)
 
 
 def _finished(future: Future[Outcome], job: Job) -> Outcome:
@@ -85,7 +93,7 @@ class _Running:
         return [_finished(future, self.jobs.pop(future)[0]) for future in done]
 
     def stop_overdue(self) -> list[Outcome]:
-        """Cancel the jobs past their deadline and restart the workers that run them."""
+        """Cancel the jobs past their deadline and kill the worker processes that run them."""
         now = time.monotonic()
         overdue = [future for future, (_, deadline) in self.jobs.items() if deadline <= now]
         if not overdue:
@@ -96,7 +104,7 @@ class _Running:
         self.client.cancel(overdue, force=True)
         outcomes = [timed_out(self.jobs.pop(future)[0], self.budget) for future in overdue]
         if workers:
-            self.client.restart_workers(workers, raise_for_error=False)
+            self.client.run(_kill_worker_process, workers=workers, nanny=True)
             again = {key for worker in workers for key in processing[worker]} - keys
             for future, (job, _) in self.jobs.items():
                 if future.key in again:  # run anew on another worker: a fresh budget

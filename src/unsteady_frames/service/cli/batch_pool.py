@@ -23,7 +23,13 @@ WORKER_FAILED = "worker-failed"
 
 
 def timed_out(job: Job, budget_s: float) -> Outcome:
-    """Return the outcome of a job stopped at the request budget of ``budget_s`` seconds."""
+    """Return the outcome of a job stopped at the request budget of ``budget_s`` seconds.
+
+    An answer file it may have begun, or finished as it was stopped, is removed:
+    a job past its budget leaves no answer.
+    """
+    if job.output is not None:
+        job.output.unlink(missing_ok=True)
     detail = (
         f"stopped after the request budget of {budget_s:g} s (UNSTEADY_FRAMES_REQUEST_TIMEOUT_S)"
     )
