@@ -74,6 +74,7 @@ nav:
       - Deployment: guide/deployment.md
       - "From Python: the client": guide/client.md
       - Command line: guide/command-line.md
+      - "Batch work: every core, or a cluster": guide/batch.md
       - The course report's errors: guide/published.md
       - "Errata: the report's method as published": errata.md
       - Figures of the report's example: figures/README.md
