@@ -15,7 +15,7 @@ from unsteady_frames.service.cli.batch_jobs import Job, folder_jobs
 from unsteady_frames.service.cli.batch_pool import run_on_pool
 from unsteady_frames.service.cli.main import main
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import HELIX_EXAMPLE, REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import HELIX_EXAMPLE, REPORT_EXAMPLE
 
 REQUESTS: dict[str, Any] = {
     "helix.json": HELIX_EXAMPLE,

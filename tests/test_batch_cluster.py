@@ -17,7 +17,7 @@ from unsteady_frames.service.cli.batch_cluster import connect, run_on_cluster
 from unsteady_frames.service.cli.batch_jobs import folder_jobs
 from unsteady_frames.service.cli.main import main
 from unsteady_frames.service.ops.settings import Settings
-from unsteady_frames.service.schemas import HELIX_EXAMPLE, REPORT_EXAMPLE
+from unsteady_frames.service.schemas.examples import HELIX_EXAMPLE, REPORT_EXAMPLE
 
 distributed = pytest.importorskip("distributed")
 
