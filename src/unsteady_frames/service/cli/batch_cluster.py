@@ -6,8 +6,10 @@ output folders at the same paths (a shared file system): each task is
 :func:`~unsteady_frames.service.cli.batch_jobs.run_job`, which reads its file
 and writes its answer where it runs.
 
-At most as many jobs are handed to the cluster as it has worker threads, so
-a job starts when it is handed over; its budget (the request budget,
+First each worker loads the kernels and analyses the report's example, as the
+service's workers do before their first request.  Then at most as many jobs
+are handed to the cluster as it has worker threads, so a job starts when it is
+handed over; its budget (the request budget,
 ``UNSTEADY_FRAMES_REQUEST_TIMEOUT_S``) counts from then.  A Dask task cannot
 be interrupted, so a job past its budget is cancelled and the process of the
 worker running it is killed through its nanny, which starts a fresh one (as
@@ -27,6 +29,7 @@ from typing import TYPE_CHECKING, Any
 
 from unsteady_frames.service.cli.batch_jobs import Job, Outcome, run_job, stopped
 from unsteady_frames.service.cli.batch_pool import WORKER_FAILED, timed_out
+from unsteady_frames.service.execution.warmup import analyse_report_example
 from unsteady_frames.service.ops.settings import Settings
 
 if TYPE_CHECKING:
@@ -49,6 +52,11 @@ def connect(address: str) -> Client:
         return Client(address, timeout="10s")
     except (OSError, TimeoutError) as exc:
         raise ClusterUnavailable(f"cannot reach the Dask scheduler at {address}: {exc}") from exc
+
+
+def _warm_worker(settings: Settings) -> None:
+    """Load the kernels and compile the report example's loops here (run on each worker)."""
+    analyse_report_example(settings)
 
 
 def _kill_worker_process(dask_worker: Any) -> None:
@@ -74,6 +82,7 @@ class _Running:
         self.jobs: dict[Future[Outcome], tuple[Job, float]] = {}
 
     def hand_over(self, job: Job) -> None:
+        """Submit ``job``; its deadline is one budget from now."""
         future = self.client.submit(run_job, job, self.settings, pure=False)
         self.jobs[future] = (job, time.monotonic() + self.budget)
 
@@ -102,18 +111,19 @@ class _Running:
         processing = self.client.processing()
         workers = [worker for worker, running in processing.items() if keys & set(running)]
         self.client.cancel(overdue, force=True)
-        outcomes = [timed_out(self.jobs.pop(future)[0], self.budget) for future in overdue]
         if workers:
             self.client.run(_kill_worker_process, workers=workers, nanny=True)
             again = {key for worker in workers for key in processing[worker]} - keys
             for future, (job, _) in self.jobs.items():
                 if future.key in again:  # run anew on another worker: a fresh budget
                     self.jobs[future] = (job, time.monotonic() + self.budget)
-        return outcomes
+        # Once their workers are dead: an answer file they began is removed for good.
+        return [timed_out(self.jobs.pop(future)[0], self.budget) for future in overdue]
 
 
 def run_on_cluster(jobs: Sequence[Job], client: Client, settings: Settings) -> Iterator[Outcome]:
     """Run ``jobs`` on the cluster of ``client``; yield each outcome as it is done."""
+    client.run(_warm_worker, settings, on_error="ignore")  # a job will say what is wrong
     slots = max(1, sum(client.nthreads().values()))
     waiting = deque(jobs)
     running = _Running(client, settings)

@@ -1,8 +1,8 @@
 """One job of ``unsteady-frames batch``: a file in, an answer file out.
 
-A :class:`Job` names its input file, the reader that turns it into a request
-(:data:`READERS`, by the file's suffix: a request body today; a log reader
-adds its suffix there) and the answer file to write.  :func:`run_job` is a
+A :class:`Job` names its input file and the answer file to write; the file's
+suffix picks the reader that makes a request of it (:data:`READERS`: a request
+body today; a log reader adds its suffix there).  :func:`run_job` is a
 plain function of picklable arguments, so the same job runs in this process,
 in a worker of the local pool (:mod:`unsteady_frames.service.cli.batch_pool`)
 or on a Dask worker (:mod:`unsteady_frames.service.cli.batch_cluster`), and
