@@ -54,7 +54,7 @@ class Job:
     """One of :data:`ANSWER_FORMATS`."""
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, slots=True)
 class Outcome:
     """What became of one job (picklable: it comes back from a worker)."""
 
