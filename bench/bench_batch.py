@@ -1,6 +1,6 @@
 """``unsteady-frames batch`` on its process pool: ``--jobs 2`` against ``--jobs 1``, wall and CPU.
 
-    python bench/bench_batch.py [--files 24] [--samples 50000] [--rounds 3]
+    python bench/bench_batch.py [--files 32] [--samples 100000] [--rounds 2]
 
 Writes ``--files`` copies of the report example at ``--samples`` samples (every
 group) and runs ``unsteady-frames batch DIR -o OUT --format arrow --jobs J``
@@ -76,9 +76,9 @@ def run_batch(folder: Path, out: Path, jobs: int) -> tuple[float, float]:
 def main() -> None:
     """Write the requests, time the command with 1 and 2 workers, print the ratios."""
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    parser.add_argument("--files", type=int, default=24)
-    parser.add_argument("--samples", type=int, default=50_000)
-    parser.add_argument("--rounds", type=int, default=3)
+    parser.add_argument("--files", type=int, default=32)
+    parser.add_argument("--samples", type=int, default=100_000)
+    parser.add_argument("--rounds", type=int, default=2)
     args = parser.parse_args()
     become_subreaper()
     body = {**REPORT_EXAMPLE, "time": {"start": 0.0, "stop": 6.0, "samples": args.samples}}
