@@ -79,6 +79,7 @@ nav:
       - "Errata: the report's method as published": errata.md
       - Figures of the report's example: figures/README.md
   - Core as a library: library.md
+  - "Flight logs: the core's readers": logs.md
   - Core API reference: []
   - Benchmarks: benchmarks.md
   - Development: development.md

@@ -121,8 +121,8 @@ def analyze(
         Relative tolerance of the exact comparisons.
     chunk_size : int
         Samples per chunk.
-    frame_kind : FrameKind
-        The mothership's moving frame (:data:`unsteady_frames.core.moving_frame.FRAME_KINDS`).
+    frame : FrameSpec
+        The mothership's moving frame (:data:`unsteady_frames.core.frames.kinds.FRAME_KINDS`).
 
     Returns
     -------

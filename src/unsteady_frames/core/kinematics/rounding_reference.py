@@ -45,10 +45,14 @@ def frenet_rate_bounds(
         stand-ins where the frame is undefined.
     scale : bool
         Whether some magnitude is extreme, so that the vectors are scaled before
-        their products (the chunk's ``scaled``): the kernel scales only then, this reference always.
+        their products (the chunk's ``scaled``): the kernel scales only then, this
+        reference always.
 
-    Every magnitude is formed from max-abs-scaled vectors (:func:`unsteady_frames.core.vec.scaled`),
-    so the bounds leave the float range only where the rates themselves do.
+    Notes
+    -----
+    Every magnitude is formed from max-abs-scaled vectors
+    (:func:`unsteady_frames.core.vec.scaled`), so the bounds leave the float range only
+    where the rates themselves do.
     """
     (s1, m1), (s2, m2), (s3, m3), (s4, m4) = (vec.scaled(d) for d in derivatives[1:5])
 
