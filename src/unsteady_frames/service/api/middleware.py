@@ -19,6 +19,7 @@ from unsteady_frames.service.errors.catalogue import BODY_TOO_LARGE, INTERNAL
 from unsteady_frames.service.errors.problem import FieldError
 from unsteady_frames.service.errors.response import REQUEST_ID_KEY, problem_response
 from unsteady_frames.service.execution.governed import STARTED_KEY
+from unsteady_frames.service.ops.asgi import HttpMiddleware
 from unsteady_frames.service.ops.log_format import REQUEST_ID
 from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.settings import MULTIPART_OVERHEAD_BYTES
@@ -34,7 +35,7 @@ def _header(scope: Scope, name: bytes) -> str | None:
     return None
 
 
-class RequestContextMiddleware:
+class RequestContextMiddleware(HttpMiddleware):
     """Give each request an id and its start time, and answer crashes.
 
     The id is echoed in ``X-Request-ID``; every answer gets
@@ -46,14 +47,8 @@ class RequestContextMiddleware:
     with a 500 problem body that names only the id.
     """
 
-    def __init__(self, app: ASGIApp) -> None:
-        self.app = app
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+    async def serve(self, scope: Scope, receive: Receive, send: Send) -> None:
         """Serve the request with its id and start time, and answer a crash with a 500 problem."""
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
         sent = _header(scope, b"x-request-id")
         request_id = sent if sent and _CLIENT_ID.fullmatch(sent) else uuid.uuid4().hex
         scope[REQUEST_ID_KEY] = request_id
@@ -97,7 +92,7 @@ def is_multipart(scope: Scope) -> bool:
     return declared.split(";")[0].strip().lower() == "multipart/form-data"
 
 
-class BodySizeLimitMiddleware:
+class BodySizeLimitMiddleware(HttpMiddleware):
     """Reject bodies over the limit with 413, before anything parses them.
 
     The limit is ``max_body_bytes``, or ``max_multipart_bytes`` for a
@@ -112,15 +107,12 @@ class BodySizeLimitMiddleware:
     def __init__(
         self, app: ASGIApp, max_body_bytes: int, max_multipart_bytes: int | None = None
     ) -> None:
-        self.app = app
+        super().__init__(app)
         self.max_body_bytes = max_body_bytes
         self.max_multipart_bytes = max_multipart_bytes or max_body_bytes
 
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+    async def serve(self, scope: Scope, receive: Receive, send: Send) -> None:
         """Serve the request if its body fits the limit, else answer 413."""
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
         multipart = is_multipart(scope)
         limit = self.max_multipart_bytes if multipart else self.max_body_bytes
         declared = _header(scope, b"content-length")

@@ -42,10 +42,11 @@ from prometheus_client.core import CounterMetricFamily
 from prometheus_client.registry import Collector
 from starlette.responses import Response
 from starlette.routing import BaseRoute
-from starlette.types import ASGIApp, Message, Receive, Scope, Send
+from starlette.types import Message, Receive, Scope, Send
 
 from unsteady_frames.core.expressions.trajectory import compile_cache_info
 from unsteady_frames.service.errors.response import PROBLEM_TYPE_KEY
+from unsteady_frames.service.ops.asgi import HttpMiddleware
 
 PREFIX = "unsteady_frames"
 REGISTRY = CollectorRegistry(auto_describe=True)
@@ -134,21 +135,15 @@ def route_label(scope: Scope) -> str:
     return UNMATCHED
 
 
-class MetricsMiddleware:
+class MetricsMiddleware(HttpMiddleware):
     """Count and time every HTTP request, and count its problem response, if any.
 
     Outermost, so that it sees the status of every answer, the last-resort 500
     and the body-limit 413 included.
     """
 
-    def __init__(self, app: ASGIApp) -> None:
-        self.app = app
-
-    async def __call__(self, scope: Scope, receive: Receive, send: Send) -> None:
+    async def serve(self, scope: Scope, receive: Receive, send: Send) -> None:
         """Serve the request, then count it by route and status and time it."""
-        if scope["type"] != "http":
-            await self.app(scope, receive, send)
-            return
         started = time.perf_counter()
         status = 500
 

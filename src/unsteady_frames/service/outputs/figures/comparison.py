@@ -214,6 +214,10 @@ def _verdict(symbol: str, comparison: Agreement) -> str:
     )
 
 
+_COMPONENT_PANELS = (("velocity", "v", style.VELOCITY), ("acceleration", "a", style.ACCELERATION))
+"""The bottom row's first two panels: the MAV's quantity (its attribute), symbol and unit."""
+
+
 def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = None) -> None:
     """Fill ``fig`` with the 2 x 3 comparison panels of ``result``, dots at ``samples``."""
     axes = fig.subplots(2, 3, sharex=True)
@@ -222,28 +226,21 @@ def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = N
     marked = samples.mav if samples else None
     uncertainty = style.uncertainty_of(result)
     sigma = None if uncertainty is None else uncertainty.mav
-    _component_panel(
-        axes[1][0],
-        result.time,
-        mav.velocity.transport,
-        mav.velocity.direct,
-        symbol="v",
-        unit=style.VELOCITY,
-        title=f"MAV velocity, {style.GS_FRAME}",
-        marks=(samples.time, marked.velocity.transport) if samples and marked else None,
-        sigma=None if sigma is None else sigma.velocity.transport,
-    )
-    _component_panel(
-        axes[1][1],
-        result.time,
-        mav.acceleration.transport,
-        mav.acceleration.direct,
-        symbol="a",
-        unit=style.ACCELERATION,
-        title=f"MAV acceleration, {style.GS_FRAME}",
-        marks=(samples.time, marked.acceleration.transport) if samples and marked else None,
-        sigma=None if sigma is None else sigma.acceleration.transport,
-    )
+    for ax, (quantity, symbol, unit) in zip(axes[1][:2], _COMPONENT_PANELS, strict=True):
+        both = getattr(mav, quantity)
+        _component_panel(
+            ax,
+            result.time,
+            both.transport,
+            both.direct,
+            symbol=symbol,
+            unit=unit,
+            title=f"MAV {quantity}, {style.GS_FRAME}",
+            marks=(samples.time, getattr(marked, quantity).transport)
+            if samples and marked
+            else None,
+            sigma=None if sigma is None else getattr(sigma, quantity).transport,
+        )
     # The difference is rounding noise: drawn at the requested samples, which the
     # consistency report measures, not on the dense grid.
     _difference_panel(axes[1][2], samples or result)

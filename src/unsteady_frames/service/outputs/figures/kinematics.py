@@ -92,37 +92,32 @@ def _sigma_of(sigma: SeriesView | None, column: int) -> object:
     return None if sigma is None else getattr(sigma, _SIGMA_FIELDS[column])
 
 
+_ROWS = (
+    ("mothership", "R", "Mothership", style.MOTHERSHIP_COLOUR),
+    ("mav_relative", "rbar", "MAV rel. to MS", style.MAV_COLOUR),
+)
+"""The rows: each curve's body (its attribute of the analysis), symbol, title and colour."""
+
+
 def draw(fig: Figure, result: AnalysisResult, samples: AnalysisResult | None = None) -> None:
     """Fill ``fig`` with the 2 x 3 panels of ``result``, dots at ``samples``.
 
     Bands are drawn when ``result`` carries ``uncertainty``.
     """
     sigma = style.uncertainty_of(result)
-    draw_rows(
-        fig,
-        result,
-        [
-            CurveRow(
-                result.mothership,
-                "R",
-                "Mothership",
-                style.MOTHERSHIP_COLOUR,
-                "mothership",
-                marks=samples.mothership if samples else None,
-                sigma=None if sigma is None else sigma.mothership,
-            ),
-            CurveRow(
-                result.mav_relative,
-                "rbar",
-                "MAV rel. to MS",
-                style.MAV_COLOUR,
-                "mav_relative",
-                marks=samples.mav_relative if samples else None,
-                sigma=None if sigma is None else sigma.mav_relative,
-            ),
-        ],
-        samples,
-    )
+    rows = [
+        CurveRow(
+            getattr(result, body),
+            symbol,
+            title,
+            colour,
+            body,
+            marks=getattr(samples, body) if samples else None,
+            sigma=None if sigma is None else getattr(sigma, body),
+        )
+        for body, symbol, title, colour in _ROWS
+    ]
+    draw_rows(fig, result, rows, samples)
     fig.suptitle(
         "Speed and acceleration components\n"
         f"top: mothership R(t), {style.GS_FRAME};  bottom: MAV relative to the mothership, "
