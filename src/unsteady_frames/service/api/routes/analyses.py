@@ -17,7 +17,7 @@ from unsteady_frames.service.api.dependencies import (
     response_media_type,
 )
 from unsteady_frames.service.api.problem_examples import ANALYSIS_422, route_problems
-from unsteady_frames.service.api.routes.common import AnalysisBody, AppSettings, UploadedAnalysis
+from unsteady_frames.service.api.routes.common import AnalysisBody, Served, UploadedAnalysis
 from unsteady_frames.service.api.upload_form import UPLOAD_REQUEST_BODY
 from unsteady_frames.service.errors.catalogue import (
     BODY_TOO_LARGE,
@@ -49,6 +49,9 @@ from unsteady_frames.service.schemas.requests import AnalysisRequest
 from unsteady_frames.service.schemas.responses import AnalysisResponse
 
 router = APIRouter(prefix="/v1", tags=["analyses"], route_class=StrictJsonRoute)
+
+ResponseMediaType = Annotated[str, Depends(response_media_type)]
+"""The answer's media type: JSON, CSV or Arrow, as ``Accept`` asks (406 when none)."""
 
 
 _CSV_EXAMPLE = (
@@ -235,10 +238,7 @@ async def create_analysis(
     openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
 )
 async def create_analysis_upload(
-    http_request: Request,
-    request: UploadedAnalysis,
-    media_type: Annotated[str, Depends(response_media_type)],
-    settings: AppSettings,
+    request: UploadedAnalysis, media_type: ResponseMediaType, served: Served
 ) -> Response:
     """Answer ``POST /v1/analyses/upload``: analyse a request whose trajectories are files."""
-    return await answer_analysis(http_request, request, settings, media_type)
+    return await answer_analysis(served.http_request, request, served.settings, media_type)

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import dataclass
 from typing import Annotated, Any
 
 from fastapi import Body, Depends, Request
@@ -24,10 +25,26 @@ AppSettings = Annotated[Settings, Depends(app_settings)]
 """The app's settings (its limits)."""
 
 
+@dataclass(frozen=True)
+class Serving:
+    """The HTTP request a route serves (its budget, its client) and the app's settings."""
+
+    http_request: Request
+    settings: Settings
+
+
+async def serving(http_request: Request) -> Serving:
+    """Return the request being served with the app's settings (one dependency, not two)."""
+    return Serving(http_request, await app_settings(http_request))
+
+
+Served = Annotated[Serving, Depends(serving)]
+"""What every computing route serves under: the HTTP request and the settings."""
+
+
 async def governed(
-    http_request: Request,
+    served: Serving,
     request: AnalysisRequest,
-    settings: Settings,
     function: Callable[..., Any],
     *args: Any,
     figure_pixels: int = 0,
@@ -39,8 +56,8 @@ async def governed(
     bytes
         What ``function`` returned: the answer's body.
     """
-    check_limits(request, settings)  # 422 before any work
-    cost = analysis_cost(request, settings, figure_pixels=figure_pixels)
-    body = await run_governed(http_request, cost, function, *args)
+    check_limits(request, served.settings)  # 422 before any work
+    cost = analysis_cost(request, served.settings, figure_pixels=figure_pixels)
+    body = await run_governed(served.http_request, cost, function, *args)
     assert isinstance(body, bytes)
     return body

@@ -12,7 +12,7 @@ from __future__ import annotations
 
 from typing import Annotated, Any
 
-from fastapi import APIRouter, Depends, Query, Request
+from fastapi import APIRouter, Depends, Query
 from starlette.responses import Response
 
 from unsteady_frames.service.api.dependencies import require_json_body
@@ -22,7 +22,8 @@ from unsteady_frames.service.api.routes.analyses import (
 )
 from unsteady_frames.service.api.routes.common import (
     AnalysisBody,
-    AppSettings,
+    Served,
+    Serving,
     UploadedAnalysis,
     governed,
 )
@@ -36,7 +37,6 @@ from unsteady_frames.service.api.upload_form import UPLOAD_REQUEST_BODY
 from unsteady_frames.service.compute.errata import DataReading
 from unsteady_frames.service.execution.jobs import errata_bytes, errata_image
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
-from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.to_json import JSONBytesResponse
 from unsteady_frames.service.schemas.errata import ErrataResponse
 from unsteady_frames.service.schemas.requests import AnalysisRequest
@@ -87,25 +87,16 @@ ReadingQuery = Annotated[
     responses=RESPONSES,
     dependencies=[Depends(require_json_body)],
 )
-async def create_errata(
-    http_request: Request,
-    request: AnalysisBody,
-    settings: AppSettings,
-) -> Response:
+async def create_errata(request: AnalysisBody, served: Served) -> Response:
     """Answer ``POST /v1/errata``: the report's method as published beside the corrected one."""
-    return JSONBytesResponse(await _errata(http_request, request, settings, None))
+    return JSONBytesResponse(await _errata(served, request, None))
 
 
 async def _errata(
-    http_request: Request,
-    request: AnalysisRequest,
-    settings: Settings,
-    data_reading: DataReading | None,
+    served: Serving, request: AnalysisRequest, data_reading: DataReading | None
 ) -> bytes:
     """Compute the errata body in a worker under the request's budget."""
-    return await governed(
-        http_request, request, settings, errata_bytes, request, settings, data_reading
-    )
+    return await governed(served, request, errata_bytes, request, served.settings, data_reading)
 
 
 @router.post(
@@ -121,13 +112,10 @@ async def _errata(
     openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
 )
 async def create_errata_upload(
-    http_request: Request,
-    request: UploadedAnalysis,
-    settings: AppSettings,
-    data_reading: ReadingQuery = "published",
+    request: UploadedAnalysis, served: Served, data_reading: ReadingQuery = "published"
 ) -> Response:
     """Answer ``POST /v1/errata/upload``: the errata of an upload, its file read as asked."""
-    return JSONBytesResponse(await _errata(http_request, request, settings, data_reading))
+    return JSONBytesResponse(await _errata(served, request, data_reading))
 
 
 @router.post(
@@ -144,32 +132,28 @@ async def create_errata_upload(
     dependencies=[Depends(require_json_body)],
 )
 async def create_errata_figure(
-    http_request: Request,
-    request: AnalysisBody,
-    settings: AppSettings,
-    canvas: CanvasQuery,
+    request: AnalysisBody, served: Served, canvas: CanvasQuery
 ) -> Response:
     """Answer ``POST /v1/figures/errata``: draw the errata figure of the body."""
-    job = (request, settings, None)
-    return await answer_figure(http_request, request, settings, errata_image, job, "errata", canvas)
+    job = (request, served.settings, None)
+    return await answer_figure(served, request, errata_image, job, "errata", canvas)
 
 
 @router.post(
     "/figures/errata/upload",
     operation_id="createErrataFigureUpload",
     summary="The errata figure for uploaded data files (multipart/form-data)",
-    description=("`POST /v1/figures/errata` for the upload form, with `data_reading`."),
+    description="`POST /v1/figures/errata` for the upload form, with `data_reading`.",
     response_class=Response,
     responses=FIGURE_UPLOAD_RESPONSES,
     openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
 )
 async def create_errata_figure_upload(
-    http_request: Request,
     request: UploadedAnalysis,
-    settings: AppSettings,
+    served: Served,
     canvas: CanvasQuery,
     data_reading: ReadingQuery = "published",
 ) -> Response:
     """Answer ``POST /v1/figures/errata/upload``: draw the errata figure of an upload."""
-    job = (request, settings, data_reading)
-    return await answer_figure(http_request, request, settings, errata_image, job, "errata", canvas)
+    job = (request, served.settings, data_reading)
+    return await answer_figure(served, request, errata_image, job, "errata", canvas)

@@ -23,7 +23,8 @@ from unsteady_frames.service.api.dependencies import require_json_body
 from unsteady_frames.service.api.problem_examples import ANALYSIS_422, route_problems
 from unsteady_frames.service.api.routes.common import (
     AnalysisBody,
-    AppSettings,
+    Served,
+    Serving,
     UploadedAnalysis,
     governed,
 )
@@ -39,7 +40,6 @@ from unsteady_frames.service.errors.catalogue import (
 from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 from unsteady_frames.service.execution.jobs import figure_image
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
-from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.outputs.figures.options import (
     DEFAULT_HEIGHT,
     DEFAULT_WIDTH,
@@ -94,22 +94,15 @@ async def figure_format(
 ChosenFormat = Annotated[FigureFormat, Depends(figure_format)]
 """The figure's format: ``?format=``, else the one ``Accept`` prefers."""
 
-WidthQuery = Annotated[
-    int,
-    Query(
-        ge=WIDTH_RANGE[0],
-        le=WIDTH_RANGE[1],
-        description=f"Width in pixels, {WIDTH_RANGE[0]} to {WIDTH_RANGE[1]}.",
-    ),
-]
-HeightQuery = Annotated[
-    int,
-    Query(
-        ge=HEIGHT_RANGE[0],
-        le=HEIGHT_RANGE[1],
-        description=f"Height in pixels, {HEIGHT_RANGE[0]} to {HEIGHT_RANGE[1]}.",
-    ),
-]
+
+def _pixels_query(what: str, bounds: tuple[int, int]) -> Any:
+    """Return the ``Query`` of a figure's size in pixels (``what``: ``Width`` or ``Height``)."""
+    low, high = bounds
+    return Query(ge=low, le=high, description=f"{what} in pixels, {low} to {high}.")
+
+
+WidthQuery = Annotated[int, _pixels_query("Width", WIDTH_RANGE)]
+HeightQuery = Annotated[int, _pixels_query("Height", HEIGHT_RANGE)]
 
 
 @dataclass(frozen=True)
@@ -204,9 +197,8 @@ def figure_response(image: bytes, name: str, fmt: FigureFormat) -> Response:
 
 
 async def answer_figure(
-    http_request: Request,
+    served: Serving,
     request: AnalysisRequest,
-    settings: Settings,
     draw: Callable[..., bytes],
     args: tuple[Any, ...],
     name: str,
@@ -219,7 +211,7 @@ async def answer_figure(
     """
     job = (*args, canvas.fmt, canvas.width, canvas.height)
     pixels = canvas.width * canvas.height
-    image = await governed(http_request, request, settings, draw, *job, figure_pixels=pixels)
+    image = await governed(served, request, draw, *job, figure_pixels=pixels)
     return figure_response(image, name, canvas.fmt)
 
 
@@ -241,15 +233,11 @@ async def answer_figure(
     dependencies=[Depends(require_json_body)],
 )
 async def create_figure(
-    http_request: Request,
-    name: NamePath,
-    request: AnalysisBody,
-    settings: AppSettings,
-    canvas: CanvasQuery,
+    name: NamePath, request: AnalysisBody, served: Served, canvas: CanvasQuery
 ) -> Response:
     """Answer ``POST /v1/figures/{name}``: analyse the body and draw the figure ``name``."""
-    job = (name, request, settings)
-    return await answer_figure(http_request, request, settings, figure_image, job, name, canvas)
+    job = (name, request, served.settings)
+    return await answer_figure(served, request, figure_image, job, name, canvas)
 
 
 @router.post(
@@ -267,12 +255,8 @@ async def create_figure(
     openapi_extra={"requestBody": UPLOAD_REQUEST_BODY},
 )
 async def create_figure_upload(
-    http_request: Request,
-    name: NamePath,
-    request: UploadedAnalysis,
-    settings: AppSettings,
-    canvas: CanvasQuery,
+    name: NamePath, request: UploadedAnalysis, served: Served, canvas: CanvasQuery
 ) -> Response:
     """Answer ``POST /v1/figures/{name}/upload``: draw the figure ``name`` of an upload."""
-    job = (name, request, settings)
-    return await answer_figure(http_request, request, settings, figure_image, job, name, canvas)
+    job = (name, request, served.settings)
+    return await answer_figure(served, request, figure_image, job, name, canvas)
