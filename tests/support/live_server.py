@@ -20,6 +20,7 @@ from collections.abc import Callable, Iterator
 from contextlib import contextmanager
 from pathlib import Path
 from types import TracebackType
+from typing import Any
 
 import httpx
 import psutil
@@ -241,6 +242,28 @@ class LiveServer:
         before = self.cpu_seconds()
         time.sleep(window_s)
         return self.cpu_seconds() - before
+
+
+def post_in_background(
+    url: str, timeout: float = 60, **request: Any
+) -> Callable[[], httpx.Response]:
+    """Send ``httpx.post(url, **request)`` from a thread; return what waits for its answer.
+
+    For a test that acts on the server (kills a worker, sends a signal, sends a
+    second request) while the first request is being served.
+    """
+    answers: list[httpx.Response] = []
+    thread = threading.Thread(
+        target=lambda: answers.append(httpx.post(url, timeout=timeout, **request))
+    )
+    thread.start()
+
+    def answer() -> httpx.Response:
+        thread.join(timeout=timeout)
+        (response,) = answers
+        return response
+
+    return answer
 
 
 class PeakMemory:

@@ -20,7 +20,7 @@ import orjson
 import psutil
 import pytest
 
-from live_server import LiveServer, PeakMemory
+from live_server import LiveServer, PeakMemory, post_in_background
 from unsteady_frames.service.errors.catalogue import PROBLEM_TYPE_BASE
 from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
@@ -121,19 +121,13 @@ def test_a_full_heavy_lane_is_busy_with_retry_after(small_budget: LiveServer) ->
         "mav": {"position": ["1", "0", "0"]},
         "time": {"start": 0, "stop": 1, "samples": 50_000},
     }
-    results: list[httpx.Response] = []
-    first = threading.Thread(
-        target=lambda: results.append(
-            httpx.post(f"{small_budget.base}/v1/analyses", json=slow, timeout=30)
-        )
-    )
-    first.start()
+    first = post_in_background(f"{small_budget.base}/v1/analyses", timeout=30, json=slow)
     time.sleep(0.5)
     second = httpx.post(f"{small_budget.base}/v1/analyses", json=slow, timeout=30)
-    first.join()
+    answer = first()
     assert_problem(second, 503, "server-busy")
     assert int(second.headers["retry-after"]) >= 1
-    assert results[0].status_code in (200, 503)
+    assert answer.status_code in (200, 503)
     assert small_budget.cpu_growth() < IDLE_CPU_S
 
 
@@ -215,25 +209,18 @@ def test_four_concurrent_max_size_requests_stay_under_a_gigabyte(
 
 def test_sigterm_drains_in_flight_requests_and_exits_0() -> None:
     with LiveServer({"UNSTEADY_FRAMES_SHUTDOWN_TIMEOUT_S": "20"}) as server:
-        results: list[httpx.Response] = []
-        client = threading.Thread(
-            target=lambda: results.append(
-                httpx.post(
-                    f"{server.base}/v1/analyses",
-                    content=max_size_body(30_000),
-                    headers={"content-type": "application/json"},
-                    timeout=60,
-                )
-            )
+        answer_of = post_in_background(
+            f"{server.base}/v1/analyses",
+            content=max_size_body(30_000),
+            headers={"content-type": "application/json"},
         )
-        client.start()
         time.sleep(0.3)
         assert server.process is not None
         server.process.send_signal(signal.SIGTERM)
-        client.join()
+        answer = answer_of()
         assert server.process.wait(timeout=30) == 0
-    assert results[0].status_code == 200
-    assert results[0].json()["consistency"]["consistent"] is True
+    assert answer.status_code == 200
+    assert answer.json()["consistency"]["consistent"] is True
 
 
 def test_sigterm_stops_work_past_the_shutdown_timeout_and_exits_0() -> None:

@@ -11,7 +11,6 @@ the server stops, none of the processes it ever had is left running.
 
 from __future__ import annotations
 
-import threading
 import time
 from collections.abc import Iterator
 
@@ -19,7 +18,7 @@ import httpx
 import psutil
 import pytest
 
-from live_server import LiveServer
+from live_server import LiveServer, post_in_background
 from unsteady_frames.service.schemas.examples import REPORT_EXAMPLE
 
 pytestmark = pytest.mark.live
@@ -107,17 +106,10 @@ def test_a_process_killed_idle_is_replaced(server: LiveServer, role: str) -> Non
 def test_a_worker_killed_mid_request_is_a_503_and_is_replaced(
     server: LiveServer, role: str, body: dict[str, object]
 ) -> None:
-    answers: list[httpx.Response] = []
-    request = threading.Thread(
-        target=lambda: answers.append(
-            httpx.post(f"{server.base}/v1/analyses", json=body, timeout=60)
-        )
-    )
-    request.start()
+    answer_of = post_in_background(f"{server.base}/v1/analyses", json=body)
     time.sleep(0.6)  # computing in its worker
     _victim(server, role).kill()
-    request.join(timeout=60)
-    (answer,) = answers
+    answer = answer_of()
     assert answer.status_code == 503, answer.text[:500]
     assert answer.json()["type"].endswith("/server-busy")
     assert int(answer.headers["retry-after"]) >= 1
@@ -125,16 +117,9 @@ def test_a_worker_killed_mid_request_is_a_503_and_is_replaced(
 
 
 def test_the_forkserver_killed_mid_request_fails_no_request(server: LiveServer) -> None:
-    answers: list[httpx.Response] = []
-    request = threading.Thread(
-        target=lambda: answers.append(
-            httpx.post(f"{server.base}/v1/analyses", json=SLOW_HEAVY, timeout=60)
-        )
-    )
-    request.start()
+    answer_of = post_in_background(f"{server.base}/v1/analyses", json=SLOW_HEAVY)
     time.sleep(0.6)
     _forkserver(server).kill()
-    request.join(timeout=60)
-    (answer,) = answers
+    answer = answer_of()
     assert answer.status_code in (200, 503), answer.text[:500]  # its worker may finish it
     _both_lanes_answer(server)
