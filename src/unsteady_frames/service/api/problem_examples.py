@@ -12,21 +12,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from unsteady_frames.service.errors.catalogue import (
-    COMPUTATION_TIMEOUT,
-    COMPUTATION_TOO_LARGE,
-    INTERNAL,
-    INVALID_DATA,
-    INVALID_EXPRESSION,
-    INVALID_FRAME,
-    INVALID_TIME_GRID,
-    NO_USABLE_SAMPLE,
-    NON_FINITE_RESULT,
-    SERVER_BUSY,
-    UNPROCESSABLE,
-    VALIDATION,
-    ProblemKind,
-)
+from unsteady_frames.service.errors import catalogue
+from unsteady_frames.service.errors.catalogue import ProblemKind
 from unsteady_frames.service.errors.problem import FieldError, summarize
 from unsteady_frames.service.errors.response import PROBLEM_MEDIA_TYPE
 from unsteady_frames.service.schemas.responses import Problem
@@ -140,19 +127,19 @@ def problem_responses(
 
 
 ANALYSIS_422 = (
-    VALIDATION,
-    INVALID_EXPRESSION,
-    INVALID_TIME_GRID,
-    INVALID_DATA,
-    INVALID_FRAME,
-    NO_USABLE_SAMPLE,
-    NON_FINITE_RESULT,
-    UNPROCESSABLE,
-    COMPUTATION_TOO_LARGE,
+    catalogue.VALIDATION,
+    catalogue.INVALID_EXPRESSION,
+    catalogue.INVALID_TIME_GRID,
+    catalogue.INVALID_DATA,
+    catalogue.INVALID_FRAME,
+    catalogue.NO_USABLE_SAMPLE,
+    catalogue.NON_FINITE_RESULT,
+    catalogue.UNPROCESSABLE,
+    catalogue.COMPUTATION_TOO_LARGE,
 )
 """What an analysis can answer with 422, in the order of the checks."""
 
-OVERLOAD_503 = (COMPUTATION_TIMEOUT, SERVER_BUSY)
+OVERLOAD_503 = (catalogue.COMPUTATION_TIMEOUT, catalogue.SERVER_BUSY)
 """What any computing route can answer with 503 (resource governance)."""
 
 OVERLOAD_DESCRIPTION = (
@@ -188,6 +175,6 @@ def route_problems(
         status: problem_responses(description, kinds, path)
         for status, (description, kinds) in problems.items()
     }
-    documented[500] = problem_responses(INTERNAL_DESCRIPTION, (INTERNAL,), path)
+    documented[500] = problem_responses(INTERNAL_DESCRIPTION, (catalogue.INTERNAL,), path)
     documented[503] = problem_responses(OVERLOAD_DESCRIPTION, OVERLOAD_503, path)
     return documented
