@@ -11,6 +11,8 @@ leftover external reference (ReDoc's "by Redocly" logo) is not even requested.
 
 from __future__ import annotations
 
+from collections.abc import Callable
+from functools import partial
 from importlib.resources import files
 from typing import Any
 
@@ -55,25 +57,50 @@ def assets_directory() -> str:
     return str(files("fastapi_offline") / "static")
 
 
+SWAGGER_UI_ASSETS = {
+    "swagger_js_url": "swagger-ui-bundle.js",
+    "swagger_css_url": "swagger-ui.css",
+    "swagger_favicon_url": "favicon.png",
+}
+"""Swagger UI's files under :data:`ASSETS_URL`, by the argument of FastAPI's page taking each."""
+
+REDOC_ASSETS = {"redoc_js_url": "redoc.standalone.js", "redoc_favicon_url": "favicon.png"}
+"""ReDoc's files under :data:`ASSETS_URL`, by the argument of FastAPI's page taking each."""
+
+
+def _under_assets(assets: dict[str, str]) -> dict[str, str]:
+    return {argument: f"{ASSETS_URL}/{name}" for argument, name in assets.items()}
+
+
+def _docs_page(
+    request: Request, render: Callable[..., HTMLResponse], urls: dict[str, str]
+) -> HTMLResponse:
+    """Return ``render(**urls)``, each URL under the request's root path, same-origin only."""
+    root = request.scope.get("root_path", "")
+    return _same_origin_only(render(**{argument: f"{root}{url}" for argument, url in urls.items()}))
+
+
 def install_docs(app: FastAPI) -> None:
     """Serve the assets and the two documentation pages (``app`` built with no docs URLs)."""
     app.mount(ASSETS_URL, StaticFiles(directory=assets_directory()), name="docs-assets")
     openapi_url = app.openapi_url or "/openapi.json"
     oauth2_redirect_url = app.swagger_ui_oauth2_redirect_url or "/docs/oauth2-redirect"
+    swagger_ui_page = partial(
+        get_swagger_ui_html,
+        title=f"{app.title} - Swagger UI",
+        swagger_ui_parameters=SWAGGER_UI_PARAMETERS,
+    )
+    swagger_ui_urls = {
+        "openapi_url": openapi_url,
+        "oauth2_redirect_url": oauth2_redirect_url,
+        **_under_assets(SWAGGER_UI_ASSETS),
+    }
+    redoc_page = partial(get_redoc_html, title=f"{app.title} - ReDoc", with_google_fonts=False)
+    redoc_urls = {"openapi_url": openapi_url, **_under_assets(REDOC_ASSETS)}
 
     @app.get(DOCS_URL, include_in_schema=False)
     async def swagger_ui(request: Request) -> HTMLResponse:
-        root = request.scope.get("root_path", "")
-        page = get_swagger_ui_html(
-            openapi_url=f"{root}{openapi_url}",
-            title=f"{app.title} - Swagger UI",
-            oauth2_redirect_url=f"{root}{oauth2_redirect_url}",
-            swagger_js_url=f"{root}{ASSETS_URL}/swagger-ui-bundle.js",
-            swagger_css_url=f"{root}{ASSETS_URL}/swagger-ui.css",
-            swagger_favicon_url=f"{root}{ASSETS_URL}/favicon.png",
-            swagger_ui_parameters=SWAGGER_UI_PARAMETERS,
-        )
-        return _same_origin_only(page)
+        return _docs_page(request, swagger_ui_page, swagger_ui_urls)
 
     @app.get(oauth2_redirect_url, include_in_schema=False)
     async def swagger_ui_redirect() -> HTMLResponse:
@@ -81,12 +108,4 @@ def install_docs(app: FastAPI) -> None:
 
     @app.get(REDOC_URL, include_in_schema=False)
     async def redoc(request: Request) -> HTMLResponse:
-        root = request.scope.get("root_path", "")
-        page = get_redoc_html(
-            openapi_url=f"{root}{openapi_url}",
-            title=f"{app.title} - ReDoc",
-            redoc_js_url=f"{root}{ASSETS_URL}/redoc.standalone.js",
-            redoc_favicon_url=f"{root}{ASSETS_URL}/favicon.png",
-            with_google_fonts=False,
-        )
-        return _same_origin_only(page)
+        return _docs_page(request, redoc_page, redoc_urls)
