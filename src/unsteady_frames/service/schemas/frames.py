@@ -56,6 +56,16 @@ def _without_null(schema: dict[str, Any]) -> None:
     schema.pop("default", None)
 
 
+def _optional_direction(description: str) -> Any:
+    """Return the field of an optional direction in GS components (example: GS z)."""
+    return Field(
+        None,
+        description=description,
+        examples=[[0.0, 0.0, 1.0]],
+        json_schema_extra=_without_null,
+    )
+
+
 class FrenetFrameInput(BaseModel):
     """The mothership's Frenet-Serret frame [T N B] (the report's): undefined where straight."""
 
@@ -70,14 +80,9 @@ class FlightPathFrameInput(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     kind: Literal["flight_path"]
-    up: Vector3 | None = Field(
-        None,
-        description=(
-            "The up vector k in GS components (any nonzero length); left out, GS z. "
-            "The frame is undefined where the track is within 1 mrad of k."
-        ),
-        examples=[[0.0, 0.0, 1.0]],
-        json_schema_extra=_without_null,
+    up: Vector3 | None = _optional_direction(
+        "The up vector k in GS components (any nonzero length); left out, GS z. "
+        "The frame is undefined where the track is within 1 mrad of k."
     )
 
 
@@ -87,15 +92,10 @@ class BishopFrameInput(BaseModel):
     model_config = ConfigDict(extra="forbid")
 
     kind: Literal["bishop"]
-    initial_normal: Vector3 | None = Field(
-        None,
-        description=(
-            "e2 at the grid's first moving sample, GS components, projected onto the "
-            "plane normal to T there. Left out: the Frenet N there if it exists, else "
-            "GS z projected, else GS x. The frame's values depend on this start."
-        ),
-        examples=[[0.0, 0.0, 1.0]],
-        json_schema_extra=_without_null,
+    initial_normal: Vector3 | None = _optional_direction(
+        "e2 at the grid's first moving sample, GS components, projected onto the "
+        "plane normal to T there. Left out: the Frenet N there if it exists, else "
+        "GS z projected, else GS x. The frame's values depend on this start."
     )
 
 
