@@ -21,8 +21,6 @@ AnalysisBody = Annotated[AnalysisRequest, Body(openapi_examples=ANALYSIS_EXAMPLE
 """The JSON body of ``POST /v1/analyses`` (and of the figures and errata)."""
 UploadedAnalysis = Annotated[AnalysisRequest, Depends(upload_request)]
 """The same request read from the multipart form of an upload route."""
-AppSettings = Annotated[Settings, Depends(app_settings)]
-"""The app's settings (its limits)."""
 
 
 @dataclass(frozen=True)
