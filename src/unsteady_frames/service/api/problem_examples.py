@@ -12,24 +12,8 @@ from __future__ import annotations
 
 from typing import Any
 
-from unsteady_frames.service.errors.catalogue import (
-    COMPUTATION_TIMEOUT,
-    COMPUTATION_TOO_LARGE,
-    EMPTY_BODY,
-    INTERNAL,
-    INVALID_DATA,
-    INVALID_EXPRESSION,
-    INVALID_FRAME,
-    INVALID_TIME_GRID,
-    MALFORMED_JSON,
-    NO_USABLE_SAMPLE,
-    NON_FINITE_RESULT,
-    SERVER_BUSY,
-    UNDECODABLE_BODY,
-    UNPROCESSABLE,
-    VALIDATION,
-    ProblemKind,
-)
+from unsteady_frames.service.errors import catalogue
+from unsteady_frames.service.errors.catalogue import ProblemKind
 from unsteady_frames.service.errors.problem import FieldError, summarize
 from unsteady_frames.service.errors.response import PROBLEM_MEDIA_TYPE
 from unsteady_frames.service.schemas.responses import Problem
@@ -144,23 +128,23 @@ def problem_responses(
     }
 
 
-BODY_400 = (MALFORMED_JSON, EMPTY_BODY, UNDECODABLE_BODY)
+BODY_400 = (catalogue.MALFORMED_JSON, catalogue.EMPTY_BODY, catalogue.UNDECODABLE_BODY)
 """What any route with a body can answer with 400: it is empty, undecodable or not JSON."""
 
 ANALYSIS_422 = (
-    VALIDATION,
-    INVALID_EXPRESSION,
-    INVALID_TIME_GRID,
-    INVALID_DATA,
-    INVALID_FRAME,
-    NO_USABLE_SAMPLE,
-    NON_FINITE_RESULT,
-    UNPROCESSABLE,
-    COMPUTATION_TOO_LARGE,
+    catalogue.VALIDATION,
+    catalogue.INVALID_EXPRESSION,
+    catalogue.INVALID_TIME_GRID,
+    catalogue.INVALID_DATA,
+    catalogue.INVALID_FRAME,
+    catalogue.NO_USABLE_SAMPLE,
+    catalogue.NON_FINITE_RESULT,
+    catalogue.UNPROCESSABLE,
+    catalogue.COMPUTATION_TOO_LARGE,
 )
 """What an analysis can answer with 422, in the order of the checks."""
 
-OVERLOAD_503 = (COMPUTATION_TIMEOUT, SERVER_BUSY)
+OVERLOAD_503 = (catalogue.COMPUTATION_TIMEOUT, catalogue.SERVER_BUSY)
 """What any computing route can answer with 503 (resource governance)."""
 
 OVERLOAD_DESCRIPTION = (
@@ -196,6 +180,6 @@ def route_problems(
         status: problem_responses(description, kinds, path)
         for status, (description, kinds) in problems.items()
     }
-    documented[500] = problem_responses(INTERNAL_DESCRIPTION, (INTERNAL,), path)
+    documented[500] = problem_responses(INTERNAL_DESCRIPTION, (catalogue.INTERNAL,), path)
     documented[503] = problem_responses(OVERLOAD_DESCRIPTION, OVERLOAD_503, path)
     return documented
