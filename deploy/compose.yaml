@@ -4,7 +4,7 @@
 name: unsteady-frames
 services:
   api:
-    image: unsteady-frames:0.1.0
+    image: unsteady-frames:0.2.0
     build:
       context: ..
       args:

@@ -8,4 +8,4 @@ both contain.  The service's ``FastAPI(version=...)``, hence the OpenAPI documen
 ``tests/test_version.py`` checks that every place agrees.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"

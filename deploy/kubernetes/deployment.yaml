@@ -1,6 +1,6 @@
 # Unsteady Frames: one replica = one pod = one uvicorn worker computing at most
 # UNSTEADY_FRAMES_MAX_CONCURRENT heavy requests at once (README, "Scaling out").
-# The image: scripts/wheelhouse.sh && docker build -t unsteady-frames:0.1.0 .
+# The image: scripts/wheelhouse.sh && docker build -t unsteady-frames:0.2.0 .
 # pushed to your registry (set `image:` to it).
 apiVersion: apps/v1
 kind: Deployment
@@ -34,7 +34,7 @@ spec:
           type: RuntimeDefault
       containers:
         - name: api
-          image: unsteady-frames:0.1.0
+          image: unsteady-frames:0.2.0
           imagePullPolicy: IfNotPresent
           ports:
             - name: http
