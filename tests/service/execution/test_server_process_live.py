@@ -1,8 +1,7 @@
 """The server's own process stays light: figures are drawn in a worker, not imported here.
 
 The routes read only :mod:`unsteady_frames.service.outputs.figures.options`; matplotlib (about 0.6 s
-of
-import on this machine, on the way to ``/healthz``) loads in the worker that
+of import on this machine, on the way to ``/healthz``) loads in the worker that
 draws the first figure.  Checked on the console script over a real socket, in
 the memory map of the running process, as the container runs it.
 """

@@ -6,8 +6,7 @@ the data rows and the fits asked for.  It refuses with 422
 ``UNSTEADY_FRAMES_MAX_REQUEST_MEMORY_MB`` or a fit's work over
 :data:`MAX_FIT_WORK`, and classes the request heavy or light for admission
 control (:mod:`unsteady_frames.service.execution.admission`).  The size of an expression's
-derivatives
-is known only as they are built: the core refuses it
+derivatives is known only as they are built: the core refuses it
 (:class:`unsteady_frames.core.errors.ExpressionTooComplexError`) and the runner answers the
 same problem type.
 """

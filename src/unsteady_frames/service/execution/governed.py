@@ -167,8 +167,7 @@ class Executor:
 
         The light lane's worker analyses the report's example
         (:func:`unsteady_frames.service.execution.warmup.analyse_report_example`: its error, if any,
-        is
-        raised here), and a heavy lane's worker loads the kernels.
+        is raised here), and a heavy lane's worker loads the kernels.
         """
         kernels = self.light_pool.call_from_thread(
             analyse_report_example, (self.settings,), timeout=WARM_UP_TIMEOUT_S

@@ -2,8 +2,7 @@
 
 No maths: the core checks the numbers (:mod:`unsteady_frames.core.frames`) and raises
 :class:`~unsteady_frames.core.errors.FrameError` or :class:`~unsteady_frames.core.errors.DataError`
-naming
-the field (``frame.up``, ``frame.quaternions.q[3]``) or, for a file, its
+naming the field (``frame.up``, ``frame.quaternions.q[3]``) or, for a file, its
 line and column; the runner turns them into problems.
 """
 

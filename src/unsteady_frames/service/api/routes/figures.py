@@ -2,12 +2,10 @@
 
 The body is the one ``POST /v1/analyses`` takes; the figure is drawn from
 the same :func:`~unsteady_frames.service.compute.analysis.run_analysis` result.  Name, format and
-size
-are checked by the route's types before any work (422 problems naming the
+size are checked by the route's types before any work (422 problems naming the
 allowed values); the analysis and the rendering run in a worker process under
 the request's budget (:mod:`unsteady_frames.service.execution.governed`), and each figure is private
-to
-its thread (:mod:`unsteady_frames.service.outputs.figures`).
+to its thread (:mod:`unsteady_frames.service.outputs.figures`).
 """
 
 from __future__ import annotations
