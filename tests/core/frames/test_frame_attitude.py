@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 from scipy.spatial.transform import Rotation
 
-from direct_checks import assert_direct_matches_transport
-from unsteady_frames.core import vec
+from direct_checks import assert_direct_matches_transport, pipeline_paths
 from unsteady_frames.core.errors import DataError
+from unsteady_frames.core.expressions import compile_trajectory
 from unsteady_frames.core.frames.attitude import attitude_from_euler_321, attitude_from_quaternions
-from unsteady_frames.core.frames.kinds import AttitudeMovingFrame
-from unsteady_frames.core.kinematics.transport_reference import FrameRotation, transport_kinematics
+from unsteady_frames.core.frames.kinds import AttitudeSpec
+from unsteady_frames.core.frames.outputs import frame_step
 
 PRECESSION, SPIN, CONE = 0.7, 2.3, 0.4  # rad/time, rad/time, rad
 K = np.array([0.0, 0.0, 1.0])
@@ -127,13 +127,11 @@ def test_bad_attitude_samples_are_refused_at_their_entry(times, quaternions, ent
 @pytest.mark.parametrize(("length", "time_unit"), [(1.0, 1.0), (1e-3, 3600.0)])
 def test_direct_stencil_agrees_with_the_transport_theorem_within_its_bound(length, time_unit):
     ts = np.linspace(0.0, 4.0, 41) * time_unit
-    attitude = AttitudeMovingFrame(attitude_from_quaternions(ts, coning(ts, time_unit)[0]))
+    attitude = attitude_from_quaternions(ts, coning(ts, time_unit)[0])
     t = np.linspace(0.0, 4.0, 97) * time_unit
     u = t / time_unit
     # A mothership on a straight climb, the MAV circling it in body axes.
-    mothership = np.zeros((5, t.size, 3))
-    mothership[0] = length * np.stack([u, 2 * u, u / 2], -1)
-    mothership[1] = length / time_unit * np.array([1.0, 2.0, 0.5])
+    climb = compile_trajectory([f"{length!r}*{k}*t/{time_unit!r}" for k in (1.0, 2.0, 0.5)])
     rbar = length * np.stack(
         [
             np.stack([np.cos(u), np.sin(u), np.full_like(u, 0.5)], -1),
@@ -141,13 +139,10 @@ def test_direct_stencil_agrees_with_the_transport_theorem_within_its_bound(lengt
             np.stack([-np.cos(u), -np.sin(u), np.zeros_like(u)], -1) / time_unit**2,
         ]
     )
-    solution = attitude.solve(t, mothership, np.full(t.shape, t[1] - t[0]), np.ones(t.shape, bool))
-    rotation = FrameRotation(solution.omega_gs, solution.omega_frame, solution.alpha_gs)
-    transport = transport_kinematics(mothership[:3], solution.frame_q, rbar, rotation)
-    omega = vec.norm(solution.omega_gs)
-    direct = attitude.direct(t, mothership, rbar, solution.valid, 1.0 / omega, omega)
-    assert direct.method == "one_sided_stencil"
-    assert_direct_matches_transport(direct, transport, 1e-8)
+    step = frame_step(AttitudeSpec(attitude, fit="interpolate"), climb, t)
+    paths = pipeline_paths(step, climb.derivatives(t, 4), rbar, t)
+    assert paths.frame.direct_method == "one_sided_stencil"
+    assert_direct_matches_transport(paths, 1e-8)
 
 
 @pytest.mark.parametrize("times", [[0.0, 1e-300, 2e-300], [0.0, 1e300, 2e300]])

@@ -9,7 +9,7 @@ import pytest
 import sympy as sp
 from scipy.integrate import quad
 
-from direct_checks import assert_direct_matches_transport
+from direct_checks import assert_direct_matches_transport, pipeline_paths
 from sympy_reference import SympyTrajectory, T
 from unsteady_frames.core import degeneracy, vec
 from unsteady_frames.core.errors import FrameError
@@ -17,10 +17,9 @@ from unsteady_frames.core.examples import REPORT_MAV
 from unsteady_frames.core.expressions import compile_trajectory
 from unsteady_frames.core.frames import bishop_integration
 from unsteady_frames.core.frames.bishop import bishop_frame
-from unsteady_frames.core.frames.kinds import BishopMovingFrame
+from unsteady_frames.core.frames.kinds import BishopSpec
+from unsteady_frames.core.frames.outputs import frame_step
 from unsteady_frames.core.kinematics.frenet_reference import frenet_state
-from unsteady_frames.core.kinematics.transport_reference import FrameRotation, transport_kinematics
-from unsteady_frames.core.stencils import time_scale, with_fallback
 
 REPORT_R = [T * sp.cos(T), T * sp.sin(2 * T), T]
 
@@ -169,24 +168,14 @@ def test_direct_stencil_agrees_with_the_transport_theorem_within_its_bound(units
     mav = compile_trajectory(
         [f"{length!r}*({c.replace('t', f'(t/{hour!r})')})" for c in REPORT_MAV]
     )
-    dt = degeneracy.local_step(t)
-    frame = BishopMovingFrame(bishop_frame(mothership, t))
-    d = mothership.derivatives(t, 4)
-    rb = mav.derivatives(t, 2)
-    solution = frame.solve(t, d, dt, np.ones(t.shape, dtype=bool))
-    rotation = FrameRotation(solution.omega_gs, solution.omega_frame, solution.alpha_gs)
-    transport = transport_kinematics(d[:3], solution.frame_q, rb, rotation)
-    omega = vec.norm(solution.omega_gs)
-    scale = with_fallback(np.minimum(time_scale(d), 1.0 / np.maximum(omega, 1e-300)), dt)
-    direct = frame.direct(t, d, rb, solution.valid, scale, omega)
-    assert direct.method == "central_stencil"
+    step = frame_step(BishopSpec(), mothership, t)
+    paths = pipeline_paths(step, mothership.derivatives(t, 4), mav.derivatives(t, 2), t)
+    assert paths.frame.direct_method == "central_stencil"
     # The integration's error (rtol 1e-12) turns the frame by a slowly varying angle:
     # a measured 1e-10 (v) and 1.4e-8 (a) relative; the bounds stay within 1e-6.
-    assert_direct_matches_transport(direct, transport, 5e-8)
-    assert (
-        np.abs(direct.position_gs - transport.position_gs).max()
-        < 1e-14 * np.abs(transport.position_gs).max()
-    )
+    assert_direct_matches_transport(paths, 5e-8)
+    position = paths.transport.position_gs
+    assert np.abs(paths.direct.position_gs - position).max() < 1e-14 * np.abs(position).max()
 
 
 def test_frame_is_invariant_to_units_of_length_and_time():

@@ -6,14 +6,15 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from direct_checks import pipeline_paths
 from frame_reference import T, evaluate_motion, flight_path_frame, mav_motion
 from sympy_reference import SympyTrajectory
 from unsteady_frames.core import degeneracy
 from unsteady_frames.core.errors import FrameError
 from unsteady_frames.core.frames.flight_path import flight_path_derivatives, unit_up
 from unsteady_frames.core.frames.flight_path import flight_path_frame as core_flight_path
-from unsteady_frames.core.frames.kinds import FlightPathMovingFrame
-from unsteady_frames.core.kinematics.transport_reference import FrameRotation, transport_kinematics
+from unsteady_frames.core.frames.kinds import FlightPathSpec
+from unsteady_frames.core.frames.outputs import frame_step
 
 REPORT_R = [T * sp.cos(T), T * sp.sin(2 * T), T]
 REPORT_RBAR = [sp.cos(T), sp.sin(2 * T), sp.cos(2 * T)]
@@ -60,27 +61,22 @@ def test_frame_omega_alpha_match_a_30_digit_sympy_derivation(mothership, up):
 )
 def test_transport_and_jets_give_the_sympy_motion(mothership, rbar):
     t = np.linspace(0.0, 2.0 * np.pi, 100)
-    d, frame = _solve(mothership, t)
+    trajectory = SympyTrajectory(mothership)
     rb = SympyTrajectory(rbar).derivatives(t, 2)
-    rotation = FrameRotation(frame.omega_gs, frame.omega_frame, frame.alpha_gs)
-    transport = transport_kinematics(d[:3], frame.frame_q, rb, rotation)
-    direct = FlightPathMovingFrame().direct(
-        t, d, rb, frame.valid, np.ones_like(t), np.zeros_like(t)
-    )
+    step = frame_step(FlightPathSpec(), trajectory, t)
+    paths = pipeline_paths(step, trajectory.derivatives(t, 4), rb, t)
     picks = np.array([0, 17, 50, 74, 99])
     reference = evaluate_motion(
         mav_motion(mothership, rbar, flight_path_frame(mothership)), t[picks]
     )
     r_ref, v_ref, a_ref = reference
-    assert direct.method == "jets"
-    assert direct.velocity_bound is None
-    assert _relative(direct.position_gs[picks], r_ref) < 1e-14
-    for path in (transport, direct):
+    assert paths.frame.valid.all()
+    assert paths.frame.direct_method == "jets"
+    assert paths.velocity_bound is None
+    assert _relative(paths.direct.position_gs[picks], r_ref) < 1e-14
+    for path in (paths.transport, paths.direct):
         assert _relative(path.velocity_gs[picks], v_ref) < 1e-13
         assert _relative(path.acceleration_gs[picks], a_ref) < 1e-12
-    # Q' of the jets is omega x e_i, column by column.
-    rate = np.stack([np.cross(frame.omega_gs, frame.frame_q[:, :, i]) for i in range(3)], -1)
-    assert np.abs(direct.frame_rate - rate).max() < 1e-13 * max(1.0, np.abs(rate).max())
 
 
 def test_level_flight_axes_are_forward_left_up():

@@ -2,7 +2,8 @@
 
 Each kind is one module returning a :class:`~unsteady_frames.core.frames.solution.FrameSolution`
 (Q, omega_gs, alpha_gs, validity, reasons) plus what the direct approach
-needs; :mod:`unsteady_frames.core.frames.kinds` puts them behind one interface.
+needs; :mod:`unsteady_frames.core.frames.kinds` names them and their specifications,
+:mod:`unsteady_frames.core.frames.outputs` makes each the pipeline's frame step.
 """
 
 from unsteady_frames.core.frames.attitude import (
@@ -18,7 +19,6 @@ from unsteady_frames.core.frames.kinds import (
     FrameKind,
     FrameSpec,
     FrenetSpec,
-    MovingFrame,
 )
 from unsteady_frames.core.frames.solution import FrameSolution
 
@@ -32,7 +32,6 @@ __all__ = [
     "FrameSolution",
     "FrameSpec",
     "FrenetSpec",
-    "MovingFrame",
     "attitude_from_euler_321",
     "attitude_from_quaternions",
 ]

@@ -176,6 +176,26 @@ def flight_path_frame(
     )
 
 
+def level_stand_in(mothership: FloatArray, valid: BoolArray, up: FloatArray) -> FloatArray:
+    """Replace R's derivatives where the frame is undefined by a level track normal to ``up``.
+
+    ``mothership`` (K + 1, N, 3), GS components, is returned unchanged when
+    ``valid`` (N,) holds everywhere, else copied with R = 0, R' a unit vector
+    normal to the unit ``up`` (3,), R'' = up x R' and the higher derivatives 0
+    at the undefined samples, so :func:`flight_path_derivatives` forms no NaN.
+    """
+    if valid.all():
+        return mothership
+    out = mothership.copy()
+    side = np.array([1.0, 0.0, 0.0]) if abs(up[0]) < 0.9 else np.array([0.0, 1.0, 0.0])
+    along = vec.cross(up[None], side[None])[0]
+    along /= np.sqrt(along @ along)
+    out[:, ~valid] = 0.0
+    out[1, ~valid] = along
+    out[2, ~valid] = vec.cross(up[None], along[None])[0]
+    return out
+
+
 def flight_path_derivatives(
     mothership: FloatArray, order: int, *, up: FloatArray | None = None
 ) -> FloatArray:

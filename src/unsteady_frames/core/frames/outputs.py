@@ -28,15 +28,10 @@ from unsteady_frames.core.frames.flight_path import (
     flight_path_derivatives,
     flight_path_frame,
     flight_path_orientation,
+    level_stand_in,
     unit_up,
 )
-from unsteady_frames.core.frames.kinds import (
-    AttitudeSpec,
-    BishopSpec,
-    FlightPathMovingFrame,
-    FlightPathSpec,
-    FrameSpec,
-)
+from unsteady_frames.core.frames.kinds import AttitudeSpec, BishopSpec, FlightPathSpec, FrameSpec
 from unsteady_frames.core.frames.quaternion_motion import quaternion_motion
 from unsteady_frames.core.frames.report import AttitudeReport, AttitudeSmoothing, FrameReport
 from unsteady_frames.core.frames.solution import FrameSolution
@@ -108,7 +103,6 @@ class FlightPathStep:
 
     def __init__(self, up: FloatArray | None) -> None:
         self.up = unit_up(up)
-        self._stand_in = FlightPathMovingFrame(self.up)
 
     def __call__(self, mothership: CurveState, t: FloatArray) -> FrameOutput:
         """Return the flight-path frame on the chunk."""
@@ -120,7 +114,7 @@ class FlightPathStep:
             finite=mothership.finite,
             moving=mothership.moving,
         )
-        regular = self._stand_in.stand_in(d, solution.valid)
+        regular = level_stand_in(d, solution.valid, self.up)
         q = flight_path_derivatives(regular, 2, up=self.up)
         vertical = dict(solution.reasons).get("vertical_track", np.zeros(t.shape, dtype=bool))
         up = self.up

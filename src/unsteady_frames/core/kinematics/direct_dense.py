@@ -1,12 +1,15 @@
-"""Direct approach for frames known only as a dense representation (Bishop, attitude).
+"""Q' and Q'' for frames known only as a dense representation (Bishop, attitude).
 
-r(t) = R(t) + Q(t) rbar(t) is differentiated with the product rule, R and
-rbar exactly (their own derivatives) and Q by a high-order stencil on the
-frame's dense representation (the integrated Bishop normal, the attitude
-spline) evaluated at t + j h::
+The direct approach differentiates r(t) = R(t) + Q(t) rbar(t) with the
+product rule, R and rbar exactly (their own derivatives) and Q by a
+high-order stencil on the frame's dense representation (the integrated
+Bishop normal, the attitude spline) evaluated at t + j h::
 
     v = R'  + Q rbar'  + Q' rbar
     a = R'' + Q rbar'' + 2 Q' rbar' + Q'' rbar
+
+(:func:`unsteady_frames.core.kinematics.direct_reference.direct_kinematics` on the
+frame step's jet, :mod:`unsteady_frames.core.frames.outputs`).
 
 Nothing here uses the frame's omega or alpha: this is the independent check
 of the transport theorem for these frames.  Q' and Q'' come from the 5-point
@@ -52,31 +55,6 @@ _FORWARD_FIRST = np.array([-25.0, 48.0, -36.0, 16.0, -3.0, 0.0]) / 12.0
 """f'(t) h = sum_j c_j f(t + j h), j = 0 .. 5; exact for polynomials of degree 4."""
 _FORWARD_SECOND = np.array([45.0, -154.0, 214.0, -156.0, 61.0, -10.0]) / 12.0
 """f''(t) h^2 = sum_j c_j f(t + j h), j = 0 .. 5; error O(h^4)."""
-
-
-@dataclass(frozen=True)
-class DenseDirectKinematics:
-    """v and a of the MAV by the product rule with stencil derivatives of Q.
-
-    Attributes
-    ----------
-    position_gs, velocity_gs, acceleration_gs : ndarray, shape (N, 3)
-        r = R + Q rbar, v, a; GS components.
-    velocity_bound, acceleration_bound : ndarray, shape (N,)
-        Estimated error of v and a (length/time, length/time^2).
-    frame_rate : ndarray, shape (N, 3, 3)
-        Q' from the stencil (for the Euler rates), 1/time.
-    method : str
-        ``central_stencil`` or ``one_sided_stencil``.
-    """
-
-    position_gs: FloatArray
-    velocity_gs: FloatArray
-    acceleration_gs: FloatArray
-    velocity_bound: FloatArray
-    acceleration_bound: FloatArray
-    frame_rate: FloatArray
-    method: str
 
 
 def _piece_steps(t: FloatArray, h: FloatArray, knots: FloatArray) -> FloatArray:
@@ -181,63 +159,6 @@ def frame_derivatives(
     first_bound = first_bound + drift_rate
     second_bound = second_bound + drift_rate / np.maximum(step, 1e-300) + 2.0 * w * drift_rate
     return FrameDerivatives(q0, first, second, first_bound, second_bound, method)
-
-
-def dense_direct_kinematics(
-    orientation: Orientation,
-    t: FloatArray,
-    mothership: FloatArray,
-    rbar: FloatArray,
-    time_scale: FloatArray,
-    *,
-    frame_noise: float,
-    drift_rate: float = 0.0,
-    omega_norm: FloatArray | None = None,
-    knots: FloatArray | None = None,
-) -> DenseDirectKinematics:
-    """Compute r, v and a of the MAV, Q differentiated by stencils on ``orientation``.
-
-    Parameters
-    ----------
-    orientation : callable
-        Q at any times (:data:`Orientation`).
-    t : ndarray, shape (N,)
-    mothership : ndarray, shape (3, N, 3)
-        R, R', R'' at ``t``, GS components.
-    rbar : ndarray, shape (3, N, 3)
-        rbar, rbar', rbar'' at ``t``, frame components.
-    time_scale, frame_noise, drift_rate, omega_norm, knots
-        As for :func:`frame_derivatives`.
-    """
-    d = frame_derivatives(
-        orientation,
-        t,
-        time_scale,
-        frame_noise=frame_noise,
-        drift_rate=drift_rate,
-        omega_norm=omega_norm,
-        knots=knots,
-    )
-    r0, r1, r2 = rbar[0], rbar[1], rbar[2]
-    velocity = mothership[1] + _times(d.q, r1) + _times(d.first, r0)
-    acceleration = (
-        mothership[2] + _times(d.q, r2) + 2.0 * _times(d.first, r1) + _times(d.second, r0)
-    )
-    size, rate = vec.norm(r0), vec.norm(r1)
-    return DenseDirectKinematics(
-        position_gs=mothership[0] + _times(d.q, r0),
-        velocity_gs=velocity,
-        acceleration_gs=acceleration,
-        velocity_bound=d.first_bound * size,
-        acceleration_bound=d.second_bound * size + 2.0 * d.first_bound * rate,
-        frame_rate=d.first,
-        method=d.method,
-    )
-
-
-def _times(q: FloatArray, x: FloatArray) -> FloatArray:
-    """Row-wise ``q @ x`` for q (N, 3, 3), x (N, 3)."""
-    return vec.columns_times(q, x)
 
 
 def _matrix_norm(m: FloatArray) -> FloatArray:

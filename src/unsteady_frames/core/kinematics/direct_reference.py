@@ -1,7 +1,7 @@
 """Direct approach (math.md section 5, the report's section VI): the reference.
 
-:mod:`.direct_kernel` is its compiled twin, :mod:`.direct_dense` the same approach for
-frames known only densely (Bishop, attitude).
+:mod:`.direct_kernel` is its compiled twin; for frames known only densely (Bishop,
+attitude) :mod:`.direct_dense` gives the stencil Q' and Q'' it takes in their place.
 
 r(t) = R(t) + Q(t) rbar(t) is differentiated as one function of t with jet
 arithmetic (:mod:`unsteady_frames.core.jets`) through the norms, cross products and
