@@ -5,7 +5,9 @@ side, ``X_reference.py`` (vectorised numpy, readable, what the maths notes
 describe) and ``X_kernel.py`` (a numba loop over the samples, the same order of
 operations).  Both define the step function of :mod:`~unsteady_frames.core.kinematics.steps`
 under the same name and with the same arguments (inputs, then the thresholds it
-applies, then the output arrays of :mod:`~unsteady_frames.core.kinematics.arrays`);
+applies, then the output arrays of :mod:`~unsteady_frames.core.kinematics.arrays`;
+a kernel writes 0 where an output's mask is False and returns whether every number
+it wrote is finite);
 ``steps`` runs the kernel or the reference, whichever :func:`unsteady_frames.core.kernels.backend`
 names, so the numpy fallback is the very reference the kernels are tested against
 (``tests/test_kernels.py``), and the reference is tested against the closed forms on

@@ -127,24 +127,14 @@ def direct_kernel(
 
     Parameters
     ----------
-    mothership : ndarray, shape (5, N, 3)
-        R .. R'''' in GS components (non-finite samples zeroed).
-    mav_relative : ndarray, shape (K + 1, N, 3), K >= 2
-        rbar, rbar', rbar'' (, ...) in Frenet components.
-    frame_valid : ndarray of bool, shape (N,)
-        Where the mothership's frame is defined.
-    mav_relative_finite : ndarray of bool, shape (N,)
-    scaled : bool
-        Unit-scale the jets of R' and R'' first (as ``core.kinematics.direct_reference.frame_jet``).
+    mothership, mav_relative, frame_valid, mav_relative_finite, scaled
+        The fields of :class:`~unsteady_frames.core.kinematics.arrays.PathInputs`
+        (rbar in Frenet components); ``scaled`` unit-scales the jets of R' and R''
+        first (as ``core.kinematics.direct_reference.frame_jet``).
     position_gs, velocity_gs, acceleration_gs : ndarray, shape (N, 3)
         Out: r, r', r'' where ``frame_valid & mav_relative_finite``.
     frame_q, frame_q_rate : ndarray, shape (N, 3, 3)
         Out: Q = [T N B] (columns) and its exact derivative Q', where ``frame_valid``.
-
-    Notes
-    -----
-    Every output is 0 where its mask is False.  Returns whether every number
-    written is finite.
     """
     ok = True
     for n in range(mothership.shape[1]):

@@ -60,11 +60,6 @@ def euler_kernel(
         Out: omega_F from the rates (Frenet components) and Q omega_F (GS), where ``regular``.
     regular : ndarray of bool, shape (N,)
         Out: ``frame_valid`` and sin(theta) > ``euler_sine_tol``.
-
-    Notes
-    -----
-    Every output is 0 where its mask is False.  Returns whether every number
-    written is finite.
     """
     ok = True
     for n in range(frame_q.shape[0]):

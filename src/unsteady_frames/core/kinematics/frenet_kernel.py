@@ -207,11 +207,6 @@ def curve_kernel(
         Out: N, B where ``curved``.
     moving, curved : ndarray of bool, shape (N,)
         Out: where T is defined, and where N and B are too.
-
-    Notes
-    -----
-    Every output is 0 where its mask is False.  Returns whether every number
-    written is finite.
     """
     ok = True
     for i in range(d.shape[1]):

@@ -44,11 +44,6 @@ def motion_kernel(
         Out: a_T and a_N where ``moving``.
     moving : ndarray of bool, shape (N,)
         Out: ``valid`` and |v| > ``SPEED_RTOL`` |a| dt.
-
-    Notes
-    -----
-    Every output is 0 where its mask is False.  Returns whether every number
-    written is finite.
     """
     speed_rtol, product_safe = limits
     ok = True

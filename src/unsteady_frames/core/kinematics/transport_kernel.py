@@ -95,26 +95,16 @@ def transport_kernel(
 
     Parameters
     ----------
-    mothership : ndarray, shape (5, N, 3)
-        R .. R'''' in GS components (non-finite samples zeroed).
-    mav_relative : ndarray, shape (K + 1, N, 3), K >= 2
-        rbar, rbar', rbar'' (, ...) in Frenet components.
-    frame_valid : ndarray of bool, shape (N,)
-        Where the mothership's frame is defined (``curved`` of its curve kernel).
-    mav_relative_finite : ndarray of bool, shape (N,)
-    scaled : bool
-        :func:`unsteady_frames.core.kinematics.frenet_kernel.needs_scaling` of R' .. R''''.
+    mothership, mav_relative, frame_valid, mav_relative_finite, scaled : PathInputs fields
+        As :class:`~unsteady_frames.core.kinematics.arrays.PathInputs` (``frame_valid``
+        is ``curved`` of the mothership's curve kernel, ``scaled`` its
+        :func:`~unsteady_frames.core.kinematics.frenet_kernel.needs_scaling` of R' .. R'''').
     omega_gs, alpha_gs : ndarray, shape (N, 3)
         Out: Darboux omega and alpha (GS components) where ``frame_valid``.
     omega_frenet : ndarray, shape (N, 3)
         Out: (s tau, 0, s kappa) where ``frame_valid``.
     relative_position_gs, position_gs, velocity_gs, acceleration_gs : ndarray, shape (N, 3)
         Out: rho = Q rbar, r = R + rho, v, a where ``frame_valid & mav_relative_finite``.
-
-    Notes
-    -----
-    Every output is 0 where its mask is False.  Returns whether every number
-    written is finite.
     """
     ok = True
     for i in range(mothership.shape[1]):
