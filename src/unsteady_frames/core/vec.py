@@ -57,6 +57,11 @@ def scaled(a: FloatArray) -> tuple[FloatArray, FloatArray]:
     return a / m[..., None], m
 
 
+def scaled_if(a: FloatArray, scale: bool) -> tuple[FloatArray, FloatArray | float]:
+    """Return :func:`scaled` of ``a`` when ``scale``, else ``(a, 1.0)`` (norms known safe)."""
+    return scaled(a) if scale else (a, 1.0)
+
+
 def norm(a: FloatArray) -> FloatArray:
     """Row-wise Euclidean norm, shape (...,); no overflow or underflow of the squares.
 

@@ -55,6 +55,12 @@ def put(out: np.ndarray, values: np.ndarray, valid: BoolArray) -> None:
     np.copyto(out, np.where(valid.reshape(shape), values, 0.0))
 
 
+def put_fields(out: object, source: object, valid: BoolArray, *names: str) -> None:
+    """:func:`put` each array ``name`` of ``source`` into ``out``'s array of the same name."""
+    for name in names:
+        put(getattr(out, name), getattr(source, name), valid)
+
+
 @dataclass(frozen=True)
 class PathInputs:
     """What the transport and the direct steps both read, and nothing else.

@@ -20,7 +20,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from unsteady_frames.core import thresholds, vec
-from unsteady_frames.core.kinematics.arrays import EulerArrays, put
+from unsteady_frames.core.kinematics.arrays import EulerArrays, put, put_fields
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
 
@@ -119,12 +119,8 @@ def euler_step(
         angles = euler_angles_313(np.swapaxes(frame_q, -1, -2), np.swapaxes(frame_q_rate, -1, -2))
         omega_frenet = body_rates_313(angles)
         regular = frame_valid & (angles.sin_theta > thresholds.EULER_SINE_TOL)
-        put(out.phi, angles.phi, regular)
+        put_fields(out, angles, regular, "phi", "psi", "phi_rate", "theta_rate", "psi_rate")
         put(out.theta, angles.theta, frame_valid)
-        put(out.psi, angles.psi, regular)
-        put(out.phi_rate, angles.phi_rate, regular)
-        put(out.theta_rate, angles.theta_rate, regular)
-        put(out.psi_rate, angles.psi_rate, regular)
         put(out.angular_velocity_frenet, omega_frenet, regular)
         put(out.angular_velocity_gs, vec.columns_times(frame_q, omega_frenet), regular)
     out.regular[:] = regular

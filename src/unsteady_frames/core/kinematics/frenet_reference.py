@@ -12,7 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from unsteady_frames.core import thresholds, vec
-from unsteady_frames.core.kinematics.arrays import CurveArrays, put
+from unsteady_frames.core.kinematics.arrays import CurveArrays, put, put_fields
 from unsteady_frames.core.thresholds import BoolArray
 from unsteady_frames.core.trajectory import FloatArray
 
@@ -114,13 +114,8 @@ def frenet_state(
     infinite.  The caller decides where the frame is defined
     (:mod:`unsteady_frames.core.degeneracy`) and masks the rest.
     """
-    m1: FloatArray | float
-    m2: FloatArray | float
-    if scale:
-        u, m1 = vec.scaled(d1)
-        w, m2 = vec.scaled(d2)
-    else:
-        u, m1, w, m2 = d1, 1.0, d2, 1.0
+    u, m1 = vec.scaled_if(d1, scale)
+    w, m2 = vec.scaled_if(d2, scale)
     u_norm = vec.norm(u)
     w_norm = vec.norm(w)
     c = vec.cross(u, w)
@@ -221,12 +216,8 @@ def curve_step(
     state = classified.frenet
     moving, curved = classified.moving, classified.curved
     put(out.speed, state.speed, finite)
-    put(out.tangential_acceleration, state.tangential_acceleration, moving)
-    put(out.normal_acceleration, state.normal_acceleration, moving)
-    put(out.curvature, state.curvature, moving)
-    put(out.torsion, state.torsion, curved)
-    put(out.tangent, state.tangent, moving)
-    put(out.normal, state.normal, curved)
-    put(out.binormal, state.binormal, curved)
+    along = ("tangential_acceleration", "normal_acceleration", "curvature", "tangent")
+    put_fields(out, state, moving, *along)
+    put_fields(out, state, curved, "torsion", "normal", "binormal")
     out.moving[:] = moving
     out.curved[:] = curved

@@ -18,7 +18,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from unsteady_frames.core import vec
-from unsteady_frames.core.kinematics.arrays import PathInputs, TransportArrays, put
+from unsteady_frames.core.kinematics.arrays import PathInputs, TransportArrays, put_fields
 from unsteady_frames.core.kinematics.frenet_reference import (
     FrenetState,
     frenet_state,
@@ -76,13 +76,8 @@ def darboux_rotation(
     s_rate = frame.tangential_acceleration
     tau = frame.torsion
     m1, m2 = frame.scales
-    m3: FloatArray | float
-    m4: FloatArray | float
-    if scale:
-        z, m3 = vec.scaled(d3)
-        y, m4 = vec.scaled(d4)
-    else:
-        z, m3, y, m4 = d3, 1.0, d4, 1.0
+    z, m3 = vec.scaled_if(d3, scale)
+    y, m4 = vec.scaled_if(d4, scale)
     u = d1 / m1[:, None] if isinstance(m1, np.ndarray) else d1
     ch, ch_norm = frame.scaled_cross, frame.scaled_cross_norm
     u_norm = s / m1
@@ -204,10 +199,6 @@ def transport_step(given: PathInputs, out: TransportArrays) -> None:
     kinematics = transport_kinematics(regular[:3], frame.frame_q, rbar, rotation)
     usable = frame_valid & given.mav_relative_finite
 
-    put(out.omega_gs, rotation.omega_gs, frame_valid)
-    put(out.omega_frenet, rotation.omega_frenet, frame_valid)
-    put(out.alpha_gs, rotation.alpha_gs, frame_valid)
-    put(out.relative_position_gs, kinematics.relative_position_gs, usable)
-    put(out.position_gs, kinematics.position_gs, usable)
-    put(out.velocity_gs, kinematics.velocity_gs, usable)
-    put(out.acceleration_gs, kinematics.acceleration_gs, usable)
+    put_fields(out, rotation, frame_valid, "omega_gs", "omega_frenet", "alpha_gs")
+    moved = ("relative_position_gs", "position_gs", "velocity_gs", "acceleration_gs")
+    put_fields(out, kinematics, usable, *moved)
