@@ -83,6 +83,21 @@ class _ApproachView(SeriesView):
         raise AttributeError(f"No series {key!r} in the catalogue")
 
 
+class _Group:
+    """A top-level group of the catalogue, read as an attribute of a result: a SeriesView."""
+
+    def __init__(self, doc: str) -> None:
+        self.__doc__ = doc
+        self._name = ""
+
+    def __set_name__(self, owner: type, name: str) -> None:
+        self._name = name
+
+    def __get__(self, result: AnalysisResult, owner: type | None = None) -> SeriesView:
+        """Return the series of ``result`` under this group's name, by attribute."""
+        return SeriesView(result.series, (self._name,))
+
+
 @dataclass(frozen=True)
 class AnalysisResult:
     """Everything one analysis computes, on one time grid.
@@ -107,22 +122,7 @@ class AnalysisResult:
     consistency: ConsistencyReport
     warnings: list[str] = field(default_factory=list)
 
-    @property
-    def mothership(self) -> SeriesView:
-        """Return R(t)'s series (GS components), by attribute."""
-        return SeriesView(self.series, ("mothership",))
-
-    @property
-    def mav_relative(self) -> SeriesView:
-        """Return rbar(t)'s series as a curve (Frenet components), by attribute."""
-        return SeriesView(self.series, ("mav_relative",))
-
-    @property
-    def mav(self) -> SeriesView:
-        """Return the MAV's GS kinematics (r, v, a both ways), by attribute."""
-        return SeriesView(self.series, ("mav",))
-
-    @property
-    def frame_motion(self) -> SeriesView:
-        """Return the frame's motion (G, omega, alpha, Euler angles), by attribute."""
-        return SeriesView(self.series, ("frame_motion",))
+    mothership = _Group("R(t)'s series (GS components).")
+    mav_relative = _Group("rbar(t)'s series as a curve (Frenet components).")
+    mav = _Group("The MAV's GS kinematics (r, v, a both ways).")
+    frame_motion = _Group("The frame's motion (G, omega, alpha, Euler angles).")
