@@ -12,6 +12,7 @@ stencils on the dense representation (Bishop, attitude), then with
 from __future__ import annotations
 
 from collections.abc import Callable
+from dataclasses import replace
 from typing import Protocol
 
 import numpy as np
@@ -86,6 +87,33 @@ def _time_scale(mothership: CurveState, omega: FloatArray, t: FloatArray) -> Flo
     return stencils.with_fallback(np.minimum(own, rotation), thresholds.local_step(t))
 
 
+def _from_solution(
+    solution: FrameSolution,
+    jet: FrameJet,
+    mothership: FloatArray,
+    kind: str,
+    orientation: Callable[[FloatArray, FloatArray], FloatArray],
+) -> FrameOutput:
+    """Return ``solution`` as a :class:`FrameOutput` with the direct path's ``jet``.
+
+    ``mothership`` (5, N, 3): R and its derivatives as the later steps use them.
+    The other fields keep their defaults (exact jets, no reasons): the caller
+    sets them with :func:`dataclasses.replace`.
+    """
+    return FrameOutput(
+        q=solution.frame_q,
+        jet=jet,
+        omega_gs=solution.omega_gs,
+        alpha_gs=solution.alpha_gs,
+        omega_frame=solution.omega_frame,
+        rotation_rate=vec.norm(solution.omega_gs),
+        valid=solution.valid,
+        mothership=mothership,
+        kind=kind,
+        orientation=orientation,
+    )
+
+
 class FrenetStep:
     """Frenet: the pipeline's own step, unchanged."""
 
@@ -118,19 +146,14 @@ class FlightPathStep:
         q = flight_path_derivatives(regular, 2, up=self.up)
         vertical = dict(solution.reasons).get("vertical_track", np.zeros(t.shape, dtype=bool))
         up = self.up
-        return FrameOutput(
-            q=solution.frame_q,
-            jet=_jet(q[0], q[1], q[2]),
-            omega_gs=solution.omega_gs,
-            alpha_gs=solution.alpha_gs,
-            omega_frame=solution.omega_frame,
-            rotation_rate=vec.norm(solution.omega_gs),
-            valid=solution.valid,
-            mothership=regular,
-            kind="flight_path",
-            reasons=(("vertical_track", vertical),),
-            orientation=lambda times, ms: flight_path_orientation(ms[1], up),
+        output = _from_solution(
+            solution,
+            _jet(q[0], q[1], q[2]),
+            regular,
+            "flight_path",
+            lambda times, ms: flight_path_orientation(ms[1], up),
         )
+        return replace(output, reasons=(("vertical_track", vertical),))
 
     def report(self) -> FrameReport | None:
         """Describe the flight-path frame."""
@@ -158,20 +181,15 @@ class BishopStep:
             drift_rate=frame.drift_rate,
             omega_norm=vec.norm(solution.omega_gs),
         )
-        return FrameOutput(
-            q=solution.frame_q,
-            jet=_jet(solution.frame_q, found.first, found.second),
-            omega_gs=solution.omega_gs,
-            alpha_gs=solution.alpha_gs,
-            omega_frame=solution.omega_frame,
-            rotation_rate=vec.norm(solution.omega_gs),
-            valid=solution.valid,
-            mothership=d,
-            kind="bishop",
-            direct_method="central_stencil",
-            rate_bounds=(found.first_bound, found.second_bound),
-            orientation=lambda times, ms: frame.orientation(times, ms[1]),
+        output = _from_solution(
+            solution,
+            _jet(solution.frame_q, found.first, found.second),
+            d,
+            "bishop",
+            lambda times, ms: frame.orientation(times, ms[1]),
         )
+        bounds = (found.first_bound, found.second_bound)
+        return replace(output, direct_method="central_stencil", rate_bounds=bounds)
 
     def report(self) -> FrameReport | None:
         """Describe the Bishop frame: its start and the integration's error bound."""
@@ -312,20 +330,19 @@ def _attitude_output(
 
     Defined wherever R is finite; ``rate_bounds`` None means Q', Q'' are exact (jets).
     """
-    return FrameOutput(
-        q=solution.frame_q,
-        jet=_jet(solution.frame_q, *rates),
-        omega_gs=solution.omega_gs,
-        alpha_gs=solution.alpha_gs,
-        omega_frame=solution.omega_frame,
-        rotation_rate=vec.norm(solution.omega_gs),
+    output = _from_solution(
+        solution,
+        _jet(solution.frame_q, *rates),
+        mothership.derivatives,
+        "attitude",
+        lambda times, ms: orientation(times),
+    )
+    return replace(
+        output,
         valid=mothership.finite.copy(),
-        mothership=mothership.derivatives,
-        kind="attitude",
         direct_method="jets" if rate_bounds is None else "one_sided_stencil",
         rate_bounds=rate_bounds,
         reasons=(("attitude_extrapolated", extrapolated),),
-        orientation=lambda times, ms: orientation(times),
         knots=knots,
     )
 
