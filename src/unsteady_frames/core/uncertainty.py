@@ -40,6 +40,7 @@ smoothing too strong).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import numpy as np
 
@@ -84,15 +85,14 @@ def _has_covariance(trajectory: Trajectory) -> bool:
 
 
 def _series(
-    mothership: Trajectory,
-    mav_relative: Trajectory,
-    t: FloatArray,
-    dt: FloatArray,
-    frame: FrameKind = frenet,
+    bodies: Sequence[_Shifted], t: FloatArray, dt: FloatArray, frame: FrameKind
 ) -> dict[str, FloatArray]:
-    """Every series of one pipeline run on the chunk ``t`` (no checks), by name."""
+    """Every series of one pipeline run on the chunk ``t`` (no checks), by name.
+
+    ``bodies``: the mothership's and rbar's derivatives on the chunk, in that order.
+    """
     store = SeriesStore(t.size)
-    run_chunk(mothership, mav_relative, t, dt, store, with_checks=False, frame_kind=frame)
+    run_chunk(bodies[0], bodies[1], t, dt, store, with_checks=False, frame_kind=frame)
     return store.arrays
 
 
@@ -133,8 +133,8 @@ def _chunk_variance(
     with np.errstate(all="ignore"):
         ms = np.nan_to_num(np.asarray(mothership.derivatives(t, MOTHERSHIP_ORDER)))
         rb = np.nan_to_num(np.asarray(mav_relative.derivatives(t, MAV_RELATIVE_ORDER)))
-    ms_range, rb_range = mothership.time_range, mav_relative.time_range
-    base = _series(_Shifted(ms, ms_range), _Shifted(rb, rb_range), t, dt, frame)
+    given = (_Shifted(ms, mothership.time_range), _Shifted(rb, mav_relative.time_range))
+    base = _series(given, t, dt, frame)
     variance = {path: np.zeros_like(value) for path, value in base.items()}
     bodies = ((0, mothership, ms), (1, mav_relative, rb))
     for index, trajectory, derivatives in bodies:
@@ -145,10 +145,10 @@ def _chunk_variance(
         for j, shift, step in _directions(covariance, derivatives):
             shifted = derivatives.copy()
             shifted[:, :, j] += step * shift
-            pair = [_Shifted(ms, ms_range), _Shifted(rb, rb_range)]
+            pair = list(given)
             pair[index] = _Shifted(shifted, trajectory.time_range)
             with np.errstate(all="ignore"):
-                run = _series(pair[0], pair[1], t, dt, frame)
+                run = _series(pair, t, dt, frame)
             _add_direction(variance, base, run, step)
     if isinstance(frame, SmoothAttitudeStep):  # the smoothed attitude's own noise
         smoothed = frame.smoothed
@@ -158,7 +158,7 @@ def _chunk_variance(
             shifted[:, :, j] += step * shift
             moved = frame.with_derivatives(_Shifted(shifted, smoothed.time_range))
             with np.errstate(all="ignore"):
-                run = _series(_Shifted(ms, ms_range), _Shifted(rb, rb_range), t, dt, moved)
+                run = _series(given, t, dt, moved)
             _add_direction(variance, base, run, step)
     return variance
 
