@@ -111,6 +111,7 @@ def fit_polynomial(
     Returns
     -------
     FittedTrajectory
+        One polynomial per component; the chosen degrees and their scores in its report.
 
     Raises
     ------
