@@ -9,7 +9,7 @@ own units; times are the grid's (T).
 
 from __future__ import annotations
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 from unsteady_frames.core.frames.report import FrameReport
 from unsteady_frames.core.names import Body, Reason
@@ -88,21 +88,34 @@ class FlaggedInterval:
 class BodyDerivatives:
     """The derivatives of one body the analysis consumed, against references.
 
-    Attributes
-    ----------
-    method : str
-        How the references were computed: ``complex_step`` (exact to
-        rounding), ``central_difference`` or ``one_sided_difference``.
-    orders : tuple of Agreement
-        ``orders[k - 1]`` compares X^(k) with the reference from X^(k-1).
+    ``orders[k - 1]`` compares X^(k) with the reference from X^(k-1), computed
+    as ``method`` says: ``complex_step`` (exact to rounding),
+    ``central_difference`` or ``one_sided_difference``.
     """
 
     method: str
     orders: tuple[Agreement, ...] = field(metadata={"number_as": "order"})
 
 
+class _Group:
+    """A group of the report's comparisons: :meth:`comparisons` lists them in field order."""
+
+    def comparisons(self) -> list[Agreement]:
+        """Every comparison of the group (a body's orders, a dict's values, in turn)."""
+        found: list[Agreement] = []
+        for part in fields(self):  # type: ignore[arg-type]
+            value = getattr(self, part.name)
+            if isinstance(value, BodyDerivatives):
+                found += value.orders
+            elif isinstance(value, dict):
+                found += value.values()
+            else:
+                found.append(value)
+        return found
+
+
 @dataclass(frozen=True)
-class DerivativeChecks:
+class DerivativeChecks(_Group):
     """Every consumed input derivative, and the MAV's v and a, against the trajectories.
 
     Attributes
@@ -121,18 +134,9 @@ class DerivativeChecks:
     mav_velocity: Agreement
     mav_acceleration: Agreement
 
-    def comparisons(self) -> list[Agreement]:
-        """Every comparison of the group."""
-        return [
-            *self.mothership.orders,
-            *self.mav_relative.orders,
-            self.mav_velocity,
-            self.mav_acceleration,
-        ]
-
 
 @dataclass(frozen=True)
-class Identities:
+class Identities(_Group):
     """Identities between returned fields (see :mod:`unsteady_frames.core.identities`).
 
     ``frenet_serret`` is keyed by ``mothership`` and ``mav_relative``;
@@ -146,17 +150,6 @@ class Identities:
     relative_position: Agreement
     euler_rotation: Agreement
     euler_body_rates: Agreement
-
-    def comparisons(self) -> list[Agreement]:
-        """Every comparison of the group."""
-        return [
-            *self.frenet_serret.values(),
-            *self.speed.values(),
-            *self.acceleration_components.values(),
-            self.relative_position,
-            self.euler_rotation,
-            self.euler_body_rates,
-        ]
 
 
 @dataclass(frozen=True)

@@ -197,16 +197,11 @@ class SmoothAttitude:
 
 @dataclass(frozen=True)
 class AttitudeFitChoice:
-    """What the attitude's fit method chose.
+    """What the attitude's fit method chose: the ``requested`` one, on the samples' ``noise``.
 
-    Attributes
-    ----------
-    requested : str
-        ``interpolate``, ``smooth`` or ``auto``.
-    noise : AttitudeNoise
-        The samples' noise estimate (:func:`attitude_noise`).
-    smoothed : SmoothAttitude or None
-        The smoother; None where the RotationSpline interpolates.
+    ``requested`` is ``interpolate``, ``smooth`` or ``auto``; ``noise`` the
+    samples' estimate (:func:`attitude_noise`); ``smoothed`` the smoother, or
+    None where the RotationSpline interpolates.
     """
 
     requested: AttitudeFitMethod
