@@ -20,7 +20,7 @@ from unsteady_frames.core.fitting.bands import band_warnings
 from unsteady_frames.core.fitting.trajectory import FittedTrajectory
 from unsteady_frames.core.fitting.warnings import NEEDED_ORDER, body_warnings
 from unsteady_frames.core.frames.kinds import FrameSpec
-from unsteady_frames.core.frames.outputs import FrameStep, FrenetStep, frame_step
+from unsteady_frames.core.frames.outputs import FrameStep, frame_step
 from unsteady_frames.core.grid import chunks, validate_grid
 from unsteady_frames.core.pipeline import ChunkOutput, run_chunk
 from unsteady_frames.core.report_builder import ReportBuilder
@@ -44,17 +44,16 @@ def _chunks(
     mav_relative: Trajectory,
     t: FloatArray,
     chunk_size: int,
+    step: FrameStep,
     store: SeriesStore | None = None,
-    frame: FrameStep | None = None,
 ) -> Iterator[ChunkOutput]:
-    """Run the pipeline chunk by chunk on a grid already validated.
+    """Run the pipeline chunk by chunk, with the frame ``step``, on a grid already validated.
 
     Each chunk is written into ``store`` at its offset (None: one
     chunk-sized store, reused, each chunk written at its start), with the local
     steps of the whole grid at its samples (:func:`unsteady_frames.core.grid.chunks`).
     """
     reused = SeriesStore(min(chunk_size, t.size)) if store is None else None
-    step = frame or FrenetStep()
     for start, stop, dt in chunks(t, chunk_size):
         if reused is None:
             assert store is not None
@@ -140,7 +139,7 @@ def analyze(
     step = frame_step(frame, mothership, t)
     builder.frame = None if frame is None else step
     store = SeriesStore(t.size)
-    for chunk in _chunks(mothership, mav_relative, t, chunk_size, store, step):
+    for chunk in _chunks(mothership, mav_relative, t, chunk_size, step, store):
         builder.add(chunk)
     store.find_non_finite()  # never a silent non-finite number: the service refuses them
     return AnalysisResult(
@@ -194,6 +193,6 @@ def check_consistency(
     builder = ReportBuilder(t, mothership, mav_relative, tolerance)
     step = frame_step(frame, mothership, t)
     builder.frame = None if frame is None else step
-    for chunk in _chunks(mothership, mav_relative, t, chunk_size, frame=step):
+    for chunk in _chunks(mothership, mav_relative, t, chunk_size, step):
         builder.add(chunk)
     return builder.finish()
