@@ -184,7 +184,8 @@ class BodySizeLimitMiddleware(HttpMiddleware):
         if multipart:
             message = (
                 f"{what}; the limit of a multipart upload is {self.max_multipart_bytes} "
-                "(twice UNSTEADY_FRAMES_MAX_UPLOAD_BYTES plus UNSTEADY_FRAMES_MAX_BODY_BYTES "
+                "(twice the larger of UNSTEADY_FRAMES_MAX_UPLOAD_BYTES and "
+                "UNSTEADY_FRAMES_MAX_LOG_BYTES, plus UNSTEADY_FRAMES_MAX_BODY_BYTES "
                 f"and {MULTIPART_OVERHEAD_BYTES} bytes for the framing)."
             )
         else:

@@ -73,7 +73,7 @@ async def upload_request(
     """
     form = await http_request.form()
     check_form_fields([key for key, _ in form.multi_items()])
-    limit = settings.max_upload_bytes
+    limit = max(settings.max_upload_bytes, settings.max_log_bytes)  # a part may be a log
     mav = await _read(mav_file, limit)
     mothership = await _read(mothership_file, limit)
     attitude = await _read(attitude_file, limit)
@@ -115,7 +115,8 @@ UPLOAD_FORM_SCHEMA: dict[str, Any] = {
                 "The MAV's samples: a time column then its T, N, B components (along the "
                 "mothership's Frenet frame). Whitespace, comma, semicolon or tab separated; "
                 "optional header row; `#` comments; UTF-8; ASCII digits; times strictly "
-                "increasing."
+                "increasing. Or a flight log (PX4 ULog, ArduPilot DataFlash, MAVLink telemetry, "
+                "ROS 1 or ROS 2 bag, possibly gzip or zstd), recognised by content: its position."
             ),
         },
         "mothership_file": {
@@ -130,7 +131,7 @@ UPLOAD_FORM_SCHEMA: dict[str, Any] = {
                 'The mothership\'s measured attitude, with "frame": "attitude" in `request`: a '
                 "time column then a quaternion (x, y, z, w, body to GS; w first with "
                 '"scalar_first": true) or 3-2-1 angles (yaw, pitch, roll, rad); same format '
-                "as the data files."
+                "as the data files; or a flight log: its attitude quaternions."
             ),
         },
         REQUEST_FIELD: {
@@ -140,7 +141,9 @@ UPLOAD_FORM_SCHEMA: dict[str, Any] = {
                 "JSON object: the rest of the `POST /v1/analyses` body (expressions for a "
                 'body not uploaded, time, parameters, include, and `"mav": {"fit": ...}` for '
                 "an uploaded body; no fit: polynomial, degree auto). A text field (at most "
-                "1 MiB) or a file part (UTF-8). May be left out when both files are uploaded."
+                "1 MiB) or a file part (UTF-8). May be left out when both files are uploaded. "
+                '`"sources": {"attitude_file": {"topic": ..., "start": ..., "stop": ...}}` '
+                "chooses what each flight-log part reads."
             ),
             "examples": ['{"mothership": {"position": ["t*cos(t)", "t*sin(2*t)", "t"]}}'],
         },

@@ -104,15 +104,17 @@ BODY_TOO_LARGE = ProblemKind(
     "body-too-large",
     413,
     "Request body too large",
-    "The body exceeds UNSTEADY_FRAMES_MAX_BODY_BYTES (a multipart upload: twice "
-    "UNSTEADY_FRAMES_MAX_UPLOAD_BYTES plus UNSTEADY_FRAMES_MAX_BODY_BYTES), sent or once "
+    "The body exceeds UNSTEADY_FRAMES_MAX_BODY_BYTES (a multipart upload: twice the larger "
+    "of UNSTEADY_FRAMES_MAX_UPLOAD_BYTES and UNSTEADY_FRAMES_MAX_LOG_BYTES, plus "
+    "UNSTEADY_FRAMES_MAX_BODY_BYTES), sent or once "
     "decoded from gzip or zstd; nothing was parsed.",
 )
 FILE_TOO_LARGE = ProblemKind(
     "file-too-large",
     413,
     "Uploaded file too large",
-    "An uploaded file exceeds UNSTEADY_FRAMES_MAX_UPLOAD_BYTES; `field` names it.",
+    "An uploaded file exceeds UNSTEADY_FRAMES_MAX_UPLOAD_BYTES (a flight log: "
+    "UNSTEADY_FRAMES_MAX_LOG_BYTES); `field` names it.",
 )
 UNSUPPORTED_MEDIA_TYPE = ProblemKind(
     "unsupported-media-type",

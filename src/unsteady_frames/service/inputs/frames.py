@@ -109,6 +109,13 @@ def _attitude(
             f"Expected the attitude samples once: inline in frame or as {ATTITUDE_FILE}, not both.",
             field=ATTITUDE_FILE,
         )
+    if frame is not None and frame.log is not None:
+        return AttitudeSpec(
+            attitude_from_quaternions(
+                frame.log.t, frame.log.values, scalar_first=True, field=ATTITUDE_FILE
+            ),
+            fit=fit,
+        )
     if attitude_file is not None:
         table = read_table(
             attitude_file, layouts=ATTITUDE_LAYOUTS, max_bytes=max_bytes, max_rows=max_rows

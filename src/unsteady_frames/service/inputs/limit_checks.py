@@ -99,7 +99,11 @@ def refuse_large_bands(request: AnalysisRequest, samples: int, grid_field: str) 
 
 
 def check_upload_sizes(
-    files: dict[str, int], request_field: str, request_size: int | None, settings: Settings
+    files: dict[str, int],
+    request_field: str,
+    request_size: int | None,
+    settings: Settings,
+    logs: frozenset[str] = frozenset(),
 ) -> None:
     """Refuse an upload's file over ``max_upload_bytes`` or ``request`` field over the body limit.
 
@@ -113,6 +117,8 @@ def check_upload_sizes(
         Its length (characters or bytes); None when it was not sent.
     settings : Settings
         The app's limits.
+    logs : frozenset of str
+        The form fields whose file is a flight log, held to ``max_log_bytes`` instead.
 
     Raises
     ------
@@ -121,6 +127,14 @@ def check_upload_sizes(
         ``validation-error`` for the ``request`` field.
     """
     for field, size in files.items():
+        if field in logs:
+            if size > settings.max_log_bytes:
+                message = (
+                    f"The flight log is over {settings.max_log_bytes} bytes "
+                    "(the limit UNSTEADY_FRAMES_MAX_LOG_BYTES)"
+                )
+                raise field_problem(FILE_TOO_LARGE, [FieldError(field, message)])
+            continue
         if size > settings.max_upload_bytes:
             message = (
                 f"The file is over {settings.max_upload_bytes} bytes "

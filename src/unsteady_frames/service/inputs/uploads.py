@@ -11,11 +11,15 @@ An upload has up to three parts:
 - ``attitude_file``: the mothership's measured attitude for ``"frame":
   "attitude"``, the time then a quaternion (4 columns) or 3-2-1 angles (3),
   with the same rules; read when the analysis runs.
+- any of the three may instead hold a flight log (PX4 ULog, DataFlash, tlog, ROS bag, or a gzip
+  or zstd of one), recognised by its first bytes (:mod:`~.log_parts`): its positions (m, ground
+  axes) for a body, its quaternions for the attitude frame; held to ``max_log_bytes``.
 - ``request``: a text field (or a file part) holding the rest of the JSON body of
   ``POST /v1/analyses``: expressions for a body not uploaded, ``time``,
   ``parameters``, ``include``, and ``"mav": {"fit": {...}}`` for an uploaded
   body (no fit given: polynomial, degree ``auto``).  May be left out when
-  both bodies are uploaded.
+  both bodies are uploaded.  Its ``sources`` (:class:`~.schemas.log_sources.LogSources`),
+  taken out before the rest is validated, chooses per log part the topic, fields and window.
 
 :func:`parse_upload` does the work on bytes (a plain function, run in a
 worker process); the upload routes' FastAPI dependency, which declares the parts
@@ -35,19 +39,25 @@ from pydantic import ValidationError
 
 from unsteady_frames.core.columnar import read_columnar
 from unsteady_frames.core.errors import DataError
+from unsteady_frames.core.samples import Samples, validate_samples
 from unsteady_frames.service.errors.catalogue import INVALID_DATA, MALFORMED_JSON, VALIDATION
 from unsteady_frames.service.errors.problem import ApiProblem, FieldError, summarize
 from unsteady_frames.service.inputs.frames import ATTITUDE_FILE
 from unsteady_frames.service.inputs.json_body import parse_json_field
 from unsteady_frames.service.inputs.limit_checks import check_upload_sizes
+from unsteady_frames.service.inputs.log_parts import is_log, read_log_part
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas.bodies import SamplesInput
 from unsteady_frames.service.schemas.frames import AttitudeFrameInput, FrameInput
+from unsteady_frames.service.schemas.log_sources import LogSourceInput, LogSources
 from unsteady_frames.service.schemas.requests import AnalysisRequest
 from unsteady_frames.service.schemas.validation import validation_errors
 
 REQUEST_FIELD = "request"
 """The form field holding the JSON body without the uploaded data."""
+
+SOURCES_FIELD = "sources"
+"""The key of ``request`` choosing, per log part, its topic, fields and window."""
 
 UPLOAD_FIELDS: dict[str, str] = {"mav": "mav_file", "mothership": "mothership_file"}
 """Body of the request -> the form field of its data file."""
@@ -103,9 +113,11 @@ def parse_upload(
     sized = {UPLOAD_FIELDS[body]: len(data) for body, data in files.items()}
     if attitude_file is not None:
         sized[ATTITUDE_FILE] = len(attitude_file)
+    logs = {name: data for name, data in _parts(files, attitude_file).items() if is_log(data)}
     request_size = None if request_field is None else len(request_field)
-    check_upload_sizes(sized, REQUEST_FIELD, request_size, settings)
+    check_upload_sizes(sized, REQUEST_FIELD, request_size, settings, frozenset(logs))
     payload = _request_object(request_field)
+    sources = _sources(payload.pop(SOURCES_FIELD, None), logs)
     issues = _conflicts(payload, files, attitude=attitude_file is not None)
     if issues:
         raise ApiProblem(VALIDATION, summarize(issues), issues)
@@ -114,9 +126,7 @@ def parse_upload(
     for body, data in files.items():
         name = UPLOAD_FIELDS[body]
         try:
-            samples = read_columnar(
-                data, max_bytes=settings.max_upload_bytes, max_rows=settings.max_data_rows
-            )
+            samples = _body_samples(data, name, name in logs, sources.get(name), settings)
         except DataError as exc:
             bad.append(FieldError(name, exc.message, exc.column, exc.line))
             continue
@@ -131,7 +141,76 @@ def parse_upload(
         raise ApiProblem(VALIDATION, summarize(issues), issues) from None
     if attitude_file is None:
         return request
-    return request.model_copy(update={"frame": _with_attitude(request.frame, attitude_file)})
+    frame = _with_attitude(request.frame, attitude_file)
+    if ATTITUDE_FILE in logs:
+        frame = _attitude_log(frame, attitude_file, sources.get(ATTITUDE_FILE), settings)
+    return request.model_copy(update={"frame": frame})
+
+
+def _parts(files: dict[str, bytes], attitude_file: bytes | None) -> dict[str, bytes]:
+    """Every uploaded file by its form field."""
+    parts = {UPLOAD_FIELDS[body]: data for body, data in files.items()}
+    if attitude_file is not None:
+        parts[ATTITUDE_FILE] = attitude_file
+    return parts
+
+
+def _sources(value: Any, logs: dict[str, bytes]) -> dict[str, LogSourceInput]:
+    """Validate ``request.sources``; 422 naming ``request.sources.<part>...`` when wrong."""
+    if value is None:
+        return {}
+    try:
+        given = LogSources.model_validate(value).given()
+    except ValidationError as exc:
+        issues = validation_errors(exc.errors(), prefix=(REQUEST_FIELD, SOURCES_FIELD))
+        raise ApiProblem(VALIDATION, summarize(issues), issues) from None
+    issues = [
+        FieldError(
+            f"{REQUEST_FIELD}.{SOURCES_FIELD}.{name}",
+            f"{name} is not a flight log (or not uploaded); a source applies to a log part only",
+        )
+        for name in given
+        if name not in logs
+    ]
+    if issues:
+        raise ApiProblem(VALIDATION, summarize(issues), issues)
+    return given
+
+
+def _body_samples(
+    data: bytes, name: str, log: bool, source: LogSourceInput | None, settings: Settings
+) -> Samples:
+    """Read a body's file: a flight log's positions (m, ground axes), else the text rules."""
+    if not log:
+        return read_columnar(
+            data, max_bytes=settings.max_upload_bytes, max_rows=settings.max_data_rows
+        )
+    series = read_log_part(
+        data,
+        name,
+        "position",
+        None if source is None else source.to_source(),
+        max_bytes=settings.max_log_bytes,
+    )
+    return validate_samples(series.t, series.values, max_rows=settings.max_data_rows)
+
+
+def _attitude_log(
+    frame: AttitudeFrameInput, data: bytes, source: LogSourceInput | None, settings: Settings
+) -> AttitudeFrameInput:
+    """Return the frame holding the log's quaternions (``wxyz``, body to ground); 422 if unread."""
+    try:
+        series = read_log_part(
+            data,
+            ATTITUDE_FILE,
+            "attitude",
+            None if source is None else source.to_source(),
+            max_bytes=settings.max_log_bytes,
+        )
+    except DataError as exc:
+        issue = FieldError(ATTITUDE_FILE, exc.message, exc.column, exc.line)
+        raise ApiProblem(INVALID_DATA, summarize([issue]), [issue]) from None
+    return frame.with_log(series)
 
 
 def _with_attitude(frame: FrameInput | None, data: bytes) -> AttitudeFrameInput:

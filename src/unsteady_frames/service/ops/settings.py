@@ -44,6 +44,11 @@ class Settings(BaseSettings):
     max_upload_bytes: int = Field(
         default=2_000_000, ge=1, description="Largest uploaded data file accepted, in bytes."
     )
+    max_log_bytes: int = Field(
+        default=64 * 1024 * 1024,
+        ge=1,
+        description="Largest uploaded flight log accepted (compressed or not), in bytes.",
+    )
     max_data_rows: int = Field(
         default=100_000,
         ge=2,
@@ -155,10 +160,12 @@ class Settings(BaseSettings):
     def max_multipart_bytes(self) -> int:
         """Largest multipart body: two files, the ``request`` field and the framing.
 
-        ``2 * max_upload_bytes + max_body_bytes + MULTIPART_OVERHEAD_BYTES``, so
-        that a file over its own limit reaches the route, which names it.
+        ``2 * max(max_upload_bytes, max_log_bytes) + max_body_bytes +
+        MULTIPART_OVERHEAD_BYTES``, so that a file (a data file or a flight log) over its own
+        limit reaches the route, which names it.
         """
-        return 2 * self.max_upload_bytes + self.max_body_bytes + MULTIPART_OVERHEAD_BYTES
+        largest = max(self.max_upload_bytes, self.max_log_bytes)
+        return 2 * largest + self.max_body_bytes + MULTIPART_OVERHEAD_BYTES
 
 
 MULTIPART_OVERHEAD_BYTES = 65_536

@@ -1,7 +1,8 @@
 """The request and response models: what a body may hold and what an answer documents.
 
 Owns the pydantic models of a request (:mod:`~.requests`, built from :mod:`~.bodies`,
-:mod:`~.fit_options`, :mod:`~.time_grid`, :mod:`~.frames`), their examples
+:mod:`~.fit_options`, :mod:`~.time_grid`, :mod:`~.frames`; the upload's ``sources`` in
+:mod:`~.log_sources`), their examples
 (:mod:`~.examples`), the translation of their validation errors into field paths
 (:mod:`~.validation`), and the response models the OpenAPI document shows
 (:mod:`~.responses`, built from :mod:`~.series`, :mod:`~.consistency`, :mod:`~.fits`,

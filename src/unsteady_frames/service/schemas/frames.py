@@ -26,6 +26,7 @@ from pydantic_core import PydanticCustomError
 
 from unsteady_frames.core.frames import FRAME_KINDS, FrameKind
 from unsteady_frames.core.frames.attitude_fit import AttitudeFitMethod
+from unsteady_frames.core.logs import LogSeries
 from unsteady_frames.service.ops.settings import get_settings
 
 _LIMITS = get_settings()
@@ -171,12 +172,29 @@ class AttitudeFrameInput(BaseModel):
         json_schema_extra=_without_null,
     )
     _file: bytes | None = PrivateAttr(None)
+    _log: LogSeries | None = PrivateAttr(None)
 
     def with_file(self, data: bytes) -> AttitudeFrameInput:
         """Return a copy holding the upload's ``attitude_file`` (read by the runner)."""
         copy = self.model_copy()
         copy._file = data
         return copy
+
+    def with_log(self, series: LogSeries) -> AttitudeFrameInput:
+        """Return a copy holding the quaternions read from an uploaded flight log.
+
+        ``series.values`` has shape (n, 4), ``wxyz`` (scalar first), rotating body components
+        into ground components; ``series.t`` is in s of the log's clock.
+        """
+        copy = self.model_copy()
+        copy._file = None
+        copy._log = series
+        return copy
+
+    @property
+    def log(self) -> LogSeries | None:
+        """Return the attitude read from an uploaded flight log, None otherwise."""
+        return self._log
 
     @property
     def file(self) -> bytes | None:
