@@ -33,6 +33,8 @@ Q = np.roll(Rotation.from_euler("ZYX", _ANGLES).as_quat(), 1, axis=1).astype(np.
 XYZ = np.column_stack((np.cos(T), np.sin(2 * T), np.cos(2 * T))).astype(np.float32)
 """The report's MAV components, as a log stores them (float32)."""
 
+FORMATS = {"ulog": "ulog", "tlog": "tlog", "mcap": "rosbag2"}
+AXES = {"ulog": "NED", "tlog": "NED", "mcap": "ENU"}
 GRID = {"start": 0.5, "stop": 5.5, "samples": 30}
 ATTITUDE_FRAME = {"kind": "attitude", "scalar_first": True}
 
@@ -49,12 +51,9 @@ def _ulog(path: Path) -> bytes:
         "vehicle_attitude": {"timestamp": US, **{f"q[{i}]": Q[:, i] for i in range(4)}},
         "vehicle_local_position": {
             "timestamp": US,
-            "x": XYZ[:, 0],
-            "y": XYZ[:, 1],
-            "z": XYZ[:, 2],
-            "xy_global": np.zeros(US.size, dtype=np.uint8),
-            "ref_lat": np.zeros(US.size),
-            "ref_lon": np.zeros(US.size),
+            **dict(zip("xyz", XYZ.T, strict=True)),
+            "xy_global": np.zeros(US.size, dtype=np.uint8),  # no reference: origin null
+            **{name: np.zeros(US.size) for name in ("ref_lat", "ref_lon")},
             "ref_alt": np.zeros(US.size, dtype=np.float32),
         },
     }
@@ -92,6 +91,11 @@ def _numbers(value: Any) -> NDArray[np.float64]:
     else:
         return np.array([np.nan if value is None else float(value)])
     return np.concatenate(parts) if parts else np.empty(0)
+
+
+def _close(got: Any, want: Any) -> bool:
+    np.testing.assert_allclose(_numbers(got), _numbers(want), rtol=1e-6, atol=1e-9)
+    return True
 
 
 def _upload(client: TestClient, request: dict[str, Any], **files: bytes) -> Any:
@@ -137,6 +141,11 @@ def test_mav_position_log_equals_the_same_positions_as_text(
     request = {"mothership": {"position": list(REPORT_MOTHERSHIP)}, "time": GRID}
     from_log = service_checks.ok(_upload(client, request, mav_file=logs[kind]))
     from_text = service_checks.ok(_upload(client, request, mav_file=_table(T, XYZ)))
+    log = from_log["fit"]["mav"].pop("log")
+    assert (log["format"], log["ground_axes"], log["unit"]) == (FORMATS[kind], AXES[kind], "m")
+    assert log["topic"] == {"ulog": "vehicle_local_position", "mcap": "/pose"}[kind]
+    assert "log" not in from_text["fit"]["mav"]
+    assert _close(from_log["fit"], from_text["fit"])
     got, want = _numbers(from_log["mav"]), _numbers(from_text["mav"])
     assert got.size == want.size > 100
     np.testing.assert_allclose(got, want, rtol=1e-6, atol=1e-9, equal_nan=True)

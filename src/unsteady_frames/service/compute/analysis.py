@@ -26,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -91,10 +92,14 @@ class RunResult(AnalysisResult):
     uncertainty : AnalysisResult or None
         The 1-sigma of every series (:func:`unsteady_frames.core.uncertainty.propagate`),
         when the request's ``include`` names ``uncertainty``; else None.
+    logs : mapping of str to mapping
+        For each fitted body read from an uploaded flight log, its origin and conventions
+        (the ``fit`` report's ``log``: format, topic, axes, origin).
     """
 
     fits: Mapping[str, FittedTrajectory] = field(default_factory=dict)
     uncertainty: AnalysisResult | None = None
+    logs: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
 
 
 def run_analysis(
@@ -150,7 +155,7 @@ def run_analysis(
         raise _no_usable_problem(exc, request) from exc
     except FrameError as exc:  # an initial normal along the track, an integration over budget
         raise core_problem(exc, [FieldError(exc.field or "frame", exc.message)]) from exc
-    run = _with_fits(result, fits)
+    run = _with_fits(result, fits, _logs(request, fits))
     bands_for_figure = bands_if_fitted and fits and times.size <= MAX_UNCERTAINTY_SAMPLES
     if "uncertainty" in (request.include or ()) or bands_for_figure:
         bands = propagate(mothership, mav, run, frame=frame)
@@ -235,7 +240,23 @@ def _fit(body: BodyInput, name: str, settings: Settings) -> FittedTrajectory:
         raise core_problem(exc, [FieldError(where, exc.message, column)]) from exc
 
 
-def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> RunResult:
+def _logs(
+    request: AnalysisRequest, fits: Mapping[str, FittedTrajectory]
+) -> dict[str, Mapping[str, Any]]:
+    """Return the flight-log description of each fitted body read from a log."""
+    logs = {}
+    for name in fits:
+        samples = getattr(request, name).samples
+        if samples is not None and samples.log is not None:
+            logs[name] = samples.log
+    return logs
+
+
+def _with_fits(
+    result: AnalysisResult,
+    fits: Mapping[str, FittedTrajectory],
+    logs: Mapping[str, Mapping[str, Any]] | None = None,
+) -> RunResult:
     """Attach ``fits`` to the result, the core's fit warnings after ``consistency.warnings``.
 
     The response has one list of warnings (``consistency.warnings``); the
@@ -247,7 +268,9 @@ def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> 
             consistency, warnings=[*consistency.warnings, *result.warnings]
         )
     parts = {f.name: getattr(result, f.name) for f in dataclasses.fields(AnalysisResult)}
-    return RunResult(**{**parts, "consistency": consistency}, fits=dict(fits))
+    return RunResult(
+        **{**parts, "consistency": consistency}, fits=dict(fits), logs=dict(logs or {})
+    )
 
 
 def time_grid(

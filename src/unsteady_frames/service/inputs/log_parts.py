@@ -13,9 +13,11 @@ from __future__ import annotations
 
 import tempfile
 from pathlib import Path
+from typing import Any
 
-from unsteady_frames.core.logs import LogSeries, Quantity, Source, read_log
+from unsteady_frames.core.logs import LogSeries, Quantity, read_log
 from unsteady_frames.core.logs.formats import recognise
+from unsteady_frames.service.schemas.log_sources import LogSourceInput
 
 TEMP_PREFIX = "unsteady-frames-upload-"
 """Prefix of the temporary folder an uploaded log is written to while it is read."""
@@ -27,7 +29,7 @@ def is_log(data: bytes) -> bool:
 
 
 def read_log_part(
-    data: bytes, part: str, quantity: Quantity, source: Source | None, *, max_bytes: int
+    data: bytes, part: str, quantity: Quantity, source: LogSourceInput | None, *, max_bytes: int
 ) -> LogSeries:
     """Read one series of an uploaded log from a temporary file, removed on return.
 
@@ -39,8 +41,9 @@ def read_log_part(
         Its form field (``"attitude_file"``), first in every error.
     quantity : {"attitude", "position"}
         Quaternions ``wxyz`` (body to ground) or positions in m (ground axes).
-    source : Source or None
-        The part's selection from the request's ``sources``; ``None`` takes the defaults.
+    source : LogSourceInput or None
+        The part's selection from the request's ``sources`` (mapped onto core's ``Source``);
+        ``None`` takes the defaults.
     max_bytes : int
         The log limit (``UNSTEADY_FRAMES_MAX_LOG_BYTES``), compressed and decompressed.
 
@@ -52,4 +55,15 @@ def read_log_part(
     with tempfile.TemporaryDirectory(prefix=TEMP_PREFIX) as folder:
         path = Path(folder) / "log"
         path.write_bytes(data)
-        return read_log(path, quantity, source, part=part, max_bytes=max_bytes)
+        selection = None if source is None else source.to_source()
+        return read_log(path, quantity, selection, part=part, max_bytes=max_bytes)
+
+
+def describe(series: LogSeries) -> dict[str, Any]:
+    """Return a series' origin and conventions as the ``fit`` report's ``log`` says them."""
+    names = ("format", "topic", "instance", "ground_axes", "body_axes", "unit")
+    described: dict[str, Any] = {name: getattr(series, name) for name in names}
+    described["fields"] = list(series.fields)
+    described["origin"] = None if series.origin is None else [float(v) for v in series.origin]
+    described["duplicates_dropped"] = series.duplicates_dropped
+    return described

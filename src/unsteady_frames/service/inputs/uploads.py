@@ -45,7 +45,7 @@ from unsteady_frames.service.errors.problem import ApiProblem, FieldError, summa
 from unsteady_frames.service.inputs.frames import ATTITUDE_FILE
 from unsteady_frames.service.inputs.json_body import parse_json_field
 from unsteady_frames.service.inputs.limit_checks import check_upload_sizes
-from unsteady_frames.service.inputs.log_parts import is_log, read_log_part
+from unsteady_frames.service.inputs.log_parts import describe, is_log, read_log_part
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas.bodies import SamplesInput
 from unsteady_frames.service.schemas.frames import AttitudeFrameInput, FrameInput
@@ -126,12 +126,12 @@ def parse_upload(
     for body, data in files.items():
         name = UPLOAD_FIELDS[body]
         try:
-            samples = _body_samples(data, name, name in logs, sources.get(name), settings)
+            samples, log = _body_samples(data, name, name in logs, sources.get(name), settings)
         except DataError as exc:
             bad.append(FieldError(name, exc.message, exc.column, exc.line))
             continue
         given = payload.get(body) or {}
-        merged[body] = {**given, "samples": SamplesInput.from_file(samples, name)}
+        merged[body] = {**given, "samples": SamplesInput.from_file(samples, name, log)}
     if bad:
         raise ApiProblem(INVALID_DATA, summarize(bad), bad)
     try:
@@ -148,7 +148,7 @@ def parse_upload(
 
 
 def _parts(files: dict[str, bytes], attitude_file: bytes | None) -> dict[str, bytes]:
-    """Every uploaded file by its form field."""
+    """Return every uploaded file by its form field."""
     parts = {UPLOAD_FIELDS[body]: data for body, data in files.items()}
     if attitude_file is not None:
         parts[ATTITUDE_FILE] = attitude_file
@@ -179,20 +179,16 @@ def _sources(value: Any, logs: dict[str, bytes]) -> dict[str, LogSourceInput]:
 
 def _body_samples(
     data: bytes, name: str, log: bool, source: LogSourceInput | None, settings: Settings
-) -> Samples:
-    """Read a body's file: a flight log's positions (m, ground axes), else the text rules."""
+) -> tuple[Samples, dict[str, Any] | None]:
+    """Read a body's file: a flight log's positions (m, ground axes) and origin, else text."""
     if not log:
-        return read_columnar(
+        samples = read_columnar(
             data, max_bytes=settings.max_upload_bytes, max_rows=settings.max_data_rows
         )
-    series = read_log_part(
-        data,
-        name,
-        "position",
-        None if source is None else source.to_source(),
-        max_bytes=settings.max_log_bytes,
-    )
-    return validate_samples(series.t, series.values, max_rows=settings.max_data_rows)
+        return samples, None
+    series = read_log_part(data, name, "position", source, max_bytes=settings.max_log_bytes)
+    samples = validate_samples(series.t, series.values, max_rows=settings.max_data_rows)
+    return samples, describe(series)
 
 
 def _attitude_log(
@@ -201,11 +197,7 @@ def _attitude_log(
     """Return the frame holding the log's quaternions (``wxyz``, body to ground); 422 if unread."""
     try:
         series = read_log_part(
-            data,
-            ATTITUDE_FILE,
-            "attitude",
-            None if source is None else source.to_source(),
-            max_bytes=settings.max_log_bytes,
+            data, ATTITUDE_FILE, "attitude", source, max_bytes=settings.max_log_bytes
         )
     except DataError as exc:
         issue = FieldError(ATTITUDE_FILE, exc.message, exc.column, exc.line)

@@ -131,9 +131,18 @@ def consistency_json(report: ConsistencyReport) -> dict[str, Any]:
     return plain
 
 
-def fit_json(fits: Mapping[str, FittedTrajectory]) -> dict[str, Any]:
-    """Return the fit report of each fitted body as plain JSON values (core.plain)."""
-    return {name: to_plain(fitted.report) for name, fitted in fits.items()}
+def fit_json(
+    fits: Mapping[str, FittedTrajectory], logs: Mapping[str, Mapping[str, Any]] | None = None
+) -> dict[str, Any]:
+    """Return the fit report of each fitted body as plain JSON values (core.plain).
+
+    ``logs`` (a run's ``logs``) adds ``log``, the flight log a body was read from, to its report.
+    """
+    document = {name: to_plain(fitted.report) for name, fitted in fits.items()}
+    for name, log in (logs or {}).items():
+        if name in document:
+            document[name] = {**document[name], "log": dict(log)}
+    return document
 
 
 class _Deferred(NamedTuple):
@@ -171,7 +180,7 @@ def _document(
     if wanted("consistency"):
         document["consistency"] = consistency_json(result.consistency)
     if fits and wanted("fit"):
-        document["fit"] = fit_json(fits)
+        document["fit"] = fit_json(fits, getattr(result, "logs", None))
     if uncertainty is not None and wanted("uncertainty"):
         mirrored = uncertainty_groups(include)
         bands: dict[str, Any] = {}

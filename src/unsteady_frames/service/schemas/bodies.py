@@ -69,18 +69,28 @@ class SamplesInput(BaseModel):
     )
     _validated: Samples | None = PrivateAttr(None)
     _source: str | None = PrivateAttr(None)
+    _log: dict[str, Any] | None = PrivateAttr(None)
 
     @classmethod
-    def from_file(cls, samples: Samples, source: str) -> SamplesInput:
+    def from_file(
+        cls, samples: Samples, source: str, log: dict[str, Any] | None = None
+    ) -> SamplesInput:
         """Wrap samples already read and checked (an uploaded file), named by ``source``.
 
         ``source`` is the form field the data came from (``mav_file``); the
-        runner names it in data and fit errors.
+        runner names it in data and fit errors.  ``log`` describes the flight log they were
+        read from (format, topic, axes, origin: the ``fit`` report's ``log``), if any.
         """
         model = cls.model_construct(t=samples.t.tolist(), position=samples.position.tolist())
         model._validated = samples
         model._source = source
+        model._log = log
         return model
+
+    @property
+    def log(self) -> dict[str, Any] | None:
+        """The flight log the samples were read from, as the ``fit`` report says it; else None."""
+        return self._log
 
     @property
     def source(self) -> str | None:

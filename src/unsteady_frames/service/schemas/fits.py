@@ -73,10 +73,34 @@ class ComponentFit(ResponseModel):
     )
 
 
+class LogOrigin(ResponseModel):
+    """Where a body's samples came from when its file part was a flight log, and its conventions."""
+
+    format: Literal["ulog", "dataflash", "tlog", "rosbag1", "rosbag2"] = Field(
+        description="The log format, recognised from the content."
+    )
+    topic: str = Field(description="The topic or message read.")
+    instance: int | None = Field(description="Its instance (MAVLink: system id); else null.")
+    fields: list[str] = Field(description="The fields the components came from, in order.")
+    ground_axes: Literal["NED", "ENU"] = Field(description="The axes of the positions.")
+    body_axes: Literal["FRD", "FLU"] = Field(description="The log's body axes.")
+    unit: str = Field(description="Unit of the positions (m); time is s of the log's clock.")
+    origin: list[float] | None = Field(
+        description=(
+            "Latitude (deg), longitude (deg), altitude (m) of the local tangent plane, for "
+            "geodetic positions or a PX4 reference; else null."
+        )
+    )
+    duplicates_dropped: int = Field(description="Records dropped for repeating a time.")
+
+
 class FitReport(ResponseModel):
     """The fits of one body's three components."""
 
     components: list[ComponentFit] = Field(description="One per component, in order 0, 1, 2.")
+    log: LogOrigin | SkipJsonSchema[None] = Field(
+        None, description="The flight log the samples were read from (an uploaded log only)."
+    )
 
 
 class Fits(ResponseModel):
