@@ -128,6 +128,9 @@ def test_attitude_log_equals_the_same_quaternions_as_text(
     from_log = service_checks.ok(_upload(client, request, attitude_file=logs[kind]))
     text = _table(T, Q.astype(np.float64))
     from_text = service_checks.ok(_upload(client, request, attitude_file=text))
+    log = from_log["consistency"]["frame"]["attitude"].pop("log")
+    assert (log["format"], log["ground_axes"], log["unit"]) == (FORMATS[kind], AXES[kind], "1")
+    assert "log" not in from_text["consistency"]["frame"]["attitude"]
     got, want = _numbers(from_log["mav"]), _numbers(from_text["mav"])
     assert got.size == want.size > 100
     np.testing.assert_allclose(got, want, rtol=1e-6, atol=1e-9, equal_nan=True)

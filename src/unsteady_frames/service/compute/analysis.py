@@ -55,6 +55,7 @@ from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 from unsteady_frames.service.errors.table import core_problem, expression_issue
 from unsteady_frames.service.inputs.frames import ATTITUDE_FILE, frame_spec
 from unsteady_frames.service.inputs.limit_checks import check_limits
+from unsteady_frames.service.inputs.log_parts import describe
 from unsteady_frames.service.ops.limits import MAX_UNCERTAINTY_SAMPLES
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas.bodies import BodyInput
@@ -94,7 +95,8 @@ class RunResult(AnalysisResult):
         when the request's ``include`` names ``uncertainty``; else None.
     logs : mapping of str to mapping
         For each fitted body read from an uploaded flight log, its origin and conventions
-        (the ``fit`` report's ``log``: format, topic, axes, origin).
+        (the ``fit`` report's ``log``: format, topic, axes, origin); ``"attitude"`` for an
+        attitude frame read from one (``consistency.frame.attitude.log``).
     """
 
     fits: Mapping[str, FittedTrajectory] = field(default_factory=dict)
@@ -243,12 +245,14 @@ def _fit(body: BodyInput, name: str, settings: Settings) -> FittedTrajectory:
 def _logs(
     request: AnalysisRequest, fits: Mapping[str, FittedTrajectory]
 ) -> dict[str, Mapping[str, Any]]:
-    """Return the flight-log description of each fitted body read from a log."""
+    """Return the flight-log description of each body (and attitude) read from a log."""
     logs = {}
     for name in fits:
         samples = getattr(request, name).samples
         if samples is not None and samples.log is not None:
             logs[name] = samples.log
+    if isinstance(request.frame, AttitudeFrameInput) and request.frame.log is not None:
+        logs["attitude"] = describe(request.frame.log)
     return logs
 
 

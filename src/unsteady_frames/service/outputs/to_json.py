@@ -145,6 +145,14 @@ def fit_json(
     return document
 
 
+def _attitude_log(consistency: dict[str, Any], logs: Mapping[str, Any] | None) -> None:
+    """Add the attitude's flight log (a run's ``logs["attitude"]``) to its consistency report."""
+    frame = consistency.get("frame")
+    attitude = frame.get("attitude") if isinstance(frame, dict) else None
+    if logs and "attitude" in logs and isinstance(attitude, dict):
+        attitude["log"] = dict(logs["attitude"])
+
+
 class _Deferred(NamedTuple):
     """A series of ``result`` to encode when the streamed answer reaches it."""
 
@@ -179,6 +187,7 @@ def _document(
     _series_groups(document, result, wanted, defer)
     if wanted("consistency"):
         document["consistency"] = consistency_json(result.consistency)
+        _attitude_log(document["consistency"], getattr(result, "logs", None))
     if fits and wanted("fit"):
         document["fit"] = fit_json(fits, getattr(result, "logs", None))
     if uncertainty is not None and wanted("uncertainty"):

@@ -7,6 +7,7 @@ from typing import Literal
 from pydantic import Field
 from pydantic.json_schema import SkipJsonSchema
 
+from unsteady_frames.service.schemas.fits import LogOrigin
 from unsteady_frames.service.schemas.json_types import ResponseModel
 
 
@@ -193,6 +194,13 @@ class AttitudeFit(ResponseModel):
     )
     smoothing: list[AttitudeSmoothing] | SkipJsonSchema[None] = Field(
         None, description="Per quaternion component x, y, z, w, when smoothed."
+    )
+    log: LogOrigin | SkipJsonSchema[None] = Field(
+        None,
+        description=(
+            "The flight log the samples were read from (an uploaded attitude_file log only); "
+            "its quaternions are w, x, y, z, body to ground."
+        ),
     )
 
 

@@ -74,17 +74,19 @@ class ComponentFit(ResponseModel):
 
 
 class LogOrigin(ResponseModel):
-    """Where a body's samples came from when its file part was a flight log, and its conventions."""
+    """Where samples came from when their file part was a flight log, and its conventions."""
 
     format: Literal["ulog", "dataflash", "tlog", "rosbag1", "rosbag2"] = Field(
         description="The log format, recognised from the content."
     )
     topic: str = Field(description="The topic or message read.")
     instance: int | None = Field(description="Its instance (MAVLink: system id); else null.")
-    fields: list[str] = Field(description="The fields the components came from, in order.")
-    ground_axes: Literal["NED", "ENU"] = Field(description="The axes of the positions.")
+    fields: list[str] = Field(description="The fields the values came from, in order.")
+    ground_axes: Literal["NED", "ENU"] = Field(description="The log's ground axes.")
     body_axes: Literal["FRD", "FLU"] = Field(description="The log's body axes.")
-    unit: str = Field(description="Unit of the positions (m); time is s of the log's clock.")
+    unit: str = Field(
+        description="Unit of the values (m; 1 for quaternions); time is s of the log's clock."
+    )
     origin: list[float] | None = Field(
         description=(
             "Latitude (deg), longitude (deg), altitude (m) of the local tangent plane, for "
