@@ -26,6 +26,7 @@ from __future__ import annotations
 import dataclasses
 from collections.abc import Mapping
 from dataclasses import dataclass, field
+from typing import Any
 
 import numpy as np
 
@@ -54,6 +55,7 @@ from unsteady_frames.service.errors.problem import ApiProblem, FieldError
 from unsteady_frames.service.errors.table import core_problem, expression_issue
 from unsteady_frames.service.inputs.frames import ATTITUDE_FILE, frame_spec
 from unsteady_frames.service.inputs.limit_checks import check_limits
+from unsteady_frames.service.inputs.log_parts import describe
 from unsteady_frames.service.ops.limits import MAX_UNCERTAINTY_SAMPLES
 from unsteady_frames.service.ops.settings import Settings
 from unsteady_frames.service.schemas.bodies import BodyInput
@@ -91,10 +93,15 @@ class RunResult(AnalysisResult):
     uncertainty : AnalysisResult or None
         The 1-sigma of every series (:func:`unsteady_frames.core.uncertainty.propagate`),
         when the request's ``include`` names ``uncertainty``; else None.
+    logs : mapping of str to mapping
+        For each fitted body read from an uploaded flight log, its origin and conventions
+        (the ``fit`` report's ``log``: format, topic, axes, origin); ``"attitude"`` for an
+        attitude frame read from one (``consistency.frame.attitude.log``).
     """
 
     fits: Mapping[str, FittedTrajectory] = field(default_factory=dict)
     uncertainty: AnalysisResult | None = None
+    logs: Mapping[str, Mapping[str, Any]] = field(default_factory=dict)
 
 
 def run_analysis(
@@ -150,7 +157,7 @@ def run_analysis(
         raise _no_usable_problem(exc, request) from exc
     except FrameError as exc:  # an initial normal along the track, an integration over budget
         raise core_problem(exc, [FieldError(exc.field or "frame", exc.message)]) from exc
-    run = _with_fits(result, fits)
+    run = _with_fits(result, fits, _logs(request, fits))
     bands_for_figure = bands_if_fitted and fits and times.size <= MAX_UNCERTAINTY_SAMPLES
     if "uncertainty" in (request.include or ()) or bands_for_figure:
         bands = propagate(mothership, mav, run, frame=frame)
@@ -235,7 +242,25 @@ def _fit(body: BodyInput, name: str, settings: Settings) -> FittedTrajectory:
         raise core_problem(exc, [FieldError(where, exc.message, column)]) from exc
 
 
-def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> RunResult:
+def _logs(
+    request: AnalysisRequest, fits: Mapping[str, FittedTrajectory]
+) -> dict[str, Mapping[str, Any]]:
+    """Return the flight-log description of each body (and attitude) read from a log."""
+    logs = {}
+    for name in fits:
+        samples = getattr(request, name).samples
+        if samples is not None and samples.log is not None:
+            logs[name] = samples.log
+    if isinstance(request.frame, AttitudeFrameInput) and request.frame.log is not None:
+        logs["attitude"] = describe(request.frame.log)
+    return logs
+
+
+def _with_fits(
+    result: AnalysisResult,
+    fits: Mapping[str, FittedTrajectory],
+    logs: Mapping[str, Mapping[str, Any]] | None = None,
+) -> RunResult:
     """Attach ``fits`` to the result, the core's fit warnings after ``consistency.warnings``.
 
     The response has one list of warnings (``consistency.warnings``); the
@@ -247,7 +272,9 @@ def _with_fits(result: AnalysisResult, fits: Mapping[str, FittedTrajectory]) -> 
             consistency, warnings=[*consistency.warnings, *result.warnings]
         )
     parts = {f.name: getattr(result, f.name) for f in dataclasses.fields(AnalysisResult)}
-    return RunResult(**{**parts, "consistency": consistency}, fits=dict(fits))
+    return RunResult(
+        **{**parts, "consistency": consistency}, fits=dict(fits), logs=dict(logs or {})
+    )
 
 
 def time_grid(

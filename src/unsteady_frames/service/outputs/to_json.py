@@ -131,9 +131,26 @@ def consistency_json(report: ConsistencyReport) -> dict[str, Any]:
     return plain
 
 
-def fit_json(fits: Mapping[str, FittedTrajectory]) -> dict[str, Any]:
-    """Return the fit report of each fitted body as plain JSON values (core.plain)."""
-    return {name: to_plain(fitted.report) for name, fitted in fits.items()}
+def fit_json(
+    fits: Mapping[str, FittedTrajectory], logs: Mapping[str, Mapping[str, Any]] | None = None
+) -> dict[str, Any]:
+    """Return the fit report of each fitted body as plain JSON values (core.plain).
+
+    ``logs`` (a run's ``logs``) adds ``log``, the flight log a body was read from, to its report.
+    """
+    document = {name: to_plain(fitted.report) for name, fitted in fits.items()}
+    for name, log in (logs or {}).items():
+        if name in document:
+            document[name] = {**document[name], "log": dict(log)}
+    return document
+
+
+def _attitude_log(consistency: dict[str, Any], logs: Mapping[str, Any] | None) -> None:
+    """Add the attitude's flight log (a run's ``logs["attitude"]``) to its consistency report."""
+    frame = consistency.get("frame")
+    attitude = frame.get("attitude") if isinstance(frame, dict) else None
+    if logs and "attitude" in logs and isinstance(attitude, dict):
+        attitude["log"] = dict(logs["attitude"])
 
 
 class _Deferred(NamedTuple):
@@ -170,8 +187,9 @@ def _document(
     _series_groups(document, result, wanted, defer)
     if wanted("consistency"):
         document["consistency"] = consistency_json(result.consistency)
+        _attitude_log(document["consistency"], getattr(result, "logs", None))
     if fits and wanted("fit"):
-        document["fit"] = fit_json(fits)
+        document["fit"] = fit_json(fits, getattr(result, "logs", None))
     if uncertainty is not None and wanted("uncertainty"):
         mirrored = uncertainty_groups(include)
         bands: dict[str, Any] = {}
