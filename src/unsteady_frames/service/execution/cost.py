@@ -73,6 +73,11 @@ class Cost:
     heavy: bool
     spool: bool
 
+    @property
+    def spool_bytes(self) -> int:
+        """Most bytes the spooled answer's file may take (its JSON text); 0 when not spooled."""
+        return self.samples * JSON_BYTES_PER_SAMPLE if self.spool else 0
+
 
 def _rows(body: BodyInput) -> int:
     return 0 if body.samples is None else len(body.samples.t)

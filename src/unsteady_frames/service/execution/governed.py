@@ -14,7 +14,8 @@ of :mod:`unsteady_frames.service.execution.jobs` for a route::
 - When the client disconnects, the worker is terminated and nothing is
   answered (the access log shows 499).
 - Long answers are spooled: the worker writes the body to a file a series at
-  a time, and the route streams the file (:func:`spooled_response`).
+  a time, and the route streams the file
+  (:func:`unsteady_frames.service.execution.spooling.spooled_response`).
 """
 
 from __future__ import annotations
@@ -26,13 +27,13 @@ import shutil
 import tempfile
 import time
 import uuid
-from collections.abc import Awaitable, Callable, Iterator, Mapping
+from collections.abc import Awaitable, Callable
 from concurrent.futures.process import BrokenProcessPool
 from typing import Any
 
 from fastapi import FastAPI, Request
 from pebble import ProcessExpired
-from starlette.responses import Response, StreamingResponse
+from starlette.responses import Response
 from starlette.types import Receive, Scope
 
 from unsteady_frames.core.warm import warm_up as warm_up_kernels
@@ -46,6 +47,7 @@ from unsteady_frames.service.execution.admission import Lane
 from unsteady_frames.service.execution.cost import Cost
 from unsteady_frames.service.execution.pool import WorkerAnswer, WorkerPool
 from unsteady_frames.service.execution.socket_pool import SocketWorkerPool, WorkerDied
+from unsteady_frames.service.execution.spooling import SpoolLedger
 from unsteady_frames.service.execution.warmup import analyse_report_example
 from unsteady_frames.service.ops.logger import logger
 from unsteady_frames.service.ops.metrics import record_samples, record_worker_cache
@@ -63,7 +65,6 @@ LIGHT_QUEUE_FACTOR = 4
 """The light lane queues this many times UNSTEADY_FRAMES_QUEUE_SIZE (its jobs are short)."""
 GRACE_S = 0.5
 """How long past the budget the route waits for the pool's own timeout to fire."""
-SPOOL_CHUNK_BYTES = 1 << 20
 WARM_UP_TIMEOUT_S = 60.0
 """Longest a lane's warm-up job may take (kernels compiled without a disk cache: ~10 s)."""
 WORKER_FAILURES: tuple[type[BaseException], ...] = (
@@ -120,6 +121,8 @@ class Executor:
         self.heavy = Lane("heavy", slots, settings.queue_size, retry)
         self.light = Lane("light", LIGHT_WORKERS, LIGHT_QUEUE_FACTOR * settings.queue_size, retry)
         self._spool_dir: str | None = None
+        self.spool = SpoolLedger(settings.max_spool_mb)
+        """Bytes of this process's spool files, against UNSTEADY_FRAMES_MAX_SPOOL_MB."""
         self._supervisor: asyncio.Task[None] | None = None
         self.unready: tuple[str, ...] = ("light", "heavy")
         """The lanes that could not take work at the supervisor's last look."""
@@ -317,30 +320,6 @@ async def run_governed_body(
         assert isinstance(body, EncodedBody)
         return body
     return EncodedBody(await run_governed(http_request, cost, function, *args))
-
-
-def spooled_response(path: str, media_type: str, headers: Mapping[str, str]) -> Response:
-    """Stream the file ``path`` (then gone: it is unlinked once opened) as the body."""
-    handle = open(path, "rb")  # closed by the generator or the GC
-    os.unlink(path)
-    size = os.fstat(handle.fileno()).st_size
-
-    def chunks() -> Iterator[bytes]:
-        with handle:
-            while chunk := handle.read(SPOOL_CHUNK_BYTES):
-                yield chunk
-
-    return StreamingResponse(
-        chunks(), media_type=media_type, headers={**headers, "Content-Length": str(size)}
-    )
-
-
-def discard(path: str) -> None:
-    """Remove a spool file a failed or cancelled job may have left."""
-    try:
-        os.unlink(path)
-    except FileNotFoundError:
-        pass
 
 
 async def _client_gone(request: Request, exc: Exception) -> Response:

@@ -94,6 +94,27 @@ class Settings(BaseSettings):
             "beyond it 503 server-busy."
         ),
     )
+    max_spool_mb: float = Field(
+        default=512.0,
+        gt=0,
+        description=(
+            "Most bytes (MB) of spooled answers on disk at once, being written or streamed; "
+            "beyond it a request whose answer would be spooled is 503 server-busy."
+        ),
+    )
+    min_send_bytes_per_s: float = Field(
+        default=262_144.0,
+        ge=0,
+        description=(
+            "Slowest a client may read a spooled answer, in bytes per second on average after "
+            "the grace period; a slower one is disconnected and its spool file freed (0: off)."
+        ),
+    )
+    send_grace_s: float = Field(
+        default=10.0,
+        ge=0,
+        description="Seconds a spooled answer may take before the minimum send rate applies.",
+    )
     max_header_bytes: int = Field(
         default=16_384,
         ge=1024,

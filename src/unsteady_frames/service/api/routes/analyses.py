@@ -27,13 +27,12 @@ from unsteady_frames.service.errors.catalogue import (
 )
 from unsteady_frames.service.execution.cost import analysis_cost
 from unsteady_frames.service.execution.governed import (
-    discard,
     executor_of,
     run_governed,
     run_governed_body,
-    spooled_response,
 )
 from unsteady_frames.service.execution.jobs import analysis_bytes, analysis_to_file
+from unsteady_frames.service.execution.spooling import discard, disk_full_is_busy, spooled_response
 from unsteady_frames.service.inputs.json_body import StrictJsonRoute
 from unsteady_frames.service.inputs.limit_checks import check_limits
 from unsteady_frames.service.ops.settings import Settings
@@ -163,7 +162,8 @@ async def answer_analysis(
 
     Limits and the cost estimate are checked first (422 before any work); a
     long grid's answer is written to a spool file a series at a time and
-    streamed from there.
+    streamed from there (503 ``server-busy`` when the spool's cap or the disk
+    is full).
     """
     check_limits(request, settings)  # 422 before any work
     cost = analysis_cost(request, settings)
@@ -171,14 +171,19 @@ async def answer_analysis(
     content_type = {CSV_MEDIA_TYPE: CSV_CONTENT_TYPE}.get(media_type, media_type)
     suffix = {CSV_MEDIA_TYPE: ".csv", ARROW_MEDIA_TYPE: ".arrow"}.get(media_type, ".json")
     if cost.spool:
-        path = executor_of(http_request).spool_path(suffix)
+        executor = executor_of(http_request)
+        reservation = executor.spool.reserve(cost.spool_bytes)  # 503 before any work
+        path = executor.spool_path(suffix)
         try:
-            await run_governed(
-                http_request, cost, analysis_to_file, request, settings, media_type, path
-            )
-            return spooled_response(path, content_type, headers)
+            with disk_full_is_busy("the answer's spool file"):
+                await run_governed(
+                    http_request, cost, analysis_to_file, request, settings, media_type, path
+                )
+            rate, grace = settings.min_send_bytes_per_s, settings.send_grace_s
+            return spooled_response(path, reservation, content_type, headers, rate, grace)
         except BaseException:
             discard(path)
+            reservation.release()
             raise
     body = await run_governed_body(
         http_request, cost, analysis_bytes, request, settings, media_type
