@@ -20,6 +20,7 @@ services:
       UNSTEADY_FRAMES_REQUEST_TIMEOUT_S: "10"
       UNSTEADY_FRAMES_MAX_REQUEST_MEMORY_MB: "512"
       UNSTEADY_FRAMES_SHUTDOWN_TIMEOUT_S: "10"
+      UNSTEADY_FRAMES_MAX_SPOOL_MB: "512"
     # The image's HEALTHCHECK (python -m unsteady_frames.service.cli.healthcheck) applies.
     stop_grace_period: 15s
     read_only: true

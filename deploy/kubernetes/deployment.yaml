@@ -57,6 +57,10 @@ spec:
               value: "512"
             - name: UNSTEADY_FRAMES_SHUTDOWN_TIMEOUT_S
               value: "10"
+            # Spooled answers on /tmp at once (per uvicorn worker), well
+            # under the volume's 1Gi; beyond it 503 server-busy.
+            - name: UNSTEADY_FRAMES_MAX_SPOOL_MB
+              value: "512"
           resources:
             # Requests: the governance budget, a process with up to four
             # requests at the sample limit in flight peaks under 1 GB (two run
@@ -104,7 +108,8 @@ spec:
               mountPath: /tmp
       volumes:
         # On disk, not in memory: long answers are spooled to /tmp (a
-        # 100 000-sample JSON answer is about 200 MB; two can be in flight).
+        # 100 000-sample JSON answer is about 200 MB; UNSTEADY_FRAMES_MAX_SPOOL_MB
+        # bounds them to 512 MB, and a full disk is a 503, not an eviction).
         - name: tmp
           emptyDir:
             sizeLimit: 1Gi

@@ -38,8 +38,18 @@ def analysis_body(samples: int) -> bytes:
     )
 
 
+def post_analysis(base: str, samples: int) -> httpx.Response:
+    """Return the answer to an analysis of ``samples`` samples, read whole."""
+    return httpx.post(
+        f"{base}/v1/analyses",
+        content=analysis_body(samples),
+        timeout=30,
+        headers={"content-type": "application/json"},
+    )
+
+
 def open_spool_files(pid: int) -> list[str]:
-    """The deleted spool files held open by the process ``pid`` and its descendants."""
+    """Return the deleted spool files held open by the process ``pid`` and its descendants."""
     held = []
     root = psutil.Process(pid)
     for proc in [root, *root.children(recursive=True)]:
@@ -122,26 +132,20 @@ def test_the_spool_cap_refuses_before_work_then_frees() -> None:
         client = start_unread(server.port)  # about 196 MB held
         try:
             started = time.monotonic()
-            refused = httpx.post(
-                f"{server.base}/v1/analyses", content=analysis_body(100_000), timeout=30,
-                headers={"content-type": "application/json"},
-            )
+            refused = post_analysis(server.base, 100_000)
             assert_busy(refused)
             assert time.monotonic() - started < 1.0  # refused before computing
         finally:
             client.close()
         assert wait_for(server.pid, 0, FREED_WITHIN_S) == []
-        answer = httpx.post(
-            f"{server.base}/v1/analyses", content=analysis_body(20_000), timeout=30,
-            headers={"content-type": "application/json"},
-        )
+        answer = post_analysis(server.base, 20_000)
         assert answer.status_code == 200
         assert len(answer.content) > 30_000_000
 
 
 @pytest.fixture
 def tiny_tmp() -> Iterator[Path]:
-    """A 1 MB tmpfs for the server's temporary files (skipped where it cannot be mounted)."""
+    """Mount a 1 MB tmpfs for the server's temporary files (skipped where it cannot be mounted)."""
     with tempfile.TemporaryDirectory() as folder:
         mounted = subprocess.run(
             ["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", folder],
@@ -158,10 +162,7 @@ def tiny_tmp() -> Iterator[Path]:
 
 def test_a_full_disk_is_503_for_spooled_answers_and_uploads(tiny_tmp: Path) -> None:
     with LiveServer({"TMPDIR": str(tiny_tmp)}) as server:
-        spooled = httpx.post(
-            f"{server.base}/v1/analyses", content=analysis_body(20_000), timeout=30,
-            headers={"content-type": "application/json"},
-        )
+        spooled = post_analysis(server.base, 20_000)
         assert_busy(spooled)
         leftovers = [p for p in tiny_tmp.rglob("*") if p.is_file()]
         assert leftovers == []
