@@ -143,8 +143,13 @@ def _hang_up(base_port: int, body: bytes, after_s: float) -> None:
 
 @pytest.fixture(scope="module")
 def default_budget() -> Iterator[LiveServer]:
-    # A budget for a shared, loaded CI machine: 4 requests of 10^5 samples on 2 slots.
-    env = {"UNSTEADY_FRAMES_MAX_CONCURRENT": "2", "UNSTEADY_FRAMES_REQUEST_TIMEOUT_S": "60"}
+    # A budget for a shared, loaded CI machine: 4 requests of 10^5 samples on 2 slots,
+    # and a spool cap that holds their four ~200 MB answers (the default, 512 MB, holds two).
+    env = {
+        "UNSTEADY_FRAMES_MAX_CONCURRENT": "2",
+        "UNSTEADY_FRAMES_REQUEST_TIMEOUT_S": "60",
+        "UNSTEADY_FRAMES_MAX_SPOOL_MB": "1000",
+    }
     with LiveServer(env) as server:
         yield server
 
