@@ -20,7 +20,7 @@ from unsteady_frames.service.errors.catalogue import HTTP_ERROR, MALFORMED_JSON,
 from unsteady_frames.service.errors.problem import ApiProblem, FieldError, summarize
 from unsteady_frames.service.errors.response import problem_response
 from unsteady_frames.service.errors.table import core_problem
-from unsteady_frames.service.execution.spooling import disk_full_is_busy, is_disk_full
+from unsteady_frames.service.execution.spooling import is_disk_full, refuse_disk_full
 from unsteady_frames.service.schemas.validation import validation_errors
 
 
@@ -63,7 +63,7 @@ async def _http_handler(request: Request, exc: Exception) -> Response:
     """Answer a plain HTTP error (404, 405) as ``about:blank`` titled by its status."""
     assert isinstance(exc, StarletteHTTPException)
     if exc.__cause__ is not None and is_disk_full(exc.__cause__):  # an upload's parts
-        return _disk_full(request, exc.__cause__)
+        return await _disk_full(request, exc.__cause__)
     try:
         phrase = http.HTTPStatus(exc.status_code).phrase
     except ValueError:
@@ -78,16 +78,12 @@ async def _http_handler(request: Request, exc: Exception) -> Response:
     )
 
 
-def _disk_full(request: Request, exc: BaseException) -> Response:
+async def _disk_full(request: Request, exc: BaseException) -> Response:
     """503 ``server-busy`` with ``Retry-After`` for an upload the full disk could not hold."""
     try:
-        with disk_full_is_busy("the uploaded files"):
-            raise exc
+        refuse_disk_full("the uploaded files", exc)
     except ApiProblem as problem:
-        return problem_response(
-            request.scope, problem.kind, problem.detail, headers=problem.headers
-        )
-    raise AssertionError("unreachable")  # pragma: no cover
+        return await _api_problem_handler(request, problem)
 
 
 def install_problem_handlers(app: FastAPI) -> None:

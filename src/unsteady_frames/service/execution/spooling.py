@@ -26,7 +26,7 @@ import errno
 import os
 import time
 from collections.abc import Iterator, Mapping
-from typing import BinaryIO
+from typing import BinaryIO, NoReturn
 
 from starlette.responses import Response
 from starlette.types import Receive, Scope, Send
@@ -99,12 +99,17 @@ def disk_full_is_busy(what: str) -> Iterator[None]:
     except OSError as exc:
         if not is_disk_full(exc):
             raise
-        logger.error("disk full while writing %s: %s", what, exc)
-        refuse(
-            SERVER_BUSY,
-            f"The server's temporary disk is full; {what} could not be written. Retry later.",
-            retry_after_s=DISK_FULL_RETRY_S,
-        )
+        refuse_disk_full(what, exc)
+
+
+def refuse_disk_full(what: str, exc: BaseException) -> NoReturn:
+    """Log ``exc`` (a full disk while writing ``what``) and raise 503 ``server-busy``."""
+    logger.error("disk full while writing %s: %s", what, exc)
+    refuse(
+        SERVER_BUSY,
+        f"The server's temporary disk is full; {what} could not be written. Retry later.",
+        retry_after_s=DISK_FULL_RETRY_S,
+    )
 
 
 def discard(path: str) -> None:
