@@ -69,6 +69,8 @@ class UnsteadyFramesApp(FastAPI):
 
 @asynccontextmanager
 async def _lifespan(app: FastAPI) -> AsyncIterator[None]:
+    # Returns at once: the workers (and the forkserver's preload, compiling the kernels on a
+    # cold cache) start in threads, so uvicorn binds the port now; /readyz waits for them.
     app.state.executor.start()
     app.state.warm_up.start(app.state.settings)
     try:

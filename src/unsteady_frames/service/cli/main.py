@@ -94,9 +94,11 @@ def main(argv: Sequence[str] | None = None) -> None:
     that an exit with status 0, a clean stop.
 
     First the numba cache is seeded (:func:`unsteady_frames.service.ops.startup.seed_numba_cache`),
-    and before uvicorn imports the app the workers' forkserver is started
+    and, with a warm cache, before uvicorn imports the app the workers' forkserver is started
     (:func:`unsteady_frames.service.ops.startup.start_forkserver`): start to ready is then about
-    the longer of the two imports, not their sum.
+    the longer of the two imports, not their sum.  With a cold cache the app's lifespan starts
+    it, without waiting for its preload: the port is bound at once, ``/readyz`` says when the
+    kernels are compiled.
     """
     startup.seed_numba_cache()  # before anything imports numba
     args_list = list(sys.argv[1:] if argv is None else argv)
@@ -109,7 +111,7 @@ def main(argv: Sequence[str] | None = None) -> None:
     settings = get_settings()
     args = parse_args(argv, settings)
     record_address(settings.port_file, args.host, args.port)
-    startup.start_forkserver(args.workers)  # its preload overlaps this process's imports
+    startup.start_forkserver(args.workers)  # a warm cache: its preload overlaps our imports
     signal.signal(signal.SIGTERM, _exit_cleanly)
     uvicorn.run(
         APP_FACTORY, factory=True, **server_options(settings, args.host, args.port, args.workers)

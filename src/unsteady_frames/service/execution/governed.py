@@ -64,8 +64,9 @@ LIGHT_QUEUE_FACTOR = 4
 GRACE_S = 0.5
 """How long past the budget the route waits for the pool's own timeout to fire."""
 SPOOL_CHUNK_BYTES = 1 << 20
-WARM_UP_TIMEOUT_S = 60.0
-"""Longest a lane's warm-up job may take (kernels compiled without a disk cache: ~10 s)."""
+WARM_UP_TIMEOUT_S = 120.0
+"""Longest a lane's warm-up job may take, the wait for its worker included (the forkserver's
+preload compiles the kernels without a disk cache: ~7 s idle, over 60 s on a busy machine)."""
 WORKER_FAILURES: tuple[type[BaseException], ...] = (
     ProcessExpired,
     WorkerDied,

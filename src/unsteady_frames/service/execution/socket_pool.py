@@ -207,9 +207,13 @@ class SocketWorkerPool:
         return _Worker(process, ours)
 
     def start(self) -> None:
-        """Start the workers now (otherwise at the first job).
+        """Start the workers (otherwise at the first job); in an event loop, without blocking.
 
-        Call it from the event loop that will run the jobs, or from none.
+        Call it from the event loop that will run the jobs, or from none.  In a
+        loop the workers start in threads (:meth:`_top_up`): a worker's start
+        waits for the forkserver's preload, which compiles the kernels when
+        numba's disk cache is cold, and the loop must answer ``/healthz``
+        meanwhile.  From no loop they start here, one after the other.
         """
         if self._started:
             return
@@ -217,6 +221,9 @@ class SocketWorkerPool:
             self._loop = asyncio.get_running_loop()
         self._started = True
         self._closed = False
+        if self._loop is not None:
+            self._top_up()  # a failed start is logged; heal starts it again
+            return
         for _ in range(self.size - len(self._workers)):
             worker = self._spawn()  # may raise (the forkserver failed): heal tries again
             self._workers.add(worker)

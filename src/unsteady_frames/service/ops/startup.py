@@ -100,8 +100,8 @@ def seed_numba_cache() -> bool:
     return True
 
 
-def _cache_writable() -> bool:
-    """Whether numba's cache folder (``NUMBA_CACHE_DIR``, else the default) is writable.
+def _cache_folder() -> Path:
+    """Numba's cache folder: ``NUMBA_CACHE_DIR``, else the core's default.
 
     The same folder as :func:`unsteady_frames.core.kernels.default_cache_dir` (not imported here:
     it imports the whole core).
@@ -110,6 +110,20 @@ def _cache_writable() -> bool:
     if not folder:
         base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
         folder = str(Path(base) / "unsteady-frames" / "numba")
+    return Path(folder)
+
+
+def _cache_warm() -> bool:
+    """Whether numba's cache folder holds compiled kernels (a file ``*.nbi`` anywhere in it)."""
+    try:
+        return next(_cache_folder().rglob("*.nbi"), None) is not None
+    except OSError:
+        return False
+
+
+def _cache_writable() -> bool:
+    """Whether numba's cache folder (:func:`_cache_folder`) is writable."""
+    folder = _cache_folder()
     try:
         Path(folder).mkdir(parents=True, exist_ok=True)
         tempfile.TemporaryFile(dir=folder).close()
@@ -124,9 +138,13 @@ def start_forkserver(uvicorn_workers: int) -> bool:
     With one uvicorn worker the app runs in this process and its pools use this
     forkserver.  Not with several (each uvicorn worker starts its own), nor
     where numba's cache folder is read-only: the core then copies it to the
-    temporary directory at import, which this process must do first.
+    temporary directory at import, which this process must do first.  Nor
+    with a cold cache (no compiled kernel in it, the first start after an
+    install): its preload would then compile for seconds on the core this
+    process needs to bind the port, so the app's lifespan starts it once the
+    app is imported (``/healthz`` answers meanwhile; ``/readyz`` waits).
     """
-    if uvicorn_workers != 1 or not _cache_writable():
+    if uvicorn_workers != 1 or not _cache_writable() or not _cache_warm():
         return False
     ensure_forkserver()
     return True
