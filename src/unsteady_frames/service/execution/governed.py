@@ -148,8 +148,8 @@ class Executor:
             except Exception:  # never let the supervisor die: log, look again
                 logger.exception("supervisor: checking the lanes failed")
                 unready = ("light", "heavy")
-            if unready != self.unready:
-                log = logger.warning if unready else logger.info
+            if unready != self.unready:  # a warning only when a lane was lost, not while starting
+                log = logger.warning if set(unready) - set(self.unready) else logger.info
                 log("lanes that cannot take work: %s", ", ".join(unready) or "none")
             self.unready = unready
             await asyncio.sleep(SUPERVISE_INTERVAL_S)
