@@ -103,12 +103,17 @@ def serve(
             wait_until_up(f"{base}/healthz", process, log.read_text, HEALTHY_WITHIN)
             yield base, process
         finally:
-            process.terminate()
-            try:
-                process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
+            stop_script(process)
+
+
+def stop_script(process: subprocess.Popen[bytes]) -> None:
+    """Terminate the server ``process``; kill it if it lingers past 10 s."""
+    process.terminate()
+    try:
+        process.wait(timeout=10)
+    except subprocess.TimeoutExpired:
+        process.kill()
+        process.wait()
 
 
 def _tree(pid: int) -> list[psutil.Process]:

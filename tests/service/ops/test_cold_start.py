@@ -9,6 +9,7 @@ forkserver killed during its preload is started again: the server never exits.
 from __future__ import annotations
 
 import subprocess
+import sys
 import tempfile
 import time
 from collections.abc import Iterator
@@ -19,12 +20,34 @@ import httpx
 import psutil
 import pytest
 
-from live_server import HOST, READY_WITHIN, free_port, server_env, start_script, wait_until_up
+from live_server import (
+    HOST,
+    READY_WITHIN,
+    free_port,
+    server_env,
+    start_script,
+    stop_script,
+    wait_until_up,
+)
 
 pytestmark = pytest.mark.live
 
 HEALTHY_WITHIN_S = 2.0
-"""Process start to the first ``/healthz`` 200, however cold the cache."""
+"""Process start to the first ``/healthz`` 200, however cold the cache (on a machine at rest)."""
+BIND_MARGIN_S = 0.75
+"""Beyond the app's import: a loaded machine slows that import, which the bound then follows."""
+
+
+def healthy_within() -> float:
+    """:data:`HEALTHY_WITHIN_S`, or the app's import here and now plus :data:`BIND_MARGIN_S`.
+
+    Importing the app (the core: numba, scipy, sympy) is all the server does
+    before it binds; it takes 1.0 to 1.2 s at rest and twice that under a load
+    of 5 on 2 cores, while the old start (the kernels compiled first) took 7 to 12 s.
+    """
+    started = time.monotonic()
+    subprocess.run([sys.executable, "-c", "import unsteady_frames.service.api.app"], check=True)
+    return max(HEALTHY_WITHIN_S, time.monotonic() - started + BIND_MARGIN_S)
 
 
 @contextmanager
@@ -39,12 +62,7 @@ def cold_server() -> Iterator[tuple[str, subprocess.Popen[bytes], float, Path]]:
         try:
             yield f"http://{HOST}:{port}", process, started, log
         finally:
-            process.terminate()
-            try:
-                process.wait(timeout=10)
-            except subprocess.TimeoutExpired:
-                process.kill()
-                process.wait()
+            stop_script(process)
 
 
 def first_health(base: str, started: float, log: Path) -> float:
@@ -73,13 +91,14 @@ def forkservers(process: subprocess.Popen[bytes]) -> list[psutil.Process]:
 
 
 def test_healthz_answers_at_once_and_readyz_once_the_kernels_compiled() -> None:
+    bound = healthy_within()
     with cold_server() as (base, process, started, log):
         healthy = first_health(base, started, log)
         not_ready = httpx.get(f"{base}/readyz", timeout=2.0)
         compiling = forkservers(process)
         wait_until_up(f"{base}/readyz", process, log.read_text, READY_WITHIN)
         ready = time.monotonic() - started
-    assert healthy < HEALTHY_WITHIN_S, log.read_text()
+        assert healthy < bound, f"/healthz after {healthy:.2f} s > {bound:.2f}:\n{log.read_text()}"
     assert not_ready.status_code == 503, not_ready.text
     assert not_ready.json()["type"].endswith("not-ready")
     assert compiling, "no forkserver while /readyz was 503"
