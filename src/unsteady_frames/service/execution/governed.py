@@ -65,8 +65,9 @@ LIGHT_QUEUE_FACTOR = 4
 """The light lane queues this many times UNSTEADY_FRAMES_QUEUE_SIZE (its jobs are short)."""
 GRACE_S = 0.5
 """How long past the budget the route waits for the pool's own timeout to fire."""
-WARM_UP_TIMEOUT_S = 60.0
-"""Longest a lane's warm-up job may take (kernels compiled without a disk cache: ~10 s)."""
+WARM_UP_TIMEOUT_S = 120.0
+"""Longest a lane's warm-up job may take, the wait for its worker included (the forkserver's
+preload compiles the kernels without a disk cache: ~7 s idle, over 60 s on a busy machine)."""
 WORKER_FAILURES: tuple[type[BaseException], ...] = (
     ProcessExpired,
     WorkerDied,
@@ -150,8 +151,8 @@ class Executor:
             except Exception:  # never let the supervisor die: log, look again
                 logger.exception("supervisor: checking the lanes failed")
                 unready = ("light", "heavy")
-            if unready != self.unready:
-                log = logger.warning if unready else logger.info
+            if unready != self.unready:  # a warning only when a lane was lost, not while starting
+                log = logger.warning if set(unready) - set(self.unready) else logger.info
                 log("lanes that cannot take work: %s", ", ".join(unready) or "none")
             self.unready = unready
             await asyncio.sleep(SUPERVISE_INTERVAL_S)
